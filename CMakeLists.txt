@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.22)
+project(evo VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(EVO_WERROR "Treat warnings as errors" ON)
+set(EVO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+    -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough)
+if(EVO_WERROR)
+  list(APPEND EVO_WARNINGS -Werror)
+endif()
+
+find_package(CycloneDDS REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+find_package(Threads REQUIRED)
+
+# Project code gets the warnings; generated code (protobuf, idlc) does not.
+function(evo_warnings target)
+  target_compile_options(${target} PRIVATE "$<$<COMPILE_LANGUAGE:CXX>:${EVO_WARNINGS}>")
+endfunction()
+
+enable_testing()
+
+add_subdirectory(proto)
+add_subdirectory(algorithms)
+add_subdirectory(transport)
+add_subdirectory(sim)
+add_subdirectory(coordinator)
+add_subdirectory(worker)
+add_subdirectory(cli)
+add_subdirectory(bench)
+add_subdirectory(tests)

@@ -1,0 +1,62 @@
+#include "algorithms/problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "algorithms/contracts.hpp"
+
+namespace evo::algorithms {
+
+void ProblemRegistry::add(const std::string& name, std::string summary, Factory factory) {
+  EVO_DEMAND(!contains(name));
+  entries_.emplace(name, Entry{std::move(summary), std::move(factory)});
+}
+
+std::unique_ptr<const Problem> ProblemRegistry::make(const proto::ProblemSpec& spec) const {
+  const auto it = entries_.find(spec.name());
+  if (it == entries_.end()) {
+    std::ostringstream known;
+    for (const auto& [name, entry] : entries_) known << " " << name;
+    throw InvalidInput("problem.name: unknown problem '" + spec.name() + "' (known:" +
+                       known.str() + ")");
+  }
+  return it->second.factory(spec);
+}
+
+std::vector<std::pair<std::string, std::string>> ProblemRegistry::list() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& [name, entry] : entries_) out.emplace_back(name, entry.summary);
+  return out;
+}
+
+double param_or(const proto::ProblemSpec& spec, const std::string& key, double fallback,
+                double lo, double hi) {
+  const auto it = spec.params().find(key);
+  if (it == spec.params().end()) return fallback;
+  const double value = it->second;
+  if (!std::isfinite(value) || value < lo || value > hi) {
+    std::ostringstream msg;
+    msg << "problem.params[\"" << key << "\"]: " << value << " is outside [" << lo << ", " << hi
+        << "] for problem " << spec.name();
+    throw InvalidInput(msg.str());
+  }
+  return value;
+}
+
+void reject_unknown_params(const proto::ProblemSpec& spec,
+                           const std::vector<std::string>& known) {
+  auto check = [&](const std::string& key, const char* field) {
+    if (std::find(known.begin(), known.end(), key) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += " " + k;
+      throw InvalidInput(std::string("problem.") + field + "[\"" + key +
+                         "\"]: unknown parameter for problem " + spec.name() +
+                         " (known:" + list + ")");
+    }
+  };
+  for (const auto& [key, value] : spec.params()) check(key, "params");
+  for (const auto& [key, value] : spec.options()) check(key, "options");
+}
+
+}  // namespace evo::algorithms

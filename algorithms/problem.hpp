@@ -1,0 +1,79 @@
+#pragma once
+// Problem: a fitness function over genomes, found by name in a ProblemRegistry.
+//
+// Models: genome -> simulated (or computed) behaviour -> fitness, always maximised.
+// Required: name(), schema() (what a genome of this problem looks like, so the coordinator
+// can build populations without knowing the problem), evaluate().
+// Thread-safety: evaluate() is const and must be safe to call from several threads at once;
+// all mutable state of one evaluation lives inside that call.
+// Determinism: evaluate(genome, seed) gives the same Evaluation on one build.
+//
+// The concept is a virtual interface held by unique_ptr<const Problem> rather than a pagmo
+// value wrapper: problems are built once per job from a ProblemSpec and never copied.
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "proto/evo.pb.h"
+
+namespace evo::algorithms {
+
+/// The outcome of one evaluation: a fitness (maximised) plus named measures.
+struct Evaluation {
+  double fitness{0.0};
+  std::map<std::string, double> measures;  // distance, speed, falls, energy, steps, ...
+};
+
+/// A fitness function over genomes. See the file comment for the contract.
+class Problem {
+ public:
+  // Not copyable: held by unique_ptr<const Problem>, shared read-only by evaluator threads.
+  Problem() = default;
+  Problem(const Problem&) = delete;
+  Problem& operator=(const Problem&) = delete;
+  virtual ~Problem() = default;
+
+  /// The registered name, e.g. "bench.sinc".
+  virtual std::string name() const = 0;
+  /// What a genome of this problem looks like (kind, per-gene bounds).
+  virtual proto::GenomeSchema schema() const = 0;
+  /// Evaluates one genome. Throws InvalidInput if the genome does not fit schema().
+  virtual Evaluation evaluate(const proto::Genome& genome, std::uint64_t seed) const = 0;
+};
+
+/// Name -> factory for every problem a process knows. Factories validate the ProblemSpec and
+/// throw InvalidInput naming the bad parameter.
+class ProblemRegistry {
+ public:
+  using Factory = std::function<std::unique_ptr<const Problem>(const proto::ProblemSpec&)>;
+
+  /// Registers `factory` under `name`. @pre the name is not registered yet.
+  void add(const std::string& name, std::string summary, Factory factory);
+  /// Builds the problem `spec.name()`. @throws InvalidInput for an unknown name or bad params.
+  std::unique_ptr<const Problem> make(const proto::ProblemSpec& spec) const;
+  bool contains(const std::string& name) const { return entries_.count(name) > 0; }
+  /// Registered names with their one-line summaries, sorted by name.
+  std::vector<std::pair<std::string, std::string>> list() const;
+
+ private:
+  struct Entry {
+    std::string summary;
+    Factory factory;
+  };
+  std::map<std::string, Entry> entries_;
+};
+
+/// Reads a numeric parameter with a default; throws InvalidInput naming the parameter when the
+/// value lies outside [lo, hi].
+double param_or(const proto::ProblemSpec& spec, const std::string& key, double fallback,
+                double lo, double hi);
+
+/// Throws InvalidInput if `spec` sets a parameter or option whose name is not in `known`
+/// (catches typos in job files).
+void reject_unknown_params(const proto::ProblemSpec& spec, const std::vector<std::string>& known);
+
+}  // namespace evo::algorithms
