@@ -1,1 +1,85 @@
-namespace evo::transport {}
+#include "transport/participant.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "proto/envelope.h"
+
+namespace evo::transport {
+
+const char* topic_name(Topic topic) {
+  switch (topic) {
+    case Topic::kJobs: return "evo/jobs";
+    case Topic::kRequests: return "evo/requests";
+    case Topic::kTasks: return "evo/tasks";
+    case Topic::kResults: return "evo/results";
+    case Topic::kWorkers: return "evo/workers";
+    case Topic::kStats: return "evo/stats";
+    case Topic::kMigrations: return "evo/migrations";
+    case Topic::kBest: return "evo/best";
+    case Topic::kStatus: return "evo/status";
+  }
+  return "evo/unknown";
+}
+
+std::uint64_t key_of(const std::string& name) {
+  std::uint64_t hash = 1469598103934665603ull;
+  for (unsigned char c : name) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
+dds_entity_t check_dds(dds_entity_t rc, const char* what) {
+  if (rc < 0) {
+    throw std::runtime_error(std::string(what) + ": " + dds_strretcode(-rc));
+  }
+  return rc;
+}
+
+namespace {
+dds_domainid_t domain_from_env() {
+  const char* text = std::getenv("EVO_DDS_DOMAIN");
+  if (text == nullptr || *text == '\0') return DDS_DOMAIN_DEFAULT;
+  char* end = nullptr;
+  const long value = std::strtol(text, &end, 10);
+  if (*end != '\0' || value < 0 || value > 230) {
+    throw std::runtime_error(std::string("EVO_DDS_DOMAIN: '") + text +
+                             "' is not a domain id in [0, 230]");
+  }
+  return static_cast<dds_domainid_t>(value);
+}
+}  // namespace
+
+Participant::Participant()
+    : participant_(check_dds(dds_create_participant(domain_from_env(), nullptr, nullptr),
+                             "creating the DDS participant (check CYCLONEDDS_URI)")) {}
+
+Participant::~Participant() { dds_delete(participant_); }
+
+dds_entity_t Participant::topic(Topic topic) {
+  const auto it = topics_.find(topic);
+  if (it != topics_.end()) return it->second;
+  const dds_entity_t handle =
+      check_dds(dds_create_topic(participant_, &evo_wire_Envelope_desc, topic_name(topic),
+                                 nullptr, nullptr),
+                topic_name(topic));
+  topics_.emplace(topic, handle);
+  return handle;
+}
+
+std::string Participant::guid() const {
+  dds_guid_t guid;
+  check_dds(dds_get_guid(participant_, &guid), "dds_get_guid");
+  std::string out;
+  char buf[3];
+  for (unsigned char byte : guid.v) {
+    std::snprintf(buf, sizeof buf, "%02x", byte);
+    out += buf;
+  }
+  return out;
+}
+
+}  // namespace evo::transport

@@ -1,0 +1,40 @@
+#pragma once
+// The DDS topics of evo, their names, partitions and QoS. One place to read the wire layout.
+
+#include <cstdint>
+#include <string>
+
+namespace evo::transport {
+
+/// Every topic evo uses. Each carries an evo::wire::Envelope with a protobuf `body`.
+enum class Topic {
+  kJobs,        // JobAnnouncement; transient-local, keyed by job; partition "evo"
+  kRequests,    // WorkRequest (credits); reliable keep-all; job partition
+  kTasks,       // EvalTask; reliable keep-all; one partition per worker
+  kResults,     // EvalResult; reliable keep-all; job partition
+  kWorkers,     // WorkerStatus heartbeats; keyed by worker; liveliness tracks the worker
+  kStats,       // StatsSample; best-effort keep-last; partition "evo"
+  kMigrations,  // MigrationEvent; reliable keep-all; partition "evo"
+  kBest,        // BestIndividual; transient-local keep-last; partition "evo"
+  kStatus,      // JobStatus; transient-local keep-last; partition "evo"
+};
+
+/// The DDS topic name, e.g. "evo/jobs".
+const char* topic_name(Topic topic);
+
+/// The partition every observer can read (jobs, stats, migrations, best, status).
+inline std::string global_partition() { return "evo"; }
+/// The partition of one job's requests and results (and the workers' heartbeats).
+inline std::string job_partition(const std::string& job) { return "evo.job." + job; }
+/// The partition of the tasks addressed to one worker of one job.
+inline std::string worker_partition(const std::string& job, const std::string& worker) {
+  return "evo.job." + job + ".w." + worker;
+}
+
+/// A stable 64-bit key for a name (FNV-1a), used as an instance key.
+std::uint64_t key_of(const std::string& name);
+
+/// How long a silent worker's heartbeats stay alive before DDS reports the worker lost.
+inline constexpr double kWorkerLivelinessSeconds = 2.0;
+
+}  // namespace evo::transport
