@@ -1,0 +1,90 @@
+// bench.cost: a problem whose only purpose is to cost CPU time, for scaling tests. Each
+// evaluation burns `millis` ms of this thread's CPU time (real work, not a sleep, so that
+// more workers really means more cores busy), then returns the negated sphere
+//   fitness = -sum_i x_i^2  on  x_i in [-5, 5],
+// which depends only on the genome, so runs stay deterministic.
+
+#include <time.h>
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "algorithms/problem.hpp"
+#include "sim/problems/builtin.hpp"
+#include "sim/problems/detail/real_genome.hpp"
+
+namespace evo::sim {
+namespace {
+
+constexpr double kDefaultMillis = 5.0;
+constexpr double kMaxMillis = 60000.0;
+constexpr int kDefaultDim = 4;
+constexpr int kMaxDim = 100000;
+constexpr double kBound = 5.0;
+
+// CPU time of the calling thread, in ms: other threads and time spent descheduled don't count.
+double thread_cpu_ms() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) * 1e3 + static_cast<double>(now.tv_nsec) * 1e-6;
+}
+
+// Spins on floating-point work until `millis` ms of thread CPU time have passed. The
+// result feeds a volatile so the compiler cannot drop the loop.
+void burn_cpu(double millis) {
+  const double start = thread_cpu_ms();
+  volatile double sink = 0.0;
+  double acc = 1.0;
+  while (thread_cpu_ms() - start < millis) {
+    // A few microseconds of work between clock reads keeps the clock's own cost small.
+    for (int i = 0; i < 256; ++i) acc = std::sqrt(acc + 1.0 + static_cast<double>(i));
+    sink = acc;
+  }
+  (void)sink;
+}
+
+class BenchCost final : public algorithms::Problem {
+ public:
+  BenchCost(double millis, int dim) : millis_(millis), dim_(dim) {}
+
+  std::string name() const override { return "bench.cost"; }
+
+  proto::GenomeSchema schema() const override {
+    return detail::real_schema(static_cast<std::size_t>(dim_), -kBound, kBound);
+  }
+
+  algorithms::Evaluation evaluate(const proto::Genome& genome,
+                                  std::uint64_t /*seed*/) const override {
+    const auto& genes = detail::real_genes(genome, static_cast<std::size_t>(dim_), name());
+    const double start = thread_cpu_ms();
+    burn_cpu(millis_);
+    double sum = 0.0;
+    for (const double x : genes) sum += x * x;
+    algorithms::Evaluation result;
+    result.fitness = -sum;
+    // The CPU time really spent: the one measure that varies between runs (fitness does not).
+    result.measures["cpu_ms"] = thread_cpu_ms() - start;
+    return result;
+  }
+
+ private:
+  double millis_{kDefaultMillis};
+  int dim_{kDefaultDim};
+};
+
+}  // namespace
+
+void register_bench_cost(algorithms::ProblemRegistry& registry) {
+  registry.add("bench.cost", "negated sphere that burns `millis` ms of CPU per evaluation",
+               [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
+                 algorithms::reject_unknown_params(spec, {"millis", "dim"});
+                 const double millis =
+                     algorithms::param_or(spec, "millis", kDefaultMillis, 0.0, kMaxMillis);
+                 const int dim = detail::int_param_or(spec, "dim", kDefaultDim, 1, kMaxDim);
+                 return std::make_unique<BenchCost>(millis, dim);
+               });
+}
+
+}  // namespace evo::sim

@@ -1,0 +1,21 @@
+#include "sim/problems/builtin.hpp"
+
+namespace evo::sim {
+
+void register_builtin_problems(algorithms::ProblemRegistry& registry) {
+  register_bench_sinc(registry);
+  register_bench_rastrigin(registry);
+  register_bench_cost(registry);
+}
+
+const algorithms::ProblemRegistry& builtin_problems() {
+  // A function-local static: initialised once, thread-safe, never mutated afterwards.
+  static const algorithms::ProblemRegistry registry = [] {
+    algorithms::ProblemRegistry built;
+    register_builtin_problems(built);
+    return built;
+  }();
+  return registry;
+}
+
+}  // namespace evo::sim

@@ -1,0 +1,22 @@
+#pragma once
+// The problems every evo process has built in, registered by name (DESIGN.md "Problems").
+
+#include "algorithms/problem.hpp"
+
+namespace evo::sim {
+
+/// Registers every built-in problem (bench.sinc, bench.rastrigin, bench.cost, ...) in
+/// `registry`. @pre none of their names is registered in `registry` yet.
+void register_builtin_problems(algorithms::ProblemRegistry& registry);
+
+/// A process-wide registry holding every built-in problem, built on first use (thread-safe).
+const algorithms::ProblemRegistry& builtin_problems();
+
+/// Registers `bench.sinc`: maximise sin x sin y / (x y) on [-d, d]^2 (thesis eq. 3.2).
+void register_bench_sinc(algorithms::ProblemRegistry& registry);
+/// Registers `bench.rastrigin`: the negated n-D Rastrigin function on [-5.12, 5.12]^n.
+void register_bench_rastrigin(algorithms::ProblemRegistry& registry);
+/// Registers `bench.cost`: a negated sphere that burns `millis` ms of CPU per evaluation.
+void register_bench_cost(algorithms::ProblemRegistry& registry);
+
+}  // namespace evo::sim

@@ -1,0 +1,79 @@
+#include <time.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "algorithms/contracts.hpp"
+#include "sim/problems/builtin.hpp"
+#include "tests/sim/problems/test_genomes.hpp"
+
+namespace evo::sim {
+namespace {
+
+using ::testing::HasSubstr;
+using test::filled_genome;
+using test::real_genome;
+using test::spec_named;
+
+double thread_cpu_ms() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) * 1e3 + static_cast<double>(now.tv_nsec) * 1e-6;
+}
+
+std::unique_ptr<const algorithms::Problem> cost(double millis, double dim) {
+  auto spec = spec_named("bench.cost");
+  (*spec.mutable_params())["millis"] = millis;
+  (*spec.mutable_params())["dim"] = dim;
+  return builtin_problems().make(spec);
+}
+
+TEST(BenchCost, BurnsAtLeastTheRequestedCpuTime) {
+  // A behaviour check (the work is CPU, not a sleep), not a speed benchmark.
+  const auto problem = cost(20.0, 4);
+  const double before = thread_cpu_ms();
+  const auto result = problem->evaluate(filled_genome(4, 1.0), 0);
+  const double spent = thread_cpu_ms() - before;
+  EXPECT_GE(spent, 0.9 * 20.0);
+  EXPECT_GE(result.measures.at("cpu_ms"), 0.9 * 20.0);
+  EXPECT_LE(result.measures.at("cpu_ms"), spent + 1e-9);
+}
+
+TEST(BenchCost, FitnessIsTheNegatedSphereAndDeterministic) {
+  const auto problem = cost(0.0, 3);
+  EXPECT_DOUBLE_EQ(problem->evaluate(real_genome({1.0, 2.0, -2.0}), 0).fitness, -9.0);
+  EXPECT_DOUBLE_EQ(problem->evaluate(real_genome({1.0, 2.0, -2.0}), 7).fitness, -9.0);
+  EXPECT_DOUBLE_EQ(problem->evaluate(real_genome({0.0, 0.0, 0.0}), 0).fitness, 0.0);
+}
+
+TEST(BenchCost, DefaultsToFourGenes) {
+  const auto schema = builtin_problems().make(spec_named("bench.cost"))->schema();
+  EXPECT_EQ(schema.kind(), proto::GenomeSchema::REAL_VECTOR);
+  EXPECT_EQ(schema.lower_size(), 4);
+  EXPECT_EQ(schema.upper_size(), 4);
+}
+
+TEST(BenchCost, RejectsNegativeMillis) {
+  EXPECT_THAT([] { cost(-1.0, 4); },
+              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"millis\"]")));
+}
+
+TEST(BenchCost, RejectsFractionalDim) {
+  EXPECT_THAT([] { cost(1.0, 1.5); },
+              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"dim\"]")));
+}
+
+TEST(BenchCost, RejectsUnknownParameter) {
+  auto spec = spec_named("bench.cost");
+  (*spec.mutable_params())["milis"] = 5.0;
+  EXPECT_THAT([&] { builtin_problems().make(spec); },
+              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"milis\"]")));
+}
+
+TEST(BenchCost, RejectsWrongGenomeLength) {
+  EXPECT_THAT([] { cost(0.0, 4)->evaluate(filled_genome(5, 0.0), 0); },
+              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("needs 4 genes, got 5")));
+}
+
+}  // namespace
+}  // namespace evo::sim
