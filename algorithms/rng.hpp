@@ -58,12 +58,12 @@ class Rng {
   /// Uniform integer in [0, n), unbiased (Lemire's method). @pre n > 0.
   std::uint64_t below(std::uint64_t n) {
     EVO_DEMAND(n > 0);
-    unsigned __int128 m = static_cast<unsigned __int128>(next_u64()) * n;
+    Wide m = static_cast<Wide>(next_u64()) * n;
     auto low = static_cast<std::uint64_t>(m);
     if (low < n) {
       const std::uint64_t threshold = (0 - n) % n;
       while (low < threshold) {
-        m = static_cast<unsigned __int128>(next_u64()) * n;
+        m = static_cast<Wide>(next_u64()) * n;
         low = static_cast<std::uint64_t>(m);
       }
     }
@@ -94,6 +94,9 @@ class Rng {
   std::uint64_t split() { return next_u64() ^ 0x9E3779B97F4A7C15ull; }
 
  private:
+  // __extension__ keeps -Wpedantic quiet about the GCC/Clang 128-bit integer Lemire needs.
+  __extension__ using Wide = unsigned __int128;
+
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   static std::uint64_t splitmix64(std::uint64_t& x) {
     std::uint64_t z = (x += 0x9E3779B97F4A7C15ull);
