@@ -1,1 +1,66 @@
-int main() { return 0; }
+// evo: the command-line entry point. Dispatches to the subcommands in cli/commands.hpp.
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "algorithms/contracts.hpp"
+#include "cli/commands.hpp"
+
+namespace {
+
+const char* const kUsage = R"(usage: evo COMMAND [options]
+
+  run [JOB] [--workers N] [--run-dir DIR] [--resume] [--window W] [--quiet]
+        run a job with a coordinator and N local worker processes (default 2) over DDS;
+        without JOB, the embedded default (bench.rastrigin, 4 demes in a ring)
+  coordinator JOB [--run-dir DIR] [--resume] [--quiet]
+        run only the coordinator of a job; workers attach from anywhere on the domain
+  worker [--jobs A,B] [--name NAME] [--window W] [--procs N] [--exit-when-done]
+         [--idle-exit SECONDS]
+        serve jobs: ask for work, evaluate, report (N processes with --procs)
+  monitor [--job J] [--jsonl] [--duration SECONDS] [--until-done]
+        live view of demes, workers and migrations
+  status [--job J] [--wait SECONDS]
+        one-shot status of the jobs on the domain
+  validate JOB...
+        check job files; errors name the file, line and field
+  problems
+        list the built-in problems
+
+Environment: CYCLONEDDS_URI (DDS configuration; see deploy/), EVO_DDS_DOMAIN (domain id),
+EVO_LOG_LEVEL (trace, debug, info, warn, error).
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (const char* level = std::getenv("EVO_LOG_LEVEL")) {
+    spdlog::set_level(spdlog::level::from_str(level));
+  }
+  spdlog::set_pattern("%H:%M:%S.%e %^%l%$ [%P] %v");
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "help") == 0) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? evo::cli::kExitBadInput : evo::cli::kExitOk;
+  }
+  const std::string command = argv[1];
+  try {
+    if (command == "run") return evo::cli::run_command(argc, argv);
+    if (command == "coordinator") return evo::cli::coordinator_command(argc, argv);
+    if (command == "worker") return evo::cli::worker_command(argc, argv);
+    if (command == "monitor") return evo::cli::monitor_command(argc, argv);
+    if (command == "status") return evo::cli::status_command(argc, argv);
+    if (command == "validate") return evo::cli::validate_command(argc, argv);
+    if (command == "problems") return evo::cli::problems_command(argc, argv);
+  } catch (const evo::InvalidInput& error) {
+    spdlog::error("{}", error.what());
+    return evo::cli::kExitBadInput;
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return evo::cli::kExitFailed;
+  }
+  spdlog::error("unknown command '{}'\n{}", command, kUsage);
+  return evo::cli::kExitBadInput;
+}

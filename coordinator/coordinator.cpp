@@ -1,1 +1,664 @@
-namespace evo::coordinator {}
+// The coordinator's event loop. Over the 200-line guide: it is one state machine (results in
+// -> demes advance -> tasks out, plus timers) and reads best in one piece.
+#include "coordinator/coordinator.hpp"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <random>
+#include <regex>
+#include <sstream>
+
+#include <google/protobuf/util/message_differencer.h>
+
+#include "algorithms/contracts.hpp"
+#include "algorithms/island_model.hpp"
+#include "coordinator/dispatcher.hpp"
+#include "coordinator/run_folder.hpp"
+#include "transport/reader.hpp"
+#include "transport/writer.hpp"
+
+namespace evo::coordinator {
+
+namespace {
+
+using transport::Topic;
+constexpr double kDefaultLeaseSeconds = 60.0;
+constexpr std::uint32_t kDefaultMaxAttempts = 5;
+constexpr double kDefaultCheckpointSeconds = 10.0;
+// A worker silent for this long is given up even if DDS has not reported it lost yet.
+constexpr double kWorkerSilenceSeconds = 3.0 * transport::kWorkerLivelinessSeconds + 1.0;
+constexpr std::uint32_t kMaxWindow = 4096;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::uint64_t new_incarnation() {
+  std::random_device device;
+  const auto now = static_cast<std::uint64_t>(
+      std::chrono::system_clock::now().time_since_epoch().count());
+  return (static_cast<std::uint64_t>(device()) << 32 ^ device()) ^ now ^
+         (static_cast<std::uint64_t>(::getpid()) << 48);
+}
+
+// The evaluation seed of a task: a function of the job seed and the task id only.
+std::uint64_t task_seed(std::uint64_t job_seed, std::uint64_t task_id) {
+  std::uint64_t z = job_seed ^ (task_id * 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+bool valid_worker_name(const std::string& name) {
+  static const std::regex pattern("[A-Za-z0-9_.-]{1,96}");
+  return std::regex_match(name, pattern);
+}
+
+// Logs at most a few lines per kind of bad input, then counts silently (a hostile or broken
+// peer must not flood the log).
+void log_rejection(std::uint64_t count, const std::string& what) {
+  if (count <= 5 || (count & (count - 1)) == 0) {
+    spdlog::warn("rejected ({} so far): {}", count, what);
+  }
+}
+
+}  // namespace
+
+struct Coordinator::Impl {
+  explicit Impl(CoordinatorOptions opts);
+
+  proto::JobStatus run();
+  void start();
+  void handle_requests(double now);
+  void handle_heartbeats(double now);
+  void handle_results(double now);
+  void apply(const proto::EvalResult& result, double now);
+  void after_tell(double now);
+  void refill(double now);
+  void send(const Dispatcher::Entry& entry);
+  void lose_worker(const std::string& name, const char* why);
+  void timers(double now);
+  void publish_stats(double now);
+  void publish_status(proto::JobStatus::State state);
+  void publish_best();
+  void checkpoint(double now);
+  std::string summary_json(const proto::JobStatus& status) const;
+  proto::JobStatus make_status(proto::JobStatus::State state) const;
+  double wall_seconds(double now) const { return wall_before_ + now; }
+
+  CoordinatorOptions options;
+  const proto::JobSpec& spec;
+  const std::string job;
+  std::unique_ptr<const algorithms::Problem> problem;
+  proto::GenomeSchema schema;
+  std::optional<algorithms::IslandModel> model;
+  std::optional<RunFolder> folder;
+  Dispatcher dispatcher;
+  const std::uint64_t incarnation;
+  std::chrono::steady_clock::time_point started;
+
+  transport::Participant participant;
+  transport::Writer jobs_writer;
+  transport::Writer status_writer;
+  transport::Writer stats_writer;
+  transport::Writer migrations_writer;
+  transport::Writer best_writer;
+  transport::Reader requests_reader;
+  transport::Reader results_reader;
+  transport::Reader workers_reader;
+  transport::Waiter waiter;
+  std::map<std::string, std::unique_ptr<transport::Writer>> task_writers;
+  std::map<std::uint64_t, std::string> worker_by_key;
+  std::map<std::string, proto::WorkerStatus> worker_status;
+
+  std::atomic<bool> stop_requested{false};
+  bool stopping{false};            // no more tasks handed out; draining
+  double stop_at{0.0};
+  std::string stop_reason;
+  Rejections rejections;
+  std::uint64_t invalid_fitness{0};
+  std::uint64_t migration_sequence{0};
+  std::uint64_t next_stats_at{0};
+  std::uint64_t last_stats_row{0};
+  std::uint64_t next_checkpoint_at{0};
+  double last_checkpoint{0.0};
+  double next_tick{0.0};
+  double wall_before_{0.0};
+  std::uint64_t resumed_from{0};
+  std::uint64_t redone{0};
+  std::uint64_t redone_total{0};
+  std::uint32_t resumes{0};
+  std::uint64_t reissued_before{0};
+  double best_published{-std::numeric_limits<double>::infinity()};
+  bool best_dirty{false};
+  // evaluations/s over the last few ticks
+  std::uint64_t rate_evaluations{0};
+  double rate_time{0.0};
+  double rate{0.0};
+};
+
+Coordinator::Impl::Impl(CoordinatorOptions opts)
+    : options(std::move(opts)),
+      spec(options.spec),
+      job(spec.name()),
+      dispatcher(spec.dispatch().lease_seconds() > 0 ? spec.dispatch().lease_seconds()
+                                                     : kDefaultLeaseSeconds,
+                 spec.dispatch().max_attempts() > 0 ? spec.dispatch().max_attempts()
+                                                    : kDefaultMaxAttempts),
+      incarnation(new_incarnation()),
+      jobs_writer(participant, Topic::kJobs, transport::global_partition()),
+      status_writer(participant, Topic::kStatus, transport::global_partition()),
+      stats_writer(participant, Topic::kStats, transport::global_partition()),
+      migrations_writer(participant, Topic::kMigrations, transport::global_partition()),
+      best_writer(participant, Topic::kBest, transport::global_partition()),
+      requests_reader(participant, Topic::kRequests, {transport::job_partition(job)}),
+      results_reader(participant, Topic::kResults, {transport::job_partition(job)}),
+      workers_reader(participant, Topic::kWorkers, {transport::job_partition(job)}),
+      waiter(participant) {
+  EVO_DEMAND(options.registry != nullptr);
+  waiter.attach(requests_reader);
+  waiter.attach(results_reader);
+  waiter.attach(workers_reader);
+}
+
+void Coordinator::Impl::start() {
+  problem = options.registry->make(spec.problem());
+  schema = problem->schema();
+  const std::uint64_t stats_every =
+      spec.stats_every() > 0 ? spec.stats_every() : std::max<std::uint64_t>(1, spec.demes().size());
+  if (options.resume) {
+    auto checkpoint = RunFolder::read_checkpoint(options.run_dir);
+    if (!checkpoint) {
+      throw InvalidInput("--resume: no checkpoint.pb in " + options.run_dir.string());
+    }
+    if (!google::protobuf::util::MessageDifferencer::Equals(checkpoint->spec(), spec)) {
+      throw InvalidInput("--resume: the job differs from the one in " +
+                         (options.run_dir / "checkpoint.pb").string() +
+                         " (resume with the same job file)");
+    }
+    model.emplace(algorithms::IslandModel::restore(spec, schema, checkpoint->model()));
+    const std::uint64_t last_seen = RunFolder::last_recorded_evaluations(options.run_dir);
+    resumed_from = checkpoint->evaluations();
+    redone = last_seen > resumed_from ? last_seen - resumed_from : 0;
+    redone_total = checkpoint->redone_total() + redone;
+    resumes = checkpoint->resumes() + 1;
+    wall_before_ = checkpoint->wall_seconds();
+    migration_sequence = checkpoint->migration_sequence();
+    next_stats_at = checkpoint->next_stats_at();
+    rejections.duplicates = checkpoint->duplicates_dropped();
+    rejections.garbage = checkpoint->rejected_samples();
+    reissued_before = checkpoint->reissued();
+    folder.emplace(options.run_dir, &*checkpoint);
+    for (auto& task : model->pending()) dispatcher.enqueue(std::move(task));
+    spdlog::info("job {}: resumed from the checkpoint at {} evaluations; {} evaluations done "
+                 "after it are lost and will be redone; {} pending tasks re-queued",
+                 job, resumed_from, redone, dispatcher.queued());
+  } else {
+    model.emplace(spec, schema);
+    folder.emplace(options.run_dir, nullptr);
+    next_stats_at = stats_every;
+    folder->write_job(spec);
+    folder->append_stats(0, model->stats());
+  }
+  const std::uint64_t every = spec.checkpoint().every_evaluations();
+  next_checkpoint_at = every > 0 ? (model->evaluations() / every + 1) * every : 0;
+
+  proto::JobAnnouncement announcement;
+  *announcement.mutable_spec() = spec;
+  announcement.set_coordinator(participant.guid());
+  announcement.set_incarnation(incarnation);
+  jobs_writer.write(job, 0, announcement);
+  publish_status(proto::JobStatus::RUNNING);
+  spdlog::info("job {}: {} demes of {} on {}, budget {} evaluations, run folder {}", job,
+               model->deme_count(), spec.demes().size(), spec.problem().name(),
+               spec.budget().evaluations(), options.run_dir.string());
+}
+
+proto::JobStatus Coordinator::Impl::run() {
+  start();
+  started = std::chrono::steady_clock::now();
+  const double lease_seconds = spec.dispatch().lease_seconds() > 0
+                                   ? spec.dispatch().lease_seconds()
+                                   : kDefaultLeaseSeconds;
+  proto::JobStatus::State final_state = proto::JobStatus::DONE;
+  while (true) {
+    const double now = seconds_since(started);
+    handle_requests(now);
+    handle_heartbeats(now);
+    handle_results(now);
+    refill(now);
+    timers(now);
+    if (stop_requested.load() && !stopping) {
+      stopping = true;
+      stop_reason = "interrupted";
+      final_state = proto::JobStatus::INTERRUPTED;
+      break;  // checkpoint below; in-flight work is redone after --resume
+    }
+    if (model->finished()) {
+      if (stop_reason.empty()) stop_reason = "budget";
+      break;
+    }
+    if (stopping && (dispatcher.outstanding() == 0 || now - stop_at > lease_seconds)) break;
+    // Block until data arrives; wake for timers at least every 50 ms (leases, matching).
+    waiter.wait(DDS_MSECS(50));
+  }
+  const double now = seconds_since(started);
+  if (final_state == proto::JobStatus::DONE && last_stats_row != model->evaluations()) {
+    folder->append_stats(model->evaluations(), model->stats());
+  }
+  checkpoint(now);
+  publish_best();
+  publish_stats(now);
+  proto::JobStatus status = make_status(final_state);
+  status_writer.write(job, 0, status);
+  folder->write_summary(summary_json(status));
+  if (final_state == proto::JobStatus::DONE) {
+    jobs_writer.dispose(job, 0);  // late workers must not pick up a finished job
+  }
+  spdlog::info("job {}: {} after {} evaluations ({}), best {}", job,
+               proto::JobStatus::State_Name(final_state), model->evaluations(), stop_reason,
+               status.best());
+  // Give reliable readers a moment to receive the final status and the dispose.
+  dds_sleepfor(DDS_MSECS(200));
+  return status;
+}
+
+void Coordinator::Impl::handle_requests(double now) {
+  requests_reader.take([&](const transport::Sample& sample) {
+    if (!sample.alive) return;
+    auto request = transport::decode<proto::WorkRequest>(sample);
+    if (!request) {
+      log_rejection(++rejections.garbage, "evo/requests: a body that is not a WorkRequest");
+      return;
+    }
+    if (sample.job != job || request->job() != job) {
+      log_rejection(++rejections.foreign, "evo/requests: a request for job '" +
+                                              request->job() + "'");
+      return;
+    }
+    const std::string& name = request->worker();
+    if (!valid_worker_name(name) || request->window() > kMaxWindow) {
+      log_rejection(++rejections.bad_worker,
+                    "evo/requests: worker name '" + name.substr(0, 100) + "' or window " +
+                        std::to_string(request->window()) + " is unusable");
+      return;
+    }
+    if (request->coordinator_incarnation() != 0 && request->coordinator_incarnation() != incarnation) {
+      return;  // answers an earlier coordinator's announcement; a fresh one follows
+    }
+    if (!request->returned().empty()) {
+      std::vector<std::uint64_t> ids(request->returned().begin(), request->returned().end());
+      const std::size_t back = dispatcher.return_tasks(name, ids);
+      spdlog::info("worker {} handed back {} tasks", name, back);
+    }
+    if (request->window() == 0) {
+      lose_worker(name, "left");
+      return;
+    }
+    const bool known = dispatcher.workers().count(name) > 0;
+    const std::size_t requeued =
+        dispatcher.on_request(name, request->incarnation(), request->window(), now);
+    if (requeued > 0) {
+      spdlog::info("worker {} restarted: {} of its tasks re-issued", name, requeued);
+    }
+    if (!task_writers.count(name)) {
+      task_writers.emplace(name, std::make_unique<transport::Writer>(
+                                     participant, Topic::kTasks,
+                                     transport::worker_partition(job, name)));
+    }
+    worker_by_key[transport::key_of(name)] = name;
+    if (!known) spdlog::info("worker {} joined (window {})", name, request->window());
+  });
+}
+
+void Coordinator::Impl::handle_heartbeats(double now) {
+  workers_reader.take([&](const transport::Sample& sample) {
+    if (!sample.alive) {
+      const auto it = worker_by_key.find(sample.key);
+      if (it != worker_by_key.end()) lose_worker(it->second, "lost (DDS liveliness)");
+      return;
+    }
+    auto status = transport::decode<proto::WorkerStatus>(sample);
+    if (!status) {
+      log_rejection(++rejections.garbage, "evo/workers: a body that is not a WorkerStatus");
+      return;
+    }
+    if (sample.job != job) {
+      log_rejection(++rejections.foreign, "evo/workers: a heartbeat for another job");
+      return;
+    }
+    dispatcher.on_heartbeat(status->worker(), now);
+    if (dispatcher.workers().count(status->worker())) worker_status[status->worker()] = *status;
+  });
+}
+
+void Coordinator::Impl::handle_results(double now) {
+  results_reader.take([&](const transport::Sample& sample) {
+    if (!sample.alive) return;
+    auto result = transport::decode<proto::EvalResult>(sample);
+    if (!result) {
+      log_rejection(++rejections.garbage, "evo/results: a body that is not an EvalResult");
+      return;
+    }
+    if (sample.job != job || result->job() != job) {
+      log_rejection(++rejections.foreign, "evo/results: a result for job '" + result->job() + "'");
+      return;
+    }
+    if (result->incarnation() != incarnation) {
+      ++rejections.stale;  // an earlier coordinator's task: its lease died with it
+      return;
+    }
+    apply(*result, now);
+    // Refill after every single result: with one worker the order of asks and tells is then a
+    // function of the results alone, which makes the run reproducible (invariant 4).
+    refill(now);
+  }, 1u << 20);
+}
+
+void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
+  auto entry = dispatcher.complete(result.task_id(), result.worker());
+  if (!entry) {
+    log_rejection(++rejections.duplicates,
+                  "evo/results: task " + std::to_string(result.task_id()) +
+                      " is not outstanding (a duplicate or late result)");
+    return;
+  }
+  double fitness = result.fitness();
+  if (result.failed()) {
+    spdlog::warn("task {} failed on {}: {}", result.task_id(), result.worker(),
+                 result.error().substr(0, 300));
+    const std::uint32_t max_attempts =
+        spec.dispatch().max_attempts() > 0 ? spec.dispatch().max_attempts() : kDefaultMaxAttempts;
+    if (entry->attempt + 1 < max_attempts) {
+      dispatcher.enqueue(std::move(entry->task));
+      return;
+    }
+    fitness = -std::numeric_limits<double>::infinity();
+  }
+  if (!std::isfinite(fitness)) ++invalid_fitness;
+  if (model->tell(result.task_id(), fitness) != algorithms::TellOutcome::kApplied) {
+    ++rejections.duplicates;
+    return;
+  }
+  after_tell(now);
+}
+
+void Coordinator::Impl::after_tell(double now) {
+  for (const auto& record : model->take_migrations()) {
+    proto::MigrationEvent event;
+    event.set_job(job);
+    event.set_from_deme(record.from_deme);
+    event.set_to_deme(record.to_deme);
+    event.set_count(record.count);
+    event.set_best_fitness(record.best_fitness);
+    event.set_evaluations(record.evaluations);
+    event.set_sequence(migration_sequence);
+    folder->append_migration(migration_sequence, record);
+    ++migration_sequence;
+    migrations_writer.write(job, 0, event);
+  }
+  const std::uint64_t evaluations = model->evaluations();
+  if (next_stats_at > 0 && evaluations >= next_stats_at) {
+    folder->append_stats(evaluations, model->stats());
+    last_stats_row = evaluations;
+    const std::uint64_t every =
+        spec.stats_every() > 0 ? spec.stats_every() : std::max<std::uint64_t>(1, spec.demes().size());
+    while (next_stats_at <= evaluations) next_stats_at += every;
+  }
+  if (const auto best = model->best(); best && best->second.fitness > best_published) {
+    best_dirty = true;
+    if (spec.budget().has_target() && best->second.fitness >= spec.budget().target_fitness() &&
+        !stopping) {
+      stopping = true;
+      stop_at = now;
+      stop_reason = "target";
+      model->stop();
+    }
+  }
+  if (next_checkpoint_at > 0 && evaluations >= next_checkpoint_at) {
+    checkpoint(now);
+    const std::uint64_t every = spec.checkpoint().every_evaluations();
+    while (next_checkpoint_at <= evaluations) next_checkpoint_at += every;
+  }
+}
+
+void Coordinator::Impl::refill(double now) {
+  for (const auto& [name, state] : dispatcher.workers()) {
+    const auto writer = task_writers.find(name);
+    if (writer == task_writers.end() || writer->second->matched() == 0) continue;
+    while (dispatcher.has_capacity(name)) {
+      std::optional<std::uint64_t> id = dispatcher.next_queued();
+      if (!id) {
+        if (stopping) break;
+        auto task = model->ask_one();
+        if (!task) break;
+        id = task->id;
+        dispatcher.add(std::move(*task));
+      }
+      send(dispatcher.lease(*id, name, now));
+    }
+  }
+}
+
+void Coordinator::Impl::send(const Dispatcher::Entry& entry) {
+  proto::EvalTask task;
+  task.set_job(job);
+  task.set_task_id(entry.task.id);
+  task.set_deme(entry.task.deme);
+  *task.mutable_genome() = entry.task.genome;
+  task.set_seed(task_seed(spec.seed(), entry.task.id));
+  task.set_attempt(entry.attempt);
+  task.set_incarnation(incarnation);
+  task_writers.at(entry.worker)->write(job, 0, task);
+}
+
+void Coordinator::Impl::lose_worker(const std::string& name, const char* why) {
+  const std::size_t requeued = dispatcher.release_worker(name);
+  const bool had_writer = task_writers.erase(name) > 0;
+  worker_status.erase(name);
+  if (had_writer || requeued > 0) {
+    spdlog::info("worker {} {}: {} tasks re-issued", name, why, requeued);
+  }
+}
+
+void Coordinator::Impl::timers(double now) {
+  std::size_t requeued = 0;
+  for (auto& failed : dispatcher.expire(now, &requeued)) {
+    spdlog::warn("task {} gave no result in {} attempts: fitness -inf", failed.task.id,
+                 failed.attempt + 1);
+    ++invalid_fitness;
+    if (model->tell(failed.task.id, -std::numeric_limits<double>::infinity()) ==
+        algorithms::TellOutcome::kApplied) {
+      after_tell(now);
+    }
+  }
+  if (requeued > 0) spdlog::info("{} leases expired: re-issued", requeued);
+  for (const auto& name : dispatcher.silent_workers(now, kWorkerSilenceSeconds)) {
+    lose_worker(name, "silent");
+  }
+  const double wall_budget = spec.budget().wall_seconds();
+  if (wall_budget > 0 && wall_seconds(now) >= wall_budget && !stopping) {
+    stopping = true;
+    stop_at = now;
+    stop_reason = "wall_time";
+    model->stop();
+  }
+  const double every_seconds = spec.checkpoint().every_seconds() > 0
+                                   ? spec.checkpoint().every_seconds()
+                                   : (spec.checkpoint().every_evaluations() > 0
+                                          ? 0.0
+                                          : kDefaultCheckpointSeconds);
+  if (every_seconds > 0 && now - last_checkpoint >= every_seconds) checkpoint(now);
+  if (now >= next_tick) {
+    next_tick = now + options.stats_period_seconds;
+    publish_stats(now);
+    publish_best();
+    publish_status(proto::JobStatus::RUNNING);
+  }
+}
+
+void Coordinator::Impl::publish_stats(double now) {
+  const std::uint64_t evaluations = model->evaluations();
+  if (now - rate_time >= 0.5 || rate_time == 0.0) {
+    if (rate_time > 0.0) {
+      rate = static_cast<double>(evaluations - rate_evaluations) / (now - rate_time);
+    }
+    rate_evaluations = evaluations;
+    rate_time = now;
+  }
+  const std::uint64_t budget = spec.budget().evaluations();
+  const double eta = (budget > 0 && rate > 0) ? static_cast<double>(budget - std::min(budget, evaluations)) / rate : -1.0;
+  proto::StatsSample sample;
+  sample.set_job(job);
+  sample.set_evaluations(evaluations);
+  sample.set_wall_seconds(wall_seconds(now));
+  sample.set_evals_per_second(rate);
+  sample.set_eta_seconds(eta);
+  for (auto& deme : model->stats()) *sample.add_demes() = std::move(deme);
+  stats_writer.write(job, 0, sample);
+
+  std::ostringstream line;
+  line << "{\"wall_seconds\":" << format_double(wall_seconds(now), true)
+       << ",\"evaluations\":" << evaluations << ",\"evals_per_second\":"
+       << format_double(rate, true) << ",\"eta_seconds\":" << format_double(eta, true)
+       << ",\"workers\":" << dispatcher.workers().size()
+       << ",\"outstanding\":" << dispatcher.outstanding() << ",\"best\":";
+  const auto best = model->best();
+  line << format_double(best ? best->second.fitness : std::nan(""), true) << "}";
+  folder->append_progress(line.str());
+
+  if (options.progress_log) {
+    std::ostringstream text;
+    text << job << ": " << evaluations;
+    if (budget > 0) {
+      text << "/" << budget << " ("
+           << std::round(1000.0 * static_cast<double>(evaluations) / static_cast<double>(budget)) / 10.0
+           << "%)";
+    }
+    text << " " << std::lround(rate) << " ev/s";
+    if (eta >= 0) text << " ETA " << std::lround(eta) << " s";
+    text << " | workers " << dispatcher.workers().size() << " |";
+    for (const auto& deme : sample.demes()) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " d%u %.4g/%.4g", deme.deme(), deme.best(), deme.mean());
+      text << buf;
+    }
+    spdlog::info("{}", text.str());
+  }
+}
+
+void Coordinator::Impl::publish_best() {
+  if (!best_dirty) return;
+  const auto best = model->best();
+  if (!best) return;
+  proto::BestIndividual message;
+  message.set_job(job);
+  message.set_deme(best->first);
+  message.set_fitness(best->second.fitness);
+  *message.mutable_genome() = best->second.genome;
+  message.set_evaluations(model->evaluations());
+  best_writer.write(job, 0, message);
+  folder->write_best(message);
+  best_published = best->second.fitness;
+  best_dirty = false;
+}
+
+proto::JobStatus Coordinator::Impl::make_status(proto::JobStatus::State state) const {
+  proto::JobStatus status;
+  status.set_job(job);
+  status.set_state(state);
+  status.set_evaluations(model->evaluations());
+  status.set_budget(spec.budget().evaluations());
+  const auto best = model->best();
+  status.set_best(best ? best->second.fitness : -std::numeric_limits<double>::infinity());
+  status.set_workers(static_cast<std::uint32_t>(dispatcher.workers().size()));
+  status.set_duplicates_dropped(rejections.duplicates);
+  status.set_rejected_samples(rejections.garbage + rejections.foreign + rejections.bad_worker);
+  status.set_reissued(reissued_before + dispatcher.reissued());
+  status.set_invalid_fitness(invalid_fitness);
+  status.set_stop_reason(stop_reason);
+  status.set_resumed_from(resumed_from);
+  status.set_redone(redone);
+  status.set_wall_seconds(wall_seconds(seconds_since(started)));
+  return status;
+}
+
+void Coordinator::Impl::publish_status(proto::JobStatus::State state) {
+  status_writer.write(job, 0, make_status(state));
+}
+
+void Coordinator::Impl::checkpoint(double now) {
+  proto::Checkpoint checkpoint;
+  *checkpoint.mutable_spec() = spec;
+  *checkpoint.mutable_model() = model->snapshot();
+  checkpoint.set_evaluations(model->evaluations());
+  checkpoint.set_migration_sequence(migration_sequence);
+  checkpoint.set_next_stats_at(next_stats_at);
+  checkpoint.set_wall_seconds(wall_seconds(now));
+  checkpoint.set_duplicates_dropped(rejections.duplicates);
+  checkpoint.set_rejected_samples(rejections.garbage);
+  checkpoint.set_reissued(reissued_before + dispatcher.reissued());
+  checkpoint.set_redone_total(redone_total);
+  checkpoint.set_resumes(resumes);
+  folder->write_checkpoint(std::move(checkpoint));
+  last_checkpoint = now;
+  // A progress line at every checkpoint: what a resume reads to count the work redone.
+  folder->append_progress("{\"checkpoint\":true,\"evaluations\":" +
+                          std::to_string(model->evaluations()) + "}");
+}
+
+std::string Coordinator::Impl::summary_json(const proto::JobStatus& status) const {
+  std::ostringstream out;
+  const auto best = model->best();
+  out << "{\n  \"job\": \"" << job << "\",\n  \"problem\": \"" << spec.problem().name()
+      << "\",\n  \"state\": \"" << proto::JobStatus::State_Name(status.state())
+      << "\",\n  \"stop_reason\": \"" << stop_reason << "\",\n  \"evaluations\": "
+      << status.evaluations() << ",\n  \"budget\": " << status.budget()
+      << ",\n  \"best\": " << format_double(status.best(), true)
+      << ",\n  \"best_deme\": " << (best ? static_cast<int>(best->first) : -1)
+      << ",\n  \"wall_seconds\": " << format_double(status.wall_seconds(), true)
+      << ",\n  \"migrations\": " << migration_sequence
+      << ",\n  \"reissued\": " << status.reissued()
+      << ",\n  \"duplicates_dropped\": " << rejections.duplicates
+      << ",\n  \"rejected_garbage\": " << rejections.garbage
+      << ",\n  \"rejected_foreign\": " << rejections.foreign
+      << ",\n  \"rejected_stale\": " << rejections.stale
+      << ",\n  \"rejected_bad_worker\": " << rejections.bad_worker
+      << ",\n  \"invalid_fitness\": " << invalid_fitness
+      << ",\n  \"resumes\": " << resumes << ",\n  \"resumed_from\": " << resumed_from
+      << ",\n  \"redone\": " << redone << ",\n  \"redone_total\": " << redone_total
+      << ",\n  \"demes\": [";
+  const auto stats = model->stats();
+  for (std::size_t i = 0; i < stats.size(); ++i) {
+    out << (i ? ", " : "") << "{\"deme\": " << stats[i].deme()
+        << ", \"evaluations\": " << stats[i].evaluations()
+        << ", \"best\": " << format_double(stats[i].best(), true)
+        << ", \"mean\": " << format_double(stats[i].mean(), true)
+        << ", \"barrier_waits\": " << stats[i].barrier_waits()
+        << ", \"migrations_in\": " << stats[i].migrations_in() << "}";
+  }
+  out << "]\n}\n";
+  return out.str();
+}
+
+Coordinator::Coordinator(CoordinatorOptions options)
+    : impl_(std::make_unique<Impl>(std::move(options))) {}
+
+Coordinator::~Coordinator() = default;
+
+proto::JobStatus Coordinator::run() { return impl_->run(); }
+
+void Coordinator::stop() {
+  impl_->stop_requested.store(true);
+  impl_->waiter.wake();
+}
+
+const Rejections& Coordinator::rejections() const { return impl_->rejections; }
+
+}  // namespace evo::coordinator

@@ -1,1 +1,322 @@
-namespace evo::worker {}
+#include "worker/worker.hpp"
+
+#include <spdlog/spdlog.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <optional>
+#include <random>
+
+#include "algorithms/contracts.hpp"
+#include "transport/reader.hpp"
+#include "transport/writer.hpp"
+
+namespace evo::worker {
+
+namespace {
+
+using transport::Topic;
+constexpr double kHeartbeatSeconds = 0.5;
+constexpr double kRequestRetrySeconds = 0.5;   // until the first task arrives
+constexpr double kRequestKeepaliveSeconds = 2.0;
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+std::uint64_t random_incarnation() {
+  std::random_device device;
+  return (static_cast<std::uint64_t>(device()) << 32) ^ device() ^
+         static_cast<std::uint64_t>(::getpid());
+}
+
+}  // namespace
+
+std::string default_worker_name() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  std::string name;
+  for (const char* c = host; *c; ++c) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(*c)) || *c == '-' || *c == '_' || *c == '.';
+    name += ok ? *c : '_';
+  }
+  if (name.empty()) name = "worker";
+  return name + "-" + std::to_string(::getpid());
+}
+
+// Everything that exists only while a job is served.
+struct Serving {
+  Serving(transport::Participant& participant, const proto::JobAnnouncement& announcement,
+          std::unique_ptr<const algorithms::Problem> problem_in, const std::string& worker)
+      : job(announcement.spec().name()),
+        coordinator_incarnation(announcement.incarnation()),
+        problem(std::move(problem_in)),
+        requests(participant, Topic::kRequests, transport::job_partition(job)),
+        results(participant, Topic::kResults, transport::job_partition(job)),
+        heartbeats(participant, Topic::kWorkers, transport::job_partition(job)),
+        tasks(participant, Topic::kTasks, {transport::worker_partition(job, worker)}) {}
+
+  const std::string job;
+  std::uint64_t coordinator_incarnation;
+  std::unique_ptr<const algorithms::Problem> problem;
+  transport::Writer requests;
+  transport::Writer results;
+  transport::Writer heartbeats;
+  transport::Reader tasks;
+  std::deque<proto::EvalTask> queue;
+  double last_request{-1e9};
+  bool got_task{false};
+};
+
+struct Worker::Impl {
+  explicit Impl(WorkerOptions opts)
+      : options(std::move(opts)),
+        incarnation(random_incarnation()),
+        jobs_reader(participant, Topic::kJobs, {transport::global_partition()}),
+        waiter(participant) {
+    EVO_DEMAND(options.registry != nullptr);
+    if (options.name.empty()) options.name = default_worker_name();
+    if (options.window == 0) options.window = 1;
+    waiter.attach(jobs_reader);
+  }
+
+  WorkerReport run();
+  void take_jobs();
+  bool wanted(const std::string& job) const;
+  void start_serving(double now);
+  void stop_serving(const char* why);
+  void take_tasks();
+  void evaluate(const proto::EvalTask& task);
+  void send_request(double now, bool leaving);
+  void heartbeat(double now, bool leaving);
+
+  WorkerOptions options;
+  const std::uint64_t incarnation;
+  transport::Participant participant;
+  transport::Reader jobs_reader;
+  transport::Waiter waiter;
+  std::map<std::string, proto::JobAnnouncement> known;
+  std::map<std::string, std::string> unusable;  // job -> why this worker cannot serve it
+  std::unique_ptr<Serving> serving;
+  std::atomic<bool> stop_requested{false};
+  WorkerReport report;
+  std::chrono::steady_clock::time_point started{std::chrono::steady_clock::now()};
+  double last_heartbeat{-1e9};
+  double busy_seconds{0.0};
+  double busy_since_heartbeat{0.0};
+  std::uint64_t done_at_heartbeat{0};
+  double idle_since{0.0};
+  bool served_any{false};
+};
+
+bool Worker::Impl::wanted(const std::string& job) const {
+  if (unusable.count(job)) return false;
+  if (options.jobs.empty()) return true;
+  for (const auto& j : options.jobs) {
+    if (j == job) return true;
+  }
+  return false;
+}
+
+void Worker::Impl::take_jobs() {
+  jobs_reader.take([&](const transport::Sample& sample) {
+    if (!sample.alive) {
+      known.erase(std::string(sample.job));
+      return;
+    }
+    auto announcement = transport::decode<proto::JobAnnouncement>(sample);
+    if (!announcement || announcement->spec().name() != sample.job) {
+      ++report.rejected_samples;
+      if (report.rejected_samples <= 5) spdlog::warn("evo/jobs: rejected a malformed announcement");
+      return;
+    }
+    known[announcement->spec().name()] = std::move(*announcement);
+  });
+}
+
+void Worker::Impl::start_serving(double now) {
+  for (const auto& [job, announcement] : known) {
+    if (!wanted(job)) continue;
+    std::unique_ptr<const algorithms::Problem> problem;
+    try {
+      problem = options.registry->make(announcement.spec().problem());
+    } catch (const std::exception& error) {
+      // A job this build cannot evaluate (unknown problem, bad parameters): never serve it.
+      spdlog::error("job {}: cannot serve it: {}", job, error.what());
+      unusable[job] = error.what();
+      continue;
+    }
+    serving = std::make_unique<Serving>(participant, announcement, std::move(problem),
+                                        options.name);
+    waiter.attach(serving->tasks);
+    served_any = true;
+    ++report.jobs_served;
+    spdlog::info("worker {}: serving job {} ({})", options.name, job,
+                 announcement.spec().problem().name());
+    // The coordinator's reader must see the request: wait briefly for it to match.
+    serving->requests.wait_matched(1, DDS_SECS(1));
+    send_request(now, false);
+    return;
+  }
+}
+
+void Worker::Impl::stop_serving(const char* why) {
+  spdlog::info("worker {}: leaving job {} ({}), {} tasks done", options.name, serving->job, why,
+               report.tasks_done);
+  waiter.detach(serving->tasks);
+  serving.reset();  // deleting the heartbeat writer tells the coordinator at once
+}
+
+void Worker::Impl::send_request(double now, bool leaving) {
+  proto::WorkRequest request;
+  request.set_job(serving->job);
+  request.set_worker(options.name);
+  request.set_window(leaving ? 0 : options.window);
+  request.set_incarnation(incarnation);
+  request.set_coordinator_incarnation(serving->coordinator_incarnation);
+  if (leaving) {
+    for (const auto& task : serving->queue) request.add_returned(task.task_id());
+    report.tasks_returned += serving->queue.size();
+  }
+  serving->requests.write(serving->job, 0, request);
+  serving->last_request = now;
+}
+
+void Worker::Impl::heartbeat(double now, bool leaving) {
+  proto::WorkerStatus status;
+  status.set_worker(options.name);
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  status.set_host(host);
+  status.set_pid(static_cast<std::uint32_t>(::getpid()));
+  status.set_job(serving ? serving->job : "");
+  status.set_tasks_done(report.tasks_done);
+  status.set_tasks_failed(report.tasks_failed);
+  const double interval = now - last_heartbeat;
+  if (interval > 0 && interval < 100) {
+    status.set_load(std::min(1.0, busy_since_heartbeat / interval));
+    status.set_evals_per_second(static_cast<double>(report.tasks_done - done_at_heartbeat) /
+                                interval);
+  }
+  status.set_leaving(leaving);
+  busy_since_heartbeat = 0.0;
+  done_at_heartbeat = report.tasks_done;
+  last_heartbeat = now;
+  if (serving) serving->heartbeats.write(serving->job, transport::key_of(options.name), status);
+}
+
+void Worker::Impl::take_tasks() {
+  serving->tasks.take([&](const transport::Sample& sample) {
+    if (!sample.alive) return;
+    auto task = transport::decode<proto::EvalTask>(sample);
+    if (!task || task->job() != serving->job || sample.job != serving->job) {
+      ++report.rejected_samples;
+      if (report.rejected_samples <= 5) spdlog::warn("evo/tasks: rejected a malformed task");
+      return;
+    }
+    if (task->incarnation() != serving->coordinator_incarnation) return;  // stale coordinator
+    serving->got_task = true;
+    serving->queue.push_back(std::move(*task));
+  }, 1u << 20);
+}
+
+void Worker::Impl::evaluate(const proto::EvalTask& task) {
+  proto::EvalResult result;
+  result.set_job(task.job());
+  result.set_task_id(task.task_id());
+  result.set_worker(options.name);
+  result.set_incarnation(task.incarnation());
+  const double cpu_start = thread_cpu_seconds();
+  try {
+    const algorithms::Evaluation evaluation = serving->problem->evaluate(task.genome(), task.seed());
+    result.set_fitness(evaluation.fitness);
+    for (const auto& [key, value] : evaluation.measures) (*result.mutable_measures())[key] = value;
+    ++report.tasks_done;
+  } catch (const std::exception& error) {
+    // Bad genomes come from the network: report, never crash.
+    result.set_failed(true);
+    result.set_error(error.what());
+    ++report.tasks_failed;
+  }
+  const double cpu = thread_cpu_seconds() - cpu_start;
+  result.set_eval_seconds(cpu);
+  busy_seconds += cpu;
+  busy_since_heartbeat += cpu;
+  serving->results.write(task.job(), 0, result);
+}
+
+WorkerReport Worker::Impl::run() {
+  spdlog::info("worker {} up (window {}{})", options.name, options.window,
+               options.jobs.empty() ? "" : ", jobs filtered");
+  while (true) {
+    const double now =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    take_jobs();
+    if (serving) {
+      const auto it = known.find(serving->job);
+      if (it == known.end()) {
+        stop_serving("the job ended");
+        if (options.exit_when_done) break;
+      } else if (it->second.incarnation() != serving->coordinator_incarnation) {
+        // The coordinator restarted (resume): its old tasks are void; ask afresh.
+        spdlog::info("worker {}: job {} has a new coordinator; re-attaching", options.name,
+                     serving->job);
+        serving->coordinator_incarnation = it->second.incarnation();
+        serving->queue.clear();
+        serving->got_task = false;
+        send_request(now, false);
+      }
+    }
+    if (!serving && !stop_requested.load()) {
+      start_serving(now);
+      if (!serving) {
+        if (served_any && options.exit_when_done) break;
+        if (options.idle_exit_seconds > 0 && now - idle_since > options.idle_exit_seconds) break;
+      } else {
+        idle_since = now;
+      }
+    }
+    if (stop_requested.load()) {
+      if (serving) {
+        send_request(now, true);
+        heartbeat(now, true);
+        dds_sleepfor(DDS_MSECS(100));  // let the hand-back reach the coordinator
+        stop_serving("stopped");
+      }
+      break;
+    }
+    if (serving) {
+      take_tasks();
+      // Evaluate everything queued, one at a time, checking for a stop between tasks.
+      while (!serving->queue.empty() && !stop_requested.load()) {
+        evaluate(serving->queue.front());
+        serving->queue.pop_front();
+        take_tasks();
+      }
+      const double period = serving->got_task ? kRequestKeepaliveSeconds : kRequestRetrySeconds;
+      if (now - serving->last_request >= period) send_request(now, false);
+      if (now - last_heartbeat >= kHeartbeatSeconds) heartbeat(now, false);
+    }
+    waiter.wait(DDS_MSECS(50));
+  }
+  spdlog::info("worker {} exits: {} tasks done, {} failed, {} returned, {} samples rejected",
+               options.name, report.tasks_done, report.tasks_failed, report.tasks_returned,
+               report.rejected_samples);
+  return report;
+}
+
+Worker::Worker(WorkerOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
+Worker::~Worker() = default;
+WorkerReport Worker::run() { return impl_->run(); }
+void Worker::stop() {
+  impl_->stop_requested.store(true);
+  impl_->waiter.wake();
+}
+
+}  // namespace evo::worker

@@ -1,0 +1,240 @@
+// evo monitor, evo status, evo validate, evo problems: the commands that only look.
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <map>
+#include <sstream>
+
+#include <google/protobuf/util/json_util.h>
+
+#include "algorithms/contracts.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/signals.hpp"
+#include "coordinator/job_file.hpp"
+#include "sim/problems/builtin.hpp"
+#include "transport/reader.hpp"
+
+namespace evo::cli {
+
+namespace {
+
+using transport::Topic;
+
+std::string to_json(const google::protobuf::Message& message) {
+  std::string out;
+  google::protobuf::util::JsonPrintOptions options;
+  options.always_print_primitive_fields = true;
+  options.preserve_proto_field_names = true;
+  if (!google::protobuf::util::MessageToJsonString(message, &out, options).ok()) return "{}";
+  return out;
+}
+
+bool finished(const proto::JobStatus& status) {
+  return status.state() == proto::JobStatus::DONE || status.state() == proto::JobStatus::FAILED ||
+         status.state() == proto::JobStatus::INTERRUPTED;
+}
+
+// Everything the monitor has seen, per job.
+struct View {
+  std::map<std::string, proto::StatsSample> stats;
+  std::map<std::string, proto::JobStatus> status;
+  std::map<std::string, proto::BestIndividual> best;
+  std::map<std::string, proto::WorkerStatus> workers;  // by worker name
+  std::deque<proto::MigrationEvent> migrations;        // the latest few
+  std::map<std::string, std::uint64_t> migration_count;
+  std::uint64_t rejected{0};
+};
+
+void draw(const View& view, bool tty) {
+  std::ostringstream out;
+  if (tty) out << "\x1b[H\x1b[2J";
+  for (const auto& [job, status] : view.status) {
+    out << "job " << job << "  " << proto::JobStatus::State_Name(status.state()) << "  "
+        << status.evaluations();
+    if (status.budget() > 0) out << "/" << status.budget();
+    out << " evaluations  best " << status.best() << "  workers " << status.workers()
+        << "  reissued " << status.reissued() << "  duplicates " << status.duplicates_dropped()
+        << "  rejected " << status.rejected_samples() << "\n";
+    const auto stats = view.stats.find(job);
+    if (stats != view.stats.end()) {
+      char line[160];
+      std::snprintf(line, sizeof line, "  %.0f ev/s  ETA %.0f s  wall %.0f s\n",
+                    stats->second.evals_per_second(), stats->second.eta_seconds(),
+                    stats->second.wall_seconds());
+      out << line << "  deme   evaluations        best        mean         std   diversity"
+                     "  barrier   in  out\n";
+      for (const auto& d : stats->second.demes()) {
+        std::snprintf(line, sizeof line, "  %4u  %12llu  %10.5g  %10.5g  %10.4g  %10.4g  %7llu %4llu %4llu\n",
+                      d.deme(), static_cast<unsigned long long>(d.evaluations()), d.best(),
+                      d.mean(), d.std(), d.diversity(),
+                      static_cast<unsigned long long>(d.barrier_waits()),
+                      static_cast<unsigned long long>(d.migrations_in()),
+                      static_cast<unsigned long long>(d.migrations_out()));
+        out << line;
+      }
+    }
+    const auto count = view.migration_count.find(job);
+    out << "  migrations: " << (count == view.migration_count.end() ? 0 : count->second) << "\n";
+  }
+  out << "workers:\n";
+  for (const auto& [name, w] : view.workers) {
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-32s %-16s job %-16s load %4.0f%%  %8.1f ev/s  done %llu  failed %llu\n",
+                  name.c_str(), w.host().c_str(), w.job().c_str(), 100.0 * w.load(),
+                  w.evals_per_second(), static_cast<unsigned long long>(w.tasks_done()),
+                  static_cast<unsigned long long>(w.tasks_failed()));
+    out << line;
+  }
+  out << "recent migrations:\n";
+  for (const auto& m : view.migrations) {
+    out << "  " << m.job() << " #" << m.sequence() << " at " << m.evaluations() << ": deme "
+        << m.from_deme() << " -> " << m.to_deme() << " (" << m.count() << ", best "
+        << m.best_fitness() << ")\n";
+  }
+  if (view.rejected > 0) out << "rejected samples: " << view.rejected << "\n";
+  std::fputs(out.str().c_str(), stdout);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int monitor_command(int argc, char** argv) {
+  SignalWatcher signals;
+  const Args args(argc, argv, 2, {"job", "duration"}, {"jsonl", "until-done"});
+  const std::string job = args.value_or("job", "");
+  const bool jsonl = args.flag("jsonl");
+  const double duration = args.number_or("duration", 0.0, 0.0, 1e9);
+  const bool until_done = args.flag("until-done");
+  std::atomic<bool> stop{false};
+
+  transport::Participant participant;
+  transport::Reader stats(participant, Topic::kStats, {transport::global_partition()});
+  transport::Reader migrations(participant, Topic::kMigrations, {transport::global_partition()});
+  transport::Reader status(participant, Topic::kStatus, {transport::global_partition()});
+  transport::Reader best(participant, Topic::kBest, {transport::global_partition()});
+  // Heartbeats live in the job partitions; a wildcard partition sees every job's.
+  transport::Reader workers(participant, Topic::kWorkers,
+                            {job.empty() ? std::string("evo.job.*") : transport::job_partition(job)});
+  transport::Waiter waiter(participant);
+  for (const auto* r : {&stats, &migrations, &status, &best, &workers}) waiter.attach(*r);
+  signals.on_signal([&](int) {
+    stop = true;
+    waiter.wake();
+  });
+
+  View view;
+  const bool tty = !jsonl && ::isatty(::fileno(stdout));
+  const auto started = std::chrono::steady_clock::now();
+  auto last_draw = started - std::chrono::seconds(10);
+  bool done = false;
+  auto emit = [&](const char* topic, const google::protobuf::Message& message) {
+    if (jsonl) std::printf("{\"topic\":\"%s\",\"message\":%s}\n", topic, to_json(message).c_str());
+  };
+  auto take = [&]<class Message>(transport::Reader& reader, const char* topic, auto&& apply) {
+    reader.take([&](const transport::Sample& sample) {
+      if (!sample.alive) return;
+      if (!job.empty() && sample.job != job) return;
+      auto message = transport::decode<Message>(sample);
+      if (!message) {
+        ++view.rejected;
+        return;
+      }
+      emit(topic, *message);
+      apply(*message);
+    });
+  };
+  while (!stop) {
+    take.operator()<proto::StatsSample>(stats, "stats", [&](const proto::StatsSample& m) {
+      view.stats[m.job()] = m;
+    });
+    take.operator()<proto::MigrationEvent>(migrations, "migrations", [&](const proto::MigrationEvent& m) {
+      ++view.migration_count[m.job()];
+      view.migrations.push_back(m);
+      if (view.migrations.size() > 8) view.migrations.pop_front();
+    });
+    take.operator()<proto::JobStatus>(status, "status", [&](const proto::JobStatus& m) {
+      view.status[m.job()] = m;
+      if (until_done && finished(m)) done = true;
+    });
+    take.operator()<proto::BestIndividual>(best, "best", [&](const proto::BestIndividual& m) {
+      view.best[m.job()] = m;
+    });
+    take.operator()<proto::WorkerStatus>(workers, "workers", [&](const proto::WorkerStatus& m) {
+      if (m.leaving()) {
+        view.workers.erase(m.worker());
+      } else {
+        view.workers[m.worker()] = m;
+      }
+    });
+    std::fflush(stdout);
+    const auto now = std::chrono::steady_clock::now();
+    if (!jsonl && now - last_draw >= std::chrono::seconds(1)) {
+      draw(view, tty);
+      last_draw = now;
+    }
+    if (done) break;
+    if (duration > 0 && std::chrono::duration<double>(now - started).count() >= duration) break;
+    waiter.wait(DDS_MSECS(200));
+  }
+  if (!jsonl) draw(view, false);
+  return kExitOk;
+}
+
+int status_command(int argc, char** argv) {
+  const Args args(argc, argv, 2, {"job", "wait"}, {});
+  const std::string job = args.value_or("job", "");
+  const double wait = args.number_or("wait", 1.5, 0.1, 600.0);
+  transport::Participant participant;
+  transport::Reader status(participant, Topic::kStatus, {transport::global_partition()});
+  transport::Waiter waiter(participant);
+  waiter.attach(status);
+  std::map<std::string, proto::JobStatus> seen;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait);
+  while (std::chrono::steady_clock::now() < deadline) {
+    status.take([&](const transport::Sample& sample) {
+      if (!sample.alive) return;
+      auto message = transport::decode<proto::JobStatus>(sample);
+      if (message && (job.empty() || message->job() == job)) seen[message->job()] = *message;
+    });
+    if (!job.empty() && seen.count(job)) break;
+    waiter.wait(DDS_MSECS(100));
+  }
+  if (seen.empty()) {
+    std::printf("no job%s seen on this DDS domain\n", job.empty() ? "" : (" " + job).c_str());
+    return kExitFailed;
+  }
+  for (const auto& [name, s] : seen) std::printf("%s\n", to_json(s).c_str());
+  return kExitOk;
+}
+
+int validate_command(int argc, char** argv) {
+  const Args args(argc, argv, 2, {}, {});
+  if (args.positional().empty()) throw InvalidInput("validate: name one or more job files");
+  int failures = 0;
+  for (const auto& path : args.positional()) {
+    try {
+      const auto job = coordinator::load_job(path, sim::builtin_problems());
+      std::printf("%s: ok: job %s, problem %s, %u demes of %u, budget %llu evaluations\n",
+                  path.c_str(), job.spec.name().c_str(), job.spec.problem().name().c_str(),
+                  std::max(1u, job.spec.demes().count()), job.spec.demes().size(),
+                  static_cast<unsigned long long>(job.spec.budget().evaluations()));
+    } catch (const InvalidInput& error) {
+      std::fprintf(stderr, "%s\n", error.what());
+      ++failures;
+    }
+  }
+  return failures == 0 ? kExitOk : kExitBadInput;
+}
+
+int problems_command(int, char**) {
+  for (const auto& [name, summary] : sim::builtin_problems().list()) {
+    std::printf("%-20s %s\n", name.c_str(), summary.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace evo::cli

@@ -1,0 +1,205 @@
+// evo run, evo coordinator, evo worker: the commands that do the work.
+#include <spawn.h>
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <thread>
+#include <vector>
+
+#include "algorithms/contracts.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/signals.hpp"
+#include "coordinator/coordinator.hpp"
+#include "coordinator/job_file.hpp"
+#include "sim/problems/builtin.hpp"
+#include "worker/worker.hpp"
+
+extern char** environ;
+
+namespace evo::cli {
+
+namespace {
+
+// The loopback-only DDS configuration `evo run` uses when CYCLONEDDS_URI is unset: a local
+// run never touches the network (deploy/cyclonedds-loopback.xml is the same, as a file).
+const char* const kLoopbackConfig =
+    "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>"
+    "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
+    "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>120"
+    "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+    "</Domain></CycloneDDS>";
+
+coordinator::LoadedJob load(const Args& args, bool default_allowed) {
+  const auto& registry = sim::builtin_problems();
+  if (args.positional().empty()) {
+    if (!default_allowed) throw InvalidInput("a job file is required (see examples/)");
+    return coordinator::load_job_from_text(coordinator::default_job_text(), "<default job>",
+                                           registry);
+  }
+  if (args.positional().size() > 1) throw InvalidInput("one job file at a time");
+  return coordinator::load_job(args.positional()[0], registry);
+}
+
+std::filesystem::path run_dir_of(const Args& args, const proto::JobSpec& spec) {
+  return args.value_or("run-dir", "runs/" + spec.name());
+}
+
+int exit_code(const proto::JobStatus& status) {
+  return status.state() == proto::JobStatus::DONE ? kExitOk : kExitFailed;
+}
+
+// Starts this executable again with `args` (argv[0] included), with no signals blocked.
+pid_t spawn_self(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  // The children must not inherit the blocked signal mask of this process's watcher.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, "/proc/self/exe", nullptr, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) throw std::runtime_error(std::string("cannot start a worker: ") + std::strerror(rc));
+  return pid;
+}
+
+// A child `evo worker` process of `evo run`.
+pid_t spawn_worker(const std::string& job, const std::string& name, long window) {
+  return spawn_self({"evo", "worker", "--jobs", job, "--name", name, "--window",
+                     std::to_string(window), "--exit-when-done", "--idle-exit", "30"});
+}
+
+// Waits for the children; after `grace`, sends SIGTERM, then SIGKILL.
+void reap(std::vector<pid_t>& children, std::chrono::milliseconds grace) {
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  bool termed = false;
+  while (!children.empty()) {
+    for (auto it = children.begin(); it != children.end();) {
+      int status = 0;
+      const pid_t r = ::waitpid(*it, &status, WNOHANG);
+      if (r == *it || (r < 0 && errno == ECHILD)) {
+        it = children.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    if (children.empty()) break;
+    const auto now = std::chrono::steady_clock::now();
+    if (now > deadline + std::chrono::seconds(3)) {
+      for (pid_t pid : children) ::kill(pid, SIGKILL);
+    } else if (now > deadline && !termed) {
+      for (pid_t pid : children) ::kill(pid, SIGTERM);
+      termed = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+}  // namespace
+
+int run_command(int argc, char** argv) {
+  SignalWatcher signals;
+  const Args args(argc, argv, 2, {"workers", "run-dir", "window"}, {"resume", "quiet"});
+  const long workers = args.integer_or("workers", 2, 0, 512);
+  const long window = args.integer_or("window", 8, 1, 4096);
+  const coordinator::LoadedJob job = load(args, true);
+  if (std::getenv("CYCLONEDDS_URI") == nullptr) ::setenv("CYCLONEDDS_URI", kLoopbackConfig, 1);
+
+  coordinator::CoordinatorOptions options;
+  options.spec = job.spec;
+  options.run_dir = run_dir_of(args, job.spec);
+  options.resume = args.flag("resume");
+  options.registry = &sim::builtin_problems();
+  options.progress_log = !args.flag("quiet");
+  coordinator::Coordinator coordinator(std::move(options));
+
+  std::vector<pid_t> children;
+  signals.on_signal([&](int) {
+    coordinator.stop();
+    for (pid_t pid : children) ::kill(pid, SIGTERM);
+  });
+  for (long i = 0; i < workers; ++i) {
+    children.push_back(spawn_worker(job.spec.name(),
+                                    job.spec.name() + "-w" + std::to_string(i) + "-" +
+                                        std::to_string(::getpid()),
+                                    window));
+  }
+  spdlog::info("evo run: job {} from {}, {} local worker processes", job.spec.name(),
+               job.source, workers);
+  proto::JobStatus status;
+  try {
+    status = coordinator.run();
+  } catch (...) {
+    for (pid_t pid : children) ::kill(pid, SIGTERM);
+    reap(children, std::chrono::milliseconds(0));
+    throw;
+  }
+  reap(children, std::chrono::milliseconds(5000));
+  return exit_code(status);
+}
+
+int coordinator_command(int argc, char** argv) {
+  SignalWatcher signals;
+  const Args args(argc, argv, 2, {"run-dir"}, {"resume", "quiet"});
+  const coordinator::LoadedJob job = load(args, false);
+  coordinator::CoordinatorOptions options;
+  options.spec = job.spec;
+  options.run_dir = run_dir_of(args, job.spec);
+  options.resume = args.flag("resume");
+  options.registry = &sim::builtin_problems();
+  options.progress_log = !args.flag("quiet");
+  coordinator::Coordinator coordinator(std::move(options));
+  signals.on_signal([&](int) { coordinator.stop(); });
+  return exit_code(coordinator.run());
+}
+
+int worker_command(int argc, char** argv) {
+  SignalWatcher signals;
+  const Args args(argc, argv, 2, {"jobs", "name", "window", "procs", "idle-exit"},
+                  {"exit-when-done"});
+  worker::WorkerOptions options;
+  options.jobs = split_list(args.value_or("jobs", ""));
+  options.name = args.value_or("name", worker::default_worker_name());
+  options.window = static_cast<std::uint32_t>(args.integer_or("window", 8, 1, 4096));
+  options.exit_when_done = args.flag("exit-when-done");
+  options.idle_exit_seconds = args.number_or("idle-exit", 0.0, 0.0, 1e9);
+  options.registry = &sim::builtin_problems();
+  const long procs = args.integer_or("procs", 1, 1, 256);
+  if (procs > 1) {
+    // Several single-threaded worker processes (see worker/worker.hpp on ODE and threads).
+    std::vector<pid_t> children;
+    for (long i = 0; i < procs; ++i) {
+      std::vector<std::string> child = {"evo", "worker", "--name",
+                                        options.name + "-" + std::to_string(i), "--window",
+                                        std::to_string(options.window)};
+      if (!options.jobs.empty()) child.insert(child.end(), {"--jobs", args.value_or("jobs", "")});
+      if (options.exit_when_done) child.push_back("--exit-when-done");
+      if (options.idle_exit_seconds > 0) {
+        child.insert(child.end(), {"--idle-exit", args.value_or("idle-exit", "0")});
+      }
+      children.push_back(spawn_self(std::move(child)));
+    }
+    signals.on_signal([&](int) {
+      for (pid_t pid : children) ::kill(pid, SIGTERM);
+    });
+    reap(children, std::chrono::hours(24 * 365));
+    return kExitOk;
+  }
+  worker::Worker worker(std::move(options));
+  signals.on_signal([&](int) { worker.stop(); });
+  worker.run();
+  return kExitOk;
+}
+
+}  // namespace evo::cli

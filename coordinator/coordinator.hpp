@@ -1,0 +1,59 @@
+#pragma once
+// Coordinator: runs one job. Holds the demes (an IslandModel), leases tasks to workers over
+// DDS, applies each result at most once, migrates, checkpoints and publishes what a person
+// wants to watch (evo/stats, evo/migrations, evo/best, evo/status). It never evaluates.
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "algorithms/problem.hpp"
+#include "proto/evo.pb.h"
+
+namespace evo::coordinator {
+
+/// How to run a job.
+struct CoordinatorOptions {
+  proto::JobSpec spec;                        // validated by load_job
+  std::filesystem::path run_dir;              // results go here
+  bool resume{false};                         // continue from run_dir/checkpoint.pb
+  const algorithms::ProblemRegistry* registry{nullptr};
+  bool progress_log{true};                    // one progress line per second (spdlog info)
+  double stats_period_seconds{1.0};           // DDS stats/status and progress.jsonl period
+};
+
+/// Counters of what was refused, for the summary and tests.
+struct Rejections {
+  std::uint64_t garbage{0};      // bodies that are not the expected protobuf message
+  std::uint64_t foreign{0};      // samples of another job
+  std::uint64_t stale{0};        // results for an earlier coordinator incarnation
+  std::uint64_t duplicates{0};   // results for a task already applied
+  std::uint64_t bad_worker{0};   // requests with an unusable worker name or window
+  std::uint64_t total() const { return garbage + foreign + stale + duplicates + bad_worker; }
+};
+
+/// Runs one job to its end; see the file comment.
+class Coordinator {
+ public:
+  // Not copyable or movable: owns DDS entities and is referenced by a signal-forwarding thread.
+  explicit Coordinator(CoordinatorOptions options);
+  Coordinator(const Coordinator&) = delete;
+  Coordinator& operator=(const Coordinator&) = delete;
+  ~Coordinator();
+
+  /// Runs until the budget is spent, the wall time or target is reached, or stop() is called.
+  /// Returns the final status. @throws InvalidInput for a bad resume (no or foreign checkpoint).
+  proto::JobStatus run();
+  /// Asks run() to checkpoint and return (state INTERRUPTED). Safe from any thread.
+  void stop();
+
+  const Rejections& rejections() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace evo::coordinator

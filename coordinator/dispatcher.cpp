@@ -1,0 +1,159 @@
+#include "coordinator/dispatcher.hpp"
+
+#include <utility>
+
+#include "algorithms/contracts.hpp"
+
+namespace evo::coordinator {
+
+Dispatcher::Dispatcher(double lease_seconds, std::uint32_t max_attempts)
+    : lease_seconds_(lease_seconds), max_attempts_(max_attempts) {
+  EVO_DEMAND(lease_seconds > 0.0);
+}
+
+std::size_t Dispatcher::on_request(const std::string& worker, std::uint64_t incarnation,
+                                   std::uint32_t window, double now) {
+  std::size_t requeued = 0;
+  auto it = workers_.find(worker);
+  if (it != workers_.end() && it->second.incarnation != incarnation) {
+    requeued = release_worker(worker);
+    it = workers_.end();
+  }
+  if (it == workers_.end()) it = workers_.emplace(worker, WorkerState{}).first;
+  it->second.window = window;
+  it->second.incarnation = incarnation;
+  it->second.last_seen = now;
+  return requeued;
+}
+
+void Dispatcher::on_heartbeat(const std::string& worker, double now) {
+  const auto it = workers_.find(worker);
+  if (it != workers_.end()) it->second.last_seen = now;
+}
+
+std::size_t Dispatcher::release_worker(const std::string& worker) {
+  const auto it = workers_.find(worker);
+  if (it == workers_.end()) return 0;
+  const std::set<std::uint64_t> leased = std::move(it->second.leased);
+  workers_.erase(it);
+  // Front of the queue, in id order: the oldest work goes out first.
+  for (auto rit = leased.rbegin(); rit != leased.rend(); ++rit) requeue(*rit, true);
+  return leased.size();
+}
+
+std::size_t Dispatcher::return_tasks(const std::string& worker,
+                                     const std::vector<std::uint64_t>& ids) {
+  const auto it = workers_.find(worker);
+  if (it == workers_.end()) return 0;
+  std::size_t count = 0;
+  for (auto rit = ids.rbegin(); rit != ids.rend(); ++rit) {
+    if (it->second.leased.erase(*rit) == 0) continue;  // not (or no longer) this worker's
+    requeue(*rit, true);
+    ++count;
+  }
+  return count;
+}
+
+std::vector<std::string> Dispatcher::silent_workers(double now, double silence) const {
+  std::vector<std::string> out;
+  for (const auto& [name, state] : workers_) {
+    if (state.last_seen < now - silence) out.push_back(name);
+  }
+  return out;
+}
+
+bool Dispatcher::has_capacity(const std::string& worker) const {
+  const auto it = workers_.find(worker);
+  return it != workers_.end() && it->second.leased.size() < it->second.window;
+}
+
+void Dispatcher::add(algorithms::Task task) {
+  const std::uint64_t id = task.id;
+  const bool inserted = entries_.emplace(id, Entry{std::move(task), "", 0.0, 0}).second;
+  EVO_DEMAND(inserted);
+}
+
+void Dispatcher::enqueue(algorithms::Task task) {
+  const std::uint64_t id = task.id;
+  add(std::move(task));
+  queue_.push_back(id);
+}
+
+std::optional<std::uint64_t> Dispatcher::next_queued() {
+  while (!queue_.empty()) {
+    const std::uint64_t id = queue_.front();
+    queue_.pop_front();
+    const auto it = entries_.find(id);
+    // Skip ids completed while queued (a late result from the first worker won the race).
+    if (it != entries_.end() && it->second.worker.empty()) return id;
+  }
+  return std::nullopt;
+}
+
+const Dispatcher::Entry& Dispatcher::lease(std::uint64_t id, const std::string& worker,
+                                           double now) {
+  const auto it = entries_.find(id);
+  EVO_DEMAND(it != entries_.end() && it->second.worker.empty());
+  const auto wit = workers_.find(worker);
+  EVO_DEMAND(wit != workers_.end());
+  it->second.worker = worker;
+  it->second.deadline = now + lease_seconds_;
+  wit->second.leased.insert(id);
+  return it->second;
+}
+
+std::optional<Dispatcher::Entry> Dispatcher::complete(std::uint64_t id,
+                                                      const std::string& worker) {
+  const auto it = entries_.find(id);
+  if (it == entries_.end()) return std::nullopt;
+  Entry entry = std::move(it->second);
+  entries_.erase(it);
+  if (!entry.worker.empty()) {
+    const auto wit = workers_.find(entry.worker);
+    if (wit != workers_.end()) wit->second.leased.erase(id);
+  }
+  const auto done = workers_.find(worker);
+  if (done != workers_.end()) ++done->second.done;
+  return entry;
+}
+
+std::vector<Dispatcher::Entry> Dispatcher::expire(double now, std::size_t* requeued) {
+  std::vector<Entry> failed;
+  std::vector<std::uint64_t> late;
+  for (const auto& [id, entry] : entries_) {
+    if (!entry.worker.empty() && entry.deadline < now) late.push_back(id);
+  }
+  std::size_t count = 0;
+  for (const std::uint64_t id : late) {
+    auto it = entries_.find(id);
+    const auto wit = workers_.find(it->second.worker);
+    if (wit != workers_.end()) {
+      wit->second.leased.erase(id);
+      ++wit->second.lost;
+    }
+    if (it->second.attempt + 1 >= max_attempts_) {
+      failed.push_back(std::move(it->second));
+      entries_.erase(it);
+      continue;
+    }
+    requeue(id, true);
+    ++count;
+  }
+  if (requeued != nullptr) *requeued = count;
+  return failed;
+}
+
+void Dispatcher::requeue(std::uint64_t id, bool front) {
+  const auto it = entries_.find(id);
+  if (it == entries_.end()) return;
+  it->second.worker.clear();
+  ++it->second.attempt;
+  ++reissued_;
+  if (front) {
+    queue_.push_front(id);
+  } else {
+    queue_.push_back(id);
+  }
+}
+
+}  // namespace evo::coordinator

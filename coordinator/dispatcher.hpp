@@ -1,0 +1,87 @@
+#pragma once
+// Dispatcher: the coordinator's book of workers and task leases. Pure logic, no DDS, no clock
+// of its own (time is passed in), so every rule of invariant 1 is unit-tested directly:
+// a task is leased to at most one worker at a time, every lease is answered or re-issued, and
+// completing a task twice is reported as a duplicate.
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "algorithms/island_model.hpp"
+
+namespace evo::coordinator {
+
+/// Leases of tasks to workers, with expiry, re-issue and duplicate detection.
+class Dispatcher {
+ public:
+  /// A task the dispatcher knows: leased to `worker` until `deadline`, or queued (worker "").
+  struct Entry {
+    algorithms::Task task;
+    std::string worker;
+    double deadline{0.0};
+    std::uint32_t attempt{0};
+  };
+
+  /// What one worker may hold and holds.
+  struct WorkerState {
+    std::uint32_t window{0};
+    std::uint64_t incarnation{0};
+    std::set<std::uint64_t> leased;
+    double last_seen{0.0};
+    std::uint64_t done{0};
+    std::uint64_t lost{0};   // leases re-issued because of this worker
+  };
+
+  Dispatcher(double lease_seconds, std::uint32_t max_attempts);
+
+  /// A worker's credit: it may hold `window` tasks. A new incarnation under a known name means
+  /// the process restarted: its old leases are re-queued. Returns how many were re-queued.
+  std::size_t on_request(const std::string& worker, std::uint64_t incarnation,
+                         std::uint32_t window, double now);
+  /// Notes that `worker` is alive now (a heartbeat).
+  void on_heartbeat(const std::string& worker, double now);
+  /// Forgets `worker` and re-queues all its leases at the front. Returns how many.
+  std::size_t release_worker(const std::string& worker);
+  /// Re-queues the given leases of `worker` (handed back unevaluated). Returns how many.
+  std::size_t return_tasks(const std::string& worker, const std::vector<std::uint64_t>& ids);
+  /// Workers whose last sign of life is older than `now - silence`.
+  std::vector<std::string> silent_workers(double now, double silence) const;
+
+  /// True if `worker` is known and holds fewer leases than its window.
+  bool has_capacity(const std::string& worker) const;
+  /// Registers a fresh task (not leased yet, not queued).
+  void add(algorithms::Task task);
+  /// Queues a task for (re-)issue, e.g. one pending in a restored checkpoint.
+  void enqueue(algorithms::Task task);
+  /// The id of the next queued task, skipping none; nullopt if the queue is empty.
+  std::optional<std::uint64_t> next_queued();
+  /// Leases task `id` to `worker` until now + lease. @pre id is known and unleased.
+  const Entry& lease(std::uint64_t id, const std::string& worker, double now);
+  /// Removes task `id` and returns it, or nullopt if unknown (a duplicate or stale result).
+  std::optional<Entry> complete(std::uint64_t id, const std::string& worker);
+  /// Re-queues every lease whose deadline has passed. Tasks that used up their attempts are
+  /// removed and returned (the caller fails them).
+  std::vector<Entry> expire(double now, std::size_t* requeued);
+
+  std::size_t outstanding() const { return entries_.size(); }
+  std::size_t queued() const { return queue_.size(); }
+  const std::map<std::string, WorkerState>& workers() const { return workers_; }
+  std::uint64_t reissued() const { return reissued_; }
+
+ private:
+  void requeue(std::uint64_t id, bool front);
+
+  double lease_seconds_;
+  std::uint32_t max_attempts_;
+  std::map<std::uint64_t, Entry> entries_;
+  std::deque<std::uint64_t> queue_;
+  std::map<std::string, WorkerState> workers_;
+  std::uint64_t reissued_{0};
+};
+
+}  // namespace evo::coordinator

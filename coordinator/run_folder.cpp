@@ -1,0 +1,195 @@
+#include "coordinator/run_folder.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <google/protobuf/text_format.h>
+
+namespace evo::coordinator {
+
+namespace fs = std::filesystem;
+
+std::string format_double(double value, bool json) {
+  if (std::isnan(value)) return json ? "null" : "nan";
+  if (std::isinf(value)) return json ? "null" : (value > 0 ? "inf" : "-inf");
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", value);
+  return buf;
+}
+
+RunFolder::RunFolder(fs::path path, const proto::Checkpoint* truncate_to)
+    : path_(std::move(path)) {
+  std::error_code ec;
+  fs::create_directories(path_, ec);
+  if (ec) throw std::runtime_error("run folder " + path_.string() + ": " + ec.message());
+  const std::uint64_t sizes[3] = {truncate_to ? truncate_to->stats_csv_bytes() : 0,
+                                  truncate_to ? truncate_to->stats_jsonl_bytes() : 0,
+                                  truncate_to ? truncate_to->migrations_csv_bytes() : 0};
+  const std::uint64_t* stats_csv = truncate_to ? &sizes[0] : nullptr;
+  const std::uint64_t* stats_jsonl = truncate_to ? &sizes[1] : nullptr;
+  const std::uint64_t* migrations = truncate_to ? &sizes[2] : nullptr;
+  stats_csv_ = open_append("stats.csv", stats_csv,
+                           "evaluations,deme,best,mean,std,diversity,size,invalid,"
+                           "barrier_waits,migrations_in,migrations_out\n");
+  stats_jsonl_ = open_append("stats.jsonl", stats_jsonl, nullptr);
+  migrations_csv_ = open_append("migrations.csv", migrations,
+                                "sequence,evaluations,from_deme,to_deme,count,best_fitness\n");
+  static const std::uint64_t kKeep = ~0ull;  // progress.jsonl keeps the dead run's lines
+  progress_ = open_append("progress.jsonl", truncate_to ? &kKeep : nullptr, nullptr);
+}
+
+RunFolder::~RunFolder() {
+  for (std::FILE* f : {stats_csv_, stats_jsonl_, migrations_csv_, progress_}) {
+    if (f != nullptr) std::fclose(f);
+  }
+}
+
+std::FILE* RunFolder::open_append(const char* name, const std::uint64_t* truncate_bytes,
+                                  const char* header) {
+  const fs::path file = path_ / name;
+  if (truncate_bytes == nullptr) {
+    std::FILE* f = std::fopen(file.c_str(), "w");
+    if (f == nullptr) throw std::runtime_error("cannot write " + file.string());
+    if (header != nullptr) std::fputs(header, f);
+    return f;
+  }
+  if (*truncate_bytes != ~0ull) {
+    std::error_code ec;
+    if (!fs::exists(file)) throw std::runtime_error("resume: " + file.string() + " is missing");
+    fs::resize_file(file, *truncate_bytes, ec);
+    if (ec) throw std::runtime_error("resume: cannot truncate " + file.string());
+  }
+  std::FILE* f = std::fopen(file.c_str(), "a");
+  if (f == nullptr) throw std::runtime_error("cannot append to " + file.string());
+  return f;
+}
+
+void RunFolder::write_job(const proto::JobSpec& spec) {
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(spec, &text);
+  write_atomically("job.textproto", text);
+}
+
+void RunFolder::append_stats(std::uint64_t evaluations,
+                             const std::vector<proto::DemeStats>& demes) {
+  std::ostringstream json;
+  json << "{\"evaluations\":" << evaluations << ",\"demes\":[";
+  for (std::size_t i = 0; i < demes.size(); ++i) {
+    const auto& d = demes[i];
+    std::fprintf(stats_csv_, "%llu,%u,%s,%s,%s,%s,%u,%llu,%llu,%llu,%llu\n",
+                 static_cast<unsigned long long>(evaluations), d.deme(),
+                 format_double(d.best(), false).c_str(), format_double(d.mean(), false).c_str(),
+                 format_double(d.std(), false).c_str(),
+                 format_double(d.diversity(), false).c_str(), d.size(),
+                 static_cast<unsigned long long>(d.invalid()),
+                 static_cast<unsigned long long>(d.barrier_waits()),
+                 static_cast<unsigned long long>(d.migrations_in()),
+                 static_cast<unsigned long long>(d.migrations_out()));
+    json << (i ? "," : "") << "{\"deme\":" << d.deme()
+         << ",\"evaluations\":" << d.evaluations() << ",\"best\":" << format_double(d.best(), true)
+         << ",\"mean\":" << format_double(d.mean(), true)
+         << ",\"std\":" << format_double(d.std(), true)
+         << ",\"diversity\":" << format_double(d.diversity(), true)
+         << ",\"barrier_waits\":" << d.barrier_waits()
+         << ",\"migrations_in\":" << d.migrations_in()
+         << ",\"migrations_out\":" << d.migrations_out() << "}";
+  }
+  json << "]}\n";
+  std::fputs(json.str().c_str(), stats_jsonl_);
+}
+
+void RunFolder::append_migration(std::uint64_t sequence,
+                                 const algorithms::MigrationRecord& record) {
+  std::fprintf(migrations_csv_, "%llu,%llu,%u,%u,%u,%s\n",
+               static_cast<unsigned long long>(sequence),
+               static_cast<unsigned long long>(record.evaluations), record.from_deme,
+               record.to_deme, record.count, format_double(record.best_fitness, false).c_str());
+}
+
+void RunFolder::append_progress(const std::string& json_line) {
+  std::fputs(json_line.c_str(), progress_);
+  std::fputc('\n', progress_);
+  std::fflush(progress_);  // the last line is what a resume reads after a crash
+}
+
+void RunFolder::write_best(const proto::BestIndividual& best) {
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(best, &text);
+  write_atomically("best.textproto", text);
+}
+
+void RunFolder::write_summary(const std::string& json) { write_atomically("summary.json", json); }
+
+void RunFolder::record_sizes(proto::Checkpoint& checkpoint) {
+  for (std::FILE* f : {stats_csv_, stats_jsonl_, migrations_csv_}) std::fflush(f);
+  checkpoint.set_stats_csv_bytes(static_cast<std::uint64_t>(std::ftell(stats_csv_)));
+  checkpoint.set_stats_jsonl_bytes(static_cast<std::uint64_t>(std::ftell(stats_jsonl_)));
+  checkpoint.set_migrations_csv_bytes(static_cast<std::uint64_t>(std::ftell(migrations_csv_)));
+}
+
+void RunFolder::write_checkpoint(proto::Checkpoint checkpoint) {
+  record_sizes(checkpoint);
+  // The data files must be on disk before a checkpoint that points past them.
+  for (std::FILE* f : {stats_csv_, stats_jsonl_, migrations_csv_}) ::fsync(::fileno(f));
+  std::string bytes;
+  if (!checkpoint.SerializeToString(&bytes)) throw std::runtime_error("checkpoint: serialise");
+  write_atomically("checkpoint.pb", bytes);
+}
+
+void RunFolder::write_atomically(const char* name, const std::string& bytes) {
+  const fs::path final_path = path_ / name;
+  const fs::path tmp = path_ / (std::string(name) + ".tmp");
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + tmp.string());
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n <= 0) {
+      ::close(fd);
+      throw std::runtime_error("write failed: " + tmp.string());
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  ::fsync(fd);
+  ::close(fd);
+  std::error_code ec;
+  fs::rename(tmp, final_path, ec);
+  if (ec) throw std::runtime_error("rename " + tmp.string() + ": " + ec.message());
+}
+
+std::optional<proto::Checkpoint> RunFolder::read_checkpoint(const fs::path& path) {
+  const fs::path file = path / "checkpoint.pb";
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  proto::Checkpoint checkpoint;
+  if (!checkpoint.ParseFromString(buffer.str())) {
+    throw std::runtime_error(file.string() + ": not a valid checkpoint");
+  }
+  return checkpoint;
+}
+
+std::uint64_t RunFolder::last_recorded_evaluations(const fs::path& path) {
+  std::ifstream in(path / "progress.jsonl");
+  std::string line;
+  std::uint64_t best = 0;
+  const std::string key = "\"evaluations\":";
+  while (std::getline(in, line)) {
+    const auto pos = line.find(key);
+    if (pos == std::string::npos) continue;
+    try {
+      best = std::max<std::uint64_t>(best, std::stoull(line.substr(pos + key.size())));
+    } catch (const std::exception&) {
+      // A torn last line (crash mid-write): skip it.
+    }
+  }
+  return best;
+}
+
+}  // namespace evo::coordinator

@@ -1,0 +1,76 @@
+#pragma once
+// RunFolder: where a job's results go. Append-only stats files that are a function of the
+// evaluation sequence alone (so two runs with one seed produce identical files), a timed
+// progress log, the best genome, a summary and the checkpoint (atomic write-then-rename).
+//
+// Layout of a run folder:
+//   job.textproto        the job as run
+//   stats.csv            one row per deme every `stats_every` evaluations (deterministic)
+//   stats.jsonl          the same points as JSON lines (deterministic)
+//   migrations.csv       every migration (deterministic)
+//   progress.jsonl       wall-clock progress: evaluations/s, ETA, workers (not deterministic)
+//   best.textproto       the best individual so far (BestIndividual, text format)
+//   summary.json         written when the job ends
+//   checkpoint.pb        the last checkpoint (proto Checkpoint)
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "algorithms/island_model.hpp"
+#include "proto/checkpoint.pb.h"
+#include "proto/evo.pb.h"
+
+namespace evo::coordinator {
+
+/// The files of one run; see the file comment.
+class RunFolder {
+ public:
+  // Move-only: owns open files.
+  RunFolder(const RunFolder&) = delete;
+  RunFolder& operator=(const RunFolder&) = delete;
+  ~RunFolder();
+
+  /// Opens (creating) `path`. With `truncate_to`, the append-only files are cut back to the
+  /// sizes a checkpoint recorded (resume); otherwise they are started afresh.
+  /// @throws std::runtime_error naming the file if it cannot be written.
+  RunFolder(std::filesystem::path path, const proto::Checkpoint* truncate_to);
+
+  const std::filesystem::path& path() const { return path_; }
+
+  void write_job(const proto::JobSpec& spec);
+  void append_stats(std::uint64_t evaluations, const std::vector<proto::DemeStats>& demes);
+  void append_migration(std::uint64_t sequence, const algorithms::MigrationRecord& record);
+  void append_progress(const std::string& json_line);
+  void write_best(const proto::BestIndividual& best);
+  void write_summary(const std::string& json);
+  /// Atomically replaces checkpoint.pb (write to a temporary, fsync, rename).
+  void write_checkpoint(proto::Checkpoint checkpoint);
+  /// Fills the file-size fields of a checkpoint (after flushing).
+  void record_sizes(proto::Checkpoint& checkpoint);
+
+  /// Reads `path`/checkpoint.pb; nullopt if absent. @throws std::runtime_error if corrupt.
+  static std::optional<proto::Checkpoint> read_checkpoint(const std::filesystem::path& path);
+  /// The largest "evaluations" recorded in progress.jsonl (the last sign of a dead run).
+  static std::uint64_t last_recorded_evaluations(const std::filesystem::path& path);
+
+ private:
+  std::FILE* open_append(const char* name, const std::uint64_t* truncate_bytes,
+                         const char* header);
+  void write_atomically(const char* name, const std::string& bytes);
+
+  std::filesystem::path path_;
+  std::FILE* stats_csv_{nullptr};
+  std::FILE* stats_jsonl_{nullptr};
+  std::FILE* migrations_csv_{nullptr};
+  std::FILE* progress_{nullptr};
+};
+
+/// Formats a double so that it round-trips exactly and reads as a number in CSV and JSON
+/// (non-finite values as -inf/inf/nan in CSV and null in JSON).
+std::string format_double(double value, bool json);
+
+}  // namespace evo::coordinator

@@ -1,0 +1,61 @@
+#pragma once
+// Worker: the stateless evaluator. It finds jobs on evo/jobs, asks for work with credits,
+// evaluates each task it is given on one thread, publishes the result and heartbeats.
+//
+// Execution model: one evaluating thread per process. ODE's QuickStep draws from a global
+// random state and its built-in threading is shared per process (TOOLCHAIN.md), so parallel
+// evaluations in one process would not be reproducible; a host runs several worker processes
+// instead (`evo worker --procs N`, or `evo run --workers N`).
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "algorithms/problem.hpp"
+
+namespace evo::worker {
+
+/// How a worker runs.
+struct WorkerOptions {
+  std::string name;                       // unique on the domain; default "<host>-<pid>"
+  std::vector<std::string> jobs;          // serve only these jobs (empty: any job)
+  std::uint32_t window{8};                // tasks held at once (credits)
+  bool exit_when_done{false};             // exit once the first job served has ended
+  double idle_exit_seconds{0.0};          // exit after this long without a job (0: never)
+  const algorithms::ProblemRegistry* registry{nullptr};
+};
+
+/// What a worker did, for its exit log and tests.
+struct WorkerReport {
+  std::uint64_t tasks_done{0};
+  std::uint64_t tasks_failed{0};
+  std::uint64_t rejected_samples{0};
+  std::uint64_t tasks_returned{0};
+  std::uint32_t jobs_served{0};
+};
+
+/// The worker loop; see the file comment.
+class Worker {
+ public:
+  // Not copyable or movable: owns DDS entities and is stopped from a signal thread.
+  explicit Worker(WorkerOptions options);
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+  ~Worker();
+
+  /// Serves jobs until stop(), or as exit_when_done / idle_exit_seconds say.
+  WorkerReport run();
+  /// Hands unevaluated tasks back to the coordinator and makes run() return. Thread-safe.
+  void stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// "<hostname>-<pid>", the default worker name.
+std::string default_worker_name();
+
+}  // namespace evo::worker
