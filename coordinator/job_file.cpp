@@ -1,1 +1,358 @@
-namespace evo::coordinator {}
+#include "coordinator/job_file.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+#include <google/protobuf/util/json_util.h>
+#include <spdlog/spdlog.h>
+
+#include "algorithms/contracts.hpp"
+#include "algorithms/island_model.hpp"
+
+namespace evo::coordinator {
+namespace {
+
+using google::protobuf::Descriptor;
+using google::protobuf::FieldDescriptor;
+using google::protobuf::TextFormat;
+using ParseInfoTree = TextFormat::ParseInfoTree;
+
+// A job name is also a DDS partition and a folder name: keep it to a safe alphabet.
+constexpr std::size_t kMaxJobNameLength = 64;
+
+// Collects the text-format parser's errors as "SOURCE:LINE:COL: message" (1-based).
+class CollectErrors final : public google::protobuf::io::ErrorCollector {
+ public:
+  explicit CollectErrors(std::string source) : source_(std::move(source)) {}
+
+  void AddError(int line, google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    errors_.push_back(format(line, column, message));
+  }
+  void AddWarning(int line, google::protobuf::io::ColumnNumber column,
+                  const std::string& message) override {
+    spdlog::warn("{}", format(line, column, message));
+  }
+
+  const std::vector<std::string>& errors() const { return errors_; }
+
+ private:
+  std::string format(int line, int column, const std::string& message) const {
+    // The tokenizer reports -1 for errors not tied to a place (e.g. at the end of input).
+    if (line < 0) return source_ + ": " + message;
+    return source_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " +
+           message;
+  }
+
+  std::string source_;
+  std::vector<std::string> errors_;
+};
+
+bool looks_like_json(const std::string& text) {
+  for (const char c : text) {
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') continue;
+    return c == '{';
+  }
+  return false;
+}
+
+// Parses text format, recording where each field is written into `tree` if it is not null.
+proto::JobSpec parse_text_format(const std::string& text, const std::string& source,
+                                 ParseInfoTree* tree) {
+  CollectErrors errors(source);
+  TextFormat::Parser parser;
+  parser.RecordErrorsTo(&errors);
+  if (tree != nullptr) parser.WriteLocationsTo(tree);
+  proto::JobSpec spec;
+  if (!parser.ParseFromString(text, &spec)) {
+    std::string message;
+    for (const auto& error : errors.errors()) message += (message.empty() ? "" : "\n") + error;
+    if (message.empty()) message = source + ": cannot parse the job (text format)";
+    throw InvalidInput(message);
+  }
+  return spec;
+}
+
+proto::JobSpec parse_json(const std::string& text, const std::string& source) {
+  proto::JobSpec spec;
+  const auto status = google::protobuf::util::JsonStringToMessage(text, &spec);
+  if (!status.ok()) {
+    throw InvalidInput(source + ": invalid JSON job: " + status.message().ToString());
+  }
+  return spec;
+}
+
+// ----- Mapping a "field.path: message" error to the line where the field is written. -----
+
+struct PathSegment {
+  std::string field;
+  std::optional<std::string> key;  // params["dim"]
+  std::optional<int> index;        // values[3]
+};
+
+bool is_identifier_char(char c, bool first) {
+  return c == '_' || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+         (!first && c >= '0' && c <= '9');
+}
+
+// Splits the leading `a.b["k"].c[2]: ` of `message` into segments; nullopt if the message
+// does not start with a field path.
+std::optional<std::vector<PathSegment>> split_field_path(const std::string& message) {
+  std::vector<PathSegment> path;
+  std::size_t p = 0;
+  while (true) {
+    PathSegment segment;
+    while (p < message.size() && is_identifier_char(message[p], segment.field.empty())) {
+      segment.field += message[p++];
+    }
+    if (segment.field.empty()) return std::nullopt;
+    if (p < message.size() && message[p] == '[') {
+      const std::size_t close = message.find(']', p);
+      if (close == std::string::npos) return std::nullopt;
+      const std::string inside = message.substr(p + 1, close - p - 1);
+      if (inside.size() >= 2 && inside.front() == '"' && inside.back() == '"') {
+        segment.key = inside.substr(1, inside.size() - 2);
+      } else if (!inside.empty() && inside.find_first_not_of("0123456789") == std::string::npos &&
+                 inside.size() < 9) {
+        segment.index = std::stoi(inside);
+      } else {
+        return std::nullopt;
+      }
+      p = close + 1;
+    }
+    path.push_back(std::move(segment));
+    if (p < message.size() && message[p] == '.') {
+      ++p;
+      continue;
+    }
+    if (p + 1 < message.size() && message[p] == ':' && message[p + 1] == ' ') return path;
+    return std::nullopt;
+  }
+}
+
+// The text of 0-based `line`, and the byte offset of tokenizer `column` in it (the tokenizer
+// expands tabs to multiples of 8).
+std::optional<std::size_t> offset_of(const std::string& text, int line, int column) {
+  std::size_t start = 0;
+  for (int l = 0; l < line; ++l) {
+    start = text.find('\n', start);
+    if (start == std::string::npos) return std::nullopt;
+    ++start;
+  }
+  int col = 0;
+  std::size_t p = start;
+  while (p < text.size() && text[p] != '\n' && col < column) {
+    col += text[p] == '\t' ? 8 - col % 8 : 1;
+    ++p;
+  }
+  return p;
+}
+
+// Reads the quoted string value of the field whose name starts at `offset` ("key: "dim"").
+std::optional<std::string> quoted_value_at(const std::string& text, std::size_t p) {
+  while (p < text.size() && is_identifier_char(text[p], false)) ++p;
+  while (p < text.size() && (text[p] == ' ' || text[p] == '\t' || text[p] == ':')) ++p;
+  if (p >= text.size() || (text[p] != '"' && text[p] != '\'')) return std::nullopt;
+  const char quote = text[p++];
+  std::string value;
+  while (p < text.size() && text[p] != quote && text[p] != '\n') {
+    if (text[p] == '\\' && p + 1 < text.size()) ++p;
+    value += text[p++];
+  }
+  return value;
+}
+
+// The index of the entry of map field `field` whose key is `key`, as written in the file.
+std::optional<int> find_map_entry(const ParseInfoTree& node, const FieldDescriptor* field,
+                                  const std::string& key, const std::string& text) {
+  const FieldDescriptor* key_field = field->message_type()->FindFieldByName("key");
+  for (int i = 0; node.GetLocation(field, i).line >= 0; ++i) {
+    const ParseInfoTree* entry = node.GetTreeForNested(field, i);
+    if (entry == nullptr) continue;
+    const auto where = entry->GetLocation(key_field, -1);
+    if (where.line < 0) continue;
+    const auto offset = offset_of(text, where.line, where.column);
+    if (!offset) continue;
+    if (quoted_value_at(text, *offset) == key) return i;
+  }
+  return std::nullopt;
+}
+
+// The 0-based line of the deepest field of `path` that is written in the file, or -1.
+int line_of_path(const std::vector<PathSegment>& path, const ParseInfoTree& tree,
+                 const std::string& text) {
+  int line = -1;
+  const Descriptor* type = proto::JobSpec::descriptor();
+  const ParseInfoTree* node = &tree;
+  for (const auto& segment : path) {
+    if (node == nullptr || type == nullptr) break;
+    const FieldDescriptor* field = type->FindFieldByName(segment.field);
+    if (field == nullptr) break;
+    int index = -1;
+    if (field->is_map()) {
+      const auto entry = segment.key ? find_map_entry(*node, field, *segment.key, text)
+                                     : std::optional<int>{};
+      if (!entry) break;
+      index = *entry;
+    } else if (field->is_repeated()) {
+      index = segment.index.value_or(0);
+    }
+    const auto where = node->GetLocation(field, index);
+    if (where.line < 0) break;
+    line = where.line;
+    if (field->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE) break;
+    node = node->GetTreeForNested(field, index);
+    if (field->is_map()) {
+      // Point at the entry's value if it sits on its own line.
+      const FieldDescriptor* value = field->message_type()->FindFieldByName("value");
+      if (node != nullptr && node->GetLocation(value, -1).line >= 0) {
+        line = node->GetLocation(value, -1).line;
+      }
+      break;
+    }
+    type = field->message_type();
+  }
+  return line;
+}
+
+// Rewrites "field.path: message" as "SOURCE:LINE: field.path: message" (LINE where known).
+std::string locate(const std::string& message, const std::string& source,
+                   const ParseInfoTree* tree, const std::string& text) {
+  const auto path = split_field_path(message);
+  if (!path || tree == nullptr) return source + ": " + message;
+  const int line = line_of_path(*path, *tree, text);
+  if (line < 0) return source + ": " + message;
+  return source + ":" + std::to_string(line + 1) + ": " + message;
+}
+
+bool is_valid_job_name(const std::string& name) {
+  if (name.empty() || name.size() > kMaxJobNameLength) return false;
+  for (const char c : name) {
+    if (!(is_identifier_char(c, false) || c == '.' || c == '-')) return false;
+  }
+  return true;
+}
+
+void require_non_negative(double value, const std::string& field) {
+  if (!std::isfinite(value) || value < 0.0) {
+    std::ostringstream msg;
+    msg << field << ": " << value << " must be a finite number >= 0";
+    throw InvalidInput(msg.str());
+  }
+}
+
+}  // namespace
+
+proto::JobSpec parse_job_text(const std::string& text, const std::string& source_name) {
+  if (looks_like_json(text)) return parse_json(text, source_name);
+  return parse_text_format(text, source_name, nullptr);
+}
+
+proto::GenomeSchema validate_job(const proto::JobSpec& spec,
+                                 const algorithms::ProblemRegistry& registry) {
+  if (!is_valid_job_name(spec.name())) {
+    throw InvalidInput("name: \"" + spec.name() +
+                       "\" is not a valid job name (1 to 64 characters of A-Z a-z 0-9 _ . -)");
+  }
+  if (spec.problem().name().empty()) {
+    throw InvalidInput("problem.name: no problem given (e.g. problem { name: \"bench.sinc\" })");
+  }
+  const auto problem = registry.make(spec.problem());
+  const proto::GenomeSchema schema = problem->schema();
+
+  const auto& budget = spec.budget();
+  require_non_negative(budget.wall_seconds(), "budget.wall_seconds");
+  if (budget.has_target() && !std::isfinite(budget.target_fitness())) {
+    throw InvalidInput("budget.target_fitness: " + std::to_string(budget.target_fitness()) +
+                       " is not finite");
+  }
+  if (budget.evaluations() == 0 && budget.wall_seconds() <= 0.0 && !budget.has_target()) {
+    throw InvalidInput(
+        "budget: the job would never stop: set evaluations, wall_seconds, or has_target with "
+        "target_fitness");
+  }
+  require_non_negative(spec.checkpoint().every_seconds(), "checkpoint.every_seconds");
+  require_non_negative(spec.dispatch().lease_seconds(), "dispatch.lease_seconds");
+
+  // Demes, engine, variation and migration are validated by the model that will run them.
+  const algorithms::IslandModel model(spec, schema);
+  return schema;
+}
+
+LoadedJob load_job_from_text(const std::string& text, const std::string& source_name,
+                             const algorithms::ProblemRegistry& registry) {
+  LoadedJob job;
+  job.source = source_name;
+  job.text = text;
+  std::unique_ptr<ParseInfoTree> tree;
+  if (looks_like_json(text)) {
+    job.spec = parse_json(text, source_name);
+  } else {
+    tree = std::make_unique<ParseInfoTree>();
+    job.spec = parse_text_format(text, source_name, tree.get());
+  }
+  try {
+    job.schema = validate_job(job.spec, registry);
+  } catch (const InvalidInput& error) {
+    throw InvalidInput(locate(error.what(), source_name, tree.get(), text));
+  } catch (const std::exception& error) {
+    // Not expected from validation, but a bad job file must never take the process down.
+    throw InvalidInput(source_name + ": " + error.what());
+  }
+  return job;
+}
+
+LoadedJob load_job(const std::string& path, const algorithms::ProblemRegistry& registry) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InvalidInput(path + ": cannot open the job file: " + std::strerror(errno));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InvalidInput(path + ": cannot read the job file");
+  return load_job_from_text(text.str(), path, registry);
+}
+
+std::string default_job_text() {
+  return R"pb(# The default job of `evo run` without a job file.
+name: "default"
+problem {
+  name: "bench.rastrigin"
+  params { key: "dim" value: 10 }
+}
+demes {
+  count: 4
+  size: 50
+  engine {
+    steady_state {
+      variant: FOUR_TOURNAMENT
+      crossover_probability: 0.9
+      mutation_probability: 1.0
+    }
+  }
+  variation {
+    vector { crossover: UNIFORM mutation: GAUSSIAN gaussian_sigma: 0.05 }
+  }
+}
+migration {
+  topology: RING
+  interval: 500
+  count: 5
+  selection: SELECT_BEST
+  replacement: REPLACE_WORST
+}
+budget { evaluations: 40000 }
+seed: 1
+checkpoint { every_seconds: 5 }
+)pb";
+}
+
+}  // namespace evo::coordinator

@@ -1,0 +1,51 @@
+#pragma once
+// Job files: a JobSpec written as protobuf text format (.textproto) or JSON, parsed and
+// validated with errors that name the file, the line and the field (DESIGN.md "Wire").
+//
+// Every error is an InvalidInput whose message starts with the source name:
+//   "jobs/a.textproto:12:9: Message type "evo.proto.DemeSpec" has no field named "sise"."
+//   "jobs/a.textproto:7: demes.size: 3 is below 4 for steady_state"
+// A semantic error names the line where its field is written, or, if the field was left to
+// its default, the line of the nearest enclosing message that is written; JSON input has no
+// line information, so its errors name the file only.
+
+#include <string>
+
+#include "algorithms/problem.hpp"
+#include "proto/evo.pb.h"
+
+namespace evo::coordinator {
+
+/// A parsed and validated job, ready to run.
+struct LoadedJob {
+  proto::JobSpec spec;          // as written, defaults not filled in
+  std::string source;           // the file name, or the name given to load_job_from_text
+  std::string text;             // the job file's text, verbatim (for the run folder)
+  proto::GenomeSchema schema;   // the problem's genome schema
+};
+
+/// Parses `text` as protobuf text format, or as JSON if its first non-space character is '{'.
+/// @throws InvalidInput "SOURCE:LINE:COL: message" for each syntax error (one per line), or
+/// "SOURCE: message" for JSON errors.
+proto::JobSpec parse_job_text(const std::string& text, const std::string& source_name);
+
+/// Reads, parses and validates the job file at `path`; see load_job_from_text.
+/// @throws InvalidInput naming the file (and line and field where known).
+LoadedJob load_job(const std::string& path, const algorithms::ProblemRegistry& registry);
+
+/// Parses and validates a job given as text: name, problem and params, budget, checkpoint,
+/// dispatch, then demes, engine and migration (by building the IslandModel once).
+/// @throws InvalidInput "SOURCE:LINE: field.path: message".
+LoadedJob load_job_from_text(const std::string& text, const std::string& source_name,
+                             const algorithms::ProblemRegistry& registry);
+
+/// Validates a JobSpec that has no file (e.g. one received over DDS) and returns its problem's
+/// genome schema. @throws InvalidInput "field.path: message".
+proto::GenomeSchema validate_job(const proto::JobSpec& spec,
+                                 const algorithms::ProblemRegistry& registry);
+
+/// The job `evo run` uses without a job file: bench.rastrigin in 10 dimensions, 4 steady-state
+/// demes of 50 in a ring, 40 000 evaluations. It validates against the built-in problems.
+std::string default_job_text();
+
+}  // namespace evo::coordinator

@@ -1,0 +1,265 @@
+#include "coordinator/job_file.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "algorithms/contracts.hpp"
+#include "sim/problems/builtin.hpp"
+
+namespace evo::coordinator {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+// A valid job, one field per line, so that tests can name the line of each field.
+std::vector<std::string> base_lines() {
+  return {
+      "name: \"t\"",                                      // 1
+      "problem {",                                        // 2
+      "  name: \"bench.rastrigin\"",                      // 3
+      "  params { key: \"dim\" value: 3 }",               // 4
+      "}",                                                // 5
+      "demes {",                                          // 6
+      "  count: 2",                                       // 7
+      "  size: 10",                                       // 8
+      "  engine { steady_state { crossover_probability: 0.9 mutation_probability: 1 } }",  // 9
+      "  variation { vector { crossover: UNIFORM mutation: GAUSSIAN } }",                 // 10
+      "}",                                                // 11
+      "migration { topology: RING interval: 50 count: 2 }",  // 12
+      "budget {",                                         // 13
+      "  evaluations: 200",                               // 14
+      "}",                                                // 15
+      "seed: 1",                                          // 16
+  };
+}
+
+std::string join(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const auto& line : lines) text += line + "\n";
+  return text;
+}
+
+// The base job with line `number` (1-based) replaced by `replacement`.
+std::string with_line(int number, const std::string& replacement) {
+  auto lines = base_lines();
+  lines.at(static_cast<std::size_t>(number - 1)) = replacement;
+  return join(lines);
+}
+
+LoadedJob load(const std::string& text) {
+  return load_job_from_text(text, "job.textproto", sim::builtin_problems());
+}
+
+// The message of the InvalidInput thrown by loading `text`, or "" if it loads.
+std::string load_error(const std::string& text) {
+  try {
+    load(text);
+  } catch (const InvalidInput& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(JobFile, BaseJobLoads) {
+  const auto job = load(join(base_lines()));
+  EXPECT_EQ(job.spec.name(), "t");
+  EXPECT_EQ(job.source, "job.textproto");
+  EXPECT_EQ(job.schema.lower_size(), 3);
+  EXPECT_EQ(job.text, join(base_lines()));
+}
+
+TEST(JobFile, SyntaxErrorNamesFileLineAndColumn) {
+  // "  size: }" : the value is missing where the '}' stands, column 9.
+  const std::string error = load_error(with_line(8, "  size: }"));
+  EXPECT_THAT(error, StartsWith("job.textproto:8:9: ")) << error;
+}
+
+TEST(JobFile, ParseJobTextReportsSyntaxErrors) {
+  EXPECT_THAT([] { parse_job_text("name: \"a\"\nseed: x\n", "s.textproto"); },
+              ::testing::ThrowsMessage<InvalidInput>(StartsWith("s.textproto:2:7: ")));
+}
+
+TEST(JobFile, UnknownFieldIsNamed) {
+  // Protobuf reports the column of the token after the unknown name.
+  const std::string error = load_error(with_line(8, "  sise: 10"));
+  EXPECT_THAT(error, StartsWith("job.textproto:8:7: ")) << error;
+  EXPECT_THAT(error, HasSubstr("DemeSpec\" has no field named \"sise\"")) << error;
+}
+
+TEST(JobFile, UnknownEnumValueIsNamed) {
+  const std::string error = load_error(with_line(12, "migration { topology: RINGG }"));
+  EXPECT_THAT(error, StartsWith("job.textproto:12:")) << error;
+  EXPECT_THAT(error, HasSubstr("RINGG")) << error;
+}
+
+TEST(JobFile, BadDemeSizeNamesItsLineAndField) {
+  const std::string error = load_error(with_line(8, "  size: 3"));
+  EXPECT_THAT(error, StartsWith("job.textproto:8: demes.size: ")) << error;
+}
+
+TEST(JobFile, DefaultedDemeSizeNamesTheEnclosingMessage) {
+  // Without a size the deme size is 0: the error points at "demes {". (No migration, so
+  // that the migration count is not the first thing found wrong.)
+  auto lines = base_lines();
+  lines[7] = "";
+  lines[11] = "";
+  const std::string error = load_error(join(lines));
+  EXPECT_THAT(error, StartsWith("job.textproto:6: demes.size: ")) << error;
+}
+
+TEST(JobFile, BadProblemParamNamesItsLine) {
+  const std::string error = load_error(with_line(4, "  params { key: \"dim\" value: 2.5 }"));
+  EXPECT_THAT(error, StartsWith("job.textproto:4: problem.params[\"dim\"]: ")) << error;
+}
+
+TEST(JobFile, BadParamInAMultiLineEntryNamesTheValueLine) {
+  auto lines = base_lines();
+  lines[3] = "  params { key: \"other\" value: 1 }";
+  lines.insert(lines.begin() + 4, {"  params {", "    key: \"dim\"", "    value: 0", "  }"});
+  // The "dim" entry spans lines 5-8 with its value on line 7; "other" (line 4) is rejected
+  // first, as an unknown parameter.
+  const std::string error = load_error(join(lines));
+  EXPECT_THAT(error, StartsWith("job.textproto:4: problem.params[\"other\"]: unknown"))
+      << error;
+  lines[3] = "";
+  const std::string dim_error = load_error(join(lines));
+  EXPECT_THAT(dim_error, StartsWith("job.textproto:7: problem.params[\"dim\"]: ")) << dim_error;
+}
+
+TEST(JobFile, UnknownProblemNamesTheNameLine) {
+  const std::string error = load_error(with_line(3, "  name: \"bench.nope\""));
+  EXPECT_THAT(error, StartsWith("job.textproto:3: problem.name: unknown problem")) << error;
+}
+
+TEST(JobFile, MissingProblemIsRejectedWithoutALine) {
+  auto lines = base_lines();
+  lines[1] = lines[2] = lines[3] = lines[4] = "";
+  const std::string error = load_error(join(lines));
+  EXPECT_THAT(error, StartsWith("job.textproto: problem.name: ")) << error;
+}
+
+TEST(JobFile, BadJobNameIsRejected) {
+  const std::string error = load_error(with_line(1, "name: \"has space\""));
+  EXPECT_THAT(error, StartsWith("job.textproto:1: name: \"has space\" is not a valid job name"))
+      << error;
+  EXPECT_THAT(load_error(with_line(1, "name: \"" + std::string(65, 'a') + "\"")),
+              StartsWith("job.textproto:1: name: "));
+  EXPECT_THAT(load_error(with_line(1, "")), StartsWith("job.textproto: name: "));
+}
+
+TEST(JobFile, UnboundedBudgetIsRejected) {
+  // The budget block is written but empty: the error names its line.
+  const std::string error = load_error(with_line(14, ""));
+  EXPECT_THAT(error, StartsWith("job.textproto:13: budget: ")) << error;
+  EXPECT_THAT(load_error(with_line(14, "  evaluations: 0")),
+              StartsWith("job.textproto:13: budget: "));
+  auto lines = base_lines();
+  lines[12] = lines[13] = lines[14] = "";
+  EXPECT_THAT(load_error(join(lines)), StartsWith("job.textproto: budget: "));
+}
+
+TEST(JobFile, WallTimeOrTargetIsABudget) {
+  EXPECT_EQ(load_error(with_line(14, "  wall_seconds: 2")), "");
+  EXPECT_EQ(load_error(with_line(14, "  has_target: true target_fitness: -1")), "");
+}
+
+TEST(JobFile, NegativeTimesAreRejected) {
+  EXPECT_THAT(load_error(with_line(16, "checkpoint { every_seconds: -1 }")),
+              StartsWith("job.textproto:16: checkpoint.every_seconds: -1"));
+  EXPECT_THAT(load_error(with_line(16, "dispatch { lease_seconds: nan }")),
+              StartsWith("job.textproto:16: dispatch.lease_seconds: nan"));
+  EXPECT_THAT(load_error(with_line(14, "  wall_seconds: -3")),
+              StartsWith("job.textproto:14: budget.wall_seconds: -3"));
+}
+
+TEST(JobFile, JsonIsAccepted) {
+  const std::string json = R"({
+    "name": "j",
+    "problem": {"name": "bench.sinc", "params": {"d": 5}},
+    "demes": {"count": 2, "size": 8, "engine": {"steadyState": {"crossoverProbability": 0.9,
+              "mutationProbability": 1}}},
+    "migration": {"topology": "RING", "interval": "40", "count": 1},
+    "budget": {"evaluations": "100"}
+  })";
+  const auto job = load_job_from_text(json, "job.json", sim::builtin_problems());
+  EXPECT_EQ(job.spec.problem().name(), "bench.sinc");
+  EXPECT_DOUBLE_EQ(job.spec.problem().params().at("d"), 5.0);
+  EXPECT_EQ(job.spec.budget().evaluations(), 100u);
+  EXPECT_DOUBLE_EQ(job.schema.upper(0), 5.0);
+}
+
+TEST(JobFile, JsonErrorsNameTheFile) {
+  EXPECT_THAT([] { parse_job_text(R"({"name": "j", "bogus": 1})", "job.json"); },
+              ::testing::ThrowsMessage<InvalidInput>(StartsWith("job.json: ")));
+  EXPECT_THAT([] { parse_job_text(R"({"name": )", "job.json"); },
+              ::testing::ThrowsMessage<InvalidInput>(StartsWith("job.json: ")));
+  const std::string semantic = R"({"name": "j", "problem": {"name": "bench.sinc"},
+    "demes": {"size": 2}, "budget": {"evaluations": "10"}})";
+  EXPECT_THAT([&] { load_job_from_text(semantic, "job.json", sim::builtin_problems()); },
+              ::testing::ThrowsMessage<InvalidInput>(StartsWith("job.json: demes.size: ")));
+}
+
+TEST(JobFile, LoadJobReadsAFile) {
+  const auto path = std::filesystem::temp_directory_path() / "evo_job_file_test.textproto";
+  {
+    std::ofstream out(path);
+    out << with_line(8, "  size: 3");
+  }
+  EXPECT_THAT([&] { load_job(path.string(), sim::builtin_problems()); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  StartsWith(path.string() + ":8: demes.size: ")));
+  std::filesystem::remove(path);
+}
+
+TEST(JobFile, MissingFileIsNamed) {
+  EXPECT_THAT([] { load_job("/nonexistent/job.textproto", sim::builtin_problems()); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  StartsWith("/nonexistent/job.textproto: cannot open the job file")));
+}
+
+TEST(JobFile, DefaultJobLoads) {
+  const auto job = load_job_from_text(default_job_text(), "<default>", sim::builtin_problems());
+  EXPECT_EQ(job.spec.problem().name(), "bench.rastrigin");
+  EXPECT_EQ(job.schema.lower_size(), 10);
+  EXPECT_EQ(job.spec.demes().count(), 4u);
+  EXPECT_EQ(job.spec.demes().size(), 50u);
+  EXPECT_TRUE(job.spec.demes().engine().has_steady_state());
+  EXPECT_EQ(job.spec.migration().topology(), proto::RING);
+  EXPECT_EQ(job.spec.migration().interval(), 500u);
+  EXPECT_EQ(job.spec.migration().count(), 5u);
+  EXPECT_EQ(job.spec.migration().selection(), proto::SELECT_BEST);
+  EXPECT_EQ(job.spec.migration().replacement(), proto::REPLACE_WORST);
+  EXPECT_EQ(job.spec.budget().evaluations(), 40000u);
+  EXPECT_EQ(job.spec.seed(), 1u);
+  EXPECT_DOUBLE_EQ(job.spec.checkpoint().every_seconds(), 5.0);
+}
+
+TEST(JobFile, EveryExampleLoads) {
+  const char* source_dir = std::getenv("EVO_SOURCE_DIR");
+  ASSERT_NE(source_dir, nullptr) << "EVO_SOURCE_DIR is set by CTest (tests/CMakeLists.txt)";
+  const auto examples = std::filesystem::path(source_dir) / "examples";
+  int loaded = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(examples)) {
+    if (entry.path().extension() != ".textproto") continue;
+    SCOPED_TRACE(entry.path().string());
+    EXPECT_NO_THROW({
+      try {
+        load_job(entry.path().string(), sim::builtin_problems());
+      } catch (const InvalidInput& error) {
+        ADD_FAILURE() << error.what();
+      }
+    });
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 5);
+}
+
+}  // namespace
+}  // namespace evo::coordinator
