@@ -1,3 +1,5 @@
 # Tests of coordinator/: job files, and (added by their authors) dispatch, leases, checkpoints.
 evo_test(job_file_test job_file_test.cpp)
 target_link_libraries(job_file_test PRIVATE evo_jobfile evo_sim)
+# Where examples/ is, for runs outside CTest (EVO_SOURCE_DIR in the environment wins).
+target_compile_definitions(job_file_test PRIVATE EVO_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")

@@ -242,8 +242,9 @@ TEST(JobFile, DefaultJobLoads) {
 }
 
 TEST(JobFile, EveryExampleLoads) {
-  const char* source_dir = std::getenv("EVO_SOURCE_DIR");
-  ASSERT_NE(source_dir, nullptr) << "EVO_SOURCE_DIR is set by CTest (tests/CMakeLists.txt)";
+  const char* from_environment = std::getenv("EVO_SOURCE_DIR");
+  const std::string source_dir =
+      from_environment != nullptr ? from_environment : EVO_SOURCE_DIR_DEFAULT;
   const auto examples = std::filesystem::path(source_dir) / "examples";
   int loaded = 0;
   for (const auto& entry : std::filesystem::directory_iterator(examples)) {
