@@ -1,0 +1,19 @@
+# Unit tests of algorithms/, mirroring its tree.
+set(EVO_ALGORITHM_TESTS
+  rng_test:rng_test.cpp
+  migration_test:migration_test.cpp
+  topology_test:topology_test.cpp
+  island_model_test:island_model_test.cpp
+  vector_test:representations/vector_test.cpp
+  steady_state_test:engines/steady_state_test.cpp
+  generational_test:engines/generational_test.cpp
+  ring_test:topologies/ring_test.cpp
+  torus_test:topologies/torus_test.cpp
+  random_k_test:topologies/random_k_test.cpp)
+foreach(entry ${EVO_ALGORITHM_TESTS})
+  string(REPLACE ":" ";" parts ${entry})
+  list(GET parts 0 name)
+  list(GET parts 1 source)
+  evo_test(${name} ${source})
+  target_link_libraries(${name} PRIVATE evo_algorithms)
+endforeach()
