@@ -59,7 +59,9 @@ std::unique_ptr<Engine> EngineRegistry::make(const std::string& name, const prot
                                              std::shared_ptr<const Representation> representation,
                                              std::uint64_t seed) const {
   const auto found = factories_.find(name);
-  if (found == factories_.end()) throw InvalidInput("demes.engine: unknown engine \"" + name + "\"");
+  if (found == factories_.end()) {
+    throw InvalidInput("demes.engine: unknown engine \"" + name + "\"");
+  }
   return found->second(spec, std::move(representation), seed);
 }
 

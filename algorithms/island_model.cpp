@@ -245,7 +245,8 @@ std::vector<proto::DemeStats> IslandModel::stats() const {
     const double mean = finite > 0 ? sum / static_cast<double>(finite) : 0.0;
     double squares = 0.0;
     for (const Individual* member : members) {
-      if (std::isfinite(member->fitness)) squares += (member->fitness - mean) * (member->fitness - mean);
+      if (!std::isfinite(member->fitness)) continue;
+      squares += (member->fitness - mean) * (member->fitness - mean);
     }
     proto::DemeStats& stats = out.emplace_back();
     stats.set_deme(index);
@@ -333,7 +334,9 @@ void IslandModel::Impl::apply(const proto::IslandModelSnapshot& snapshot) {
     const bool inserted =
         pending.emplace(saved.id(), PendingTask{saved.deme(), saved.engine_id(), saved.genome()})
             .second;
-    if (!inserted) throw InvalidInput("snapshot: pending task " + std::to_string(saved.id()) + " twice");
+    if (!inserted) {
+      throw InvalidInput("snapshot: pending task " + std::to_string(saved.id()) + " twice");
+    }
     ++pending_per_deme[saved.deme()];
   }
   demes_at_barrier = 0;
@@ -360,7 +363,9 @@ void IslandModel::Impl::apply(const proto::IslandModelSnapshot& snapshot) {
   invalid = snapshot.invalid();
   stopped = snapshot.stopped();
   if (snapshot.has_best()) {
-    if (snapshot.best_deme() >= demes.size()) throw InvalidInput("snapshot: best_deme out of range");
+    if (snapshot.best_deme() >= demes.size()) {
+      throw InvalidInput("snapshot: best_deme out of range");
+    }
     representation->validate(snapshot.best().genome());
     best = std::pair{snapshot.best_deme(),
                      Individual{snapshot.best().genome(), snapshot.best().fitness()}};

@@ -47,7 +47,8 @@ GenerationalEngine::GenerationalEngine(const proto::DemeSpec& spec,
     throw InvalidInput("demes.size: " + std::to_string(size_) + " is below " +
                        std::to_string(kMinimumSize) + ", the minimum for generational");
   }
-  tournament_size_ = engine.tournament_size() == 0 ? kDefaultTournamentSize : engine.tournament_size();
+  tournament_size_ =
+      engine.tournament_size() == 0 ? kDefaultTournamentSize : engine.tournament_size();
   if (tournament_size_ > size_) {
     throw InvalidInput(std::string(kSpecPath) + "tournament_size: " +
                        std::to_string(tournament_size_) + " exceeds demes.size " +
@@ -57,7 +58,8 @@ GenerationalEngine::GenerationalEngine(const proto::DemeSpec& spec,
   if (p_best_ == 0.0) p_best_ = 1.0;
   crossover_probability_ =
       checked_probability(engine.crossover_probability(), "crossover_probability");
-  mutation_probability_ = checked_probability(engine.mutation_probability(), "mutation_probability");
+  mutation_probability_ =
+      checked_probability(engine.mutation_probability(), "mutation_probability");
   elitism_ = engine.elitism();
   if (elitism_ >= size_) {
     throw InvalidInput(std::string(kSpecPath) + "elitism: " + std::to_string(elitism_) +
@@ -164,7 +166,9 @@ void GenerationalEngine::complete_generation() {
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       return parents_[a].fitness > parents_[b].fitness;
     });
-    for (std::size_t e = 0; e < elitism_ && e < order.size(); ++e) next.push_back(parents_[order[e]]);
+    for (std::size_t e = 0; e < elitism_ && e < order.size(); ++e) {
+      next.push_back(parents_[order[e]]);
+    }
   }
   for (Individual& child : offspring_) next.push_back(std::move(child));
   parents_ = std::move(next);
@@ -226,7 +230,9 @@ void GenerationalEngine::restore(const proto::EngineSnapshot& snapshot) {
     representation_->validate(saved.genome());
     restored_offspring[i] = {saved.genome(), saved.fitness()};
     told[i] = saved.evaluated() ? 1 : 0;
-    if (told[i] && i >= state.handed()) throw InvalidInput("snapshot: offspring told before handed");
+    if (told[i] && i >= state.handed()) {
+      throw InvalidInput("snapshot: offspring told before handed");
+    }
     told_count += told[i];
   }
   if (told_count != state.told()) throw InvalidInput("snapshot: generational told mismatch");

@@ -32,8 +32,8 @@ class GenerationalEngine final : public Engine {
 
   /// @throws InvalidInput naming the field ("demes.size: ...",
   /// "demes.engine.generational.p_best: ...") if `spec` is malformed.
-  GenerationalEngine(const proto::DemeSpec& spec, std::shared_ptr<const Representation> representation,
-                     std::uint64_t seed);
+  GenerationalEngine(const proto::DemeSpec& spec,
+                     std::shared_ptr<const Representation> representation, std::uint64_t seed);
 
   std::string name() const override { return kName; }
   std::size_t pending() const override { return handed_ - told_; }

@@ -47,7 +47,8 @@ SteadyStateEngine::SteadyStateEngine(const proto::DemeSpec& spec,
   }
   crossover_probability_ =
       checked_probability(engine.crossover_probability(), "crossover_probability");
-  mutation_probability_ = checked_probability(engine.mutation_probability(), "mutation_probability");
+  mutation_probability_ =
+      checked_probability(engine.mutation_probability(), "mutation_probability");
 
   members_.resize(spec.size());
   for (Individual& member : members_) member.genome = representation_->random_genome(rng_);
@@ -212,7 +213,8 @@ proto::EngineSnapshot SteadyStateEngine::snapshot() const {
 
 void SteadyStateEngine::restore(const proto::EngineSnapshot& snapshot) {
   if (snapshot.kind() != kName || !snapshot.has_steady_state()) {
-    throw InvalidInput("snapshot: engine \"" + snapshot.kind() + "\" where steady_state was expected");
+    throw InvalidInput("snapshot: engine \"" + snapshot.kind() +
+                       "\" where steady_state was expected");
   }
   const proto::SteadyStateSnapshot& state = snapshot.steady_state();
   if (static_cast<std::size_t>(state.members_size()) != members_.size()) {

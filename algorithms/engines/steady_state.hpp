@@ -32,8 +32,8 @@ class SteadyStateEngine final : public Engine {
   /// Builds the engine and its initial random population.
   /// @throws InvalidInput naming the field ("demes.size: ...",
   /// "demes.engine.steady_state.crossover_probability: ...") if `spec` is malformed.
-  SteadyStateEngine(const proto::DemeSpec& spec, std::shared_ptr<const Representation> representation,
-                    std::uint64_t seed);
+  SteadyStateEngine(const proto::DemeSpec& spec,
+                    std::shared_ptr<const Representation> representation, std::uint64_t seed);
 
   std::string name() const override { return kName; }
   std::size_t pending() const override { return pending_; }

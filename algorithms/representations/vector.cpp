@@ -137,6 +137,7 @@ std::pair<proto::Genome, proto::Genome> VectorRepresentation::crossover(
   std::vector<double> a = values(first);
   std::vector<double> b = values(second);
   const std::size_t n = a.size();
+  const auto last = static_cast<std::int64_t>(n) - 1;
   switch (crossover_) {
     case proto::VectorVariationSpec::DIFFERENCE: {
       std::vector<double> child_a(n);
@@ -150,15 +151,15 @@ std::pair<proto::Genome, proto::Genome> VectorRepresentation::crossover(
     }
     case proto::VectorVariationSpec::ONE_POINT: {
       if (n >= 2) {
-        const auto cut = static_cast<std::size_t>(rng.uniform_int(1, static_cast<std::int64_t>(n) - 1));
+        const auto cut = static_cast<std::size_t>(rng.uniform_int(1, last));
         for (std::size_t i = cut; i < n; ++i) std::swap(a[i], b[i]);
       }
       break;
     }
     case proto::VectorVariationSpec::TWO_POINT: {
-      const auto begin = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(n) - 1));
+      const auto begin = static_cast<std::size_t>(rng.uniform_int(0, last));
       const auto end = static_cast<std::size_t>(
-          rng.uniform_int(static_cast<std::int64_t>(begin) + 1, static_cast<std::int64_t>(n)));
+          rng.uniform_int(static_cast<std::int64_t>(begin) + 1, last + 1));
       for (std::size_t i = begin; i < end; ++i) std::swap(a[i], b[i]);
       break;
     }

@@ -30,14 +30,18 @@ std::string message_of(const std::function<void()>& action) {
 
 class GenerationalEngineTest : public ::testing::Test {
  protected:
+  std::string build_error(const proto::DemeSpec& spec) const {
+    return message_of([&] { GenerationalEngine(spec, paper1_, 1); });
+  }
+
   std::shared_ptr<const Representation> copying_ =
       make_representation(real_schema(3, -10, 10), copying_variation());
   std::shared_ptr<const Representation> paper1_ =
       make_representation(real_schema(4, -5, 5), proto::VariationSpec{});
 
   // Asks for and tells a whole generation; fitness of the k-th request is `fitness(k)`.
-  static std::vector<EvalRequest> run_generation(Engine& engine, std::size_t expected,
-                                                 const std::function<double(std::size_t)>& fitness) {
+  static std::vector<EvalRequest> run_generation(
+      Engine& engine, std::size_t expected, const std::function<double(std::size_t)>& fitness) {
     const auto requests = engine.ask(1000);
     EXPECT_EQ(requests.size(), expected);
     EXPECT_TRUE(engine.ask(1).empty());  // waits for the generation to complete
@@ -147,15 +151,15 @@ TEST_F(GenerationalEngineTest, SnapshotRestoreGivesIdenticalNextAsks) {
 }
 
 TEST_F(GenerationalEngineTest, SpecErrorsNameTheField) {
-  EXPECT_EQ(message_of([&] { GenerationalEngine(generational_deme(1, 1, 1, 0, 0, 0), paper1_, 1); }),
+  EXPECT_EQ(build_error(generational_deme(1, 1, 1, 0, 0, 0)),
             "demes.size: 1 is below 2, the minimum for generational");
-  EXPECT_THAT(message_of([&] { GenerationalEngine(generational_deme(4, 4, 1, 0, 0, 4), paper1_, 1); }),
+  EXPECT_THAT(build_error(generational_deme(4, 4, 1, 0, 0, 4)),
               StartsWith("demes.engine.generational.elitism: 4"));
-  EXPECT_THAT(message_of([&] { GenerationalEngine(generational_deme(4, 5, 1, 0, 0, 0), paper1_, 1); }),
+  EXPECT_THAT(build_error(generational_deme(4, 5, 1, 0, 0, 0)),
               StartsWith("demes.engine.generational.tournament_size: 5"));
-  EXPECT_THAT(message_of([&] { GenerationalEngine(generational_deme(4, 2, 2, 0, 0, 0), paper1_, 1); }),
+  EXPECT_THAT(build_error(generational_deme(4, 2, 2, 0, 0, 0)),
               StartsWith("demes.engine.generational.p_best: "));
-  EXPECT_THAT(message_of([&] { GenerationalEngine(generational_deme(4, 2, 1, 7, 0, 0), paper1_, 1); }),
+  EXPECT_THAT(build_error(generational_deme(4, 2, 1, 7, 0, 0)),
               StartsWith("demes.engine.generational.crossover_probability: "));
 }
 

@@ -189,7 +189,8 @@ TEST_F(SteadyStateEngineTest, EmigrantsAreTheBestCopies) {
   ASSERT_EQ(emigrants.size(), 2u);
   EXPECT_EQ(emigrants[0].fitness, 25.0);
   EXPECT_EQ(emigrants[1].fitness, 16.0);
-  EXPECT_EQ(emigrants[0].genome.SerializeAsString(), engine.members()[5].genome.SerializeAsString());
+  EXPECT_EQ(emigrants[0].genome.SerializeAsString(),
+            engine.members()[5].genome.SerializeAsString());
 }
 
 TEST_F(SteadyStateEngineTest, SnapshotRestoreGivesIdenticalNextAsks) {
