@@ -1,4 +1,5 @@
 // evo: the command-line entry point. Dispatches to the subcommands in cli/commands.hpp.
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -37,6 +38,8 @@ EVO_LOG_LEVEL (trace, debug, info, warn, error).
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Logs go to stderr: stdout carries data (monitor --jsonl, status, validate).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("evo"));
   if (const char* level = std::getenv("EVO_LOG_LEVEL")) {
     spdlog::set_level(spdlog::level::from_str(level));
   }

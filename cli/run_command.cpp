@@ -33,7 +33,8 @@ const char* const kLoopbackConfig =
     "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>"
     "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
     "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>120"
-    "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+    "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
+    "<LeaseDuration>2 s</LeaseDuration></Discovery>"
     "</Domain></CycloneDDS>";
 
 coordinator::LoadedJob load(const Args& args, bool default_allowed) {

@@ -6,11 +6,10 @@ function(evo_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
   evo_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30
-                       PROPERTIES ENVIRONMENT "EVO_BIN=$<TARGET_FILE:evo>;EVO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
 endfunction()
 
-foreach(dir algorithms sim transport coordinator worker e2e fault)
+foreach(dir support algorithms sim transport coordinator worker e2e fault)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,0 +1,4 @@
+# End-to-end tests: real evo processes over real Cyclone DDS on loopback.
+evo_test(island_model_e2e_test island_model_e2e_test.cpp)
+target_link_libraries(island_model_e2e_test PRIVATE evo_test_harness)
+add_dependencies(island_model_e2e_test evo)

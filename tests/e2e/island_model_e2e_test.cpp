@@ -1,0 +1,179 @@
+// End-to-end: a coordinator and real worker processes over real Cyclone DDS on loopback.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "tests/support/harness.hpp"
+
+namespace evo::testing {
+namespace {
+
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+using ::testing::HasSubstr;
+
+struct JobOptions {
+  std::string name = "e2e";
+  std::string problem = "bench.rastrigin";
+  std::string params = "params { key: \"dim\" value: 10 }";
+  std::uint64_t budget = 20000;
+  bool synchronous = false;
+  std::uint64_t seed = 7;
+  std::uint64_t checkpoint_every = 2000;
+  std::uint32_t in_flight = 4;
+};
+
+std::string job_text(const JobOptions& o) {
+  std::ostringstream t;
+  t << "name: \"" << o.name << "\"\n"
+    << "problem { name: \"" << o.problem << "\" " << o.params << " }\n"
+    << "demes {\n  count: 4\n  size: 40\n"
+    << "  engine { steady_state { in_flight: " << o.in_flight
+    << " crossover_probability: 0.9 mutation_probability: 1 } }\n"
+    << "  variation { vector { crossover: TWO_POINT mutation: GAUSSIAN gaussian_sigma: 0.05 } }\n"
+    << "}\n"
+    << "migration { topology: RING interval: 400 count: 4 selection: SELECT_BEST "
+    << "replacement: REPLACE_WORST synchronous: " << (o.synchronous ? "true" : "false") << " }\n"
+    << "budget { evaluations: " << o.budget << " }\n"
+    << "seed: " << o.seed << "\n"
+    << "checkpoint { every_evaluations: " << o.checkpoint_every << " }\n";
+  return t.str();
+}
+
+double summary_value(const std::filesystem::path& run_dir, const std::string& key) {
+  const std::string summary = read_file(run_dir / "summary.json");
+  const auto value = json_number(summary, key);
+  EXPECT_TRUE(value.has_value()) << key << " missing from " << summary;
+  return value.value_or(-1);
+}
+
+TEST(IslandModelEndToEnd, ThreeWorkersSpendTheExactBudgetAndMigrate) {
+  TestEnv env("ring3");
+  const auto job = env.write_file("job.textproto", job_text({.name = "e2e-ring3"}));
+  const auto run_dir = env.dir() / "run";
+  Process monitor(env.dir(), "monitor", {"monitor", "--jsonl", "--job", "e2e-ring3", "--until-done"});
+  Process coordinator(env.dir(), "coordinator",
+                      {"coordinator", job.string(), "--run-dir", run_dir.string()});
+  std::vector<std::unique_ptr<Process>> workers;
+  for (int i = 0; i < 3; ++i) {
+    workers.push_back(std::make_unique<Process>(
+        env.dir(), "worker" + std::to_string(i),
+        std::vector<std::string>{"worker", "--jobs", "e2e-ring3", "--name", "w" + std::to_string(i),
+                                 "--exit-when-done"}));
+  }
+  ASSERT_EQ(coordinator.wait(milliseconds(60000)), 0) << coordinator.err();
+  for (auto& w : workers) EXPECT_EQ(w->wait(milliseconds(10000)), 0) << w->err();
+  ASSERT_EQ(monitor.wait(milliseconds(10000)), 0) << monitor.err();
+
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 20000);
+  EXPECT_EQ(summary_value(run_dir, "duplicates_dropped"), 0);
+  // Every worker did part of the work.
+  for (auto& w : workers) EXPECT_THAT(w->err(), ::testing::Not(HasSubstr(" 0 tasks done")));
+
+  // Migrations, counted from what the monitor saw on evo/migrations.
+  const std::string seen = monitor.out();
+  const std::size_t migrations = count_of(seen, "\"topic\":\"migrations\"");
+  EXPECT_GT(migrations, 0u);
+  EXPECT_EQ(static_cast<double>(migrations), summary_value(run_dir, "migrations"));
+  EXPECT_EQ(read_csv(run_dir / "migrations.csv").size(), migrations);
+
+  // The best beats the best of the initial populations (the stats row at 4 x 40 evaluations).
+  double initial_best = -1e300;
+  for (const auto& row : read_csv(run_dir / "stats.csv")) {
+    if (row.at("evaluations") == "160") initial_best = std::max(initial_best, std::stod(row.at("best")));
+  }
+  ASSERT_GT(initial_best, -1e300);
+  EXPECT_GT(summary_value(run_dir, "best"), initial_best + 1.0);
+  // The last stats row is at the exact budget.
+  EXPECT_EQ(read_csv(run_dir / "stats.csv").back().at("evaluations"), "20000");
+}
+
+TEST(IslandModelEndToEnd, WorkerStartedDuringTheJobGetsTasksWithinTwoSeconds) {
+  TestEnv env("late");
+  const auto job = env.write_file(
+      "job.textproto", job_text({.name = "e2e-late", .problem = "bench.cost",
+                                 .params = "params { key: \"millis\" value: 2 }",
+                                 .budget = 2500}));
+  Process coordinator(env.dir(), "coordinator",
+                      {"coordinator", job.string(), "--run-dir", (env.dir() / "run").string()});
+  Process first(env.dir(), "first", {"worker", "--jobs", "e2e-late", "--name", "first", "--exit-when-done"});
+  ASSERT_TRUE(eventually([&] { return first.err().find("first task") != std::string::npos; },
+                         milliseconds(10000)));
+  Process late(env.dir(), "late", {"worker", "--jobs", "e2e-late", "--name", "late", "--exit-when-done"});
+  ASSERT_EQ(coordinator.wait(milliseconds(60000)), 0) << coordinator.err();
+  ASSERT_EQ(late.wait(milliseconds(10000)), 0);
+  const std::string log = late.err();
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(log, match, std::regex("first task of job e2e-late (\\d+) ms after discovering")))
+      << log;
+  EXPECT_LT(std::stoi(match[1]), 2000);
+  EXPECT_THAT(coordinator.err(), HasSubstr("worker late joined"));
+}
+
+TEST(IslandModelEndToEnd, SameSeedAndOneWorkerGiveIdenticalStatsEmbeddedAndDistributed) {
+  TestEnv env("repro");
+  const auto job = env.write_file("job.textproto", job_text({.name = "e2e-repro", .budget = 8000}));
+  auto embedded = [&](const std::string& dir) {
+    Process run(env.dir(), "run-" + dir,
+                {"run", job.string(), "--workers", "1", "--run-dir", (env.dir() / dir).string(), "--quiet"});
+    EXPECT_EQ(run.wait(milliseconds(60000)), 0) << run.err();
+  };
+  embedded("a");
+  embedded("b");
+  {
+    Process coordinator(env.dir(), "coordinator",
+                        {"coordinator", job.string(), "--run-dir", (env.dir() / "c").string(), "--quiet"});
+    Process worker(env.dir(), "worker", {"worker", "--jobs", "e2e-repro", "--exit-when-done"});
+    ASSERT_EQ(coordinator.wait(milliseconds(60000)), 0) << coordinator.err();
+    worker.wait(milliseconds(10000));
+  }
+  const std::string a = read_file(env.dir() / "a" / "stats.csv");
+  ASSERT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, read_file(env.dir() / "b" / "stats.csv"));
+  EXPECT_EQ(a, read_file(env.dir() / "c" / "stats.csv"));
+  EXPECT_EQ(read_file(env.dir() / "a" / "stats.jsonl"), read_file(env.dir() / "c" / "stats.jsonl"));
+  EXPECT_EQ(read_file(env.dir() / "a" / "migrations.csv"), read_file(env.dir() / "c" / "migrations.csv"));
+  EXPECT_EQ(read_file(env.dir() / "a" / "best.textproto"), read_file(env.dir() / "b" / "best.textproto"));
+}
+
+TEST(IslandModelEndToEnd, SynchronousModeWaitsAtBarriersAndAsynchronousDoesNot) {
+  TestEnv env("sync");
+  auto run = [&](bool synchronous) {
+    const std::string name = synchronous ? "e2e-sync" : "e2e-async";
+    const auto job = env.write_file(name + ".textproto",
+                                    job_text({.name = name, .budget = 8000, .synchronous = synchronous}));
+    const auto dir = env.dir() / name;
+    Process p(env.dir(), name, {"run", job.string(), "--workers", "2", "--run-dir", dir.string(), "--quiet"});
+    EXPECT_EQ(p.wait(milliseconds(60000)), 0) << p.err();
+    double waits = 0;
+    for (const auto& row : read_csv(dir / "stats.csv")) {
+      if (row.at("evaluations") == "8000") waits += std::stod(row.at("barrier_waits"));
+    }
+    EXPECT_EQ(summary_value(dir, "evaluations"), 8000);
+    EXPECT_GT(summary_value(dir, "migrations"), 0);
+    return waits;
+  };
+  EXPECT_GT(run(true), 0.0);
+  EXPECT_EQ(run(false), 0.0);
+}
+
+TEST(JobFileErrors, ValidateNamesTheFileLineAndField) {
+  TestEnv env("validate");
+  const auto bad = env.write_file("bad.textproto",
+                                  "name: \"bad\"\nproblem { name: \"bench.sinc\" }\n"
+                                  "demes {\n  count: 2\n  size: 2\n"
+                                  "  engine { steady_state { } }\n}\nbudget { evaluations: 100 }\n");
+  Process validate(env.dir(), "validate", {"validate", bad.string()});
+  EXPECT_EQ(validate.wait(milliseconds(20000)), 2);
+  EXPECT_THAT(validate.err(), HasSubstr("bad.textproto:5"));
+  EXPECT_THAT(validate.err(), HasSubstr("demes.size"));
+
+  const auto syntax = env.write_file("syntax.textproto", "name: \"x\"\nproblem { name: }\n");
+  Process run(env.dir(), "run", {"run", syntax.string(), "--workers", "1"});
+  EXPECT_EQ(run.wait(milliseconds(20000)), 2);
+  EXPECT_THAT(run.err(), HasSubstr("syntax.textproto:2"));
+}
+
+}  // namespace
+}  // namespace evo::testing

@@ -1,0 +1,4 @@
+# Fault tests: kill -9 workers and the coordinator, hostile samples on every topic.
+evo_test(fault_test fault_test.cpp)
+target_link_libraries(fault_test PRIVATE evo_test_harness evo_transport)
+add_dependencies(fault_test evo)

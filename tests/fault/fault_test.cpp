@@ -1,0 +1,230 @@
+// Fault tests: kill -9 a worker, kill -9 the coordinator and resume it, hostile samples on
+// every topic. Real processes on real Cyclone DDS (loopback, a private domain per test).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <cmath>
+#include <limits>
+
+#include "proto/evo.pb.h"
+#include "tests/support/harness.hpp"
+#include "transport/reader.hpp"
+#include "transport/writer.hpp"
+
+namespace evo::testing {
+namespace {
+
+using std::chrono::milliseconds;
+using ::testing::HasSubstr;
+
+std::string cost_job(const std::string& name, std::uint64_t budget, std::uint64_t checkpoint_every,
+                     double millis) {
+  std::ostringstream t;
+  t << "name: \"" << name << "\"\n"
+    << "problem { name: \"bench.cost\" params { key: \"millis\" value: " << millis << " } }\n"
+    << "demes { count: 2 size: 40 engine { steady_state { in_flight: 8 crossover_probability: 0.9 "
+       "mutation_probability: 1 } } variation { vector { crossover: TWO_POINT mutation: GAUSSIAN } } }\n"
+    << "migration { topology: RING interval: 200 count: 2 }\n"
+    << "budget { evaluations: " << budget << " }\n"
+    << "seed: 3\n"
+    << "checkpoint { every_evaluations: " << checkpoint_every << " }\n"
+    << "dispatch { lease_seconds: 30 }\n";
+  return t.str();
+}
+
+double summary_value(const std::filesystem::path& run_dir, const std::string& key) {
+  const auto value = json_number(read_file(run_dir / "summary.json"), key);
+  EXPECT_TRUE(value.has_value()) << key;
+  return value.value_or(-1);
+}
+
+std::uint64_t recorded_evaluations(const std::filesystem::path& run_dir) {
+  const std::string progress = read_file(run_dir / "progress.jsonl");
+  const auto last = progress.rfind("\"evaluations\":");
+  if (last == std::string::npos) return 0;
+  return std::stoull(progress.substr(last + 14));
+}
+
+TEST(WorkerFaults, KilledWorkerLosesNothingAndTheBudgetIsExact) {
+  TestEnv env("killworker");
+  const auto job = env.write_file("job.textproto", cost_job("f-kill", 3000, 1000, 2));
+  const auto run_dir = env.dir() / "run";
+  Process coordinator(env.dir(), "coordinator", {"coordinator", job.string(), "--run-dir", run_dir.string()});
+  Process victim(env.dir(), "victim", {"worker", "--jobs", "f-kill", "--name", "victim"});
+  Process survivor(env.dir(), "survivor", {"worker", "--jobs", "f-kill", "--name", "survivor", "--exit-when-done"});
+  ASSERT_TRUE(eventually([&] { return recorded_evaluations(run_dir) >= 600; }, milliseconds(30000)));
+  victim.kill(SIGKILL);
+  ASSERT_EQ(coordinator.wait(milliseconds(60000)), 0) << coordinator.err();
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 3000);
+  EXPECT_GT(summary_value(run_dir, "reissued"), 0);  // the victim's leases went to the survivor
+  EXPECT_THAT(coordinator.err(), HasSubstr("worker victim lost"));
+  EXPECT_EQ(read_csv(run_dir / "stats.csv").back().at("evaluations"), "3000");
+}
+
+TEST(WorkerFaults, SigtermHandsLeasesBackAtOnce) {
+  TestEnv env("termworker");
+  const auto job = env.write_file("job.textproto", cost_job("f-term", 2000, 1000, 2));
+  const auto run_dir = env.dir() / "run";
+  Process coordinator(env.dir(), "coordinator", {"coordinator", job.string(), "--run-dir", run_dir.string()});
+  Process leaver(env.dir(), "leaver", {"worker", "--jobs", "f-term", "--name", "leaver"});
+  Process stayer(env.dir(), "stayer", {"worker", "--jobs", "f-term", "--name", "stayer", "--exit-when-done"});
+  ASSERT_TRUE(eventually([&] { return recorded_evaluations(run_dir) >= 400; }, milliseconds(30000)));
+  leaver.kill(SIGTERM);
+  EXPECT_EQ(leaver.wait(milliseconds(5000)), 0);
+  ASSERT_EQ(coordinator.wait(milliseconds(60000)), 0) << coordinator.err();
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 2000);
+  EXPECT_THAT(coordinator.err(), HasSubstr("worker leaver handed back"));
+}
+
+TEST(CoordinatorFaults, KilledCoordinatorResumesFromItsCheckpoint) {
+  TestEnv env("resume");
+  const std::uint64_t interval = 500;
+  const auto job = env.write_file("job.textproto", cost_job("f-resume", 6000, interval, 1));
+  const auto run_dir = env.dir() / "run";
+  // Workers outlive the coordinator and re-attach to its next incarnation.
+  Process w0(env.dir(), "w0", {"worker", "--jobs", "f-resume", "--name", "w0", "--idle-exit", "60"});
+  Process w1(env.dir(), "w1", {"worker", "--jobs", "f-resume", "--name", "w1", "--idle-exit", "60"});
+  {
+    Process first(env.dir(), "first", {"coordinator", job.string(), "--run-dir", run_dir.string()});
+    ASSERT_TRUE(eventually([&] { return recorded_evaluations(run_dir) >= 2200; }, milliseconds(30000)));
+    first.kill(SIGKILL);
+    first.wait(milliseconds(5000));
+  }
+  const std::uint64_t seen_before_crash = recorded_evaluations(run_dir);
+  Process second(env.dir(), "second", {"coordinator", job.string(), "--run-dir", run_dir.string(), "--resume"});
+  ASSERT_EQ(second.wait(milliseconds(60000)), 0) << second.err();
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 6000);
+  EXPECT_EQ(summary_value(run_dir, "resumes"), 1);
+  const double resumed_from = summary_value(run_dir, "resumed_from");
+  const double redone = summary_value(run_dir, "redone");
+  EXPECT_GT(resumed_from, 0);
+  EXPECT_EQ(std::fmod(resumed_from, static_cast<double>(interval)), 0.0);
+  EXPECT_LE(redone, static_cast<double>(interval));
+  EXPECT_GE(resumed_from + redone, static_cast<double>(seen_before_crash));
+  EXPECT_THAT(second.err(), HasSubstr("resumed from the checkpoint"));
+  // The stats file reads as one run: strictly increasing evaluation points per deme.
+  std::map<std::string, long> last;
+  for (const auto& row : read_csv(run_dir / "stats.csv")) {
+    const long e = std::stol(row.at("evaluations"));
+    if (last.count(row.at("deme"))) {
+      EXPECT_GT(e, last[row.at("deme")]);
+    }
+    last[row.at("deme")] = e;
+  }
+  EXPECT_EQ(read_csv(run_dir / "stats.csv").back().at("evaluations"), "6000");
+}
+
+// Writes hostile samples on every topic of job `job` while it runs.
+void inject_hostile_samples(const std::string& job, std::uint64_t budget) {
+  transport::Participant participant;
+  // The coordinator's incarnation, read like a worker would, so that NaN results look real.
+  transport::Reader jobs(participant, transport::Topic::kJobs, {transport::global_partition()});
+  std::uint64_t incarnation = 0;
+  ASSERT_TRUE(eventually([&] {
+    jobs.take([&](const transport::Sample& s) {
+      if (auto a = transport::decode<proto::JobAnnouncement>(s); a && a->spec().name() == job) {
+        incarnation = a->incarnation();
+      }
+    });
+    return incarnation != 0;
+  }, milliseconds(10000)));
+
+  const std::string garbage = "\xff\xff\xff\x01garbage that is no protobuf";
+  const std::string part = transport::job_partition(job);
+  transport::Writer requests(participant, transport::Topic::kRequests, part);
+  transport::Writer results(participant, transport::Topic::kResults, part);
+  transport::Writer heartbeats(participant, transport::Topic::kWorkers, part);
+  transport::Writer tasks(participant, transport::Topic::kTasks, transport::worker_partition(job, "target"));
+  transport::Writer announcements(participant, transport::Topic::kJobs, transport::global_partition());
+  std::vector<std::unique_ptr<transport::Writer>> observers;
+  for (auto topic : {transport::Topic::kStats, transport::Topic::kMigrations, transport::Topic::kBest,
+                     transport::Topic::kStatus}) {
+    observers.push_back(std::make_unique<transport::Writer>(participant, topic, transport::global_partition()));
+  }
+  ASSERT_TRUE(requests.wait_matched(1, DDS_SECS(5)));
+  ASSERT_TRUE(results.wait_matched(1, DDS_SECS(5)));
+  tasks.wait_matched(1, DDS_SECS(5));
+
+  for (int i = 0; i < 20; ++i) {
+    requests.write_bytes(job, 0, garbage);
+    results.write_bytes(job, 0, garbage);
+    heartbeats.write_bytes(job, 7, garbage);
+    tasks.write_bytes(job, 0, garbage);
+    for (auto& w : observers) w->write_bytes(job, 0, garbage);
+  }
+  announcements.write_bytes("garbage-job", 0, garbage);
+  // A foreign job that no worker can serve (unknown problem).
+  proto::JobAnnouncement foreign;
+  foreign.mutable_spec()->set_name("foreign-job");
+  foreign.mutable_spec()->mutable_problem()->set_name("no.such.problem");
+  announcements.write("foreign-job", 0, foreign);
+  // Requests: another job's, an unusable worker name, an absurd window.
+  proto::WorkRequest request;
+  request.set_job("another-job");
+  request.set_worker("intruder");
+  request.set_window(4);
+  requests.write("another-job", 0, request);
+  requests.write(job, 0, request);
+  request.set_job(job);
+  request.set_worker("../../etc/passwd");
+  requests.write(job, 0, request);
+  request.set_worker("greedy");
+  request.set_window(1000000);
+  requests.write(job, 0, request);
+  // Tasks of another job into the worker's partition.
+  proto::EvalTask task;
+  task.set_job("another-job");
+  tasks.write(job, 0, task);
+  // Results: foreign, stale, and NaN / inf fitness for every task id of the job.
+  proto::EvalResult result;
+  result.set_job("another-job");
+  results.write("another-job", 0, result);
+  result.set_job(job);
+  result.set_worker("intruder");
+  result.set_incarnation(incarnation + 1);
+  result.set_task_id(1);
+  results.write(job, 0, result);
+  result.set_incarnation(incarnation);
+  for (std::uint64_t id = 1; id <= budget; ++id) {
+    result.set_task_id(id);
+    result.set_fitness(id % 2 ? std::numeric_limits<double>::quiet_NaN()
+                              : std::numeric_limits<double>::infinity());
+    results.write(job, 0, result);
+  }
+  dds_sleepfor(DDS_MSECS(300));
+}
+
+TEST(HostileInput, GarbageForeignAndNonFiniteSamplesAreCountedAndTheJobCompletes) {
+  TestEnv env("hostile");
+  const std::uint64_t budget = 3000;
+  const auto job = env.write_file("job.textproto", cost_job("f-hostile", budget, 1000, 1));
+  const auto run_dir = env.dir() / "run";
+  Process monitor(env.dir(), "monitor", {"monitor", "--jsonl", "--job", "f-hostile", "--until-done"});
+  Process coordinator(env.dir(), "coordinator", {"coordinator", job.string(), "--run-dir", run_dir.string()});
+  Process worker(env.dir(), "worker", {"worker", "--jobs", "f-hostile", "--name", "target", "--exit-when-done"});
+  // A worker waiting for the foreign job must refuse it when it appears, not crash.
+  Process open_worker(env.dir(), "open",
+                      {"worker", "--jobs", "foreign-job", "--name", "open", "--idle-exit", "60"});
+  ASSERT_TRUE(eventually([&] { return recorded_evaluations(run_dir) >= 300; }, milliseconds(30000)));
+  inject_hostile_samples("f-hostile", budget);
+
+  ASSERT_EQ(coordinator.wait(milliseconds(60000)), 0) << coordinator.err();
+  EXPECT_EQ(worker.wait(milliseconds(10000)), 0) << worker.err();
+  EXPECT_EQ(monitor.wait(milliseconds(10000)), 0) << monitor.err();
+  EXPECT_TRUE(open_worker.running());  // still alive after the foreign job and the garbage
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), static_cast<double>(budget));
+  EXPECT_GE(summary_value(run_dir, "rejected_garbage"), 40);   // requests + results + heartbeats
+  EXPECT_GE(summary_value(run_dir, "rejected_foreign"), 2);
+  EXPECT_GE(summary_value(run_dir, "rejected_bad_worker"), 2);
+  EXPECT_GE(summary_value(run_dir, "rejected_stale"), 1);
+  EXPECT_GT(summary_value(run_dir, "invalid_fitness"), 0);     // NaN/inf stored as -inf
+  EXPECT_GT(summary_value(run_dir, "duplicates_dropped"), 0);  // the real results came later
+  EXPECT_THAT(worker.err(), HasSubstr("rejected a malformed task"));
+  EXPECT_THAT(open_worker.err(), HasSubstr("job foreign-job: cannot serve it"));
+  // The best is a real fitness, not one of the injected infinities.
+  EXPECT_LT(summary_value(run_dir, "best"), 1e300);
+}
+
+}  // namespace
+}  // namespace evo::testing

@@ -1,0 +1,160 @@
+#include "tests/support/harness.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+extern char** environ;
+
+namespace evo::testing {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string env_or(const char* name, const std::string& fallback) {
+  const char* value = std::getenv(name);
+  return value != nullptr ? value : fallback;
+}
+
+}  // namespace
+
+TestEnv::TestEnv(const std::string& test_name) {
+  std::string pattern = (fs::temp_directory_path() / ("evo-test-" + test_name + "-XXXXXX")).string();
+  if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+  dir_ = pattern;
+  // A domain of the test's own: parallel tests never see each other's participants.
+  std::uint64_t hash = 1469598103934665603ull;
+  for (unsigned char c : test_name) hash = (hash ^ c) * 1099511628211ull;
+  // Even ids only: a domain uses 250 ports and up to 120 participant indices (2 ports each)
+  // overrun into the next id's range, so neighbouring tests keep one id apart.
+  domain_ = 2 + 2 * static_cast<int>((hash ^ static_cast<std::uint64_t>(::getpid())) % 100);
+  ::setenv("EVO_DDS_DOMAIN", std::to_string(domain_).c_str(), 1);
+  const fs::path config = fs::path(env_or("EVO_SOURCE_DIR", EVO_SOURCE_DIR_DEFAULT)) / "deploy" / "cyclonedds-loopback.xml";
+  if (!fs::exists(config)) throw std::runtime_error("missing " + config.string());
+  ::setenv("CYCLONEDDS_URI", ("file://" + fs::absolute(config).string()).c_str(), 1);
+}
+
+TestEnv::~TestEnv() {
+  if (std::getenv("EVO_KEEP_TEST_DIRS") == nullptr) {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+}
+
+fs::path TestEnv::write_file(const std::string& name, const std::string& text) const {
+  const fs::path path = dir_ / name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+Process::Process(const fs::path& log_dir, const std::string& label,
+                 const std::vector<std::string>& args)
+    : out_path_(log_dir / (label + ".out")), err_path_(log_dir / (label + ".err")) {
+  const std::string binary = env_or("EVO_BIN", EVO_BIN_DEFAULT);
+  std::vector<std::string> all = {binary};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int rc = posix_spawn(&pid_, binary.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot start " + binary);
+}
+
+Process::~Process() {
+  if (running()) {
+    kill(SIGKILL);
+    wait(std::chrono::milliseconds(5000));
+  }
+}
+
+std::optional<int> Process::wait(std::chrono::milliseconds timeout) {
+  if (exit_code_) return exit_code_;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    int status = 0;
+    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) {
+      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      return exit_code_;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+    struct timespec ts{0, 10'000'000};
+    nanosleep(&ts, nullptr);
+  }
+}
+
+void Process::kill(int signo) {
+  if (!exit_code_) ::kill(pid_, signo);
+}
+
+bool Process::running() { return !wait(std::chrono::milliseconds(0)).has_value(); }
+
+std::string Process::out() const { return read_file(out_path_); }
+std::string Process::err() const { return read_file(err_path_); }
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+std::optional<double> json_number(const std::string& json, const std::string& key) {
+  const std::string needle = "\"" + key + "\":";
+  const auto pos = json.find(needle);
+  if (pos == std::string::npos) return std::nullopt;
+  std::size_t start = pos + needle.size();
+  while (start < json.size() && json[start] == ' ') ++start;
+  char* end = nullptr;
+  const double value = std::strtod(json.c_str() + start, &end);
+  if (end == json.c_str() + start) return std::nullopt;
+  return value;
+}
+
+std::vector<std::map<std::string, std::string>> read_csv(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto split = [](const std::string& text) {
+    std::vector<std::string> parts;
+    std::stringstream stream(text);
+    std::string part;
+    while (std::getline(stream, part, ',')) parts.push_back(part);
+    return parts;
+  };
+  if (!std::getline(in, line)) return rows;
+  header = split(line);
+  while (std::getline(in, line)) {
+    const auto parts = split(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size() && i < parts.size(); ++i) row[header[i]] = parts[i];
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::size_t count_of(const std::string& text, const std::string& needle) {
+  std::size_t count = 0;
+  for (auto pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + 1)) {
+    ++count;
+  }
+  return count;
+}
+
+}  // namespace evo::testing
