@@ -429,19 +429,28 @@ void Coordinator::Impl::after_tell(double now) {
 }
 
 void Coordinator::Impl::refill(double now) {
+  // One task per worker per pass, so that workers share the work when tasks are scarce (e.g.
+  // one steady-state tournament in flight per deme); with one worker the order is unchanged.
+  std::vector<const std::string*> ready;
   for (const auto& [name, state] : dispatcher.workers()) {
     const auto writer = task_writers.find(name);
-    if (writer == task_writers.end() || writer->second->matched() == 0) continue;
-    while (dispatcher.has_capacity(name)) {
+    if (writer != task_writers.end() && writer->second->matched() > 0) ready.push_back(&name);
+  }
+  bool progress = true;
+  while (progress) {
+    progress = false;
+    for (const std::string* name : ready) {
+      if (!dispatcher.has_capacity(*name)) continue;
       std::optional<std::uint64_t> id = dispatcher.next_queued();
       if (!id) {
-        if (stopping) break;
+        if (stopping) return;
         auto task = model->ask_one();
-        if (!task) break;
+        if (!task) return;
         id = task->id;
         dispatcher.add(std::move(*task));
       }
-      send(dispatcher.lease(*id, name, now));
+      send(dispatcher.lease(*id, *name, now));
+      progress = true;
     }
   }
 }

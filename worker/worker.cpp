@@ -72,6 +72,7 @@ struct Serving {
   std::deque<proto::EvalTask> queue;
   double last_request{-1e9};
   bool got_task{false};
+  std::chrono::steady_clock::time_point discovered{std::chrono::steady_clock::now()};
 };
 
 struct Worker::Impl {
@@ -221,6 +222,12 @@ void Worker::Impl::take_tasks() {
       return;
     }
     if (task->incarnation() != serving->coordinator_incarnation) return;  // stale coordinator
+    if (!serving->got_task) {
+      const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                          serving->discovered).count();
+      spdlog::info("worker {}: first task of job {} {:.0f} ms after discovering the job",
+                   options.name, serving->job, 1000.0 * waited);
+    }
     serving->got_task = true;
     serving->queue.push_back(std::move(*task));
   }, 1u << 20);
