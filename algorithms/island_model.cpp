@@ -242,7 +242,9 @@ std::vector<proto::DemeStats> IslandModel::stats() const {
       sum += member->fitness;
       ++finite;
     }
-    const double mean = finite > 0 ? sum / static_cast<double>(finite) : 0.0;
+    // No evaluated member yet: mean and std are undefined (NaN), not zero.
+    const double mean =
+        finite > 0 ? sum / static_cast<double>(finite) : std::numeric_limits<double>::quiet_NaN();
     double squares = 0.0;
     for (const Individual* member : members) {
       if (!std::isfinite(member->fitness)) continue;
@@ -253,7 +255,8 @@ std::vector<proto::DemeStats> IslandModel::stats() const {
     stats.set_evaluations(deme.evaluations);
     stats.set_best(best);
     stats.set_mean(mean);
-    stats.set_std(finite > 0 ? std::sqrt(squares / static_cast<double>(finite)) : 0.0);
+    stats.set_std(finite > 0 ? std::sqrt(squares / static_cast<double>(finite))
+                             : std::numeric_limits<double>::quiet_NaN());
     stats.set_diversity(impl_->representation->diversity(genomes));
     stats.set_size(static_cast<std::uint32_t>(members.size()));
     stats.set_invalid(deme.invalid);

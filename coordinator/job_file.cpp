@@ -334,6 +334,7 @@ demes {
   engine {
     steady_state {
       variant: FOUR_TOURNAMENT
+      in_flight: 4              # 4 tournaments x 2 children x 4 demes = 32 tasks to share
       crossover_probability: 0.9
       mutation_probability: 1.0
     }
