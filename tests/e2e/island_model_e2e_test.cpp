@@ -158,6 +158,33 @@ TEST(IslandModelEndToEnd, SynchronousModeWaitsAtBarriersAndAsynchronousDoesNot) 
   EXPECT_EQ(run(false), 0.0);
 }
 
+TEST(IslandModelEndToEnd, TwoJobsOnOneDomainNeverMix) {
+  TestEnv env("twojobs");
+  const auto rastrigin = env.write_file("a.textproto", job_text({.name = "mix-a", .budget = 6000}));
+  const auto sinc = env.write_file(
+      "b.textproto", job_text({.name = "mix-b", .problem = "bench.sinc", .params = "", .budget = 6000}));
+  Process a(env.dir(), "a", {"coordinator", rastrigin.string(), "--run-dir", (env.dir() / "a").string()});
+  Process b(env.dir(), "b", {"coordinator", sinc.string(), "--run-dir", (env.dir() / "b").string()});
+  // Workers without a job filter serve whichever job they find, one job at a time.
+  Process w0(env.dir(), "w0", {"worker", "--name", "w0", "--idle-exit", "3"});
+  Process w1(env.dir(), "w1", {"worker", "--name", "w1", "--idle-exit", "3"});
+  Process w2(env.dir(), "w2", {"worker", "--jobs", "mix-b", "--name", "w2", "--exit-when-done"});
+  ASSERT_EQ(a.wait(milliseconds(60000)), 0) << a.err();
+  ASSERT_EQ(b.wait(milliseconds(60000)), 0) << b.err();
+  for (const char* run : {"a", "b"}) {
+    const auto dir = env.dir() / run;
+    EXPECT_EQ(summary_value(dir, "evaluations"), 6000) << run;
+    EXPECT_EQ(summary_value(dir, "rejected_foreign"), 0) << run;
+    EXPECT_EQ(summary_value(dir, "duplicates_dropped"), 0) << run;
+  }
+  // Each job's best genome has its own problem's shape: 10 genes vs 2.
+  EXPECT_EQ(count_of(read_file(env.dir() / "a" / "best.textproto"), "values:"), 10u);
+  EXPECT_EQ(count_of(read_file(env.dir() / "b" / "best.textproto"), "values:"), 2u);
+  // sinc's maximum is 1: the best of job b is a sinc value, not a Rastrigin one.
+  EXPECT_GT(summary_value(env.dir() / "b", "best"), 0.9);
+  EXPECT_LE(summary_value(env.dir() / "b", "best"), 1.0);
+}
+
 TEST(JobFileErrors, ValidateNamesTheFileLineAndField) {
   TestEnv env("validate");
   const auto bad = env.write_file("bad.textproto",
