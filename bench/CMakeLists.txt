@@ -1,1 +1,11 @@
 # Benchmarks: ratios measured in one run.
+
+# dispatch_bench: evaluations/s through the full DDS path (this process as coordinator, `evo
+# worker` children) against the same engine calling the problem in-process.
+add_executable(dispatch_bench dispatch.cpp)
+target_link_libraries(dispatch_bench PRIVATE evo_coordinator evo_sim evo_worker)
+target_compile_definitions(dispatch_bench PRIVATE
+  EVO_BIN_DEFAULT="$<TARGET_FILE:evo>"
+  EVO_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+add_dependencies(dispatch_bench evo)
+evo_warnings(dispatch_bench)
