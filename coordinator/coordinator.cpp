@@ -19,6 +19,7 @@
 #include "algorithms/contracts.hpp"
 #include "algorithms/island_model.hpp"
 #include "coordinator/dispatcher.hpp"
+#include "coordinator/plot.hpp"
 #include "coordinator/run_folder.hpp"
 #include "transport/reader.hpp"
 #include "transport/writer.hpp"
@@ -34,6 +35,11 @@ constexpr double kDefaultCheckpointSeconds = 10.0;
 // A worker silent for this long is given up even if DDS has not reported it lost yet.
 constexpr double kWorkerSilenceSeconds = 3.0 * transport::kWorkerLivelinessSeconds + 1.0;
 constexpr std::uint32_t kMaxWindow = 4096;
+// How long a starting coordinator listens for another one announcing its job name, and how
+// long a resumed one waits for a killed predecessor's announcement to expire (its DDS
+// participant lease: 2 s in deploy/, 10 s with Cyclone's defaults).
+constexpr double kJobNameCheckSeconds = 0.3;
+constexpr double kPredecessorWaitSeconds = 30.0;
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -75,6 +81,7 @@ struct Coordinator::Impl {
 
   proto::JobStatus run();
   void start();
+  void check_job_name_free();
   void handle_requests(double now);
   void handle_heartbeats(double now);
   void handle_results(double now);
@@ -137,6 +144,8 @@ struct Coordinator::Impl {
   std::uint64_t reissued_before{0};
   double best_published{-std::numeric_limits<double>::infinity()};
   bool best_dirty{false};
+  double best_seen{-std::numeric_limits<double>::infinity()};
+  std::uint64_t best_found_at{0};
   // evaluations/s over the last few ticks
   std::uint64_t rate_evaluations{0};
   double rate_time{0.0};
@@ -167,7 +176,47 @@ Coordinator::Impl::Impl(CoordinatorOptions opts)
   waiter.attach(workers_reader);
 }
 
+// Refuses to start a job whose name another live coordinator already runs on this domain
+// (their workers and results would mix). A resumed job waits for its dead predecessor's
+// announcement to expire with that coordinator's participant lease.
+void Coordinator::Impl::check_job_name_free() {
+  transport::Reader jobs(participant, Topic::kJobs, {transport::global_partition()});
+  const std::string own = participant.guid();
+  std::string other;
+  auto scan = [&] {
+    jobs.take([&](const transport::Sample& sample) {
+      if (sample.job != job) return;
+      if (!sample.alive) {
+        other.clear();
+        return;
+      }
+      auto announcement = transport::decode<proto::JobAnnouncement>(sample);
+      if (announcement && announcement->coordinator() != own) other = announcement->coordinator();
+    });
+  };
+  const auto started_check = std::chrono::steady_clock::now();
+  while (seconds_since(started_check) < kJobNameCheckSeconds) {
+    scan();
+    dds_sleepfor(DDS_MSECS(20));
+  }
+  if (other.empty()) return;
+  if (!options.resume) {
+    throw InvalidInput("job " + job + " is already running on this DDS domain (coordinator " +
+                       other + "); give the job another name");
+  }
+  spdlog::info("job {}: waiting for the previous coordinator's announcement to expire", job);
+  while (!other.empty() && seconds_since(started_check) < kPredecessorWaitSeconds) {
+    scan();
+    dds_sleepfor(DDS_MSECS(50));
+  }
+  if (!other.empty()) {
+    throw InvalidInput("job " + job + " is still announced by a live coordinator (" + other +
+                       "); stop it before resuming");
+  }
+}
+
 void Coordinator::Impl::start() {
+  check_job_name_free();
   problem = options.registry->make(spec.problem());
   schema = problem->schema();
   const std::uint64_t stats_every =
@@ -221,8 +270,8 @@ void Coordinator::Impl::start() {
 }
 
 proto::JobStatus Coordinator::Impl::run() {
-  start();
   started = std::chrono::steady_clock::now();
+  start();
   const double lease_seconds = spec.dispatch().lease_seconds() > 0
                                    ? spec.dispatch().lease_seconds()
                                    : kDefaultLeaseSeconds;
@@ -258,6 +307,7 @@ proto::JobStatus Coordinator::Impl::run() {
   proto::JobStatus status = make_status(final_state);
   status_writer.write(job, 0, status);
   folder->write_summary(summary_json(status));
+  write_fitness_plot(options.run_dir, job + " (" + spec.problem().name() + ")");
   if (final_state == proto::JobStatus::DONE) {
     jobs_writer.dispose(job, 0);  // late workers must not pick up a finished job
   }
@@ -411,8 +461,11 @@ void Coordinator::Impl::after_tell(double now) {
         spec.stats_every() > 0 ? spec.stats_every() : std::max<std::uint64_t>(1, spec.demes().size());
     while (next_stats_at <= evaluations) next_stats_at += every;
   }
-  if (const auto best = model->best(); best && best->second.fitness > best_published) {
+  if (const auto best = model->best(); best && best->second.fitness > best_published &&
+                                       best->second.fitness > best_seen) {
     best_dirty = true;
+    best_seen = best->second.fitness;
+    best_found_at = evaluations;  // deterministic, unlike the time it is published
     if (spec.budget().has_target() && best->second.fitness >= spec.budget().target_fitness() &&
         !stopping) {
       stopping = true;
@@ -571,7 +624,7 @@ void Coordinator::Impl::publish_best() {
   message.set_deme(best->first);
   message.set_fitness(best->second.fitness);
   *message.mutable_genome() = best->second.genome;
-  message.set_evaluations(model->evaluations());
+  message.set_evaluations(best_found_at);
   best_writer.write(job, 0, message);
   folder->write_best(message);
   best_published = best->second.fitness;

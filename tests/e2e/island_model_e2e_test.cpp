@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <regex>
 
 #include "tests/support/harness.hpp"
@@ -183,6 +185,23 @@ TEST(IslandModelEndToEnd, TwoJobsOnOneDomainNeverMix) {
   // sinc's maximum is 1: the best of job b is a sinc value, not a Rastrigin one.
   EXPECT_GT(summary_value(env.dir() / "b", "best"), 0.9);
   EXPECT_LE(summary_value(env.dir() / "b", "best"), 1.0);
+}
+
+TEST(IslandModelEndToEnd, SecondCoordinatorForARunningJobNameIsRefused) {
+  TestEnv env("dupname");
+  const auto job = env.write_file(
+      "job.textproto", job_text({.name = "dup", .problem = "bench.cost",
+                                 .params = "params { key: \"millis\" value: 2 }", .budget = 100000}));
+  Process first(env.dir(), "first", {"coordinator", job.string(), "--run-dir", (env.dir() / "1").string()});
+  ASSERT_TRUE(eventually([&] { return first.err().find("run folder") != std::string::npos; },
+                         milliseconds(10000)));
+  Process second(env.dir(), "second", {"coordinator", job.string(), "--run-dir", (env.dir() / "2").string()});
+  EXPECT_EQ(second.wait(milliseconds(20000)), 2);
+  EXPECT_THAT(second.err(), HasSubstr("job dup is already running on this DDS domain"));
+  EXPECT_TRUE(first.running());
+  first.kill(SIGTERM);
+  EXPECT_EQ(first.wait(milliseconds(10000)), 1);  // interrupted: resumable, not done
+  EXPECT_THAT(read_file(env.dir() / "1" / "summary.json"), HasSubstr("INTERRUPTED"));
 }
 
 TEST(JobFileErrors, ValidateNamesTheFileLineAndField) {
