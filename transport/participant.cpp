@@ -24,7 +24,7 @@ const char* topic_name(Topic topic) {
 }
 
 std::uint64_t key_of(const std::string& name) {
-  std::uint64_t hash = 1469598103934665603ull;
+  std::uint64_t hash = 14695981039346656037ull;  // FNV-1a 64-bit offset basis
   for (unsigned char c : name) {
     hash ^= c;
     hash *= 1099511628211ull;

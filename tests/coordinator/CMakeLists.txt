@@ -3,3 +3,9 @@ evo_test(job_file_test job_file_test.cpp)
 target_link_libraries(job_file_test PRIVATE evo_jobfile evo_sim)
 # Where examples/ is, for runs outside CTest (EVO_SOURCE_DIR in the environment wins).
 target_compile_definitions(job_file_test PRIVATE EVO_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")
+
+evo_test(dispatcher_test dispatcher_test.cpp)
+target_link_libraries(dispatcher_test PRIVATE evo_coordinator)
+
+evo_test(run_folder_test run_folder_test.cpp)
+target_link_libraries(run_folder_test PRIVATE evo_coordinator)

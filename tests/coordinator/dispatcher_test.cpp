@@ -1,0 +1,281 @@
+#include "coordinator/dispatcher.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "algorithms/island_model.hpp"
+
+namespace evo::coordinator {
+namespace {
+
+constexpr double kLease = 10.0;
+
+algorithms::Task make_task(std::uint64_t id, std::uint32_t deme = 0) {
+  algorithms::Task task;
+  task.id = id;
+  task.deme = deme;
+  task.genome.mutable_real()->add_values(static_cast<double>(id));
+  return task;
+}
+
+// The ids next_queued hands out until the queue is empty.
+std::vector<std::uint64_t> drain(Dispatcher& dispatcher) {
+  std::vector<std::uint64_t> ids;
+  while (const std::optional<std::uint64_t> id = dispatcher.next_queued()) ids.push_back(*id);
+  return ids;
+}
+
+const std::set<std::uint64_t>& leases_of(const Dispatcher& dispatcher, const std::string& worker) {
+  return dispatcher.workers().at(worker).leased;
+}
+
+TEST(Dispatcher, QueuedTaskIsLeasedToOneWorkerOnly) {
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.on_request("a", 1, 2, 0.0);
+  dispatcher.on_request("b", 1, 2, 0.0);
+  dispatcher.enqueue(make_task(7, 2));
+
+  const std::optional<std::uint64_t> id = dispatcher.next_queued();
+  ASSERT_EQ(id, std::optional<std::uint64_t>(7));
+  const Dispatcher::Entry& entry = dispatcher.lease(*id, "a", 1.5);
+  EXPECT_EQ(entry.worker, "a");
+  EXPECT_EQ(entry.task.id, 7u);
+  EXPECT_EQ(entry.task.deme, 2u);
+  EXPECT_DOUBLE_EQ(entry.deadline, 1.5 + kLease);
+  EXPECT_EQ(entry.attempt, 0u);
+
+  // Nothing is left to offer "b": the task is not queued a second time.
+  EXPECT_EQ(dispatcher.next_queued(), std::nullopt);
+  EXPECT_EQ(leases_of(dispatcher, "a"), std::set<std::uint64_t>({7}));
+  EXPECT_TRUE(leases_of(dispatcher, "b").empty());
+  EXPECT_EQ(dispatcher.outstanding(), 1u);
+  EXPECT_EQ(dispatcher.queued(), 0u);
+}
+
+TEST(Dispatcher, CapacityIsTheWindow) {
+  Dispatcher dispatcher(kLease, 3);
+  EXPECT_FALSE(dispatcher.has_capacity("a"));  // unknown worker
+  dispatcher.on_request("a", 1, 2, 0.0);
+  for (std::uint64_t id = 1; id <= 3; ++id) dispatcher.add(make_task(id));
+
+  EXPECT_TRUE(dispatcher.has_capacity("a"));
+  dispatcher.lease(1, "a", 0.0);
+  EXPECT_TRUE(dispatcher.has_capacity("a"));
+  dispatcher.lease(2, "a", 0.0);
+  EXPECT_FALSE(dispatcher.has_capacity("a"));
+
+  ASSERT_TRUE(dispatcher.complete(1, "a").has_value());
+  EXPECT_TRUE(dispatcher.has_capacity("a"));
+
+  // A new request with a larger window (same incarnation) widens it and keeps the leases.
+  dispatcher.lease(3, "a", 0.0);
+  EXPECT_FALSE(dispatcher.has_capacity("a"));
+  EXPECT_EQ(dispatcher.on_request("a", 1, 3, 1.0), 0u);
+  EXPECT_TRUE(dispatcher.has_capacity("a"));
+  EXPECT_EQ(leases_of(dispatcher, "a"), std::set<std::uint64_t>({2, 3}));
+}
+
+TEST(Dispatcher, CompleteReturnsTheEntryOnceAndThenReportsADuplicate) {
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.on_request("a", 1, 4, 0.0);
+  dispatcher.add(make_task(5, 1));
+  dispatcher.lease(5, "a", 2.0);
+
+  const std::optional<Dispatcher::Entry> first = dispatcher.complete(5, "a");
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(first->task.id, 5u);
+  EXPECT_EQ(first->task.deme, 1u);
+  EXPECT_EQ(first->worker, "a");
+  ASSERT_EQ(first->task.genome.real().values_size(), 1);
+  EXPECT_EQ(first->task.genome.real().values(0), 5.0);
+  EXPECT_EQ(dispatcher.workers().at("a").done, 1u);
+  EXPECT_TRUE(leases_of(dispatcher, "a").empty());
+  EXPECT_EQ(dispatcher.outstanding(), 0u);
+
+  EXPECT_EQ(dispatcher.complete(5, "a"), std::nullopt);
+  EXPECT_EQ(dispatcher.workers().at("a").done, 1u);       // a duplicate is not work done
+  EXPECT_EQ(dispatcher.complete(99, "a"), std::nullopt);  // never known
+}
+
+TEST(Dispatcher, ReleasedWorkerLeasesAreRequeuedAtTheFrontInIdOrder) {
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.on_request("a", 1, 8, 0.0);
+  for (std::uint64_t id = 1; id <= 3; ++id) dispatcher.add(make_task(id));
+  dispatcher.enqueue(make_task(4));  // already waiting before the release
+  dispatcher.lease(3, "a", 0.0);
+  dispatcher.lease(1, "a", 0.0);
+  dispatcher.lease(2, "a", 0.0);
+
+  EXPECT_EQ(dispatcher.release_worker("a"), 3u);
+  EXPECT_EQ(dispatcher.workers().count("a"), 0u);
+  EXPECT_EQ(dispatcher.reissued(), 3u);
+  EXPECT_EQ(dispatcher.queued(), 4u);
+  EXPECT_EQ(dispatcher.release_worker("a"), 0u);  // already forgotten
+
+  dispatcher.on_request("b", 1, 8, 1.0);
+  const std::vector<std::uint64_t> order = drain(dispatcher);
+  EXPECT_EQ(order, std::vector<std::uint64_t>({1, 2, 3, 4}));
+  const Dispatcher::Entry& again = dispatcher.lease(1, "b", 1.0);
+  EXPECT_EQ(again.attempt, 1u);
+  EXPECT_EQ(again.worker, "b");
+}
+
+TEST(Dispatcher, NewIncarnationUnderTheSameNameRequeuesTheOldLeases) {
+  Dispatcher dispatcher(kLease, 3);
+  EXPECT_EQ(dispatcher.on_request("a", 1, 4, 0.0), 0u);
+  dispatcher.add(make_task(1));
+  dispatcher.add(make_task(2));
+  dispatcher.lease(2, "a", 0.0);
+  dispatcher.lease(1, "a", 0.0);
+
+  EXPECT_EQ(dispatcher.on_request("a", 1, 4, 1.0), 0u);  // same process asking again
+  EXPECT_EQ(leases_of(dispatcher, "a"), std::set<std::uint64_t>({1, 2}));
+
+  EXPECT_EQ(dispatcher.on_request("a", 2, 4, 2.0), 2u);  // restarted process
+  EXPECT_TRUE(leases_of(dispatcher, "a").empty());
+  EXPECT_EQ(dispatcher.workers().at("a").incarnation, 2u);
+  EXPECT_EQ(dispatcher.workers().at("a").window, 4u);
+  EXPECT_TRUE(dispatcher.has_capacity("a"));
+  EXPECT_EQ(drain(dispatcher), std::vector<std::uint64_t>({1, 2}));
+}
+
+TEST(Dispatcher, ReturnTasksOnlyReturnsTheWorkersOwnLeases) {
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.on_request("a", 1, 4, 0.0);
+  dispatcher.on_request("b", 1, 4, 0.0);
+  for (std::uint64_t id = 1; id <= 3; ++id) dispatcher.add(make_task(id));
+  dispatcher.lease(1, "a", 0.0);
+  dispatcher.lease(2, "a", 0.0);
+  dispatcher.lease(3, "b", 0.0);
+
+  // 3 is b's, 99 is unknown: only 2 goes back.
+  EXPECT_EQ(dispatcher.return_tasks("a", {2, 3, 99}), 1u);
+  EXPECT_EQ(leases_of(dispatcher, "a"), std::set<std::uint64_t>({1}));
+  EXPECT_EQ(leases_of(dispatcher, "b"), std::set<std::uint64_t>({3}));
+  EXPECT_EQ(dispatcher.return_tasks("nobody", {1}), 0u);
+  EXPECT_EQ(drain(dispatcher), std::vector<std::uint64_t>({2}));
+  EXPECT_EQ(dispatcher.outstanding(), 3u);
+}
+
+TEST(Dispatcher, ReturnedTasksKeepTheirOrderAtTheFront) {
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.on_request("a", 1, 4, 0.0);
+  for (std::uint64_t id = 1; id <= 3; ++id) dispatcher.add(make_task(id));
+  dispatcher.enqueue(make_task(4));
+  for (std::uint64_t id = 1; id <= 3; ++id) dispatcher.lease(id, "a", 0.0);
+
+  EXPECT_EQ(dispatcher.return_tasks("a", {3, 1}), 2u);
+  EXPECT_EQ(drain(dispatcher), std::vector<std::uint64_t>({3, 1, 4}));
+}
+
+TEST(Dispatcher, ExpireRequeuesLeasesPastTheirDeadline) {
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.on_request("a", 1, 4, 0.0);
+  dispatcher.add(make_task(1));
+  dispatcher.add(make_task(2));
+  dispatcher.lease(1, "a", 0.0);  // deadline 10
+  dispatcher.lease(2, "a", 5.0);  // deadline 15
+
+  std::size_t requeued = 99;
+  EXPECT_TRUE(dispatcher.expire(10.0, &requeued).empty());  // exactly at the deadline: not late
+  EXPECT_EQ(requeued, 0u);
+
+  EXPECT_TRUE(dispatcher.expire(12.0, &requeued).empty());
+  EXPECT_EQ(requeued, 1u);
+  EXPECT_EQ(leases_of(dispatcher, "a"), std::set<std::uint64_t>({2}));
+  EXPECT_EQ(dispatcher.workers().at("a").lost, 1u);
+  EXPECT_EQ(dispatcher.reissued(), 1u);
+  EXPECT_EQ(dispatcher.outstanding(), 2u);
+  EXPECT_EQ(drain(dispatcher), std::vector<std::uint64_t>({1}));
+  EXPECT_EQ(dispatcher.lease(1, "a", 12.0).attempt, 1u);
+
+  EXPECT_TRUE(dispatcher.expire(12.0, nullptr).empty());  // a null count is allowed
+}
+
+TEST(Dispatcher, ExpireFailsATaskOnceItsAttemptsAreUsedUp) {
+  Dispatcher dispatcher(kLease, 2);
+  dispatcher.on_request("a", 1, 4, 0.0);
+  dispatcher.add(make_task(1, 3));
+  dispatcher.lease(1, "a", 0.0);
+
+  std::size_t requeued = 0;
+  EXPECT_TRUE(dispatcher.expire(11.0, &requeued).empty());  // attempt 0 -> re-issued
+  EXPECT_EQ(requeued, 1u);
+  ASSERT_EQ(dispatcher.next_queued(), std::optional<std::uint64_t>(1));
+  dispatcher.lease(1, "a", 20.0);
+
+  const std::vector<Dispatcher::Entry> failed = dispatcher.expire(31.0, &requeued);
+  EXPECT_EQ(requeued, 0u);
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_EQ(failed[0].task.id, 1u);
+  EXPECT_EQ(failed[0].task.deme, 3u);
+  EXPECT_EQ(failed[0].attempt, 1u);
+  EXPECT_EQ(dispatcher.outstanding(), 0u);
+  EXPECT_EQ(dispatcher.queued(), 0u);
+  EXPECT_TRUE(leases_of(dispatcher, "a").empty());
+  EXPECT_EQ(dispatcher.workers().at("a").lost, 2u);
+  EXPECT_EQ(dispatcher.complete(1, "a"), std::nullopt);  // a result after failing is stale
+}
+
+TEST(Dispatcher, LateResultFromTheFirstWorkerCompletesAReissuedTask) {
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.on_request("a", 1, 4, 0.0);
+  dispatcher.on_request("b", 1, 4, 0.0);
+  dispatcher.add(make_task(1));
+  dispatcher.lease(1, "a", 0.0);
+  dispatcher.expire(11.0, nullptr);
+  ASSERT_EQ(dispatcher.next_queued(), std::optional<std::uint64_t>(1));
+  dispatcher.lease(1, "b", 11.0);
+
+  const std::optional<Dispatcher::Entry> late = dispatcher.complete(1, "a");
+  ASSERT_TRUE(late.has_value());
+  EXPECT_EQ(late->task.id, 1u);
+  EXPECT_EQ(late->worker, "b");  // the lease it answers is b's
+  EXPECT_EQ(late->attempt, 1u);
+  EXPECT_TRUE(leases_of(dispatcher, "b").empty());  // b's slot is freed
+  EXPECT_TRUE(dispatcher.has_capacity("b"));
+  EXPECT_EQ(dispatcher.workers().at("a").done, 1u);
+
+  EXPECT_EQ(dispatcher.complete(1, "b"), std::nullopt);  // b's own result is the duplicate
+  EXPECT_EQ(dispatcher.workers().at("b").done, 0u);
+  EXPECT_EQ(dispatcher.outstanding(), 0u);
+}
+
+TEST(Dispatcher, NextQueuedSkipsTasksCompletedWhileQueued) {
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.on_request("a", 1, 4, 0.0);
+  dispatcher.add(make_task(1));
+  dispatcher.add(make_task(2));
+  dispatcher.lease(1, "a", 0.0);
+  dispatcher.lease(2, "a", 0.0);
+  std::size_t requeued = 0;
+  dispatcher.expire(11.0, &requeued);
+  ASSERT_EQ(requeued, 2u);
+  EXPECT_EQ(dispatcher.queued(), 2u);
+
+  ASSERT_TRUE(dispatcher.complete(1, "a").has_value());  // late, while 1 waits in the queue
+  EXPECT_EQ(dispatcher.next_queued(), std::optional<std::uint64_t>(2));
+  EXPECT_EQ(dispatcher.next_queued(), std::nullopt);
+}
+
+TEST(Dispatcher, SilentWorkersAreThoseNotSeenWithinTheSilence) {
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.on_request("a", 1, 1, 0.0);
+  dispatcher.on_request("b", 1, 1, 0.0);
+  dispatcher.on_request("c", 1, 1, 4.0);
+  dispatcher.on_heartbeat("b", 8.0);
+  dispatcher.on_heartbeat("ghost", 9.0);  // unknown: not added
+
+  EXPECT_EQ(dispatcher.silent_workers(10.0, 5.0), std::vector<std::string>({"a", "c"}));
+  EXPECT_EQ(dispatcher.silent_workers(10.0, 6.0), std::vector<std::string>({"a"}));
+  EXPECT_TRUE(dispatcher.silent_workers(10.0, 20.0).empty());
+  EXPECT_EQ(dispatcher.workers().count("ghost"), 0u);
+}
+
+}  // namespace
+}  // namespace evo::coordinator
