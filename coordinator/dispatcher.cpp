@@ -97,7 +97,11 @@ const Dispatcher::Entry& Dispatcher::lease(std::uint64_t id, const std::string& 
   const auto wit = workers_.find(worker);
   EVO_DEMAND(wit != workers_.end());
   it->second.worker = worker;
-  it->second.deadline = now + lease_seconds_;
+  // A worker evaluates its tasks one after another: the k-th task it holds starts only after
+  // the k-1 before it, so its lease is k times as long (a full window of long simulations
+  // must not expire while it queues).
+  const double queued_ahead = static_cast<double>(wit->second.leased.size());
+  it->second.deadline = now + lease_seconds_ * (1.0 + queued_ahead);
   wit->second.leased.insert(id);
   return it->second;
 }

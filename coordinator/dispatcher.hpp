@@ -60,7 +60,8 @@ class Dispatcher {
   void enqueue(algorithms::Task task);
   /// The id of the next queued task, skipping none; nullopt if the queue is empty.
   std::optional<std::uint64_t> next_queued();
-  /// Leases task `id` to `worker` until now + lease. @pre id is known and unleased.
+  /// Leases task `id` to `worker` until now + lease x (1 + tasks the worker already holds).
+  /// @pre id is known and unleased.
   const Entry& lease(std::uint64_t id, const std::string& worker, double now);
   /// Removes task `id` and returns it, or nullopt if unknown (a duplicate or stale result).
   std::optional<Entry> complete(std::uint64_t id, const std::string& worker);

@@ -33,19 +33,27 @@ RunFolder::RunFolder(fs::path path, const proto::Checkpoint* truncate_to)
   const std::uint64_t* stats_csv = truncate_to ? &sizes[0] : nullptr;
   const std::uint64_t* stats_jsonl = truncate_to ? &sizes[1] : nullptr;
   const std::uint64_t* migrations = truncate_to ? &sizes[2] : nullptr;
-  stats_csv_ = open_append("stats.csv", stats_csv,
-                           "evaluations,deme,best,mean,std,diversity,size,invalid,"
-                           "barrier_waits,migrations_in,migrations_out\n");
-  stats_jsonl_ = open_append("stats.jsonl", stats_jsonl, nullptr);
-  migrations_csv_ = open_append("migrations.csv", migrations,
-                                "sequence,evaluations,from_deme,to_deme,count,best_fitness\n");
-  static const std::uint64_t kKeep = ~0ull;  // progress.jsonl keeps the dead run's lines
-  progress_ = open_append("progress.jsonl", truncate_to ? &kKeep : nullptr, nullptr);
+  try {
+    stats_csv_ = open_append("stats.csv", stats_csv,
+                             "evaluations,deme,best,mean,std,diversity,size,invalid,"
+                             "barrier_waits,migrations_in,migrations_out\n");
+    stats_jsonl_ = open_append("stats.jsonl", stats_jsonl, nullptr);
+    migrations_csv_ = open_append("migrations.csv", migrations,
+                                  "sequence,evaluations,from_deme,to_deme,count,best_fitness\n");
+    static const std::uint64_t kKeep = ~0ull;  // progress.jsonl keeps the dead run's lines
+    progress_ = open_append("progress.jsonl", truncate_to ? &kKeep : nullptr, nullptr);
+  } catch (...) {
+    close_all();  // a resume that fails half-way must not leak the files it opened
+    throw;
+  }
 }
 
-RunFolder::~RunFolder() {
-  for (std::FILE* f : {stats_csv_, stats_jsonl_, migrations_csv_, progress_}) {
-    if (f != nullptr) std::fclose(f);
+RunFolder::~RunFolder() { close_all(); }
+
+void RunFolder::close_all() {
+  for (std::FILE** f : {&stats_csv_, &stats_jsonl_, &migrations_csv_, &progress_}) {
+    if (*f != nullptr) std::fclose(*f);
+    *f = nullptr;
   }
 }
 
@@ -95,6 +103,7 @@ void RunFolder::append_stats(std::uint64_t evaluations,
          << ",\"mean\":" << format_double(d.mean(), true)
          << ",\"std\":" << format_double(d.std(), true)
          << ",\"diversity\":" << format_double(d.diversity(), true)
+         << ",\"size\":" << d.size() << ",\"invalid\":" << d.invalid()
          << ",\"barrier_waits\":" << d.barrier_waits()
          << ",\"migrations_in\":" << d.migrations_in()
          << ",\"migrations_out\":" << d.migrations_out() << "}";
@@ -169,7 +178,8 @@ std::optional<proto::Checkpoint> RunFolder::read_checkpoint(const fs::path& path
   std::ostringstream buffer;
   buffer << in.rdbuf();
   proto::Checkpoint checkpoint;
-  if (!checkpoint.ParseFromString(buffer.str())) {
+  // An empty file parses as an empty message: that is corruption too (no job in it).
+  if (!checkpoint.ParseFromString(buffer.str()) || !checkpoint.has_spec()) {
     throw std::runtime_error(file.string() + ": not a valid checkpoint");
   }
   return checkpoint;

@@ -61,6 +61,7 @@ class RunFolder {
   std::FILE* open_append(const char* name, const std::uint64_t* truncate_bytes,
                          const char* header);
   void write_atomically(const char* name, const std::string& bytes);
+  void close_all();
 
   std::filesystem::path path_;
   std::FILE* stats_csv_{nullptr};

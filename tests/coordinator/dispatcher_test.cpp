@@ -254,7 +254,7 @@ TEST(Dispatcher, NextQueuedSkipsTasksCompletedWhileQueued) {
   dispatcher.lease(1, "a", 0.0);
   dispatcher.lease(2, "a", 0.0);
   std::size_t requeued = 0;
-  dispatcher.expire(11.0, &requeued);
+  dispatcher.expire(21.0, &requeued);  // both past: 10 and 2 x 10
   ASSERT_EQ(requeued, 2u);
   EXPECT_EQ(dispatcher.queued(), 2u);
 
@@ -275,6 +275,28 @@ TEST(Dispatcher, SilentWorkersAreThoseNotSeenWithinTheSilence) {
   EXPECT_EQ(dispatcher.silent_workers(10.0, 6.0), std::vector<std::string>({"a"}));
   EXPECT_TRUE(dispatcher.silent_workers(10.0, 20.0).empty());
   EXPECT_EQ(dispatcher.workers().count("ghost"), 0u);
+}
+
+}  // namespace
+}  // namespace evo::coordinator
+
+namespace evo::coordinator {
+namespace {
+
+TEST(Dispatcher, LeaseGrowsWithTheTasksQueuedAheadOnTheWorker) {
+  Dispatcher dispatcher(10.0, 3);
+  dispatcher.on_request("slow", 1, 3, 0.0);
+  for (std::uint64_t id = 1; id <= 3; ++id) {
+    algorithms::Task task;
+    task.id = id;
+    dispatcher.add(std::move(task));
+  }
+  EXPECT_DOUBLE_EQ(dispatcher.lease(1, "slow", 0.0).deadline, 10.0);
+  EXPECT_DOUBLE_EQ(dispatcher.lease(2, "slow", 0.0).deadline, 20.0);
+  EXPECT_DOUBLE_EQ(dispatcher.lease(3, "slow", 0.0).deadline, 30.0);
+  std::size_t requeued = 0;
+  dispatcher.expire(25.0, &requeued);  // the third is still waiting its turn
+  EXPECT_EQ(requeued, 2u);
 }
 
 }  // namespace

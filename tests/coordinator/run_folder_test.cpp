@@ -155,9 +155,9 @@ TEST_F(RunFolderTest, AppendStatsWritesOneCsvRowPerDemeAndOneJsonLine) {
             "{\"evaluations\":100,\"demes\":["
             "{\"deme\":0,\"evaluations\":50,\"best\":0.10000000000000001,"
             "\"mean\":0.33333333333333331,\"std\":2.5,\"diversity\":1e-300,"
-            "\"barrier_waits\":4,\"migrations_in\":5,\"migrations_out\":6},"
+            "\"size\":20,\"invalid\":3,\"barrier_waits\":4,\"migrations_in\":5,\"migrations_out\":6},"
             "{\"deme\":1,\"evaluations\":51,\"best\":null,\"mean\":-1.5,\"std\":0,"
-            "\"diversity\":123456789.125,\"barrier_waits\":4,\"migrations_in\":5,"
+            "\"diversity\":123456789.125,\"size\":20,\"invalid\":4,\"barrier_waits\":4,\"migrations_in\":5,"
             "\"migrations_out\":6}]}\n");
 }
 
@@ -218,7 +218,9 @@ TEST_F(RunFolderTest, ResumeCutsTheAppendOnlyFilesBackToTheCheckpoint) {
     folder.append_stats(10, {make_deme(0, 1.0, 0.5, 0.25, 0.125)});
     folder.append_migration(0, make_migration(10));
     folder.append_progress("{\"evaluations\":10}");
-    folder.write_checkpoint(proto::Checkpoint());
+    proto::Checkpoint checkpoint;
+    checkpoint.mutable_spec()->set_name("resume-test");
+    folder.write_checkpoint(checkpoint);
     stats_csv = read_file(dir_ / "stats.csv");
     stats_jsonl = read_file(dir_ / "stats.jsonl");
     migrations_csv = read_file(dir_ / "migrations.csv");
@@ -302,6 +304,11 @@ TEST_F(RunFolderTest, ReadCheckpointOfGarbageThrowsNamingTheFile) {
     EXPECT_EQ(std::string(error.what()),
               (dir_ / "checkpoint.pb").string() + ": not a valid checkpoint");
   }
+}
+
+TEST_F(RunFolderTest, ReadCheckpointOfAnEmptyFileThrows) {
+  write_file(dir_ / "checkpoint.pb", "");  // parses as an empty message: still corrupt
+  EXPECT_THROW(RunFolder::read_checkpoint(dir_), std::runtime_error);
 }
 
 TEST_F(RunFolderTest, ReadCheckpointOfAFolderWithoutOneIsNullopt) {
