@@ -52,6 +52,17 @@ std::filesystem::path run_dir_of(const Args& args, const proto::JobSpec& spec) {
   return args.value_or("run-dir", "runs/" + spec.name());
 }
 
+coordinator::CoordinatorOptions coordinator_options(const Args& args,
+                                                    const coordinator::LoadedJob& job) {
+  coordinator::CoordinatorOptions options;
+  options.spec = job.spec;
+  options.run_dir = run_dir_of(args, job.spec);
+  options.resume = args.flag("resume");
+  options.registry = &sim::builtin_problems();
+  options.progress_log = !args.flag("quiet");
+  return options;
+}
+
 int exit_code(const proto::JobStatus& status) {
   return status.state() == proto::JobStatus::DONE ? kExitOk : kExitFailed;
 }
@@ -116,14 +127,7 @@ int run_command(int argc, char** argv) {
   const long window = args.integer_or("window", 8, 1, 4096);
   const coordinator::LoadedJob job = load(args, true);
   if (std::getenv("CYCLONEDDS_URI") == nullptr) ::setenv("CYCLONEDDS_URI", kLoopbackConfig, 1);
-
-  coordinator::CoordinatorOptions options;
-  options.spec = job.spec;
-  options.run_dir = run_dir_of(args, job.spec);
-  options.resume = args.flag("resume");
-  options.registry = &sim::builtin_problems();
-  options.progress_log = !args.flag("quiet");
-  coordinator::Coordinator coordinator(std::move(options));
+  coordinator::Coordinator coordinator(coordinator_options(args, job));
 
   std::vector<pid_t> children;
   signals.on_signal([&](int) {
@@ -154,13 +158,7 @@ int coordinator_command(int argc, char** argv) {
   SignalWatcher signals;
   const Args args(argc, argv, 2, {"run-dir"}, {"resume", "quiet"});
   const coordinator::LoadedJob job = load(args, false);
-  coordinator::CoordinatorOptions options;
-  options.spec = job.spec;
-  options.run_dir = run_dir_of(args, job.spec);
-  options.resume = args.flag("resume");
-  options.registry = &sim::builtin_problems();
-  options.progress_log = !args.flag("quiet");
-  coordinator::Coordinator coordinator(std::move(options));
+  coordinator::Coordinator coordinator(coordinator_options(args, job));
   signals.on_signal([&](int) { coordinator.stop(); });
   return exit_code(coordinator.run());
 }

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/detail/checks.hpp"
 #include "algorithms/detail/rng_state.hpp"
 
 namespace evo::algorithms {
@@ -14,12 +15,7 @@ namespace {
 constexpr const char* kSpecPath = "demes.engine.steady_state.";
 
 double checked_probability(double value, const char* field) {
-  if (!std::isfinite(value) || value < 0.0 || value > 1.0) {
-    std::ostringstream message;
-    message << kSpecPath << field << ": " << value << " is outside [0, 1]";
-    throw InvalidInput(message.str());
-  }
-  return value;
+  return detail::checked_probability(value, std::string(kSpecPath) + field);
 }
 
 }  // namespace

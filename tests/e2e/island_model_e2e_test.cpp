@@ -199,6 +199,11 @@ TEST(IslandModelEndToEnd, SecondCoordinatorForARunningJobNameIsRefused) {
   EXPECT_EQ(second.wait(milliseconds(20000)), 2);
   EXPECT_THAT(second.err(), HasSubstr("job dup is already running on this DDS domain"));
   EXPECT_TRUE(first.running());
+  // `evo status` reads the running job's transient-local status.
+  Process status(env.dir(), "status", {"status", "--job", "dup", "--wait", "5"});
+  EXPECT_EQ(status.wait(milliseconds(10000)), 0) << status.err();
+  EXPECT_THAT(status.out(), HasSubstr("\"state\":\"RUNNING\""));
+  EXPECT_THAT(status.out(), HasSubstr("\"budget\":\"100000\""));
   first.kill(SIGTERM);
   EXPECT_EQ(first.wait(milliseconds(10000)), 1);  // interrupted: resumable, not done
   EXPECT_THAT(read_file(env.dir() / "1" / "summary.json"), HasSubstr("INTERRUPTED"));
