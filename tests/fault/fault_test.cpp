@@ -186,6 +186,9 @@ void inject_hostile_samples(const std::string& job, std::uint64_t budget) {
   result.set_task_id(1);
   results.write(job, 0, result);
   result.set_incarnation(incarnation);
+  // Let everything above arrive first: NaN results for outstanding tasks are applied and
+  // each refill hands out the next id, so these can finish the job quickly.
+  dds_sleepfor(DDS_MSECS(500));
   for (std::uint64_t id = 1; id <= budget; ++id) {
     result.set_task_id(id);
     result.set_fitness(id % 2 ? std::numeric_limits<double>::quiet_NaN()
