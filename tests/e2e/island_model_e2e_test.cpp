@@ -24,6 +24,7 @@ struct JobOptions {
   std::uint64_t seed = 7;
   std::uint64_t checkpoint_every = 2000;
   std::uint32_t in_flight = 4;
+  std::string budget_extra{};  // more fields of the budget message
 };
 
 std::string job_text(const JobOptions& o) {
@@ -37,7 +38,7 @@ std::string job_text(const JobOptions& o) {
     << "}\n"
     << "migration { topology: RING interval: 400 count: 4 selection: SELECT_BEST "
     << "replacement: REPLACE_WORST synchronous: " << (o.synchronous ? "true" : "false") << " }\n"
-    << "budget { evaluations: " << o.budget << " }\n"
+    << "budget { evaluations: " << o.budget << " " << o.budget_extra << " }\n"
     << "seed: " << o.seed << "\n"
     << "checkpoint { every_evaluations: " << o.checkpoint_every << " }\n";
   return t.str();
@@ -207,6 +208,31 @@ TEST(IslandModelEndToEnd, SecondCoordinatorForARunningJobNameIsRefused) {
   first.kill(SIGTERM);
   EXPECT_EQ(first.wait(milliseconds(10000)), 1);  // interrupted: resumable, not done
   EXPECT_THAT(read_file(env.dir() / "1" / "summary.json"), HasSubstr("INTERRUPTED"));
+}
+
+TEST(IslandModelEndToEnd, TargetFitnessAndWallTimeEndTheJob) {
+  TestEnv env("stops");
+  // bench.sinc's maximum is 1: a target of 0.99 is reached long before 10^6 evaluations.
+  const auto target = env.write_file(
+      "target.textproto",
+      job_text({.name = "stop-target", .problem = "bench.sinc", .params = "", .budget = 1000000,
+                .budget_extra = "has_target: true target_fitness: 0.99"}));
+  Process a(env.dir(), "a", {"run", target.string(), "--workers", "1", "--run-dir", (env.dir() / "a").string(), "--quiet"});
+  ASSERT_EQ(a.wait(milliseconds(60000)), 0) << a.err();
+  EXPECT_THAT(read_file(env.dir() / "a" / "summary.json"), HasSubstr("\"stop_reason\": \"target\""));
+  EXPECT_GE(summary_value(env.dir() / "a", "best"), 0.99);
+  EXPECT_LT(summary_value(env.dir() / "a", "evaluations"), 1000000);
+
+  const auto wall = env.write_file(
+      "wall.textproto",
+      job_text({.name = "stop-wall", .problem = "bench.cost",
+                .params = "params { key: \"millis\" value: 2 }", .budget = 1000000,
+                .budget_extra = "wall_seconds: 2"}));
+  Process b(env.dir(), "b", {"run", wall.string(), "--workers", "1", "--run-dir", (env.dir() / "b").string(), "--quiet"});
+  ASSERT_EQ(b.wait(milliseconds(60000)), 0) << b.err();
+  EXPECT_THAT(read_file(env.dir() / "b" / "summary.json"), HasSubstr("\"stop_reason\": \"wall_time\""));
+  EXPECT_GE(summary_value(env.dir() / "b", "wall_seconds"), 2.0);
+  EXPECT_LT(summary_value(env.dir() / "b", "wall_seconds"), 20.0);
 }
 
 TEST(JobFileErrors, ValidateNamesTheFileLineAndField) {
