@@ -1,6 +1,9 @@
-# Problems (genome -> behaviour -> fitness) and, later, the ODE worlds they simulate.
+# Problems (genome -> behaviour -> fitness) and the ODE worlds they simulate.
 file(GLOB_RECURSE EVO_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(evo_sim STATIC ${EVO_SIM_SOURCES})
 target_compile_definitions(evo_sim PUBLIC dDOUBLE)
-target_link_libraries(evo_sim PUBLIC evo_algorithms PkgConfig::ODE)
+# Last place problems look for data files such as examples/arenas/*.arena (after
+# $EVO_DATA_DIR and the folders next to the executable; sim/problems/detail/uf_problem.hpp).
+target_compile_definitions(evo_sim PRIVATE EVO_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/examples")
+target_link_libraries(evo_sim PUBLIC evo_algorithms PkgConfig::ODE spdlog::spdlog)
 evo_warnings(evo_sim)

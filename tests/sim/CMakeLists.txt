@@ -5,3 +5,13 @@ evo_test(bench_problems_test
   problems/bench_cost_test.cpp
   problems/builtin_test.cpp)
 target_link_libraries(bench_problems_test PRIVATE evo_sim)
+
+# The ODE simulation layer: world, arena, trajectory, the wheeled robot (Papers IV and V).
+evo_test(sim_core_test
+  world_test.cpp
+  arena_test.cpp
+  trajectory_test.cpp
+  robots/wheeled_test.cpp)
+target_link_libraries(sim_core_test PRIVATE evo_sim)
+target_compile_definitions(sim_core_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+

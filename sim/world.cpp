@@ -1,0 +1,169 @@
+#include "sim/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <utility>
+
+namespace evo::sim {
+namespace {
+
+// dInitODE2 once per process; ODE's per-thread data (collision caches) once per thread.
+void ensure_ode_ready() {
+  static std::once_flag once;
+  std::call_once(once, [] { dInitODE2(0); });
+  thread_local const bool thread_ready = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
+  (void)thread_ready;
+}
+
+bool finite3(const dReal* v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+}  // namespace
+
+World::World(const WorldConfig& config, std::uint64_t seed) {
+  ensure_ode_ready();
+  world_ = dWorldCreate();
+  dWorldSetGravity(world_, 0.0, 0.0, config.gravity);
+  dWorldSetQuickStepNumIterations(world_, config.quick_step_iterations);
+  // Each world gets its own threading implementation: the shared built-in one crashes when
+  // several threads step worlds at once (TOOLCHAIN.md).
+  threading_ = dThreadingAllocateSelfThreadedImplementation();
+  dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_),
+                                       threading_);
+  space_ = dHashSpaceCreate(nullptr);
+  static_space_ = dSimpleSpaceCreate(space_);
+  dSpaceSetCleanup(static_space_, 1);
+  contacts_ = dJointGroupCreate(0);
+  contact_scratch_.resize(static_cast<std::size_t>(config.max_contacts_per_pair));
+  quick_ = config.method == StepMethod::kQuick;
+  if (quick_) dRandSetSeed(static_cast<unsigned long>(seed));
+}
+
+World::World(World&& other) noexcept { *this = std::move(other); }
+
+World& World::operator=(World&& other) noexcept {
+  if (this != &other) {
+    release();
+    world_ = std::exchange(other.world_, nullptr);
+    space_ = std::exchange(other.space_, nullptr);
+    static_space_ = std::exchange(other.static_space_, nullptr);
+    contacts_ = std::exchange(other.contacts_, nullptr);
+    threading_ = std::exchange(other.threading_, nullptr);
+    bodies_ = std::move(other.bodies_);
+    detect_only_ = std::move(other.detect_only_);
+    contact_scratch_ = std::move(other.contact_scratch_);
+    touches_ = other.touches_;
+    quick_ = other.quick_;
+    time_ = other.time_;
+    steps_ = other.steps_;
+  }
+  return *this;
+}
+
+World::~World() { release(); }
+
+void World::release() {
+  if (contacts_ != nullptr) dJointGroupDestroy(contacts_);
+  if (space_ != nullptr) dSpaceDestroy(space_);  // cleanup mode: destroys its geoms too
+  if (world_ != nullptr) {
+    dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
+    dWorldDestroy(world_);
+  }
+  if (threading_ != nullptr) dThreadingFreeImplementation(threading_);
+  contacts_ = nullptr;
+  space_ = nullptr;
+  static_space_ = nullptr;
+  world_ = nullptr;
+  threading_ = nullptr;
+  bodies_.clear();
+}
+
+dBodyID World::add_body() {
+  const dBodyID body = dBodyCreate(world_);
+  bodies_.push_back(body);
+  return body;
+}
+
+void World::reset(std::uint64_t seed) {
+  dJointGroupEmpty(contacts_);
+  if (quick_) dRandSetSeed(static_cast<unsigned long>(seed));
+  touches_ = 0;
+  time_ = 0.0;
+  steps_ = 0;
+}
+
+void World::set_detect_only(dGeomID geom) { detect_only_.push_back(geom); }
+
+void World::near_callback(void* data, dGeomID first, dGeomID second) {
+  World& self = *static_cast<World*>(data);
+  if (dGeomIsSpace(first) || dGeomIsSpace(second)) {
+    // The static space against a moving geom (never the static space against itself).
+    dSpaceCollide2(first, second, data, &World::near_callback);
+    return;
+  }
+  const dBodyID first_body = dGeomGetBody(first);
+  const dBodyID second_body = dGeomGetBody(second);
+  if (first_body == nullptr && second_body == nullptr) return;
+  if (first_body != nullptr && second_body != nullptr &&
+      dAreConnectedExcluding(first_body, second_body, dJointTypeContact)) {
+    return;
+  }
+  const WorldConfig& config = *self.stepping_config_;
+  const int found = dCollide(first, second, config.max_contacts_per_pair,
+                             &self.contact_scratch_[0].geom, sizeof(dContact));
+  if (found == 0) return;
+  const bool detect_only =
+      std::find_if(self.detect_only_.begin(), self.detect_only_.end(), [&](dGeomID geom) {
+        return geom == first || geom == second;
+      }) != self.detect_only_.end();
+  if (detect_only) {
+    ++self.touches_;
+    return;
+  }
+  for (int i = 0; i < found; ++i) {
+    dContact& contact = self.contact_scratch_[static_cast<std::size_t>(i)];
+    contact.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
+    if (config.contact.bounce > 0.0) contact.surface.mode |= dContactBounce;
+    contact.surface.mu = config.contact.friction;
+    contact.surface.bounce = config.contact.bounce;
+    contact.surface.bounce_vel = config.contact.bounce_velocity;
+    contact.surface.soft_erp = config.contact.soft_erp;
+    contact.surface.soft_cfm = config.contact.soft_cfm;
+    const dJointID joint = dJointCreateContact(self.world_, self.contacts_, &contact);
+    dJointAttach(joint, first_body, second_body);
+  }
+}
+
+StepStatus step_world(const WorldConfig& config, World& world) {
+  world.touches_ = 0;
+  world.stepping_config_ = &config;
+  dSpaceCollide(world.space_, &world, &World::near_callback);
+  world.stepping_config_ = nullptr;
+  if (config.method == StepMethod::kQuick) {
+    dWorldQuickStep(world.world_, config.time_step);
+  } else {
+    dWorldStep(world.world_, config.time_step);
+  }
+  dJointGroupEmpty(world.contacts_);
+  world.time_ += config.time_step;
+  ++world.steps_;
+  return world_is_sane(config, world) ? StepStatus::kOk : StepStatus::kBlownUp;
+}
+
+bool world_is_sane(const WorldConfig& config, const World& world) {
+  for (const dBodyID body : world.bodies_) {
+    const dReal* position = dBodyGetPosition(body);
+    if (!finite3(position) || !finite3(dBodyGetLinearVel(body)) ||
+        !finite3(dBodyGetAngularVel(body))) {
+      return false;
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      if (std::abs(position[axis]) > config.position_bound) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace evo::sim

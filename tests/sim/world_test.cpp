@@ -1,0 +1,107 @@
+#include "sim/world.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+namespace evo::sim {
+namespace {
+
+TEST(World, FreeFallFollowsGravity) {
+  WorldConfig config;
+  config.time_step = 0.01;
+  World world(config);
+  const dBodyID body = world.add_body();
+  dMass mass;
+  dMassSetSphereTotal(&mass, 1.0, 0.1);
+  dBodySetMass(body, &mass);
+  dBodySetPosition(body, 0.0, 0.0, 10.0);
+  for (int i = 0; i < 100; ++i) ASSERT_EQ(step_world(config, world), StepStatus::kOk);
+  // Semi-implicit Euler: v_n = n g dt, z_n = z_0 + g dt^2 n (n + 1) / 2.
+  EXPECT_NEAR(dBodyGetLinearVel(body)[2], -9.81, 1e-9);
+  EXPECT_NEAR(dBodyGetPosition(body)[2], 10.0 - 9.81 * 1e-4 * 100 * 101 / 2, 1e-9);
+  EXPECT_NEAR(world.time(), 1.0, 1e-12);
+  EXPECT_EQ(world.steps(), 100u);
+}
+
+TEST(World, ABoxRestsOnTheGroundThroughContacts) {
+  WorldConfig config;
+  World world(config);
+  const dGeomID ground = dCreatePlane(world.static_space(), 0.0, 0.0, 1.0, 0.0);
+  (void)ground;
+  const dBodyID body = world.add_body();
+  dMass mass;
+  dMassSetBoxTotal(&mass, 1.0, 0.2, 0.2, 0.2);
+  dBodySetMass(body, &mass);
+  dBodySetPosition(body, 0.0, 0.0, 0.5);
+  const dGeomID box = dCreateBox(world.space(), 0.2, 0.2, 0.2);
+  dGeomSetBody(box, body);
+  for (int i = 0; i < 200; ++i) ASSERT_EQ(step_world(config, world), StepStatus::kOk);
+  EXPECT_NEAR(dBodyGetPosition(body)[2], 0.1, 0.01);
+}
+
+TEST(World, DetectOnlyGeomsAreCountedNotResolved) {
+  WorldConfig config;
+  World world(config);
+  dCreatePlane(world.static_space(), 0.0, 0.0, 1.0, 0.0);
+  const dBodyID body = world.add_body();
+  dMass mass;
+  dMassSetSphereTotal(&mass, 1.0, 0.1);
+  dBodySetMass(body, &mass);
+  dBodySetPosition(body, 0.0, 0.0, 0.05);
+  const dGeomID sphere = dCreateSphere(world.space(), 0.1);
+  dGeomSetBody(sphere, body);
+  world.set_detect_only(sphere);
+  ASSERT_EQ(step_world(config, world), StepStatus::kOk);
+  EXPECT_EQ(world.touches(), 1);
+  for (int i = 0; i < 50; ++i) step_world(config, world);
+  EXPECT_LT(dBodyGetPosition(body)[2], -0.1);  // fell through: no contact joint
+}
+
+TEST(World, NanIsABlowUpNotACrash) {
+  WorldConfig config;
+  World world(config);
+  const dBodyID body = world.add_body();
+  dBodySetPosition(body, 0.0, 0.0, 0.0);
+  dBodySetLinearVel(body, std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
+  EXPECT_EQ(step_world(config, world), StepStatus::kBlownUp);
+}
+
+TEST(World, ABodyBeyondTheBoundIsABlowUp) {
+  WorldConfig config;
+  config.position_bound = 5.0;
+  config.gravity = 0.0;
+  World world(config);
+  const dBodyID body = world.add_body();
+  dBodySetPosition(body, 4.99, 0.0, 0.0);
+  dBodySetLinearVel(body, 10.0, 0.0, 0.0);
+  EXPECT_EQ(step_world(config, world), StepStatus::kBlownUp);
+}
+
+TEST(World, QuickStepRepeatsAfterReseeding) {
+  const auto run = [] {
+    WorldConfig config;
+    config.method = StepMethod::kQuick;
+    World world(config, 7);
+    dCreatePlane(world.static_space(), 0.0, 0.0, 1.0, 0.0);
+    double z = 0.0;
+    for (int b = 0; b < 3; ++b) {
+      const dBodyID body = world.add_body();
+      dMass mass;
+      dMassSetBoxTotal(&mass, 1.0, 0.2, 0.2, 0.2);
+      dBodySetMass(body, &mass);
+      dBodySetPosition(body, 0.05 * b, 0.0, 0.15 + 0.21 * b);
+      const dGeomID box = dCreateBox(world.space(), 0.2, 0.2, 0.2);
+      dGeomSetBody(box, body);
+    }
+    for (int i = 0; i < 100; ++i) step_world(config, world);
+    z = dBodyGetPosition(dGeomGetBody(dSpaceGetGeom(world.space(), 1)))[0];
+    return z;
+  };
+  const double first = run();
+  EXPECT_EQ(first, run());
+}
+
+}  // namespace
+}  // namespace evo::sim
