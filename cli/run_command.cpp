@@ -35,6 +35,7 @@ const char* const kLoopbackConfig =
     "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>120"
     "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
     "<LeaseDuration>2 s</LeaseDuration></Discovery>"
+    "<Internal><WriteBatch>true</WriteBatch></Internal>"
     "</Domain></CycloneDDS>";
 
 coordinator::LoadedJob load(const Args& args, bool default_allowed) {

@@ -283,6 +283,7 @@ proto::JobStatus Coordinator::Impl::run() {
     handle_results(now);
     refill(now);
     timers(now);
+    for (auto& [name, writer] : task_writers) writer->flush();  // one burst per loop turn
     if (stop_requested.load() && !stopping) {
       stopping = true;
       stop_reason = "interrupted";
@@ -360,7 +361,7 @@ void Coordinator::Impl::handle_requests(double now) {
     if (!task_writers.count(name)) {
       task_writers.emplace(name, std::make_unique<transport::Writer>(
                                      participant, Topic::kTasks,
-                                     transport::worker_partition(job, name)));
+                                     transport::worker_partition(job, name), true));
     }
     worker_by_key[transport::key_of(name)] = name;
     if (!known) spdlog::info("worker {} joined (window {})", name, request->window());

@@ -10,8 +10,8 @@
 
 namespace evo::transport {
 
-Writer::Writer(Participant& participant, Topic topic, const std::string& partition)
-    : topic_(topic) {
+Writer::Writer(Participant& participant, Topic topic, const std::string& partition, bool batched)
+    : topic_(topic), batched_(batched) {
   dds_qos_t* pub_qos = dds_create_qos();
   dds_qset_partition1(pub_qos, partition.c_str());
   publisher_ = dds_create_publisher(participant.handle(), pub_qos, nullptr);
@@ -28,6 +28,7 @@ Writer::Writer(Participant& participant, Topic topic, const std::string& partiti
 
 Writer::Writer(Writer&& other) noexcept
     : topic_(other.topic_),
+      batched_(other.batched_),
       publisher_(std::exchange(other.publisher_, 0)),
       writer_(std::exchange(other.writer_, 0)) {}
 
@@ -35,6 +36,7 @@ Writer& Writer::operator=(Writer&& other) noexcept {
   if (this != &other) {
     release();
     topic_ = other.topic_;
+    batched_ = other.batched_;
     publisher_ = std::exchange(other.publisher_, 0);
     writer_ = std::exchange(other.writer_, 0);
   }
@@ -69,6 +71,9 @@ bool Writer::write_bytes(const std::string& job, std::uint64_t key, std::string_
       reinterpret_cast<uint8_t*>(const_cast<char*>(body.data()));  // read-only use
   sample.body._release = false;
   const dds_return_t rc = dds_write(writer_, &sample);
+  // With WriteBatch on (deploy/ configs), writes wait for a flush; only task and result
+  // streams are flushed by their owners, once per burst.
+  if (!batched_) dds_write_flush(writer_);
   if (rc < 0) {
     spdlog::warn("{}: write failed: {}", topic_name(topic_), dds_strretcode(-rc));
     return false;
@@ -81,7 +86,12 @@ void Writer::dispose(const std::string& job, std::uint64_t key) {
   sample.job = const_cast<char*>(job.c_str());
   sample.key = key;
   const dds_return_t rc = dds_dispose(writer_, &sample);
+  dds_write_flush(writer_);
   if (rc < 0) spdlog::warn("{}: dispose failed: {}", topic_name(topic_), dds_strretcode(-rc));
+}
+
+void Writer::flush() {
+  if (writer_ > 0) dds_write_flush(writer_);
 }
 
 std::uint32_t Writer::matched() const {

@@ -18,7 +18,10 @@ class Writer {
  public:
   // Move-only owner of a publisher and writer; deleting them unregisters its instances,
   // which readers see as "no writers" (used for worker liveliness).
-  Writer(Participant& participant, Topic topic, const std::string& partition);
+  /// With `batched`, samples are sent only at flush() (or when a packet fills) if the DDS
+  /// configuration enables Internal/WriteBatch; otherwise every write goes out at once.
+  Writer(Participant& participant, Topic topic, const std::string& partition,
+         bool batched = false);
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
   Writer(Writer&& other) noexcept;
@@ -33,6 +36,8 @@ class Writer {
   bool write_bytes(const std::string& job, std::uint64_t key, std::string_view body);
   /// Disposes the instance (job, key): transient-local readers drop it.
   void dispose(const std::string& job, std::uint64_t key);
+  /// Sends what batched writes have queued.
+  void flush();
   /// Readers currently matched with this writer.
   std::uint32_t matched() const;
   /// Blocks up to `timeout_ns` until at least `count` readers match. True if they did.
@@ -45,6 +50,7 @@ class Writer {
   void release();
 
   Topic topic_{Topic::kJobs};
+  bool batched_{false};
   dds_entity_t publisher_{0};
   dds_entity_t writer_{0};
   std::string scratch_;  // reused serialisation buffer: no allocation per sample once warm

@@ -58,7 +58,7 @@ struct Serving {
         coordinator_incarnation(announcement.incarnation()),
         problem(std::move(problem_in)),
         requests(participant, Topic::kRequests, transport::job_partition(job)),
-        results(participant, Topic::kResults, transport::job_partition(job)),
+        results(participant, Topic::kResults, transport::job_partition(job), true),
         heartbeats(participant, Topic::kWorkers, transport::job_partition(job)),
         tasks(participant, Topic::kTasks, {transport::worker_partition(job, worker)}) {}
 
@@ -301,11 +301,19 @@ WorkerReport Worker::Impl::run() {
     if (serving) {
       take_tasks();
       // Evaluate everything queued, one at a time, checking for a stop between tasks.
+      auto last_flush = std::chrono::steady_clock::now();
       while (!serving->queue.empty() && !stop_requested.load()) {
         evaluate(serving->queue.front());
         serving->queue.pop_front();
         take_tasks();
+        // Batch results of fast evaluations (one packet per ~1 ms), send slow ones at once.
+        const auto now_flush = std::chrono::steady_clock::now();
+        if (serving->queue.empty() || now_flush - last_flush > std::chrono::milliseconds(1)) {
+          serving->results.flush();
+          last_flush = now_flush;
+        }
       }
+      serving->results.flush();
       const double period = serving->got_task ? kRequestKeepaliveSeconds : kRequestRetrySeconds;
       if (now - serving->last_request >= period) send_request(now, false);
       if (now - last_heartbeat >= kHeartbeatSeconds) heartbeat(now, false);
