@@ -1,15 +1,36 @@
 #include "algorithms/representation.hpp"
 
+#include <string>
+
 #include "algorithms/contracts.hpp"
+#include "algorithms/representations/utility.hpp"
 #include "algorithms/representations/vector.hpp"
 
 namespace evo::algorithms {
 
 std::shared_ptr<const Representation> make_representation(const proto::GenomeSchema& schema,
                                                           const proto::VariationSpec& variation) {
+  const bool utility_schema = schema.kind() == proto::GenomeSchema::UTILITY;
   switch (variation.kind_case()) {
     case proto::VariationSpec::kVector:
+      if (utility_schema) {
+        throw InvalidInput(
+            "demes.variation: a vector variation cannot vary the problem's UTILITY genomes "
+            "(use demes.variation.utility)");
+      }
+      return std::make_shared<const VectorRepresentation>(schema, variation.vector());
+    case proto::VariationSpec::kUtility:
+      if (!utility_schema) {
+        throw InvalidInput("demes.variation: a utility variation cannot vary the problem's " +
+                           proto::GenomeSchema::Kind_Name(schema.kind()) +
+                           " genomes (use demes.variation.vector)");
+      }
+      return std::make_shared<const UtilityRepresentation>(schema, variation.utility());
     case proto::VariationSpec::KIND_NOT_SET:
+      // Unset: the paper default of the schema's kind (SUF; Paper I's DIFFERENCE and CREEP).
+      if (utility_schema) {
+        return std::make_shared<const UtilityRepresentation>(schema, variation.utility());
+      }
       return std::make_shared<const VectorRepresentation>(schema, variation.vector());
   }
   throw InvalidInput("demes.variation: unknown variation kind " +

@@ -47,10 +47,12 @@ class Representation {
   virtual double diversity(const std::vector<const proto::Genome*>& genomes) const = 0;
 };
 
-/// Builds the representation for `schema` varied by `variation` (an unset variation means
-/// the Paper I default: DIFFERENCE crossover and CREEP mutation).
+/// Builds the representation for `schema` varied by `variation`, dispatching on the schema's
+/// kind: REAL_VECTOR and INT_VECTOR take a vector variation (unset: the Paper I default,
+/// DIFFERENCE crossover and CREEP mutation), UTILITY a utility variation (unset: SUF).
 /// @throws InvalidInput naming the field ("demes.variation.vector.gene_fraction: ...",
-/// "schema: ...") if either is malformed or they do not fit together.
+/// "schema: ...", "demes.variation: ..." for a variation of the other kind) if either is
+/// malformed or they do not fit together.
 std::shared_ptr<const Representation> make_representation(const proto::GenomeSchema& schema,
                                                           const proto::VariationSpec& variation);
 
