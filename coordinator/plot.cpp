@@ -1,6 +1,7 @@
 #include "coordinator/plot.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -46,6 +47,13 @@ std::string escape(const std::string& text) {
     else out += c;
   }
   return out;
+}
+
+// Axis labels: four significant digits, so they fit the margin.
+std::string label(double value) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", value);
+  return buf;
 }
 
 }  // namespace
@@ -100,9 +108,9 @@ std::string fitness_plot_svg(const std::filesystem::path& run_dir, const std::st
   for (int i = 0; i <= 5; ++i) {
     const double x = x_max * i / 5, y = y_min + (y_max - y_min) * i / 5;
     svg << "<text x=\"" << sx(x) << "\" y=\"" << top + plot_h + 18
-        << "\" text-anchor=\"middle\">" << x << "</text>\n"
-        << "<text x=\"" << left - 6 << "\" y=\"" << sy(y) + 4 << "\" text-anchor=\"end\">" << y
-        << "</text>\n"
+        << "\" text-anchor=\"middle\">" << std::llround(x) << "</text>\n"
+        << "<text x=\"" << left - 6 << "\" y=\"" << sy(y) + 4 << "\" text-anchor=\"end\">"
+        << label(y) << "</text>\n"
         << "<line x1=\"" << left << "\" x2=\"" << left + plot_w << "\" y1=\"" << sy(y)
         << "\" y2=\"" << sy(y) << "\" stroke=\"#eee\"/>\n";
   }
