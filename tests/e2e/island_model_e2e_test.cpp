@@ -235,6 +235,22 @@ TEST(IslandModelEndToEnd, TargetFitnessAndWallTimeEndTheJob) {
   EXPECT_LT(summary_value(env.dir() / "b", "wall_seconds"), 20.0);
 }
 
+TEST(IslandModelEndToEnd, WorkerProcsStartsOneEvaluatingProcessPerSlot) {
+  TestEnv env("procs");
+  const auto job = env.write_file(
+      "job.textproto", job_text({.name = "procs", .problem = "bench.cost",
+                                 .params = "params { key: \"millis\" value: 1 }", .budget = 1500}));
+  Process coordinator(env.dir(), "coordinator",
+                      {"coordinator", job.string(), "--run-dir", (env.dir() / "run").string()});
+  Process workers(env.dir(), "workers",
+                  {"worker", "--procs", "2", "--name", "pool", "--jobs", "procs", "--exit-when-done"});
+  ASSERT_EQ(coordinator.wait(milliseconds(60000)), 0) << coordinator.err();
+  EXPECT_EQ(workers.wait(milliseconds(10000)), 0);
+  EXPECT_THAT(coordinator.err(), HasSubstr("worker pool-0 joined"));
+  EXPECT_THAT(coordinator.err(), HasSubstr("worker pool-1 joined"));
+  EXPECT_EQ(summary_value(env.dir() / "run", "evaluations"), 1500);
+}
+
 TEST(JobFileErrors, ValidateNamesTheFileLineAndField) {
   TestEnv env("validate");
   const auto bad = env.write_file("bad.textproto",
