@@ -15,3 +15,9 @@ evo_test(sim_core_test
 target_link_libraries(sim_core_test PRIVATE evo_sim)
 target_compile_definitions(sim_core_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+
+# The UF method's controller and the uf.guard / uf.apartment problems (Papers IV and V).
+evo_test(uf_robot_test
+  controllers/utility_test.cpp
+  problems/uf_problems_test.cpp)
+target_link_libraries(uf_robot_test PRIVATE evo_sim)

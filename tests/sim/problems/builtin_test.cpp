@@ -19,6 +19,7 @@ TEST(BuiltinProblems, HoldsTheBenchProblems) {
 TEST(BuiltinProblems, SchemasHaveMatchingBounds) {
   for (const auto& [name, summary] : builtin_problems().list()) {
     const auto schema = builtin_problems().make(test::spec_named(name))->schema();
+    if (schema.kind() == proto::GenomeSchema::UTILITY) continue;  // no per-gene bounds
     ASSERT_EQ(schema.lower_size(), schema.upper_size()) << name;
     EXPECT_GT(schema.lower_size(), 0) << name;
     for (int i = 0; i < schema.lower_size(); ++i) EXPECT_LT(schema.lower(i), schema.upper(i));

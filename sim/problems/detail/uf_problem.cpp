@@ -1,0 +1,135 @@
+#include "sim/problems/detail/uf_problem.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <utility>
+
+#include <spdlog/spdlog.h>
+
+#include "algorithms/contracts.hpp"
+#include "algorithms/uf/utility_set.hpp"
+
+namespace evo::sim::detail {
+namespace {
+
+std::filesystem::path executable_dir() {
+  std::error_code error;
+  const auto path = std::filesystem::read_symlink("/proc/self/exe", error);
+  return error ? std::filesystem::path() : path.parent_path();
+}
+
+// The time step trades accuracy for speed: 0.05 s keeps a 100 s evaluation near 2 000 steps
+// (the ≤ 20 ms target) while the fastest dynamics (the speed-up, tau = 0.25 s; a turn,
+// tau = 0.13 s) stay stable and the robot moves under 2 cm per step.
+constexpr double kDefaultTimeStep = 0.05;
+constexpr double kPaperMaxTime = 100.0;  // s, Papers IV and V
+
+}  // namespace
+
+std::string find_arena_file(const std::string& name) {
+  namespace fs = std::filesystem;
+  if (fs::path(name).is_absolute() || fs::exists(name)) return name;
+  std::vector<fs::path> roots;
+  if (const char* dir = std::getenv("EVO_DATA_DIR"); dir != nullptr && *dir != '\0') {
+    roots.emplace_back(dir);
+  }
+  const fs::path exe = executable_dir();
+  if (!exe.empty()) {
+    roots.push_back(exe / ".." / "share" / "evo");
+    roots.push_back(exe / ".." / "examples");
+    roots.push_back(exe / ".." / ".." / "examples");
+  }
+#ifdef EVO_SOURCE_DATA_DIR
+  roots.emplace_back(EVO_SOURCE_DATA_DIR);
+#endif
+  std::string tried;
+  for (const fs::path& root : roots) {
+    const fs::path candidate = root / name;
+    std::error_code error;
+    if (fs::is_regular_file(candidate, error)) return candidate.lexically_normal().string();
+    tried += (tried.empty() ? "" : ", ") + candidate.string();
+  }
+  throw InvalidInput("arena file '" + name + "' not found (looked in: " + tried +
+                     "; set EVO_DATA_DIR or give a full path)");
+}
+
+std::string read_common_uf_params(const proto::ProblemSpec& spec, UfEpisodeModel& model,
+                                  const std::string& default_arena) {
+  const double time_step = algorithms::param_or(spec, "time_step", kDefaultTimeStep, 1e-4, 0.1);
+  model.world = make_uf_world_config(time_step);
+  model.max_time = algorithms::param_or(spec, "max_time", kPaperMaxTime, time_step, 1e5);
+  model.initial_energy =
+      algorithms::param_or(spec, "initial_energy", model.initial_energy, 1e-6, 1.0);
+  const auto arena = spec.options().find("arena");
+  return arena == spec.options().end() ? default_arena : arena->second;
+}
+
+UfRobotProblem::UfRobotProblem(std::string name, UfEpisodeModel model, std::uint32_t degree,
+                               double coefficient_range)
+    : name_(std::move(name)),
+      model_(std::move(model)),
+      degree_(degree),
+      coefficient_range_(coefficient_range) {}
+
+proto::GenomeSchema UfRobotProblem::schema() const {
+  proto::GenomeSchema schema;
+  schema.set_kind(proto::GenomeSchema::UTILITY);
+  auto& utility = *schema.mutable_utility();
+  for (const std::uint32_t count : utility_variable_counts(model_.task)) {
+    utility.add_variables(count);
+  }
+  utility.set_degree(degree_);
+  utility.set_coefficient_range(coefficient_range_);
+  return schema;
+}
+
+algorithms::Evaluation UfRobotProblem::evaluate(const proto::Genome& genome,
+                                                std::uint64_t seed) const {
+  return run(genome, seed, nullptr);
+}
+
+algorithms::Evaluation UfRobotProblem::evaluate_recorded(const proto::Genome& genome,
+                                                         std::uint64_t seed,
+                                                         Trajectory& trajectory) const {
+  return run(genome, seed, &trajectory);
+}
+
+algorithms::Evaluation UfRobotProblem::run(const proto::Genome& genome, std::uint64_t seed,
+                                           Trajectory* trajectory) const {
+  if (genome.kind_case() != proto::Genome::kUtility) {
+    throw InvalidInput(name_ + ": expected a utility genome");
+  }
+  const algorithms::uf::UtilitySet utilities(genome.utility(),
+                                             utility_variable_counts(model_.task));
+  algorithms::Evaluation evaluation;
+  if (!utilities.finite()) {
+    spdlog::warn("{}: a genome with a non-finite coefficient scores 0 (not simulated)", name_);
+    evaluation.fitness = 0.0;
+    evaluation.measures["nan_coefficients"] = 1.0;
+    return evaluation;
+  }
+  UtilitySelector selector(model_.task, utilities);
+  const UfEpisodeResult result = run_uf_episode(model_, selector, seed, trajectory);
+  evaluation.fitness = result.fitness;
+  auto& m = evaluation.measures;
+  m["time_b1"] = result.time_in[0];
+  m["time_b2"] = result.time_in[1];
+  if (model_.task == UfTask::kApartment) {
+    m["time_b3"] = result.time_in[2];
+  } else {
+    m["time_b3_1"] = result.time_in[3];
+    m["time_b3_2"] = result.time_in[2];
+  }
+  m["time"] = result.time;
+  m["distance"] = result.distance;
+  m["collisions"] = result.collided ? 1.0 : 0.0;
+  m["battery_empty"] = result.battery_empty ? 1.0 : 0.0;
+  m["blown_up"] = result.blown_up ? 1.0 : 0.0;
+  m["battery_at_end"] = result.energy_at_end;
+  m["steps"] = static_cast<double>(result.steps);
+  return evaluation;
+}
+
+}  // namespace evo::sim::detail
