@@ -19,8 +19,9 @@ namespace evo::algorithms::uf {
 std::uint64_t complete_term_count(std::uint32_t variables, std::uint32_t degree);
 
 /// The largest exponent a decoded term may carry: evaluate() multiplies once per unit of
-/// exponent, so a network genome must not ask for billions of multiplications.
-inline constexpr std::uint32_t kMaxExponent = 64;
+/// exponent, so a network genome must not ask for billions of multiplications. 256 covers
+/// Paper V's toy problem up to D = 214 (degree 213); the robots use degree <= 4.
+inline constexpr std::uint32_t kMaxExponent = 256;
 
 /// A set of utility polynomials decoded once per evaluation.
 class UtilitySet {

@@ -6,6 +6,7 @@ void register_builtin_problems(algorithms::ProblemRegistry& registry) {
   register_bench_sinc(registry);
   register_bench_rastrigin(registry);
   register_bench_cost(registry);
+  register_uf_toy(registry);
   register_uf_guard(registry);
   register_uf_apartment(registry);
 }

@@ -18,6 +18,8 @@ void register_bench_sinc(algorithms::ProblemRegistry& registry);
 void register_bench_rastrigin(algorithms::ProblemRegistry& registry);
 /// Registers `bench.cost`: a negated sphere that burns `millis` ms of CPU per evaluation.
 void register_bench_cost(algorithms::ProblemRegistry& registry);
+/// Registers `uf.toy`: Paper V's toy problem (Table II), U2(s) of degree D - 1 vs U1 = 0.
+void register_uf_toy(algorithms::ProblemRegistry& registry);
 /// Registers `uf.guard`: Paper IV's guard robot, UF behaviour selection (param p = degree).
 void register_uf_guard(algorithms::ProblemRegistry& registry);
 /// Registers `uf.apartment`: Paper V's apartment explorer, UF behaviour selection.

@@ -5,6 +5,9 @@ set(EVO_ALGORITHM_TESTS
   topology_test:topology_test.cpp
   island_model_test:island_model_test.cpp
   vector_test:representations/vector_test.cpp
+  utility_test:representations/utility_test.cpp
+  utility_set_test:uf/utility_set_test.cpp
+  terms_test:uf/terms_test.cpp
   steady_state_test:engines/steady_state_test.cpp
   generational_test:engines/generational_test.cpp
   ring_test:topologies/ring_test.cpp

@@ -6,6 +6,10 @@ evo_test(bench_problems_test
   problems/builtin_test.cpp)
 target_link_libraries(bench_problems_test PRIVATE evo_sim)
 
+# Paper V's toy problem (Table II).
+evo_test(uf_toy_test problems/uf_toy_test.cpp)
+target_link_libraries(uf_toy_test PRIVATE evo_sim)
+
 # The ODE simulation layer: world, arena, trajectory, the wheeled robot (Papers IV and V).
 evo_test(sim_core_test
   world_test.cpp
