@@ -4,6 +4,7 @@
 // Models: genome -> simulated (or computed) behaviour -> fitness, always maximised.
 // Required: name(), schema() (what a genome of this problem looks like, so the coordinator
 // can build populations without knowing the problem), evaluate().
+// Optional: write_replay() (default: nothing to replay), used by `evo replay` and after a run.
 // Thread-safety: evaluate() is const and must be safe to call from several threads at once;
 // all mutable state of one evaluation lives inside that call.
 // Determinism: evaluate(genome, seed) gives the same Evaluation on one build.
@@ -12,6 +13,7 @@
 // value wrapper: problems are built once per job from a ProblemSpec and never copied.
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -43,6 +45,15 @@ class Problem {
   virtual proto::GenomeSchema schema() const = 0;
   /// Evaluates one genome. Throws InvalidInput if the genome does not fit schema().
   virtual Evaluation evaluate(const proto::Genome& genome, std::uint64_t seed) const = 0;
+  /// Re-simulates `genome` with recording and writes <stem>.csv (trajectory), <stem>.svg
+  /// (picture) and <stem>.json (fitness and measures) into `out_dir`; false if this problem
+  /// has nothing to replay. @throws InvalidInput as evaluate(), std::runtime_error naming a
+  /// file that cannot be written.
+  virtual bool write_replay(const proto::Genome& /*genome*/, std::uint64_t /*seed*/,
+                            const std::filesystem::path& /*out_dir*/,
+                            const std::string& /*stem*/) const {
+    return false;
+  }
 };
 
 /// Name -> factory for every problem a process knows. Factories validate the ProblemSpec and

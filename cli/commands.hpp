@@ -1,6 +1,12 @@
 #pragma once
 // The evo subcommands; each returns the process exit code.
 
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "proto/evo.pb.h"
+
 namespace evo::cli {
 
 int run_command(int argc, char** argv);          // evo run [JOB] [--workers N]
@@ -10,6 +16,19 @@ int monitor_command(int argc, char** argv);      // evo monitor [--jsonl] [--job
 int status_command(int argc, char** argv);       // evo status [--job J]
 int validate_command(int argc, char** argv);     // evo validate JOB...
 int problems_command(int argc, char** argv);     // evo problems
+int replay_command(int argc, char** argv);       // evo replay RUN_DIR | JOB GENOME [--out D]
+
+/// The evaluation seed of a replay unless --seed says otherwise.
+inline constexpr std::uint64_t kReplaySeed = 0;
+
+/// Builds the job's problem and writes `stem`.{csv,svg,json} of `genome` into `out_dir`
+/// (Problem::write_replay); with `print`, first prints the fitness and measures to stdout.
+/// False if the problem has nothing to replay. @throws InvalidInput for a bad genome.
+bool replay_genome(const proto::JobSpec& spec, const proto::Genome& genome, std::uint64_t seed,
+                   const std::filesystem::path& out_dir, const std::string& stem, bool print);
+/// After a finished job: replays `run_dir`/best.textproto into `run_dir`/best_path.* if the
+/// problem supports it, logging where the picture is; failures are logged, not thrown.
+void replay_run_best(const proto::JobSpec& spec, const std::filesystem::path& run_dir);
 
 /// Exit codes: 0 success, 1 the job failed or was interrupted, 2 bad input (usage, job file).
 inline constexpr int kExitOk = 0;

@@ -30,6 +30,12 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
         check job files; errors name the file, line and field
   problems
         list the built-in problems
+  replay RUN_DIR [--out DIR] [--seed S]
+  replay JOB_FILE GENOME_FILE [--out DIR] [--seed S]
+        re-simulate a run's best genome (or a BestIndividual/Genome text proto) with
+        recording: prints fitness and measures, writes best_path.{svg,csv,json} to DIR
+        (default RUN_DIR, or the genome file's folder); problems without a simulation
+        have nothing to replay (exit 0)
 
 Environment: CYCLONEDDS_URI (DDS configuration; see deploy/), EVO_DDS_DOMAIN (domain id),
 EVO_LOG_LEVEL (trace, debug, info, warn, error).
@@ -57,6 +63,7 @@ int main(int argc, char** argv) {
     if (command == "status") return evo::cli::status_command(argc, argv);
     if (command == "validate") return evo::cli::validate_command(argc, argv);
     if (command == "problems") return evo::cli::problems_command(argc, argv);
+    if (command == "replay") return evo::cli::replay_command(argc, argv);
   } catch (const evo::InvalidInput& error) {
     spdlog::error("{}", error.what());
     return evo::cli::kExitBadInput;

@@ -152,6 +152,7 @@ int run_command(int argc, char** argv) {
     throw;
   }
   reap(children, std::chrono::milliseconds(5000));
+  if (status.state() == proto::JobStatus::DONE) replay_run_best(job.spec, run_dir_of(args, job.spec));
   return exit_code(status);
 }
 
@@ -161,7 +162,9 @@ int coordinator_command(int argc, char** argv) {
   const coordinator::LoadedJob job = load(args, false);
   coordinator::Coordinator coordinator(coordinator_options(args, job));
   signals.on_signal([&](int) { coordinator.stop(); });
-  return exit_code(coordinator.run());
+  const proto::JobStatus status = coordinator.run();
+  if (status.state() == proto::JobStatus::DONE) replay_run_best(job.spec, run_dir_of(args, job.spec));
+  return exit_code(status);
 }
 
 int worker_command(int argc, char** argv) {

@@ -2,3 +2,7 @@
 evo_test(island_model_e2e_test island_model_e2e_test.cpp)
 target_link_libraries(island_model_e2e_test PRIVATE evo_test_harness)
 add_dependencies(island_model_e2e_test evo)
+
+evo_test(replay_e2e_test replay_e2e_test.cpp)
+target_link_libraries(replay_e2e_test PRIVATE evo_test_harness)
+add_dependencies(replay_e2e_test evo)

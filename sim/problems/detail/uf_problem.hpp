@@ -13,6 +13,7 @@
 // examples/ (compile definition EVO_SOURCE_DATA_DIR). The default is arenas/<task>.arena.
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ class UfRobotProblem final : public algorithms::Problem {
   proto::GenomeSchema schema() const override;
   algorithms::Evaluation evaluate(const proto::Genome& genome,
                                   std::uint64_t seed) const override;
+  /// Writes <stem>.csv, <stem>.svg and <stem>.json (see Problem::write_replay).
+  bool write_replay(const proto::Genome& genome, std::uint64_t seed,
+                    const std::filesystem::path& out_dir, const std::string& stem) const override;
 
   /// Runs `genome` and records every step into `trajectory` (for replay and pictures).
   algorithms::Evaluation evaluate_recorded(const proto::Genome& genome, std::uint64_t seed,

@@ -1,0 +1,156 @@
+// evo replay: re-simulates a run's best genome (or any genome) with recording and writes
+// the trajectory (CSV), a picture (SVG) and the evaluation (JSON); also used by `evo run`
+// and `evo coordinator` after a finished job.
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "algorithms/contracts.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "coordinator/job_file.hpp"
+#include "sim/problems/builtin.hpp"
+
+namespace evo::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Keeps the first syntax error instead of logging it.
+class FirstError final : public google::protobuf::io::ErrorCollector {
+ public:
+  void AddError(int line, google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    if (error.empty()) error = std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+  }
+  std::string error;
+};
+
+std::string read_text(const fs::path& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw InvalidInput(path.string() + ": cannot read the " + what);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+template <class Message>
+bool parse_text(const std::string& text, Message& message, std::string& error) {
+  FirstError errors;
+  google::protobuf::TextFormat::Parser parser;
+  parser.RecordErrorsTo(&errors);
+  if (parser.ParseFromString(text, &message)) return true;
+  error = errors.error;
+  return false;
+}
+
+// A BestIndividual or a Genome in text format; `fitness` is set for a BestIndividual.
+proto::Genome read_genome(const fs::path& path, std::optional<double>& fitness) {
+  const std::string text = read_text(path, "genome");
+  proto::BestIndividual best;
+  std::string best_error;
+  if (parse_text(text, best, best_error) && best.has_genome()) {
+    fitness = best.fitness();
+    return best.genome();
+  }
+  proto::Genome genome;
+  std::string genome_error;
+  if (parse_text(text, genome, genome_error) && genome.kind_case() != proto::Genome::KIND_NOT_SET) {
+    return genome;
+  }
+  throw InvalidInput(path.string() + ": neither a BestIndividual nor a Genome in text format (" +
+                     (best_error.empty() ? "no genome" : best_error) + ")");
+}
+
+std::string format_number(double value) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", value);
+  return buf;
+}
+
+}  // namespace
+
+bool replay_genome(const proto::JobSpec& spec, const proto::Genome& genome, std::uint64_t seed,
+                   const fs::path& out_dir, const std::string& stem, bool print) {
+  const auto problem = sim::builtin_problems().make(spec.problem());
+  if (print) {
+    const algorithms::Evaluation evaluation = problem->evaluate(genome, seed);
+    std::printf("problem %s, seed %llu\nfitness %s\n", problem->name().c_str(),
+                static_cast<unsigned long long>(seed), format_number(evaluation.fitness).c_str());
+    for (const auto& [key, value] : evaluation.measures) {
+      std::printf("  %s %s\n", key.c_str(), format_number(value).c_str());
+    }
+    std::fflush(stdout);
+  }
+  return problem->write_replay(genome, seed, out_dir, stem);
+}
+
+void replay_run_best(const proto::JobSpec& spec, const fs::path& run_dir) {
+  try {
+    std::optional<double> fitness;
+    const proto::Genome genome = read_genome(run_dir / "best.textproto", fitness);
+    if (replay_genome(spec, genome, kReplaySeed, run_dir, "best_path", false)) {
+      spdlog::info("best genome replayed: picture {}", (run_dir / "best_path.svg").string());
+    }
+  } catch (const std::exception& error) {
+    spdlog::warn("could not replay the best genome: {}", error.what());
+  }
+}
+
+int replay_command(int argc, char** argv) {
+  const Args args(argc, argv, 2, {"out", "seed"}, {});
+  const auto& positional = args.positional();
+  if (positional.empty() || positional.size() > 2) {
+    throw InvalidInput("usage: evo replay RUN_DIR [--out DIR] [--seed S], or "
+                       "evo replay JOB_FILE GENOME_FILE [--out DIR] [--seed S]");
+  }
+  std::uint64_t seed = kReplaySeed;
+  if (const auto text = args.value("seed")) {
+    try {
+      std::size_t used = 0;
+      seed = std::stoull(*text, &used);
+      if (used != text->size()) throw std::invalid_argument("trailing characters");
+    } catch (const std::exception&) {
+      throw InvalidInput("--seed: '" + *text + "' is not a non-negative integer");
+    }
+  }
+  fs::path job_path;
+  fs::path genome_path;
+  fs::path out_dir;
+  if (positional.size() == 1) {
+    const fs::path run_dir = positional[0];
+    if (!fs::is_directory(run_dir)) throw InvalidInput(run_dir.string() + ": not a run folder");
+    job_path = run_dir / "job.textproto";
+    genome_path = run_dir / "best.textproto";
+    out_dir = run_dir;
+  } else {
+    job_path = positional[0];
+    genome_path = positional[1];
+    out_dir = genome_path.parent_path().empty() ? fs::path(".") : genome_path.parent_path();
+  }
+  if (!fs::exists(job_path)) throw InvalidInput(job_path.string() + ": job file not found");
+  if (!fs::exists(genome_path)) throw InvalidInput(genome_path.string() + ": genome file not found");
+  out_dir = args.value_or("out", out_dir.string());
+  const coordinator::LoadedJob job = coordinator::load_job(job_path.string(), sim::builtin_problems());
+  std::optional<double> recorded;
+  const proto::Genome genome = read_genome(genome_path, recorded);
+  if (recorded) std::printf("recorded fitness %s\n", format_number(*recorded).c_str());
+  if (!replay_genome(job.spec, genome, seed, out_dir, "best_path", true)) {
+    std::printf("problem %s has nothing to replay\n", job.spec.problem().name().c_str());
+    return kExitOk;
+  }
+  std::printf("wrote %s, %s and %s\n", (out_dir / "best_path.svg").string().c_str(),
+              (out_dir / "best_path.csv").string().c_str(),
+              (out_dir / "best_path.json").string().c_str());
+  return kExitOk;
+}
+
+}  // namespace evo::cli

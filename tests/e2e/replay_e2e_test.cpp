@@ -1,0 +1,102 @@
+// End-to-end: a finished run leaves a picture of its best genome, and `evo replay`
+// re-simulates that genome to the fitness the run recorded.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "tests/support/harness.hpp"
+
+namespace evo::testing {
+namespace {
+
+using std::chrono::milliseconds;
+using ::testing::HasSubstr;
+
+// A short uf.apartment SUF job: one deme of 30, 300 evaluations.
+std::string apartment_job(const std::string& name) {
+  std::ostringstream t;
+  t << "name: \"" << name << "\"\n"
+    << "problem { name: \"uf.apartment\" params { key: \"degree\" value: 3 }\n"
+    << "  options { key: \"arena\" value: \"arenas/apartment.arena\" } }\n"
+    << "demes { count: 1 size: 30\n"
+    << "  engine { generational { tournament_size: 5 p_best: 0.7 crossover_probability: 0.5\n"
+    << "    mutation_probability: 1.0 elitism: 1 } }\n"
+    << "  variation { utility { method: SUF mutation_scale: 3 } } }\n"
+    << "migration { topology: NO_TOPOLOGY }\n"
+    << "budget { evaluations: 300 }\n"
+    << "seed: 5\n";
+  return t.str();
+}
+
+TEST(ReplayEndToEnd, DistributedApartmentRunLeavesAPictureAndReplayReproducesTheBest) {
+  TestEnv env("replay");
+  const auto job = env.write_file("job.textproto", apartment_job("replay-apt"));
+  const auto run_dir = env.dir() / "run";
+  Process coordinator(env.dir(), "coordinator",
+                      {"coordinator", job.string(), "--run-dir", run_dir.string(), "--quiet"});
+  Process w0(env.dir(), "w0", {"worker", "--jobs", "replay-apt", "--name", "w0", "--exit-when-done"});
+  Process w1(env.dir(), "w1", {"worker", "--jobs", "replay-apt", "--name", "w1", "--exit-when-done"});
+  ASSERT_EQ(coordinator.wait(milliseconds(120000)), 0) << coordinator.err();
+  w0.wait(milliseconds(10000));
+  w1.wait(milliseconds(10000));
+  EXPECT_THAT(coordinator.err(), HasSubstr("best_path.svg"));
+
+  const std::string svg = read_file(run_dir / "best_path.svg");
+  EXPECT_THAT(svg, HasSubstr("<svg"));
+  EXPECT_THAT(svg, HasSubstr("<polyline"));  // the path (walls are <line>s)
+  EXPECT_GT(read_csv(run_dir / "best_path.csv").size(), 10u);
+
+  const auto best = json_number(read_file(run_dir / "summary.json"), "best");
+  ASSERT_TRUE(best.has_value());
+  EXPECT_EQ(json_number(read_file(run_dir / "best_path.json"), "fitness"), best);
+
+  const auto out = env.dir() / "replayed";
+  Process replay(env.dir(), "replay", {"replay", run_dir.string(), "--out", out.string()});
+  ASSERT_EQ(replay.wait(milliseconds(60000)), 0) << replay.err();
+  EXPECT_EQ(json_number(read_file(out / "best_path.json"), "fitness"), best) << replay.out();
+  EXPECT_THAT(replay.out(), HasSubstr("fitness "));
+  EXPECT_THAT(read_file(out / "best_path.svg"), HasSubstr("<svg"));
+
+  // The two-file form with the BestIndividual file.
+  const auto out2 = env.dir() / "replayed2";
+  Process replay2(env.dir(), "replay2", {"replay", (run_dir / "job.textproto").string(),
+                                         (run_dir / "best.textproto").string(), "--out", out2.string()});
+  ASSERT_EQ(replay2.wait(milliseconds(60000)), 0) << replay2.err();
+  EXPECT_EQ(json_number(read_file(out2 / "best_path.json"), "fitness"), best);
+}
+
+TEST(ReplayEndToEnd, BenchmarkRunHasNothingToReplay) {
+  TestEnv env("replay-bench");
+  const auto job = env.write_file(
+      "job.textproto",
+      "name: \"replay-bench\"\nproblem { name: \"bench.rastrigin\" params { key: \"dim\" value: 4 } }\n"
+      "demes { count: 1 size: 20 engine { steady_state { in_flight: 4 crossover_probability: 0.9 "
+      "mutation_probability: 1 } }\n variation { vector { crossover: TWO_POINT mutation: GAUSSIAN "
+      "gaussian_sigma: 0.05 } } }\nmigration { topology: NO_TOPOLOGY }\nbudget { evaluations: 400 }\nseed: 3\n");
+  const auto run_dir = env.dir() / "run";
+  Process run(env.dir(), "run", {"run", job.string(), "--workers", "1", "--run-dir", run_dir.string(), "--quiet"});
+  ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.err();
+  EXPECT_FALSE(std::filesystem::exists(run_dir / "best_path.svg"));
+  Process replay(env.dir(), "replay", {"replay", run_dir.string()});
+  ASSERT_EQ(replay.wait(milliseconds(30000)), 0) << replay.err();
+  EXPECT_THAT(replay.out(), HasSubstr("nothing to replay"));
+}
+
+TEST(ReplayEndToEnd, MissingOrBadFilesAreNamed) {
+  TestEnv env("replay-bad");
+  const auto empty = env.dir() / "empty";
+  std::filesystem::create_directories(empty);
+  Process missing(env.dir(), "missing", {"replay", empty.string()});
+  ASSERT_EQ(missing.wait(milliseconds(30000)), 2);
+  EXPECT_THAT(missing.err(), HasSubstr("job.textproto"));
+
+  const auto job = env.write_file("job.textproto", apartment_job("bad"));
+  const auto genome = env.write_file("genome.textproto", "no_such_field: 1\n");
+  Process bad(env.dir(), "bad", {"replay", job.string(), genome.string()});
+  ASSERT_EQ(bad.wait(milliseconds(30000)), 2);
+  EXPECT_THAT(bad.err(), HasSubstr("genome.textproto"));
+}
+
+}  // namespace
+}  // namespace evo::testing
