@@ -343,12 +343,14 @@ void Coordinator::Impl::handle_requests(double now) {
     if (request->coordinator_incarnation() != 0 && request->coordinator_incarnation() != incarnation) {
       return;  // answers an earlier coordinator's announcement; a fresh one follows
     }
+    std::size_t back = 0;
     if (!request->returned().empty()) {
       std::vector<std::uint64_t> ids(request->returned().begin(), request->returned().end());
-      const std::size_t back = dispatcher.return_tasks(name, ids);
-      spdlog::info("worker {} handed back {} tasks", name, back);
+      back = dispatcher.return_tasks(name, ids);
     }
     if (request->window() == 0) {
+      // A clean exit: the tasks it never started go out again at once, the rest with it.
+      spdlog::info("worker {} handed back {} unstarted tasks and left", name, back);
       lose_worker(name, "left");
       return;
     }
