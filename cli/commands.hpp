@@ -17,6 +17,7 @@ int status_command(int argc, char** argv);       // evo status [--job J]
 int validate_command(int argc, char** argv);     // evo validate JOB...
 int problems_command(int argc, char** argv);     // evo problems
 int replay_command(int argc, char** argv);       // evo replay RUN_DIR | JOB GENOME [--out D]
+int experiment_command(int argc, char** argv);   // evo experiment SET [--workers N] [--out D]
 
 /// The evaluation seed of a replay unless --seed says otherwise.
 inline constexpr std::uint64_t kReplaySeed = 0;

@@ -36,6 +36,13 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
         recording: prints fitness and measures, writes best_path.{svg,csv,json} to DIR
         (default RUN_DIR, or the genome file's folder); problems without a simulation
         have nothing to replay (exit 0)
+  experiment SET [--workers N] [--out DIR] [--window W] [--quiet]
+        run every method of an experiment set `runs` times (seeds 1..runs) as `evo run`
+        does; writes DIR/table.md, DIR/table.csv (runs, mean and max best, 95% CI
+        half-width) and DIR/best_vs_evaluations.svg (default DIR experiments/<SET name>).
+        SET lines ('#' comments): "method LABEL JOB_FILE" (relative to the set file's
+        folder if not found as given), "runs N" (default 1), "budget EVALUATIONS"
+        (overrides budget.evaluations)
 
 Environment: CYCLONEDDS_URI (DDS configuration; see deploy/), EVO_DDS_DOMAIN (domain id),
 EVO_LOG_LEVEL (trace, debug, info, warn, error).
@@ -64,6 +71,7 @@ int main(int argc, char** argv) {
     if (command == "validate") return evo::cli::validate_command(argc, argv);
     if (command == "problems") return evo::cli::problems_command(argc, argv);
     if (command == "replay") return evo::cli::replay_command(argc, argv);
+    if (command == "experiment") return evo::cli::experiment_command(argc, argv);
   } catch (const evo::InvalidInput& error) {
     spdlog::error("{}", error.what());
     return evo::cli::kExitBadInput;

@@ -15,6 +15,7 @@
 #include "algorithms/contracts.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/local_run.hpp"
 #include "cli/signals.hpp"
 #include "coordinator/coordinator.hpp"
 #include "coordinator/job_file.hpp"
@@ -121,39 +122,55 @@ void reap(std::vector<pid_t>& children, std::chrono::milliseconds grace) {
 
 }  // namespace
 
-int run_command(int argc, char** argv) {
-  SignalWatcher signals;
-  const Args args(argc, argv, 2, {"workers", "run-dir", "window"}, {"resume", "quiet"});
-  const long workers = args.integer_or("workers", 2, 0, 512);
-  const long window = args.integer_or("window", 8, 1, 4096);
-  const coordinator::LoadedJob job = load(args, true);
+proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesystem::path& run_dir,
+                           const LocalRunOptions& local, SignalWatcher& signals) {
   if (std::getenv("CYCLONEDDS_URI") == nullptr) ::setenv("CYCLONEDDS_URI", kLoopbackConfig, 1);
-  coordinator::Coordinator coordinator(coordinator_options(args, job));
+  coordinator::CoordinatorOptions options;
+  options.spec = job.spec;
+  options.run_dir = run_dir;
+  options.resume = local.resume;
+  options.registry = &sim::builtin_problems();
+  options.progress_log = !local.quiet;
+  coordinator::Coordinator coordinator(std::move(options));
 
   std::vector<pid_t> children;
   signals.on_signal([&](int) {
     coordinator.stop();
     for (pid_t pid : children) ::kill(pid, SIGTERM);
   });
-  for (long i = 0; i < workers; ++i) {
+  for (long i = 0; i < local.workers; ++i) {
     children.push_back(spawn_worker(job.spec.name(),
                                     job.spec.name() + "-w" + std::to_string(i) + "-" +
                                         std::to_string(::getpid()),
-                                    window));
+                                    local.window));
   }
   spdlog::info("evo run: job {} from {}, {} local worker processes", job.spec.name(),
-               job.source, workers);
+               job.source, local.workers);
   proto::JobStatus status;
   try {
     status = coordinator.run();
   } catch (...) {
+    signals.on_signal([](int) {});
     for (pid_t pid : children) ::kill(pid, SIGTERM);
     reap(children, std::chrono::milliseconds(0));
     throw;
   }
   reap(children, std::chrono::milliseconds(5000));
-  if (status.state() == proto::JobStatus::DONE) replay_run_best(job.spec, run_dir_of(args, job.spec));
-  return exit_code(status);
+  signals.on_signal([](int) {});  // the callback refers to this frame
+  if (status.state() == proto::JobStatus::DONE) replay_run_best(job.spec, run_dir);
+  return status;
+}
+
+int run_command(int argc, char** argv) {
+  SignalWatcher signals;
+  const Args args(argc, argv, 2, {"workers", "run-dir", "window"}, {"resume", "quiet"});
+  LocalRunOptions local;
+  local.workers = args.integer_or("workers", 2, 0, 512);
+  local.window = args.integer_or("window", 8, 1, 4096);
+  local.resume = args.flag("resume");
+  local.quiet = args.flag("quiet");
+  const coordinator::LoadedJob job = load(args, true);
+  return exit_code(run_local(job, run_dir_of(args, job.spec), local, signals));
 }
 
 int coordinator_command(int argc, char** argv) {

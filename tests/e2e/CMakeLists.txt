@@ -6,3 +6,7 @@ add_dependencies(island_model_e2e_test evo)
 evo_test(replay_e2e_test replay_e2e_test.cpp)
 target_link_libraries(replay_e2e_test PRIVATE evo_test_harness)
 add_dependencies(replay_e2e_test evo)
+
+evo_test(experiment_e2e_test experiment_e2e_test.cpp)
+target_link_libraries(experiment_e2e_test PRIVATE evo_test_harness)
+add_dependencies(experiment_e2e_test evo)
