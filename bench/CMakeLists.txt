@@ -9,3 +9,9 @@ target_compile_definitions(dispatch_bench PRIVATE
   EVO_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
 add_dependencies(dispatch_bench evo)
 evo_warnings(dispatch_bench)
+
+# uf_apartment_bench: CPU cost of one uf.apartment evaluation (random SUF genomes and a
+# 100 s run), the IR sensing share of a step and the projected Paper V Table I wall time.
+add_executable(uf_apartment_bench uf_apartment.cpp)
+target_link_libraries(uf_apartment_bench PRIVATE evo_sim)
+evo_warnings(uf_apartment_bench)
