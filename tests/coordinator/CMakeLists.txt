@@ -8,7 +8,7 @@ evo_test(dispatcher_test dispatcher_test.cpp)
 target_link_libraries(dispatcher_test PRIVATE evo_coordinator)
 
 evo_test(run_folder_test run_folder_test.cpp)
-target_link_libraries(run_folder_test PRIVATE evo_coordinator)
+target_link_libraries(run_folder_test PRIVATE evo_coordinator evo_test_harness)
 
 evo_test(plot_test plot_test.cpp)
-target_link_libraries(plot_test PRIVATE evo_coordinator)
+target_link_libraries(plot_test PRIVATE evo_coordinator evo_test_harness)

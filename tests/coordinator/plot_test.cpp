@@ -1,6 +1,8 @@
 #include "coordinator/plot.hpp"
 
 #include <gtest/gtest.h>
+
+#include "tests/support/harness.hpp"
 #include <stdlib.h>
 
 #include <filesystem>
@@ -22,9 +24,7 @@ std::size_t count_of(const std::string& text, const std::string& needle) {
 class FitnessPlotTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "evo-plot-XXXXXX").string();
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
+    dir_ = testing::make_temp_dir("evo-plot");
   }
   void TearDown() override { fs::remove_all(dir_); }
   fs::path dir_;

@@ -4,6 +4,8 @@
 #include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/harness.hpp"
+
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -74,9 +76,7 @@ algorithms::MigrationRecord make_migration(std::uint64_t evaluations) {
 class RunFolderTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "evo-run-folder-XXXXXX").string();
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
+    dir_ = testing::make_temp_dir("evo-run-folder");
   }
   void TearDown() override {
     std::error_code ec;

@@ -27,10 +27,14 @@ std::string env_or(const char* name, const std::string& fallback) {
 
 }  // namespace
 
+fs::path make_temp_dir(const std::string& prefix) {
+  std::string pattern = (fs::temp_directory_path() / (prefix + "-XXXXXX")).string();
+  if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp " + pattern + " failed");
+  return pattern;
+}
+
 TestEnv::TestEnv(const std::string& test_name) {
-  std::string pattern = (fs::temp_directory_path() / ("evo-test-" + test_name + "-XXXXXX")).string();
-  if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  dir_ = pattern;
+  dir_ = make_temp_dir("evo-test-" + test_name);
   // A domain of the test's own: parallel tests never see each other's participants.
   std::uint64_t hash = 1469598103934665603ull;
   for (unsigned char c : test_name) hash = (hash ^ c) * 1099511628211ull;

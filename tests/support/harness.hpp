@@ -59,6 +59,8 @@ class Process {
   std::filesystem::path err_path_;
 };
 
+/// Makes a new empty folder /tmp/<prefix>-XXXXXX and returns it. @throws std::runtime_error.
+std::filesystem::path make_temp_dir(const std::string& prefix);
 /// Reads a whole file ("" if absent).
 std::string read_file(const std::filesystem::path& path);
 /// The number after "key": in a flat JSON text (first occurrence); nullopt if absent.
