@@ -26,6 +26,8 @@ std::shared_ptr<const Representation> make_representation(const proto::GenomeSch
                            " genomes (use demes.variation.vector)");
       }
       return std::make_shared<const UtilityRepresentation>(schema, variation.utility());
+    case proto::VariationSpec::kLgp:
+      throw InvalidInput("demes.variation.lgp: this build has no LGP representation");
     case proto::VariationSpec::KIND_NOT_SET:
       // Unset: the paper default of the schema's kind (SUF; Paper I's DIFFERENCE and CREEP).
       if (utility_schema) {
