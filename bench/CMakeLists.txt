@@ -15,3 +15,11 @@ evo_warnings(dispatch_bench)
 add_executable(uf_apartment_bench uf_apartment.cpp)
 target_link_libraries(uf_apartment_bench PRIVATE evo_sim)
 evo_warnings(uf_apartment_bench)
+
+# Benchmarks of one paper's system each live in their own folder (lgp: the VRM interpreter;
+# biped: the ODE bipeds).
+foreach(dir lgp biped)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
