@@ -12,7 +12,9 @@ set(EVO_ALGORITHM_TESTS
   generational_test:engines/generational_test.cpp
   ring_test:topologies/ring_test.cpp
   torus_test:topologies/torus_test.cpp
-  random_k_test:topologies/random_k_test.cpp)
+  random_k_test:topologies/random_k_test.cpp
+  vrm_test:lgp/vrm_test.cpp
+  lgp_operators_test:lgp/operators_test.cpp)
 foreach(entry ${EVO_ALGORITHM_TESTS})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)
