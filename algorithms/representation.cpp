@@ -3,6 +3,7 @@
 #include <string>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/representations/lgp.hpp"
 #include "algorithms/representations/utility.hpp"
 #include "algorithms/representations/vector.hpp"
 
@@ -11,28 +12,39 @@ namespace evo::algorithms {
 std::shared_ptr<const Representation> make_representation(const proto::GenomeSchema& schema,
                                                           const proto::VariationSpec& variation) {
   const bool utility_schema = schema.kind() == proto::GenomeSchema::UTILITY;
+  const bool lgp_schema = schema.kind() == proto::GenomeSchema::LGP;
   switch (variation.kind_case()) {
     case proto::VariationSpec::kVector:
-      if (utility_schema) {
-        throw InvalidInput(
-            "demes.variation: a vector variation cannot vary the problem's UTILITY genomes "
-            "(use demes.variation.utility)");
+      if (utility_schema || lgp_schema) {
+        throw InvalidInput("demes.variation: a vector variation cannot vary the problem's " +
+                           proto::GenomeSchema::Kind_Name(schema.kind()) + " genomes (use " +
+                           (lgp_schema ? "demes.variation.lgp" : "demes.variation.utility") +
+                           ")");
       }
       return std::make_shared<const VectorRepresentation>(schema, variation.vector());
     case proto::VariationSpec::kUtility:
       if (!utility_schema) {
         throw InvalidInput("demes.variation: a utility variation cannot vary the problem's " +
-                           proto::GenomeSchema::Kind_Name(schema.kind()) +
-                           " genomes (use demes.variation.vector)");
+                           proto::GenomeSchema::Kind_Name(schema.kind()) + " genomes (use " +
+                           (lgp_schema ? "demes.variation.lgp" : "demes.variation.vector") +
+                           ")");
       }
       return std::make_shared<const UtilityRepresentation>(schema, variation.utility());
     case proto::VariationSpec::kLgp:
-      throw InvalidInput("demes.variation.lgp: this build has no LGP representation");
+      if (!lgp_schema) {
+        throw InvalidInput("demes.variation: an lgp variation cannot vary the problem's " +
+                           proto::GenomeSchema::Kind_Name(schema.kind()) + " genomes (use " +
+                           (utility_schema ? "demes.variation.utility" : "demes.variation.vector") +
+                           ")");
+      }
+      return std::make_shared<const LgpRepresentation>(schema, variation.lgp());
     case proto::VariationSpec::KIND_NOT_SET:
-      // Unset: the paper default of the schema's kind (SUF; Paper I's DIFFERENCE and CREEP).
+      // Unset: the default of the schema's kind (SUF; Paper I's DIFFERENCE and CREEP; LGP:
+      // the proto defaults, all crossovers non-homologous, one instruction per mutation).
       if (utility_schema) {
         return std::make_shared<const UtilityRepresentation>(schema, variation.utility());
       }
+      if (lgp_schema) return std::make_shared<const LgpRepresentation>(schema, variation.lgp());
       return std::make_shared<const VectorRepresentation>(schema, variation.vector());
   }
   throw InvalidInput("demes.variation: unknown variation kind " +

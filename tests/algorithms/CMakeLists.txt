@@ -14,7 +14,8 @@ set(EVO_ALGORITHM_TESTS
   torus_test:topologies/torus_test.cpp
   random_k_test:topologies/random_k_test.cpp
   vrm_test:lgp/vrm_test.cpp
-  lgp_operators_test:lgp/operators_test.cpp)
+  lgp_operators_test:lgp/operators_test.cpp
+  lgp_representation_test:lgp/lgp_representation_test.cpp)
 foreach(entry ${EVO_ALGORITHM_TESTS})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)
