@@ -25,3 +25,11 @@ evo_test(uf_robot_test
   controllers/utility_test.cpp
   problems/uf_problems_test.cpp)
 target_link_libraries(uf_robot_test PRIVATE evo_sim)
+
+# The articulated robots of Papers II and III: model files, BipedData (motors, sensors,
+# energy, falls, determinism, robustness).
+evo_test(biped_test
+  robots/articulated_model_test.cpp
+  robots/biped_test.cpp)
+target_link_libraries(biped_test PRIVATE evo_sim)
+target_compile_definitions(biped_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -14,16 +14,11 @@
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/uf/utility_set.hpp"
+#include "sim/data_files.hpp"
 #include "sim/trajectory.hpp"
 
 namespace evo::sim::detail {
 namespace {
-
-std::filesystem::path executable_dir() {
-  std::error_code error;
-  const auto path = std::filesystem::read_symlink("/proc/self/exe", error);
-  return error ? std::filesystem::path() : path.parent_path();
-}
 
 // The time step trades accuracy for speed: 0.05 s keeps a 100 s evaluation near 2 000 steps
 // (the ≤ 20 ms target) while the fastest dynamics (the speed-up, tau = 0.25 s; a turn,
@@ -53,30 +48,7 @@ void check_written(std::ofstream& out, const std::filesystem::path& path) {
 }  // namespace
 
 std::string find_arena_file(const std::string& name) {
-  namespace fs = std::filesystem;
-  if (fs::path(name).is_absolute() || fs::exists(name)) return name;
-  std::vector<fs::path> roots;
-  if (const char* dir = std::getenv("EVO_DATA_DIR"); dir != nullptr && *dir != '\0') {
-    roots.emplace_back(dir);
-  }
-  const fs::path exe = executable_dir();
-  if (!exe.empty()) {
-    roots.push_back(exe / ".." / "share" / "evo");
-    roots.push_back(exe / ".." / "examples");
-    roots.push_back(exe / ".." / ".." / "examples");
-  }
-#ifdef EVO_SOURCE_DATA_DIR
-  roots.emplace_back(EVO_SOURCE_DATA_DIR);
-#endif
-  std::string tried;
-  for (const fs::path& root : roots) {
-    const fs::path candidate = root / name;
-    std::error_code error;
-    if (fs::is_regular_file(candidate, error)) return candidate.lexically_normal().string();
-    tried += (tried.empty() ? "" : ", ") + candidate.string();
-  }
-  throw InvalidInput("arena file '" + name + "' not found (looked in: " + tried +
-                     "; set EVO_DATA_DIR or give a full path)");
+  return find_data_file(name, "arena file");
 }
 
 std::string read_common_uf_params(const proto::ProblemSpec& spec, UfEpisodeModel& model,

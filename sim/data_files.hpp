@@ -1,0 +1,18 @@
+#pragma once
+// Data files (arenas, robot model files) named by relative paths in job files are looked
+// up in one place, so every problem finds them the same way: a name that is absolute or
+// exists as given is used as it is; otherwise it is searched, in order, in $EVO_DATA_DIR,
+// <executable>/../share/evo, <executable>/../examples, <executable>/../../examples (a build
+// tree) and the source tree's examples/ (compile definition EVO_SOURCE_DATA_DIR).
+
+#include <string>
+
+namespace evo::sim {
+
+/// Finds the data file `name` (see the file comment); `kind` names it in the error, e.g.
+/// "arena file" or "model file".
+/// @throws InvalidInput "<kind> '<name>' not found (looked in: ...; set EVO_DATA_DIR or give
+/// a full path)".
+std::string find_data_file(const std::string& name, const std::string& kind = "data file");
+
+}  // namespace evo::sim

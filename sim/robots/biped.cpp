@@ -1,0 +1,511 @@
+#include "sim/robots/biped.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "algorithms/contracts.hpp"
+
+namespace evo::sim {
+namespace {
+
+// Radius of the sphere a point mass is given for ODE's mass routines: small enough that its
+// own inertia is negligible against the parallel-axis term.
+constexpr double kPointMassRadius = 0.005;
+
+Vec3 to_vec3(const dReal* v) { return {v[0], v[1], v[2]}; }
+
+// Warm start (QuickStep only): the share of last step's total joint forces applied as
+// external forces before the next step. ODE's QuickStep starts every step from zero
+// impulses; without a warm start 20 iterations do not carry a 70 kg body down the leg
+// chains (the hips give way). Keeping all of it (1.0) integrates the solver's errors and
+// blows up; 0.3 measured best: held joints jitter least (a quarter of the cold-start
+// jitter) and the robot stays up while swinging its arms or nodding.
+constexpr double kWarmStartShare = 0.3;
+
+// Sets a universal joint's axes without passing through parallel axes (ODE complains and
+// computes a degenerate reference rotation in between): ODE starts from axis1 = x, axis2 = y.
+void set_universal_axes(dJointID joint, const Vec3& axis1, const Vec3& axis2) {
+  auto set1 = [&](const Vec3& a) { dJointSetUniversalAxis1(joint, a[0], a[1], a[2]); };
+  auto set2 = [&](const Vec3& a) { dJointSetUniversalAxis2(joint, a[0], a[1], a[2]); };
+  if (std::abs(axis1[1]) < 0.9) {  // axis1 is not along the default axis2 (y)
+    set1(axis1);
+    set2(axis2);
+  } else if (std::abs(axis2[0]) < 0.9) {  // axis2 is not along the default axis1 (x)
+    set2(axis2);
+    set1(axis1);
+  } else {  // (y, x): go through z
+    set2({0.0, 0.0, 1.0});
+    set1(axis1);
+    set2(axis2);
+  }
+}
+
+Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+// Lowest z of a part's geom in its current pose.
+double geom_bottom(const ArticulatedModel& model, std::size_t part, dGeomID geom) {
+  const dReal* center = dGeomGetPosition(geom);
+  const dReal* rotation = dGeomGetRotation(geom);  // row-major 3x4: row 2 = world z
+  const Vec3& size = model.part_size[part];
+  if (model.part_shape[part] == PartShape::kBox) {
+    return center[2] - 0.5 * (std::abs(rotation[8]) * size[0] + std::abs(rotation[9]) * size[1] +
+                              std::abs(rotation[10]) * size[2]);
+  }
+  // ODE capsules lie along their local z.
+  return center[2] - 0.5 * std::abs(rotation[10]) * size[1] - size[0];
+}
+
+// The ODE mass of one link about its centre of mass, world-aligned axes (start pose).
+dMass link_mass(const ArticulatedModel& model, std::size_t link) {
+  dMass total;
+  dMassSetZero(&total);
+  const Vec3& center = model.link_center[link];
+  for (std::size_t p = 0; p < model.num_parts(); ++p) {
+    if (static_cast<std::size_t>(model.part_link[p]) != link) continue;
+    dMass mass;
+    const Vec3& size = model.part_size[p];
+    if (model.part_shape[p] == PartShape::kBox) {
+      dMassSetBoxTotal(&mass, model.part_mass[p], size[0], size[1], size[2]);
+    } else {
+      dMassSetCapsuleTotal(&mass, model.part_mass[p], model.part_axis[p] + 1, size[0], size[1]);
+    }
+    const Vec3 offset = minus(model.part_center[p], center);
+    dMassTranslate(&mass, offset[0], offset[1], offset[2]);
+    dMassAdd(&total, &mass);
+  }
+  for (std::size_t m = 0; m < model.num_point_masses(); ++m) {
+    if (static_cast<std::size_t>(model.point_mass_link[m]) != link) continue;
+    dMass mass;
+    dMassSetSphereTotal(&mass, model.point_mass_mass[m], kPointMassRadius);
+    const Vec3 offset = minus(model.point_mass_position[m], center);
+    dMassTranslate(&mass, offset[0], offset[1], offset[2]);
+    dMassAdd(&total, &mass);
+  }
+  // The parts were placed about the link's centre of mass: c is 0 up to rounding, and ODE
+  // requires exactly the body origin.
+  dMassTranslate(&total, -total.c[0], -total.c[1], -total.c[2]);
+  return total;
+}
+
+// Sets one DOF's motor: speed and max torque.
+void set_motor(dJointID joint, JointType type, int axis, double speed, double torque) {
+  if (type == JointType::kHinge) {
+    dJointSetHingeParam(joint, dParamVel, speed);
+    dJointSetHingeParam(joint, dParamFMax, torque);
+  } else if (axis == 0) {
+    dJointSetUniversalParam(joint, dParamVel, speed);
+    dJointSetUniversalParam(joint, dParamFMax, torque);
+  } else {
+    dJointSetUniversalParam(joint, dParamVel2, speed);
+    dJointSetUniversalParam(joint, dParamFMax2, torque);
+  }
+}
+
+double dof_angle(dJointID joint, JointType type, int axis) {
+  if (type == JointType::kHinge) return dJointGetHingeAngle(joint);
+  return axis == 0 ? dJointGetUniversalAngle1(joint) : dJointGetUniversalAngle2(joint);
+}
+
+// Specific force at a body point: (v - v_previous) / dt - g, in the body's frame.
+Vec3 accelerometer(dBodyID body, const Vec3& velocity, const Vec3& previous, double time_step,
+                   double gravity) {
+  const Vec3 world{(velocity[0] - previous[0]) / time_step, (velocity[1] - previous[1]) / time_step,
+                   (velocity[2] - previous[2]) / time_step - gravity};
+  dVector3 local;
+  dBodyVectorFromWorld(body, world[0], world[1], world[2], local);
+  return to_vec3(local);
+}
+
+Vec3 point_velocity(dBodyID body, const Vec3& offset) {
+  dVector3 position;
+  dBodyGetRelPointPos(body, offset[0], offset[1], offset[2], position);
+  dVector3 velocity;
+  dBodyGetPointVel(body, position[0], position[1], position[2], velocity);
+  return to_vec3(velocity);
+}
+
+}  // namespace
+
+WorldConfig biped_world_config(double time_step, StepMethod method, int quick_step_iterations) {
+  WorldConfig config;
+  config.time_step = time_step;
+  config.method = method;
+  config.quick_step_iterations = quick_step_iterations;
+  config.gravity = -9.81;
+  config.contact.friction = 1.0;
+  config.contact.bounce = 0.0;
+  config.contact.soft_erp = 0.2;
+  config.contact.soft_cfm = 1e-5;
+  config.max_contacts_per_pair = 4;
+  config.position_bound = 1000.0;
+  return config;
+}
+
+WorldConfig paper3_world_config() {
+  return biped_world_config(kPaper3TimeStep, StepMethod::kQuick, 20);
+}
+
+WorldConfig paper2_world_config() {
+  return biped_world_config(kPaper2TimeStep, StepMethod::kStandard);
+}
+
+BipedData::~BipedData() = default;
+
+BipedData::BipedData(const ArticulatedModel& model, const WorldConfig& config,
+                     const BipedOptions& options, std::uint64_t seed)
+    : model_(&model), config_(config), options_(options), world_(config, seed) {
+  EVO_DEMAND(model.num_links() > 0 && model.num_joints() + 1 == model.num_links());
+  // The floor.
+  dCreatePlane(world_.static_space(), 0.0, 0.0, 1.0, 0.0);
+  bodies_.reserve(model.num_links());
+  for (std::size_t l = 0; l < model.num_links(); ++l) {
+    const dBodyID body = world_.add_body();
+    const dMass mass = link_mass(model, l);
+    dBodySetMass(body, &mass);
+    bodies_.push_back(body);
+  }
+  part_geoms_.reserve(model.num_parts());
+  for (std::size_t p = 0; p < model.num_parts(); ++p) {
+    const Vec3& size = model.part_size[p];
+    const dGeomID geom = model.part_shape[p] == PartShape::kBox
+                             ? dCreateBox(world_.space(), size[0], size[1], size[2])
+                             : dCreateCapsule(world_.space(), size[0], size[1]);
+    const auto link = static_cast<std::size_t>(model.part_link[p]);
+    dGeomSetBody(geom, bodies_[link]);
+    const Vec3 offset = minus(model.part_center[p], model.link_center[link]);
+    dGeomSetOffsetPosition(geom, offset[0], offset[1], offset[2]);
+    if (model.part_shape[p] == PartShape::kCapsule && model.part_axis[p] != 2) {
+      // Turn the capsule's local z onto the world x (about y) or y (about x).
+      dMatrix3 rotation;
+      if (model.part_axis[p] == 0) {
+        dRFromAxisAndAngle(rotation, 0.0, 1.0, 0.0, 0.5 * std::numbers::pi);
+      } else {
+        dRFromAxisAndAngle(rotation, 1.0, 0.0, 0.0, 0.5 * std::numbers::pi);
+      }
+      dGeomSetOffsetRotation(geom, rotation);
+    }
+    part_geoms_.push_back(geom);
+  }
+  // Bodies must be in the start pose before the joints are attached: ODE takes the pose at
+  // attach time as angle 0.
+  for (std::size_t l = 0; l < model.num_links(); ++l) {
+    const Vec3& center = model.link_center[l];
+    dBodySetPosition(bodies_[l], center[0], center[1], center[2]);
+  }
+  joints_.reserve(model.num_joints());
+  feedback_.resize(model.num_joints());
+  joint_force_.resize(model.num_joints());
+  for (std::size_t j = 0; j < model.num_joints(); ++j) {
+    const bool hinge = model.joint_type[j] == JointType::kHinge;
+    const dJointID joint = hinge ? dJointCreateHinge(world_.world(), nullptr)
+                                 : dJointCreateUniversal(world_.world(), nullptr);
+    dJointAttach(joint, bodies_[static_cast<std::size_t>(model.joint_parent[j])],
+                 bodies_[static_cast<std::size_t>(model.joint_child[j])]);
+    const Vec3& anchor = model.joint_anchor[j];
+    const Vec3& axis1 = model.joint_axis1[j];
+    const auto first = static_cast<std::size_t>(model.joint_first_dof[j]);
+    if (hinge) {
+      dJointSetHingeAnchor(joint, anchor[0], anchor[1], anchor[2]);
+      dJointSetHingeAxis(joint, axis1[0], axis1[1], axis1[2]);
+      dJointSetHingeParam(joint, dParamLoStop, model.dof_lower_limit[first]);
+      dJointSetHingeParam(joint, dParamHiStop, model.dof_upper_limit[first]);
+    } else {
+      const Vec3& axis2 = model.joint_axis2[j];
+      dJointSetUniversalAnchor(joint, anchor[0], anchor[1], anchor[2]);
+      set_universal_axes(joint, axis1, axis2);
+      dJointSetUniversalParam(joint, dParamLoStop, model.dof_lower_limit[first]);
+      dJointSetUniversalParam(joint, dParamHiStop, model.dof_upper_limit[first]);
+      dJointSetUniversalParam(joint, dParamLoStop2, model.dof_lower_limit[first + 1]);
+      dJointSetUniversalParam(joint, dParamHiStop2, model.dof_upper_limit[first + 1]);
+    }
+    dJointSetFeedback(joint, &feedback_[j]);
+    joints_.push_back(joint);
+  }
+  const auto imu = static_cast<std::size_t>(model.imu_link);
+  const auto head = static_cast<std::size_t>(model.head_link);
+  imu_offset_ = minus(model.imu_position, model.link_center[imu]);
+  head_offset_ = minus(model.head_position, model.link_center[head]);
+  start_head_height_ = model.head_position[2];
+  torso_start_height_ = model.link_center[static_cast<std::size_t>(model.torso_link)][2];
+  if (options.obstacle_height_fraction > 0.0) {
+    // Foot height: the vertical extent of the left foot link's parts; front edge: the
+    // farthest point of the links that may touch the floor (feet, toes) along the forward
+    // axis.
+    double bottom = 1e9;
+    double top = -1e9;
+    double front = -1e9;
+    for (std::size_t p = 0; p < model.num_parts(); ++p) {
+      const int link = model.part_link[p];
+      if (!model.link_may_touch_floor[static_cast<std::size_t>(link)]) continue;
+      if (link == model.foot_link[0]) {
+        bottom = std::min(bottom, model.part_bottom(p));
+        top = std::max(top, model.part_top(p));
+      }
+      const Vec3& c = model.part_center[p];
+      const Vec3& s = model.part_size[p];
+      const double reach =
+          model.part_shape[p] == PartShape::kBox
+              ? 0.5 * (std::abs(model.forward[0]) * s[0] + std::abs(model.forward[1]) * s[1])
+              : s[0] + 0.5 * s[1];
+      front = std::max(front, dot(c, model.forward) + reach);
+    }
+    const double height = options.obstacle_height_fraction * (top - bottom);
+    const double along = front + options.obstacle_distance + 0.5 * options.obstacle_depth;
+    const dGeomID box =
+        dCreateBox(world_.static_space(), options.obstacle_depth, options.obstacle_width, height);
+    dGeomSetPosition(box, along * model.forward[0], along * model.forward[1], 0.5 * height);
+    dMatrix3 rotation;
+    dRFromAxisAndAngle(rotation, 0.0, 0.0, 1.0, std::atan2(model.forward[1], model.forward[0]));
+    dGeomSetRotation(box, rotation);
+  }
+  command_.assign(model.num_dofs(), 0.0);
+  angle_.assign(model.num_dofs(), 0.0);
+  previous_angle_.assign(model.num_dofs(), 0.0);
+  hold_angle_.assign(model.num_dofs(), 0.0);
+  counted_angle_.assign(model.num_dofs(), 0.0);
+  reset_biped(model, *this, seed);
+}
+
+void BipedData::check(const ArticulatedModel& model) const {
+  // A BipedData is tied to the model it was built from (its ODE objects mirror it).
+  EVO_DEMAND(&model == model_);
+}
+
+void BipedData::read_sensors(const ArticulatedModel& model, bool first) {
+  const double dt = config_.time_step;
+  step_energy_ = 0.0;
+  for (std::size_t d = 0; d < model.num_dofs(); ++d) {
+    const auto j = static_cast<std::size_t>(model.dof_joint[d]);
+    previous_angle_[d] = angle_[d];
+    angle_[d] = dof_angle(joints_[j], model.joint_type[j], model.dof_axis[d]);
+  }
+  if (!first) {
+    for (std::size_t j = 0; j < model.num_joints(); ++j) {
+      // Actuation torque about the anchor: the feedback torque on the parent minus the
+      // moment of the constraint force about the parent's centre of mass.
+      const dJointID joint = joints_[j];
+      const dJointFeedback& feedback = joint_force_[j];
+      dVector3 anchor;
+      dVector3 axes[2];
+      const bool hinge = model.joint_type[j] == JointType::kHinge;
+      if (hinge) {
+        dJointGetHingeAnchor(joint, anchor);
+        dJointGetHingeAxis(joint, axes[0]);
+      } else {
+        dJointGetUniversalAnchor(joint, anchor);
+        dJointGetUniversalAxis1(joint, axes[0]);
+        dJointGetUniversalAxis2(joint, axes[1]);
+      }
+      const dBodyID parent = bodies_[static_cast<std::size_t>(model.joint_parent[j])];
+      const Vec3 lever = minus(to_vec3(anchor), to_vec3(dBodyGetPosition(parent)));
+      const Vec3 moment = cross(lever, to_vec3(feedback.f1));
+      const Vec3 torque = minus(to_vec3(feedback.t1), moment);
+      const auto first_dof = static_cast<std::size_t>(model.joint_first_dof[j]);
+      for (std::size_t a = 0; a < (hinge ? 1u : 2u); ++a) {
+        // The angle change counts once it reaches the encoder resolution (see the header).
+        const std::size_t d = first_dof + a;
+        const double change =
+            std::abs(std::remainder(angle_[d] - counted_angle_[d], 2.0 * std::numbers::pi));
+        if (change < options_.energy_angle_resolution) continue;
+        step_energy_ += std::abs(dot(torque, to_vec3(axes[a]))) * change;
+        counted_angle_[d] = angle_[d];
+      }
+    }
+  }
+  total_energy_ += step_energy_;
+
+  const dBodyID imu = bodies_[static_cast<std::size_t>(model.imu_link)];
+  const Vec3 head_velocity = point_velocity(imu, imu_offset_);
+  if (first) previous_head_velocity_ = head_velocity;
+  head_acceleration_ =
+      accelerometer(imu, head_velocity, previous_head_velocity_, dt, config_.gravity);
+  previous_head_velocity_ = head_velocity;
+  const dReal* spin = dBodyGetAngularVel(imu);
+  dVector3 local_spin;
+  dBodyVectorFromWorld(imu, spin[0], spin[1], spin[2], local_spin);
+  head_angular_rate_ = to_vec3(local_spin);
+
+  const dBodyID head = bodies_[static_cast<std::size_t>(model.head_link)];
+  dVector3 head_point;
+  dBodyGetRelPointPos(head, head_offset_[0], head_offset_[1], head_offset_[2], head_point);
+  head_position_ = to_vec3(head_point);
+
+  for (std::size_t side = 0; side < 2; ++side) {
+    const dBodyID foot = bodies_[static_cast<std::size_t>(model.foot_link[side])];
+    const Vec3 velocity = to_vec3(dBodyGetLinearVel(foot));
+    if (first) previous_foot_velocity_[side] = velocity;
+    foot_acceleration_[side] =
+        accelerometer(foot, velocity, previous_foot_velocity_[side], dt, config_.gravity);
+    previous_foot_velocity_[side] = velocity;
+    foot_position_[side] = to_vec3(dBodyGetPosition(foot));
+    foot_on_floor_[side] = false;
+  }
+
+  bool body_down = false;
+  for (std::size_t p = 0; p < model.num_parts(); ++p) {
+    const int link = model.part_link[p];
+    const bool low = geom_bottom(model, p, part_geoms_[p]) < options_.fall_contact_height;
+    if (!low) continue;
+    if (link == model.foot_link[0]) foot_on_floor_[0] = true;
+    if (link == model.foot_link[1]) foot_on_floor_[1] = true;
+    if (!model.link_may_touch_floor[static_cast<std::size_t>(link)]) body_down = true;
+  }
+  const bool head_low = head_position_[2] < model.fall_height_fraction * start_head_height_;
+  fallen_ = fallen_ || body_down || head_low;
+}
+
+void reset_biped(const ArticulatedModel& model, BipedData& data, std::uint64_t seed) {
+  data.check(model);
+  data.world_.reset(seed);
+  const dMatrix3 identity = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+  for (std::size_t l = 0; l < model.num_links(); ++l) {
+    const dBodyID body = data.bodies_[l];
+    const Vec3& center = model.link_center[l];
+    dBodySetPosition(body, center[0], center[1], center[2]);
+    dBodySetRotation(body, identity);
+    dBodySetLinearVel(body, 0.0, 0.0, 0.0);
+    dBodySetAngularVel(body, 0.0, 0.0, 0.0);
+    dBodySetForce(body, 0.0, 0.0, 0.0);
+    dBodySetTorque(body, 0.0, 0.0, 0.0);
+  }
+  for (dJointFeedback& feedback : data.feedback_) feedback = dJointFeedback{};
+  for (dJointFeedback& force : data.joint_force_) force = dJointFeedback{};
+  data.mode_ = MotorMode::kDirection;
+  std::fill(data.command_.begin(), data.command_.end(), 0.0);
+  std::fill(data.angle_.begin(), data.angle_.end(), 0.0);
+  std::fill(data.hold_angle_.begin(), data.hold_angle_.end(), 0.0);
+  std::fill(data.counted_angle_.begin(), data.counted_angle_.end(), 0.0);
+  data.pushed_link_ = -1;
+  data.total_energy_ = 0.0;
+  data.fallen_ = false;
+  data.blown_up_ = false;
+  data.read_sensors(model, true);
+  data.step_energy_ = 0.0;
+  data.total_energy_ = 0.0;
+}
+
+void set_direction_commands(const ArticulatedModel& model, BipedData& data,
+                            std::span<const int> directions) {
+  data.check(model);
+  EVO_DEMAND(directions.size() == model.num_dofs());
+  if (data.mode_ != MotorMode::kDirection) {
+    // Held joints stay where they are when the mode changes.
+    std::fill(data.hold_angle_.begin(), data.hold_angle_.end(),
+              std::numeric_limits<double>::quiet_NaN());
+  }
+  data.mode_ = MotorMode::kDirection;
+  for (std::size_t d = 0; d < directions.size(); ++d) {
+    EVO_DEMAND(directions[d] >= -1 && directions[d] <= 1);
+    data.command_[d] = directions[d];
+  }
+}
+
+void set_servo_targets(const ArticulatedModel& model, BipedData& data,
+                       std::span<const double> targets) {
+  data.check(model);
+  EVO_DEMAND(targets.size() == model.num_dofs());
+  data.mode_ = MotorMode::kServoTarget;
+  for (std::size_t d = 0; d < targets.size(); ++d) {
+    // Targets come from evolved programs: NaN holds, infinities clamp to the limits.
+    data.command_[d] = std::isnan(targets[d]) ? std::numeric_limits<double>::quiet_NaN()
+                                              : std::clamp(targets[d], model.dof_lower_limit[d],
+                                                           model.dof_upper_limit[d]);
+  }
+}
+
+void push_link(const ArticulatedModel& model, BipedData& data, int link, const Vec3& impulse) {
+  data.check(model);
+  EVO_DEMAND(link >= 0 && static_cast<std::size_t>(link) < model.num_links());
+  const double dt = data.config_.time_step;
+  data.pushed_link_ = link;
+  data.push_force_ = {impulse[0] / dt, impulse[1] / dt, impulse[2] / dt};
+}
+
+StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
+  data.check(model);
+  if (data.blown_up_) return StepStatus::kBlownUp;
+  // commands, angles => motor speeds
+  for (std::size_t d = 0; d < model.num_dofs(); ++d) {
+    const auto j = static_cast<std::size_t>(model.dof_joint[d]);
+    const double preset = model.dof_speed[d];
+    double speed = 0.0;
+    if (data.mode_ == MotorMode::kDirection) {
+      if (data.command_[d] != 0.0) {
+        speed = data.command_[d] * preset;
+        data.hold_angle_[d] = std::numeric_limits<double>::quiet_NaN();
+      } else {
+        // Hold: a speed-0 motor alone lets QuickStep's iterative solution creep under load,
+        // so the joint is servoed back to where the hold began.
+        if (std::isnan(data.hold_angle_[d])) data.hold_angle_[d] = data.angle_[d];
+        speed = std::clamp(data.options_.servo_gain * (data.hold_angle_[d] - data.angle_[d]),
+                           -preset, preset);
+      }
+    } else if (!std::isnan(data.command_[d])) {
+      speed = std::clamp(data.options_.servo_gain * (data.command_[d] - data.angle_[d]), -preset,
+                         preset);
+    }
+    set_motor(data.joints_[j], model.joint_type[j], model.dof_axis[d], speed,
+              model.dof_max_torque[d]);
+  }
+  if (data.options_.lift_spring_constant > 0.0) {
+    const dBodyID torso = data.bodies_[static_cast<std::size_t>(model.torso_link)];
+    const double drop = data.torso_start_height_ - dBodyGetPosition(torso)[2];
+    dBodyAddForce(torso, 0.0, 0.0, data.options_.lift_spring_constant * drop);
+  }
+  if (data.pushed_link_ >= 0) {
+    const Vec3& force = data.push_force_;
+    dBodyAddForce(data.bodies_[static_cast<std::size_t>(data.pushed_link_)], force[0], force[1],
+                  force[2]);
+    data.pushed_link_ = -1;
+  }
+  const bool warm = data.options_.warm_start && data.config_.method == StepMethod::kQuick;
+  if (warm) {
+    // Last step's joint forces as external forces: the solver only finds the change.
+    for (std::size_t j = 0; j < model.num_joints(); ++j) {
+      const dJointFeedback& last = data.joint_force_[j];
+      const double a = kWarmStartShare;
+      const dBodyID parent = data.bodies_[static_cast<std::size_t>(model.joint_parent[j])];
+      const dBodyID child = data.bodies_[static_cast<std::size_t>(model.joint_child[j])];
+      dBodyAddForce(parent, a * last.f1[0], a * last.f1[1], a * last.f1[2]);
+      dBodyAddTorque(parent, a * last.t1[0], a * last.t1[1], a * last.t1[2]);
+      dBodyAddForce(child, a * last.f2[0], a * last.f2[1], a * last.f2[2]);
+      dBodyAddTorque(child, a * last.t2[0], a * last.t2[1], a * last.t2[2]);
+    }
+  }
+  if (step_world(data.config_, data.world_) == StepStatus::kBlownUp) {
+    data.blown_up_ = true;
+    return StepStatus::kBlownUp;
+  }
+  for (std::size_t j = 0; j < model.num_joints(); ++j) {
+    dJointFeedback& total = data.joint_force_[j];
+    const dJointFeedback& solved = data.feedback_[j];
+    if (!warm) {
+      total = solved;
+      continue;
+    }
+    // The step's joint forces: what was applied ahead plus what the solver added.
+    const double applied = kWarmStartShare;
+    for (int k = 0; k < 3; ++k) {
+      total.f1[k] = applied * total.f1[k] + solved.f1[k];
+      total.t1[k] = applied * total.t1[k] + solved.t1[k];
+      total.f2[k] = applied * total.f2[k] + solved.f2[k];
+      total.t2[k] = applied * total.t2[k] + solved.t2[k];
+    }
+  }
+  data.read_sensors(model, false);
+  return StepStatus::kOk;
+}
+
+double forward_coordinate(const ArticulatedModel& model, const Vec3& point) {
+  return dot(model.forward, point);
+}
+
+}  // namespace evo::sim

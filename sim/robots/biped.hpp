@@ -1,0 +1,241 @@
+#pragma once
+// BipedData: one evaluation of an articulated robot (an ArticulatedModel, e.g. the bipeds of
+// Papers II and III in examples/models/) in its own ODE World, with a floor plane, joint
+// motors, the sensors the papers use and the measures their fitness functions need.
+//
+// Use (the model is loaded once per job and shared const; a BipedData per evaluation):
+//   const ArticulatedModel model = load_articulated_model("models/biped26_adult.model");
+//   BipedData data(model, paper3_world_config());
+//   for (int t = 0; t < 4000 && !data.fallen(); ++t) {
+//     set_direction_commands(model, data, directions);  // or set_servo_targets
+//     if (step_biped(model, data) == StepStatus::kBlownUp) break;  // flag the result
+//     ... data.joint_angle(), data.head_acceleration(), data.foot_position(Side::kLeft),
+//         data.head_height(), data.step_energy(), forward_coordinate(model, p) ...
+//   }
+//
+// Motors: every DOF has an ODE velocity motor with the model's max torque. Direction mode
+// (Paper III): command +1 or -1 sets the motor speed to plus or minus the DOF's preset
+// speed; 0 holds the joint at the angle it had when the hold began (speed
+// clamp(servo_gain (hold - angle), -preset, +preset): a plain speed-0 motor creeps under
+// load with QuickStep's iterative solver, and the robot would sag and fall). Servo-target
+// mode (Paper II): speed = clamp(servo_gain (target - angle), -preset, +preset), recomputed
+// every step, so the joint moves to the target at the preset speed and settles there. The
+// last command stays in force until the next one; after construction or reset every joint
+// holds the start pose.
+//
+// Sensors, after every step: joint angles (hinge: dJointGetHingeAngle; universal:
+// dJointGetUniversalAngle1/2, both 0 in the start pose); a head IMU, i.e. the specific force
+// an accelerometer at the IMU site reads, (v(t) - v(t - dt)) / dt - g, from the site's
+// velocity difference over the step, and the angular velocity, both in the IMU link's frame
+// (standing still upright: (0, 0, +9.81) and (0, 0, 0)); the same accelerometer at each
+// foot link's centre of mass in the foot's frame; feet positions, head height.
+//
+// Energy (Paper III): the step's work sum_j |M_j| |dphi_j| over every DOF, with M_j the
+// joint's actuation torque about the DOF's axis (motor plus limit stop, from the joint
+// forces: the torque on the parent about the anchor) and dphi_j the DOF's angle change. The
+// angle change is counted in steps of BipedOptions::energy_angle_resolution (2 degrees), as
+// an encoder would: once a DOF has moved that far from where it was last counted, M times
+// that change is added. Held joints jitter by up to about 0.03 rad from step to step under
+// QuickStep; counted per step that jitter would cost a standing adult 100 J in 10 s.
+//
+// Fall rule: the robot has fallen when the head site is below fall_height_fraction (model
+// file, default 0.6) times its start height, or when a link that is neither a foot nor
+// listed with one (toes) comes within BipedOptions::fall_contact_height of the floor.
+//
+// Solver: with StepMethod::kQuick, a share of the last step's joint forces is applied as
+// external forces before each step (a warm start, which ODE's QuickStep lacks), so the
+// iterative solver only finds the change; BipedOptions::warm_start turns it off.
+//
+// Blow-up: a step that yields a NaN or a runaway body returns StepStatus::kBlownUp and sets
+// blown_up(); later steps do nothing and return kBlownUp. The sensors are then unspecified;
+// end the evaluation with a flagged result. Nothing throws or aborts on bad physics.
+//
+// Determinism: the same model, config, options, seed and commands give a bit-identical
+// trajectory, fresh or after reset_biped. With StepMethod::kQuick this holds while one
+// thread per process steps QuickStep worlds (the World reseeds ODE's global dRand); that is
+// the worker's execution model. The step loop allocates nothing.
+
+#include <ode/ode.h>
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sim/robots/articulated_model.hpp"
+#include "sim/world.hpp"
+
+namespace evo::sim {
+
+/// Paper III: 4000 steps for 36 s.
+inline constexpr double kPaper3TimeStep = 0.009;
+/// Paper II: 2500 steps for about 20 s.
+inline constexpr double kPaper2TimeStep = 0.008;
+
+/// The world settings the bipeds are tuned and tested with: friction 1, soft contacts
+/// (ERP 0.2, CFM 1e-5), up to 4 contacts per geom pair, the given stepper.
+WorldConfig biped_world_config(double time_step, StepMethod method = StepMethod::kQuick,
+                               int quick_step_iterations = 20);
+
+/// Paper III's biped26 (adult and child): 0.009 s, QuickStep, 20 iterations. Measured
+/// (bench/biped) several times faster than dWorldStep for 19 bodies and 26 motors; with it
+/// the models stand still within 0.5 % for 10 s (tests/sim/robots/biped_test.cpp).
+WorldConfig paper3_world_config();
+
+/// Paper II's biped12: 0.008 s, QuickStep, 40 iterations (its 55 g leg servos under a
+/// 0.74 kg torso need more iterations than biped26 to stand still within 1 %).
+WorldConfig paper2_world_config();
+
+/// How a BipedData's motor commands are read.
+enum class MotorMode {
+  kDirection,    // -1 / 0 / +1 times the preset speed (Paper III)
+  kServoTarget,  // move towards a target angle (Paper II)
+};
+
+/// Optional set-ups of Paper III and settings of the simulation; all off by default.
+struct BipedOptions {
+  /// Obstacle: a box across the path, `obstacle_distance` ahead of the feet's front edge,
+  /// of height obstacle_height_fraction times the foot height; 0 = no obstacle.
+  double obstacle_height_fraction{0.0};
+  double obstacle_distance{0.05};  // m, along the forward axis
+  double obstacle_depth{0.10};     // m, along the forward axis
+  double obstacle_width{2.0};      // m, across
+  /// Lift spring on the torso: F_z = C (z_start - z), vertical only; 0 = none. N/m.
+  double lift_spring_constant{0.0};
+  /// Servo-target mode and holds: speed = clamp(gain (target - angle), +-preset). 1/s;
+  /// 60 keeps gain x time step near 0.5 (no overshoot) and holds biped26 within 0.5 %
+  /// (10 did not: the robot sagged and fell with QuickStep at 20 iterations).
+  double servo_gain{60.0};
+  /// A non-foot link this close to the floor counts as a fall; a foot link this close
+  /// counts as on the floor. m.
+  double fall_contact_height{0.005};
+  /// Energy: a DOF's angle change is counted once it reaches this, like an encoder's
+  /// resolution, so the solver's step-to-step jitter of held joints costs nothing (rad,
+  /// 2 degrees).
+  double energy_angle_resolution{0.035};
+  /// QuickStep only: carry a share of each step's joint forces into the next step (see
+  /// biped.cpp; without it biped26 cannot hold its posture at 20 iterations).
+  bool warm_start{true};
+};
+
+/// One evaluation's robot: its World (floor, bodies, geoms, joints, motors), the motor
+/// commands in force and the sensor readings after the last step. Made from an
+/// ArticulatedModel that must outlive it and be passed to every call. Move-only: it owns
+/// ODE handles.
+class BipedData {
+ public:
+  BipedData(const BipedData&) = delete;
+  BipedData& operator=(const BipedData&) = delete;
+  BipedData(BipedData&&) noexcept = default;
+  BipedData& operator=(BipedData&&) noexcept = default;
+  ~BipedData();
+
+  /// Builds the robot in the start pose; dRand is seeded with `seed` (kQuick).
+  BipedData(const ArticulatedModel& model, const WorldConfig& config,
+            const BipedOptions& options = {}, std::uint64_t seed = 0);
+
+  const WorldConfig& config() const { return config_; }
+  const BipedOptions& options() const { return options_; }
+  const World& world() const { return world_; }
+  std::size_t num_joints() const { return joints_.size(); }
+  std::size_t num_geoms() const { return part_geoms_.size(); }
+  dBodyID body(int link) const { return bodies_[static_cast<std::size_t>(link)]; }
+  dJointID joint(int joint) const { return joints_[static_cast<std::size_t>(joint)]; }
+
+  MotorMode motor_mode() const { return mode_; }
+  /// (num_dofs) rad, after the last step (0 in the start pose).
+  const std::vector<double>& joint_angle() const { return angle_; }
+  /// Specific force at the IMU site in the IMU link's frame, m/s^2.
+  const Vec3& head_acceleration() const { return head_acceleration_; }
+  /// Angular velocity of the IMU link in its frame, rad/s.
+  const Vec3& head_angular_rate() const { return head_angular_rate_; }
+  /// Specific force at the foot link's centre of mass in the foot's frame, m/s^2.
+  const Vec3& foot_acceleration(Side side) const { return foot_acceleration_[index(side)]; }
+  /// World position of the foot link's centre of mass.
+  const Vec3& foot_position(Side side) const { return foot_position_[index(side)]; }
+  /// A part of the foot link is within fall_contact_height of the floor.
+  bool foot_on_floor(Side side) const { return foot_on_floor_[index(side)]; }
+  const Vec3& head_position() const { return head_position_; }
+  double head_height() const { return head_position_[2]; }
+  double start_head_height() const { return start_head_height_; }
+  /// Work of the joints in the last step and since the start, J.
+  double step_energy() const { return step_energy_; }
+  double total_energy() const { return total_energy_; }
+  bool fallen() const { return fallen_; }
+  bool blown_up() const { return blown_up_; }
+  double time() const { return world_.time(); }
+  std::uint64_t steps() const { return world_.steps(); }
+
+ private:
+  friend void reset_biped(const ArticulatedModel& model, BipedData& data, std::uint64_t seed);
+  friend void set_direction_commands(const ArticulatedModel& model, BipedData& data,
+                                     std::span<const int> directions);
+  friend void set_servo_targets(const ArticulatedModel& model, BipedData& data,
+                                std::span<const double> targets);
+  friend void push_link(const ArticulatedModel& model, BipedData& data, int link,
+                        const Vec3& impulse);
+  friend StepStatus step_biped(const ArticulatedModel& model, BipedData& data);
+  static std::size_t index(Side side) { return static_cast<std::size_t>(side); }
+  void check(const ArticulatedModel& model) const;
+  void read_sensors(const ArticulatedModel& model, bool first);
+
+  const ArticulatedModel* model_{nullptr};  // for the same-model check only
+  WorldConfig config_;
+  BipedOptions options_;
+  World world_;
+  std::vector<dBodyID> bodies_;              // (num_links) owned by the World
+  std::vector<dGeomID> part_geoms_;          // (num_parts) in the World's space
+  std::vector<dJointID> joints_;             // (num_joints) owned by the World
+  std::vector<dJointFeedback> feedback_;     // (num_joints) addresses handed to ODE: never resized
+  std::vector<dJointFeedback> joint_force_;  // (num_joints) total joint forces of the last step
+  std::vector<double> command_;              // (num_dofs) direction or target
+  std::vector<double> angle_;                // (num_dofs)
+  std::vector<double> previous_angle_;       // (num_dofs)
+  std::vector<double> hold_angle_;           // (num_dofs) where a held joint is kept; NaN: moving
+  std::vector<double> counted_angle_;        // (num_dofs) angle up to which work is counted
+  MotorMode mode_{MotorMode::kDirection};
+  Vec3 imu_offset_{};   // IMU site in the IMU link's frame
+  Vec3 head_offset_{};  // head site in the head link's frame
+  double torso_start_height_{0.0};
+  double start_head_height_{0.0};
+  int pushed_link_{-1};  // a push waiting for the next step
+  Vec3 push_force_{};
+  Vec3 previous_head_velocity_{};
+  std::array<Vec3, 2> previous_foot_velocity_{};
+  Vec3 head_acceleration_{};
+  Vec3 head_angular_rate_{};
+  std::array<Vec3, 2> foot_acceleration_{};
+  std::array<Vec3, 2> foot_position_{};
+  std::array<bool, 2> foot_on_floor_{};
+  Vec3 head_position_{};
+  double step_energy_{0.0};
+  double total_energy_{0.0};
+  bool fallen_{false};
+  bool blown_up_{false};
+};
+
+/// Puts the robot back into the start pose at rest, clears commands (all hold), sensors,
+/// energy and flags, and reseeds dRand (kQuick). @pre `data` was made from `model`.
+void reset_biped(const ArticulatedModel& model, BipedData& data, std::uint64_t seed = 0);
+
+/// Direction mode: `directions` (num_dofs) of -1, 0 or +1. @pre size and values as said.
+void set_direction_commands(const ArticulatedModel& model, BipedData& data,
+                            std::span<const int> directions);
+
+/// Servo-target mode: target angles (num_dofs) in rad, clamped to the DOF's limits; a NaN
+/// target holds that joint. @pre size num_dofs.
+void set_servo_targets(const ArticulatedModel& model, BipedData& data,
+                       std::span<const double> targets);
+
+/// Adds a force impulse (N s, world frame) to `link`'s centre of mass, spread over the next
+/// step (force = impulse / time_step). For tests and disturbance set-ups.
+void push_link(const ArticulatedModel& model, BipedData& data, int link, const Vec3& impulse);
+
+/// One step: motors, spring and push forces, world step, sensors, energy, fall check.
+/// Returns kBlownUp (and does nothing more) once the physics has blown up.
+StepStatus step_biped(const ArticulatedModel& model, BipedData& data);
+
+/// The position `point` projected on the model's forward axis, m.
+double forward_coordinate(const ArticulatedModel& model, const Vec3& point);
+
+}  // namespace evo::sim
