@@ -271,6 +271,7 @@ BipedData::BipedData(const ArticulatedModel& model, const WorldConfig& config,
   previous_angle_.assign(model.num_dofs(), 0.0);
   hold_angle_.assign(model.num_dofs(), 0.0);
   counted_angle_.assign(model.num_dofs(), 0.0);
+  axial_torque_.assign(model.num_dofs(), 0.0);
   reset_biped(model, *this, seed);
 }
 
@@ -312,10 +313,11 @@ void BipedData::read_sensors(const ArticulatedModel& model, bool first) {
       for (std::size_t a = 0; a < (hinge ? 1u : 2u); ++a) {
         // The angle change counts once it reaches the encoder resolution (see the header).
         const std::size_t d = first_dof + a;
+        axial_torque_[d] = dot(torque, to_vec3(axes[a]));
         const double change =
             std::abs(std::remainder(angle_[d] - counted_angle_[d], 2.0 * std::numbers::pi));
         if (change < options_.energy_angle_resolution) continue;
-        step_energy_ += std::abs(dot(torque, to_vec3(axes[a]))) * change;
+        step_energy_ += std::abs(axial_torque_[d]) * change;
         counted_angle_[d] = angle_[d];
       }
     }
@@ -383,6 +385,7 @@ void reset_biped(const ArticulatedModel& model, BipedData& data, std::uint64_t s
   std::fill(data.angle_.begin(), data.angle_.end(), 0.0);
   std::fill(data.hold_angle_.begin(), data.hold_angle_.end(), 0.0);
   std::fill(data.counted_angle_.begin(), data.counted_angle_.end(), 0.0);
+  std::fill(data.axial_torque_.begin(), data.axial_torque_.end(), 0.0);
   data.pushed_link_ = -1;
   data.total_energy_ = 0.0;
   data.fallen_ = false;
@@ -432,6 +435,7 @@ void push_link(const ArticulatedModel& model, BipedData& data, int link, const V
 StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
   data.check(model);
   if (data.blown_up_) return StepStatus::kBlownUp;
+  const bool warm = data.options_.warm_start && data.config_.method == StepMethod::kQuick;
   // commands, angles => motor speeds
   for (std::size_t d = 0; d < model.num_dofs(); ++d) {
     const auto j = static_cast<std::size_t>(model.dof_joint[d]);
@@ -452,8 +456,11 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
       speed = std::clamp(data.options_.servo_gain * (data.command_[d] - data.angle_[d]), -preset,
                          preset);
     }
+    // With the warm start part of last step's torque is applied ahead; the motor may add
+    // only what keeps the sum within the model's max torque.
+    const double ahead = warm ? kWarmStartShare * std::abs(data.axial_torque_[d]) : 0.0;
     set_motor(data.joints_[j], model.joint_type[j], model.dof_axis[d], speed,
-              model.dof_max_torque[d]);
+              std::max(0.0, model.dof_max_torque[d] - ahead));
   }
   if (data.options_.lift_spring_constant > 0.0) {
     const dBodyID torso = data.bodies_[static_cast<std::size_t>(model.torso_link)];
@@ -466,7 +473,6 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
                   force[2]);
     data.pushed_link_ = -1;
   }
-  const bool warm = data.options_.warm_start && data.config_.method == StepMethod::kQuick;
   if (warm) {
     // Last step's joint forces as external forces: the solver only finds the change.
     for (std::size_t j = 0; j < model.num_joints(); ++j) {

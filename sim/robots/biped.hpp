@@ -44,7 +44,12 @@
 //
 // Solver: with StepMethod::kQuick, a share of the last step's joint forces is applied as
 // external forces before each step (a warm start, which ODE's QuickStep lacks), so the
-// iterative solver only finds the change; BipedOptions::warm_start turns it off.
+// iterative solver only finds the change; each motor's max torque is reduced by the part of
+// its torque applied ahead, so the sum stays within the model's limit.
+// BipedOptions::warm_start turns it off. Even so, QuickStep at 20 iterations leaves held leg
+// joints jittering by a few milliradians from step to step (up to about 0.03 rad), the
+// limit stops give a little (a joint pushed against one may pass it by a few degrees), and
+// single accelerometer readings jitter by up to about 2 m/s^2 around the true value.
 //
 // Blow-up: a step that yields a NaN or a runaway body returns StepStatus::kBlownUp and sets
 // blown_up(); later steps do nothing and return kBlownUp. The sensors are then unspecified;
@@ -193,6 +198,7 @@ class BipedData {
   std::vector<double> previous_angle_;       // (num_dofs)
   std::vector<double> hold_angle_;           // (num_dofs) where a held joint is kept; NaN: moving
   std::vector<double> counted_angle_;        // (num_dofs) angle up to which work is counted
+  std::vector<double> axial_torque_;         // (num_dofs) N m about the axis, last step
   MotorMode mode_{MotorMode::kDirection};
   Vec3 imu_offset_{};   // IMU site in the IMU link's frame
   Vec3 head_offset_{};  // head site in the head link's frame
