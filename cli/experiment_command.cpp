@@ -1,9 +1,11 @@
 // evo experiment: runs each method's job `runs` times (seeds 1..runs) as `evo run` does and
 // tabulates the bests (table.md, table.csv) and the mean best against evaluations
 // (best_vs_evaluations.svg). The set file format is in cli/main.cpp's usage and README.md.
+#include <google/protobuf/util/message_differencer.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +20,7 @@
 #include "cli/commands.hpp"
 #include "cli/local_run.hpp"
 #include "coordinator/job_file.hpp"
+#include "coordinator/job_override.hpp"
 #include "coordinator/run_folder.hpp"
 #include "sim/problems/builtin.hpp"
 
@@ -30,12 +33,31 @@ struct Method {
   std::string label;
   std::string job_path;
   int line{0};
+  std::vector<std::pair<std::string, std::string>> overrides;  // path, value; in order
+  std::vector<std::pair<std::string, std::string>> factors;    // grid axis, value label
+};
+
+struct Axis {
+  std::string name;
+  std::vector<std::string> paths;
+  std::vector<std::vector<std::string>> values;  // one tuple (a value per path) per level
+  int line{0};
+};
+
+struct Grid {
+  std::string prefix;
+  std::string job_path;
+  int line{0};
+  std::vector<std::pair<std::string, std::string>> overrides;
+  std::vector<Axis> axes;
 };
 
 struct ExperimentSet {
   std::vector<Method> methods;
   long runs{1};
   std::uint64_t budget{0};  // 0: the job's own
+  std::vector<std::pair<std::string, std::string>> common;  // "set" lines, for every method
+  std::vector<std::string> axis_names;                      // grid axes, in order
 };
 
 long parse_count(const std::string& word, const std::string& where, long lo, long hi) {
@@ -49,11 +71,81 @@ long parse_count(const std::string& word, const std::string& where, long lo, lon
                      std::to_string(hi) + "]");
 }
 
-// Lines "method LABEL JOB_FILE", "runs N", "budget EVALUATIONS"; '#' starts a comment.
+// Labels become folder and job names: keep [A-Za-z0-9_.-].
+std::string label_safe(std::string text) {
+  for (char& c : text) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '.' && c != '-') c = '_';
+  }
+  return text;
+}
+
+std::vector<std::string> split_on(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::string part;
+  for (std::istringstream in(text); std::getline(in, part, separator);) parts.push_back(part);
+  if (!text.empty() && text.back() == separator) parts.emplace_back();
+  return parts;
+}
+
+// "PATH=VALUE" words after a job file.
+std::vector<std::pair<std::string, std::string>> parse_assignments(
+    const std::vector<std::string>& words, std::size_t first, const std::string& where) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (std::size_t i = first; i < words.size(); ++i) {
+    const auto eq = words[i].find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == words[i].size()) {
+      throw InvalidInput(where + ": '" + words[i] + "' is not FIELD.PATH=VALUE");
+    }
+    out.emplace_back(words[i].substr(0, eq), words[i].substr(eq + 1));
+  }
+  return out;
+}
+
+std::string resolve_job(const fs::path& set_path, const std::string& name) {
+  fs::path job = name;
+  if (job.is_relative() && !fs::exists(job) && fs::exists(set_path.parent_path() / job)) {
+    job = set_path.parent_path() / job;
+  }
+  return job.string();
+}
+
+// One method per point of the grid's cartesian product, the first axis varying slowest.
+void expand(const Grid& grid, ExperimentSet& set) {
+  if (grid.axes.empty()) {
+    throw InvalidInput("grid " + grid.prefix + " (line " + std::to_string(grid.line) +
+                       "): no 'axis' line follows it");
+  }
+  std::vector<std::size_t> level(grid.axes.size(), 0);
+  while (true) {
+    Method m;
+    m.label = grid.prefix;
+    m.job_path = grid.job_path;
+    m.line = grid.line;
+    m.overrides = grid.overrides;
+    for (std::size_t a = 0; a < grid.axes.size(); ++a) {
+      const Axis& axis = grid.axes[a];
+      const auto& tuple = axis.values[level[a]];
+      for (std::size_t k = 0; k < axis.paths.size(); ++k) m.overrides.emplace_back(axis.paths[k], tuple[k]);
+      m.label += "-" + axis.name + label_safe(tuple.front());
+      m.factors.emplace_back(axis.name, tuple.front());
+    }
+    set.methods.push_back(std::move(m));
+    std::size_t a = grid.axes.size();
+    while (a > 0 && ++level[a - 1] == grid.axes[a - 1].values.size()) level[--a] = 0;
+    if (a == 0) break;
+  }
+}
+
+// Lines (see README "Experiments"); '#' starts a comment:
+//   runs N | budget EVALUATIONS | set FIELD.PATH VALUE
+//   method LABEL JOB_FILE [FIELD.PATH=VALUE ...]
+//   grid PREFIX JOB_FILE [FIELD.PATH=VALUE ...]
+//   axis NAME FIELD.PATH[,FIELD.PATH...] VALUE[,VALUE...] ...   (belongs to the last grid)
 ExperimentSet read_set(const fs::path& path) {
   std::ifstream in(path);
   if (!in) throw InvalidInput(path.string() + ": cannot read the experiment set");
   ExperimentSet set;
+  std::vector<Grid> grids;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
@@ -62,24 +154,56 @@ ExperimentSet read_set(const fs::path& path) {
     for (std::string word; words >> word;) w.push_back(word);
     if (w.empty()) continue;
     const std::string where = path.string() + ":" + std::to_string(number);
-    if (w[0] == "method" && w.size() == 3) {
-      for (const Method& m : set.methods) {
-        if (m.label == w[1]) throw InvalidInput(where + ": method " + w[1] + " given twice");
+    if (w[0] == "method" && w.size() >= 3) {
+      Method m{label_safe(w[1]), resolve_job(path, w[2]), number, parse_assignments(w, 3, where), {}};
+      if (m.label != w[1]) throw InvalidInput(where + ": label '" + w[1] + "' may hold only A-Z a-z 0-9 _ . -");
+      set.methods.push_back(std::move(m));
+    } else if (w[0] == "grid" && w.size() >= 3) {
+      if (label_safe(w[1]) != w[1]) throw InvalidInput(where + ": prefix '" + w[1] + "' may hold only A-Z a-z 0-9 _ . -");
+      grids.push_back({w[1], resolve_job(path, w[2]), number, parse_assignments(w, 3, where), {}});
+    } else if (w[0] == "axis") {
+      if (grids.empty()) throw InvalidInput(where + ": 'axis' before any 'grid' line");
+      if (w.size() < 4) throw InvalidInput(where + ": expected 'axis NAME FIELD.PATH VALUE VALUE ...'");
+      if (label_safe(w[1]) != w[1]) throw InvalidInput(where + ": axis name '" + w[1] + "' may hold only A-Z a-z 0-9 _ . -");
+      Axis axis{w[1], split_on(w[2], ','), {}, number};
+      for (std::size_t i = 3; i < w.size(); ++i) {
+        auto tuple = split_on(w[i], ',');
+        if (tuple.size() != axis.paths.size()) {
+          throw InvalidInput(where + ": value '" + w[i] + "' has " + std::to_string(tuple.size()) +
+                             " parts for " + std::to_string(axis.paths.size()) + " field paths");
+        }
+        axis.values.push_back(std::move(tuple));
       }
-      fs::path job = w[2];
-      if (job.is_relative() && !fs::exists(job) && fs::exists(path.parent_path() / job)) {
-        job = path.parent_path() / job;
+      for (const Axis& other : grids.back().axes) {
+        if (other.name == axis.name) throw InvalidInput(where + ": axis " + axis.name + " given twice");
       }
-      set.methods.push_back({w[1], job.string(), number});
+      if (std::find(set.axis_names.begin(), set.axis_names.end(), axis.name) == set.axis_names.end()) {
+        set.axis_names.push_back(axis.name);
+      }
+      grids.back().axes.push_back(std::move(axis));
+    } else if (w[0] == "set" && w.size() == 3) {
+      set.common.emplace_back(w[1], w[2]);
     } else if (w[0] == "runs" && w.size() == 2) {
       set.runs = parse_count(w[1], where, 1, 1000);
     } else if (w[0] == "budget" && w.size() == 2) {
       set.budget = static_cast<std::uint64_t>(parse_count(w[1], where, 1, 2'000'000'000));
     } else {
-      throw InvalidInput(where + ": expected 'method LABEL JOB_FILE', 'runs N' or 'budget N'");
+      throw InvalidInput(where +
+                         ": expected 'method LABEL JOB_FILE [PATH=VALUE ...]', 'grid PREFIX "
+                         "JOB_FILE [PATH=VALUE ...]', 'axis NAME PATH VALUE ...', 'set PATH "
+                         "VALUE', 'runs N' or 'budget N'");
     }
   }
-  if (set.methods.empty()) throw InvalidInput(path.string() + ": no 'method' line");
+  for (const Grid& grid : grids) expand(grid, set);
+  if (set.methods.empty()) throw InvalidInput(path.string() + ": no 'method' or 'grid' line");
+  for (std::size_t i = 0; i < set.methods.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (set.methods[i].label == set.methods[j].label) {
+        throw InvalidInput(path.string() + ":" + std::to_string(set.methods[i].line) + ": method " +
+                           set.methods[i].label + " given twice");
+      }
+    }
+  }
   return set;
 }
 
@@ -129,6 +253,7 @@ std::map<std::uint64_t, double> best_per_evaluations(const fs::path& run_dir) {
 
 struct MethodResult {
   std::string label;
+  std::vector<std::pair<std::string, std::string>> factors;  // grid axis, value label
   std::vector<double> bests;
   std::map<std::uint64_t, double> mean_curve;  // evaluation points every run has
 };
@@ -186,13 +311,141 @@ std::string curves_svg(const std::vector<MethodResult>& results, const std::stri
   return s.str();
 }
 
+
+// The bests of every run whose method has `axis` at `level` (all axes when `axis` is empty).
+std::vector<double> bests_at(const std::vector<MethodResult>& results,
+                             const std::vector<std::pair<std::string, std::string>>& where) {
+  std::vector<double> bests;
+  for (const MethodResult& r : results) {
+    bool match = true;
+    for (const auto& condition : where) {
+      if (std::find(r.factors.begin(), r.factors.end(), condition) == r.factors.end()) match = false;
+    }
+    if (match) bests.insert(bests.end(), r.bests.begin(), r.bests.end());
+  }
+  return bests;
+}
+
+double mean_of(const std::vector<double>& values) {
+  double sum = 0;
+  for (const double v : values) sum += v;
+  return values.empty() ? std::nan("") : sum / static_cast<double>(values.size());
+}
+
+// Grid results by factor (e.g. Paper IV's mean best by p and by p_m): factors.md with the
+// mean best over all runs at each level of each axis, and a two-way table of the first two
+// axes; factors.csv with the one-way rows.
+void write_factor_tables(const std::vector<MethodResult>& results,
+                         const std::vector<std::string>& axes, const fs::path& out) {
+  const auto levels_of = [&results](const std::string& wanted) {
+    std::vector<std::string> known;
+    for (const MethodResult& r : results) {
+      for (const auto& [axis, level] : r.factors) {
+        if (axis == wanted && std::find(known.begin(), known.end(), level) == known.end()) {
+          known.push_back(level);
+        }
+      }
+    }
+    return known;
+  };
+  std::ostringstream md, csv;
+  csv << "axis,level,runs,mean_best,max_best\n";
+  md << "Mean best fitness over all runs at each level of each grid axis.\n\n";
+  for (const std::string& axis : axes) {
+    md << "| " << axis << " | runs | mean best | max best |\n|---|---:|---:|---:|\n";
+    for (const std::string& level : levels_of(axis)) {
+      const auto bests = bests_at(results, {{axis, level}});
+      const double max = bests.empty() ? std::nan("") : *std::max_element(bests.begin(), bests.end());
+      char line[200];
+      std::snprintf(line, sizeof line, "| %s | %zu | %.4g | %.4g |\n", level.c_str(), bests.size(),
+                    mean_of(bests), max);
+      md << line;
+      csv << axis << "," << level << "," << bests.size() << ","
+          << coordinator::format_double(mean_of(bests), false) << ","
+          << coordinator::format_double(max, false) << "\n";
+    }
+    md << "\n";
+  }
+  if (axes.size() >= 2) {
+    const std::string& rows = axes[0];
+    const std::string& columns = axes[1];
+    const std::vector<std::string> row_levels = levels_of(rows);
+    const std::vector<std::string> column_levels = levels_of(columns);
+    md << "Mean best by " << rows << " (rows) and " << columns << " (columns):\n\n| " << rows << " \\ "
+       << columns << " |";
+    for (const std::string& c : column_levels) md << " " << c << " |";
+    md << "\n|---|";
+    for (std::size_t i = 0; i < column_levels.size(); ++i) md << "---:|";
+    md << "\n";
+    for (const std::string& r : row_levels) {
+      md << "| " << r << " |";
+      for (const std::string& c : column_levels) {
+        char cell[48];
+        std::snprintf(cell, sizeof cell, " %.4g |", mean_of(bests_at(results, {{rows, r}, {columns, c}})));
+        md << cell;
+      }
+      md << "\n";
+    }
+  }
+  write_text(out / "factors.md", md.str());
+  write_text(out / "factors.csv", csv.str());
+}
+
+// The mean of the runs' best-so-far curves at the evaluation counts every run recorded.
+std::map<std::uint64_t, double> mean_curve(const std::vector<std::map<std::uint64_t, double>>& curves) {
+  std::map<std::uint64_t, double> mean;
+  if (curves.empty()) return mean;
+  for (const auto& [e, b] : curves.front()) {
+    double sum = 0;
+    bool everywhere = true;
+    for (const auto& curve : curves) {
+      const auto it = curve.find(e);
+      if (it == curve.end()) everywhere = false; else sum += it->second;
+    }
+    if (everywhere) mean[e] = sum / static_cast<double>(curves.size());
+  }
+  return mean;
+}
+
+enum class RunState {
+  kFresh,      // nothing there
+  kDone,       // finished with exactly this job: reuse its results
+  kResumable,  // interrupted with a checkpoint of exactly this job: resume it
+  kStale,      // something else (another job, or no checkpoint): start again
+};
+
+// An experiment can be stopped and started again: finished runs are kept, interrupted ones
+// resume from their checkpoint, anything that was run with a different job starts over.
+RunState run_state(const fs::path& run_dir, const proto::JobSpec& spec) {
+  if (!fs::exists(run_dir)) return RunState::kFresh;
+  try {
+    std::ifstream job_in(run_dir / "job.textproto");
+    std::ostringstream text;
+    text << job_in.rdbuf();
+    const bool same_job =
+        job_in && google::protobuf::util::MessageDifferencer::Equals(
+                      coordinator::parse_job_text(text.str(), (run_dir / "job.textproto").string()), spec);
+    std::ifstream summary_in(run_dir / "summary.json");
+    std::ostringstream summary;
+    summary << summary_in.rdbuf();
+    if (same_job && summary.str().find("\"state\": \"DONE\"") != std::string::npos) return RunState::kDone;
+    const auto checkpoint = coordinator::RunFolder::read_checkpoint(run_dir);
+    if (checkpoint && google::protobuf::util::MessageDifferencer::Equals(checkpoint->spec(), spec)) {
+      return RunState::kResumable;
+    }
+  } catch (const std::exception& error) {
+    spdlog::warn("evo experiment: {}: {}; starting that run again", run_dir.string(), error.what());
+  }
+  return RunState::kStale;
+}
+
 }  // namespace
 
 int experiment_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"workers", "out", "window"}, {"quiet"});
+  const Args args(argc, argv, 2, {"workers", "out", "window"}, {"quiet", "dry-run"});
   if (args.positional().size() != 1) {
-    throw InvalidInput("usage: evo experiment SET [--workers N] [--out DIR]");
+    throw InvalidInput("usage: evo experiment SET [--workers N] [--out DIR] [--window N] [--quiet] [--dry-run]");
   }
   const fs::path set_path = args.positional()[0];
   const ExperimentSet set = read_set(set_path);
@@ -201,44 +454,64 @@ int experiment_command(int argc, char** argv) {
   local.window = args.integer_or("window", 8, 1, 4096);
   local.quiet = args.flag("quiet");
   const fs::path out = args.value_or("out", "experiments/" + set_path.stem().string());
-  // Load every job first: a bad file fails before any run starts.
+  // Load every job first: a bad file or override fails before any run starts.
   std::vector<coordinator::LoadedJob> jobs;
   for (const Method& m : set.methods) {
-    if (!fs::exists(m.job_path)) {
-      throw InvalidInput(set_path.string() + ":" + std::to_string(m.line) + ": job file " +
-                         m.job_path + " not found");
+    const std::string where = set_path.string() + ":" + std::to_string(m.line);
+    if (!fs::exists(m.job_path)) throw InvalidInput(where + ": job file " + m.job_path + " not found");
+    coordinator::LoadedJob job = coordinator::load_job(m.job_path, sim::builtin_problems());
+    try {
+      for (const auto& [field, value] : set.common) coordinator::set_job_field(job.spec, field, value);
+      for (const auto& [field, value] : m.overrides) coordinator::set_job_field(job.spec, field, value);
+      if (set.budget > 0) job.spec.mutable_budget()->set_evaluations(set.budget);
+      job.schema = coordinator::validate_job(job.spec, sim::builtin_problems());
+    } catch (const InvalidInput& error) {
+      throw InvalidInput(where + ": " + m.label + ": " + error.what());
     }
-    jobs.push_back(coordinator::load_job(m.job_path, sim::builtin_problems()));
+    jobs.push_back(std::move(job));
   }
+  if (args.flag("dry-run")) {
+    // The set is valid: list what it would run.
+    for (std::size_t i = 0; i < set.methods.size(); ++i) {
+      std::printf("%s %s x %ld runs, %llu evaluations each\n", set.methods[i].label.c_str(),
+                  jobs[i].spec.problem().name().c_str(), set.runs,
+                  static_cast<unsigned long long>(jobs[i].spec.budget().evaluations()));
+    }
+    return kExitOk;
+  }
+  spdlog::info("evo experiment: {} methods x {} runs", set.methods.size(), set.runs);
   std::vector<MethodResult> results;
   for (std::size_t i = 0; i < set.methods.size(); ++i) {
     MethodResult result;
     result.label = set.methods[i].label;
+    result.factors = set.methods[i].factors;
     std::vector<std::map<std::uint64_t, double>> curves;
     for (long seed = 1; seed <= set.runs; ++seed) {
       coordinator::LoadedJob job = jobs[i];
       job.spec.set_seed(static_cast<std::uint64_t>(seed));
-      if (set.budget > 0) job.spec.mutable_budget()->set_evaluations(set.budget);
       job.spec.set_name(job.spec.name() + "-" + result.label + "-s" + std::to_string(seed));
       const fs::path run_dir = out / result.label / ("seed" + std::to_string(seed));
-      spdlog::info("evo experiment: {} run {}/{} -> {}", result.label, seed, set.runs, run_dir.string());
-      const proto::JobStatus status = run_local(job, run_dir, local, signals);
-      if (status.state() != proto::JobStatus::DONE) {
-        spdlog::error("evo experiment: {} seed {} did not finish; stopping", result.label, seed);
-        return kExitFailed;
+      const RunState state = run_state(run_dir, job.spec);
+      if (state == RunState::kDone) {
+        spdlog::info("evo experiment: {} run {}/{} already done in {}", result.label, seed, set.runs,
+                     run_dir.string());
+      } else {
+        LocalRunOptions this_run = local;
+        this_run.resume = state == RunState::kResumable;
+        if (state == RunState::kStale) fs::remove_all(run_dir);
+        spdlog::info("evo experiment: {} run {}/{} -> {}{}", result.label, seed, set.runs,
+                     run_dir.string(), this_run.resume ? " (resumed from its checkpoint)" : "");
+        const proto::JobStatus status = run_local(job, run_dir, this_run, signals);
+        if (status.state() != proto::JobStatus::DONE) {
+          spdlog::error("evo experiment: {} seed {} did not finish; run the same command again to "
+                        "continue from here", result.label, seed);
+          return kExitFailed;
+        }
       }
       result.bests.push_back(summary_best(run_dir));
       curves.push_back(best_per_evaluations(run_dir));
     }
-    for (const auto& [e, b] : curves.front()) {
-      double sum = 0;
-      bool everywhere = true;
-      for (const auto& curve : curves) {
-        const auto it = curve.find(e);
-        if (it == curve.end()) everywhere = false; else sum += it->second;
-      }
-      if (everywhere) result.mean_curve[e] = sum / static_cast<double>(curves.size());
-    }
+    result.mean_curve = mean_curve(curves);
     results.push_back(std::move(result));
   }
 
@@ -268,6 +541,9 @@ int experiment_command(int argc, char** argv) {
   write_text(out / "table.csv", csv.str());
   write_text(out / "table.md", md.str());
   write_text(out / "best_vs_evaluations.svg", curves_svg(results, set_path.stem().string()));
+  if (!set.axis_names.empty()) {
+    write_factor_tables(results, set.axis_names, out);
+  }
   spdlog::info("evo experiment: wrote {}, {} and {}", (out / "table.md").string(),
                (out / "table.csv").string(), (out / "best_vs_evaluations.svg").string());
   std::fputs(md.str().c_str(), stdout);

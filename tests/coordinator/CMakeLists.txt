@@ -12,3 +12,6 @@ target_link_libraries(run_folder_test PRIVATE evo_coordinator evo_test_harness)
 
 evo_test(plot_test plot_test.cpp)
 target_link_libraries(plot_test PRIVATE evo_coordinator evo_test_harness)
+
+evo_test(job_override_test job_override_test.cpp)
+target_link_libraries(job_override_test PRIVATE evo_jobfile)

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <csignal>
+#include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "tests/support/harness.hpp"
@@ -64,6 +67,130 @@ TEST(ExperimentEndToEnd, TinySetTabulatesTheBestsOfItsRuns) {
   const std::string svg = read_file(out / "best_vs_evaluations.svg");
   EXPECT_THAT(svg, HasSubstr("<svg"));
   EXPECT_EQ(count_of(svg, "<polyline"), 2u);
+}
+
+std::string sinc_job() {
+  return "name: \"grid\"\n"
+         "problem { name: \"bench.sinc\" params { key: \"d\" value: 20 } }\n"
+         "demes { count: 1 size: 20\n"
+         "  engine { generational { tournament_size: 2 p_best: 1 crossover_probability: 0.5\n"
+         "    mutation_probability: 0.5 elitism: 1 } }\n"
+         "  variation { vector { crossover: UNIFORM mutation: GAUSSIAN } } }\n"
+         "migration { topology: NO_TOPOLOGY }\n"
+         "budget { evaluations: 400 }\n"
+         "seed: 3\n";
+}
+
+// A grid of 2 x 2 settings (one axis sets two fields together), 2 runs each; then the same
+// command again, which must reuse every finished run rather than redo it.
+TEST(ExperimentEndToEnd, GridExpandsEveryCombinationTabulatesFactorsAndResumes) {
+  TestEnv env("experiment-grid");
+  env.write_file("sinc.textproto", sinc_job());
+  const auto set = env.write_file(
+      "grid.set",
+      "runs 2\nbudget 200\nset checkpoint.every_seconds 5\n"
+      "grid G sinc.textproto demes.engine.generational.crossover_probability=0.9\n"
+      "axis pop demes.size,demes.engine.generational.tournament_size 10,2 20,4\n"
+      "axis d problem.params.d 5 20\n");
+  const auto out = env.dir() / "out";
+  const std::vector<std::string> args = {"experiment", set.string(), "--workers", "1",
+                                         "--out", out.string(), "--quiet"};
+  Process first(env.dir(), "experiment", args);
+  ASSERT_EQ(first.wait(milliseconds(180000)), 0) << first.err();
+
+  const auto table = read_csv(out / "table.csv");
+  const std::vector<std::string> labels = {"G-pop10-d5", "G-pop10-d20", "G-pop20-d5", "G-pop20-d20"};
+  ASSERT_EQ(table.size(), labels.size());
+  std::map<std::string, std::vector<double>> by_level;
+  for (std::size_t m = 0; m < labels.size(); ++m) {
+    EXPECT_EQ(table[m].at("method"), labels[m]);
+    for (int seed = 1; seed <= 2; ++seed) {
+      const auto run = out / labels[m] / ("seed" + std::to_string(seed));
+      const std::string job = read_file(run / "job.textproto");
+      EXPECT_THAT(job, HasSubstr(m < 2 ? "size: 10" : "size: 20")) << run;
+      EXPECT_THAT(job, HasSubstr(m < 2 ? "tournament_size: 2" : "tournament_size: 4")) << run;
+      EXPECT_THAT(job, HasSubstr(m % 2 == 0 ? "value: 5" : "value: 20")) << run;
+      EXPECT_THAT(job, HasSubstr("crossover_probability: 0.9")) << run;
+      EXPECT_THAT(job, HasSubstr("every_seconds: 5")) << run;
+      const double best = json_number(read_file(run / "summary.json"), "best").value_or(-1);
+      by_level[m < 2 ? "pop10" : "pop20"].push_back(best);
+      by_level[m % 2 == 0 ? "d5" : "d20"].push_back(best);
+    }
+  }
+  const auto factors = read_csv(out / "factors.csv");
+  ASSERT_EQ(factors.size(), 4u);
+  for (const auto& row : factors) {
+    const auto& bests = by_level.at(row.at("axis") + row.at("level"));
+    ASSERT_EQ(bests.size(), 4u);
+    EXPECT_EQ(row.at("runs"), "4");
+    EXPECT_NEAR(std::stod(row.at("mean_best")), (bests[0] + bests[1] + bests[2] + bests[3]) / 4, 1e-12);
+  }
+  EXPECT_THAT(read_file(out / "factors.md"), HasSubstr("| pop \\ d | 5 | 20 |"));
+
+  const auto summary = out / labels[0] / "seed1" / "summary.json";
+  const auto written = std::filesystem::last_write_time(summary);
+  const std::string table_before = read_file(out / "table.csv");
+  Process again(env.dir(), "experiment-again", args);
+  ASSERT_EQ(again.wait(milliseconds(60000)), 0) << again.err();
+  EXPECT_EQ(std::filesystem::last_write_time(summary), written);
+  EXPECT_EQ(read_file(out / "table.csv"), table_before);
+  EXPECT_EQ(count_of(again.err(), "already done"), 8u) << again.err();
+}
+
+TEST(ExperimentEndToEnd, BadOverrideNamesTheSetLineAndTheField) {
+  TestEnv env("experiment-bad-override");
+  env.write_file("sinc.textproto", sinc_job());
+  const auto set = env.write_file("bad.set", "runs 1\n\nmethod A sinc.textproto demes.sise=3\n");
+  Process experiment(env.dir(), "experiment", {"experiment", set.string()});
+  ASSERT_EQ(experiment.wait(milliseconds(30000)), 2);
+  EXPECT_THAT(experiment.err(), HasSubstr("bad.set:3: A: demes.sise: DemeSpec has no field 'sise'"));
+}
+
+// An experiment stopped by SIGINT in the middle of a run continues that run from its
+// checkpoint when started again, and ends with exactly the budget of evaluations.
+TEST(ExperimentEndToEnd, InterruptedRunResumesFromItsCheckpoint) {
+  TestEnv env("experiment-resume");
+  std::string job = apartment_job("exp-resume", "SUF");
+  job += "checkpoint { every_evaluations: 30 }\n";
+  env.write_file("suf.textproto", job);
+  const auto set = env.write_file("one.set", "runs 1\nbudget 600\nmethod SUF suf.textproto\n");
+  const auto out = env.dir() / "out";
+  const auto run = out / "SUF" / "seed1";
+  const std::vector<std::string> args = {"experiment", set.string(), "--workers", "1",
+                                         "--out", out.string(), "--quiet"};
+  Process first(env.dir(), "experiment", args);
+  ASSERT_TRUE(eventually(
+      [&] {
+        return std::filesystem::exists(run / "checkpoint.pb") &&
+               count_of(read_file(run / "stats.csv"), "\n") >= 4;
+      },
+      milliseconds(120000)));
+  first.kill(SIGINT);
+  ASSERT_EQ(first.wait(milliseconds(60000)), 1) << first.err();
+  ASSERT_FALSE(std::filesystem::exists(run / "summary.json") &&
+               read_file(run / "summary.json").find("\"DONE\"") != std::string::npos);
+
+  Process again(env.dir(), "experiment-again", args);
+  ASSERT_EQ(again.wait(milliseconds(180000)), 0) << again.err();
+  EXPECT_THAT(again.err(), HasSubstr("resumed from its checkpoint"));
+  const std::string summary = read_file(run / "summary.json");
+  EXPECT_EQ(json_number(summary, "evaluations"), 600);
+  EXPECT_GT(json_number(summary, "resumed_from").value_or(0), 0);
+}
+
+// Every set shipped in examples/ parses, and its jobs validate with their overrides.
+TEST(ExperimentEndToEnd, ShippedSetsAreValid) {
+  TestEnv env("experiment-shipped");
+  const std::map<std::string, std::size_t> methods = {{"paper4_grid.set", 32},
+                                                      {"paper4_grid_reduced.set", 32},
+                                                      {"paper5_table1.set", 7},
+                                                      {"paper5_table1_reduced.set", 7}};
+  for (const auto& [name, count] : methods) {
+    const auto set = source_dir() / "examples" / name;
+    Process dry(env.dir(), "dry-" + name, {"experiment", set.string(), "--dry-run"});
+    ASSERT_EQ(dry.wait(milliseconds(30000)), 0) << name << ": " << dry.err();
+    EXPECT_EQ(count_of(dry.out(), "\n"), count) << name << ":\n" << dry.out();
+  }
 }
 
 TEST(ExperimentEndToEnd, BadSetLineIsNamed) {

@@ -42,7 +42,7 @@ TestEnv::TestEnv(const std::string& test_name) {
   // overrun into the next id's range, so neighbouring tests keep one id apart.
   domain_ = 2 + 2 * static_cast<int>((hash ^ static_cast<std::uint64_t>(::getpid())) % 100);
   ::setenv("EVO_DDS_DOMAIN", std::to_string(domain_).c_str(), 1);
-  const fs::path config = fs::path(env_or("EVO_SOURCE_DIR", EVO_SOURCE_DIR_DEFAULT)) / "deploy" / "cyclonedds-loopback.xml";
+  const fs::path config = source_dir() / "deploy" / "cyclonedds-loopback.xml";
   if (!fs::exists(config)) throw std::runtime_error("missing " + config.string());
   ::setenv("CYCLONEDDS_URI", ("file://" + fs::absolute(config).string()).c_str(), 1);
 }
@@ -117,6 +117,8 @@ std::string read_file(const fs::path& path) {
   buffer << in.rdbuf();
   return buffer.str();
 }
+
+fs::path source_dir() { return fs::path(env_or("EVO_SOURCE_DIR", EVO_SOURCE_DIR_DEFAULT)); }
 
 std::optional<double> json_number(const std::string& json, const std::string& key) {
   const std::string needle = "\"" + key + "\":";

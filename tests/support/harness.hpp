@@ -63,6 +63,8 @@ class Process {
 std::filesystem::path make_temp_dir(const std::string& prefix);
 /// Reads a whole file ("" if absent).
 std::string read_file(const std::filesystem::path& path);
+/// The source tree ($EVO_SOURCE_DIR, else the one this harness was built from).
+std::filesystem::path source_dir();
 /// The number after "key": in a flat JSON text (first occurrence); nullopt if absent.
 std::optional<double> json_number(const std::string& json, const std::string& key);
 /// Rows of a CSV file with a header, as maps column -> text.
