@@ -32,10 +32,16 @@ Args::Args(int argc, char** argv, int first, const std::set<std::string>& with_v
       } else {
         throw InvalidInput("--" + name + " needs a value");
       }
+      all_values_[name].push_back(values_[name]);
     } else {
       throw InvalidInput("unknown option --" + name);
     }
   }
+}
+
+std::vector<std::string> Args::values(const std::string& name) const {
+  const auto it = all_values_.find(name);
+  return it == all_values_.end() ? std::vector<std::string>{} : it->second;
 }
 
 std::optional<std::string> Args::value(const std::string& name) const {

@@ -19,7 +19,10 @@ class Args {
        const std::set<std::string>& flags);
 
   bool flag(const std::string& name) const { return flags_.count(name) > 0; }
+  /// The last value of an option given several times (or its only value).
   std::optional<std::string> value(const std::string& name) const;
+  /// Every value of an option, in the order given (e.g. repeated --set).
+  std::vector<std::string> values(const std::string& name) const;
   std::string value_or(const std::string& name, const std::string& fallback) const;
   /// An integer option in [lo, hi]. @throws InvalidInput naming the option.
   long integer_or(const std::string& name, long fallback, long lo, long hi) const;
@@ -28,6 +31,7 @@ class Args {
 
  private:
   std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> all_values_;
   std::set<std::string> flags_;
   std::vector<std::string> positional_;
 };

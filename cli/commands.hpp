@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <string>
 
+#include "cli/args.hpp"
+#include "coordinator/job_file.hpp"
 #include "proto/evo.pb.h"
 
 namespace evo::cli {
@@ -30,6 +32,10 @@ bool replay_genome(const proto::JobSpec& spec, const proto::Genome& genome, std:
 /// After a finished job: replays `run_dir`/best.textproto into `run_dir`/best_path.* if the
 /// problem supports it, logging where the picture is; failures are logged, not thrown.
 void replay_run_best(const proto::JobSpec& spec, const std::filesystem::path& run_dir);
+
+/// Applies every `--set FIELD.PATH=VALUE` of `args` to the job (coordinator/job_override.hpp)
+/// and validates it again. @throws InvalidInput "--set ...: field: message".
+void apply_set_options(const Args& args, coordinator::LoadedJob& job);
 
 /// Exit codes: 0 success, 1 the job failed or was interrupted, 2 bad input (usage, job file).
 inline constexpr int kExitOk = 0;

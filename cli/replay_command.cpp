@@ -17,6 +17,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "coordinator/job_file.hpp"
+#include "coordinator/job_override.hpp"
 #include "sim/problems/builtin.hpp"
 
 namespace evo::cli {
@@ -106,11 +107,11 @@ void replay_run_best(const proto::JobSpec& spec, const fs::path& run_dir) {
 }
 
 int replay_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"out", "seed"}, {});
+  const Args args(argc, argv, 2, {"out", "seed", "set", "duration"}, {});
   const auto& positional = args.positional();
   if (positional.empty() || positional.size() > 2) {
-    throw InvalidInput("usage: evo replay RUN_DIR [--out DIR] [--seed S], or "
-                       "evo replay JOB_FILE GENOME_FILE [--out DIR] [--seed S]");
+    throw InvalidInput("usage: evo replay RUN_DIR [--out DIR] [--seed S] [--duration SECONDS] "
+                       "[--set FIELD.PATH=VALUE]..., or evo replay JOB_FILE GENOME_FILE [...]");
   }
   std::uint64_t seed = kReplaySeed;
   if (const auto text = args.value("seed")) {
@@ -139,7 +140,14 @@ int replay_command(int argc, char** argv) {
   if (!fs::exists(job_path)) throw InvalidInput(job_path.string() + ": job file not found");
   if (!fs::exists(genome_path)) throw InvalidInput(genome_path.string() + ": genome file not found");
   out_dir = args.value_or("out", out_dir.string());
-  const coordinator::LoadedJob job = coordinator::load_job(job_path.string(), sim::builtin_problems());
+  coordinator::LoadedJob job = coordinator::load_job(job_path.string(), sim::builtin_problems());
+  if (const auto duration = args.value("duration")) {
+    // The simulated time of the replay, for the problems with a max_time (robots).
+    const double seconds = args.number_or("duration", 0.0, 1e-3, 1e7);
+    (void)duration;
+    coordinator::set_job_field(job.spec, "problem.params.max_time", std::to_string(seconds));
+  }
+  apply_set_options(args, job);
   std::optional<double> recorded;
   const proto::Genome genome = read_genome(genome_path, recorded);
   if (recorded) std::printf("recorded fitness %s\n", format_number(*recorded).c_str());

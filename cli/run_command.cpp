@@ -19,12 +19,34 @@
 #include "cli/signals.hpp"
 #include "coordinator/coordinator.hpp"
 #include "coordinator/job_file.hpp"
+#include "coordinator/job_override.hpp"
 #include "sim/problems/builtin.hpp"
 #include "worker/worker.hpp"
 
 extern char** environ;
 
 namespace evo::cli {
+
+void apply_set_options(const Args& args, coordinator::LoadedJob& job) {
+  const auto sets = args.values("set");
+  if (sets.empty()) return;
+  for (const std::string& assignment : sets) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == assignment.size()) {
+      throw InvalidInput("--set " + assignment + ": expected FIELD.PATH=VALUE");
+    }
+    try {
+      coordinator::set_job_field(job.spec, assignment.substr(0, eq), assignment.substr(eq + 1));
+    } catch (const InvalidInput& error) {
+      throw InvalidInput("--set " + assignment + ": " + error.what());
+    }
+  }
+  try {
+    job.schema = coordinator::validate_job(job.spec, sim::builtin_problems());
+  } catch (const InvalidInput& error) {
+    throw InvalidInput("--set: " + std::string(error.what()));
+  }
+}
 
 namespace {
 
@@ -43,11 +65,15 @@ coordinator::LoadedJob load(const Args& args, bool default_allowed) {
   const auto& registry = sim::builtin_problems();
   if (args.positional().empty()) {
     if (!default_allowed) throw InvalidInput("a job file is required (see examples/)");
-    return coordinator::load_job_from_text(coordinator::default_job_text(), "<default job>",
-                                           registry);
+    coordinator::LoadedJob job = coordinator::load_job_from_text(coordinator::default_job_text(),
+                                                                 "<default job>", registry);
+    apply_set_options(args, job);
+    return job;
   }
   if (args.positional().size() > 1) throw InvalidInput("one job file at a time");
-  return coordinator::load_job(args.positional()[0], registry);
+  coordinator::LoadedJob job = coordinator::load_job(args.positional()[0], registry);
+  apply_set_options(args, job);
+  return job;
 }
 
 std::filesystem::path run_dir_of(const Args& args, const proto::JobSpec& spec) {
@@ -163,7 +189,7 @@ proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesys
 
 int run_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"workers", "run-dir", "window"}, {"resume", "quiet"});
+  const Args args(argc, argv, 2, {"workers", "run-dir", "window", "set"}, {"resume", "quiet"});
   LocalRunOptions local;
   local.workers = args.integer_or("workers", 2, 0, 512);
   local.window = args.integer_or("window", 8, 1, 4096);
@@ -175,7 +201,7 @@ int run_command(int argc, char** argv) {
 
 int coordinator_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"run-dir"}, {"resume", "quiet"});
+  const Args args(argc, argv, 2, {"run-dir", "set"}, {"resume", "quiet"});
   const coordinator::LoadedJob job = load(args, false);
   coordinator::Coordinator coordinator(coordinator_options(args, job));
   signals.on_signal([&](int) { coordinator.stop(); });
