@@ -415,6 +415,7 @@ void Coordinator::Impl::handle_results(double now) {
 }
 
 void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
+  dispatcher.on_heartbeat(result.worker(), now);  // a result is a sign of life too
   auto entry = dispatcher.complete(result.task_id(), result.worker());
   if (!entry) {
     log_rejection(++rejections.duplicates,

@@ -306,6 +306,11 @@ WorkerReport Worker::Impl::run() {
         evaluate(serving->queue.front());
         serving->queue.pop_front();
         take_tasks();
+        // A worker kept busy by a full window still heartbeats: the coordinator gives up on
+        // workers it has not heard from for a while.
+        const double busy_now =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        if (busy_now - last_heartbeat >= kHeartbeatSeconds) heartbeat(busy_now, false);
         // Batch results of fast evaluations (one packet per ~1 ms), send slow ones at once.
         const auto now_flush = std::chrono::steady_clock::now();
         if (serving->queue.empty() || now_flush - last_flush > std::chrono::milliseconds(1)) {

@@ -77,6 +77,23 @@ TEST(WorkerFaults, SigtermHandsLeasesBackAtOnce) {
   EXPECT_THAT(coordinator.err(), HasSubstr("worker leaver handed back"));
 }
 
+// A worker whose window the coordinator keeps full evaluates without a pause for longer
+// than the silence timeout (7 s); its heartbeats and results keep it alive: nothing is
+// re-issued, no result is a duplicate.
+TEST(WorkerFaults, BusyWorkerWithAFullWindowIsNotGivenUp) {
+  TestEnv env("busyworker");
+  const auto job = env.write_file("job.textproto", cost_job("f-busy", 110, 1000, 100));
+  const auto run_dir = env.dir() / "run";
+  Process coordinator(env.dir(), "coordinator", {"coordinator", job.string(), "--run-dir", run_dir.string()});
+  Process worker(env.dir(), "worker", {"worker", "--jobs", "f-busy", "--name", "busy", "--exit-when-done"});
+  ASSERT_EQ(coordinator.wait(milliseconds(90000)), 0) << coordinator.err();
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 110);
+  EXPECT_GT(summary_value(run_dir, "wall_seconds"), 9.0);  // longer than the silence timeout
+  EXPECT_EQ(summary_value(run_dir, "reissued"), 0);
+  EXPECT_THAT(coordinator.err(), ::testing::Not(HasSubstr("silent")));
+  EXPECT_THAT(coordinator.err(), ::testing::Not(HasSubstr("not outstanding")));
+}
+
 TEST(CoordinatorFaults, KilledCoordinatorResumesFromItsCheckpoint) {
   TestEnv env("resume");
   const std::uint64_t interval = 500;
