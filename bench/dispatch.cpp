@@ -1,7 +1,8 @@
 // bench/dispatch: what the DDS path costs. Runs bench.sinc (a trivial fitness) through the
 // full path (a Coordinator in this process, `evo worker` child processes on loopback DDS)
 // with 1 and 4 workers and a few windows, and the same engine calling the problem
-// in-process; then bench.cost (5 ms of CPU per evaluation) with 1 and 2 workers; then the
+// in-process; then bench.cost (5 ms of CPU per evaluation) with 1 and 2 workers; then
+// uf.apartment (Paper V's robot) through one worker against the direct call; then the
 // dispatcher's memory per in-flight task. Prints one table of measured values, ratios taken
 // in this run and the targets, and exits 0 whatever the numbers are.
 //
@@ -118,6 +119,7 @@ struct JobShape {
   std::uint32_t size{100};
   std::uint32_t in_flight{16};    // tournaments per deme; 2 tasks each
   std::uint64_t budget{200000};
+  std::string variation{"vector { crossover: UNIFORM mutation: GAUSSIAN gaussian_sigma: 0.02 }"};
 };
 
 std::string job_text(const JobShape& shape) {
@@ -127,7 +129,7 @@ std::string job_text(const JobShape& shape) {
       << "demes {\n  count: " << shape.demes << "\n  size: " << shape.size << "\n"
       << "  engine { steady_state { variant: FOUR_TOURNAMENT in_flight: " << shape.in_flight
       << " crossover_probability: 0.9 mutation_probability: 1.0 } }\n"
-      << "  variation { vector { crossover: UNIFORM mutation: GAUSSIAN gaussian_sigma: 0.02 } }\n"
+      << "  variation { " << shape.variation << " }\n"
       << "}\n"
       << "migration { topology: RING interval: 1000 count: 5 selection: SELECT_BEST "
          "replacement: REPLACE_WORST }\n"
@@ -138,6 +140,8 @@ std::string job_text(const JobShape& shape) {
 }
 
 const char* const kSinc = "name: \"bench.sinc\" params { key: \"d\" value: 20 }";
+const char* const kApartment =
+    "name: \"uf.apartment\" options { key: \"arena\" value: \"arenas/apartment.arena\" }";
 const char* const kCost =
     "name: \"bench.cost\" params { key: \"millis\" value: 5 } params { key: \"dim\" value: 4 }";
 
@@ -548,6 +552,24 @@ int main(int argc, char** argv) {
   if (rates[1] > 0 && rates[2] > 0) {
     const double speedup = rates[2] / rates[1];
     table.row("  speed-up 2 workers / 1", fixed(speedup, 2) + "x", ">= 1.9x", speedup >= 1.9);
+  }
+
+  // uf.apartment (Paper V): a real robot evaluation through a worker against calling the
+  // problem in this process, one core each.
+  JobShape apartment{"bench-apartment", kApartment, 2, 20, 2, quick ? 100u : 600u};
+  apartment.variation = "utility { method: SUF }";
+  const InProcess apartment_local = run_in_process(apartment);
+  table.row("uf.apartment in-process (budget " + std::to_string(apartment.budget) + ")",
+            fixed(apartment_local.rate(), 1) + " ev/s");
+  const DdsRun apartment_run = run_dds(apartment, 1, 8, 0.05);
+  if (apartment_run.ok) {
+    const double rate = apartment_run.steady_rate > 0 ? apartment_run.steady_rate
+                                                      : apartment_run.whole_rate();
+    table.row("  DDS 1 worker, window 8", fixed(rate, 1) + " ev/s");
+    table.row("  ratio worker / direct call", fixed(rate / apartment_local.rate(), 3),
+              ">= 0.95", rate / apartment_local.rate() >= 0.95);
+  } else {
+    table.row("  DDS 1 worker, window 8", "failed: " + apartment_run.error);
   }
 
   const Memory memory = measure_dispatcher(quick ? 20000 : 100000);
