@@ -9,6 +9,8 @@ void register_builtin_problems(algorithms::ProblemRegistry& registry) {
   register_uf_toy(registry);
   register_uf_guard(registry);
   register_uf_apartment(registry);
+  register_lgp_biped12(registry);
+  register_lgp_biped26(registry);
 }
 
 const algorithms::ProblemRegistry& builtin_problems() {

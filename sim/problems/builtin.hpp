@@ -24,5 +24,9 @@ void register_uf_toy(algorithms::ProblemRegistry& registry);
 void register_uf_guard(algorithms::ProblemRegistry& registry);
 /// Registers `uf.apartment`: Paper V's apartment explorer, UF behaviour selection.
 void register_uf_apartment(algorithms::ProblemRegistry& registry);
+/// Registers `lgp.biped12`: Paper II's open-loop LGP gait for a 12-DOF humanoid.
+void register_lgp_biped12(algorithms::ProblemRegistry& registry);
+/// Registers `lgp.biped26`: Paper III's closed-loop LGP gait for a 26-DOF biped.
+void register_lgp_biped26(algorithms::ProblemRegistry& registry);
 
 }  // namespace evo::sim

@@ -10,3 +10,7 @@ add_dependencies(replay_e2e_test evo)
 evo_test(experiment_e2e_test experiment_e2e_test.cpp)
 target_link_libraries(experiment_e2e_test PRIVATE evo_test_harness)
 add_dependencies(experiment_e2e_test evo)
+
+evo_test(lgp_biped_e2e_test lgp_biped_e2e_test.cpp)
+target_link_libraries(lgp_biped_e2e_test PRIVATE evo_test_harness)
+add_dependencies(lgp_biped_e2e_test evo)

@@ -184,7 +184,8 @@ TEST(ExperimentEndToEnd, ShippedSetsAreValid) {
   const std::map<std::string, std::size_t> methods = {{"paper4_grid.set", 32},
                                                       {"paper4_grid_reduced.set", 32},
                                                       {"paper5_table1.set", 7},
-                                                      {"paper5_table1_reduced.set", 7}};
+                                                      {"paper5_table1_reduced.set", 7},
+                                                      {"paper3_table3.set", 16}};
   for (const auto& [name, count] : methods) {
     const auto set = source_dir() / "examples" / name;
     Process dry(env.dir(), "dry-" + name, {"experiment", set.string(), "--dry-run"});

@@ -33,3 +33,7 @@ evo_test(biped_test
   robots/biped_test.cpp)
 target_link_libraries(biped_test PRIVATE evo_sim)
 target_compile_definitions(biped_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Papers II and III: the lgp.biped12 / lgp.biped26 problems (controllers, fitness, rules).
+evo_test(lgp_biped_test problems/lgp_biped_test.cpp)
+target_link_libraries(lgp_biped_test PRIVATE evo_sim)

@@ -19,7 +19,8 @@ TEST(BuiltinProblems, HoldsTheBenchProblems) {
 TEST(BuiltinProblems, SchemasHaveMatchingBounds) {
   for (const auto& [name, summary] : builtin_problems().list()) {
     const auto schema = builtin_problems().make(test::spec_named(name))->schema();
-    if (schema.kind() == proto::GenomeSchema::UTILITY) continue;  // no per-gene bounds
+    // Vector genomes only: UTILITY and LGP genomes have no per-gene bounds.
+    if (schema.kind() == proto::GenomeSchema::UTILITY || schema.kind() == proto::GenomeSchema::LGP) continue;
     ASSERT_EQ(schema.lower_size(), schema.upper_size()) << name;
     EXPECT_GT(schema.lower_size(), 0) << name;
     for (int i = 0; i < schema.lower_size(); ++i) EXPECT_LT(schema.lower(i), schema.upper(i));

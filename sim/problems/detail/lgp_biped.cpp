@@ -1,0 +1,294 @@
+#include "sim/problems/detail/lgp_biped.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "algorithms/contracts.hpp"
+#include "sim/problems/detail/real_genome.hpp"
+#include "sim/problems/detail/replay_files.hpp"
+
+namespace evo::sim::detail {
+namespace {
+
+namespace lgp = algorithms::lgp;
+
+constexpr double kMaxSpeedWindow = 5.0;  // s, for the max_speed measure
+constexpr std::size_t kImuSensors = 12;
+constexpr std::uint64_t kSimulationSeed = 0;  // every evaluation, every replay  // head acc 3, head rate 3, left foot 3, right foot 3
+
+int signum_direction(double x, double kappa) {
+  if (!std::isfinite(x)) return 0;  // no command from a non-finite register
+  if (x > kappa) return 1;
+  if (x < -kappa) return -1;
+  return 0;
+}
+
+// Counts landings after a swing of at least `min_swing` seconds.
+struct FootstepCounter {
+  std::array<bool, 2> on_floor{true, true};
+  std::array<double, 2> lifted_at{0.0, 0.0};
+  std::array<int, 2> steps{0, 0};
+  void update(const BipedData& data, double min_swing) {
+    for (const Side side : {Side::kLeft, Side::kRight}) {
+      const auto s = static_cast<std::size_t>(side);
+      const bool on = data.foot_on_floor(side);
+      if (on_floor[s] && !on) lifted_at[s] = data.time();
+      if (!on_floor[s] && on && data.time() - lifted_at[s] >= min_swing) ++steps[s];
+      on_floor[s] = on;
+    }
+  }
+};
+
+}  // namespace
+
+LgpBipedProblem::LgpBipedProblem(std::string name, LgpBipedSettings settings)
+    : name_(std::move(name)), settings_(std::move(settings)),
+      vrm_(lgp::Vrm::from_schema(settings_.schema)),
+      outputs_(vrm_.registers().calculation_registers()) {
+  const auto dofs = settings_.model.num_dofs();
+  const auto& registers = vrm_.registers();
+  if (registers.io_count() != dofs || registers.calculation_count() != dofs) {
+    throw InvalidInput("problem.options.model: " + settings_.model.source + " has " +
+                       std::to_string(dofs) + " DOFs; the VRM needs one io and one calculation "
+                       "register per DOF (" + std::to_string(registers.io_count()) + " and " +
+                       std::to_string(registers.calculation_count()) + ")");
+  }
+  if (settings_.controller == LgpController::kClosedLoopSignum &&
+      registers.sensor_count() != 0 && registers.sensor_count() != kImuSensors) {
+    throw InvalidInput("problem: the closed-loop VRM takes 0 or 12 sensor registers");
+  }
+}
+
+proto::GenomeSchema LgpBipedProblem::schema() const {
+  proto::GenomeSchema schema;
+  schema.set_kind(proto::GenomeSchema::LGP);
+  *schema.mutable_lgp() = settings_.schema;
+  return schema;
+}
+
+algorithms::Evaluation LgpBipedProblem::evaluate(const proto::Genome& genome,
+                                                 std::uint64_t seed) const {
+  return run(genome, seed, nullptr);
+}
+
+algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::uint64_t seed,
+                                            GaitRecording* recording) const {
+  // Decoding is the validation: a genome that decodes is safe to run.
+  const std::vector<lgp::Program> programs = vrm_.decode(genome);
+  std::vector<lgp::Program> effective;
+  effective.reserve(programs.size());
+  for (const lgp::Program& program : programs) effective.push_back(lgp::remove_introns(program, outputs_));
+
+  const ArticulatedModel& model = settings_.model;
+  const lgp::RegisterFile& file = vrm_.registers();
+  const std::size_t dofs = model.num_dofs();
+  const bool closed = settings_.controller == LgpController::kClosedLoopSignum;
+  // Paper III: "all individuals evaluated under identical conditions": the task seed is not
+  // used, dRand (QuickStep's constraint order) always starts from the same state.
+  (void)seed;
+  BipedData data(model, settings_.world, settings_.options, kSimulationSeed);
+  std::vector<double> registers = file.make_registers();
+  std::vector<int> directions(dofs, 0);
+  std::vector<double> targets(dofs, 0.0);
+  const double dt = settings_.world.time_step;
+  const auto steps = static_cast<long>(std::llround(settings_.max_time / dt));
+  if (recording != nullptr) recording->reserve(static_cast<std::size_t>(steps) + 1, dt, model.num_joints());
+
+  const std::array<double, 2> foot_start = {forward_coordinate(model, data.foot_position(Side::kLeft)),
+                                            forward_coordinate(model, data.foot_position(Side::kRight))};
+  const auto displacement = [&](Side side) {
+    return forward_coordinate(model, data.foot_position(side)) - foot_start[static_cast<std::size_t>(side)];
+  };
+  // max_speed: the feet midpoint's progress over the best window of kMaxSpeedWindow.
+  const auto window = std::max<long>(1, std::lround(kMaxSpeedWindow / dt));
+  std::vector<double> midpoint_ring(static_cast<std::size_t>(window), 0.0);  // window steps ago
+  double best_window_progress = 0.0;
+
+  double sum_fitness = 0.0;  // Paper III eq. 2
+  FootstepCounter footsteps;
+  LgpBipedEnd end = LgpBipedEnd::kTime;
+  long move_step = 0;
+  bool need_move = true;
+  double effective_instructions = 0.0;
+  long program_runs = 0;
+  long step = 0;
+  for (; step < steps; ++step) {
+    if (closed) {
+      if (step % settings_.control_interval == 0) {
+        const std::size_t part =
+            effective.size() > 1 && data.time() >= settings_.dual_switch_time ? 1 : 0;
+        const auto& angle = data.joint_angle();
+        for (std::size_t j = 0; j < dofs; ++j) {
+          registers[file.io_begin() + j] = angle[j];
+          registers[file.calculation_begin() + j] = angle[j];
+        }
+        if (file.sensor_count() == kImuSensors) {
+          double* s = registers.data() + file.sensor_begin();
+          for (const Vec3* v : {&data.head_acceleration(), &data.head_angular_rate(),
+                                &data.foot_acceleration(Side::kLeft),
+                                &data.foot_acceleration(Side::kRight)}) {
+            for (const double x : *v) *s++ = x;
+          }
+        }
+        lgp::run(effective[part], registers.data());
+        effective_instructions += static_cast<double>(effective[part].size());
+        ++program_runs;
+        for (std::size_t j = 0; j < dofs; ++j) {
+          directions[j] = signum_direction(registers[file.calculation_begin() + j], settings_.kappa);
+        }
+        set_direction_commands(model, data, directions);
+      }
+    } else if (need_move) {
+      // One program run = one move: from the current target state to the next.
+      for (std::size_t j = 0; j < dofs; ++j) {
+        registers[file.io_begin() + j] = targets[j];
+        registers[file.calculation_begin() + j] = targets[j];
+      }
+      lgp::run(effective[0], registers.data());
+      effective_instructions += static_cast<double>(effective[0].size());
+      ++program_runs;
+      for (std::size_t j = 0; j < dofs; ++j) {
+        const double x = registers[file.calculation_begin() + j];
+        if (std::isfinite(x)) targets[j] = std::clamp(x, model.dof_lower_limit[j], model.dof_upper_limit[j]);
+      }
+      set_servo_targets(model, data, targets);
+      need_move = false;
+      move_step = 0;
+    }
+
+    if (step_biped(model, data) == StepStatus::kBlownUp) {
+      end = LgpBipedEnd::kBlowUp;
+      break;
+    }
+    sum_fitness += displacement(Side::kLeft) + displacement(Side::kRight);
+    footsteps.update(data, settings_.min_swing_time);
+    const double midpoint = 0.5 * (displacement(Side::kLeft) + displacement(Side::kRight));
+    double& window_start = midpoint_ring[static_cast<std::size_t>(step % window)];
+    best_window_progress = std::max(best_window_progress, midpoint - (step >= window ? window_start : 0.0));
+    window_start = midpoint;
+    if (!closed) {
+      ++move_step;
+      bool reached = true;
+      const auto& angle = data.joint_angle();
+      for (std::size_t j = 0; j < dofs && reached; ++j) {
+        reached = std::abs(angle[j] - targets[j]) < settings_.move_tolerance;
+      }
+      need_move = reached || move_step >= settings_.move_max_steps;
+    }
+    if (recording != nullptr) recording->add(model, data, sum_fitness);
+    if (data.fallen()) {
+      end = LgpBipedEnd::kFall;
+      ++step;
+      break;
+    }
+    if (settings_.energy_budget > 0.0 && data.total_energy() >= settings_.energy_budget) {
+      end = LgpBipedEnd::kEnergy;
+      ++step;
+      break;
+    }
+    if (closed && settings_.slow_progress &&
+        (sum_fitness + settings_.slow_ic) / static_cast<double>(step + 1) <
+            (settings_.slow_fc + settings_.slow_ic) / settings_.slow_ic) {
+      end = LgpBipedEnd::kSlowProgress;
+      ++step;
+      break;
+    }
+  }
+
+  algorithms::Evaluation evaluation;
+  auto& m = evaluation.measures;
+  m["end"] = static_cast<double>(end);
+  m["effective_length"] = program_runs > 0 ? effective_instructions / static_cast<double>(program_runs) : 0.0;
+  m["length"] = programs.empty() ? 0.0 : static_cast<double>(programs[0].size());
+  if (end == LgpBipedEnd::kBlowUp) {
+    // The sensors are unspecified after a blow-up: a flagged result, nothing measured.
+    m["blown_up"] = 1.0;
+    m["time"] = data.time();
+    evaluation.fitness = 0.0;
+    return evaluation;
+  }
+  const double time = data.time();
+  const double distance = 0.5 * (displacement(Side::kLeft) + displacement(Side::kRight));
+  m["blown_up"] = 0.0;
+  m["time"] = time;
+  m["distance"] = distance;
+  m["speed"] = time > 0.0 ? distance / time : 0.0;
+  m["max_speed"] = best_window_progress / std::min(kMaxSpeedWindow, std::max(time, dt));
+  m["fell"] = data.fallen() ? 1.0 : 0.0;
+  m["energy"] = data.total_energy();
+  m["steps_left"] = footsteps.steps[0];
+  m["steps_right"] = footsteps.steps[1];
+  m["head_height"] = data.head_height();
+  m["head_height_start"] = data.start_head_height();
+  if (closed) {
+    double fitness = sum_fitness;
+    if (settings_.footstep_penalty) {
+      fitness /= std::sqrt(std::max(1.0, static_cast<double>(footsteps.steps[0] + footsteps.steps[1])));
+    }
+    evaluation.fitness = fitness;
+  } else {
+    const double h_stop = std::max(data.head_height(), 1e-6);
+    evaluation.fitness = settings_.weight_w * (1.0 - data.start_head_height() / h_stop) +
+                         displacement(Side::kLeft) + displacement(Side::kRight);
+  }
+  if (!std::isfinite(evaluation.fitness)) {
+    m["blown_up"] = 1.0;
+    evaluation.fitness = 0.0;
+  }
+  return evaluation;
+}
+
+bool LgpBipedProblem::write_replay(const proto::Genome& genome, std::uint64_t seed,
+                                   const std::filesystem::path& out_dir,
+                                   const std::string& stem) const {
+  GaitRecording recording(std::max(settings_.max_time / 12.0, settings_.world.time_step));
+  const algorithms::Evaluation evaluation = run(genome, seed, &recording);
+  const auto measure = [&](const char* key) {
+    const auto it = evaluation.measures.find(key);
+    return it == evaluation.measures.end() ? 0.0 : it->second;
+  };
+  char title[256];
+  std::snprintf(title, sizeof title,
+                "%s: fitness %.6g, %.3g m in %.4g s (%.3g cm/s), energy %.4g J, steps %d/%d%s",
+                name_.c_str(), evaluation.fitness, measure("distance"), measure("time"),
+                100.0 * measure("speed"), measure("energy"), static_cast<int>(measure("steps_left")),
+                static_cast<int>(measure("steps_right")), measure("fell") > 0 ? ", fell" : "");
+  write_replay_files(
+      out_dir, stem, name_, seed, evaluation,
+      [&](std::ostream& out) { write_csv(recording, out); },
+      [&](std::ostream& out) { write_gait_svg(recording, title, out); });
+  return true;
+}
+
+void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettings& settings,
+                                  const std::string& default_model) {
+  const auto option = spec.options().find("model");
+  const std::string model = option == spec.options().end() ? default_model : option->second;
+  settings.model = load_articulated_model(model);
+  settings.world.time_step =
+      algorithms::param_or(spec, "time_step", settings.world.time_step, 1e-4, 0.05);
+  settings.world.quick_step_iterations = int_param_or(
+      spec, "quick_step_iterations", settings.world.quick_step_iterations, 1, 1000);
+  settings.max_time = algorithms::param_or(spec, "max_time", settings.max_time, 0.01, 1e6);
+  settings.options.obstacle_height_fraction =
+      algorithms::param_or(spec, "obstacle_height_fraction", 0.0, 0.0, 2.0);
+  settings.options.lift_spring_constant =
+      algorithms::param_or(spec, "lift_spring_constant", 0.0, 0.0, 1e6);
+  settings.min_swing_time = algorithms::param_or(spec, "min_swing_time", settings.min_swing_time, 0.0, 10.0);
+  auto& schema = settings.schema;
+  schema.set_initial_length_mean(
+      algorithms::param_or(spec, "initial_length_mean", schema.initial_length_mean(), 1, 1 << 16));
+  schema.set_initial_length_min(static_cast<std::uint32_t>(
+      int_param_or(spec, "initial_length_min", static_cast<int>(schema.initial_length_min()), 1, 1 << 16)));
+  schema.set_initial_length_max(static_cast<std::uint32_t>(
+      int_param_or(spec, "initial_length_max", static_cast<int>(schema.initial_length_max()), 1, 1 << 16)));
+  schema.set_max_length(static_cast<std::uint32_t>(
+      int_param_or(spec, "max_length", static_cast<int>(schema.max_length()), 1, 1 << 16)));
+  if (schema.initial_length_min() > schema.initial_length_max() ||
+      schema.initial_length_max() > schema.max_length()) {
+    throw InvalidInput("problem.params.initial_length_max: need initial_length_min <= "
+                       "initial_length_max <= max_length");
+  }
+}
+
+}  // namespace evo::sim::detail

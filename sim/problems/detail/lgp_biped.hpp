@@ -1,0 +1,116 @@
+#pragma once
+// The Problem shared by lgp.biped12 (Paper II) and lgp.biped26 (Paper III): linear genetic
+// programs run on the virtual register machine (algorithms/lgp/) drive an ODE biped
+// (sim/robots/biped.hpp) for one evaluation; the two papers differ in the controller, the
+// fitness and the termination rules, all of which are fields of LgpBipedSettings.
+//
+// Paper II, open loop (Controller::kOpenLoopStates): the program maps the current target
+// joint state to the next one. Before a move the io and calculation registers hold the
+// current target state (one register per DOF); after the program the calculation
+// registers are the next target state, which the joints approach in servo-target mode. A
+// move ends when every joint is within move_tolerance of its target or after
+// move_max_steps steps (our choice: the paper says only "one program run = one move").
+// Fitness (eq. 1): W (1 - h_start / h_stop) + d_left + d_right, h the head height, d a foot's
+// displacement along the forward axis (signed: backward movement is punished).
+//
+// Paper III, closed loop (Controller::kClosedLoopSignum): every control_interval (eta)
+// steps the joint angles are loaded into the io and the calculation registers and the
+// sensors (head IMU 3 accelerations + 3 angular rates, the 3-axis accelerometer of each
+// foot, SI units) into the sensor registers; the modified signum xi (kappa) of each final
+// calculation register sets its DOF's motor direction (-1, 0, +1 times the preset speed).
+// With dual controllers the genome's program 0 (B1) runs until dual_switch_time, program 1
+// (B2) after. Fitness (eq. 2): F = sum over steps of (r_R + r_L) . y, the feet's positions
+// on the forward axis; optionally times the footstep penalty 1 / sqrt(s) (eq. 6; s = the
+// left plus right footsteps, at least 1). Termination: time, a fall, the energy budget E_i
+// (sum |M| |dphi| in J; 0 = none) and the slow-progress rule eq. 5
+// ((F(i) + i_c) / t_i < (F_c + i_c) / i_c, t_i the step count).
+//
+// Both: deterministic, and the same for every seed (the papers evaluate every individual
+// under identical conditions), so a replay reproduces the run's fitness exactly.
+// Non-finite program outputs drive no motor (direction 0 / target kept); a physics
+// blow-up ends the evaluation with fitness 0 and the measure blown_up = 1; a genome that
+// does not decode (register or op out of range) is rejected with InvalidInput naming it.
+// Measures: distance (m, the feet's midpoint along the forward axis), speed (m/s),
+// max_speed (m/s, the best distance covered in any 5 s window / 5 s), fell, time, energy (J),
+// steps_left, steps_right, effective_length (instructions run per control step), end
+// (1 time, 2 fall, 3 energy, 4 slow progress, 5 blow-up).
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "algorithms/lgp/vrm.hpp"
+#include "algorithms/problem.hpp"
+#include "sim/gait_recording.hpp"
+#include "sim/robots/articulated_model.hpp"
+#include "sim/robots/biped.hpp"
+
+namespace evo::sim::detail {
+
+/// How a program drives the robot.
+enum class LgpController {
+  kOpenLoopStates,    // Paper II
+  kClosedLoopSignum,  // Paper III
+};
+
+/// Everything fixed about one lgp.biped* job.
+struct LgpBipedSettings {
+  ArticulatedModel model;
+  WorldConfig world;
+  BipedOptions options;
+  proto::LgpSchema schema;
+  LgpController controller{LgpController::kClosedLoopSignum};
+  double max_time{36.0};        // s
+  // Paper III.
+  int control_interval{5};      // eta, steps between motor updates
+  double kappa{0.12};           // signum dead zone
+  double dual_switch_time{3.0};  // s, used when schema.programs() == 2
+  double energy_budget{1280.0};  // J, 0 = none
+  bool slow_progress{true};
+  double slow_fc{20.0};
+  double slow_ic{1000.0};
+  bool footstep_penalty{false};
+  // Paper II.
+  double weight_w{10.0};
+  double move_tolerance{0.02};  // rad
+  int move_max_steps{63};
+  // Footsteps: a foot that leaves the floor for at least this long and lands again.
+  double min_swing_time{0.05};  // s
+};
+
+/// Why an evaluation ended (the `end` measure).
+enum class LgpBipedEnd { kTime = 1, kFall = 2, kEnergy = 3, kSlowProgress = 4, kBlowUp = 5 };
+
+/// An LGP biped problem; immutable once built, evaluate() is thread-safe.
+class LgpBipedProblem final : public algorithms::Problem {
+ public:
+  /// @throws InvalidInput if the model's DOFs do not match the schema's io registers.
+  LgpBipedProblem(std::string name, LgpBipedSettings settings);
+
+  std::string name() const override { return name_; }
+  proto::GenomeSchema schema() const override;
+  algorithms::Evaluation evaluate(const proto::Genome& genome, std::uint64_t seed) const override;
+  /// Writes <stem>.csv (per-step samples), <stem>.svg (stick figures and feet heights) and
+  /// <stem>.json (fitness and measures).
+  bool write_replay(const proto::Genome& genome, std::uint64_t seed,
+                    const std::filesystem::path& out_dir, const std::string& stem) const override;
+
+  /// Runs `genome`, recording into `recording` when it is not null.
+  algorithms::Evaluation run(const proto::Genome& genome, std::uint64_t seed,
+                             GaitRecording* recording) const;
+  const LgpBipedSettings& settings() const { return settings_; }
+
+ private:
+  std::string name_;
+  LgpBipedSettings settings_;
+  algorithms::lgp::Vrm vrm_;
+  std::vector<std::uint32_t> outputs_;  // the calculation registers
+};
+
+/// Reads the parameters both problems share (model option, time_step, max_time, the
+/// optional set-ups) into `settings`. @throws InvalidInput naming the parameter.
+void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettings& settings,
+                                  const std::string& default_model);
+
+}  // namespace evo::sim::detail

@@ -1,0 +1,64 @@
+// lgp.biped12: Paper II's open-loop LGP controller for a 12-DOF humanoid (SPEC §4).
+// A 13-body humanoid with its mass in the servos, batteries and computer
+// (models/biped12.model) is driven by a linear genetic program on VRM(12, 12): 12 io
+// registers (one per joint) and 12 calculation registers. The io and calculation registers
+// hold the current target joint state; after the program the calculation registers are the
+// next target state, which the servos approach: one program run = one move between two
+// states (a move ends when every joint is within move_tolerance of its target, or after
+// move_max_steps). Ops add, sub, mul, protected div, sin; no branches. Fitness eq. 1:
+// W (1 - h_start / h_stop) + d_left + d_right (h the head height, d the feet's forward
+// displacements). 2500 steps (20 s); a fall ends the evaluation.
+//
+// Parameters (paper defaults; ours where the paper gives none):
+//   time_step 0.008 s (2500 steps = 20 s), max_time 20 s, w 10 (W), move_tolerance
+//   0.02 rad and move_max_steps 63 (0.5 s) (ours), initial_length_mean 20 (sd 5, in
+//   [1, 256]), max_length 256, obstacle_height_fraction 0, lift_spring_constant 0 N/m,
+//   min_swing_time 0.05 s, quick_step_iterations 40.
+// Option model: a model file (default models/biped12.model).
+#include <memory>
+
+#include "algorithms/lgp/paper_defaults.hpp"
+#include "sim/problems/builtin.hpp"
+#include "sim/problems/detail/lgp_biped.hpp"
+#include "sim/problems/detail/real_genome.hpp"
+
+namespace evo::sim {
+namespace {
+
+constexpr double kPaperMaxTime = 20.0;   // s: 2500 steps
+constexpr double kPaperWeight = 10.0;    // "in the order of 10"
+constexpr double kDefaultMoveTolerance = 0.02;  // rad, ours
+constexpr int kDefaultMoveMaxSteps = 63;        // 0.5 s at 0.008 s, ours
+
+}  // namespace
+
+void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
+  registry.add(
+      "lgp.biped12",
+      "Paper II: open-loop LGP (one program run = one move) for a 12-DOF humanoid in ODE",
+      [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
+        algorithms::reject_unknown_params(
+            spec, {"model", "time_step", "max_time", "w", "move_tolerance", "move_max_steps",
+                   "initial_length_mean", "initial_length_min", "initial_length_max",
+                   "max_length", "obstacle_height_fraction", "lift_spring_constant",
+                   "min_swing_time", "quick_step_iterations"});
+        detail::LgpBipedSettings settings;
+        settings.controller = detail::LgpController::kOpenLoopStates;
+        settings.world = paper2_world_config();
+        settings.max_time = kPaperMaxTime;
+        settings.schema = algorithms::lgp::paper2_schema();
+        settings.schema.set_initial_length_min(1);
+        settings.schema.set_initial_length_max(settings.schema.max_length());
+        detail::read_common_lgp_biped_params(spec, settings, "models/biped12.model");
+        settings.weight_w = algorithms::param_or(spec, "w", kPaperWeight, 0.0, 1e6);
+        settings.move_tolerance =
+            algorithms::param_or(spec, "move_tolerance", kDefaultMoveTolerance, 1e-6, 10.0);
+        settings.move_max_steps =
+            detail::int_param_or(spec, "move_max_steps", kDefaultMoveMaxSteps, 1, 100000);
+        settings.energy_budget = 0.0;
+        settings.slow_progress = false;
+        return std::make_unique<detail::LgpBipedProblem>("lgp.biped12", std::move(settings));
+      });
+}
+
+}  // namespace evo::sim

@@ -1,0 +1,88 @@
+// lgp.biped26: Paper III's closed-loop LGP controller for the 26-DOF biped (SPEC §5).
+// A 22-body biped (models/biped26_adult.model; the child proportions in
+// models/biped26_child.model) is driven by a linear genetic program on a VRM of 67
+// registers: r0-r25 io and r26-r51 calculation (both loaded with the joint angles every
+// control step), r52-r54 the constants 0.001, 0.01, 0.1, r55-r66 the sensors (head IMU:
+// 3 accelerations, 3 angular rates; a 3-axis accelerometer in each foot). The modified
+// signum (kappa 0.12) of each calculation register picks its motor's direction. Fitness
+// eq. 2: the sum over the 4000 steps (36 s) of both feet's forward displacements.
+// Termination: time, a fall, the energy budget E_i, the slow-progress rule eq. 5.
+//
+// Parameters (paper defaults; ours where the paper gives none):
+//   time_step 0.009 s (4000 steps = 36 s), max_time 36 s, eta 5 steps (ours: the paper
+//   does not give eta; 45 ms, about 22 motor updates a second), kappa 0.12,
+//   energy_budget 128 (E_i; 0 = none) in units of energy_unit = 10 J (ours: the paper's
+//   robot and its torques are not ours; see README "Paper III"), slow_progress 1 (F_c 20,
+//   i_c 1000),
+//   footstep_penalty 0 (eq. 6 when 1), dual 0 (1: programs B1 for the first
+//   dual_switch_time = 3 s, B2 after), sensors 1 (0: no sensor registers),
+//   initial_length_mean 128 in [32, 512], max_length 1024, obstacle_height_fraction 0,
+//   lift_spring_constant 0 N/m, min_swing_time 0.05 s, quick_step_iterations 20.
+// Option model: a model file (default models/biped26_adult.model).
+#include <memory>
+
+#include "algorithms/lgp/paper_defaults.hpp"
+#include "sim/problems/builtin.hpp"
+#include "sim/problems/detail/lgp_biped.hpp"
+#include "sim/problems/detail/real_genome.hpp"
+
+namespace evo::sim {
+namespace {
+
+namespace lgp = algorithms::lgp;
+
+constexpr double kPaperMaxTime = 36.0;       // s: N = 4000 steps
+constexpr int kDefaultEta = 5;               // ours
+constexpr double kPaperKappa = 0.12;
+constexpr double kPaperEnergyBudget = 128;   // E_i
+constexpr double kDefaultEnergyUnit = 10.0;  // J per unit of E_i, ours
+constexpr double kPaperSwitchTime = 3.0;     // s, dual controllers
+constexpr double kPaperSlowFc = 20.0;
+constexpr double kPaperSlowIc = 1000.0;
+
+}  // namespace
+
+void register_lgp_biped26(algorithms::ProblemRegistry& registry) {
+  registry.add(
+      "lgp.biped26",
+      "Paper III: closed-loop LGP gait for a 26-DOF biped in ODE (fitness: feet progress summed)",
+      [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
+        algorithms::reject_unknown_params(
+            spec, {"model", "time_step", "max_time", "eta", "kappa", "energy_budget",
+                   "energy_unit", "slow_progress", "footstep_penalty", "dual", "dual_switch_time", "sensors",
+                   "initial_length_mean", "initial_length_min", "initial_length_max",
+                   "max_length", "obstacle_height_fraction", "lift_spring_constant",
+                   "min_swing_time", "quick_step_iterations"});
+        detail::LgpBipedSettings settings;
+        settings.controller = detail::LgpController::kClosedLoopSignum;
+        settings.world = paper3_world_config();
+        settings.max_time = kPaperMaxTime;
+        const bool sensors = detail::int_param_or(spec, "sensors", 1, 0, 1) == 1;
+        const bool dual = detail::int_param_or(spec, "dual", 0, 0, 1) == 1;
+        auto& schema = settings.schema;
+        schema.set_io_registers(lgp::kPaper3IoRegisters);
+        schema.set_calculation_registers(lgp::kPaper3CalculationRegisters);
+        for (const double c : lgp::kPaper3Constants) schema.add_constants(c);
+        schema.set_sensor_registers(sensors ? lgp::kPaper3SensorRegisters : 0);
+        schema.set_programs(dual ? lgp::kPaper3DualPrograms : 1);
+        schema.set_initial_length_mean(lgp::kPaper3InitialLengthMean);
+        schema.set_initial_length_min(lgp::kPaper3InitialLengthMin);
+        schema.set_initial_length_max(lgp::kPaper3InitialLengthMax);
+        schema.set_max_length(lgp::kPaper3MaxLength);
+        detail::read_common_lgp_biped_params(spec, settings, "models/biped26_adult.model");
+        settings.control_interval = detail::int_param_or(spec, "eta", kDefaultEta, 1, 10000);
+        settings.kappa = algorithms::param_or(spec, "kappa", kPaperKappa, 0.0, 1e6);
+        settings.energy_budget =
+            algorithms::param_or(spec, "energy_budget", kPaperEnergyBudget, 0.0, 1e12) *
+            algorithms::param_or(spec, "energy_unit", kDefaultEnergyUnit, 1e-9, 1e9);
+        settings.slow_progress = detail::int_param_or(spec, "slow_progress", 1, 0, 1) == 1;
+        settings.slow_fc = kPaperSlowFc;
+        settings.slow_ic = kPaperSlowIc;
+        settings.footstep_penalty = detail::int_param_or(spec, "footstep_penalty", 0, 0, 1) == 1;
+        settings.dual_switch_time =
+            algorithms::param_or(spec, "dual_switch_time", kPaperSwitchTime, 0.0, 1e6);
+        return std::make_unique<detail::LgpBipedProblem>("lgp.biped26", std::move(settings));
+      });
+}
+
+}  // namespace evo::sim

@@ -1,0 +1,251 @@
+// lgp.biped12 (Paper II) and lgp.biped26 (Paper III): scripted programs check every fitness
+// term and termination rule; bad and numerically wild genomes are handled at the boundary.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "algorithms/contracts.hpp"
+#include "algorithms/representation.hpp"
+#include "sim/problems/builtin.hpp"
+#include "sim/problems/detail/lgp_biped.hpp"
+
+namespace evo::sim {
+namespace {
+
+using algorithms::Evaluation;
+
+// Paper III's register numbers.
+constexpr std::uint32_t kIo = 0, kCalc = 26, kC001 = 52, kC01 = 53, kC1 = 54;
+constexpr std::uint32_t kAdd = 1, kSub = 2, kMul = 3, kDiv = 4;
+
+std::unique_ptr<const algorithms::Problem> make(const std::string& name,
+                                                std::map<std::string, double> params = {}) {
+  proto::ProblemSpec spec;
+  spec.set_name(name);
+  for (const auto& [k, v] : params) (*spec.mutable_params())[k] = v;
+  return builtin_problems().make(spec);
+}
+
+struct Code {
+  proto::Genome genome;
+  proto::LgpProgram* program;
+  Code() : program(genome.mutable_lgp()->add_programs()) {}
+  Code& op(std::uint32_t src1, std::uint32_t src2, std::uint32_t op, std::uint32_t dst) {
+    for (const std::uint32_t x : {src1, src2, op, dst}) program->add_code(x);
+    return *this;
+  }
+};
+
+// Every calculation register of the closed-loop VRM set to `value_register` + `value_register`.
+Code all_motors(std::uint32_t value_register, std::uint32_t op = kAdd) {
+  Code code;
+  for (std::uint32_t j = 0; j < 26; ++j) code.op(value_register, value_register, op, kCalc + j);
+  return code;
+}
+
+double measure(const Evaluation& e, const std::string& key) {
+  const auto it = e.measures.find(key);
+  EXPECT_NE(it, e.measures.end()) << key;
+  return it == e.measures.end() ? std::nan("") : it->second;
+}
+
+TEST(LgpBiped26, SchemaIsPaperThreesRegisterFile) {
+  const auto problem = make("lgp.biped26");
+  const proto::GenomeSchema schema = problem->schema();
+  ASSERT_EQ(schema.kind(), proto::GenomeSchema::LGP);
+  EXPECT_EQ(schema.lgp().io_registers(), 26u);
+  EXPECT_EQ(schema.lgp().calculation_registers(), 26u);
+  ASSERT_EQ(schema.lgp().constants_size(), 3);
+  EXPECT_DOUBLE_EQ(schema.lgp().constants(0), 0.001);
+  EXPECT_DOUBLE_EQ(schema.lgp().constants(2), 0.1);
+  EXPECT_EQ(schema.lgp().sensor_registers(), 12u);
+  EXPECT_EQ(schema.lgp().programs(), 1u);
+  EXPECT_EQ(schema.lgp().max_length(), 1024u);
+  EXPECT_EQ(make("lgp.biped26", {{"dual", 1}})->schema().lgp().programs(), 2u);
+}
+
+// Holding still (every motor direction 0: the angles stay far below kappa) makes no
+// progress, so the slow-progress rule (F + 1000) / t < 1.02 ends the run at t = 981 steps
+// for F = 0 (a little earlier when the held feet creep back: F < 0).
+TEST(LgpBiped26, StandingStillIsStoppedBySlowProgressNearStep981) {
+  const auto problem = make("lgp.biped26");
+  Code hold;
+  hold.op(kIo, kIo, kAdd, kCalc);  // r26 = 2 * angle0: still inside the dead zone
+  const Evaluation e = problem->evaluate(hold.genome, 1);
+  EXPECT_EQ(measure(e, "end"), 4.0);
+  const double steps = measure(e, "time") / 0.009;
+  EXPECT_GE(steps, 960.0);  // F <= 0 (no progress, a slight creep back): t <= 981
+  EXPECT_LE(steps, 981.0 + 1e-6);
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_NEAR(e.fitness, 0.0, 20.0);  // 980 steps of feet within 1 cm of their start
+  // The rule itself: it held at the step before and fails at this one.
+  EXPECT_LT((e.fitness + 1000) / std::round(steps), 1.02);
+  EXPECT_NEAR(measure(e, "energy"), 0.0, 1e-9);
+}
+
+TEST(LgpBiped26, WithoutSlowProgressAHeldRobotStandsTheFull36Seconds) {
+  const auto problem = make("lgp.biped26", {{"slow_progress", 0}});
+  Code hold;
+  hold.op(kIo, kIo, kAdd, kCalc);
+  const Evaluation e = problem->evaluate(hold.genome, 1);
+  EXPECT_EQ(measure(e, "end"), 1.0);
+  EXPECT_NEAR(measure(e, "time"), 36.0, 1e-9);
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_LT(std::abs(measure(e, "distance")), 0.02);
+  EXPECT_NEAR(e.fitness, 0.0, 160.0);  // 4000 steps x both feet within 2 cm of their start
+}
+
+TEST(LgpBiped26, TheEnergyBudgetEndsARunThatMovesEveryJoint) {
+  // 0.1 + 0.1 = 0.2 > kappa in every calculation register: every motor runs at +speed.
+  const auto problem = make("lgp.biped26", {{"energy_budget", 1}, {"energy_unit", 1}, {"slow_progress", 0}});
+  const Evaluation e = problem->evaluate(all_motors(kC1).genome, 1);
+  EXPECT_EQ(measure(e, "end"), 3.0);
+  EXPECT_GE(measure(e, "energy"), 1.0);
+  EXPECT_LT(measure(e, "time"), 5.0);
+}
+
+TEST(LgpBiped26, DrivingEveryJointMakesItFall) {
+  const auto problem = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}});
+  const Evaluation e = problem->evaluate(all_motors(kC1).genome, 1);
+  EXPECT_EQ(measure(e, "end"), 2.0);
+  EXPECT_EQ(measure(e, "fell"), 1.0);
+  EXPECT_LT(measure(e, "time"), 36.0);
+  EXPECT_TRUE(std::isfinite(e.fitness));
+}
+
+// The fitness is eq. 2 exactly: the per-step sum of both feet's forward displacements, as
+// recorded in the replay's CSV; the footstep penalty divides it by sqrt(steps).
+TEST(LgpBiped26, FitnessIsTheSumOfFeetProgressAndThePenaltyDividesBySqrtSteps) {
+  // A few joints in motion: the hips' pitch (DOFs 4 and 10) forward, the rest held.
+  Code code;
+  code.op(kC1, kC1, kAdd, kCalc + 4).op(kC1, kC1, kSub, kCalc + 10);
+  const auto problem = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}, {"max_time", 6}});
+  const Evaluation e = problem->evaluate(code.genome, 2);
+  const auto dir = std::filesystem::temp_directory_path() / ("evo-lgp-test-" + std::to_string(::getpid()));
+  ASSERT_TRUE(problem->write_replay(code.genome, 2, dir, "replay"));
+  // The start positions: a fresh robot of the same model.
+  const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
+  const BipedData fresh(settings.model, settings.world, settings.options, 2);
+  const double start = fresh.foot_position(Side::kLeft)[0] + fresh.foot_position(Side::kRight)[0];
+  std::ifstream csv(dir / "replay.csv");
+  std::string line;
+  std::getline(csv, line);
+  double sum = 0;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 11u);
+    sum += v[2] + v[5] - start;  // forward is +x in the model
+    ++rows;
+  }
+  EXPECT_EQ(rows, static_cast<int>(std::lround(measure(e, "time") / 0.009)));
+  EXPECT_GT(std::abs(e.fitness), 1.0);  // the feet did move
+  EXPECT_NEAR(sum, e.fitness, 1e-3 + 1e-5 * std::abs(e.fitness));
+  std::ifstream svg(dir / "replay.svg");
+  std::stringstream picture;
+  picture << svg.rdbuf();
+  EXPECT_NE(picture.str().find("<path"), std::string::npos);
+  EXPECT_NE(picture.str().find("feet heights"), std::string::npos);
+  std::ifstream json(dir / "replay.json");
+  std::stringstream text;
+  text << json.rdbuf();
+  EXPECT_NE(text.str().find("\"fitness\":"), std::string::npos);
+  std::filesystem::remove_all(dir);
+
+  const auto penalised = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}, {"max_time", 6},
+                                              {"footstep_penalty", 1}});
+  const Evaluation p = penalised->evaluate(code.genome, 2);
+  const double steps = measure(e, "steps_left") + measure(e, "steps_right");
+  EXPECT_DOUBLE_EQ(p.fitness, e.fitness / std::sqrt(std::max(1.0, steps)));
+}
+
+TEST(LgpBiped26, ProgramsThatMakeInfAndNanDriveNoMotor) {
+  // r26 = 0.001 / r0 (= 1e8, protected: r0 is 0), squared until inf; r27 = inf - inf = NaN.
+  Code code;
+  code.op(kC001, kIo, kDiv, kCalc);
+  for (int i = 0; i < 6; ++i) code.op(kCalc, kCalc, kMul, kCalc);
+  code.op(kCalc, kCalc, kSub, kCalc + 1);
+  for (std::uint32_t j = 2; j < 26; ++j) code.op(kCalc + 1, kC01, kAdd, kCalc + j);
+  const auto problem = make("lgp.biped26", {{"slow_progress", 0}, {"max_time", 3}});
+  const Evaluation e = problem->evaluate(code.genome, 1);
+  EXPECT_EQ(measure(e, "end"), 1.0);
+  EXPECT_EQ(measure(e, "blown_up"), 0.0);
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_NEAR(measure(e, "energy"), 0.0, 1e-9);
+  EXPECT_TRUE(std::isfinite(e.fitness));
+}
+
+TEST(LgpBiped26, GenomesWithOutOfRangeRegistersOrOpsAreRejectedNotRun) {
+  const auto problem = make("lgp.biped26");
+  Code bad_register;
+  bad_register.op(80, kIo, kAdd, kCalc);
+  try {
+    problem->evaluate(bad_register.genome, 1);
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& error) {
+    EXPECT_NE(std::string(error.what()).find("genome.lgp.programs[0]"), std::string::npos) << error.what();
+  }
+  Code bad_op;
+  bad_op.op(kIo, kIo, 9, kCalc);
+  EXPECT_THROW(problem->evaluate(bad_op.genome, 1), InvalidInput);
+  Code read_only_dst;
+  read_only_dst.op(kIo, kIo, kAdd, kC1);
+  EXPECT_THROW(problem->evaluate(read_only_dst.genome, 1), InvalidInput);
+  proto::Genome not_lgp;
+  not_lgp.mutable_real()->add_values(1.0);
+  EXPECT_THROW(problem->evaluate(not_lgp, 1), InvalidInput);
+}
+
+TEST(LgpBiped26, RandomProgramsNeverCrashAndEvaluateTheSameForEverySeed) {
+  const auto problem = make("lgp.biped26");
+  proto::VariationSpec variation;
+  variation.mutable_lgp();
+  const auto representation = algorithms::make_representation(problem->schema(), variation);
+  algorithms::Rng rng(5);
+  for (int i = 0; i < 6; ++i) {
+    const proto::Genome genome = representation->random_genome(rng);
+    const Evaluation a = problem->evaluate(genome, 3);
+    const Evaluation b = problem->evaluate(genome, 4 + static_cast<std::uint64_t>(i));  // any seed
+    EXPECT_TRUE(std::isfinite(a.fitness));
+    EXPECT_EQ(a.fitness, b.fitness);
+    EXPECT_EQ(a.measures, b.measures);
+    EXPECT_GE(measure(a, "effective_length"), 0.0);
+    EXPECT_LE(measure(a, "effective_length"), measure(a, "length"));
+  }
+}
+
+TEST(LgpBiped12, StandingStillScoresNearZeroAndFitnessFollowsEquationOne) {
+  const auto problem = make("lgp.biped12");
+  EXPECT_EQ(problem->schema().lgp().io_registers(), 12u);
+  EXPECT_EQ(problem->schema().lgp().calculation_registers(), 12u);
+  // r12 = r0 * r0: joint 0's target stays 0 (the start pose), the others keep theirs.
+  Code hold;
+  hold.op(0, 0, kMul, 12);
+  const Evaluation e = problem->evaluate(hold.genome, 1);
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_NEAR(measure(e, "time"), 20.0, 1e-9);
+  EXPECT_NEAR(e.fitness, 0.0, 0.05);
+  const double w = 10.0;
+  EXPECT_NEAR(e.fitness,
+              w * (1.0 - measure(e, "head_height_start") / measure(e, "head_height")) +
+                  2.0 * measure(e, "distance"),
+              1e-9);
+}
+
+TEST(LgpBiped12, ATargetStateBeyondTheLimitsIsClampedAndTheRobotFallsOrEndsFinite) {
+  const auto problem = make("lgp.biped12");
+  // Every target = 0.1 / 0.0 protected = 1e8 rad: clamped to the upper limits.
+  Code wild;
+  for (std::uint32_t j = 0; j < 12; ++j) wild.op(0, 0, kDiv, 12 + j);
+  const Evaluation e = problem->evaluate(wild.genome, 1);
+  EXPECT_EQ(measure(e, "blown_up"), 0.0);
+  EXPECT_TRUE(std::isfinite(e.fitness));
+}
+
+}  // namespace
+}  // namespace evo::sim
