@@ -49,7 +49,8 @@ class Representation {
 
 /// Builds the representation for `schema` varied by `variation`, dispatching on the schema's
 /// kind: REAL_VECTOR and INT_VECTOR take a vector variation (unset: the Paper I default,
-/// DIFFERENCE crossover and CREEP mutation), UTILITY a utility variation (unset: SUF).
+/// DIFFERENCE crossover and CREEP mutation), UTILITY a utility variation (unset: SUF), LGP an
+/// lgp variation (unset: all crossovers non-homologous, one instruction per mutation).
 /// @throws InvalidInput naming the field ("demes.variation.vector.gene_fraction: ...",
 /// "schema: ...", "demes.variation: ..." for a variation of the other kind) if either is
 /// malformed or they do not fit together.

@@ -114,18 +114,18 @@ void write_gait_svg(const GaitRecording& r, const std::string& title, std::ostre
   }
   const double cell_m = std::max(2.2 * half_width, 0.45 * height);  // metres per cell
   const double scale = 150.0 / height;                               // px per metre
-  const double cell = cell_m * scale;
+  const double cell = std::max(cell_m * scale, 84.0);                // room for the labels
   const double left = 50, top = 40;
   const double strip_h = height * scale + 30;
-  const double plot_top = top + strip_h + 30, plot_h = 160;
-  const double width = std::max(600.0, left + cell * static_cast<double>(std::max<std::size_t>(1, frames.size())) + 20);
+  const double plot_top = top + strip_h + 40, plot_h = 160;
+  const double width = std::max(1000.0, left + cell * static_cast<double>(std::max<std::size_t>(1, frames.size())) + 20);
   const double plot_w = width - left - 20;
   const double total_h = plot_top + plot_h + 50;
 
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << number(width, 6) << "\" height=\""
       << number(total_h, 6) << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << left << "\" y=\"20\" font-size=\"14\">" << title << "</text>\n";
+      << "<text x=\"" << left << "\" y=\"20\" font-size=\"13\">" << title << "</text>\n";
   const double ground = top + height * scale;
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const auto& b = r.frame_bones(frames[k]);
@@ -142,8 +142,9 @@ void write_gait_svg(const GaitRecording& r, const std::string& title, std::ostre
           << number(ground - b[i + 3] * scale, 6);
     }
     out << "\"/>\n<text x=\"" << number(x0, 6) << "\" y=\"" << number(ground + 14, 6)
-        << "\" text-anchor=\"middle\">" << number(r.frame_time(frames[k]), 3) << " s, "
-        << number(centre, 3) << " m</text>\n";
+        << "\" text-anchor=\"middle\">" << number(r.frame_time(frames[k]), 4) << " s</text>\n"
+        << "<text x=\"" << number(x0, 6) << "\" y=\"" << number(ground + 27, 6)
+        << "\" text-anchor=\"middle\" fill=\"#555\">" << number(centre, 3) << " m</text>\n";
   }
   // Feet heights against time.
   double t_max = 1e-9, z_max = 1e-4;

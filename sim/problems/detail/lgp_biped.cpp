@@ -241,7 +241,9 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
 bool LgpBipedProblem::write_replay(const proto::Genome& genome, std::uint64_t seed,
                                    const std::filesystem::path& out_dir,
                                    const std::string& stem) const {
-  GaitRecording recording(std::max(settings_.max_time / 12.0, settings_.world.time_step));
+  // Frames every 0.25 s (fewer for long replays); the picture picks 12 of them evenly, so a
+  // run that ends early still shows its whole course.
+  GaitRecording recording(std::max({0.25, settings_.max_time / 400.0, settings_.world.time_step}));
   const algorithms::Evaluation evaluation = run(genome, seed, &recording);
   const auto measure = [&](const char* key) {
     const auto it = evaluation.measures.find(key);
