@@ -11,12 +11,13 @@
 // buffer, no joints made).
 // Issue target: <= 70 us per biped26 step on one core. Ratios only, no assertions; exit 0.
 //
-// Usage: biped_bench [SECONDS_PER_ROW] (default 2 s of CPU per row).
+// Usage: biped_bench [SECONDS_PER_ROW | --quick] (default 2 s of CPU per row, --quick 0.3 s).
 
 #include <ode/ode.h>
 #include <time.h>
 
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <random>
 #include <string>
@@ -111,7 +112,13 @@ Row measure(const ArticulatedModel& model, const WorldConfig& config, const Bipe
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double budget = argc > 1 ? std::atof(argv[1]) : 2.0;
+  // biped_bench [SECONDS | --quick]: CPU seconds per row (default 2; --quick 0.3).
+  double budget = 2.0;
+  if (argc > 1) budget = std::strcmp(argv[1], "--quick") == 0 ? 0.3 : std::atof(argv[1]);
+  if (!(budget > 0.0)) {
+    std::fprintf(stderr, "usage: biped_bench [SECONDS per row | --quick]\n");
+    return 2;
+  }
   const std::string models = std::string(EVO_SOURCE_DIR_DEFAULT) + "/examples/models/";
   struct Robot {
     const char* file;
