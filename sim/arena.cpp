@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "algorithms/contracts.hpp"
+#include "sim/text_tokens.hpp"
 
 namespace evo::sim {
 namespace {
@@ -47,18 +48,6 @@ struct Line {
   }
 };
 
-std::vector<std::string> split(std::string_view text) {
-  std::vector<std::string> tokens;
-  std::size_t i = 0;
-  while (i < text.size()) {
-    while (i < text.size() && (text[i] == ' ' || text[i] == '\t' || text[i] == '\r')) ++i;
-    std::size_t j = i;
-    while (j < text.size() && text[j] != ' ' && text[j] != '\t' && text[j] != '\r') ++j;
-    if (j > i) tokens.emplace_back(text.substr(i, j - i));
-    i = j;
-  }
-  return tokens;
-}
 
 void grow(Box2& box, double x, double y, double margin) {
   box.min_x = std::min(box.min_x, x - margin);
@@ -91,7 +80,7 @@ ArenaModel parse_arena(std::string_view text, const std::string& source) {
     if (const std::size_t hash = raw.find('#'); hash != std::string_view::npos) {
       raw = raw.substr(0, hash);
     }
-    Line line{&source, line_number, split(raw)};
+    Line line{&source, line_number, split_words(raw)};
     if (line.tokens.empty()) {
       if (end == text.size()) break;
       continue;

@@ -11,24 +11,13 @@
 
 #include "algorithms/contracts.hpp"
 #include "sim/data_files.hpp"
+#include "sim/text_tokens.hpp"
 
 namespace evo::sim {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
 
-std::vector<std::string> split(std::string_view text) {
-  std::vector<std::string> tokens;
-  std::size_t i = 0;
-  while (i < text.size()) {
-    while (i < text.size() && (text[i] == ' ' || text[i] == '\t' || text[i] == '\r')) ++i;
-    std::size_t j = i;
-    while (j < text.size() && text[j] != ' ' && text[j] != '\t' && text[j] != '\r') ++j;
-    if (j > i) tokens.emplace_back(text.substr(i, j - i));
-    i = j;
-  }
-  return tokens;
-}
 
 // A field a directive accepts: its key and how many values follow it.
 struct FieldSpec {
@@ -322,7 +311,7 @@ ArticulatedModel parse_articulated_model(std::string_view text, const std::strin
     if (const std::size_t hash = raw.find('#'); hash != std::string_view::npos) {
       raw = raw.substr(0, hash);
     }
-    std::vector<std::string> tokens = split(raw);
+    std::vector<std::string> tokens = split_words(raw);
     if (tokens.empty()) {
       if (end == text.size()) break;
       continue;

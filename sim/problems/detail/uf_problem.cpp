@@ -15,6 +15,7 @@
 #include "algorithms/contracts.hpp"
 #include "algorithms/uf/utility_set.hpp"
 #include "sim/data_files.hpp"
+#include "sim/problems/detail/replay_files.hpp"
 #include "sim/trajectory.hpp"
 
 namespace evo::sim::detail {
@@ -25,25 +26,6 @@ namespace {
 // tau = 0.13 s) stay stable and the robot moves under 2 cm per step.
 constexpr double kDefaultTimeStep = 0.05;
 constexpr double kPaperMaxTime = 100.0;  // s, Papers IV and V
-
-// a double as JSON: round-trips exactly; non-finite values as null
-std::string json_number(double value) {
-  if (!std::isfinite(value)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", value);
-  return buf;
-}
-
-std::ofstream open_for_writing(const std::filesystem::path& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-  return out;
-}
-
-void check_written(std::ofstream& out, const std::filesystem::path& path) {
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-}
 
 }  // namespace
 
@@ -97,28 +79,10 @@ bool UfRobotProblem::write_replay(const proto::Genome& genome, std::uint64_t see
                                   const std::string& stem) const {
   Trajectory trajectory = make_uf_trajectory();
   const algorithms::Evaluation evaluation = evaluate_recorded(genome, seed, trajectory);
-  std::error_code error;
-  std::filesystem::create_directories(out_dir, error);
-  if (error) throw std::runtime_error("cannot create " + out_dir.string() + ": " + error.message());
-  const auto csv_path = out_dir / (stem + ".csv");
-  auto csv = open_for_writing(csv_path);
-  write_csv(trajectory, csv);
-  check_written(csv, csv_path);
-  const auto svg_path = out_dir / (stem + ".svg");
-  auto svg = open_for_writing(svg_path);
-  write_svg(model_.arena, trajectory, svg);
-  check_written(svg, svg_path);
-  const auto json_path = out_dir / (stem + ".json");
-  auto json = open_for_writing(json_path);
-  json << "{\"problem\":\"" << name_ << "\",\"seed\":" << seed
-       << ",\"fitness\":" << json_number(evaluation.fitness) << ",\"measures\":{";
-  bool first = true;
-  for (const auto& [key, value] : evaluation.measures) {
-    json << (first ? "" : ",") << '"' << key << "\":" << json_number(value);
-    first = false;
-  }
-  json << "}}\n";
-  check_written(json, json_path);
+  write_replay_files(
+      out_dir, stem, name_, seed, evaluation,
+      [&](std::ostream& out) { write_csv(trajectory, out); },
+      [&](std::ostream& out) { write_svg(model_.arena, trajectory, out); });
   return true;
 }
 
