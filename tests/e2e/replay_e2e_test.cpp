@@ -66,6 +66,45 @@ TEST(ReplayEndToEnd, DistributedApartmentRunLeavesAPictureAndReplayReproducesThe
   EXPECT_EQ(json_number(read_file(out2 / "best_path.json"), "fitness"), best);
 }
 
+// Paper IV over DDS: uf.guard (p = 1, 18 coefficients) with a coordinator and 2 workers;
+// the best guard's patrol replays to the recorded fitness and is drawn over the guard arena.
+TEST(ReplayEndToEnd, DistributedGuardRunReplaysItsBestPatrol) {
+  TestEnv env("replay-guard");
+  const auto job = env.write_file(
+      "job.textproto",
+      "name: \"replay-guard\"\n"
+      "problem { name: \"uf.guard\" params { key: \"p\" value: 1 }\n"
+      "  options { key: \"arena\" value: \"arenas/guard.arena\" } }\n"
+      "demes { count: 1 size: 20\n"
+      "  engine { generational { tournament_size: 2 p_best: 0.7 crossover_probability: 0.8\n"
+      "    mutation_probability: 1.0 elitism: 1 } }\n"
+      "  variation { utility { method: SUF mutation_scale: 3 } } }\n"
+      "migration { topology: NO_TOPOLOGY }\n"
+      "budget { evaluations: 400 }\n"
+      "seed: 6\n");
+  const auto run_dir = env.dir() / "run";
+  Process coordinator(env.dir(), "coordinator",
+                      {"coordinator", job.string(), "--run-dir", run_dir.string(), "--quiet"});
+  Process w0(env.dir(), "w0", {"worker", "--jobs", "replay-guard", "--name", "w0", "--exit-when-done"});
+  Process w1(env.dir(), "w1", {"worker", "--jobs", "replay-guard", "--name", "w1", "--exit-when-done"});
+  ASSERT_EQ(coordinator.wait(milliseconds(120000)), 0) << coordinator.err();
+  w0.wait(milliseconds(10000));
+  w1.wait(milliseconds(10000));
+  const std::string summary = read_file(run_dir / "summary.json");
+  EXPECT_EQ(json_number(summary, "evaluations"), 400);
+  const auto best = json_number(summary, "best");
+  ASSERT_TRUE(best.has_value());
+  const auto stats = read_csv(run_dir / "stats.csv");
+  ASSERT_GE(stats.size(), 3u);
+  EXPECT_GE(*best, std::stod(stats[1].at("best")));  // elitism: never below the first generation
+  EXPECT_EQ(json_number(read_file(run_dir / "best_path.json"), "fitness"), best);
+  const std::string svg = read_file(run_dir / "best_path.svg");
+  EXPECT_THAT(svg, HasSubstr("<polyline"));
+  // Both workers took part.
+  EXPECT_THAT(w0.err(), ::testing::ContainsRegex("exits: [1-9][0-9]* tasks done"));
+  EXPECT_THAT(w1.err(), ::testing::ContainsRegex("exits: [1-9][0-9]* tasks done"));
+}
+
 TEST(ReplayEndToEnd, BenchmarkRunHasNothingToReplay) {
   TestEnv env("replay-bench");
   const auto job = env.write_file(
