@@ -71,18 +71,10 @@ ArenaModel parse_arena(std::string_view text, const std::string& source) {
   arena.source = source;
   bool have_start = false;
   int line_number = 0;
-  std::size_t position = 0;
-  while (position <= text.size()) {
-    const std::size_t end = std::min(text.find('\n', position), text.size());
-    std::string_view raw = text.substr(position, end - position);
-    position = end + 1;
-    ++line_number;
-    if (const std::size_t hash = raw.find('#'); hash != std::string_view::npos) {
-      raw = raw.substr(0, hash);
-    }
-    Line line{&source, line_number, split_words(raw)};
+  std::vector<std::string> words;
+  for (DataLines lines(text); lines.next(line_number, words);) {
+    Line line{&source, line_number, std::move(words)};
     if (line.tokens.empty()) {
-      if (end == text.size()) break;
       continue;
     }
     const std::string& directive = line.tokens[0];
@@ -116,7 +108,6 @@ ArenaModel parse_arena(std::string_view text, const std::string& source) {
     } else {
       line.fail("unknown directive (expected name, wall, pillar, charger or start)");
     }
-    if (end == text.size()) break;
   }
   if (!have_start) {
     throw InvalidInput(source + ": no start pose (add 'start <x> <y> <heading_degrees>')");

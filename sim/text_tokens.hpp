@@ -1,6 +1,7 @@
 #pragma once
 // Whitespace tokens of one line of a text data file (arenas, robot models).
 
+#include <algorithm>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,5 +21,28 @@ inline std::vector<std::string> split_words(std::string_view line) {
   }
   return tokens;
 }
+
+/// The lines of a text data file in order, each as its words with any `#` comment removed
+/// (blank and comment-only lines give no words). Line numbers start at 1.
+class DataLines {
+ public:
+  explicit DataLines(std::string_view text) : text_(text) {}
+  /// The next line: its number and words. False after the last line.
+  bool next(int& line_number, std::vector<std::string>& words) {
+    if (position_ > text_.size()) return false;
+    const std::size_t end = std::min(text_.find('\n', position_), text_.size());
+    std::string_view raw = text_.substr(position_, end - position_);
+    position_ = end + 1;
+    if (const std::size_t hash = raw.find('#'); hash != std::string_view::npos) raw = raw.substr(0, hash);
+    line_number = ++line_number_;
+    words = split_words(raw);
+    return true;
+  }
+
+ private:
+  std::string_view text_;
+  std::size_t position_{0};
+  int line_number_{0};
+};
 
 }  // namespace evo::sim

@@ -302,18 +302,9 @@ ArticulatedModel parse_articulated_model(std::string_view text, const std::strin
   std::vector<std::string> names;  // parts, point masses and joints
   std::vector<std::string> link_names;
   int line_number = 0;
-  std::size_t position = 0;
-  while (position <= text.size()) {
-    const std::size_t end = std::min(text.find('\n', position), text.size());
-    std::string_view raw = text.substr(position, end - position);
-    position = end + 1;
-    ++line_number;
-    if (const std::size_t hash = raw.find('#'); hash != std::string_view::npos) {
-      raw = raw.substr(0, hash);
-    }
-    std::vector<std::string> tokens = split_words(raw);
+  std::vector<std::string> tokens;
+  for (DataLines lines(text); lines.next(line_number, tokens);) {
     if (tokens.empty()) {
-      if (end == text.size()) break;
       continue;
     }
     Line line(source, line_number, std::move(tokens));
@@ -478,7 +469,6 @@ ArticulatedModel parse_articulated_model(std::string_view text, const std::strin
           "unknown directive (expected name, forward, link, box, capsule, point_mass, hinge, "
           "universal, imu, head, torso, foot or fall_height_fraction)");
     }
-    if (end == text.size()) break;
   }
   auto missing = [&](const std::string& what) { throw InvalidInput(source + ": " + what); };
   if (model.num_links() == 0) missing("no links (add 'link <name>' and its parts)");
