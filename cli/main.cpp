@@ -20,8 +20,9 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
   coordinator JOB [--run-dir DIR] [--resume] [--quiet]
         run only the coordinator of a job; workers attach from anywhere on the domain
   worker [--jobs A,B] [--name NAME] [--window W] [--procs N] [--exit-when-done]
-         [--idle-exit SECONDS]
-        serve jobs: ask for work, evaluate, report (N processes with --procs)
+         [--idle-exit SECONDS] [--lost-grace SECONDS]
+        serve jobs: ask for work, evaluate, report (N processes with --procs); a job whose
+        coordinator is unreachable is kept --lost-grace seconds (default 120)
   monitor [--job J] [--jsonl] [--duration SECONDS] [--until-done]
         live view of demes, workers and migrations
   status [--job J] [--wait SECONDS]

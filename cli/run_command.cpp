@@ -212,7 +212,7 @@ int coordinator_command(int argc, char** argv) {
 
 int worker_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"jobs", "name", "window", "procs", "idle-exit"},
+  const Args args(argc, argv, 2, {"jobs", "name", "window", "procs", "idle-exit", "lost-grace"},
                   {"exit-when-done"});
   worker::WorkerOptions options;
   options.jobs = split_list(args.value_or("jobs", ""));
@@ -220,6 +220,7 @@ int worker_command(int argc, char** argv) {
   options.window = static_cast<std::uint32_t>(args.integer_or("window", 8, 1, 4096));
   options.exit_when_done = args.flag("exit-when-done");
   options.idle_exit_seconds = args.number_or("idle-exit", 0.0, 0.0, 1e9);
+  options.lost_job_grace_seconds = args.number_or("lost-grace", 120.0, 0.0, 1e9);
   options.registry = &sim::builtin_problems();
   const long procs = args.integer_or("procs", 1, 1, 256);
   if (procs > 1) {
@@ -233,6 +234,9 @@ int worker_command(int argc, char** argv) {
       if (options.exit_when_done) child.push_back("--exit-when-done");
       if (options.idle_exit_seconds > 0) {
         child.insert(child.end(), {"--idle-exit", args.value_or("idle-exit", "0")});
+      }
+      if (args.value("lost-grace")) {
+        child.insert(child.end(), {"--lost-grace", args.value_or("lost-grace", "120")});
       }
       children.push_back(spawn_self(std::move(child)));
     }

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -130,6 +131,8 @@ struct Coordinator::Impl {
   std::string stop_reason;
   Rejections rejections;
   std::uint64_t invalid_fitness{0};
+  // Results applied per worker name since this coordinator started (summary.json).
+  std::map<std::string, std::uint64_t> applied_by_worker;
   std::uint64_t migration_sequence{0};
   std::uint64_t next_stats_at{0};
   std::uint64_t last_stats_row{0};
@@ -309,8 +312,10 @@ proto::JobStatus Coordinator::Impl::run() {
   status_writer.write(job, 0, status);
   folder->write_summary(summary_json(status));
   write_fitness_plot(options.run_dir, job + " (" + spec.problem().name() + ")");
-  if (final_state == proto::JobStatus::DONE) {
-    jobs_writer.dispose(job, 0);  // late workers must not pick up a finished job
+  if (final_state != proto::JobStatus::INTERRUPTED) {
+    // Late workers must not pick up a finished or failed job. An interrupted one is left
+    // announced-but-writerless: its workers wait for a resume (WorkerOptions).
+    jobs_writer.dispose(job, 0);
   }
   spdlog::info("job {}: {} after {} evaluations ({}), best {}", job,
                proto::JobStatus::State_Name(final_state), model->evaluations(), stop_reason,
@@ -440,6 +445,7 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
     ++rejections.duplicates;
     return;
   }
+  ++applied_by_worker[result.worker()];
   after_tell(now);
 }
 
@@ -699,7 +705,18 @@ std::string Coordinator::Impl::summary_json(const proto::JobStatus& status) cons
       << ",\n  \"invalid_fitness\": " << invalid_fitness
       << ",\n  \"resumes\": " << resumes << ",\n  \"resumed_from\": " << resumed_from
       << ",\n  \"redone\": " << redone << ",\n  \"redone_total\": " << redone_total
-      << ",\n  \"demes\": [";
+      << ",\n  \"applied_by_worker\": {";
+  bool first_worker = true;
+  for (const auto& [name, applied] : applied_by_worker) {
+    // Names come from the network: anything but [A-Za-z0-9._-] is written as '_'.
+    std::string safe = name;
+    for (char& c : safe) {
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-') c = '_';
+    }
+    out << (first_worker ? "" : ", ") << "\"" << safe << "\": " << applied;
+    first_worker = false;
+  }
+  out << "},\n  \"demes\": [";
   const auto stats = model->stats();
   for (std::size_t i = 0; i < stats.size(); ++i) {
     out << (i ? ", " : "") << "{\"deme\": " << stats[i].deme()

@@ -12,6 +12,10 @@ dds_qos_t* make_qos(Topic topic) {
       dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, block);
       dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
       dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
+      // A writer that disappears (a crashed coordinator, a cut link) leaves its instances
+      // NOT_ALIVE_NO_WRITERS instead of disposing them: only an explicit dispose means the
+      // job is over, so workers ride out partitions and wait for a resume.
+      dds_qset_writer_data_lifecycle(qos, false);
       break;
     case Topic::kRequests:
     case Topic::kTasks:

@@ -2,6 +2,7 @@
 // Named QoS profiles, one per topic (DESIGN.md "Wire"): tasks, results and requests reliable
 // keep-all; jobs, best and status transient-local keep-last; stats best-effort keep-last;
 // worker heartbeats with a liveliness lease so a dead worker is noticed without a timeout.
+// Jobs, best and status are never disposed implicitly: a lost writer is not an ended job.
 
 #include <dds/dds.h>
 

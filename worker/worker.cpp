@@ -88,7 +88,7 @@ struct Worker::Impl {
   }
 
   WorkerReport run();
-  void take_jobs();
+  void take_jobs(double now);
   bool wanted(const std::string& job) const;
   void start_serving(double now);
   void stop_serving(const char* why);
@@ -103,6 +103,9 @@ struct Worker::Impl {
   transport::Reader jobs_reader;
   transport::Waiter waiter;
   std::map<std::string, proto::JobAnnouncement> known;
+  // Jobs whose announcement lost its writer without a dispose, and since when (seconds on
+  // the `started` clock): the coordinator is unreachable or restarting, the job not over.
+  std::map<std::string, double> lost_since;
   std::map<std::string, std::string> unusable;  // job -> why this worker cannot serve it
   std::unique_ptr<Serving> serving;
   std::atomic<bool> stop_requested{false};
@@ -125,10 +128,20 @@ bool Worker::Impl::wanted(const std::string& job) const {
   return false;
 }
 
-void Worker::Impl::take_jobs() {
+void Worker::Impl::take_jobs(double now) {
   jobs_reader.take([&](const transport::Sample& sample) {
+    const std::string job(sample.job);
     if (!sample.alive) {
-      known.erase(std::string(sample.job));
+      if (sample.disposed) {
+        // The coordinator ended the job.
+        known.erase(job);
+        lost_since.erase(job);
+      } else if (known.count(job) && !lost_since.count(job)) {
+        // Its writer is gone: a partition or a crash. Keep the job for a grace period.
+        lost_since[job] = now;
+        spdlog::warn("worker {}: lost the coordinator of job {}; waiting up to {:.0f} s",
+                     options.name, job, options.lost_job_grace_seconds);
+      }
       return;
     }
     auto announcement = transport::decode<proto::JobAnnouncement>(sample);
@@ -137,13 +150,16 @@ void Worker::Impl::take_jobs() {
       if (report.rejected_samples <= 5) spdlog::warn("evo/jobs: rejected a malformed announcement");
       return;
     }
-    known[announcement->spec().name()] = std::move(*announcement);
+    if (lost_since.erase(job) > 0) {
+      spdlog::info("worker {}: the coordinator of job {} is back", options.name, job);
+    }
+    known[job] = std::move(*announcement);
   });
 }
 
 void Worker::Impl::start_serving(double now) {
   for (const auto& [job, announcement] : known) {
-    if (!wanted(job)) continue;
+    if (!wanted(job) || lost_since.count(job)) continue;
     std::unique_ptr<const algorithms::Problem> problem;
     try {
       problem = options.registry->make(announcement.spec().problem());
@@ -264,11 +280,20 @@ WorkerReport Worker::Impl::run() {
   while (true) {
     const double now =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    take_jobs();
+    take_jobs(now);
+    // Jobs unreachable for longer than the grace are over for this worker.
+    for (auto it = lost_since.begin(); it != lost_since.end();) {
+      if (now - it->second > options.lost_job_grace_seconds) {
+        known.erase(it->first);
+        it = lost_since.erase(it);
+      } else {
+        ++it;
+      }
+    }
     if (serving) {
       const auto it = known.find(serving->job);
       if (it == known.end()) {
-        stop_serving("the job ended");
+        stop_serving("the job ended or its coordinator stayed unreachable");
         if (options.exit_when_done) break;
       } else if (it->second.incarnation() != serving->coordinator_incarnation) {
         // The coordinator restarted (resume): its old tasks are void; ask afresh.

@@ -24,6 +24,10 @@ struct WorkerOptions {
   std::uint32_t window{8};                // tasks held at once (credits)
   bool exit_when_done{false};             // exit once the first job served has ended
   double idle_exit_seconds{0.0};          // exit after this long without a job (0: never)
+  // How long a job whose coordinator is unreachable (its announcement lost its writer, not
+  // disposed: a partition or a crashed coordinator about to be resumed) is still served.
+  // Queued tasks are evaluated meanwhile; after this the worker leaves the job.
+  double lost_job_grace_seconds{120.0};
   const algorithms::ProblemRegistry* registry{nullptr};
 };
 
