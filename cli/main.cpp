@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "algorithms/contracts.hpp"
 #include "cli/commands.hpp"
@@ -45,9 +46,45 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
         folder if not found as given), "runs N" (default 1), "budget EVALUATIONS"
         (overrides budget.evaluations)
 
+Secure mode (any command that uses DDS): --security DIR --identity NAME, with DIR made by
+deploy/security/make-identities.sh; NAME is coordinator, workerN or monitorN, and its grant
+decides which topics the process may publish and read (`evo run` uses the identity
+coordinator for itself and worker1, worker2, ... for its local workers).
+
 Environment: CYCLONEDDS_URI (DDS configuration; see deploy/), EVO_DDS_DOMAIN (domain id),
-EVO_LOG_LEVEL (trace, debug, info, warn, error).
+EVO_DDS_SECURITY / EVO_DDS_IDENTITY (secure mode, as the flags), EVO_LOG_LEVEL (trace,
+debug, info, warn, error).
 )";
+
+// Takes the global secure-mode flags (--security DIR, --identity NAME, also as --x=value) out
+// of argv and puts them into the environment, where the transport (and child processes) find
+// them. Returns false if a flag lacks its value.
+bool take_security_flags(int& argc, char** argv) {
+  int out = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    bool taken = false;
+    for (const auto& [flag, variable] : {std::pair{"--security", "EVO_DDS_SECURITY"},
+                                         std::pair{"--identity", "EVO_DDS_IDENTITY"}}) {
+      const std::string name(flag);
+      if (arg == name) {
+        if (i + 1 >= argc) {
+          spdlog::error("{} needs a value", name);
+          return false;
+        }
+        ::setenv(variable, argv[++i], 1);
+        taken = true;
+      } else if (arg.rfind(name + "=", 0) == 0) {
+        ::setenv(variable, arg.substr(name.size() + 1).c_str(), 1);
+        taken = true;
+      }
+    }
+    if (!taken) argv[out++] = argv[i];
+  }
+  argc = out;
+  argv[argc] = nullptr;
+  return true;
+}
 
 }  // namespace
 
@@ -58,6 +95,7 @@ int main(int argc, char** argv) {
     spdlog::set_level(spdlog::level::from_str(level));
   }
   spdlog::set_pattern("%H:%M:%S.%e %^%l%$ [%P] %v");
+  if (!take_security_flags(argc, argv)) return evo::cli::kExitBadInput;
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "help") == 0) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? evo::cli::kExitBadInput : evo::cli::kExitOk;

@@ -1,4 +1,5 @@
 // evo run, evo coordinator, evo worker: the commands that do the work.
+#include <algorithm>
 #include <spawn.h>
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
@@ -95,11 +96,22 @@ int exit_code(const proto::JobStatus& status) {
   return status.state() == proto::JobStatus::DONE ? kExitOk : kExitFailed;
 }
 
-// Starts this executable again with `args` (argv[0] included), with no signals blocked.
-pid_t spawn_self(std::vector<std::string> args) {
+// Starts this executable again with `args` (argv[0] included), with no signals blocked, in
+// this process's environment with `env` ("NAME=value") entries replacing or adding variables.
+pid_t spawn_self(std::vector<std::string> args, std::vector<std::string> env = {}) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::vector<char*> envp;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const bool replaced = std::any_of(env.begin(), env.end(), [&](const std::string& own) {
+      return entry.compare(0, own.find('=') + 1, own, 0, own.find('=') + 1) == 0;
+    });
+    if (!replaced) envp.push_back(*e);
+  }
+  for (auto& own : env) envp.push_back(own.data());
+  envp.push_back(nullptr);
   // The children must not inherit the blocked signal mask of this process's watcher.
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
@@ -108,16 +120,21 @@ pid_t spawn_self(std::vector<std::string> args) {
   posix_spawnattr_setsigmask(&attr, &none);
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, "/proc/self/exe", nullptr, &attr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, "/proc/self/exe", nullptr, &attr, argv.data(), envp.data());
   posix_spawnattr_destroy(&attr);
   if (rc != 0) throw std::runtime_error(std::string("cannot start a worker: ") + std::strerror(rc));
   return pid;
 }
 
-// A child `evo worker` process of `evo run`.
-pid_t spawn_worker(const std::string& job, const std::string& name, long window) {
+// A child `evo worker` process of `evo run`; in secure mode it authenticates as worker<index+1>.
+pid_t spawn_worker(const std::string& job, const std::string& name, long window, long index) {
+  std::vector<std::string> env;
+  if (const char* secure = std::getenv("EVO_DDS_SECURITY"); secure && *secure) {
+    env.push_back("EVO_DDS_IDENTITY=worker" + std::to_string(index + 1));
+  }
   return spawn_self({"evo", "worker", "--jobs", job, "--name", name, "--window",
-                     std::to_string(window), "--exit-when-done", "--idle-exit", "30"});
+                     std::to_string(window), "--exit-when-done", "--idle-exit", "30"},
+                    std::move(env));
 }
 
 // Waits for the children; after `grace`, sends SIGTERM, then SIGKILL.
@@ -151,6 +168,10 @@ void reap(std::vector<pid_t>& children, std::chrono::milliseconds grace) {
 proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesystem::path& run_dir,
                            const LocalRunOptions& local, SignalWatcher& signals) {
   if (std::getenv("CYCLONEDDS_URI") == nullptr) ::setenv("CYCLONEDDS_URI", kLoopbackConfig, 1);
+  if (const char* secure = std::getenv("EVO_DDS_SECURITY");
+      secure && *secure && std::getenv("EVO_DDS_IDENTITY") == nullptr) {
+    ::setenv("EVO_DDS_IDENTITY", "coordinator", 1);  // before any DDS thread exists
+  }
   coordinator::CoordinatorOptions options;
   options.spec = job.spec;
   options.run_dir = run_dir;
@@ -168,7 +189,7 @@ proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesys
     children.push_back(spawn_worker(job.spec.name(),
                                     job.spec.name() + "-w" + std::to_string(i) + "-" +
                                         std::to_string(::getpid()),
-                                    local.window));
+                                    local.window, i));
   }
   spdlog::info("evo run: job {} from {}, {} local worker processes", job.spec.name(),
                job.source, local.workers);

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "proto/envelope.h"
+#include "transport/security.hpp"
 
 namespace evo::transport {
 
@@ -51,11 +52,24 @@ dds_domainid_t domain_from_env() {
   }
   return static_cast<dds_domainid_t>(value);
 }
+
+dds_entity_t create_participant() {
+  const auto security = security_from_environment();
+  dds_qos_t* qos = nullptr;
+  if (security) {
+    qos = dds_create_qos();
+    add_security_properties(qos, *security);
+  }
+  const dds_entity_t participant = dds_create_participant(domain_from_env(), qos, nullptr);
+  if (qos) dds_delete_qos(qos);
+  return check_dds(participant,
+                   security ? "creating the secure DDS participant (check the identity, its "
+                              "certificate and the signed governance and permissions)"
+                            : "creating the DDS participant (check CYCLONEDDS_URI)");
+}
 }  // namespace
 
-Participant::Participant()
-    : participant_(check_dds(dds_create_participant(domain_from_env(), nullptr, nullptr),
-                             "creating the DDS participant (check CYCLONEDDS_URI)")) {}
+Participant::Participant() : participant_(create_participant()) {}
 
 Participant::~Participant() { dds_delete(participant_); }
 
