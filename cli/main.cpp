@@ -18,8 +18,9 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
   run [JOB] [--workers N] [--run-dir DIR] [--resume] [--window W] [--quiet]
         run a job with a coordinator and N local worker processes (default 2) over DDS;
         without JOB, the embedded default (bench.rastrigin, 4 demes in a ring)
-  coordinator JOB [--run-dir DIR] [--resume] [--quiet]
-        run only the coordinator of a job; workers attach from anywhere on the domain
+  coordinator JOB [--run-dir DIR] [--resume | --restartable] [--quiet]
+        run only the coordinator of a job; workers attach from anywhere on the domain;
+        --restartable resumes if the run folder has a checkpoint, else starts (supervisors)
   worker [--jobs A,B] [--name NAME] [--window W] [--procs N] [--exit-when-done]
          [--idle-exit SECONDS] [--lost-grace SECONDS]
         serve jobs: ask for work, evaluate, report (N processes with --procs); a job whose

@@ -86,7 +86,14 @@ coordinator::CoordinatorOptions coordinator_options(const Args& args,
   coordinator::CoordinatorOptions options;
   options.spec = job.spec;
   options.run_dir = run_dir_of(args, job.spec);
-  options.resume = args.flag("resume");
+  // --restartable (for supervisors: systemd, Kubernetes): resume when the run folder holds a
+  // checkpoint, start afresh when it does not.
+  options.resume = args.flag("resume") ||
+                   (args.flag("restartable") &&
+                    std::filesystem::exists(options.run_dir / "checkpoint.pb"));
+  if (options.resume && args.flag("restartable")) {
+    spdlog::info("--restartable: resuming from {}", (options.run_dir / "checkpoint.pb").string());
+  }
   options.registry = &sim::builtin_problems();
   options.progress_log = !args.flag("quiet");
   return options;
@@ -222,7 +229,7 @@ int run_command(int argc, char** argv) {
 
 int coordinator_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"run-dir", "set"}, {"resume", "quiet"});
+  const Args args(argc, argv, 2, {"run-dir", "set"}, {"resume", "restartable", "quiet"});
   const coordinator::LoadedJob job = load(args, false);
   coordinator::Coordinator coordinator(coordinator_options(args, job));
   signals.on_signal([&](int) { coordinator.stop(); });

@@ -215,6 +215,33 @@ void inject_hostile_samples(const std::string& job, std::uint64_t budget) {
   dds_sleepfor(DDS_MSECS(300));
 }
 
+TEST(CoordinatorFaults, SupervisedCoordinatorRestartsWithTheSameCommandAndWorkersWait) {
+  // What systemd's Restart= or a Kubernetes Job does: run the very same command again.
+  TestEnv env("restartable");
+  const auto job = env.write_file("job.textproto", cost_job("f-supervised", 4000, 400, 1));
+  const auto run_dir = env.dir() / "run";
+  const std::vector<std::string> command = {"coordinator", job.string(), "--run-dir",
+                                            run_dir.string(), "--restartable"};
+  // --exit-when-done workers do not take a crashed coordinator for the end of the job.
+  Process worker(env.dir(), "worker",
+                 {"worker", "--jobs", "f-supervised", "--name", "w0", "--exit-when-done"});
+  {
+    Process first(env.dir(), "first", command);
+    ASSERT_TRUE(eventually([&] { return recorded_evaluations(run_dir) >= 1200; }, milliseconds(30000)));
+    first.kill(SIGKILL);
+    first.wait(milliseconds(5000));
+    EXPECT_THAT(first.err(), ::testing::Not(HasSubstr("resuming")));  // an empty folder: a fresh start
+  }
+  Process second(env.dir(), "second", command);
+  ASSERT_EQ(second.wait(milliseconds(60000)), 0) << second.err();
+  EXPECT_THAT(second.err(), HasSubstr("--restartable: resuming"));
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 4000);
+  EXPECT_EQ(summary_value(run_dir, "resumes"), 1);
+  EXPECT_GT(summary_value(run_dir, "w0"), 0);  // the same worker served the resumed job
+  ASSERT_EQ(worker.wait(milliseconds(20000)), 0) << worker.err();
+  EXPECT_THAT(worker.err(), HasSubstr("has a new coordinator; re-attaching"));
+}
+
 TEST(HostileInput, GarbageForeignAndNonFiniteSamplesAreCountedAndTheJobCompletes) {
   TestEnv env("hostile");
   const std::uint64_t budget = 3000;

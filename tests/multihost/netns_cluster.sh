@@ -54,12 +54,14 @@ for i in 1 2 3; do
   ip -n "$host" link set lo up
 done
 
-# on HOST CMD...: runs an evo process on a host with the cluster configuration.
+# on HOST CMD...: runs an evo process on a host with the cluster configuration. Discovery is
+# a star, as in deploy/kubernetes and deploy/compose.yaml: every host lists only the
+# coordinator's host as its peer; the coordinator answers each worker it hears from.
 on() {
   local host="${TAG}h$1"; shift
   ip netns exec "$host" env \
     CYCLONEDDS_URI="file://$XML" \
-    EVO_PEERS="$SUBNET.1,$SUBNET.2,$SUBNET.3" \
+    EVO_PEERS="$SUBNET.1" \
     EVO_DDS_INTERFACE=eth0 \
     EVO_DDS_MAX_INDEX=4 \
     EVO_DDS_LEASE="2 s" \
