@@ -121,7 +121,15 @@ struct Coordinator::Impl {
   transport::Reader results_reader;
   transport::Reader workers_reader;
   transport::Waiter waiter;
-  std::map<std::string, std::unique_ptr<transport::Writer>> task_writers;
+  // One task writer per worker (its own partition). `matched` caches the first reader match
+  // (a DDS status call per worker per refill cost ~1.5 us x workers per result at 200
+  // workers); `dirty` marks writers with batched tasks to flush.
+  struct TaskChannel {
+    std::unique_ptr<transport::Writer> writer;
+    bool matched{false};
+    bool dirty{false};
+  };
+  std::map<std::string, TaskChannel> task_writers;
   std::map<std::uint64_t, std::string> worker_by_key;
   std::map<std::string, proto::WorkerStatus> worker_status;
 
@@ -286,7 +294,10 @@ proto::JobStatus Coordinator::Impl::run() {
     handle_results(now);
     refill(now);
     timers(now);
-    for (auto& [name, writer] : task_writers) writer->flush();  // one burst per loop turn
+    for (auto& [name, channel] : task_writers) {  // one burst per loop turn
+      if (channel.dirty) channel.writer->flush();
+      channel.dirty = false;
+    }
     if (stop_requested.load() && !stopping) {
       stopping = true;
       stop_reason = "interrupted";
@@ -366,9 +377,9 @@ void Coordinator::Impl::handle_requests(double now) {
       spdlog::info("worker {} restarted: {} of its tasks re-issued", name, requeued);
     }
     if (!task_writers.count(name)) {
-      task_writers.emplace(name, std::make_unique<transport::Writer>(
+      task_writers.emplace(name, TaskChannel{std::make_unique<transport::Writer>(
                                      participant, Topic::kTasks,
-                                     transport::worker_partition(job, name), true));
+                                     transport::worker_partition(job, name), true)});
     }
     worker_by_key[transport::key_of(name)] = name;
     if (!known) spdlog::info("worker {} joined (window {})", name, request->window());
@@ -496,8 +507,10 @@ void Coordinator::Impl::refill(double now) {
   // one steady-state tournament in flight per deme); with one worker the order is unchanged.
   std::vector<const std::string*> ready;
   for (const auto& [name, state] : dispatcher.workers()) {
-    const auto writer = task_writers.find(name);
-    if (writer != task_writers.end() && writer->second->matched() > 0) ready.push_back(&name);
+    const auto channel = task_writers.find(name);
+    if (channel == task_writers.end()) continue;
+    if (!channel->second.matched) channel->second.matched = channel->second.writer->matched() > 0;
+    if (channel->second.matched && dispatcher.has_capacity(name)) ready.push_back(&name);
   }
   bool progress = true;
   while (progress) {
@@ -527,7 +540,9 @@ void Coordinator::Impl::send(const Dispatcher::Entry& entry) {
   task.set_seed(task_seed(spec.seed(), entry.task.id));
   task.set_attempt(entry.attempt);
   task.set_incarnation(incarnation);
-  task_writers.at(entry.worker)->write(job, 0, task);
+  TaskChannel& channel = task_writers.at(entry.worker);
+  channel.writer->write(job, 0, task);
+  channel.dirty = true;
 }
 
 void Coordinator::Impl::lose_worker(const std::string& name, const char* why) {

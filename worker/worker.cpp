@@ -174,6 +174,7 @@ void Worker::Impl::start_serving(double now) {
     waiter.attach(serving->tasks);
     served_any = true;
     ++report.jobs_served;
+    if (report.first_job_seconds < 0) report.first_job_seconds = now;
     spdlog::info("worker {}: serving job {} ({})", options.name, job,
                  announcement.spec().problem().name());
     // The coordinator's reader must see the request: wait briefly for it to match.
@@ -238,6 +239,10 @@ void Worker::Impl::take_tasks() {
       return;
     }
     if (task->incarnation() != serving->coordinator_incarnation) return;  // stale coordinator
+    if (report.first_task_seconds < 0) {
+      report.first_task_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    }
     if (!serving->got_task) {
       const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() -
                                                           serving->discovered).count();

@@ -38,6 +38,10 @@ struct WorkerReport {
   std::uint64_t rejected_samples{0};
   std::uint64_t tasks_returned{0};
   std::uint32_t jobs_served{0};
+  // Seconds from the worker's start (participant creation) to discovering its first job and
+  // to its first task; -1 if it never got that far. The discovery cost seen by one worker.
+  double first_job_seconds{-1.0};
+  double first_task_seconds{-1.0};
 };
 
 /// The worker loop; see the file comment.
