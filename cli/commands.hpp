@@ -32,6 +32,8 @@ bool replay_genome(const proto::JobSpec& spec, const proto::Genome& genome, std:
 /// After a finished job: replays `run_dir`/best.textproto into `run_dir`/best_path.* if the
 /// problem supports it, logging where the picture is; failures are logged, not thrown.
 void replay_run_best(const proto::JobSpec& spec, const std::filesystem::path& run_dir);
+/// `evo report RUN_DIR`: (re)writes the run folder's report.html.
+int report_command(int argc, char** argv);
 
 /// Applies every `--set FIELD.PATH=VALUE` of `args` to the job (coordinator/job_override.hpp)
 /// and validates it again. @throws InvalidInput "--set ...: field: message".

@@ -39,6 +39,9 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
         recording: prints fitness and measures, writes best_path.{svg,csv,json} to DIR
         (default RUN_DIR, or the genome file's folder); problems without a simulation
         have nothing to replay (exit 0)
+  report RUN_DIR
+        (re)write RUN_DIR/report.html: summary, fitness per deme, migrations, worker
+        utilisation, best individual (written at the end of every job; no network needed)
   experiment SET [--workers N] [--out DIR] [--window W] [--quiet]
         run every method of an experiment set `runs` times (seeds 1..runs) as `evo run`
         does; writes DIR/table.md, DIR/table.csv (runs, mean and max best, 95% CI
@@ -112,6 +115,7 @@ int main(int argc, char** argv) {
     if (command == "problems") return evo::cli::problems_command(argc, argv);
     if (command == "replay") return evo::cli::replay_command(argc, argv);
     if (command == "experiment") return evo::cli::experiment_command(argc, argv);
+    if (command == "report") return evo::cli::report_command(argc, argv);
   } catch (const evo::InvalidInput& error) {
     spdlog::error("{}", error.what());
     return evo::cli::kExitBadInput;

@@ -18,6 +18,7 @@
 #include "cli/commands.hpp"
 #include "coordinator/job_file.hpp"
 #include "coordinator/job_override.hpp"
+#include "coordinator/report.hpp"
 #include "sim/problems/builtin.hpp"
 
 namespace evo::cli {
@@ -100,10 +101,39 @@ void replay_run_best(const proto::JobSpec& spec, const fs::path& run_dir) {
     const proto::Genome genome = read_genome(run_dir / "best.textproto", fitness);
     if (replay_genome(spec, genome, kReplaySeed, run_dir, "best_path", false)) {
       spdlog::info("best genome replayed: picture {}", (run_dir / "best_path.svg").string());
+      // The coordinator wrote report.html before the replay existed: add the picture.
+      coordinator::write_html_report(run_dir, spec.name() + " (" + spec.problem().name() + ")");
     }
   } catch (const std::exception& error) {
     spdlog::warn("could not replay the best genome: {}", error.what());
   }
+}
+
+namespace {
+std::string read_file_or_empty(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+}  // namespace
+
+int report_command(int argc, char** argv) {
+  const Args args(argc, argv, 2, {}, {});
+  if (args.positional().size() != 1) throw InvalidInput("usage: evo report RUN_DIR");
+  const fs::path run_dir = args.positional()[0];
+  std::string title = run_dir.filename().string();
+  if (const std::string job = read_file_or_empty(run_dir / "job.textproto"); !job.empty()) {
+    proto::JobSpec spec;
+    if (google::protobuf::TextFormat::ParseFromString(job, &spec)) {
+      title = spec.name() + " (" + spec.problem().name() + ")";
+    }
+  }
+  if (!coordinator::write_html_report(run_dir, title)) {
+    throw InvalidInput(run_dir.string() + ": no stats.csv with data to report");
+  }
+  std::printf("%s\n", (run_dir / "report.html").c_str());
+  return kExitOk;
 }
 
 int replay_command(int argc, char** argv) {

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cctype>
 #include <cmath>
@@ -21,6 +22,7 @@
 #include "algorithms/island_model.hpp"
 #include "coordinator/dispatcher.hpp"
 #include "coordinator/plot.hpp"
+#include "coordinator/report.hpp"
 #include "coordinator/run_folder.hpp"
 #include "transport/reader.hpp"
 #include "transport/writer.hpp"
@@ -33,6 +35,7 @@ using transport::Topic;
 constexpr double kDefaultLeaseSeconds = 60.0;
 constexpr std::uint32_t kDefaultMaxAttempts = 5;
 constexpr double kDefaultCheckpointSeconds = 10.0;
+constexpr double kWorkerRowSeconds = 2.0;  // workers.csv: a row per worker this often
 // A worker silent for this long is given up even if DDS has not reported it lost yet.
 constexpr double kWorkerSilenceSeconds = 3.0 * transport::kWorkerLivelinessSeconds + 1.0;
 constexpr std::uint32_t kMaxWindow = 4096;
@@ -91,6 +94,7 @@ struct Coordinator::Impl {
   void refill(double now);
   void send(const Dispatcher::Entry& entry);
   void lose_worker(const std::string& name, const char* why);
+  void write_worker_rows(double now);
   void timers(double now);
   void publish_stats(double now);
   void publish_status(proto::JobStatus::State state);
@@ -147,6 +151,7 @@ struct Coordinator::Impl {
   std::uint64_t next_checkpoint_at{0};
   double last_checkpoint{0.0};
   double next_tick{0.0};
+  double next_worker_rows{0.0};  // when workers.csv gets its next rows
   double wall_before_{0.0};
   std::uint64_t resumed_from{0};
   std::uint64_t redone{0};
@@ -317,12 +322,14 @@ proto::JobStatus Coordinator::Impl::run() {
     folder->append_stats(model->evaluations(), model->stats());
   }
   checkpoint(now);
+  write_worker_rows(now);
   publish_best();
   publish_stats(now);
   proto::JobStatus status = make_status(final_state);
   status_writer.write(job, 0, status);
   folder->write_summary(summary_json(status));
   write_fitness_plot(options.run_dir, job + " (" + spec.problem().name() + ")");
+  write_html_report(options.run_dir, job + " (" + spec.problem().name() + ")");
   if (final_state != proto::JobStatus::INTERRUPTED) {
     // Late workers must not pick up a finished or failed job. An interrupted one is left
     // announced-but-writerless: its workers wait for a resume (WorkerOptions).
@@ -582,11 +589,25 @@ void Coordinator::Impl::timers(double now) {
                                           ? 0.0
                                           : kDefaultCheckpointSeconds);
   if (every_seconds > 0 && now - last_checkpoint >= every_seconds) checkpoint(now);
+  if (now >= next_worker_rows) {
+    // Every 2 s at first, then at most one row per worker per minute: a week-long job with
+    // 200 workers writes ~300 000 rows a day.
+    next_worker_rows = now + std::clamp(wall_seconds(now) / 30.0, kWorkerRowSeconds, 60.0);
+    write_worker_rows(now);
+  }
   if (now >= next_tick) {
     next_tick = now + options.stats_period_seconds;
     publish_stats(now);
     publish_best();
     publish_status(proto::JobStatus::RUNNING);
+  }
+}
+
+void Coordinator::Impl::write_worker_rows(double now) {
+  for (const auto& [name, status] : worker_status) {
+    const auto applied = applied_by_worker.find(name);
+    folder->append_worker(wall_seconds(now), status,
+                          applied == applied_by_worker.end() ? 0 : applied->second);
   }
 }
 

@@ -1,5 +1,7 @@
 #include "coordinator/plot.hpp"
 
+#include "coordinator/svg.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
@@ -19,42 +21,10 @@ struct Point {
   double mean;
 };
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> parts;
-  std::stringstream stream(line);
-  std::string part;
-  while (std::getline(stream, part, ',')) parts.push_back(part);
-  return parts;
-}
-
-double number(const std::string& text) {
-  try {
-    return std::stod(text);
-  } catch (const std::exception&) {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
-}
-
-const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
-                                "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
-  }
-  return out;
-}
-
-// Axis labels: four significant digits, so they fit the margin.
-std::string label(double value) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", value);
-  return buf;
-}
+using svg::escape;
+using svg::label;
+using svg::number;
+using svg::split_csv;
 
 }  // namespace
 
@@ -96,9 +66,9 @@ std::string fitness_plot_svg(const std::filesystem::path& run_dir, const std::st
   auto sx = [&](double x) { return left + plot_w * x / x_max; };
   auto sy = [&](double y) { return top + plot_h * (1.0 - (y - y_min) / (y_max - y_min)); };
 
-  std::ostringstream svg;
-  svg.precision(6);
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+  std::ostringstream out;
+  out.precision(6);
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << "<text x=\"" << left << "\" y=\"24\" font-size=\"15\">" << escape(title)
@@ -107,34 +77,34 @@ std::string fitness_plot_svg(const std::filesystem::path& run_dir, const std::st
       << plot_h << "\" fill=\"none\" stroke=\"#444\"/>\n";
   for (int i = 0; i <= 5; ++i) {
     const double x = x_max * i / 5, y = y_min + (y_max - y_min) * i / 5;
-    svg << "<text x=\"" << sx(x) << "\" y=\"" << top + plot_h + 18
+    out << "<text x=\"" << sx(x) << "\" y=\"" << top + plot_h + 18
         << "\" text-anchor=\"middle\">" << std::llround(x) << "</text>\n"
         << "<text x=\"" << left - 6 << "\" y=\"" << sy(y) + 4 << "\" text-anchor=\"end\">"
         << label(y) << "</text>\n"
         << "<line x1=\"" << left << "\" x2=\"" << left + plot_w << "\" y1=\"" << sy(y)
         << "\" y2=\"" << sy(y) << "\" stroke=\"#eee\"/>\n";
   }
-  svg << "<text x=\"" << left + plot_w / 2 << "\" y=\"" << height - 14
+  out << "<text x=\"" << left + plot_w / 2 << "\" y=\"" << height - 14
       << "\" text-anchor=\"middle\">evaluations (ticks: migrations)</text>\n";
   for (double m : migrations) {
-    svg << "<line x1=\"" << sx(m) << "\" x2=\"" << sx(m) << "\" y1=\"" << top + plot_h
+    out << "<line x1=\"" << sx(m) << "\" x2=\"" << sx(m) << "\" y1=\"" << top + plot_h
         << "\" y2=\"" << top + plot_h + 6 << "\" stroke=\"#999\"/>\n";
   }
   int index = 0;
   for (const auto& [deme, points] : demes) {
-    const char* colour = kColours[index % 8];
+    const char* colour = svg::colour(index);
     for (int series = 0; series < 2; ++series) {
-      svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"1.5\""
+      out << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"1.5\""
           << (series ? " stroke-dasharray=\"4 3\"" : "") << " points=\"";
-      for (const auto& p : points) svg << sx(p.evaluations) << "," << sy(series ? p.mean : p.best) << " ";
-      svg << "\"/>\n";
+      for (const auto& p : points) out << sx(p.evaluations) << "," << sy(series ? p.mean : p.best) << " ";
+      out << "\"/>\n";
     }
-    svg << "<text x=\"" << left + plot_w + 12 << "\" y=\"" << top + 16 + 18 * index
+    out << "<text x=\"" << left + plot_w + 12 << "\" y=\"" << top + 16 + 18 * index
         << "\" fill=\"" << colour << "\">deme " << deme << "</text>\n";
     ++index;
   }
-  svg << "</svg>\n";
-  return svg.str();
+  out << "</svg>\n";
+  return out.str();
 }
 
 bool write_fitness_plot(const std::filesystem::path& run_dir, const std::string& title) {

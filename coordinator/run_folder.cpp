@@ -42,6 +42,9 @@ RunFolder::RunFolder(fs::path path, const proto::Checkpoint* truncate_to)
                                   "sequence,evaluations,from_deme,to_deme,count,best_fitness\n");
     static const std::uint64_t kKeep = ~0ull;  // progress.jsonl keeps the dead run's lines
     progress_ = open_append("progress.jsonl", truncate_to ? &kKeep : nullptr, nullptr);
+    workers_csv_ = open_append("workers.csv", truncate_to ? &kKeep : nullptr,
+                               "seconds,worker,host,load,evals_per_second,tasks_done,"
+                               "tasks_failed,applied\n");
   } catch (...) {
     close_all();  // a resume that fails half-way must not leak the files it opened
     throw;
@@ -51,7 +54,7 @@ RunFolder::RunFolder(fs::path path, const proto::Checkpoint* truncate_to)
 RunFolder::~RunFolder() { close_all(); }
 
 void RunFolder::close_all() {
-  for (std::FILE** f : {&stats_csv_, &stats_jsonl_, &migrations_csv_, &progress_}) {
+  for (std::FILE** f : {&stats_csv_, &stats_jsonl_, &migrations_csv_, &progress_, &workers_csv_}) {
     if (*f != nullptr) std::fclose(*f);
     *f = nullptr;
   }
@@ -72,8 +75,10 @@ std::FILE* RunFolder::open_append(const char* name, const std::uint64_t* truncat
     fs::resize_file(file, *truncate_bytes, ec);
     if (ec) throw std::runtime_error("resume: cannot truncate " + file.string());
   }
+  const bool fresh = !fs::exists(file);  // e.g. a file a resumed run's version did not write
   std::FILE* f = std::fopen(file.c_str(), "a");
   if (f == nullptr) throw std::runtime_error("cannot append to " + file.string());
+  if (fresh && header != nullptr) std::fputs(header, f);
   return f;
 }
 
@@ -124,6 +129,23 @@ void RunFolder::append_progress(const std::string& json_line) {
   std::fputs(json_line.c_str(), progress_);
   std::fputc('\n', progress_);
   std::fflush(progress_);  // the last line is what a resume reads after a crash
+}
+
+void RunFolder::append_worker(double seconds, const proto::WorkerStatus& status,
+                              std::uint64_t applied) {
+  // Names and hosts come from the network: commas and line breaks would break the CSV.
+  auto clean = [](std::string text) {
+    for (char& c : text) {
+      if (c == ',' || c == '\n' || c == '\r' || c == '"') c = '_';
+    }
+    return text.substr(0, 100);
+  };
+  std::fprintf(workers_csv_, "%.1f,%s,%s,%.3f,%.2f,%llu,%llu,%llu\n", seconds,
+               clean(status.worker()).c_str(), clean(status.host()).c_str(), status.load(),
+               status.evals_per_second(), static_cast<unsigned long long>(status.tasks_done()),
+               static_cast<unsigned long long>(status.tasks_failed()),
+               static_cast<unsigned long long>(applied));
+  std::fflush(workers_csv_);
 }
 
 void RunFolder::write_best(const proto::BestIndividual& best) {

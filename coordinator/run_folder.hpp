@@ -9,6 +9,9 @@
 //   stats.jsonl          the same points as JSON lines (deterministic)
 //   migrations.csv       every migration (deterministic)
 //   progress.jsonl       wall-clock progress: evaluations/s, ETA, workers (not deterministic)
+//   workers.csv          each worker's heartbeat every few seconds: load, tasks done, failed
+//                        (wall clock, not deterministic; kept across resumes)
+//   report.html          written when the job ends: plots and tables of all of the above
 //   best.textproto       the best individual so far (BestIndividual, text format)
 //   summary.json         written when the job ends
 //   checkpoint.pb        the last checkpoint (proto Checkpoint)
@@ -45,6 +48,9 @@ class RunFolder {
   void append_stats(std::uint64_t evaluations, const std::vector<proto::DemeStats>& demes);
   void append_migration(std::uint64_t sequence, const algorithms::MigrationRecord& record);
   void append_progress(const std::string& json_line);
+  /// One row of workers.csv: a worker's state as its last heartbeat told, at `seconds` of
+  /// the job's wall time (resumes continue the clock from the checkpoint's wall time).
+  void append_worker(double seconds, const proto::WorkerStatus& status, std::uint64_t applied);
   void write_best(const proto::BestIndividual& best);
   void write_summary(const std::string& json);
   /// Atomically replaces checkpoint.pb (write to a temporary, fsync, rename).
@@ -68,6 +74,7 @@ class RunFolder {
   std::FILE* stats_jsonl_{nullptr};
   std::FILE* migrations_csv_{nullptr};
   std::FILE* progress_{nullptr};
+  std::FILE* workers_csv_{nullptr};
 };
 
 /// Formats a double so that it round-trips exactly and reads as a number in CSV and JSON

@@ -18,3 +18,7 @@ add_dependencies(lgp_biped_e2e_test evo)
 evo_test(secure_mode_e2e_test secure_mode_e2e_test.cpp)
 target_link_libraries(secure_mode_e2e_test PRIVATE evo_test_harness evo_transport)
 add_dependencies(secure_mode_e2e_test evo)
+
+evo_test(report_e2e_test report_e2e_test.cpp)
+target_link_libraries(report_e2e_test PRIVATE evo_test_harness)
+add_dependencies(report_e2e_test evo)
