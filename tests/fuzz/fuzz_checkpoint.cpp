@@ -1,0 +1,23 @@
+// Fuzz target: checkpoint files. Bytes -> proto::Checkpoint -> validate_job(spec) ->
+// IslandModel::restore, as `evo coordinator --resume` does with a checkpoint.pb from disk: a
+// corrupt or hand-edited checkpoint must be refused with InvalidInput, never crash.
+#include <cstddef>
+#include <cstdint>
+
+#include "algorithms/contracts.hpp"
+#include "algorithms/island_model.hpp"
+#include "coordinator/job_file.hpp"
+#include "proto/checkpoint.pb.h"
+#include "sim/problems/builtin.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  evo::proto::Checkpoint checkpoint;
+  if (!checkpoint.ParseFromArray(data, static_cast<int>(size))) return 0;
+  try {
+    const auto schema = evo::coordinator::validate_job(checkpoint.spec(), evo::sim::builtin_problems());
+    auto model = evo::algorithms::IslandModel::restore(checkpoint.spec(), schema, checkpoint.model());
+    (void)model.ask_one();
+  } catch (const evo::InvalidInput&) {
+  }
+  return 0;
+}
