@@ -5,6 +5,11 @@
 #include <signal.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <cstdio>
+#include <thread>
+#include <random>
 #include <limits>
 
 #include "proto/evo.pb.h"
@@ -240,6 +245,52 @@ TEST(CoordinatorFaults, SupervisedCoordinatorRestartsWithTheSameCommandAndWorker
   EXPECT_GT(summary_value(run_dir, "w0"), 0);  // the same worker served the resumed job
   ASSERT_EQ(worker.wait(milliseconds(20000)), 0) << worker.err();
   EXPECT_THAT(worker.err(), HasSubstr("has a new coordinator; re-attaching"));
+}
+
+TEST(Soak, RandomWorkerKillsEveryFewSecondsLoseNothing) {
+  // Bounded soak: a bench.cost job while a random worker is killed with SIGKILL every 0.5-1.5 s
+  // and replaced. EVO_SOAK_EVALUATIONS makes it longer (default 12000: about 30 s here).
+  const char* env_budget = std::getenv("EVO_SOAK_EVALUATIONS");
+  const std::uint64_t budget = env_budget ? std::stoull(env_budget) : 12000;
+  TestEnv env("soak");
+  const auto job = env.write_file("job.textproto", cost_job("f-soak", budget, 1000, 2));
+  const auto run_dir = env.dir() / "run";
+  Process coordinator(env.dir(), "coordinator", {"coordinator", job.string(), "--run-dir", run_dir.string()});
+  std::vector<std::unique_ptr<Process>> workers;
+  int started = 0;
+  auto start_worker = [&] {
+    const std::string name = "soak-" + std::to_string(started++);
+    workers.push_back(std::make_unique<Process>(env.dir(), name,
+        std::vector<std::string>{"worker", "--jobs", "f-soak", "--name", name, "--exit-when-done"}));
+  };
+  for (int i = 0; i < 3; ++i) start_worker();
+  std::mt19937 rng(7);
+  int kills = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (coordinator.running() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(std::uniform_int_distribution<int>(500, 1500)(rng)));
+    if (!coordinator.running() || recorded_evaluations(run_dir) + 500 >= budget) break;
+    auto& victim = workers[std::uniform_int_distribution<std::size_t>(0, workers.size() - 1)(rng)];
+    if (!victim->running()) continue;
+    victim->kill(SIGKILL);
+    victim->wait(milliseconds(5000));
+    ++kills;
+    start_worker();
+  }
+  ASSERT_EQ(coordinator.wait(milliseconds(120000)), 0) << coordinator.err();
+  EXPECT_GE(kills, 3) << "the soak must actually kill workers";
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), static_cast<double>(budget));
+  EXPECT_GT(summary_value(run_dir, "reissued"), 0);
+  // Every result applied exactly once: the per-worker counts add up to the budget.
+  const std::string summary = read_file(run_dir / "summary.json");
+  double applied = 0;
+  for (int i = 0; i < started; ++i) {
+    applied += json_number(summary, "soak-" + std::to_string(i)).value_or(0);
+  }
+  EXPECT_EQ(applied, static_cast<double>(budget));
+  EXPECT_EQ(read_csv(run_dir / "stats.csv").back().at("evaluations"), std::to_string(budget));
+  std::printf("soak: %d workers killed, %d started, %.0f re-issued\n", kills, started,
+              summary_value(run_dir, "reissued"));
 }
 
 TEST(HostileInput, GarbageForeignAndNonFiniteSamplesAreCountedAndTheJobCompletes) {
