@@ -512,12 +512,13 @@ void Coordinator::Impl::after_tell(double now) {
 void Coordinator::Impl::refill(double now) {
   // One task per worker per pass, so that workers share the work when tasks are scarce (e.g.
   // one steady-state tournament in flight per deme); with one worker the order is unchanged.
+  // Only workers with a free slot are looked at (O(free workers), not O(workers), per result).
   std::vector<const std::string*> ready;
-  for (const auto& [name, state] : dispatcher.workers()) {
+  for (const std::string& name : dispatcher.with_capacity()) {
     const auto channel = task_writers.find(name);
     if (channel == task_writers.end()) continue;
     if (!channel->second.matched) channel->second.matched = channel->second.writer->matched() > 0;
-    if (channel->second.matched && dispatcher.has_capacity(name)) ready.push_back(&name);
+    if (channel->second.matched) ready.push_back(&channel->first);  // stable: leases edit with_capacity()
   }
   bool progress = true;
   while (progress) {

@@ -11,6 +11,15 @@ Dispatcher::Dispatcher(double lease_seconds, std::uint32_t max_attempts)
   EVO_DEMAND(lease_seconds > 0.0);
 }
 
+void Dispatcher::note_capacity(const std::string& worker) {
+  const auto it = workers_.find(worker);
+  if (it != workers_.end() && it->second.leased.size() < it->second.window) {
+    with_capacity_.insert(worker);
+  } else {
+    with_capacity_.erase(worker);
+  }
+}
+
 std::size_t Dispatcher::on_request(const std::string& worker, std::uint64_t incarnation,
                                    std::uint32_t window, double now) {
   std::size_t requeued = 0;
@@ -23,6 +32,7 @@ std::size_t Dispatcher::on_request(const std::string& worker, std::uint64_t inca
   it->second.window = window;
   it->second.incarnation = incarnation;
   it->second.last_seen = now;
+  note_capacity(worker);
   return requeued;
 }
 
@@ -36,6 +46,7 @@ std::size_t Dispatcher::release_worker(const std::string& worker) {
   if (it == workers_.end()) return 0;
   const std::set<std::uint64_t> leased = std::move(it->second.leased);
   workers_.erase(it);
+  with_capacity_.erase(worker);
   // Front of the queue, in id order: the oldest work goes out first.
   for (auto rit = leased.rbegin(); rit != leased.rend(); ++rit) requeue(*rit, true);
   return leased.size();
@@ -51,6 +62,7 @@ std::size_t Dispatcher::return_tasks(const std::string& worker,
     requeue(*rit, true);
     ++count;
   }
+  note_capacity(worker);
   return count;
 }
 
@@ -103,6 +115,7 @@ const Dispatcher::Entry& Dispatcher::lease(std::uint64_t id, const std::string& 
   const double queued_ahead = static_cast<double>(wit->second.leased.size());
   it->second.deadline = now + lease_seconds_ * (1.0 + queued_ahead);
   wit->second.leased.insert(id);
+  note_capacity(worker);
   return it->second;
 }
 
@@ -115,6 +128,7 @@ std::optional<Dispatcher::Entry> Dispatcher::complete(std::uint64_t id,
   if (!entry.worker.empty()) {
     const auto wit = workers_.find(entry.worker);
     if (wit != workers_.end()) wit->second.leased.erase(id);
+    note_capacity(entry.worker);
   }
   const auto done = workers_.find(worker);
   if (done != workers_.end()) ++done->second.done;
@@ -134,6 +148,7 @@ std::vector<Dispatcher::Entry> Dispatcher::expire(double now, std::size_t* reque
     if (wit != workers_.end()) {
       wit->second.leased.erase(id);
       ++wit->second.lost;
+      note_capacity(wit->first);
     }
     if (it->second.attempt + 1 >= max_attempts_) {
       failed.push_back(std::move(it->second));

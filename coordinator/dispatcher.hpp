@@ -72,16 +72,21 @@ class Dispatcher {
   std::size_t outstanding() const { return entries_.size(); }
   std::size_t queued() const { return queue_.size(); }
   const std::map<std::string, WorkerState>& workers() const { return workers_; }
+  /// Names of the known workers holding fewer leases than their window, in name order (the
+  /// order workers() has), kept up to date by every call that changes a lease or a window.
+  const std::set<std::string>& with_capacity() const { return with_capacity_; }
   std::uint64_t reissued() const { return reissued_; }
 
  private:
   void requeue(std::uint64_t id, bool front);
+  void note_capacity(const std::string& worker);
 
   double lease_seconds_;
   std::uint32_t max_attempts_;
   std::map<std::uint64_t, Entry> entries_;
   std::deque<std::uint64_t> queue_;
   std::map<std::string, WorkerState> workers_;
+  std::set<std::string> with_capacity_;
   std::uint64_t reissued_{0};
 };
 

@@ -34,6 +34,33 @@ const std::set<std::uint64_t>& leases_of(const Dispatcher& dispatcher, const std
   return dispatcher.workers().at(worker).leased;
 }
 
+TEST(Dispatcher, WithCapacityFollowsEveryLeaseWindowAndRelease) {
+  Dispatcher dispatcher(kLease, 3);
+  using Names = std::set<std::string>;
+  dispatcher.on_request("b", 1, 1, 0.0);
+  dispatcher.on_request("a", 1, 2, 0.0);
+  EXPECT_EQ(dispatcher.with_capacity(), (Names{"a", "b"}));
+  for (std::uint64_t id = 1; id <= 4; ++id) dispatcher.add(make_task(id));
+  dispatcher.lease(1, "b", 0.0);                    // b's window of 1 is full
+  EXPECT_EQ(dispatcher.with_capacity(), (Names{"a"}));
+  dispatcher.lease(2, "a", 0.0);
+  dispatcher.lease(3, "a", 0.0);                    // a is full too
+  EXPECT_TRUE(dispatcher.with_capacity().empty());
+  dispatcher.complete(2, "a");                      // a result frees a slot
+  EXPECT_EQ(dispatcher.with_capacity(), (Names{"a"}));
+  dispatcher.on_request("b", 1, 3, 1.0);            // a wider window frees b
+  EXPECT_EQ(dispatcher.with_capacity(), (Names{"a", "b"}));
+  dispatcher.lease(4, "a", 1.0);
+  EXPECT_EQ(dispatcher.with_capacity(), (Names{"b"}));
+  std::size_t requeued = 0;
+  dispatcher.expire(1.0 + 3 * kLease, &requeued);   // every lease expires: both have room
+  EXPECT_EQ(requeued, 3u);
+  EXPECT_EQ(dispatcher.with_capacity(), (Names{"a", "b"}));
+  dispatcher.release_worker("a");
+  EXPECT_EQ(dispatcher.with_capacity(), (Names{"b"}));
+  for (const auto& name : dispatcher.with_capacity()) EXPECT_TRUE(dispatcher.has_capacity(name));
+}
+
 TEST(Dispatcher, QueuedTaskIsLeasedToOneWorkerOnly) {
   Dispatcher dispatcher(kLease, 3);
   dispatcher.on_request("a", 1, 2, 0.0);
