@@ -1,6 +1,11 @@
 #include "sim/world.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
+#include <cstdarg>
+#include <cstdio>
+#include <string>
 #include <cmath>
 #include <mutex>
 #include <utility>
@@ -9,9 +14,30 @@ namespace evo::sim {
 namespace {
 
 // dInitODE2 once per process; ODE's per-thread data (collision caches) once per thread.
+// ODE reports internal errors (e.g. "assertion !bSafeNormalize4Fault" when a body's
+// orientation turns to NaN) through dDebug/dError, which abort the process after calling the
+// handler. A handler that throws turns them into an exception that step_world catches: the
+// evaluation ends as blown up and the process lives on (the world is destroyed after it).
+[[noreturn]] void throw_physics_error(int number, const char* message, va_list arguments) {
+  char text[512];
+  std::vsnprintf(text, sizeof text, message, arguments);
+  throw PhysicsError("ODE error " + std::to_string(number) + ": " + text);
+}
+
+void log_ode_message(int number, const char* message, va_list arguments) {
+  char text[512];
+  std::vsnprintf(text, sizeof text, message, arguments);
+  spdlog::debug("ODE message {}: {}", number, text);
+}
+
 void ensure_ode_ready() {
   static std::once_flag once;
-  std::call_once(once, [] { dInitODE2(0); });
+  std::call_once(once, [] {
+    dInitODE2(0);
+    dSetErrorHandler(&throw_physics_error);
+    dSetDebugHandler(&throw_physics_error);
+    dSetMessageHandler(&log_ode_message);
+  });
   thread_local const bool thread_ready = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
   (void)thread_ready;
 }
@@ -51,6 +77,7 @@ World& World::operator=(World&& other) noexcept {
     static_space_ = std::exchange(other.static_space_, nullptr);
     contacts_ = std::exchange(other.contacts_, nullptr);
     threading_ = std::exchange(other.threading_, nullptr);
+    abandoned_step_ = std::exchange(other.abandoned_step_, false);
     bodies_ = std::move(other.bodies_);
     detect_only_ = std::move(other.detect_only_);
     contact_scratch_ = std::move(other.contact_scratch_);
@@ -71,7 +98,10 @@ void World::release() {
     dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
     dWorldDestroy(world_);
   }
-  if (threading_ != nullptr) dThreadingFreeImplementation(threading_);
+  // After an abandoned step (an ODE internal error) the threading implementation still holds
+  // that step's jobs and cannot be freed: it is left behind (a few hundred bytes per event).
+  if (threading_ != nullptr && !abandoned_step_) dThreadingFreeImplementation(threading_);
+  abandoned_step_ = false;
   contacts_ = nullptr;
   space_ = nullptr;
   static_space_ = nullptr;
@@ -137,14 +167,24 @@ void World::near_callback(void* data, dGeomID first, dGeomID second) {
 }
 
 StepStatus step_world(const WorldConfig& config, World& world) {
+  if (world.abandoned_step_) return StepStatus::kBlownUp;  // never step a broken world again
   world.touches_ = 0;
   world.stepping_config_ = &config;
   dSpaceCollide(world.space_, &world, &World::near_callback);
   world.stepping_config_ = nullptr;
-  if (config.method == StepMethod::kQuick) {
-    dWorldQuickStep(world.world_, config.time_step);
-  } else {
-    dWorldStep(world.world_, config.time_step);
+  try {
+    if (config.method == StepMethod::kQuick) {
+      dWorldQuickStep(world.world_, config.time_step);
+    } else {
+      dWorldStep(world.world_, config.time_step);
+    }
+  } catch (const PhysicsError& error) {
+    spdlog::debug("physics blew up at step {}: {}", world.steps_, error.what());
+    // The step was abandoned half-way: its jobs stay queued on this world's threading
+    // implementation, whose destructor would assert; the world is not stepped again.
+    world.abandoned_step_ = true;
+    dJointGroupEmpty(world.contacts_);
+    return StepStatus::kBlownUp;
   }
   dJointGroupEmpty(world.contacts_);
   world.time_ += config.time_step;

@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include <ode/ode.h>
@@ -47,6 +48,13 @@ struct WorldConfig {
   ContactParameters contact;
   int max_contacts_per_pair{4};
   double position_bound{1000.0};             // m: a body beyond |x|, |y| or |z| blew up
+};
+
+/// An internal error ODE reported while stepping (its dDebug/dError handlers throw this
+/// instead of aborting the process); step_world turns it into StepStatus::kBlownUp.
+class PhysicsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// Outcome of one step.
@@ -100,6 +108,7 @@ class World {
   dSpaceID static_space_{nullptr};
   dJointGroupID contacts_{nullptr};
   dThreadingImplementationID threading_{nullptr};
+  bool abandoned_step_{false};  // an ODE internal error interrupted a step (see release())
   std::vector<dBodyID> bodies_;             // (num_bodies) registered for the blow-up check
   std::vector<dGeomID> detect_only_;        // (num_detect_only) few: searched linearly
   std::vector<dContact> contact_scratch_;   // (max_contacts_per_pair), reused every step

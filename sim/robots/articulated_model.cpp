@@ -110,6 +110,8 @@ class Line {
     return {v[0] / norm, v[1] / norm, v[2] / norm};
   }
 
+  static constexpr double kMaxMagnitude = 1e5;
+
   double parse_number(std::size_t index, const std::string& field) const {
     const std::string& text = tokens_[index];
     double result = 0.0;
@@ -117,6 +119,11 @@ class Line {
     const auto [ptr, error] = std::from_chars(text.data(), end, result);
     if (error != std::errc() || ptr != end || !std::isfinite(result)) {
       fail(field + " '" + text + "' is not a number");
+    }
+    // Metres, kilograms, degrees, degrees per second and newton metres of a robot: anything
+    // beyond 1e5 is a typo, and ODE does not survive such values.
+    if (std::abs(result) > kMaxMagnitude) {
+      fail(field + " '" + text + "' is out of range (at most 100000 in magnitude)");
     }
     return result;
   }

@@ -68,6 +68,28 @@ TEST(World, NanIsABlowUpNotACrash) {
   EXPECT_EQ(step_world(config, world), StepStatus::kBlownUp);
 }
 
+TEST(World, AnOdeInternalErrorIsABlowUpNotAnAbort) {
+  // A NaN angular velocity makes ODE's quaternion normalisation fail inside dWorldStep
+  // ("assertion !bSafeNormalize4Fault"), which calls abort() after its debug handler unless
+  // the handler throws. Both steppers must come back with kBlownUp, and the process must be
+  // able to step a fresh world afterwards.
+  for (const StepMethod method : {StepMethod::kStandard, StepMethod::kQuick}) {
+    WorldConfig config;
+    config.method = method;
+    {
+      World world(config);
+      const dBodyID body = world.add_body();
+      dBodySetPosition(body, 0.0, 0.0, 1.0);
+      dBodySetAngularVel(body, std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
+      EXPECT_EQ(step_world(config, world), StepStatus::kBlownUp);
+    }
+    World fresh(config);
+    const dBodyID body = fresh.add_body();
+    dBodySetPosition(body, 0.0, 0.0, 1.0);
+    EXPECT_EQ(step_world(config, fresh), StepStatus::kOk);
+  }
+}
+
 TEST(World, ABodyBeyondTheBoundIsABlowUp) {
   WorldConfig config;
   config.position_bound = 5.0;
