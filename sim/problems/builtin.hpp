@@ -28,5 +28,6 @@ void register_uf_apartment(algorithms::ProblemRegistry& registry);
 void register_lgp_biped12(algorithms::ProblemRegistry& registry);
 /// Registers `lgp.biped26`: Paper III's closed-loop LGP gait for a 26-DOF biped.
 void register_lgp_biped26(algorithms::ProblemRegistry& registry);
+void register_cpg_pilot(algorithms::ProblemRegistry& registry);
 
 }  // namespace evo::sim

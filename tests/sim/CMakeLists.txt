@@ -37,3 +37,7 @@ target_compile_definitions(biped_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURC
 # Papers II and III: the lgp.biped12 / lgp.biped26 problems (controllers, fitness, rules).
 evo_test(lgp_biped_test problems/lgp_biped_test.cpp)
 target_link_libraries(lgp_biped_test PRIVATE evo_sim)
+
+# The CPG pilot study (thesis §5.4): cpg.oscillation and cpg.signal.
+evo_test(cpg_pilot_test problems/cpg_pilot_test.cpp)
+target_link_libraries(cpg_pilot_test PRIVATE evo_sim)
