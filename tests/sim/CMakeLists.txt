@@ -41,3 +41,8 @@ target_link_libraries(lgp_biped_test PRIVATE evo_sim)
 # The CPG pilot study (thesis §5.4): cpg.oscillation and cpg.signal.
 evo_test(cpg_pilot_test problems/cpg_pilot_test.cpp)
 target_link_libraries(cpg_pilot_test PRIVATE evo_sim)
+
+# Paper VI's biped14: model, posture supports, joint locking, sensors, hip-ground abort.
+evo_test(biped14_test robots/biped14_test.cpp)
+target_link_libraries(biped14_test PRIVATE evo_sim)
+target_compile_definitions(biped14_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

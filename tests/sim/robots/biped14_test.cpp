@@ -1,0 +1,153 @@
+// Paper VI's biped14: the model's structure, standing with held joints, the posture supports
+// (hold the robot up when pushed; appear and disappear as configured), joint locking, the
+// feedback sensors and the hip-ground abort.
+#include "sim/robots/biped14.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+namespace evo::sim {
+namespace {
+
+const ArticulatedModel& model() {
+  static const ArticulatedModel m =
+      load_articulated_model(std::string(EVO_TEST_SOURCE_DIR) + "/examples/models/biped14.model");
+  return m;
+}
+
+int steps(double seconds) { return static_cast<int>(std::lround(seconds / biped14_world_config().time_step)); }
+
+// Runs `seconds`; returns false if the physics blew up.
+bool run(Biped14& robot, double seconds) {
+  for (int i = 0; i < steps(seconds); ++i) {
+    if (robot.step() != StepStatus::kOk) return false;
+  }
+  return true;
+}
+
+// A sideways shove of the upper body hard enough to topple the unsupported robot.
+void robot_shove(Biped14& robot) { robot.push(robot.model().find_link("torso"), {0.0, 6.0, 0.0}); }
+
+TEST(Biped14Model, HasPaper6MassHeightHipsAndFourteenDofs) {
+  const ArticulatedModel& m = model();
+  EXPECT_EQ(m.num_dofs(), 14u);
+  EXPECT_NEAR(m.total_mass(), 7.0, 1e-9);
+  EXPECT_NEAR(m.height(), 0.75, 1e-9);
+  EXPECT_NEAR(m.joint_anchor[static_cast<std::size_t>(m.find_joint("left_hip"))][2], 0.45, 1e-9);
+  EXPECT_NEAR(m.joint_anchor[static_cast<std::size_t>(m.find_joint("right_hip"))][2], 0.45, 1e-9);
+  for (const char* dof : {"waist.1", "waist.2", "left_hip.1", "left_hip.2", "left_hip3", "left_knee",
+                          "left_ankle.1", "left_ankle.2", "right_hip.1", "right_hip.2", "right_hip3",
+                          "right_knee", "right_ankle.1", "right_ankle.2"}) {
+    EXPECT_GE(m.find_dof(dof), 0) << dof;
+  }
+}
+
+TEST(Biped14Standing, HoldingItsJointsItStandsUprightWithBothFeetDown) {
+  Biped14 robot(model(), biped14_world_config(), {});
+  ASSERT_TRUE(run(robot, 5.0));
+  EXPECT_FALSE(robot.hip_on_ground());
+  EXPECT_NEAR(robot.hip_height(), 0.475, 0.01);
+  EXPECT_TRUE(robot.foot_contact(Side::kLeft));
+  EXPECT_TRUE(robot.foot_contact(Side::kRight));
+  EXPECT_NEAR(robot.torso_angle(), 0.0, 0.02);
+  EXPECT_NEAR(robot.thigh_angle(Side::kLeft), 0.0, 0.02);
+}
+
+TEST(Biped14Supports, AFourPointSupportKeepsAShovedRobotUpThatFallsWithout) {
+  Biped14 bare(model(), biped14_world_config(), {});
+  robot_shove(bare);
+  ASSERT_TRUE(run(bare, 3.0));
+  EXPECT_TRUE(bare.hip_on_ground());
+
+  SupportConfig four_point;  // Method 1's (0.1 m, 1 m)
+  four_point.kind = SupportKind::kFourPoint;
+  four_point.height = 0.1;
+  four_point.distance = 1.0;
+  Biped14 supported(model(), biped14_world_config(), four_point);
+  EXPECT_TRUE(supported.support_active());
+  robot_shove(supported);
+  ASSERT_TRUE(run(supported, 3.0));
+  EXPECT_FALSE(supported.hip_on_ground());
+  EXPECT_TRUE(supported.support_active());
+  EXPECT_GT(supported.hip_height(), 0.4);
+}
+
+TEST(Biped14Supports, ASupportForTheFirstSecondIsGoneAfterIt) {
+  SupportConfig first_second;
+  first_second.kind = SupportKind::kFourPoint;
+  first_second.height = 0.1;
+  first_second.distance = 1.0;
+  first_second.duration = SupportDuration::kFirstSeconds;
+  first_second.seconds = 1.0;
+  Biped14 robot(model(), biped14_world_config(), first_second);
+  ASSERT_TRUE(run(robot, 0.5));
+  EXPECT_TRUE(robot.support_active());
+  ASSERT_TRUE(run(robot, 0.6));
+  EXPECT_FALSE(robot.support_active());
+  EXPECT_NEAR(robot.support_dropped_at(), 1.0, 0.006);
+  robot_shove(robot);  // no support any more: it falls
+  ASSERT_TRUE(run(robot, 3.0));
+  EXPECT_TRUE(robot.hip_on_ground());
+}
+
+TEST(Biped14Supports, ASupportDroppedWhenTheHipFallsBelowTheThresholdStaysDropped) {
+  SupportConfig until;  // Method 2: two-point, dropped for the rest of the run
+  until.kind = SupportKind::kTwoPoint;
+  until.duration = SupportDuration::kUntilHipBelow;
+  until.hip_threshold = 0.3;  // standing: the pelvis stays at 0.475
+  Biped14 standing(model(), biped14_world_config(), until);
+  ASSERT_TRUE(run(standing, 2.0));
+  EXPECT_TRUE(standing.support_active());
+
+  // The two-point support holds sideways only: shoved, the robot sags and topples backwards,
+  // its hip passes the threshold and the support goes for good.
+  Biped14 shoved(model(), biped14_world_config(), until);
+  robot_shove(shoved);
+  ASSERT_TRUE(run(shoved, 3.0));
+  EXPECT_FALSE(shoved.support_active());
+  const double dropped = shoved.support_dropped_at();
+  EXPECT_GT(dropped, 0.0);
+  EXPECT_LT(shoved.hip_height(), 0.3);
+  ASSERT_TRUE(run(shoved, 0.5));
+  EXPECT_EQ(shoved.support_dropped_at(), dropped);
+}
+
+TEST(Biped14Joints, ALockedJointStaysAtZeroWhatEverItIsAsked) {
+  SupportConfig four;
+  four.kind = SupportKind::kFourPoint;
+  four.height = 0.3;
+  Biped14 robot(model(), biped14_world_config(), four);
+  const int knee = model().find_dof("left_knee");
+  const int other = model().find_dof("right_knee");
+  robot.set_locked(knee, true);
+  std::vector<double> bend(model().num_dofs(), 0.0);
+  bend[static_cast<std::size_t>(knee)] = 0.5;
+  bend[static_cast<std::size_t>(other)] = 0.5;
+  robot.set_targets(bend);
+  ASSERT_TRUE(run(robot, 1.0));
+  EXPECT_NEAR(robot.data().joint_angle()[static_cast<std::size_t>(knee)], 0.0, 0.03);
+  EXPECT_NEAR(robot.data().joint_angle()[static_cast<std::size_t>(other)], 0.5, 0.05);
+}
+
+TEST(Biped14Sensors, LinkPitchFollowsALeaningTorso) {
+  SupportConfig four;
+  four.kind = SupportKind::kFourPoint;
+  four.height = 0.3;
+  Biped14 robot(model(), biped14_world_config(), four);
+  std::vector<double> lean(model().num_dofs(), 0.0);
+  const int waist = model().find_dof("waist.1");
+  lean[static_cast<std::size_t>(waist)] = -0.3;
+  robot.set_targets(lean);
+  ASSERT_TRUE(run(robot, 1.0));
+  // The waist angle is the pelvis' rotation relative to the torso: the torso leans by the
+  // opposite amount relative to the (nearly upright) pelvis.
+  const double pelvis = robot.link_pitch(model().find_link("pelvis"));
+  EXPECT_NEAR(std::abs(robot.torso_angle() - pelvis), 0.3, 0.03);
+}
+
+}  // namespace
+}  // namespace evo::sim
