@@ -12,6 +12,7 @@ void register_builtin_problems(algorithms::ProblemRegistry& registry) {
   register_lgp_biped12(registry);
   register_lgp_biped26(registry);
   register_cpg_pilot(registry);
+  register_cpg_biped14(registry);
 }
 
 const algorithms::ProblemRegistry& builtin_problems() {

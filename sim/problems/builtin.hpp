@@ -29,5 +29,6 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry);
 /// Registers `lgp.biped26`: Paper III's closed-loop LGP gait for a 26-DOF biped.
 void register_lgp_biped26(algorithms::ProblemRegistry& registry);
 void register_cpg_pilot(algorithms::ProblemRegistry& registry);
+void register_cpg_biped14(algorithms::ProblemRegistry& registry);
 
 }  // namespace evo::sim

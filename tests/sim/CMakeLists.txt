@@ -46,3 +46,7 @@ target_link_libraries(cpg_pilot_test PRIVATE evo_sim)
 evo_test(biped14_test robots/biped14_test.cpp)
 target_link_libraries(biped14_test PRIVATE evo_sim)
 target_compile_definitions(biped14_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Paper VI: the cpg.biped14 problem.
+evo_test(cpg_biped14_test problems/cpg_biped14_test.cpp)
+target_link_libraries(cpg_biped14_test PRIVATE evo_sim)

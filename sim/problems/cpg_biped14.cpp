@@ -1,0 +1,240 @@
+// cpg.biped14: Paper VI (SPEC §8): the 14-DOF biped (examples/models/biped14.model) driven by
+// Paper VI's CPG network (algorithms/cpg/paper6_network.hpp) in angle-generating mode (thesis
+// §5.5.1: each joint's CPG output ψ, times angle_gain, is the joint's target angle, which its
+// servo follows). Fitness F = x − |y|: the pelvis' forward distance minus its sideways
+// deviation (Paper VI §III-C). A hip-ground contact (a link other than the feet on the
+// ground, or the upper body down) ends the evaluation with the F reached so far (Paper VI:
+// "prevents crawling"). A diverging CPG network or a physics blow-up ends it with fitness 0
+// and measure diverged / blown_up 1.
+//
+// Options: model; support = none | four | two; support_duration = whole | first | until_hip;
+// locked = comma-separated DOF names held at 0 (e.g. Method 2 phase 1:
+// left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2).
+// Params: duration (s), feedback (0/1), support_height, support_distance, support_seconds,
+// hip_threshold, angle_gain.
+// Not here: the torque-generating mode (the motors of BipedData are velocity servos).
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "algorithms/contracts.hpp"
+#include "algorithms/cpg/paper6_network.hpp"
+#include "algorithms/problem.hpp"
+#include "sim/gait_recording.hpp"
+#include "sim/problems/builtin.hpp"
+#include "sim/problems/detail/real_genome.hpp"
+#include "sim/problems/detail/replay_files.hpp"
+#include "sim/robots/biped14.hpp"
+
+namespace evo::sim {
+namespace {
+
+namespace cpg = algorithms::cpg;
+
+// Paper VI Table I: 7 s in phase 1 of Methods 1 and 2, 20 or 40 s later; 40 s for the
+// reported walkers (35.56 m torque mode, 52.46 m angle mode in the thesis).
+constexpr double kPaper6Seconds = 40.0;
+// Ours: one radian of target angle per unit of ψ (a half-centre's ψ spans about ±0.56).
+constexpr double kDefaultAngleGain = 1.0;
+
+// The DOF each joint CPG drives, and whether its output is mirrored on the right side.
+struct JointDof {
+  const char* dof;
+  double mirror;
+};
+const JointDof kJointDofs[cpg::kPaper6Joints] = {
+    {"left_hip.1", 1}, {"left_hip.2", 1}, {"left_hip3", 1}, {"left_knee", 1}, {"left_ankle.1", 1}, {"left_ankle.2", 1},
+    {"right_hip.1", 1}, {"right_hip.2", -1}, {"right_hip3", -1}, {"right_knee", 1}, {"right_ankle.1", 1}, {"right_ankle.2", -1},
+    {"waist.1", 1}, {"waist.2", 1}};
+
+struct Config {
+  SupportConfig support;
+  double duration{kPaper6Seconds};
+  bool feedback{true};
+  double angle_gain{kDefaultAngleGain};
+  std::vector<int> locked;  // DOF indices
+};
+
+std::string option_or(const proto::ProblemSpec& spec, const std::string& key, const std::string& fallback) {
+  const auto it = spec.options().find(key);
+  return it == spec.options().end() ? fallback : it->second;
+}
+
+class CpgBiped14 final : public algorithms::Problem {
+ public:
+  CpgBiped14(ArticulatedModel model, Config config) : model_(std::move(model)), config_(std::move(config)) {
+    for (int j = 0; j < cpg::kPaper6Joints; ++j) {
+      const int dof = model_.find_dof(kJointDofs[j].dof);
+      if (dof < 0) throw InvalidInput("problem.options.model: " + model_.source + " has no DOF " + kJointDofs[j].dof);
+      dof_[static_cast<std::size_t>(j)] = dof;
+    }
+    hip3_[0] = model_.find_dof("left_hip3");
+    hip3_[1] = model_.find_dof("right_hip3");
+  }
+
+  std::string name() const override { return "cpg.biped14"; }
+
+  proto::GenomeSchema schema() const override {
+    proto::GenomeSchema schema;
+    schema.set_kind(proto::GenomeSchema::REAL_VECTOR);
+    for (const double v : cpg::Paper6Network::lower()) schema.add_lower(v);
+    for (const double v : cpg::Paper6Network::upper()) schema.add_upper(v);
+    return schema;
+  }
+
+  algorithms::Evaluation evaluate(const proto::Genome& genome, std::uint64_t seed) const override {
+    return run(genome, seed, config_.duration, nullptr);
+  }
+
+  bool write_replay(const proto::Genome& genome, std::uint64_t seed, const std::filesystem::path& out_dir,
+                    const std::string& stem) const override {
+    GaitRecording recording(0.5);
+    const auto e = run(genome, seed, config_.duration, &recording);
+    detail::write_replay_files(
+        out_dir, stem, name(), seed, e, [&](std::ostream& csv) { write_csv(recording, csv); },
+        [&](std::ostream& svg) {
+          std::ostringstream title;
+          title << "cpg.biped14: F = " << e.fitness << " m in " << e.measures.at("time") << " s";
+          write_gait_svg(recording, title.str(), svg);
+        });
+    return true;
+  }
+
+ private:
+  algorithms::Evaluation run(const proto::Genome& genome, std::uint64_t seed, double duration,
+                             GaitRecording* recording) const {
+    const auto& values = detail::real_genes(genome, cpg::kPaper6Genes, name());
+    std::vector<double> genes(values.begin(), values.end());
+    const auto lo = cpg::Paper6Network::lower();
+    const auto hi = cpg::Paper6Network::upper();
+    for (std::size_t i = 0; i < genes.size(); ++i) {
+      if (genes[i] < lo[i] || genes[i] > hi[i]) {
+        throw InvalidInput("genome.real.values[" + std::to_string(i) + "]: outside its bounds (problem cpg.biped14)");
+      }
+    }
+    const cpg::Paper6Network net(genes, config_.feedback);
+    const WorldConfig world = biped14_world_config();
+    Biped14 robot(model_, world, config_.support, seed);
+    for (const int dof : config_.locked) robot.set_locked(dof, true);
+    cpg::Rk4Integrator rk4(net.network(), world.time_step);
+    const int pelvis = model_.find_link("pelvis");
+    const dReal* p0 = dBodyGetPosition(robot.data().body(pelvis));
+    const double x0 = p0[0], y0 = p0[1];
+    const auto steps = static_cast<long>(std::lround(duration / world.time_step));
+    if (recording != nullptr) recording->reserve(static_cast<std::size_t>(steps), world.time_step, model_.num_joints());
+    std::vector<double> external(2 * cpg::kPaper6Joints, 0.0);
+    std::vector<double> targets(model_.num_dofs(), 0.0);
+    algorithms::Evaluation e;
+    e.measures["diverged"] = 0.0;
+    e.measures["blown_up"] = 0.0;
+    e.measures["fell"] = 0.0;
+    auto fitness_now = [&](double& x, double& y) {
+      const dReal* p = dBodyGetPosition(robot.data().body(pelvis));
+      const Vec3& f = model_.forward;
+      const double dx = p[0] - x0, dy = p[1] - y0;
+      x = dx * f[0] + dy * f[1];
+      y = -dx * f[1] + dy * f[0];
+      return x - std::abs(y);
+    };
+    double x = 0.0, y = 0.0;
+    for (long t = 0; t < steps; ++t) {
+      cpg::Paper6Sensors s;
+      s.torso = robot.torso_angle();
+      s.thigh = {robot.thigh_angle(Side::kLeft), robot.thigh_angle(Side::kRight)};
+      s.shank = {robot.shank_angle(Side::kLeft), robot.shank_angle(Side::kRight)};
+      s.hip3 = {robot.data().joint_angle()[static_cast<std::size_t>(hip3_[0])],
+                -robot.data().joint_angle()[static_cast<std::size_t>(hip3_[1])]};
+      s.contact = {robot.foot_contact(Side::kLeft), robot.foot_contact(Side::kRight)};
+      net.feedback(s, external.data());
+      if (!rk4.step(external.data())) {
+        e.measures["diverged"] = 1.0;
+        e.measures["time"] = robot.data().time();
+        return e;  // fitness 0
+      }
+      for (int j = 0; j < cpg::kPaper6Joints; ++j) {
+        targets[static_cast<std::size_t>(dof_[static_cast<std::size_t>(j)])] =
+            config_.angle_gain * kJointDofs[j].mirror * cpg::Paper6Network::joint_output(rk4, j);
+      }
+      robot.set_targets(targets);
+      if (robot.step() != StepStatus::kOk) {
+        e.measures["blown_up"] = 1.0;
+        e.measures["time"] = robot.data().time();
+        return e;  // fitness 0
+      }
+      const double f = fitness_now(x, y);
+      if (recording != nullptr) recording->add(model_, robot.data(), f);
+      if (robot.hip_on_ground()) {
+        e.measures["fell"] = 1.0;
+        break;
+      }
+    }
+    e.fitness = fitness_now(x, y);
+    const double time = robot.data().time();
+    e.measures["time"] = time;
+    e.measures["distance"] = x;
+    e.measures["deviation"] = y;
+    e.measures["speed"] = time > 0 ? x / time : 0.0;
+    e.measures["support_dropped_at"] = robot.support_dropped_at();
+    return e;
+  }
+
+  ArticulatedModel model_;
+  Config config_;
+  std::array<int, cpg::kPaper6Joints> dof_{};
+  std::array<int, 2> hip3_{};
+};
+
+}  // namespace
+
+void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
+  registry.add(
+      "cpg.biped14", "Paper VI: a CPG network walks the 14-DOF biped (angle mode), F = x - |y|",
+      [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
+        algorithms::reject_unknown_params(
+            spec, {"model", "support", "support_duration", "locked", "duration", "feedback", "support_height",
+                   "support_distance", "support_seconds", "hip_threshold", "angle_gain"});
+        ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
+        Config c;
+        const std::string support = option_or(spec, "support", "none");
+        if (support == "none") {
+          c.support.kind = SupportKind::kNone;
+        } else if (support == "four") {
+          c.support.kind = SupportKind::kFourPoint;
+        } else if (support == "two") {
+          c.support.kind = SupportKind::kTwoPoint;
+        } else {
+          throw InvalidInput("problem.options.support: '" + support + "' is not none, four or two");
+        }
+        const std::string duration = option_or(spec, "support_duration", "whole");
+        if (duration == "whole") {
+          c.support.duration = SupportDuration::kWholeRun;
+        } else if (duration == "first") {
+          c.support.duration = SupportDuration::kFirstSeconds;
+        } else if (duration == "until_hip") {
+          c.support.duration = SupportDuration::kUntilHipBelow;
+        } else {
+          throw InvalidInput("problem.options.support_duration: '" + duration + "' is not whole, first or until_hip");
+        }
+        c.support.height = algorithms::param_or(spec, "support_height", kPaper6TwoPointHeight, 0.0, 1.0);
+        c.support.distance = algorithms::param_or(spec, "support_distance", kPaper6TwoPointDistance, 0.05, 10.0);
+        c.support.seconds = algorithms::param_or(spec, "support_seconds", kPaper6Method3SupportSeconds, 0.0, 1000.0);
+        c.support.hip_threshold = algorithms::param_or(spec, "hip_threshold", c.support.hip_threshold, 0.0, 1.0);
+        c.duration = algorithms::param_or(spec, "duration", kPaper6Seconds, 0.01, 3600.0);
+        c.feedback = algorithms::param_or(spec, "feedback", 1.0, 0.0, 1.0) >= 0.5;
+        c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
+        const std::string locked = option_or(spec, "locked", "");
+        std::stringstream list(locked);
+        for (std::string name; std::getline(list, name, ',');) {
+          if (name.empty()) continue;
+          const int dof = model.find_dof(name);
+          if (dof < 0) throw InvalidInput("problem.options.locked: no DOF '" + name + "' in " + model.source);
+          c.locked.push_back(dof);
+        }
+        return std::make_unique<CpgBiped14>(std::move(model), std::move(c));
+      });
+}
+
+}  // namespace evo::sim

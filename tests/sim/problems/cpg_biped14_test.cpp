@@ -1,0 +1,108 @@
+// cpg.biped14 (Paper VI): evaluation of CPG networks on the 14-DOF biped: determinism,
+// fitness F = x - |y| with the measures, hip-ground abort, divergence and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "algorithms/contracts.hpp"
+#include "algorithms/cpg/paper6_network.hpp"
+#include "algorithms/rng.hpp"
+#include "sim/problems/builtin.hpp"
+
+namespace evo::sim {
+namespace {
+
+namespace cpg = algorithms::cpg;
+
+proto::ProblemSpec spec(double duration) {
+  proto::ProblemSpec s;
+  s.set_name("cpg.biped14");
+  (*s.mutable_params())["duration"] = duration;
+  return s;
+}
+
+proto::Genome genome_of(const std::vector<double>& genes) {
+  proto::Genome g;
+  for (const double v : genes) g.mutable_real()->add_values(v);
+  return g;
+}
+
+std::vector<double> random_genes(std::uint64_t seed) {
+  algorithms::Rng rng(seed);
+  const auto lo = cpg::Paper6Network::lower();
+  const auto hi = cpg::Paper6Network::upper();
+  std::vector<double> g(lo.size());
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = rng.uniform(lo[i], hi[i]);
+  return g;
+}
+
+TEST(CpgBiped14, EvaluationsAreDeterministicAndFitnessIsDistanceMinusDeviation) {
+  const auto problem = builtin_problems().make(spec(5.0));
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto g = genome_of(random_genes(seed));
+    const auto a = problem->evaluate(g, 11);
+    const auto b = problem->evaluate(g, 11);
+    EXPECT_EQ(a.fitness, b.fitness);
+    EXPECT_TRUE(std::isfinite(a.fitness));
+    EXPECT_NEAR(a.fitness, a.measures.at("distance") - std::abs(a.measures.at("deviation")), 1e-12);
+    EXPECT_LE(a.measures.at("time"), 5.0 + 1e-9);
+    if (a.measures.at("fell") == 0.0) {
+      EXPECT_NEAR(a.measures.at("time"), 5.0, 1e-6);
+    }
+  }
+}
+
+TEST(CpgBiped14, WithoutSupportAnOscillatingNetworkTopplesAndTheHipContactEndsTheRun) {
+  const auto problem = builtin_problems().make(spec(20.0));
+  // No inter-CPG connections, no feedback: every joint swings with its own half-centre.
+  std::vector<double> g = cpg::Paper6Network::lower();
+  for (int c = 0; c < cpg::kPaper6Connections; ++c) g[static_cast<std::size_t>(c)] = 0.0;
+  const auto e = problem->evaluate(genome_of(g), 1);
+  EXPECT_EQ(e.measures.at("fell"), 1.0);
+  EXPECT_LT(e.measures.at("time"), 20.0);
+
+  // A four-point support at (0.02 m, 2 m) (Method 1) holds the same robot up for the whole run.
+  auto supported = spec(5.0);
+  (*supported.mutable_options())["support"] = "four";
+  (*supported.mutable_params())["support_height"] = 0.02;
+  (*supported.mutable_params())["support_distance"] = 2.0;
+  const auto held = builtin_problems().make(supported)->evaluate(genome_of(g), 1);
+  EXPECT_EQ(held.measures.at("fell"), 0.0);
+  EXPECT_NEAR(held.measures.at("time"), 5.0, 1e-6);
+}
+
+TEST(CpgBiped14, ADivergingNetworkEndsWithFitnessZero) {
+  const auto problem = builtin_problems().make(spec(5.0));
+  std::vector<double> g = cpg::Paper6Network::lower();
+  for (int c = 0; c < cpg::kPaper6Connections; ++c) g[static_cast<std::size_t>(c)] = 0.0;
+  // The contralateral hip connections (group 5) all present and excitatory at the bound:
+  // each hip neuron gets 2 x 2 from the other hip, more than 1 + β can hold.
+  for (int c = 20; c < 24; ++c) {
+    g[static_cast<std::size_t>(c)] = 1.0;
+    g[static_cast<std::size_t>(cpg::kPaper6Connections + c)] = cpg::kPaper6WeightBound;
+  }
+  const auto e = problem->evaluate(genome_of(g), 1);
+  EXPECT_EQ(e.measures.at("diverged"), 1.0);
+  EXPECT_EQ(e.fitness, 0.0);
+}
+
+TEST(CpgBiped14, BadGenomesAndOptionsAreInvalidInput) {
+  const auto problem = builtin_problems().make(spec(1.0));
+  auto g = random_genes(1);
+  g.pop_back();
+  EXPECT_THROW(problem->evaluate(genome_of(g), 1), InvalidInput);
+  g = random_genes(1);
+  g[40] = 7.0;  // a weight beyond ±2
+  EXPECT_THROW(problem->evaluate(genome_of(g), 1), InvalidInput);
+  auto s = spec(1.0);
+  (*s.mutable_options())["locked"] = "left_hip.2,left_elbow";
+  EXPECT_THROW(builtin_problems().make(s), InvalidInput);
+  auto t = spec(1.0);
+  (*t.mutable_options())["support"] = "three";
+  EXPECT_THROW(builtin_problems().make(t), InvalidInput);
+}
+
+}  // namespace
+}  // namespace evo::sim
