@@ -182,6 +182,11 @@ void Rk4Integrator::set_state(const std::vector<double>& state) {
   diverged_ = false;
 }
 
+void Rk4Integrator::set_network(const CpgNetwork& network) {
+  EVO_DEMAND(static_cast<std::size_t>(network.state_size()) == state_.size());
+  network_ = &network;
+}
+
 bool Rk4Integrator::step(const double* external) {
   if (diverged_) return false;
   const std::size_t n = state_.size();

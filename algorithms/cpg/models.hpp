@@ -143,6 +143,11 @@ class Rk4Integrator {
   const std::vector<double>& state() const { return state_; }
   /// Replaces the state. @pre state.size() == network.state_size().
   void set_state(const std::vector<double>& state);
+  /// Continues from the current state with another network of the same size (a gait
+  /// switch, or the same network with other time constants). It must outlive this object.
+  /// @pre network.state_size() == state().size().
+  void set_network(const CpgNetwork& network);
+  const CpgNetwork& network() const { return *network_; }
   double time() const { return time_; }
   double step_size() const { return h_; }
   bool diverged() const { return diverged_; }

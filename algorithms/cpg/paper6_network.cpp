@@ -24,7 +24,8 @@ int target_joint(int group, int side) {
   EVO_DEMAND(false);
 }
 
-CpgNetwork build(const std::vector<double>& genes) {
+CpgNetwork build(const std::vector<double>& genes, double time_scale) {
+  EVO_DEMAND(time_scale > 0.0);
   EVO_DEMAND(genes.size() == static_cast<std::size_t>(kPaper6Genes));
   std::vector<CpgUnit> units(kNeurons);
   for (int j = 0; j < kPaper6Joints; ++j) {
@@ -32,7 +33,7 @@ CpgNetwork build(const std::vector<double>& genes) {
     for (int k = 0; k < 2; ++k) {
       CpgUnit& u = units[static_cast<std::size_t>(2 * j + k)];
       u.bias = kPaper6U0;
-      u.time_scale = fast ? 0.5 : 1.0;  // Paper VI: τ_u, τ_v halved at knees and waist1
+      u.time_scale = (fast ? 0.5 : 1.0) * time_scale;  // Paper VI: τ_u, τ_v halved at knees and waist1
       u.sign = k == 0 ? 1.0 : -1.0;
       u.output = true;
     }
@@ -68,8 +69,8 @@ CpgNetwork build(const std::vector<double>& genes) {
 
 }  // namespace
 
-Paper6Network::Paper6Network(const std::vector<double>& genes, bool feedback)
-    : network_(build(genes)), feedback_on_(feedback) {
+Paper6Network::Paper6Network(const std::vector<double>& genes, bool feedback, double time_scale)
+    : network_(build(genes, time_scale)), feedback_on_(feedback) {
   const std::size_t f = 2 * kPaper6Connections;
   for (std::size_t i = 0; i < 16; ++i) w_[i] = genes[f + i];
   for (std::size_t i = 0; i < 4; ++i) c_[i] = genes[f + 16 + i];
@@ -87,6 +88,14 @@ std::vector<double> Paper6Network::upper() {
   for (int c = 0; c < kPaper6Connections; ++c) hi[static_cast<std::size_t>(kPaper6Connections + c)] = kPaper6WeightBound;
   for (int i = 0; i < kPaper6FeedbackParams; ++i) hi[static_cast<std::size_t>(2 * kPaper6Connections + i)] = kPaper6FeedbackBound;
   return hi;
+}
+
+void Paper6Network::add_bias_scale(double scale, double* external) {
+  for (int j = 0; j < kPaper6Joints; ++j) {
+    if (j == kLeftHip2 || j == kRightHip2) continue;
+    external[2 * j] += (scale - 1.0) * kPaper6U0;
+    external[2 * j + 1] += (scale - 1.0) * kPaper6U0;
+  }
 }
 
 void Paper6Network::feedback(const Paper6Sensors& s, double* external) const {

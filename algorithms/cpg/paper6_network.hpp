@@ -68,8 +68,9 @@ inline constexpr double kPaper6FeedbackBound = 2.0;
 class Paper6Network {
  public:
   /// @pre genes.size() == kPaper6Genes, all finite (callers check network data first).
-  /// `feedback` false: the feedback network is off (Paper VI Table I "no").
-  Paper6Network(const std::vector<double>& genes, bool feedback);
+  /// `feedback` false: the feedback network is off (Paper VI Table I "no"). `time_scale`
+  /// multiplies every unit's τ_u and τ_v (thesis §5.5.2 speed control: > 1 slower).
+  Paper6Network(const std::vector<double>& genes, bool feedback, double time_scale = 1.0);
 
   const CpgNetwork& network() const { return network_; }
   /// Per-gene bounds of the 84 genes.
@@ -85,6 +86,11 @@ class Paper6Network {
     return rk4.unit_output(2 * joint) - rk4.unit_output(2 * joint + 1);
   }
   bool feedback_on() const { return feedback_on_; }
+  /// Gait modulation (thesis §5.5.2): adds (scale − 1) u0 to the drive of every neuron but
+  /// the hip2 CPGs' ("the bias of the hip2 joints must stay 1.0"), which scales their tonic
+  /// input to scale · u0: the amplitude follows (∝ u0) and scale 0 stops the rhythm
+  /// (stop-and-go); ramping it back restarts the gait. Adds to `external` (28 values).
+  static void add_bias_scale(double scale, double* external);
 
  private:
   CpgNetwork network_;

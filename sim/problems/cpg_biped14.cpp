@@ -37,6 +37,7 @@ namespace cpg = algorithms::cpg;
 // Paper VI Table I: 7 s in phase 1 of Methods 1 and 2, 20 or 40 s later; 40 s for the
 // reported walkers (35.56 m torque mode, 52.46 m angle mode in the thesis).
 constexpr double kPaper6Seconds = 40.0;
+constexpr std::uint64_t kSimulationSeed = 0;
 // Ours: one radian of target angle per unit of ψ (a half-centre's ψ spans about ±0.56).
 constexpr double kDefaultAngleGain = 1.0;
 
@@ -117,7 +118,10 @@ class CpgBiped14 final : public algorithms::Problem {
     }
     const cpg::Paper6Network net(genes, config_.feedback);
     const WorldConfig world = biped14_world_config();
-    Biped14 robot(model_, world, config_.support, seed);
+    // Paper VI (EvoDyn) has no noise: every individual runs under identical conditions, so
+    // the task seed is not used and dRand (QuickStep's constraint order) starts the same.
+    (void)seed;
+    Biped14 robot(model_, world, config_.support, kSimulationSeed);
     for (const int dof : config_.locked) robot.set_locked(dof, true);
     cpg::Rk4Integrator rk4(net.network(), world.time_step);
     const int pelvis = model_.find_link("pelvis");

@@ -2,6 +2,8 @@
 // mirror symmetry of the 32 connections, and the feedback network gated by foot contact.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "algorithms/cpg/analysis.hpp"
@@ -129,6 +131,55 @@ TEST(Paper6Network, FeedbackIsGatedByFootContact) {
   const Paper6Network off(genes, false);
   off.feedback(s, f_off.data());
   for (const double v : f_off) EXPECT_EQ(v, 0.0);
+}
+
+// Runs `seconds` with the bias scaled by scale(t); returns ψ of `joint` every millisecond.
+template <class Scale>
+std::vector<double> run_modulated(Rk4Integrator& rk4, double seconds, int joint, Scale scale) {
+  std::vector<double> out;
+  std::vector<double> external(28);
+  const long steps = std::lround(seconds / rk4.step_size());
+  for (long i = 0; i < steps; ++i) {
+    std::fill(external.begin(), external.end(), 0.0);
+    Paper6Network::add_bias_scale(scale(rk4.time()), external.data());
+    EXPECT_TRUE(rk4.step(external.data()));
+    out.push_back(Paper6Network::joint_output(rk4, joint));
+  }
+  return out;
+}
+
+TEST(Paper6Modulation, BiasScaleSetsTheAmplitudeAndZeroStopsTheGaitUntilItIsRampedBack) {
+  const Paper6Network net(no_connections(), false);
+  Rk4Integrator hip(net.network(), 0.001);
+  const auto walking = run_modulated(hip, 10.0, kLeftHip1, [](double) { return 1.0; });
+  const double amplitude = peak_to_peak(walking, 5000);
+  const auto half = run_modulated(hip, 10.0, kLeftHip1, [](double) { return 0.5; });
+  EXPECT_NEAR(peak_to_peak(half, 5000) / amplitude, 0.5, 0.01);
+  // Stop: the bias goes to 0 and the joint comes to rest; go: ramped back over 1 s.
+  const auto stopped = run_modulated(hip, 5.0, kLeftHip1, [](double) { return 0.0; });
+  EXPECT_LT(peak_to_peak(stopped, 3000), 0.01);
+  const double t0 = hip.time();
+  const auto going = run_modulated(hip, 6.0, kLeftHip1, [t0](double t) { return std::min(1.0, (t - t0) / 1.0); });
+  EXPECT_NEAR(peak_to_peak(going, 3000) / amplitude, 1.0, 0.01);
+
+  // hip2 keeps its bias: it swings on while the others stop.
+  Rk4Integrator hip2(net.network(), 0.001);
+  const auto frontal = run_modulated(hip2, 10.0, kLeftHip2, [](double) { return 0.0; });
+  EXPECT_NEAR(peak_to_peak(frontal, 5000), amplitude, 0.01);
+}
+
+TEST(Paper6Modulation, SwitchingToSlowerTimeConstantsKeepsTheStateAndLowersTheFrequency) {
+  const auto genes = no_connections();
+  const Paper6Network normal(genes, false, 1.0);
+  const Paper6Network slow(genes, false, 1.5);
+  Rk4Integrator rk4(normal.network(), 0.001);
+  const auto before = run_modulated(rk4, 10.0, kLeftHip1, [](double) { return 1.0; });
+  const std::vector<double> state = rk4.state();
+  rk4.set_network(slow.network());
+  EXPECT_EQ(rk4.state(), state);  // the switch keeps the state
+  const auto after = run_modulated(rk4, 10.0, kLeftHip1, [](double) { return 1.0; });
+  EXPECT_NEAR(mean_period(after, 0.001, 3000) / mean_period(before, 0.001, 3000), 1.5, 0.01);
+  EXPECT_NEAR(peak_to_peak(after, 3000), peak_to_peak(before, 3000), 0.01);  // same amplitude
 }
 
 }  // namespace
