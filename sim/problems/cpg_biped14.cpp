@@ -11,10 +11,15 @@
 // locked = comma-separated DOF names held at 0 (e.g. Method 2 phase 1:
 // left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2).
 // Params: duration (s), feedback (0/1), support_height, support_distance, support_seconds,
-// hip_threshold, angle_gain.
+// hip_threshold, angle_gain; gait modulation (thesis §5.5.2): bias_scale, time_scale,
+// stop_at / go_at / ramp (stop-and-go). write_replay adds <stem>_joints.csv/.svg (joint
+// angles and the left knee's phase portrait).
 // Not here: the torque-generating mode (the motors of BipedData are velocity servos).
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <stdexcept>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -57,6 +62,31 @@ struct Config {
   bool feedback{true};
   double angle_gain{kDefaultAngleGain};
   std::vector<int> locked;  // DOF indices
+  // Gait modulation (thesis §5.5.2): the tonic input scaled by bias_scale (hip2 excepted),
+  // time constants by time_scale; stop-and-go: the bias ramped to 0 over `ramp` s from
+  // stop_at, held, and ramped back from go_at (stop_at < 0: never).
+  double bias_scale{1.0};
+  double time_scale{1.0};
+  double stop_at{-1.0};
+  double go_at{-1.0};
+  double ramp{0.5};
+};
+
+// The bias scale at time t.
+double modulation(const Config& c, double t) {
+  double s = c.bias_scale;
+  if (c.stop_at >= 0.0 && t >= c.stop_at) {
+    const double down = std::min(1.0, (t - c.stop_at) / c.ramp);
+    double factor = 1.0 - down;
+    if (c.go_at >= 0.0 && t >= c.go_at) factor = std::min(1.0, (t - c.go_at) / c.ramp);
+    s *= factor;
+  }
+  return s;
+}
+
+// Joint angles for the replay's plots.
+struct JointTrace {
+  std::vector<double> time, hip, knee, knee_rate, ankle, bias;
 };
 
 std::string option_or(const proto::ProblemSpec& spec, const std::string& key, const std::string& fallback) {
@@ -93,7 +123,8 @@ class CpgBiped14 final : public algorithms::Problem {
   bool write_replay(const proto::Genome& genome, std::uint64_t seed, const std::filesystem::path& out_dir,
                     const std::string& stem) const override {
     GaitRecording recording(0.5);
-    const auto e = run(genome, seed, config_.duration, &recording);
+    JointTrace joints;
+    const auto e = run(genome, seed, config_.duration, &recording, &joints);
     detail::write_replay_files(
         out_dir, stem, name(), seed, e, [&](std::ostream& csv) { write_csv(recording, csv); },
         [&](std::ostream& svg) {
@@ -101,12 +132,13 @@ class CpgBiped14 final : public algorithms::Problem {
           title << "cpg.biped14: F = " << e.fitness << " m in " << e.measures.at("time") << " s";
           write_gait_svg(recording, title.str(), svg);
         });
+    write_joint_files(out_dir, stem, joints);  // after write_replay_files made out_dir
     return true;
   }
 
  private:
   algorithms::Evaluation run(const proto::Genome& genome, std::uint64_t seed, double duration,
-                             GaitRecording* recording) const {
+                             GaitRecording* recording, JointTrace* joints = nullptr) const {
     const auto& values = detail::real_genes(genome, cpg::kPaper6Genes, name());
     std::vector<double> genes(values.begin(), values.end());
     const auto lo = cpg::Paper6Network::lower();
@@ -116,7 +148,7 @@ class CpgBiped14 final : public algorithms::Problem {
         throw InvalidInput("genome.real.values[" + std::to_string(i) + "]: outside its bounds (problem cpg.biped14)");
       }
     }
-    const cpg::Paper6Network net(genes, config_.feedback);
+    const cpg::Paper6Network net(genes, config_.feedback, config_.time_scale);
     const WorldConfig world = biped14_world_config();
     // Paper VI (EvoDyn) has no noise: every individual runs under identical conditions, so
     // the task seed is not used and dRand (QuickStep's constraint order) starts the same.
@@ -153,6 +185,8 @@ class CpgBiped14 final : public algorithms::Problem {
                 -robot.data().joint_angle()[static_cast<std::size_t>(hip3_[1])]};
       s.contact = {robot.foot_contact(Side::kLeft), robot.foot_contact(Side::kRight)};
       net.feedback(s, external.data());
+      const double bias = modulation(config_, robot.data().time());
+      if (bias != 1.0) cpg::Paper6Network::add_bias_scale(bias, external.data());
       if (!rk4.step(external.data())) {
         e.measures["diverged"] = 1.0;
         e.measures["time"] = robot.data().time();
@@ -170,6 +204,17 @@ class CpgBiped14 final : public algorithms::Problem {
       }
       const double f = fitness_now(x, y);
       if (recording != nullptr) recording->add(model_, robot.data(), f);
+      if (joints != nullptr) {
+        const auto& a = robot.data().joint_angle();
+        const double knee = a[static_cast<std::size_t>(dof_[cpg::kLeftKnee])];
+        const double rate = joints->knee.empty() ? 0.0 : (knee - joints->knee.back()) / world.time_step;
+        joints->time.push_back(robot.data().time());
+        joints->hip.push_back(a[static_cast<std::size_t>(dof_[cpg::kLeftHip1])]);
+        joints->knee.push_back(knee);
+        joints->knee_rate.push_back(rate);
+        joints->ankle.push_back(a[static_cast<std::size_t>(dof_[cpg::kLeftAnkle])]);
+        joints->bias.push_back(bias);
+      }
       if (robot.hip_on_ground()) {
         e.measures["fell"] = 1.0;
         break;
@@ -183,6 +228,60 @@ class CpgBiped14 final : public algorithms::Problem {
     e.measures["speed"] = time > 0 ? x / time : 0.0;
     e.measures["support_dropped_at"] = robot.support_dropped_at();
     return e;
+  }
+
+  // <stem>_joints.csv (left hip1, knee and ankle angles, knee rate, bias scale over time)
+  // and <stem>_joints.svg: the angles against time and the left knee's phase portrait
+  // θ̇ against θ (thesis Figures 4.4, 5.7, 5.8).
+  static void write_joint_files(const std::filesystem::path& dir, const std::string& stem, const JointTrace& j) {
+    {
+      const auto path = dir / (stem + "_joints.csv");
+      std::ofstream csv(path);
+      if (!csv) throw std::runtime_error("cannot write " + path.string());
+      csv << "t,left_hip1,left_knee,left_knee_rate,left_ankle,bias_scale\n";
+      for (std::size_t i = 0; i < j.time.size(); ++i) {
+        csv << j.time[i] << ',' << j.hip[i] << ',' << j.knee[i] << ',' << j.knee_rate[i] << ',' << j.ankle[i] << ','
+            << j.bias[i] << '\n';
+      }
+    }
+    const auto path = dir / (stem + "_joints.svg");
+    std::ofstream svg(path);
+    if (!svg) throw std::runtime_error("cannot write " + path.string());
+    const double w = 900, h = 320;
+    svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h << "\">\n"
+        << "<text x=\"10\" y=\"14\" font-size=\"12\">left hip1 (blue), knee (red), ankle (green) [rad] vs t;"
+        << " bias scale (grey)</text>\n"
+        << "<text x=\"610\" y=\"14\" font-size=\"12\">left knee phase portrait: rate vs angle</text>\n";
+    const std::size_t n = j.time.size();
+    if (n >= 2) {
+      const double t_end = j.time.back();
+      auto series = [&](const std::vector<double>& v, const char* colour, double lo, double hi) {
+        svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"0.7\" points=\"";
+        for (std::size_t i = 0; i < n; i += 2) {
+          svg << 10 + 580 * j.time[i] / t_end << ',' << 300 - 270 * (v[i] - lo) / (hi - lo) << ' ';
+        }
+        svg << "\"/>\n";
+      };
+      series(j.hip, "blue", -1.5, 1.5);
+      series(j.knee, "red", -1.5, 1.5);
+      series(j.ankle, "green", -1.5, 1.5);
+      series(j.bias, "grey", -1.5, 1.5);
+      double lo = 0, hi = 0, rlo = 0, rhi = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        lo = std::min(lo, j.knee[i]);
+        hi = std::max(hi, j.knee[i]);
+        rlo = std::min(rlo, j.knee_rate[i]);
+        rhi = std::max(rhi, j.knee_rate[i]);
+      }
+      if (hi > lo && rhi > rlo) {
+        svg << "<polyline fill=\"none\" stroke=\"black\" stroke-width=\"0.5\" points=\"";
+        for (std::size_t i = 1; i < n; ++i) {
+          svg << 610 + 280 * (j.knee[i] - lo) / (hi - lo) << ',' << 300 - 270 * (j.knee_rate[i] - rlo) / (rhi - rlo) << ' ';
+        }
+        svg << "\"/>\n";
+      }
+    }
+    svg << "</svg>\n";
   }
 
   ArticulatedModel model_;
@@ -199,7 +298,8 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
       [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
         algorithms::reject_unknown_params(
             spec, {"model", "support", "support_duration", "locked", "duration", "feedback", "support_height",
-                   "support_distance", "support_seconds", "hip_threshold", "angle_gain"});
+                   "support_distance", "support_seconds", "hip_threshold", "angle_gain", "bias_scale",
+                   "time_scale", "stop_at", "go_at", "ramp"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -229,6 +329,14 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.duration = algorithms::param_or(spec, "duration", kPaper6Seconds, 0.01, 3600.0);
         c.feedback = algorithms::param_or(spec, "feedback", 1.0, 0.0, 1.0) >= 0.5;
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
+        c.bias_scale = algorithms::param_or(spec, "bias_scale", 1.0, 0.0, 2.0);
+        c.time_scale = algorithms::param_or(spec, "time_scale", 1.0, 0.25, 4.0);
+        c.stop_at = algorithms::param_or(spec, "stop_at", -1.0, -1.0, 1e6);
+        c.go_at = algorithms::param_or(spec, "go_at", -1.0, -1.0, 1e6);
+        c.ramp = algorithms::param_or(spec, "ramp", 0.5, 0.01, 100.0);
+        if (c.go_at >= 0.0 && !(c.stop_at >= 0.0 && c.go_at > c.stop_at)) {
+          throw InvalidInput("problem.params.go_at: needs stop_at >= 0 before it");
+        }
         const std::string locked = option_or(spec, "locked", "");
         std::stringstream list(locked);
         for (std::string name; std::getline(list, name, ',');) {

@@ -2,9 +2,15 @@
 // fitness F = x - |y| with the measures, hip-ground abort, divergence and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/cpg/paper6_network.hpp"
@@ -86,6 +92,54 @@ TEST(CpgBiped14, ADivergingNetworkEndsWithFitnessZero) {
   const auto e = problem->evaluate(genome_of(g), 1);
   EXPECT_EQ(e.measures.at("diverged"), 1.0);
   EXPECT_EQ(e.fitness, 0.0);
+}
+
+// The left knee angle's peak-to-peak over [from, to) s in a replay's _joints.csv.
+double knee_swing(const std::vector<std::vector<double>>& rows, double from, double to) {
+  double lo = 1e9, hi = -1e9;
+  for (const auto& r : rows) {
+    if (r[0] < from || r[0] >= to) continue;
+    lo = std::min(lo, r[2]);
+    hi = std::max(hi, r[2]);
+  }
+  return hi - lo;
+}
+
+TEST(CpgBiped14, StopAndGoHaltsTheJointsAndStartsThemAgainInTheReplayPlots) {
+  auto s = spec(8.0);
+  (*s.mutable_options())["support"] = "four";
+  (*s.mutable_params())["support_height"] = 0.02;
+  (*s.mutable_params())["stop_at"] = 2.0;
+  (*s.mutable_params())["go_at"] = 5.0;
+  (*s.mutable_params())["ramp"] = 0.5;
+  (*s.mutable_params())["feedback"] = 0;
+  const auto problem = builtin_problems().make(s);
+  std::vector<double> g = cpg::Paper6Network::lower();
+  for (int c = 0; c < cpg::kPaper6Connections; ++c) g[static_cast<std::size_t>(c)] = 0.0;
+  const auto dir = std::filesystem::temp_directory_path() / ("cpg_biped14_replay_" + std::to_string(::getpid()));
+  ASSERT_TRUE(problem->write_replay(genome_of(g), 1, dir, "best"));
+  std::ifstream in(dir / "best_joints.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "t,left_hip1,left_knee,left_knee_rate,left_ankle,bias_scale");
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) row.push_back(std::stod(f));
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 1600u);  // 8 s of 5 ms steps
+  const double walking = knee_swing(rows, 1.0, 2.0);
+  EXPECT_GT(walking, 0.3);
+  EXPECT_LT(knee_swing(rows, 4.0, 5.0), 0.1 * walking);  // stopped
+  EXPECT_GT(knee_swing(rows, 7.0, 8.0), 0.8 * walking);  // going again
+  EXPECT_EQ(rows[1000][5], 0.0);                         // bias 0 at t = 5.0 s
+  std::ifstream svg(dir / "best_joints.svg");
+  std::stringstream text;
+  text << svg.rdbuf();
+  EXPECT_NE(text.str().find("phase portrait"), std::string::npos);
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
 }
 
 TEST(CpgBiped14, BadGenomesAndOptionsAreInvalidInput) {
