@@ -22,3 +22,7 @@ add_dependencies(secure_mode_e2e_test evo)
 evo_test(report_e2e_test report_e2e_test.cpp)
 target_link_libraries(report_e2e_test PRIVATE evo_test_harness)
 add_dependencies(report_e2e_test evo)
+
+evo_test(cpg_signal_e2e_test cpg_signal_e2e_test.cpp)
+target_link_libraries(cpg_signal_e2e_test PRIVATE evo_test_harness)
+add_dependencies(cpg_signal_e2e_test evo)
