@@ -6,6 +6,7 @@ set(EVO_ALGORITHM_TESTS
   island_model_test:island_model_test.cpp
   vector_test:representations/vector_test.cpp
   utility_test:representations/utility_test.cpp
+  gait_test:representations/gait_test.cpp
   utility_set_test:uf/utility_set_test.cpp
   terms_test:uf/terms_test.cpp
   steady_state_test:engines/steady_state_test.cpp
