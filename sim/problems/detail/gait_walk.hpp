@@ -1,0 +1,68 @@
+#pragma once
+// One walk of a servo gait (Papers I and VII): a GaitGenome played (sim/robots/servo_gait.hpp)
+// on an articulated servo robot (BipedData in servo-target mode) in a fresh ODE world,
+// timed over a straight course as Paper VII's photocell did.
+//
+// Course: the start line at the torso's start position (x = 0); the finish line at
+// x = distance along the model's forward axis; the finish gate is the window
+// |y| <= gate_half_width across it (ours: Paper VII's photocell passed "between the
+// measurement points" on the finish line; the paper does not give their spacing). The
+// torso's centre of mass crossing the finish line ends the walk (crossed; in_gate when within
+// the window); so do a fall (BipedData's fall rule), a physics blow-up and the end of
+// playback (the board's 100 executed states, plus settle_time for the last transition to
+// finish). The clock starts with the start step (Paper VII: T = T1 - T0, T0 when the gait is
+// started).
+//
+// Noise (thesis future work, ours): with slip > 0 the floor friction is drawn per walk
+// uniformly in [mu (1 - slip), mu]; with backlash > 0 every servo gets a fixed offset drawn
+// uniformly in [-backlash, backlash] degrees per walk (gear play and horn misalignment), both
+// from the walk's seed. With both 0 the walk is deterministic and the same for every seed.
+
+#include <cstdint>
+#include <functional>
+
+#include "proto/evo.pb.h"
+#include "sim/robots/articulated_model.hpp"
+#include "sim/robots/biped.hpp"
+#include "sim/robots/servo_gait.hpp"
+
+namespace evo::sim::detail {
+
+/// Paper VII: L = 0.53 m.
+inline constexpr double kPaper7Distance = 0.53;
+
+/// Everything fixed about the walks of one job.
+struct GaitWalkSettings {
+  WorldConfig world;
+  BipedOptions options;
+  GaitTiming timing;
+  double distance{kPaper7Distance};  // m
+  double gate_half_width{0.1};       // m, ours
+  double settle_time{0.5};           // s after the last transition, ours
+  double slip{0.0};                  // fraction of friction, noise
+  double backlash{0.0};              // degrees, noise
+};
+
+/// How one walk ended and what was measured.
+struct GaitWalkResult {
+  bool crossed{false};   // the torso reached the finish line
+  bool in_gate{false};   // ... within the gate
+  bool fell{false};
+  bool blown_up{false};
+  double time{0.0};      // s: at the crossing, else when the walk ended
+  double forward{0.0};   // m, torso displacement along the forward axis at the end
+  double lateral{0.0};   // m, torso sideways position at the end (+ left)
+  double max_lateral{0.0};  // m, largest |sideways position| during the walk
+  int executed_states{0};
+  std::uint64_t steps{0};
+};
+
+/// Called after every step with the robot and the set values in force (for recording).
+using GaitWalkObserver = std::function<void(const BipedData&, std::span<const double>)>;
+
+/// Walks `gait` once (see the file comment). @pre the gait fits `mapping` (validated).
+GaitWalkResult walk_gait(const ArticulatedModel& model, const ServoMapping& mapping,
+                         const proto::GaitGenome& gait, const GaitWalkSettings& settings,
+                         std::uint64_t seed, const GaitWalkObserver& observer = {});
+
+}  // namespace evo::sim::detail

@@ -1,0 +1,93 @@
+#include "sim/robots/servo_gait.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "algorithms/contracts.hpp"
+
+namespace evo::sim {
+
+double ServoMapping::set_value(std::size_t servo, double angle) const {
+  const ServoChannel& c = channels.at(servo);
+  return c.zero + angle / (c.sign * c.rad_per_unit);
+}
+
+void ServoMapping::angles(std::span<const double> set_values, std::span<double> targets) const {
+  EVO_DEMAND(set_values.size() == channels.size());
+  for (double& target : targets) target = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t s = 0; s < channels.size(); ++s) {
+    const ServoChannel& c = channels[s];
+    EVO_DEMAND(c.dof >= 0 && static_cast<std::size_t>(c.dof) < targets.size());
+    targets[static_cast<std::size_t>(c.dof)] = c.sign * (set_values[s] - c.zero) * c.rad_per_unit;
+  }
+}
+
+ServoMapping make_servo_mapping(const ArticulatedModel& model, std::span<const ServoSpec> specs,
+                                double degrees_per_unit) {
+  ServoMapping mapping;
+  for (const ServoSpec& spec : specs) {
+    const int dof = model.find_dof(spec.dof);
+    if (dof < 0) {
+      throw InvalidInput(model.source + ": no DOF '" + spec.dof +
+                                     "' for a servo of the gait robot");
+    }
+    EVO_DEMAND(spec.sign == 1 || spec.sign == -1);
+    mapping.channels.push_back({dof, static_cast<double>(spec.zero),
+                                static_cast<double>(spec.sign),
+                                degrees_per_unit * std::numbers::pi / 180.0});
+  }
+  return mapping;
+}
+
+GaitPlayback::GaitPlayback(const proto::GaitGenome& gait, const ServoMapping& mapping,
+                           const GaitTiming& timing)
+    : servos_(mapping.servos()), states_(gait.states_size()) {
+  EVO_DEMAND(states_ > 0 && timing.max_states > 0);
+  values_.reserve((static_cast<std::size_t>(states_) + 1) * servos_);
+  for (std::size_t s = 0; s < servos_; ++s) values_.push_back(mapping.channels[s].zero);
+  for (const proto::GaitState& state : gait.states()) {
+    EVO_DEMAND(static_cast<std::size_t>(state.angles_size()) == servos_);
+    for (const int value : state.angles()) values_.push_back(value);
+  }
+  ends_.reserve(static_cast<std::size_t>(timing.max_states) + 1);
+  double t = timing.start_step_time;
+  ends_.push_back(t);
+  for (int k = 1; k <= timing.max_states; ++k) {
+    // A state's ramp times the transition from it to the next state (Paper VII §II-C).
+    const int ramp = gait.states(state_of_segment(k - 1)).ramp();
+    t += timing.ramp_base + timing.ramp_step * ramp;
+    ends_.push_back(t);
+  }
+}
+
+int GaitPlayback::state_of_segment(int k) const {
+  EVO_DEMAND(k >= 0);
+  return k % states_;
+}
+
+bool GaitPlayback::set_values_at(double t, std::span<double> out) {
+  EVO_DEMAND(out.size() == servos_);
+  const int segments = static_cast<int>(ends_.size());
+  while (segment_ < segments && t >= ends_[static_cast<std::size_t>(segment_)]) ++segment_;
+  if (segment_ >= segments) {
+    const std::size_t row = static_cast<std::size_t>(state_of_segment(segments - 1)) + 1;
+    for (std::size_t s = 0; s < servos_; ++s) out[s] = values_[row * servos_ + s];
+    return false;
+  }
+  // Segment 0 is the start step from the start pose (row 0) to state 1 (row 1); segment
+  // k >= 1 moves from gait state (k - 1) mod N to k mod N (rows one higher).
+  const int k = segment_;
+  const std::size_t from = k == 0 ? 0 : static_cast<std::size_t>(state_of_segment(k - 1)) + 1;
+  const std::size_t to = static_cast<std::size_t>(state_of_segment(k)) + 1;
+  const double begin = k == 0 ? 0.0 : ends_[static_cast<std::size_t>(k - 1)];
+  const double end = ends_[static_cast<std::size_t>(k)];
+  const double w = end > begin ? std::clamp((t - begin) / (end - begin), 0.0, 1.0) : 1.0;
+  const double* a = &values_[from * servos_];
+  const double* b = &values_[to * servos_];
+  for (std::size_t s = 0; s < servos_; ++s) out[s] = a[s] + w * (b[s] - a[s]);
+  return true;
+}
+
+}  // namespace evo::sim
