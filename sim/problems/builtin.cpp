@@ -11,6 +11,7 @@ void register_builtin_problems(algorithms::ProblemRegistry& registry) {
   register_uf_apartment(registry);
   register_lgp_biped12(registry);
   register_lgp_biped26(registry);
+  register_gait_kondo17(registry);
 }
 
 const algorithms::ProblemRegistry& builtin_problems() {

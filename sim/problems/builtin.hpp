@@ -28,5 +28,7 @@ void register_uf_apartment(algorithms::ProblemRegistry& registry);
 void register_lgp_biped12(algorithms::ProblemRegistry& registry);
 /// Registers `lgp.biped26`: Paper III's closed-loop LGP gait for a 26-DOF biped.
 void register_lgp_biped26(algorithms::ProblemRegistry& registry);
+/// Paper VII: gait.kondo17 (sim/problems/gait_kondo17.cpp).
+void register_gait_kondo17(algorithms::ProblemRegistry& registry);
 
 }  // namespace evo::sim

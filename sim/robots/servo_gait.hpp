@@ -14,6 +14,7 @@
 // max_states states (Paper VII: 100, the board's limit) have been executed. The schedule is
 // built once in the constructor; set_values_at allocates nothing.
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -73,7 +74,7 @@ class GaitPlayback {
   /// playback has ended (out then holds the last state). Calls must have non-decreasing t.
   bool set_values_at(double t, std::span<double> out);
   /// Gait transitions begun by the last call (0 during the start step).
-  int executed_states() const { return segment_; }
+  int executed_states() const { return std::min(segment_, static_cast<int>(ends_.size()) - 1); }
   /// Time at which the last state's transition ends, s.
   double end_time() const { return ends_.back(); }
   /// Index (0-based) in the gait of the state reached by segment k (k = 0: the start step).

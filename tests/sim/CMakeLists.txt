@@ -37,3 +37,9 @@ target_compile_definitions(biped_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURC
 # Papers II and III: the lgp.biped12 / lgp.biped26 problems (controllers, fitness, rules).
 evo_test(lgp_biped_test problems/lgp_biped_test.cpp)
 target_link_libraries(lgp_biped_test PRIVATE evo_sim)
+
+# Paper VII: the kondo17 servo humanoid, its gait playback and the gait.kondo17 problem.
+evo_test(gait_kondo17_test
+  robots/kondo17_test.cpp
+  problems/gait_kondo17_test.cpp)
+target_link_libraries(gait_kondo17_test PRIVATE evo_sim)

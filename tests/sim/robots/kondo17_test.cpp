@@ -1,0 +1,130 @@
+// The kondo17 servo humanoid (Paper VII): model, set value mapping, gait playback, and the
+// standard gait of Table I walking in ODE.
+#include "sim/robots/kondo17.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "sim/problems/detail/gait_walk.hpp"
+#include "sim/robots/biped.hpp"
+
+namespace evo::sim {
+namespace {
+
+// The settings gait.kondo17 uses by default (sim/problems/gait_kondo17.cpp).
+detail::GaitWalkSettings default_settings() {
+  detail::GaitWalkSettings settings;
+  settings.world = biped_world_config(0.01, StepMethod::kStandard);
+  settings.timing.ramp_base = 0.1;
+  settings.timing.ramp_step = 0.2;
+  settings.timing.start_step_time = 2.0;
+  settings.gate_half_width = 0.15;
+  return settings;
+}
+
+TEST(Kondo17, ModelIsThePaperSizedSeventeenServoRobot) {
+  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  EXPECT_EQ(model.num_dofs(), 17u);
+  EXPECT_NEAR(model.height(), kondo17::kPaper7Height, 1e-9);
+  EXPECT_NEAR(model.total_mass(), 1.18, 0.01);
+  for (std::size_t d = 0; d < model.num_dofs(); ++d) {
+    EXPECT_NEAR(model.dof_max_torque[d], 0.85, 1e-12);
+    EXPECT_NEAR(model.dof_speed[d], 6.16, 0.01);
+  }
+}
+
+TEST(Kondo17, ServoZerosMapToTheStartPoseAndOneUnitIsOneDegree) {
+  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ServoMapping mapping = kondo17::servo_mapping(model);
+  ASSERT_EQ(mapping.servos(), 17u);
+  std::vector<double> values(17);
+  for (int s = 0; s < 17; ++s) values[static_cast<std::size_t>(s)] = kondo17::kServoSpecs[s].zero;
+  std::vector<double> targets(17);
+  mapping.angles(values, targets);
+  for (const double t : targets) EXPECT_EQ(t, 0.0);
+  values[9] += 10;  // servo 10, the left knee: decreasing values bend it
+  mapping.angles(values, targets);
+  EXPECT_NEAR(targets[static_cast<std::size_t>(model.find_dof("left_knee"))],
+              -10 * std::numbers::pi / 180, 1e-12);
+  // Table I keeps each foot parallel to the torso: hip + knee + ankle pitch within 4 degrees.
+  for (const auto& row : kondo17::kStandardGait) {
+    for (int s = 0; s < 17; ++s) values[static_cast<std::size_t>(s)] = row[s];
+    mapping.angles(values, targets);
+    for (const char* side : {"left_", "right_"}) {
+      const std::string p(side);
+      const double sum = targets[static_cast<std::size_t>(model.find_dof(p + "hip_pitch"))] +
+                         targets[static_cast<std::size_t>(model.find_dof(p + "knee"))] +
+                         targets[static_cast<std::size_t>(model.find_dof(p + "ankle_pitch"))];
+      EXPECT_LT(std::abs(sum), 4.5 * std::numbers::pi / 180) << p;
+    }
+  }
+}
+
+TEST(GaitPlayback, StartStepThenCyclicStatesTimedByTheRampOfTheStateLeft) {
+  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ServoMapping mapping = kondo17::servo_mapping(model);
+  GaitTiming timing;
+  timing.ramp_base = 0.1;
+  timing.ramp_step = 0.2;
+  timing.start_step_time = 2.0;
+  timing.max_states = 7;
+  const proto::GaitGenome sg = kondo17::standard_gait();
+  GaitPlayback playback(sg, mapping, timing);
+  // Start step 2 s, then ramps of states 1..6 and 1 again: 6 3 3 6 3 3 6.
+  EXPECT_NEAR(playback.end_time(), 2.0 + 7 * 0.1 + 0.2 * (6 + 3 + 3 + 6 + 3 + 3 + 6), 1e-12);
+  std::vector<double> out(17);
+  ASSERT_TRUE(playback.set_values_at(1.0, out));  // halfway from the zeros to state 1
+  EXPECT_NEAR(out[9], (118 + 49) / 2.0, 1e-9);
+  ASSERT_TRUE(playback.set_values_at(2.0 + 0.65, out));  // halfway from state 1 to state 2
+  EXPECT_NEAR(out[13], (69 + 107) / 2.0, 1e-9);
+  EXPECT_EQ(playback.executed_states(), 1);
+  EXPECT_FALSE(playback.set_values_at(100.0, out));
+  EXPECT_EQ(out[13], 107);  // the 7th transition ends in state 2
+}
+
+TEST(Kondo17, StandsStillWithNoCommands) {
+  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  BipedData data(model, biped_world_config(0.01, StepMethod::kStandard));
+  const dReal* start = dBodyGetPosition(data.body(model.torso_link));
+  const double x0 = start[0];
+  const double z0 = start[2];
+  for (int step = 0; step < 1000 && !data.fallen(); ++step) step_biped(model, data);  // 10 s
+  EXPECT_FALSE(data.fallen());
+  const dReal* end = dBodyGetPosition(data.body(model.torso_link));
+  EXPECT_NEAR(end[0], x0, 0.005);
+  EXPECT_NEAR(end[2], z0, 0.005);
+}
+
+TEST(Kondo17, StandardGaitWalksForwardWithoutFalling) {
+  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ServoMapping mapping = kondo17::servo_mapping(model);
+  const detail::GaitWalkResult walk =
+      detail::walk_gait(model, mapping, kondo17::standard_gait(), default_settings(), 0);
+  EXPECT_FALSE(walk.fell);
+  EXPECT_FALSE(walk.blown_up);
+  EXPECT_TRUE(walk.crossed);
+  EXPECT_TRUE(walk.in_gate);
+  EXPECT_NEAR(walk.forward, 0.53, 0.01);
+  // Paper VII's robot took 36.4 s; ours, with our ramp timing, between 25 and 60 s.
+  EXPECT_GT(walk.time, 25.0);
+  EXPECT_LT(walk.time, 60.0);
+  EXPECT_LT(walk.executed_states, 100);
+}
+
+TEST(Kondo17, StandardGaitWithFastestRampsFalls) {
+  // Paper VII §IV: reducing the ramps of the SG alone "was shown to lead to a highly
+  // unstable gait".
+  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ServoMapping mapping = kondo17::servo_mapping(model);
+  proto::GaitGenome fast = kondo17::standard_gait();
+  for (auto& state : *fast.mutable_states()) state.set_ramp(0);
+  const detail::GaitWalkResult walk = detail::walk_gait(model, mapping, fast, default_settings(), 0);
+  EXPECT_TRUE(walk.fell);
+  EXPECT_FALSE(walk.crossed);
+}
+
+}  // namespace
+}  // namespace evo::sim
