@@ -18,7 +18,7 @@ evo_warnings(uf_apartment_bench)
 
 # Benchmarks of one paper's system each live in their own folder (lgp: the VRM interpreter;
 # biped: the ODE bipeds).
-foreach(dir lgp biped)
+foreach(dir lgp biped gait)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

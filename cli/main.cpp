@@ -20,8 +20,9 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
   coordinator JOB [--run-dir DIR] [--resume] [--quiet]
         run only the coordinator of a job; workers attach from anywhere on the domain
   worker [--jobs A,B] [--name NAME] [--window W] [--procs N] [--exit-when-done]
-         [--idle-exit SECONDS]
-        serve jobs: ask for work, evaluate, report (N processes with --procs)
+         [--idle-exit SECONDS] [--operator [--gait-out FILE] [--t-sg SECONDS]]
+        serve jobs: ask for work, evaluate, report (N processes with --procs); with
+        --operator a person evaluates each genome on the robot and types the outcome
   monitor [--job J] [--jsonl] [--duration SECONDS] [--until-done]
         live view of demes, workers and migrations
   status [--job J] [--wait SECONDS]

@@ -9,6 +9,8 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <iostream>
+#include <memory>
 #include <thread>
 #include <vector>
 
@@ -21,6 +23,7 @@
 #include "coordinator/job_file.hpp"
 #include "coordinator/job_override.hpp"
 #include "sim/problems/builtin.hpp"
+#include "worker/operator_evaluator.hpp"
 #include "worker/worker.hpp"
 
 extern char** environ;
@@ -212,8 +215,8 @@ int coordinator_command(int argc, char** argv) {
 
 int worker_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"jobs", "name", "window", "procs", "idle-exit"},
-                  {"exit-when-done"});
+  const Args args(argc, argv, 2, {"jobs", "name", "window", "procs", "idle-exit", "gait-out", "t-sg"},
+                  {"exit-when-done", "operator"});
   worker::WorkerOptions options;
   options.jobs = split_list(args.value_or("jobs", ""));
   options.name = args.value_or("name", worker::default_worker_name());
@@ -221,7 +224,22 @@ int worker_command(int argc, char** argv) {
   options.exit_when_done = args.flag("exit-when-done");
   options.idle_exit_seconds = args.number_or("idle-exit", 0.0, 0.0, 1e9);
   options.registry = &sim::builtin_problems();
-  const long procs = args.integer_or("procs", 1, 1, 256);
+  // --operator: a person evaluates on the physical robot (worker/operator_evaluator.hpp):
+  // one task at a time, the genome shown on stdout (and written to --gait-out), the outcome
+  // read from stdin.
+  std::unique_ptr<algorithms::ProblemRegistry> operator_problems;
+  if (args.flag("operator")) {
+    worker::OperatorIo io;
+    io.in = &std::cin;
+    io.out = &std::cout;
+    io.gait_out = args.value_or("gait-out", "");
+    io.t_sg = args.number_or("t-sg", worker::kPaper7StandardGaitTime, 1e-3, 1e6);
+    operator_problems = std::make_unique<algorithms::ProblemRegistry>(
+        worker::operator_registry(sim::builtin_problems(), io));
+    options.registry = operator_problems.get();
+    options.window = 1;
+  }
+  const long procs = operator_problems ? 1 : args.integer_or("procs", 1, 1, 256);
   if (procs > 1) {
     // Several single-threaded worker processes (see worker/worker.hpp on ODE and threads).
     std::vector<pid_t> children;

@@ -14,3 +14,7 @@ add_dependencies(experiment_e2e_test evo)
 evo_test(lgp_biped_e2e_test lgp_biped_e2e_test.cpp)
 target_link_libraries(lgp_biped_e2e_test PRIVATE evo_test_harness)
 add_dependencies(lgp_biped_e2e_test evo)
+
+evo_test(gait_kondo17_e2e_test gait_kondo17_e2e_test.cpp)
+target_link_libraries(gait_kondo17_e2e_test PRIVATE evo_test_harness)
+add_dependencies(gait_kondo17_e2e_test evo)

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
+#include <numbers>
 #include <vector>
 
 #include "algorithms/rng.hpp"
@@ -19,7 +19,7 @@ GaitWalkResult walk_gait(const ArticulatedModel& model, const ServoMapping& mapp
     world.contact.friction *= 1.0 - settings.slip * rng.uniform01();
     for (std::size_t s = 0; s < offset.size(); ++s) {
       const double degrees = settings.backlash * rng.uniform(-1.0, 1.0);
-      offset[s] = degrees / (mapping.channels[s].rad_per_unit * 180.0 / M_PI);
+      offset[s] = degrees / (mapping.channels[s].rad_per_unit * 180.0 / std::numbers::pi);
     }
   }
   BipedData data(model, world, settings.options, seed);
