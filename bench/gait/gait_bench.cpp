@@ -13,6 +13,8 @@
 
 #include <time.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <thread>
@@ -93,6 +95,30 @@ int main(int argc, char** argv) {
   quick_settings.world = evo::sim::biped_world_config(0.01, evo::sim::StepMethod::kQuick, 20);
   const Row q = walk_all(model, mapping, generation0, quick_settings);
   print("generation 0, QuickStep 20 iter.", q);
+
+  // The evaluation-noise model: the standard gait under slip 0.3 and 2 degrees of backlash,
+  // one walk per seed.
+  auto noisy = settings;
+  noisy.slip = 0.3;
+  noisy.backlash = 2.0;
+  const int seeds = quick ? 4 : 10;
+  int fell = 0;
+  int missed = 0;
+  double sum = 0.0;
+  double sum2 = 0.0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const auto walk = evo::sim::detail::walk_gait(model, mapping, sg[0].gait(), noisy,
+                                                  static_cast<std::uint64_t>(seed));
+    const double f = walk.fell ? 0.0 : (walk.crossed && walk.in_gate ? problem.t_sg() / walk.time : 0.1);
+    fell += walk.fell ? 1 : 0;
+    missed += !walk.fell && !(walk.crossed && walk.in_gate) ? 1 : 0;
+    sum += f;
+    sum2 += f * f;
+  }
+  const double mean = sum / seeds;
+  std::printf("standard gait under noise (slip 0.3, backlash 2 deg), %d seeds: fitness %.3f +- %.3f "
+              "(sd), %d fell, %d missed the gate\n",
+              seeds, mean, std::sqrt(std::max(0.0, sum2 / seeds - mean * mean)), fell, missed);
 
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const double per_eval = g0.cpu / g0.evaluations;
