@@ -19,8 +19,11 @@ TEST(BuiltinProblems, HoldsTheBenchProblems) {
 TEST(BuiltinProblems, SchemasHaveMatchingBounds) {
   for (const auto& [name, summary] : builtin_problems().list()) {
     const auto schema = builtin_problems().make(test::spec_named(name))->schema();
-    // Vector genomes only: UTILITY and LGP genomes have no per-gene bounds.
-    if (schema.kind() == proto::GenomeSchema::UTILITY || schema.kind() == proto::GenomeSchema::LGP) continue;
+    // Vector genomes only: UTILITY, LGP and GAIT genomes have no per-gene bounds.
+    if (schema.kind() == proto::GenomeSchema::UTILITY || schema.kind() == proto::GenomeSchema::LGP ||
+        schema.kind() == proto::GenomeSchema::GAIT) {
+      continue;
+    }
     ASSERT_EQ(schema.lower_size(), schema.upper_size()) << name;
     EXPECT_GT(schema.lower_size(), 0) << name;
     for (int i = 0; i < schema.lower_size(); ++i) EXPECT_LT(schema.lower(i), schema.upper(i));
