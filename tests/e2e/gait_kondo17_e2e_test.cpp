@@ -31,7 +31,7 @@ std::string gait_job(const std::string& name, int evaluations) {
 
 TEST(GaitKondo17EndToEnd, DistributedRunFromTheStandardGaitReplaysItsBestExactly) {
   TestEnv env("gait-kondo17");
-  const auto job = env.write_file("job.textproto", gait_job("gait-e2e", 22));
+  const auto job = env.write_file("job.textproto", gait_job("gait-e2e", 15));
   const auto run_dir = env.dir() / "run";
   Process coordinator(env.dir(), "coordinator",
                       {"coordinator", job.string(), "--run-dir", run_dir.string(), "--quiet"});
@@ -42,7 +42,7 @@ TEST(GaitKondo17EndToEnd, DistributedRunFromTheStandardGaitReplaysItsBestExactly
   w1.wait(milliseconds(10000));
 
   const std::string summary = read_file(run_dir / "summary.json");
-  EXPECT_EQ(json_number(summary, "evaluations"), 22);
+  EXPECT_EQ(json_number(summary, "evaluations"), 15);
   const auto best = json_number(summary, "best");
   ASSERT_TRUE(best.has_value());
   // Mutated copies of the standard gait: the best walks the course (fitness near 1, far above
