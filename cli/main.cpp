@@ -22,9 +22,10 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
         run only the coordinator of a job; workers attach from anywhere on the domain;
         --restartable resumes if the run folder has a checkpoint, else starts (supervisors)
   worker [--jobs A,B] [--name NAME] [--window W] [--procs N] [--exit-when-done]
-         [--idle-exit SECONDS] [--lost-grace SECONDS]
+         [--idle-exit SECONDS] [--lost-grace SECONDS] [--operator [--gait-out FILE] [--t-sg SECONDS]]
         serve jobs: ask for work, evaluate, report (N processes with --procs); a job whose
-        coordinator is unreachable is kept --lost-grace seconds (default 120)
+        coordinator is unreachable is kept --lost-grace seconds (default 120); with
+        --operator a person evaluates each genome on the robot and types the outcome
   monitor [--job J] [--jsonl] [--duration SECONDS] [--until-done]
         live view of demes, workers and migrations
   status [--job J] [--wait SECONDS]

@@ -30,5 +30,7 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry);
 void register_lgp_biped26(algorithms::ProblemRegistry& registry);
 void register_cpg_pilot(algorithms::ProblemRegistry& registry);
 void register_cpg_biped14(algorithms::ProblemRegistry& registry);
+/// Paper VII: gait.kondo17 (sim/problems/gait_kondo17.cpp).
+void register_gait_kondo17(algorithms::ProblemRegistry& registry);
 
 }  // namespace evo::sim

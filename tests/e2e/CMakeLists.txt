@@ -26,3 +26,7 @@ add_dependencies(report_e2e_test evo)
 evo_test(cpg_signal_e2e_test cpg_signal_e2e_test.cpp)
 target_link_libraries(cpg_signal_e2e_test PRIVATE evo_test_harness)
 add_dependencies(cpg_signal_e2e_test evo)
+
+evo_test(gait_kondo17_e2e_test gait_kondo17_e2e_test.cpp)
+target_link_libraries(gait_kondo17_e2e_test PRIVATE evo_test_harness)
+add_dependencies(gait_kondo17_e2e_test evo)

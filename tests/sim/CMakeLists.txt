@@ -50,3 +50,9 @@ target_compile_definitions(biped14_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOU
 # Paper VI: the cpg.biped14 problem.
 evo_test(cpg_biped14_test problems/cpg_biped14_test.cpp)
 target_link_libraries(cpg_biped14_test PRIVATE evo_sim)
+
+# Paper VII: the kondo17 servo humanoid, its gait playback and the gait.kondo17 problem.
+evo_test(gait_kondo17_test
+  robots/kondo17_test.cpp
+  problems/gait_kondo17_test.cpp)
+target_link_libraries(gait_kondo17_test PRIVATE evo_sim)
