@@ -109,16 +109,7 @@ std::string fitness_plot_svg(const std::filesystem::path& run_dir, const std::st
 
 bool write_fitness_plot(const std::filesystem::path& run_dir, const std::string& title) {
   const std::string svg = fitness_plot_svg(run_dir, title);
-  if (svg.empty()) return false;
-  const auto tmp = run_dir / "fitness.svg.tmp";
-  {
-    std::ofstream out(tmp);
-    out << svg;
-    if (!out) return false;
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, run_dir / "fitness.svg", ec);
-  return !ec;
+  return !svg.empty() && svg::replace_file(run_dir / "fitness.svg", svg);
 }
 
 }  // namespace evo::coordinator

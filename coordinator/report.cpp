@@ -225,16 +225,7 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
 
 bool write_html_report(const fs::path& run_dir, const std::string& title) {
   const std::string html = html_report(run_dir, title);
-  if (html.empty()) return false;
-  const auto tmp = run_dir / "report.html.tmp";
-  {
-    std::ofstream out(tmp);
-    out << html;
-    if (!out) return false;
-  }
-  std::error_code ec;
-  fs::rename(tmp, run_dir / "report.html", ec);
-  return !ec;
+  return !html.empty() && svg::replace_file(run_dir / "report.html", html);
 }
 
 }  // namespace evo::coordinator

@@ -44,12 +44,6 @@ std::string job_text(const JobOptions& o) {
   return t.str();
 }
 
-double summary_value(const std::filesystem::path& run_dir, const std::string& key) {
-  const std::string summary = read_file(run_dir / "summary.json");
-  const auto value = json_number(summary, key);
-  EXPECT_TRUE(value.has_value()) << key << " missing from " << summary;
-  return value.value_or(-1);
-}
 
 TEST(IslandModelEndToEnd, ThreeWorkersSpendTheExactBudgetAndMigrate) {
   TestEnv env("ring3");

@@ -57,17 +57,7 @@ class SecureScope {
   SecureScope& operator=(const SecureScope&) = delete;
 };
 
-double summary_value(const std::filesystem::path& run_dir, const std::string& key) {
-  const auto value = json_number(read_file(run_dir / "summary.json"), key);
-  EXPECT_TRUE(value.has_value()) << key;
-  return value.value_or(-1);
-}
 
-std::uint64_t recorded_evaluations(const std::filesystem::path& run_dir) {
-  const std::string progress = read_file(run_dir / "progress.jsonl");
-  const auto last = progress.rfind("\"evaluations\":");
-  return last == std::string::npos ? 0 : std::stoull(progress.substr(last + 14));
-}
 
 // Results and requests an attacker sends for `job`: a fake worker and NaN fitness for every id.
 void attack(transport::Writer& requests, transport::Writer& results, const std::string& job) {

@@ -38,18 +38,7 @@ std::string cost_job(const std::string& name, std::uint64_t budget, std::uint64_
   return t.str();
 }
 
-double summary_value(const std::filesystem::path& run_dir, const std::string& key) {
-  const auto value = json_number(read_file(run_dir / "summary.json"), key);
-  EXPECT_TRUE(value.has_value()) << key;
-  return value.value_or(-1);
-}
 
-std::uint64_t recorded_evaluations(const std::filesystem::path& run_dir) {
-  const std::string progress = read_file(run_dir / "progress.jsonl");
-  const auto last = progress.rfind("\"evaluations\":");
-  if (last == std::string::npos) return 0;
-  return std::stoull(progress.substr(last + 14));
-}
 
 TEST(WorkerFaults, KilledWorkerLosesNothingAndTheBudgetIsExact) {
   TestEnv env("killworker");

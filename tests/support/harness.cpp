@@ -120,6 +120,19 @@ std::string read_file(const fs::path& path) {
 
 fs::path source_dir() { return fs::path(env_or("EVO_SOURCE_DIR", EVO_SOURCE_DIR_DEFAULT)); }
 
+double summary_value(const fs::path& run_dir, const std::string& key) {
+  const std::string summary = read_file(run_dir / "summary.json");
+  const auto value = json_number(summary, key);
+  if (!value) throw std::runtime_error("summary.json has no number '" + key + "': " + summary);
+  return *value;
+}
+
+std::uint64_t recorded_evaluations(const fs::path& run_dir) {
+  const std::string progress = read_file(run_dir / "progress.jsonl");
+  const auto last = progress.rfind("\"evaluations\":");
+  return last == std::string::npos ? 0 : std::stoull(progress.substr(last + 14));
+}
+
 std::optional<double> json_number(const std::string& json, const std::string& key) {
   const std::string needle = "\"" + key + "\":";
   const auto pos = json.find(needle);

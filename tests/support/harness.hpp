@@ -67,6 +67,12 @@ std::string read_file(const std::filesystem::path& path);
 std::filesystem::path source_dir();
 /// The number after "key": in a flat JSON text (first occurrence); nullopt if absent.
 std::optional<double> json_number(const std::string& json, const std::string& key);
+/// The number under `key` in `run_dir`/summary.json. @throws std::runtime_error (which fails
+/// the calling test with the summary's text) if the file or the key is missing.
+double summary_value(const std::filesystem::path& run_dir, const std::string& key);
+/// The last evaluation count in `run_dir`/progress.jsonl (0 before the first line): how far a
+/// running job has come.
+std::uint64_t recorded_evaluations(const std::filesystem::path& run_dir);
 /// Rows of a CSV file with a header, as maps column -> text.
 std::vector<std::map<std::string, std::string>> read_csv(const std::filesystem::path& path);
 /// Polls `condition` every 20 ms until it holds or `timeout` passes. True if it held.
