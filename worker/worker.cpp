@@ -6,10 +6,13 @@
 
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <deque>
 #include <map>
 #include <optional>
+#include <mutex>
 #include <random>
+#include <thread>
 
 #include "algorithms/contracts.hpp"
 #include "transport/reader.hpp"
@@ -85,6 +88,15 @@ struct Worker::Impl {
     if (options.name.empty()) options.name = default_worker_name();
     if (options.window == 0) options.window = 1;
     waiter.attach(jobs_reader);
+    pulse = std::thread([this] { pulse_loop(); });
+  }
+  ~Impl() {
+    {
+      std::lock_guard<std::mutex> lock(pulse_mutex);
+      pulse_quit = true;
+    }
+    pulse_wake.notify_all();
+    pulse.join();
   }
 
   WorkerReport run();
@@ -95,7 +107,10 @@ struct Worker::Impl {
   void take_tasks();
   void evaluate(const proto::EvalTask& task);
   void send_request(double now, bool leaving);
-  void heartbeat(double now, bool leaving);
+  void heartbeat(double now, bool leaving, bool busy = false);
+  double seconds_now() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  }
 
   WorkerOptions options;
   const std::uint64_t incarnation;
@@ -117,6 +132,17 @@ struct Worker::Impl {
   std::uint64_t done_at_heartbeat{0};
   double idle_since{0.0};
   bool served_any{false};
+
+  // The pulse: while one evaluation runs (a long simulation, a person at the robot), a second
+  // thread keeps the heartbeats going, so the coordinator does not take a busy worker for a
+  // silent one. Only that thread touches the heartbeat state while `evaluating` is set; the
+  // mutex orders the hand-over both ways.
+  void pulse_loop();
+  std::mutex pulse_mutex;
+  std::condition_variable pulse_wake;
+  bool evaluating{false};
+  bool pulse_quit{false};
+  std::thread pulse;
 };
 
 bool Worker::Impl::wanted(const std::string& job) const {
@@ -206,7 +232,17 @@ void Worker::Impl::send_request(double now, bool leaving) {
   serving->last_request = now;
 }
 
-void Worker::Impl::heartbeat(double now, bool leaving) {
+void Worker::Impl::pulse_loop() {
+  std::unique_lock<std::mutex> lock(pulse_mutex);
+  while (!pulse_quit) {
+    pulse_wake.wait_for(lock, std::chrono::duration<double>(kHeartbeatSeconds));
+    if (pulse_quit || !evaluating || !serving) continue;
+    const double now = seconds_now();
+    if (now - last_heartbeat >= kHeartbeatSeconds) heartbeat(now, false, true);
+  }
+}
+
+void Worker::Impl::heartbeat(double now, bool leaving, bool busy) {
   proto::WorkerStatus status;
   status.set_worker(options.name);
   char host[256] = {};
@@ -217,7 +253,9 @@ void Worker::Impl::heartbeat(double now, bool leaving) {
   status.set_tasks_done(report.tasks_done);
   status.set_tasks_failed(report.tasks_failed);
   const double interval = now - last_heartbeat;
-  if (interval > 0 && interval < 100) {
+  if (busy) {
+    status.set_load(1.0);  // in the middle of an evaluation
+  } else if (interval > 0 && interval < 100) {
     status.set_load(std::min(1.0, busy_since_heartbeat / interval));
     status.set_evals_per_second(static_cast<double>(report.tasks_done - done_at_heartbeat) /
                                 interval);
@@ -261,15 +299,36 @@ void Worker::Impl::evaluate(const proto::EvalTask& task) {
   result.set_worker(options.name);
   result.set_incarnation(task.incarnation());
   const double cpu_start = thread_cpu_seconds();
-  try {
-    const algorithms::Evaluation evaluation = serving->problem->evaluate(task.genome(), task.seed());
-    result.set_fitness(evaluation.fitness);
-    for (const auto& [key, value] : evaluation.measures) (*result.mutable_measures())[key] = value;
+  std::optional<algorithms::Evaluation> evaluation;
+  std::string error_text;
+  {
+    // While the problem runs, only the pulse thread touches the heartbeat state.
+    struct Pulse {
+      Impl& impl;
+      explicit Pulse(Impl& i) : impl(i) {
+        std::lock_guard<std::mutex> lock(impl.pulse_mutex);
+        impl.evaluating = true;
+      }
+      ~Pulse() {
+        std::lock_guard<std::mutex> lock(impl.pulse_mutex);
+        impl.evaluating = false;
+      }
+      Pulse(const Pulse&) = delete;
+      Pulse& operator=(const Pulse&) = delete;
+    } pulse_on(*this);
+    try {
+      evaluation = serving->problem->evaluate(task.genome(), task.seed());
+    } catch (const std::exception& error) {
+      error_text = error.what();  // bad genomes come from the network: report, never crash
+    }
+  }
+  if (evaluation) {
+    result.set_fitness(evaluation->fitness);
+    for (const auto& [key, value] : evaluation->measures) (*result.mutable_measures())[key] = value;
     ++report.tasks_done;
-  } catch (const std::exception& error) {
-    // Bad genomes come from the network: report, never crash.
+  } else {
     result.set_failed(true);
-    result.set_error(error.what());
+    result.set_error(error_text);
     ++report.tasks_failed;
   }
   const double cpu = thread_cpu_seconds() - cpu_start;

@@ -88,6 +88,26 @@ TEST(WorkerFaults, BusyWorkerWithAFullWindowIsNotGivenUp) {
   EXPECT_THAT(coordinator.err(), ::testing::Not(HasSubstr("not outstanding")));
 }
 
+TEST(WorkerFaults, AWorkerInOneLongEvaluationIsNotGivenUp) {
+  // One evaluation of 8.5 s, longer than the coordinator's 7 s silence timeout (a long
+  // simulation, or a person timing a robot with `evo worker --operator`): the worker's pulse
+  // thread keeps heartbeating while it evaluates, so nothing is re-issued.
+  TestEnv env("longeval");
+  std::string text = cost_job("f-long", 4, 1000, 8500);
+  text.replace(text.find("count: 2 size: 40"), 17, "count: 1 size: 4");
+  text.replace(text.find("in_flight: 8"), 12, "in_flight: 1");
+  const auto job = env.write_file("job.textproto", text);
+  const auto run_dir = env.dir() / "run";
+  Process coordinator(env.dir(), "coordinator", {"coordinator", job.string(), "--run-dir", run_dir.string()});
+  Process w0(env.dir(), "w0", {"worker", "--jobs", "f-long", "--name", "w0", "--window", "1", "--exit-when-done"});
+  Process w1(env.dir(), "w1", {"worker", "--jobs", "f-long", "--name", "w1", "--window", "1", "--exit-when-done"});
+  ASSERT_EQ(coordinator.wait(milliseconds(120000)), 0) << coordinator.err();
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 4);
+  EXPECT_EQ(summary_value(run_dir, "reissued"), 0);
+  EXPECT_EQ(summary_value(run_dir, "duplicates_dropped"), 0);
+  EXPECT_THAT(coordinator.err(), ::testing::Not(HasSubstr("silent")));
+}
+
 TEST(CoordinatorFaults, KilledCoordinatorResumesFromItsCheckpoint) {
   TestEnv env("resume");
   const std::uint64_t interval = 500;
