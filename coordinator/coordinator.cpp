@@ -13,6 +13,7 @@
 #include <map>
 #include <optional>
 #include <random>
+#include <set>
 #include <regex>
 #include <sstream>
 
@@ -145,6 +146,7 @@ struct Coordinator::Impl {
   std::uint64_t invalid_fitness{0};
   // Results applied per worker name since this coordinator started (summary.json).
   std::map<std::string, std::uint64_t> applied_by_worker;
+  std::set<std::string> unpinned_seen;  // workers refused by dispatch.workers (logged once)
   std::uint64_t migration_sequence{0};
   std::uint64_t next_stats_at{0};
   std::uint64_t last_stats_row{0};
@@ -365,6 +367,14 @@ void Coordinator::Impl::handle_requests(double now) {
     }
     if (request->coordinator_incarnation() != 0 && request->coordinator_incarnation() != incarnation) {
       return;  // answers an earlier coordinator's announcement; a fresh one follows
+    }
+    if (spec.dispatch().workers_size() > 0 &&
+        std::find(spec.dispatch().workers().begin(), spec.dispatch().workers().end(), name) ==
+            spec.dispatch().workers().end()) {
+      if (unpinned_seen.insert(name).second && unpinned_seen.size() <= 20) {
+        spdlog::info("worker {} is not in dispatch.workers: it gets no tasks of this job", name);
+      }
+      return;
     }
     std::size_t back = 0;
     if (!request->returned().empty()) {

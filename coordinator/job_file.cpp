@@ -281,6 +281,12 @@ proto::GenomeSchema validate_job(const proto::JobSpec& spec,
   }
   require_non_negative(spec.checkpoint().every_seconds(), "checkpoint.every_seconds");
   require_non_negative(spec.dispatch().lease_seconds(), "dispatch.lease_seconds");
+  for (const std::string& worker : spec.dispatch().workers()) {
+    if (!is_valid_job_name(worker)) {  // worker names follow the job-name rules
+      throw InvalidInput("dispatch.workers: '" + worker +
+                         "' is not a worker name ([A-Za-z0-9_.-]+, as `evo worker --name`)");
+    }
+  }
 
   // Demes, engine, variation and migration are validated by the model that will run them.
   const algorithms::IslandModel model(spec, schema);

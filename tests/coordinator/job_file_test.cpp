@@ -93,6 +93,13 @@ TEST(JobFile, UnknownFieldIsNamed) {
   EXPECT_THAT(error, HasSubstr("DemeSpec\" has no field named \"sise\"")) << error;
 }
 
+TEST(JobFile, PinnedWorkerNamesAreChecked) {
+  const std::string good = join(base_lines()) + "dispatch { workers: \"robot-1\" workers: \"lab.pc2\" }\n";
+  EXPECT_EQ(load(good).spec.dispatch().workers_size(), 2);
+  const std::string error = load_error(join(base_lines()) + "dispatch { workers: \"robot 1\" }\n");
+  EXPECT_THAT(error, HasSubstr("dispatch.workers: 'robot 1' is not a worker name")) << error;
+}
+
 TEST(JobFile, UnknownEnumValueIsNamed) {
   const std::string error = load_error(with_line(12, "migration { topology: RINGG }"));
   EXPECT_THAT(error, StartsWith("job.textproto:12:")) << error;

@@ -108,6 +108,25 @@ TEST(WorkerFaults, AWorkerInOneLongEvaluationIsNotGivenUp) {
   EXPECT_THAT(coordinator.err(), ::testing::Not(HasSubstr("silent")));
 }
 
+TEST(WorkerFaults, TasksPinnedToOneWorkerGoOnlyToIt) {
+  // dispatch.workers pins a job to named workers (an operator at a robot): another worker on
+  // the domain asks too but gets nothing.
+  TestEnv env("pinned");
+  std::string text = cost_job("f-pinned", 300, 1000, 1);
+  text.replace(text.find("dispatch { lease_seconds: 30 }"), 30,
+               "dispatch { lease_seconds: 30 workers: \"robot-1\" }");
+  const auto job = env.write_file("job.textproto", text);
+  const auto run_dir = env.dir() / "run";
+  Process coordinator(env.dir(), "coordinator", {"coordinator", job.string(), "--run-dir", run_dir.string()});
+  Process other(env.dir(), "other", {"worker", "--jobs", "f-pinned", "--name", "bystander", "--exit-when-done"});
+  Process pinned(env.dir(), "pinned", {"worker", "--jobs", "f-pinned", "--name", "robot-1", "--exit-when-done"});
+  ASSERT_EQ(coordinator.wait(milliseconds(60000)), 0) << coordinator.err();
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 300);
+  EXPECT_EQ(summary_value(run_dir, "robot-1"), 300);  // applied_by_worker
+  EXPECT_THAT(read_file(run_dir / "summary.json"), ::testing::Not(HasSubstr("bystander")));
+  EXPECT_THAT(coordinator.err(), HasSubstr("worker bystander is not in dispatch.workers"));
+}
+
 TEST(CoordinatorFaults, KilledCoordinatorResumesFromItsCheckpoint) {
   TestEnv env("resume");
   const std::uint64_t interval = 500;
