@@ -52,6 +52,7 @@ struct IslandModel::Impl {
   bool stopped{false};
   std::optional<std::pair<std::uint32_t, Individual>> best;
   std::vector<MigrationRecord> migrations;
+  std::vector<OutboundMigrants> outbound;  // sharded: for other shards' demes, not yet taken
   std::uint32_t demes_at_barrier{0};  // synchronous mode, derived from handed_since_migration
 
   // Configuration from the JobSpec.
@@ -61,8 +62,11 @@ struct IslandModel::Impl {
   bool synchronous{false};
   SelectionPolicy selection;
   ReplacementPolicy replacement;
+  std::uint32_t shard{0};
+  std::uint32_t shards{1};
 
-  Impl(const proto::JobSpec& spec, const proto::GenomeSchema& schema);
+  Impl(const proto::JobSpec& spec, const proto::GenomeSchema& schema, std::uint32_t shard);
+  bool owns(std::uint32_t deme) const { return deme % shards == shard; }
   bool at_barrier(const Deme& deme) const {
     return synchronous && interval > 0 && deme.handed_since_migration >= interval;
   }
@@ -71,8 +75,9 @@ struct IslandModel::Impl {
   void apply(const proto::IslandModelSnapshot& snapshot);
 };
 
-IslandModel::Impl::Impl(const proto::JobSpec& spec, const proto::GenomeSchema& schema)
-    : rng(spec.seed()) {
+IslandModel::Impl::Impl(const proto::JobSpec& spec, const proto::GenomeSchema& schema,
+                        std::uint32_t shard_index)
+    : rng(spec.seed()), shard(shard_index) {
   const proto::DemeSpec& deme_spec = spec.demes();
   const std::uint32_t count = deme_spec.count() == 0 ? 1 : deme_spec.count();
   if (count > kMaxDemes) {
@@ -98,7 +103,17 @@ IslandModel::Impl::Impl(const proto::JobSpec& spec, const proto::GenomeSchema& s
     throw InvalidInput("migration.replacement: unknown value " +
                        std::to_string(migration.replacement()));
   }
-  budget = spec.budget().evaluations();
+  shards = std::max<std::uint32_t>(1, spec.sharding().shards());
+  if (shards > count) {
+    throw InvalidInput("sharding.shards: " + std::to_string(shards) + " shards for " +
+                       std::to_string(count) + " demes (a shard owns at least one deme)");
+  }
+  if (shards > 1 && migration.synchronous()) {
+    throw InvalidInput("sharding.shards: synchronous migration (migration.synchronous) needs "
+                       "every deme in one coordinator; use asynchronous migration with shards");
+  }
+  EVO_DEMAND(shard < shards);
+  budget = shard_budget(spec.budget().evaluations(), count, shard, shards);
   interval = migration.interval();
   migrants = migration.count();
   synchronous = migration.synchronous();
@@ -108,15 +123,39 @@ IslandModel::Impl::Impl(const proto::JobSpec& spec, const proto::GenomeSchema& s
   representation = make_representation(schema, deme_spec.variation());
   topology = make_topology(migration, count);
   demes.resize(count);
-  for (Deme& deme : demes) deme.engine = make_engine(deme_spec, representation, rng.split());
+  for (std::uint32_t index = 0; index < count; ++index) {
+    const std::uint64_t stream = rng.split();  // for every deme: owned ones get their unsharded seeds
+    if (owns(index)) demes[index].engine = make_engine(deme_spec, representation, stream);
+  }
+}
+
+std::uint64_t shard_budget(std::uint64_t budget, std::uint32_t demes, std::uint32_t shard,
+                           std::uint32_t shards) {
+  EVO_DEMAND(shards >= 1 && shard < shards && demes >= shards);
+  if (budget == 0 || shards == 1) return budget;
+  // Demes owned by shards 0..k-1 (shard j owns ceil((demes - j) / shards) demes).
+  auto owned_before = [&](std::uint32_t k) {
+    std::uint64_t n = 0;
+    for (std::uint32_t j = 0; j < k; ++j) n += (demes - j + shards - 1) / shards;
+    return n;
+  };
+  // floor(budget * n / demes) without overflow for any budget
+  auto share = [&](std::uint64_t n) {
+    return (budget / demes) * n + (budget % demes) * n / demes;
+  };
+  return share(owned_before(shard + 1)) - share(owned_before(shard));
 }
 
 void IslandModel::Impl::migrate(std::uint32_t from) {
   if (migrants == 0) return;
   for (const std::uint32_t to : topology->targets(from, rng)) {
-    const std::vector<Individual> emigrants =
-        demes[from].engine->emigrants(migrants, selection, rng);
+    std::vector<Individual> emigrants = demes[from].engine->emigrants(migrants, selection, rng);
     if (emigrants.empty()) continue;
+    if (!owns(to)) {  // another shard's deme: it is recorded there, when it arrives
+      outbound.push_back({from, to, std::move(emigrants), evaluations});
+      ++demes[from].migrations_out;
+      continue;
+    }
     const std::size_t accepted = demes[to].engine->immigrate(emigrants, replacement, rng);
     if (accepted == 0) continue;  // the target has no member that may be replaced yet
     double best_fitness = -std::numeric_limits<double>::infinity();
@@ -142,8 +181,9 @@ IslandModel::IslandModel(IslandModel&&) noexcept = default;
 IslandModel& IslandModel::operator=(IslandModel&&) noexcept = default;
 IslandModel::~IslandModel() = default;
 
-IslandModel::IslandModel(const proto::JobSpec& spec, const proto::GenomeSchema& schema)
-    : impl_(std::make_unique<Impl>(spec, schema)) {}
+IslandModel::IslandModel(const proto::JobSpec& spec, const proto::GenomeSchema& schema,
+                         std::uint32_t shard)
+    : impl_(std::make_unique<Impl>(spec, schema, shard)) {}
 
 std::optional<Task> IslandModel::ask_one() {
   Impl& m = *impl_;
@@ -152,6 +192,7 @@ std::optional<Task> IslandModel::ask_one() {
   for (std::uint32_t step = 0; step < count; ++step) {
     const std::uint32_t index = (m.cursor + step) % count;
     Deme& deme = m.demes[index];
+    if (!deme.engine) continue;  // another shard's
     if (m.at_barrier(deme)) {
       ++deme.barrier_waits;
       continue;
@@ -204,6 +245,44 @@ std::vector<MigrationRecord> IslandModel::take_migrations() {
   return out;
 }
 
+std::vector<OutboundMigrants> IslandModel::take_outbound() {
+  std::vector<OutboundMigrants> out;
+  out.swap(impl_->outbound);
+  return out;
+}
+
+std::size_t IslandModel::immigrate(std::uint32_t from_deme, std::uint32_t to_deme,
+                                   const std::vector<Individual>& migrants) {
+  Impl& m = *impl_;
+  if (to_deme >= m.demes.size() || !m.owns(to_deme)) {
+    throw InvalidInput("migrants for deme " + std::to_string(to_deme) +
+                       ", which this shard does not own");
+  }
+  if (from_deme >= m.demes.size() || m.owns(from_deme)) {
+    throw InvalidInput("migrants from deme " + std::to_string(from_deme) +
+                       ", which is not another shard's");
+  }
+  for (const Individual& migrant : migrants) m.representation->validate(migrant.genome);
+  if (migrants.empty()) return 0;
+  // Non-finite fitness from the wire is stored as -inf (as tell() does).
+  std::vector<Individual> clean = migrants;
+  for (Individual& migrant : clean) {
+    if (!std::isfinite(migrant.fitness)) migrant.fitness = -std::numeric_limits<double>::infinity();
+  }
+  const std::size_t accepted = m.demes[to_deme].engine->immigrate(clean, m.replacement, m.rng);
+  if (accepted == 0) return 0;
+  double best_fitness = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < accepted; ++i) best_fitness = std::max(best_fitness, clean[i].fitness);
+  m.migrations.push_back({from_deme, to_deme, static_cast<std::uint32_t>(accepted), best_fitness,
+                          m.evaluations});
+  ++m.demes[to_deme].migrations_in;
+  return accepted;
+}
+
+bool IslandModel::owns(std::uint32_t deme) const {
+  return deme < impl_->demes.size() && impl_->owns(deme);
+}
+
 std::vector<Task> IslandModel::pending() const {
   std::vector<Task> out;
   out.reserve(impl_->pending.size());
@@ -229,6 +308,7 @@ std::vector<proto::DemeStats> IslandModel::stats() const {
   out.reserve(impl_->demes.size());
   for (std::uint32_t index = 0; index < impl_->demes.size(); ++index) {
     const Deme& deme = impl_->demes[index];
+    if (!deme.engine) continue;  // another shard's
     const std::vector<const Individual*> members = deme.engine->population();
     double best = -std::numeric_limits<double>::infinity();
     double sum = 0.0;
@@ -277,8 +357,10 @@ proto::IslandModelSnapshot IslandModel::snapshot() const {
   *out.mutable_rng() = detail::rng_to_proto(m.rng);
   out.set_next_task_id(m.next_task_id);
   out.set_cursor(m.cursor);
+  EVO_DEMAND(m.outbound.empty());  // take_outbound() after every tell
   for (const Deme& deme : m.demes) {
     proto::DemeState& saved = *out.add_demes();
+    if (!deme.engine) continue;  // another shard's: an empty entry keeps the indices
     *saved.mutable_engine() = deme.engine->snapshot();
     saved.set_evaluations(deme.evaluations);
     saved.set_handed_since_migration(deme.handed_since_migration);
@@ -346,6 +428,17 @@ void IslandModel::Impl::apply(const proto::IslandModelSnapshot& snapshot) {
   for (std::size_t index = 0; index < demes.size(); ++index) {
     const proto::DemeState& saved = snapshot.demes(static_cast<int>(index));
     Deme& deme = demes[index];
+    if (!deme.engine) {
+      if (saved.has_engine() || pending_per_deme[index] > 0) {
+        throw InvalidInput("snapshot: deme " + std::to_string(index) +
+                           " belongs to another shard (a checkpoint of another shard?)");
+      }
+      continue;
+    }
+    if (!saved.has_engine()) {
+      throw InvalidInput("snapshot: deme " + std::to_string(index) +
+                         " has no engine state (a checkpoint of another shard?)");
+    }
     deme.engine->restore(saved.engine());
     if (deme.engine->pending() != pending_per_deme[index]) {
       throw InvalidInput("snapshot: deme " + std::to_string(index) +
@@ -380,8 +473,8 @@ void IslandModel::Impl::apply(const proto::IslandModelSnapshot& snapshot) {
 }
 
 IslandModel IslandModel::restore(const proto::JobSpec& spec, const proto::GenomeSchema& schema,
-                                 const proto::IslandModelSnapshot& snapshot) {
-  auto impl = std::make_unique<Impl>(spec, schema);
+                                 const proto::IslandModelSnapshot& snapshot, std::uint32_t shard) {
+  auto impl = std::make_unique<Impl>(spec, schema, shard);
   impl->apply(snapshot);
   return IslandModel(std::move(impl));
 }

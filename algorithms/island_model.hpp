@@ -14,6 +14,11 @@
 // Determinism: the same JobSpec, schema and sequence of ask_one()/tell() calls give the same
 // tasks, stats and snapshots, bit for bit.
 // Fitness: maximised; NaN and +inf results are stored as -inf and counted as invalid.
+// Shards (spec.sharding.shards = S > 1): the model of shard k owns the demes d with
+// d % S == k and hands out shard_budget() of the job's evaluations. Every deme's engine is
+// seeded as in the unsharded model (the RNG is split for all demes in order). Migrants for a
+// deme it does not own are queued for take_outbound(); migrants from another shard come in
+// through immigrate(). Synchronous migration cannot be sharded.
 
 #include <cstdint>
 #include <memory>
@@ -48,6 +53,19 @@ struct MigrationRecord {
   std::uint64_t evaluations{0};    // job evaluations when it happened
 };
 
+/// Migrants leaving for a deme of another shard (see the file comment).
+struct OutboundMigrants {
+  std::uint32_t from_deme{0};
+  std::uint32_t to_deme{0};
+  std::vector<Individual> migrants;
+  std::uint64_t evaluations{0};    // this model's evaluations when they left
+};
+
+/// The evaluations shard `shard` of `shards` hands out for a job of `demes` demes: budgets
+/// in proportion to the demes owned, summing to `budget` exactly (0 = unlimited stays 0).
+std::uint64_t shard_budget(std::uint64_t budget, std::uint32_t demes, std::uint32_t shard,
+                           std::uint32_t shards);
+
 /// All demes of a job and their migration; see the file comment.
 class IslandModel {
  public:
@@ -60,12 +78,14 @@ class IslandModel {
 
   /// Builds the demes from `spec.demes`, `spec.migration`, `spec.budget` and `spec.seed`.
   /// @throws InvalidInput naming the field (e.g. "demes.size: 1 is below 4 for steady_state").
-  IslandModel(const proto::JobSpec& spec, const proto::GenomeSchema& schema);
+  /// `shard` is this model's shard when spec.sharding.shards > 1 (else it must be 0).
+  IslandModel(const proto::JobSpec& spec, const proto::GenomeSchema& schema,
+              std::uint32_t shard = 0);
 
-  /// Restores a model from snapshot(); the spec and schema must be the job's own.
+  /// Restores a model from snapshot(); the spec, schema and shard must be the job's own.
   /// @throws InvalidInput if the snapshot does not fit the spec.
   static IslandModel restore(const proto::JobSpec& spec, const proto::GenomeSchema& schema,
-                             const proto::IslandModelSnapshot& snapshot);
+                             const proto::IslandModelSnapshot& snapshot, std::uint32_t shard = 0);
 
   /// The next task, taken from the demes in a fixed round-robin order (the cursor moves only
   /// when a task is produced), or nullopt if no deme can produce one now (budget spent,
@@ -77,6 +97,17 @@ class IslandModel {
 
   /// Migrations that happened since the last call (in order); clears the list.
   std::vector<MigrationRecord> take_migrations();
+
+  /// Sharded jobs: migrants for demes of other shards since the last call; clears the list.
+  /// Take them after every tell(), before snapshot().
+  std::vector<OutboundMigrants> take_outbound();
+  /// Sharded jobs: migrants from `from_deme` (another shard's) into owned deme `to_deme`,
+  /// through the replacement policy, recorded as a migration. Returns how many went in.
+  /// @throws InvalidInput if `to_deme` is not owned or a genome does not fit the schema.
+  std::size_t immigrate(std::uint32_t from_deme, std::uint32_t to_deme,
+                        const std::vector<Individual>& migrants);
+  /// True if this model holds deme `deme` (always, unsharded).
+  bool owns(std::uint32_t deme) const;
 
   /// Tasks handed out and not yet told, in id order (to re-issue after a restore).
   std::vector<Task> pending() const;
@@ -91,8 +122,8 @@ class IslandModel {
   /// Stops handing out tasks (wall time or target reached); pending tasks may still be told.
   void stop();
 
-  std::uint32_t deme_count() const;
-  /// Per-deme statistics (evaluations, best, mean, std, diversity, barrier waits, migrations).
+  std::uint32_t deme_count() const;   // the job's demes, owned or not
+  /// Per-deme statistics of the owned demes (evaluations, best, mean, std, diversity, barrier waits, migrations).
   std::vector<proto::DemeStats> stats() const;
   /// The best evaluated individual of the whole model and its deme; nullopt before any tell.
   std::optional<std::pair<std::uint32_t, Individual>> best() const;

@@ -18,9 +18,11 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
   run [JOB] [--workers N] [--run-dir DIR] [--resume] [--window W] [--quiet]
         run a job with a coordinator and N local worker processes (default 2) over DDS;
         without JOB, the embedded default (bench.rastrigin, 4 demes in a ring)
-  coordinator JOB [--run-dir DIR] [--resume | --restartable] [--quiet]
+  coordinator JOB [--run-dir DIR] [--resume | --restartable] [--shard K] [--quiet]
         run only the coordinator of a job; workers attach from anywhere on the domain;
-        --restartable resumes if the run folder has a checkpoint, else starts (supervisors)
+        --restartable resumes if the run folder has a checkpoint, else starts (supervisors);
+        --shard K runs shard K of a job with sharding.shards (run folder runs/NAME.sK);
+        `evo run` runs every shard of a sharded job in one process (RUN_DIR/sK)
   worker [--jobs A,B] [--name NAME] [--window W] [--procs N] [--exit-when-done]
          [--idle-exit SECONDS] [--lost-grace SECONDS] [--operator [--gait-out FILE] [--t-sg SECONDS]]
         serve jobs: ask for work, evaluate, report (N processes with --procs); a job whose

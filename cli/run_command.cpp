@@ -11,7 +11,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <exception>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -23,6 +26,7 @@
 #include "coordinator/coordinator.hpp"
 #include "coordinator/job_file.hpp"
 #include "coordinator/job_override.hpp"
+#include "coordinator/run_folder.hpp"
 #include "sim/problems/builtin.hpp"
 #include "worker/operator_evaluator.hpp"
 #include "worker/worker.hpp"
@@ -80,8 +84,10 @@ coordinator::LoadedJob load(const Args& args, bool default_allowed) {
   return job;
 }
 
+// A shard's own folder by default: runs/<name>.s<k>.
 std::filesystem::path run_dir_of(const Args& args, const proto::JobSpec& spec) {
-  return args.value_or("run-dir", "runs/" + spec.name());
+  const std::string shard = args.value_or("shard", "");
+  return args.value_or("run-dir", "runs/" + spec.name() + (shard.empty() ? "" : ".s" + shard));
 }
 
 coordinator::CoordinatorOptions coordinator_options(const Args& args,
@@ -99,6 +105,8 @@ coordinator::CoordinatorOptions coordinator_options(const Args& args,
   }
   options.registry = &sim::builtin_problems();
   options.progress_log = !args.flag("quiet");
+  // --shard K: run shard K of a sharded job (sharding.shards); checked by the Coordinator.
+  options.shard = static_cast<std::uint32_t>(args.integer_or("shard", 0, 0, 65535));
   return options;
 }
 
@@ -173,6 +181,65 @@ void reap(std::vector<pid_t>& children, std::chrono::milliseconds grace) {
   }
 }
 
+
+// The shard with the best result.
+std::uint32_t best_shard(const std::vector<proto::JobStatus>& statuses) {
+  std::uint32_t best = 0;
+  for (std::uint32_t k = 1; k < statuses.size(); ++k) {
+    if (statuses[k].best() > statuses[best].best()) best = k;
+  }
+  return best;
+}
+
+// One status for a sharded job: DONE when every shard is, evaluations summed, best of all.
+proto::JobStatus combine_shards(const proto::JobSpec& spec,
+                                const std::vector<proto::JobStatus>& statuses) {
+  proto::JobStatus all = statuses[best_shard(statuses)];
+  all.set_job(spec.name());
+  all.set_budget(spec.budget().evaluations());
+  std::uint64_t evaluations = 0, reissued = 0, duplicates = 0, invalid = 0;
+  std::uint32_t workers = 0;
+  for (const auto& s : statuses) {
+    evaluations += s.evaluations();
+    reissued += s.reissued();
+    duplicates += s.duplicates_dropped();
+    invalid += s.invalid_fitness();
+    workers = std::max(workers, s.workers());
+    if (s.state() != proto::JobStatus::DONE && all.state() == proto::JobStatus::DONE) {
+      all.set_state(s.state());
+      all.set_stop_reason(s.stop_reason());
+    }
+  }
+  all.set_evaluations(evaluations);
+  all.set_reissued(reissued);
+  all.set_duplicates_dropped(duplicates);
+  all.set_invalid_fitness(invalid);
+  all.set_workers(workers);
+  all.clear_migrant_batches_sent();
+  return all;
+}
+
+// run_dir/summary.json of a sharded `evo run`: the job as a whole and where each shard is.
+void write_shards_summary(const std::filesystem::path& run_dir, const proto::JobSpec& spec,
+                          const std::vector<proto::JobStatus>& statuses,
+                          const proto::JobStatus& all) {
+  std::ostringstream out;
+  out << "{\n  \"job\": \"" << spec.name() << "\",\n  \"problem\": \"" << spec.problem().name()
+      << "\",\n  \"state\": \"" << proto::JobStatus::State_Name(all.state())
+      << "\",\n  \"evaluations\": " << all.evaluations() << ",\n  \"budget\": " << all.budget()
+      << ",\n  \"best\": " << coordinator::format_double(all.best(), true)
+      << ",\n  \"best_shard\": " << best_shard(statuses) << ",\n  \"shards\": [";
+  for (std::size_t k = 0; k < statuses.size(); ++k) {
+    out << (k ? ", " : "") << "{\"shard\": " << k << ", \"run_dir\": \"s" << k
+        << "\", \"state\": \"" << proto::JobStatus::State_Name(statuses[k].state())
+        << "\", \"evaluations\": " << statuses[k].evaluations()
+        << ", \"best\": " << coordinator::format_double(statuses[k].best(), true) << "}";
+  }
+  out << "]\n}\n";
+  std::filesystem::create_directories(run_dir);
+  std::ofstream(run_dir / "summary.json") << out.str();
+}
+
 }  // namespace
 
 proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesystem::path& run_dir,
@@ -182,39 +249,69 @@ proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesys
       secure && *secure && std::getenv("EVO_DDS_IDENTITY") == nullptr) {
     ::setenv("EVO_DDS_IDENTITY", "coordinator", 1);  // before any DDS thread exists
   }
-  coordinator::CoordinatorOptions options;
-  options.spec = job.spec;
-  options.run_dir = run_dir;
-  options.resume = local.resume;
-  options.registry = &sim::builtin_problems();
-  options.progress_log = !local.quiet;
-  coordinator::Coordinator coordinator(std::move(options));
+  // One coordinator, or one per shard of a sharded job (run_dir/s<k>), in this process.
+  const std::uint32_t shards = std::max<std::uint32_t>(1, job.spec.sharding().shards());
+  std::vector<std::unique_ptr<coordinator::Coordinator>> coordinators;
+  for (std::uint32_t k = 0; k < shards; ++k) {
+    coordinator::CoordinatorOptions options;
+    options.spec = job.spec;
+    options.run_dir = shards > 1 ? run_dir / ("s" + std::to_string(k)) : run_dir;
+    options.resume = local.resume;
+    options.registry = &sim::builtin_problems();
+    options.progress_log = !local.quiet;
+    options.shard = k;
+    coordinators.push_back(std::make_unique<coordinator::Coordinator>(std::move(options)));
+  }
 
   std::vector<pid_t> children;
   signals.on_signal([&](int) {
-    coordinator.stop();
+    for (auto& c : coordinators) c->stop();
     for (pid_t pid : children) ::kill(pid, SIGTERM);
   });
   for (long i = 0; i < local.workers; ++i) {
+    // Named ...-w<i>: the trailing index spreads the workers over a sharded job's shards.
     children.push_back(spawn_worker(job.spec.name(),
-                                    job.spec.name() + "-w" + std::to_string(i) + "-" +
-                                        std::to_string(::getpid()),
+                                    job.spec.name() + "-" + std::to_string(::getpid()) + "-w" +
+                                        std::to_string(i),
                                     local.window, i));
   }
-  spdlog::info("evo run: job {} from {}, {} local worker processes", job.spec.name(),
-               job.source, local.workers);
-  proto::JobStatus status;
-  try {
-    status = coordinator.run();
-  } catch (...) {
+  spdlog::info("evo run: job {} from {}, {} local worker processes{}", job.spec.name(),
+               job.source, local.workers,
+               shards > 1 ? ", " + std::to_string(shards) + " coordinator shards" : "");
+  std::vector<proto::JobStatus> statuses(shards);
+  std::vector<std::exception_ptr> errors(shards);
+  auto run_shard = [&](std::uint32_t k) {
+    try {
+      statuses[k] = coordinators[k]->run();
+    } catch (...) {
+      errors[k] = std::current_exception();
+      for (auto& c : coordinators) c->stop();  // the others checkpoint and return
+    }
+  };
+  if (shards == 1) {
+    run_shard(0);
+  } else {
+    std::vector<std::thread> threads;
+    for (std::uint32_t k = 0; k < shards; ++k) threads.emplace_back(run_shard, k);
+    for (auto& t : threads) t.join();
+  }
+  for (const auto& error : errors) {
+    if (!error) continue;
     signals.on_signal([](int) {});
     for (pid_t pid : children) ::kill(pid, SIGTERM);
     reap(children, std::chrono::milliseconds(0));
-    throw;
+    std::rethrow_exception(error);
   }
   reap(children, std::chrono::milliseconds(5000));
   signals.on_signal([](int) {});  // the callback refers to this frame
-  if (status.state() == proto::JobStatus::DONE) replay_run_best(job.spec, run_dir);
+  proto::JobStatus status = statuses[0];
+  std::filesystem::path best_dir = run_dir;
+  if (shards > 1) {
+    status = combine_shards(job.spec, statuses);
+    best_dir = run_dir / ("s" + std::to_string(best_shard(statuses)));
+    write_shards_summary(run_dir, job.spec, statuses, status);
+  }
+  if (status.state() == proto::JobStatus::DONE) replay_run_best(job.spec, best_dir);
   return status;
 }
 
@@ -232,7 +329,7 @@ int run_command(int argc, char** argv) {
 
 int coordinator_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"run-dir", "set"}, {"resume", "restartable", "quiet"});
+  const Args args(argc, argv, 2, {"run-dir", "set", "shard"}, {"resume", "restartable", "quiet"});
   const coordinator::LoadedJob job = load(args, false);
   coordinator::Coordinator coordinator(coordinator_options(args, job));
   signals.on_signal([&](int) { coordinator.stop(); });

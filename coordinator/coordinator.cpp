@@ -10,6 +10,7 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <deque>
 #include <map>
 #include <optional>
 #include <random>
@@ -66,6 +67,33 @@ std::uint64_t task_seed(std::uint64_t job_seed, std::uint64_t task_id) {
   return z ^ (z >> 31);
 }
 
+// The job id on DDS: the job's name, or "<name>.s<shard>" for a shard of a sharded job.
+std::string dds_job_id(const CoordinatorOptions& options) {
+  const std::uint32_t shards = options.spec.sharding().shards();
+  if (shards <= 1) {
+    if (options.shard != 0) {
+      throw InvalidInput("--shard " + std::to_string(options.shard) + ": job " +
+                         options.spec.name() + " is not sharded (sharding.shards)");
+    }
+    return options.spec.name();
+  }
+  if (options.shard >= shards) {
+    throw InvalidInput("--shard " + std::to_string(options.shard) + ": job " +
+                       options.spec.name() + " has shards 0.." + std::to_string(shards - 1));
+  }
+  return transport::shard_job(options.spec.name(), options.shard);
+}
+
+std::uint64_t sum(const std::vector<std::uint64_t>& values) {
+  std::uint64_t total = 0;
+  for (const std::uint64_t v : values) total += v;
+  return total;
+}
+
+std::uint64_t link_key(std::uint32_t from_deme, std::uint32_t to_deme) {
+  return static_cast<std::uint64_t>(from_deme) << 32 | to_deme;
+}
+
 bool valid_worker_name(const std::string& name) {
   static const std::regex pattern("[A-Za-z0-9_.-]{1,96}");
   return std::regex_match(name, pattern);
@@ -90,6 +118,10 @@ struct Coordinator::Impl {
   void handle_requests(double now);
   void handle_heartbeats(double now);
   void handle_results(double now);
+  void handle_migrants();
+  void apply_waiting_migrants();
+  bool shard_settled(double now);
+  void publish_migrations();
   void apply(const proto::EvalResult& result, double now);
   void after_tell(double now);
   void refill(double now);
@@ -107,7 +139,9 @@ struct Coordinator::Impl {
 
   CoordinatorOptions options;
   const proto::JobSpec& spec;
-  const std::string job;
+  const std::string job;           // the DDS job id (a shard's: "<name>.s<k>")
+  const std::uint32_t shards;      // 1 = unsharded
+  const std::uint32_t shard;
   std::unique_ptr<const algorithms::Problem> problem;
   proto::GenomeSchema schema;
   std::optional<algorithms::IslandModel> model;
@@ -147,6 +181,29 @@ struct Coordinator::Impl {
   // Results applied per worker name since this coordinator started (summary.json).
   std::map<std::string, std::uint64_t> applied_by_worker;
   std::set<std::string> unpinned_seen;  // workers refused by dispatch.workers (logged once)
+  // Sharded jobs: migrants to and from the other shards (see the file comment).
+  struct MigrantLink {
+    std::uint64_t sent{0};     // last batch sent on this (from, to) link
+    std::uint64_t applied{0};  // last batch applied
+  };
+  std::unique_ptr<transport::Writer> migrants_writer;
+  std::unique_ptr<transport::Reader> migrants_reader;
+  std::unique_ptr<transport::Reader> sibling_reader;  // the other shards' JobStatus
+  std::map<std::uint64_t, MigrantLink> links;        // by link_key(from, to)
+  // Batches taken but not applied yet: their deme has no member that may be replaced (not
+  // evaluated yet, or all in flight). Not checkpointed: a restarted shard gets them again
+  // from the senders' transient-local history.
+  std::deque<proto::MigrantBatch> waiting_batches;
+  std::vector<std::uint64_t> batches_sent;           // per destination shard
+  std::vector<std::uint64_t> batches_received;       // per source shard
+  std::uint64_t batches_duplicate{0};  // already applied (a restart's transient-local replay)
+  std::uint64_t batches_lost{0};       // skipped sequence numbers (receiver too far behind)
+  std::uint64_t batches_rejected{0};   // malformed or not for this shard
+  std::uint64_t remote_migrants_in{0};
+  std::map<std::uint32_t, proto::JobStatus> sibling_status;
+  bool shard_finished{false};
+  double shard_finished_at{0.0};
+  bool announcement_disposed{false};
   std::uint64_t migration_sequence{0};
   std::uint64_t next_stats_at{0};
   std::uint64_t last_stats_row{0};
@@ -173,7 +230,9 @@ struct Coordinator::Impl {
 Coordinator::Impl::Impl(CoordinatorOptions opts)
     : options(std::move(opts)),
       spec(options.spec),
-      job(spec.name()),
+      job(dds_job_id(options)),
+      shards(std::max<std::uint32_t>(1, spec.sharding().shards())),
+      shard(options.shard),
       dispatcher(spec.dispatch().lease_seconds() > 0 ? spec.dispatch().lease_seconds()
                                                      : kDefaultLeaseSeconds,
                  spec.dispatch().max_attempts() > 0 ? spec.dispatch().max_attempts()
@@ -192,6 +251,18 @@ Coordinator::Impl::Impl(CoordinatorOptions opts)
   waiter.attach(requests_reader);
   waiter.attach(results_reader);
   waiter.attach(workers_reader);
+  batches_sent.assign(shards, 0);
+  batches_received.assign(shards, 0);
+  if (shards > 1) {
+    migrants_writer = std::make_unique<transport::Writer>(
+        participant, Topic::kMigrants, transport::migrants_partition(spec.name()));
+    migrants_reader = std::make_unique<transport::Reader>(
+        participant, Topic::kMigrants,
+        std::vector<std::string>{transport::migrants_partition(spec.name())});
+    sibling_reader = std::make_unique<transport::Reader>(
+        participant, Topic::kStatus, std::vector<std::string>{transport::global_partition()});
+    waiter.attach(*migrants_reader);
+  }
 }
 
 // Refuses to start a job whose name another live coordinator already runs on this domain
@@ -249,7 +320,23 @@ void Coordinator::Impl::start() {
                          (options.run_dir / "checkpoint.pb").string() +
                          " (resume with the same job file)");
     }
-    model.emplace(algorithms::IslandModel::restore(spec, schema, checkpoint->model()));
+    if (checkpoint->shard() != shard) {
+      throw InvalidInput("--resume: " + (options.run_dir / "checkpoint.pb").string() +
+                         " is shard " + std::to_string(checkpoint->shard()) + "'s, not shard " +
+                         std::to_string(shard) + "'s");
+    }
+    model.emplace(algorithms::IslandModel::restore(spec, schema, checkpoint->model(), shard));
+    for (const auto& link : checkpoint->migrant_links()) {
+      links[link_key(link.from_deme(), link.to_deme())] = {link.sent_sequence(),
+                                                           link.applied_sequence()};
+    }
+    for (int i = 0; i < checkpoint->migrant_batches_sent_size() && i < static_cast<int>(shards); ++i) {
+      batches_sent[static_cast<std::size_t>(i)] = checkpoint->migrant_batches_sent(i);
+    }
+    for (int i = 0; i < checkpoint->migrant_batches_received_size() && i < static_cast<int>(shards);
+         ++i) {
+      batches_received[static_cast<std::size_t>(i)] = checkpoint->migrant_batches_received(i);
+    }
     const std::uint64_t last_seen = RunFolder::last_recorded_evaluations(options.run_dir);
     resumed_from = checkpoint->evaluations();
     redone = last_seen > resumed_from ? last_seen - resumed_from : 0;
@@ -267,7 +354,7 @@ void Coordinator::Impl::start() {
                  "after it are lost and will be redone; {} pending tasks re-queued",
                  job, resumed_from, redone, dispatcher.queued());
   } else {
-    model.emplace(spec, schema);
+    model.emplace(spec, schema, shard);
     folder.emplace(options.run_dir, nullptr);
     next_stats_at = stats_every;
     folder->write_job(spec);
@@ -280,11 +367,25 @@ void Coordinator::Impl::start() {
   *announcement.mutable_spec() = spec;
   announcement.set_coordinator(participant.guid());
   announcement.set_incarnation(incarnation);
+  if (shards > 1) {
+    announcement.mutable_spec()->set_name(job);
+    announcement.set_shard_of(spec.name());
+    announcement.set_shard(shard);
+    announcement.set_shards(shards);
+  }
   jobs_writer.write(job, 0, announcement);
   publish_status(proto::JobStatus::RUNNING);
   spdlog::info("job {}: {} demes of {} on {}, budget {} evaluations, run folder {}", job,
                model->deme_count(), spec.demes().size(), spec.problem().name(),
                spec.budget().evaluations(), options.run_dir.string());
+  if (shards > 1) {
+    std::uint32_t owned = 0;
+    for (std::uint32_t d = 0; d < model->deme_count(); ++d) owned += model->owns(d) ? 1 : 0;
+    spdlog::info("job {}: shard {} of {}: {} demes (d % {} == {}), {} evaluations of the budget",
+                 job, shard, shards, owned, shards, shard,
+                 algorithms::shard_budget(spec.budget().evaluations(), model->deme_count(), shard,
+                                          shards));
+  }
 }
 
 proto::JobStatus Coordinator::Impl::run() {
@@ -299,6 +400,7 @@ proto::JobStatus Coordinator::Impl::run() {
     handle_requests(now);
     handle_heartbeats(now);
     handle_results(now);
+    if (migrants_reader) handle_migrants();
     refill(now);
     timers(now);
     for (auto& [name, channel] : task_writers) {  // one burst per loop turn
@@ -311,7 +413,7 @@ proto::JobStatus Coordinator::Impl::run() {
       final_state = proto::JobStatus::INTERRUPTED;
       break;  // checkpoint below; in-flight work is redone after --resume
     }
-    if (model->finished()) {
+    if (model->finished() && (shards == 1 || shard_settled(now))) {
       if (stop_reason.empty()) stop_reason = "budget";
       break;
     }
@@ -332,7 +434,7 @@ proto::JobStatus Coordinator::Impl::run() {
   folder->write_summary(summary_json(status));
   write_fitness_plot(options.run_dir, job + " (" + spec.problem().name() + ")");
   write_html_report(options.run_dir, job + " (" + spec.problem().name() + ")");
-  if (final_state != proto::JobStatus::INTERRUPTED) {
+  if (final_state != proto::JobStatus::INTERRUPTED && !announcement_disposed) {
     // Late workers must not pick up a finished or failed job. An interrupted one is left
     // announced-but-writerless: its workers wait for a resume (WorkerOptions).
     jobs_writer.dispose(job, 0);
@@ -477,7 +579,129 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
   after_tell(now);
 }
 
-void Coordinator::Impl::after_tell(double now) {
+// Shards: a shard whose budget is spent withdraws its announcement (its workers go to the
+// other shards) and is settled once every sibling has finished too and all the batches the
+// sibling says it sent here are applied; or after shard_settle_seconds (a dead sibling).
+bool Coordinator::Impl::shard_settled(double now) {
+  if (!shard_finished) {
+    shard_finished = true;
+    shard_finished_at = now;
+    jobs_writer.dispose(job, 0);
+    announcement_disposed = true;
+    publish_status(proto::JobStatus::RUNNING);
+    spdlog::info("job {}: budget spent; waiting for the other shards' last migrants", job);
+  }
+  sibling_reader->take([&](const transport::Sample& sample) {
+    if (!sample.alive) return;
+    for (std::uint32_t k = 0; k < shards; ++k) {
+      if (k == shard || sample.job != transport::shard_job(spec.name(), k)) continue;
+      auto status = transport::decode<proto::JobStatus>(sample);
+      if (status && status->job() == sample.job) sibling_status[k] = std::move(*status);
+    }
+  });
+  std::string waiting;
+  for (std::uint32_t k = 0; k < shards; ++k) {
+    if (k == shard) continue;
+    const auto it = sibling_status.find(k);
+    const bool over = it != sibling_status.end() &&
+                      (it->second.shard_finished() || it->second.state() != proto::JobStatus::RUNNING);
+    const std::uint64_t expected =
+        over && it->second.migrant_batches_sent_size() > static_cast<int>(shard)
+            ? it->second.migrant_batches_sent(static_cast<int>(shard))
+            : 0;
+    if (!over || batches_received[k] < expected) {
+      waiting += (waiting.empty() ? "" : ", ") + std::string("shard ") + std::to_string(k) +
+                 (over ? " (" + std::to_string(batches_received[k]) + " of " +
+                             std::to_string(expected) + " batches)"
+                       : " (still running)");
+    }
+  }
+  if (waiting.empty()) return true;
+  if (now - shard_finished_at > options.shard_settle_seconds) {
+    spdlog::warn("job {}: stopped waiting for {} after {:.0f} s", job, waiting,
+                 options.shard_settle_seconds);
+    return true;
+  }
+  return false;
+}
+
+// Migrants from the other shards: each batch applied once, in sequence per link.
+void Coordinator::Impl::handle_migrants() {
+  migrants_reader->take([&](const transport::Sample& sample) {
+    if (!sample.alive) return;
+    auto batch = transport::decode<proto::MigrantBatch>(sample);
+    auto reject = [&](const std::string& why) {
+      ++batches_rejected;
+      log_rejection(++rejections.garbage, "evo/migrants: " + why);
+    };
+    if (!batch) return reject("a body that is not a MigrantBatch");
+    if (batch->job() != spec.name() || sample.job != spec.name()) {
+      ++rejections.foreign;
+      return;
+    }
+    if (batch->from_shard() == shard) return;  // our own batches, seen by our own reader
+    if (!model->owns(batch->to_deme())) return;  // for another shard
+    if (batch->from_deme() >= model->deme_count() || model->owns(batch->from_deme()) ||
+        batch->from_deme() % shards != batch->from_shard() || batch->from_shard() >= shards) {
+      return reject("a batch from deme " + std::to_string(batch->from_deme()) + " of shard " +
+                    std::to_string(batch->from_shard()) + " that cannot be");
+    }
+    if (batch->genomes_size() != batch->fitness_size() || batch->sequence() == 0) {
+      return reject("a batch with " + std::to_string(batch->genomes_size()) + " genomes and " +
+                    std::to_string(batch->fitness_size()) + " fitnesses");
+    }
+    waiting_batches.push_back(std::move(*batch));
+  });
+  apply_waiting_migrants();
+}
+
+// Applies waiting batches in arrival order; a batch whose deme cannot take migrants yet
+// holds back the later batches of its link.
+void Coordinator::Impl::apply_waiting_migrants() {
+  std::set<std::uint64_t> held;
+  for (auto it = waiting_batches.begin(); it != waiting_batches.end();) {
+    const proto::MigrantBatch& batch = *it;
+    const std::uint64_t key = link_key(batch.from_deme(), batch.to_deme());
+    MigrantLink& link = links[key];
+    if (batch.sequence() <= link.applied) {
+      ++batches_duplicate;  // applied before (a restarted sender, or a replay to a restart)
+      it = waiting_batches.erase(it);
+      continue;
+    }
+    if (held.count(key)) {
+      ++it;
+      continue;
+    }
+    std::vector<algorithms::Individual> migrants;
+    migrants.reserve(static_cast<std::size_t>(batch.genomes_size()));
+    for (int i = 0; i < batch.genomes_size(); ++i) {
+      migrants.push_back({batch.genomes(i), batch.fitness(i)});
+    }
+    std::size_t accepted = 0;
+    try {
+      accepted = model->immigrate(batch.from_deme(), batch.to_deme(), migrants);
+    } catch (const InvalidInput& error) {
+      ++batches_rejected;
+      log_rejection(++rejections.garbage,
+                    std::string("evo/migrants: a batch whose migrants do not fit: ") + error.what());
+      it = waiting_batches.erase(it);
+      continue;
+    }
+    if (accepted == 0) {  // batches are never empty: the deme cannot take them yet
+      held.insert(key);
+      ++it;
+      continue;
+    }
+    remote_migrants_in += accepted;
+    batches_lost += batch.sequence() - link.applied - 1;
+    link.applied = batch.sequence();
+    ++batches_received[batch.from_shard()];
+    it = waiting_batches.erase(it);
+  }
+  publish_migrations();
+}
+
+void Coordinator::Impl::publish_migrations() {
   for (const auto& record : model->take_migrations()) {
     proto::MigrationEvent event;
     event.set_job(job);
@@ -491,6 +715,26 @@ void Coordinator::Impl::after_tell(double now) {
     ++migration_sequence;
     migrations_writer.write(job, 0, event);
   }
+}
+
+void Coordinator::Impl::after_tell(double now) {
+  for (auto& outbound : model->take_outbound()) {
+    MigrantLink& link = links[link_key(outbound.from_deme, outbound.to_deme)];
+    proto::MigrantBatch batch;
+    batch.set_job(spec.name());
+    batch.set_from_shard(shard);
+    batch.set_from_deme(outbound.from_deme);
+    batch.set_to_deme(outbound.to_deme);
+    batch.set_sequence(++link.sent);
+    batch.set_evaluations(outbound.evaluations);
+    for (auto& migrant : outbound.migrants) {
+      *batch.add_genomes() = std::move(migrant.genome);
+      batch.add_fitness(migrant.fitness);
+    }
+    migrants_writer->write(spec.name(), link_key(outbound.from_deme, outbound.to_deme), batch);
+    ++batches_sent[outbound.to_deme % shards];
+  }
+  publish_migrations();
   const std::uint64_t evaluations = model->evaluations();
   if (next_stats_at > 0 && evaluations >= next_stats_at) {
     folder->append_stats(evaluations, model->stats());
@@ -705,6 +949,10 @@ proto::JobStatus Coordinator::Impl::make_status(proto::JobStatus::State state) c
   status.set_resumed_from(resumed_from);
   status.set_redone(redone);
   status.set_wall_seconds(wall_seconds(seconds_since(started)));
+  if (shards > 1) {
+    for (const std::uint64_t sent : batches_sent) status.add_migrant_batches_sent(sent);
+    status.set_shard_finished(shard_finished);
+  }
   return status;
 }
 
@@ -725,6 +973,18 @@ void Coordinator::Impl::checkpoint(double now) {
   checkpoint.set_reissued(reissued_before + dispatcher.reissued());
   checkpoint.set_redone_total(redone_total);
   checkpoint.set_resumes(resumes);
+  checkpoint.set_shard(shard);
+  for (const auto& [key, link] : links) {
+    proto::MigrantLinkState& saved = *checkpoint.add_migrant_links();
+    saved.set_from_deme(static_cast<std::uint32_t>(key >> 32));
+    saved.set_to_deme(static_cast<std::uint32_t>(key & 0xffffffffu));
+    saved.set_sent_sequence(link.sent);
+    saved.set_applied_sequence(link.applied);
+  }
+  for (const std::uint64_t sent : batches_sent) checkpoint.add_migrant_batches_sent(sent);
+  for (const std::uint64_t received : batches_received) {
+    checkpoint.add_migrant_batches_received(received);
+  }
   folder->write_checkpoint(std::move(checkpoint));
   last_checkpoint = now;
   // A progress line at every checkpoint: what a resume reads to count the work redone.
@@ -752,6 +1012,13 @@ std::string Coordinator::Impl::summary_json(const proto::JobStatus& status) cons
       << ",\n  \"invalid_fitness\": " << invalid_fitness
       << ",\n  \"resumes\": " << resumes << ",\n  \"resumed_from\": " << resumed_from
       << ",\n  \"redone\": " << redone << ",\n  \"redone_total\": " << redone_total
+      << ",\n  \"shard\": " << shard << ",\n  \"shards\": " << shards
+      << ",\n  \"migrant_batches_sent\": " << sum(batches_sent)
+      << ",\n  \"migrant_batches_received\": " << sum(batches_received)
+      << ",\n  \"migrant_batches_duplicate\": " << batches_duplicate
+      << ",\n  \"migrant_batches_lost\": " << batches_lost
+      << ",\n  \"migrant_batches_rejected\": " << batches_rejected
+      << ",\n  \"remote_migrants_in\": " << remote_migrants_in
       << ",\n  \"applied_by_worker\": {";
   bool first_worker = true;
   for (const auto& [name, applied] : applied_by_worker) {

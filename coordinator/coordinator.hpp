@@ -2,6 +2,10 @@
 // Coordinator: runs one job. Holds the demes (an IslandModel), leases tasks to workers over
 // DDS, applies each result at most once, migrates, checkpoints and publishes what a person
 // wants to watch (evo/stats, evo/migrations, evo/best, evo/status). It never evaluates.
+// A sharded job runs one Coordinator per shard (CoordinatorOptions::shard); the shards trade
+// migrants on evo/migrants, and a shard whose budget is spent withdraws its job announcement
+// (its workers move on to the other shards) and stays until every sibling has sent its last
+// migrants and they are applied, so that none is lost.
 
 #include <atomic>
 #include <cstdint>
@@ -22,6 +26,11 @@ struct CoordinatorOptions {
   const algorithms::ProblemRegistry* registry{nullptr};
   bool progress_log{true};                    // one progress line per second (spdlog info)
   double stats_period_seconds{1.0};           // DDS stats/status and progress.jsonl period
+  // Sharded jobs (spec.sharding.shards > 1): which shard this coordinator runs. Its DDS job
+  // id is "<name>.s<shard>"; it owns the demes d with d % shards == shard.
+  std::uint32_t shard{0};
+  // How long a shard whose budget is spent waits for its siblings' last migrants.
+  double shard_settle_seconds{60.0};
 };
 
 /// Counters of what was refused, for the summary and tests.

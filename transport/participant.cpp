@@ -20,6 +20,7 @@ const char* topic_name(Topic topic) {
     case Topic::kMigrations: return "evo/migrations";
     case Topic::kBest: return "evo/best";
     case Topic::kStatus: return "evo/status";
+    case Topic::kMigrants: return "evo/migrants";
   }
   return "evo/unknown";
 }

@@ -32,6 +32,11 @@ dds_qos_t* make_qos(Topic topic) {
       dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC,
                           DDS_MSECS(static_cast<int64_t>(kWorkerLivelinessSeconds * 1000)));
       break;
+    case Topic::kMigrants:
+      dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, block);
+      dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, kMigrantHistory);
+      break;
     case Topic::kStats:
       dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
       dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);

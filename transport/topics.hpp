@@ -17,7 +17,14 @@ enum class Topic {
   kMigrations,  // MigrationEvent; reliable keep-all; partition "evo"
   kBest,        // BestIndividual; transient-local keep-last; partition "evo"
   kStatus,      // JobStatus; transient-local keep-last; partition "evo"
+  kMigrants,    // MigrantBatch between coordinator shards; reliable, transient-local, keep-last
+                // kMigrantHistory per (from, to) link; partition migrants_partition(job)
 };
+
+/// Migrant batches a shard's writer keeps per link for a (re)starting receiver; a receiver
+/// that falls further behind than this on one link loses the oldest (the asynchronous island
+/// model tolerates it; it is counted).
+inline constexpr std::int32_t kMigrantHistory = 16;
 
 /// The DDS topic name, e.g. "evo/jobs".
 const char* topic_name(Topic topic);
@@ -29,6 +36,14 @@ inline std::string job_partition(const std::string& job) { return "evo.job." + j
 /// The partition of the tasks addressed to one worker of one job.
 inline std::string worker_partition(const std::string& job, const std::string& worker) {
   return "evo.job." + job + ".w." + worker;
+}
+
+/// The partition of the migrants between the coordinator shards of one job.
+inline std::string migrants_partition(const std::string& job) { return "evo.job." + job + ".migrants"; }
+
+/// The DDS job id of shard `shard` of job `job`: "<job>.s<shard>".
+inline std::string shard_job(const std::string& job, std::uint32_t shard) {
+  return job + ".s" + std::to_string(shard);
 }
 
 /// A stable 64-bit key for a name (FNV-1a), used as an instance key.

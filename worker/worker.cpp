@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
@@ -58,6 +60,9 @@ struct Serving {
   Serving(transport::Participant& participant, const proto::JobAnnouncement& announcement,
           std::unique_ptr<const algorithms::Problem> problem_in, const std::string& worker)
       : job(announcement.spec().name()),
+        shard_of(announcement.shard_of()),
+        shard(announcement.shard()),
+        shards(announcement.shards()),
         coordinator_incarnation(announcement.incarnation()),
         problem(std::move(problem_in)),
         requests(participant, Topic::kRequests, transport::job_partition(job)),
@@ -66,6 +71,9 @@ struct Serving {
         tasks(participant, Topic::kTasks, {transport::worker_partition(job, worker)}) {}
 
   const std::string job;
+  const std::string shard_of;  // the sharded job this is a shard of, or empty
+  const std::uint32_t shard;
+  const std::uint32_t shards;
   std::uint64_t coordinator_incarnation;
   std::unique_ptr<const algorithms::Problem> problem;
   transport::Writer requests;
@@ -101,7 +109,9 @@ struct Worker::Impl {
 
   WorkerReport run();
   void take_jobs(double now);
-  bool wanted(const std::string& job) const;
+  bool wanted(const std::string& job, const proto::JobAnnouncement& announcement) const;
+  bool shard_left(const std::string& shard_of) const;
+  bool own_shard_announced() const;
   void start_serving(double now);
   void stop_serving(const char* why);
   void take_tasks();
@@ -145,13 +155,51 @@ struct Worker::Impl {
   std::thread pulse;
 };
 
-bool Worker::Impl::wanted(const std::string& job) const {
+// --jobs names jobs as in their job files: a sharded job's name covers all its shards.
+bool Worker::Impl::wanted(const std::string& job,
+                          const proto::JobAnnouncement& announcement) const {
   if (unusable.count(job)) return false;
   if (options.jobs.empty()) return true;
   for (const auto& j : options.jobs) {
-    if (j == job) return true;
+    if (j == job || (!announcement.shard_of().empty() && j == announcement.shard_of())) return true;
   }
   return false;
+}
+
+// True while another shard of `shard_of` is announced and servable (exit_when_done waits).
+bool Worker::Impl::shard_left(const std::string& shard_of) const {
+  if (shard_of.empty()) return false;
+  for (const auto& [job, announcement] : known) {
+    if (announcement.shard_of() == shard_of && wanted(job, announcement) &&
+        !lost_since.count(job)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// True if this worker serves another shard than its own and its own is announced now (it
+// was not yet discovered, or was restarting, when the worker chose).
+bool Worker::Impl::own_shard_announced() const {
+  if (!serving || serving->shard_of.empty()) return false;
+  const std::uint32_t own = preferred_shard(options.name, serving->shards);
+  if (serving->shard == own) return false;
+  for (const auto& [job, announcement] : known) {
+    if (announcement.shard_of() == serving->shard_of && announcement.shard() == own &&
+        wanted(job, announcement) && !lost_since.count(job)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+std::uint32_t preferred_shard(const std::string& worker, std::uint32_t shards) {
+  if (shards <= 1) return 0;
+  std::size_t digits = worker.size();
+  while (digits > 0 && std::isdigit(static_cast<unsigned char>(worker[digits - 1]))) --digits;
+  const std::size_t count = worker.size() - digits;
+  if (count > 0 && count <= 9) return static_cast<std::uint32_t>(std::stoul(worker.substr(digits)) % shards);
+  return static_cast<std::uint32_t>(transport::key_of(worker) % shards);
 }
 
 void Worker::Impl::take_jobs(double now) {
@@ -184,8 +232,21 @@ void Worker::Impl::take_jobs(double now) {
 }
 
 void Worker::Impl::start_serving(double now) {
-  for (const auto& [job, announcement] : known) {
-    if (!wanted(job) || lost_since.count(job)) continue;
+  // A worker's own shard of a sharded job first (preferred_shard), then any job.
+  std::vector<const std::pair<const std::string, proto::JobAnnouncement>*> order;
+  for (const auto& entry : known) {
+    const proto::JobAnnouncement& a = entry.second;
+    if (!a.shard_of().empty() && a.shard() == preferred_shard(options.name, a.shards())) {
+      order.push_back(&entry);
+    }
+  }
+  for (const auto& entry : known) {
+    if (std::find(order.begin(), order.end(), &entry) == order.end()) order.push_back(&entry);
+  }
+  for (const auto* entry : order) {
+    const std::string& job = entry->first;
+    const proto::JobAnnouncement& announcement = entry->second;
+    if (!wanted(job, announcement) || lost_since.count(job)) continue;
     std::unique_ptr<const algorithms::Problem> problem;
     try {
       problem = options.registry->make(announcement.spec().problem());
@@ -357,8 +418,10 @@ WorkerReport Worker::Impl::run() {
     if (serving) {
       const auto it = known.find(serving->job);
       if (it == known.end()) {
+        const std::string shard_of = serving->shard_of;
         stop_serving("the job ended or its coordinator stayed unreachable");
-        if (options.exit_when_done) break;
+        // A shard's end is not the job's: its workers go on to the other shards.
+        if (options.exit_when_done && !shard_left(shard_of)) break;
       } else if (it->second.incarnation() != serving->coordinator_incarnation) {
         // The coordinator restarted (resume): its old tasks are void; ask afresh.
         spdlog::info("worker {}: job {} has a new coordinator; re-attaching", options.name,
@@ -368,6 +431,11 @@ WorkerReport Worker::Impl::run() {
         serving->got_task = false;
         send_request(now, false);
       }
+    }
+    if (own_shard_announced() && !stop_requested.load()) {
+      // Back to its own shard: the tasks not started go back to this shard's coordinator.
+      send_request(now, true);
+      stop_serving("its own shard is announced");
     }
     if (!serving && !stop_requested.load()) {
       start_serving(now);

@@ -63,6 +63,11 @@ class Worker {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The shard of a sharded job a worker serves first: the number its name ends with
+/// (worker1, evo-worker-7) modulo `shards`, else a hash of the name. Workers go on to the
+/// other shards when theirs ends or is not announced.
+std::uint32_t preferred_shard(const std::string& worker, std::uint32_t shards);
+
 /// "<hostname>-<pid>", the default worker name.
 std::string default_worker_name();
 

@@ -11,7 +11,8 @@
 # read/write access is controlled per topic.
 # Permissions (default DENY):
 #   coordinator  publishes evo/jobs, evo/tasks, evo/stats, evo/status, evo/best,
-#                evo/migrations; subscribes evo/requests, evo/results, evo/workers, evo/jobs
+#                evo/migrations, evo/migrants (shards); subscribes evo/requests, evo/results,
+#                evo/workers, evo/jobs, evo/migrants and evo/status (the other shards)
 #   worker*      publishes evo/requests, evo/results, evo/workers; subscribes evo/jobs,
 #                evo/tasks
 #   monitor*     subscribes evo/*; publishes nothing
@@ -144,8 +145,8 @@ EOF
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>
 EOF
-  grant coordinator "evo/jobs evo/tasks evo/stats evo/status evo/best evo/migrations" \
-    "evo/requests evo/results evo/workers evo/jobs"
+  grant coordinator "evo/jobs evo/tasks evo/stats evo/status evo/best evo/migrations evo/migrants" \
+    "evo/requests evo/results evo/workers evo/jobs evo/migrants evo/status"
   for ((i = 1; i <= WORKERS; ++i)); do
     grant "worker$i" "evo/requests evo/results evo/workers" "evo/jobs evo/tasks"
   done

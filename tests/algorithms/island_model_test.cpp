@@ -72,6 +72,7 @@ class Driver {
     const Task task = out_[pick];
     out_.erase(out_.begin() + static_cast<std::ptrdiff_t>(pick));
     EXPECT_EQ(model_.tell(task.id, fitness_(task.genome)), TellOutcome::kApplied);
+    outbound_ += model_.take_outbound().size();  // sharded models: as the coordinator does
     return true;
   }
   void run() {
@@ -79,6 +80,7 @@ class Driver {
     }
   }
   std::vector<Task>& out() { return out_; }
+  std::size_t outbound() const { return outbound_; }
 
  private:
   IslandModel& model_;
@@ -86,6 +88,7 @@ class Driver {
   Rng rng_;
   double (*fitness_)(const proto::Genome&);
   std::vector<Task> out_;
+  std::size_t outbound_{0};
 };
 
 const proto::GenomeSchema kSchema = real_schema(4, -5, 5);
@@ -280,12 +283,13 @@ TEST(IslandModel, StopEndsAskingButPendingTasksMayStillBeTold) {
   EXPECT_TRUE(model.finished());
 }
 
-void expect_identical_continuation(const proto::JobSpec& spec, std::size_t warmup) {
-  IslandModel original(spec, kSchema);
+void expect_identical_continuation(const proto::JobSpec& spec, std::size_t warmup,
+                                   std::uint32_t shard = 0) {
+  IslandModel original(spec, kSchema, shard);
   Driver first(original, 6, 7);
   for (std::size_t i = 0; i < warmup; ++i) ASSERT_TRUE(first.step());
   const proto::IslandModelSnapshot snapshot = original.snapshot();
-  IslandModel restored = IslandModel::restore(spec, kSchema, snapshot);
+  IslandModel restored = IslandModel::restore(spec, kSchema, snapshot, shard);
   EXPECT_EQ(restored.snapshot().SerializeAsString(), snapshot.SerializeAsString());
   // The coordinator re-issues pending() with the same ids after a restore.
   const std::vector<Task> pending = restored.pending();
@@ -393,6 +397,163 @@ TEST(IslandModel, SpecErrorsNameTheField) {
   spec.mutable_demes()->mutable_variation()->mutable_vector()->set_gene_fraction(2);
   EXPECT_THAT(message_of([&] { IslandModel(spec, kSchema); }),
               StartsWith("demes.variation.vector.gene_fraction: "));
+}
+
+// ---- Coordinator shards (spec.sharding) ----
+
+proto::JobSpec sharded(std::uint32_t demes, std::uint32_t shards, std::uint64_t budget) {
+  proto::JobSpec spec = job(demes, steady_state_deme(8, 0.8, 0.5), budget);
+  spec.mutable_sharding()->set_shards(shards);
+  set_migration(spec, proto::RING, 8, 2);
+  return spec;
+}
+
+TEST(IslandModelShards, BudgetsFollowTheDemesOwnedAndSumToTheJobBudget) {
+  EXPECT_EQ(shard_budget(1000, 4, 0, 2), 500u);
+  EXPECT_EQ(shard_budget(1000, 4, 1, 2), 500u);
+  EXPECT_EQ(shard_budget(1000, 5, 0, 2), 600u);  // demes 0, 2, 4
+  EXPECT_EQ(shard_budget(1000, 5, 1, 2), 400u);  // demes 1, 3
+  EXPECT_EQ(shard_budget(0, 4, 1, 2), 0u);        // unlimited stays unlimited
+  EXPECT_EQ(shard_budget(1000, 4, 0, 1), 1000u);
+  for (const std::uint64_t budget : {1ull, 7ull, 999ull, 123457ull, ~0ull / 3}) {
+    for (std::uint32_t demes = 1; demes <= 9; ++demes) {
+      for (std::uint32_t shards = 1; shards <= demes; ++shards) {
+        std::uint64_t total = 0;
+        for (std::uint32_t k = 0; k < shards; ++k) total += shard_budget(budget, demes, k, shards);
+        EXPECT_EQ(total, budget) << budget << " " << demes << " " << shards;
+      }
+    }
+  }
+}
+
+TEST(IslandModelShards, AShardAsksOnlyItsOwnDemesAndHandsOutItsShare) {
+  const proto::JobSpec spec = sharded(4, 2, 1000);
+  IslandModel model(spec, kSchema, 1);
+  EXPECT_FALSE(model.owns(0));
+  EXPECT_TRUE(model.owns(1));
+  EXPECT_FALSE(model.owns(2));
+  EXPECT_TRUE(model.owns(3));
+  EXPECT_EQ(model.deme_count(), 4u);
+  std::vector<Task> asked;
+  Driver driver(model, 5, 2);
+  while (driver.step(&asked)) {
+  }
+  EXPECT_EQ(asked.size(), 500u);
+  for (const Task& task : asked) ASSERT_EQ(task.deme % 2, 1u);
+  EXPECT_EQ(model.evaluations(), 500u);
+  const auto stats = model.stats();
+  ASSERT_EQ(stats.size(), 2u);
+  EXPECT_EQ(stats[0].deme(), 1u);
+  EXPECT_EQ(stats[1].deme(), 3u);
+  // Ring 1 -> 2 and 3 -> 0: every migration of shard 1 leaves the shard.
+  EXPECT_EQ(driver.outbound(), stats[0].migrations_out() + stats[1].migrations_out());
+  EXPECT_GT(driver.outbound(), 0u);
+  EXPECT_TRUE(model.take_migrations().empty());
+}
+
+TEST(IslandModelShards, OwnedDemesStartAsTheyWouldUnsharded) {
+  IslandModel whole(job(4, steady_state_deme(8, 0.8, 0.5), 0), kSchema);
+  IslandModel shard(sharded(4, 2, 0), kSchema, 1);
+  std::vector<std::string> from_whole;
+  std::vector<std::string> from_shard;
+  for (int i = 0; i < 32; ++i) {
+    const Task task = *whole.ask_one();
+    if (task.deme == 1) from_whole.push_back(task.genome.SerializeAsString());
+  }
+  for (int i = 0; i < 16; ++i) {
+    const Task task = *shard.ask_one();
+    if (task.deme == 1) from_shard.push_back(task.genome.SerializeAsString());
+  }
+  ASSERT_EQ(from_whole.size(), 8u);
+  EXPECT_EQ(from_shard, from_whole);
+}
+
+TEST(IslandModelShards, MigrantsLeaveForTheOtherShardAndArriveThroughImmigrate) {
+  const proto::JobSpec spec = sharded(2, 2, 0);
+  IslandModel zero(spec, kSchema, 0);
+  IslandModel one(spec, kSchema, 1);
+  // Shard 1's deme 1 evaluates its initial population so that members may be replaced.
+  for (int i = 0; i < 8; ++i) {
+    const Task task = *one.ask_one();
+    one.tell(task.id, -1e9);  // worse than any sphere value
+  }
+  EXPECT_EQ(one.take_outbound().size(), 1u);  // its own migration, 1 -> 0
+  // Shard 0's deme 0: its 8th result is its migration, to deme 1 (shard 1's).
+  std::vector<OutboundMigrants> outbound;
+  double best = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 8; ++i) {
+    const Task task = *zero.ask_one();
+    best = std::max(best, sphere(task.genome));
+    zero.tell(task.id, sphere(task.genome));
+    for (auto& batch : zero.take_outbound()) outbound.push_back(std::move(batch));
+  }
+  EXPECT_TRUE(zero.take_migrations().empty());  // recorded where they arrive
+  ASSERT_EQ(outbound.size(), 1u);
+  EXPECT_EQ(outbound[0].from_deme, 0u);
+  EXPECT_EQ(outbound[0].to_deme, 1u);
+  ASSERT_EQ(outbound[0].migrants.size(), 2u);
+  EXPECT_EQ(outbound[0].migrants[0].fitness, best);  // SELECT_BEST
+  EXPECT_EQ(outbound[0].evaluations, 8u);
+  EXPECT_EQ(zero.stats()[0].migrations_out(), 1u);
+
+  EXPECT_EQ(one.immigrate(0, 1, outbound[0].migrants), 2u);
+  const auto records = one.take_migrations();
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_EQ(records[0].from_deme, 0u);
+  EXPECT_EQ(records[0].to_deme, 1u);
+  EXPECT_EQ(records[0].count, 2u);
+  EXPECT_EQ(records[0].best_fitness, best);
+  EXPECT_EQ(one.stats()[0].migrations_in(), 1u);
+  EXPECT_EQ(one.stats()[0].best(), best);
+  bool found = false;
+  const proto::IslandModelSnapshot snapshot = one.snapshot();
+  for (const auto& member : snapshot.demes(1).engine().steady_state().members()) {
+    found |= member.genome().SerializeAsString() ==
+             outbound[0].migrants[0].genome.SerializeAsString();
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(IslandModelShards, ImmigrateRefusesDemesItCannotTakeAndGenomesThatDoNotFit) {
+  const proto::JobSpec spec = sharded(4, 2, 0);
+  IslandModel one(spec, kSchema, 1);
+  for (int i = 0; i < 16; ++i) one.tell(one.ask_one()->id, 0.0);
+  one.take_outbound();
+  IslandModel zero(spec, kSchema, 0);
+  const Individual migrant{zero.ask_one()->genome, 1.0};
+  EXPECT_THAT(message_of([&] { one.immigrate(0, 2, {migrant}); }),
+              StartsWith("migrants for deme 2, which this shard does not own"));
+  EXPECT_THAT(message_of([&] { one.immigrate(3, 1, {migrant}); }),
+              StartsWith("migrants from deme 3, which is not another shard's"));
+  Individual wrong = migrant;
+  wrong.genome.mutable_real()->add_values(0.0);  // 5 genes for a 4-gene schema
+  EXPECT_NE(message_of([&] { one.immigrate(0, 1, {wrong}); }), "(no InvalidInput)");
+  EXPECT_EQ(one.stats()[0].migrations_in(), 0u);
+  // A NaN fitness from the wire is stored as -inf, like a told one.
+  EXPECT_EQ(one.immigrate(0, 1, {Individual{migrant.genome, std::nan("")}}), 1u);
+}
+
+TEST(IslandModelShards, ShardSnapshotRestoreContinuesIdentically) {
+  proto::JobSpec spec = sharded(5, 2, 900);
+  spec.mutable_demes()->mutable_engine()->mutable_steady_state()->set_in_flight(2);
+  expect_identical_continuation(spec, 120, 0);
+  expect_identical_continuation(spec, 77, 1);
+}
+
+TEST(IslandModelShards, RestoreRefusesAnotherShardsSnapshot) {
+  const proto::JobSpec spec = sharded(4, 2, 0);
+  IslandModel zero(spec, kSchema, 0);
+  EXPECT_THAT(message_of([&] { IslandModel::restore(spec, kSchema, zero.snapshot(), 1); }),
+              StartsWith("snapshot: deme 0 belongs to another shard"));
+}
+
+TEST(IslandModelShards, SpecErrorsNameTheField) {
+  EXPECT_THAT(message_of([] { IslandModel(sharded(2, 3, 0), kSchema); }),
+              StartsWith("sharding.shards: 3 shards for 2 demes"));
+  proto::JobSpec spec = sharded(4, 2, 0);
+  spec.mutable_migration()->set_synchronous(true);
+  EXPECT_THAT(message_of([&] { IslandModel(spec, kSchema); }),
+              StartsWith("sharding.shards: synchronous migration"));
 }
 
 }  // namespace

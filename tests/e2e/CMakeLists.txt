@@ -30,3 +30,7 @@ add_dependencies(cpg_signal_e2e_test evo)
 evo_test(gait_kondo17_e2e_test gait_kondo17_e2e_test.cpp)
 target_link_libraries(gait_kondo17_e2e_test PRIVATE evo_test_harness)
 add_dependencies(gait_kondo17_e2e_test evo)
+
+evo_test(shards_e2e_test shards_e2e_test.cpp)
+target_link_libraries(shards_e2e_test PRIVATE evo_test_harness)
+add_dependencies(shards_e2e_test evo)

@@ -1,0 +1,172 @@
+// End-to-end: one job run by two coordinator shards (sharding.shards: 2) and real worker
+// processes over real Cyclone DDS on loopback. Every migration of the ring crosses shards.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include "tests/support/harness.hpp"
+
+namespace evo::testing {
+namespace {
+
+using std::chrono::milliseconds;
+using ::testing::HasSubstr;
+
+// 4 demes in a ring 0 -> 1 -> 2 -> 3 -> 0; shard 0 owns demes 0 and 2, shard 1 demes 1 and 3.
+std::string sharded_job(const std::string& name, const std::string& problem,
+                        const std::string& params, std::uint64_t budget,
+                        std::uint64_t checkpoint_every) {
+  std::ostringstream t;
+  t << "name: \"" << name << "\"\n"
+    << "problem { name: \"" << problem << "\" " << params << " }\n"
+    << "demes {\n  count: 4\n  size: 40\n"
+    << "  engine { steady_state { in_flight: 4 crossover_probability: 0.9 mutation_probability: 1 } }\n"
+    << "  variation { vector { crossover: TWO_POINT mutation: GAUSSIAN gaussian_sigma: 0.05 } }\n"
+    << "}\n"
+    << "migration { topology: RING interval: 400 count: 4 selection: SELECT_BEST "
+    << "replacement: REPLACE_WORST }\n"
+    << "budget { evaluations: " << budget << " }\n"
+    << "seed: 11\n"
+    << "checkpoint { every_evaluations: " << checkpoint_every << " }\n"
+    << "sharding { shards: 2 }\n";
+  return t.str();
+}
+
+// Rows of a shard's migrations.csv that came from the other shard's demes.
+std::size_t remote_rows(const std::filesystem::path& run_dir, int shard) {
+  std::size_t rows = 0;
+  for (const auto& row : read_csv(run_dir / "migrations.csv")) {
+    const int from = std::stoi(row.at("from_deme"));
+    const int to = std::stoi(row.at("to_deme"));
+    EXPECT_EQ(to % 2, shard) << "a migration into another shard's deme";
+    if (from % 2 != shard) ++rows;
+  }
+  return rows;
+}
+
+// Migrations out of a shard's demes at its end (the last rows of its stats.csv): the batches
+// it sent, since every link of the ring leaves the shard.
+double migrations_out(const std::filesystem::path& run_dir) {
+  const auto rows = read_csv(run_dir / "stats.csv");
+  double out = 0;
+  for (const auto& row : rows) {
+    if (row.at("evaluations") == rows.back().at("evaluations")) out += std::stod(row.at("migrations_out"));
+  }
+  return out;
+}
+
+TEST(ShardsEndToEnd, TwoShardsSpendTheExactBudgetAndApplyEveryMigrantBatchOnce) {
+  TestEnv env("shards");
+  const auto job = env.write_file(
+      "job.textproto", sharded_job("e2e-shards", "bench.rastrigin",
+                                   "params { key: \"dim\" value: 10 }", 16000, 2000));
+  const auto s0 = env.dir() / "s0";
+  const auto s1 = env.dir() / "s1";
+  Process shard0(env.dir(), "shard0", {"coordinator", job.string(), "--shard", "0", "--run-dir", s0.string()});
+  Process shard1(env.dir(), "shard1", {"coordinator", job.string(), "--shard", "1", "--run-dir", s1.string()});
+  // w0 serves shard 0 first, w1 shard 1 (the number a name ends with, modulo the shards).
+  Process w0(env.dir(), "w0", {"worker", "--jobs", "e2e-shards", "--name", "w0", "--exit-when-done"});
+  Process w1(env.dir(), "w1", {"worker", "--jobs", "e2e-shards", "--name", "w1", "--exit-when-done"});
+  ASSERT_EQ(shard0.wait(milliseconds(90000)), 0) << shard0.err();
+  ASSERT_EQ(shard1.wait(milliseconds(90000)), 0) << shard1.err();
+  EXPECT_EQ(w0.wait(milliseconds(15000)), 0) << w0.err();
+  EXPECT_EQ(w1.wait(milliseconds(15000)), 0) << w1.err();
+
+  // Each shard spends its half of the budget, exactly; together the job's.
+  EXPECT_EQ(summary_value(s0, "evaluations"), 8000);
+  EXPECT_EQ(summary_value(s1, "evaluations"), 8000);
+  EXPECT_EQ(summary_value(s0, "duplicates_dropped") + summary_value(s1, "duplicates_dropped"), 0);
+  EXPECT_EQ(read_csv(s0 / "stats.csv").back().at("evaluations"), "8000");
+  // Both shards had a worker of their own from the start.
+  EXPECT_THAT(shard0.err(), HasSubstr("worker w0 joined"));
+  EXPECT_THAT(shard1.err(), HasSubstr("worker w1 joined"));
+
+  // Every deme migrates every 400 of its evaluations (about 4 000: 10 batches per link), all
+  // of them to the other shard; each batch is applied once there, none lost.
+  const double sent0 = summary_value(s0, "migrant_batches_sent");
+  const double sent1 = summary_value(s1, "migrant_batches_sent");
+  EXPECT_EQ(sent0, migrations_out(s0));
+  EXPECT_EQ(sent1, migrations_out(s1));
+  EXPECT_GE(sent0, 18);
+  EXPECT_GE(sent1, 18);
+  EXPECT_EQ(summary_value(s1, "migrant_batches_received"), sent0);
+  EXPECT_EQ(summary_value(s0, "migrant_batches_received"), sent1);
+  for (const auto& dir : {s0, s1}) {
+    EXPECT_EQ(summary_value(dir, "migrant_batches_lost"), 0) << dir;
+    EXPECT_EQ(summary_value(dir, "migrant_batches_duplicate"), 0) << dir;
+    EXPECT_EQ(summary_value(dir, "migrant_batches_rejected"), 0) << dir;
+    EXPECT_GT(summary_value(dir, "remote_migrants_in"), 0) << dir;
+  }
+  // Migrations are recorded where they arrive: every row of a shard's migrations.csv comes
+  // from the other shard, one row per applied batch.
+  EXPECT_EQ(static_cast<double>(remote_rows(s0, 0)), sent1);
+  EXPECT_EQ(static_cast<double>(remote_rows(s1, 1)), sent0);
+  EXPECT_EQ(summary_value(s0, "migrations"), sent1);
+}
+
+TEST(ShardsEndToEnd, EvoRunRunsEveryShardAndSumsTheJob) {
+  TestEnv env("shardrun");
+  const auto job = env.write_file(
+      "job.textproto", sharded_job("e2e-shardrun", "bench.rastrigin",
+                                   "params { key: \"dim\" value: 10 }", 8000, 2000));
+  const auto run_dir = env.dir() / "run";
+  Process run(env.dir(), "run", {"run", job.string(), "--workers", "2", "--run-dir", run_dir.string(), "--quiet"});
+  ASSERT_EQ(run.wait(milliseconds(90000)), 0) << run.err();
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 8000);
+  EXPECT_EQ(summary_value(run_dir / "s0", "evaluations"), 4000);
+  EXPECT_EQ(summary_value(run_dir / "s1", "evaluations"), 4000);
+  const double best = std::max(summary_value(run_dir / "s0", "best"),
+                               summary_value(run_dir / "s1", "best"));
+  EXPECT_EQ(summary_value(run_dir, "best"), best);
+  EXPECT_THAT(read_file(run_dir / "summary.json"), HasSubstr("\"state\": \"DONE\""));
+  EXPECT_EQ(summary_value(run_dir / "s0", "migrant_batches_received"),
+            summary_value(run_dir / "s1", "migrant_batches_sent"));
+  EXPECT_GT(summary_value(run_dir / "s1", "migrant_batches_sent"), 0);
+}
+
+TEST(ShardsEndToEnd, AShardKilledAndResumedFromItsCheckpointLosesNoEvaluationOrBatch) {
+  TestEnv env("shardkill");
+  const auto job = env.write_file(
+      "job.textproto", sharded_job("e2e-shardkill", "bench.cost",
+                                   "params { key: \"millis\" value: 1 }", 8000, 500));
+  const auto s0 = env.dir() / "s0";
+  const auto s1 = env.dir() / "s1";
+  Process shard0(env.dir(), "shard0", {"coordinator", job.string(), "--shard", "0", "--run-dir", s0.string()});
+  auto first = std::make_unique<Process>(
+      env.dir(), "shard1-first",
+      std::vector<std::string>{"coordinator", job.string(), "--shard", "1", "--run-dir", s1.string()});
+  Process w0(env.dir(), "w0", {"worker", "--jobs", "e2e-shardkill", "--name", "w0", "--exit-when-done"});
+  Process w1(env.dir(), "w1", {"worker", "--jobs", "e2e-shardkill", "--name", "w1", "--exit-when-done"});
+  ASSERT_TRUE(eventually([&] { return recorded_evaluations(s1) >= 1500; }, milliseconds(60000)));
+  first->kill(SIGKILL);
+  first.reset();
+  Process second(env.dir(), "shard1-second",
+                 {"coordinator", job.string(), "--shard", "1", "--run-dir", s1.string(), "--resume"});
+  ASSERT_EQ(second.wait(milliseconds(120000)), 0) << second.err();
+  ASSERT_EQ(shard0.wait(milliseconds(120000)), 0) << shard0.err();
+  EXPECT_EQ(w0.wait(milliseconds(15000)), 0) << w0.err();
+  EXPECT_EQ(w1.wait(milliseconds(15000)), 0) << w1.err();
+
+  EXPECT_EQ(summary_value(s1, "resumes"), 1);
+  EXPECT_EQ(summary_value(s0, "evaluations"), 4000);
+  EXPECT_EQ(summary_value(s1, "evaluations"), 4000);
+  EXPECT_EQ(read_csv(s1 / "stats.csv").back().at("evaluations"), "4000");
+  // About 2 000 evaluations per deme, a migration every 400: 5 batches per link. Shard 0
+  // kept every batch for the restarted shard (transient-local history) and the resumed
+  // shard applied those its checkpoint did not hold, once each; shard 0 drops the resumed
+  // shard's repeats of batches it already had.
+  const double sent0 = summary_value(s0, "migrant_batches_sent");
+  const double sent1 = summary_value(s1, "migrant_batches_sent");
+  EXPECT_EQ(sent0, migrations_out(s0));
+  EXPECT_EQ(sent1, migrations_out(s1));
+  EXPECT_GE(sent0, 8);
+  EXPECT_GE(sent1, 8);
+  EXPECT_EQ(summary_value(s1, "migrant_batches_received"), sent0);
+  EXPECT_EQ(summary_value(s0, "migrant_batches_received"), sent1);
+  EXPECT_EQ(summary_value(s1, "migrant_batches_lost"), 0);
+  EXPECT_EQ(summary_value(s0, "migrant_batches_lost"), 0);
+}
+
+}  // namespace
+}  // namespace evo::testing
