@@ -18,3 +18,9 @@ add_test(NAME load.TwoHundredChurningWorkersFinishTheJobExactly
          COMMAND load_bench --quick --check)
 set_tests_properties(load.TwoHundredChurningWorkersFinishTheJobExactly PROPERTIES
                      TIMEOUT 600 RUN_SERIAL TRUE ENVIRONMENT "EVO_DDS_DOMAIN=223")
+
+# The same on two coordinator shards, each discovering only its own half of the workers.
+add_test(NAME load.TwoHundredChurningWorkersOnTwoShardsFinishTheJobExactly
+         COMMAND load_bench --quick --shards 2 --check)
+set_tests_properties(load.TwoHundredChurningWorkersOnTwoShardsFinishTheJobExactly PROPERTIES
+                     TIMEOUT 600 RUN_SERIAL TRUE ENVIRONMENT "EVO_DDS_DOMAIN=224")

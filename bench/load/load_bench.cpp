@@ -11,7 +11,8 @@
 // result applied once (CTest runs `load_bench --quick --check`).
 //
 //   load_bench [--workers N] [--procs P] [--budget E] [--millis M] [--churn R] [--quick]
-//              [--check]
+//              [--shards S] [--check]
+//   --shards S: the job split over S coordinator shards (sharding.shards), CPU per shard.
 //   defaults: 200 workers in 4 processes, 40000 evaluations of 2 ms, churn 2/s per process;
 //   --quick: 200 workers, 8000 evaluations of 1 ms.
 //
@@ -127,6 +128,7 @@ int main(int argc, char** argv) {
   std::uint64_t budget = 40000;
   double millis = 2.0, churn = 2.0;
   bool check = false;
+  int shards = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return std::string(i + 1 < argc ? argv[++i] : "0"); };
@@ -137,6 +139,7 @@ int main(int argc, char** argv) {
     else if (a == "--churn") churn = std::stod(next());
     else if (a == "--quick") { budget = 8000; millis = 1.0; }
     else if (a == "--check") check = true;
+    else if (a == "--shards") shards = std::max(1, std::stoi(next()));
     else { std::cerr << "load_bench: unknown option " << a << "\n"; return 2; }
   }
   const std::string evo = env_or("EVO_BIN", EVO_BIN_DEFAULT);
@@ -151,21 +154,33 @@ int main(int argc, char** argv) {
   // coordinator answers each. Workers never discover one another, as on separate hosts. (With
   // the loopback file's "all 121 indices of 127.0.0.1" every participant discovers every
   // other: quadratic, measured 10-18 s for a worker's first task with 200 participants.)
-  const int coordinator_port = 7400 + 250 * domain + 10;  // Cyclone: PB + DG*domain + d1
-  auto write_config = [&](const std::string& name, const std::string& index, const std::string& peer) {
-    std::ofstream(dir / name)
-        << "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\">"
+  // Shard k's coordinator has participant index k; workers announce to those ports only.
+  auto coordinator_port = [&](int k) { return 7400 + 250 * domain + 10 + 2 * k; };  // PB + DG*d + d1 + PI*k
+  auto write_config = [&](const std::string& name, const std::string& index,
+                          const std::vector<std::string>& peers) {
+    std::ofstream out(dir / name);
+    out << "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\">"
         << "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
         << "<AllowMulticast>false</AllowMulticast></General>"
         << "<Discovery><ParticipantIndex>" << index << "</ParticipantIndex>"
-        << "<MaxAutoParticipantIndex>40</MaxAutoParticipantIndex>"
-        << "<Peers><Peer address=\"" << peer << "\"/></Peers><LeaseDuration>2 s</LeaseDuration></Discovery>"
+        << "<MaxAutoParticipantIndex>40</MaxAutoParticipantIndex><Peers>";
+    for (const auto& peer : peers) out << "<Peer address=\"" << peer << "\"/>";
+    out << "</Peers><LeaseDuration>2 s</LeaseDuration></Discovery>"
         << "<Internal><WriteBatch>true</WriteBatch></Internal></Domain></CycloneDDS>\n";
     return "file://" + (dir / name).string();
   };
-  const std::string coordinator_config = write_config("coordinator.xml", "0", "127.0.0.1");
-  const std::string worker_config =
-      write_config("worker.xml", "auto", "127.0.0.1:" + std::to_string(coordinator_port));
+  std::vector<std::string> coordinator_peers;
+  for (int k = 0; k < shards; ++k) {
+    coordinator_peers.push_back("127.0.0.1:" + std::to_string(coordinator_port(k)));
+  }
+  // With shards, the workers of swarm process p announce themselves to shard p % S only
+  // (as a cluster would give each rack its own shard), so each coordinator discovers and
+  // tracks only its own workers; the coordinators find each other through their peer lists.
+  std::vector<std::string> worker_configs;
+  for (int k = 0; k < shards; ++k) {
+    worker_configs.push_back(write_config("worker" + std::to_string(k) + ".xml", "auto",
+                                          {coordinator_peers[static_cast<std::size_t>(k)]}));
+  }
   {
     std::ofstream job(dir / "job.textproto");
     job << "name: \"load\"\n"
@@ -176,36 +191,60 @@ int main(int argc, char** argv) {
         << "migration { topology: RING interval: 2000 count: 2 }\n"
         << "budget { evaluations: " << budget << " }\nseed: 11\n"
         << "dispatch { lease_seconds: 20 }\n";
+    if (shards > 1) job << "sharding { shards: " << shards << " }\n";
   }
   const auto t0 = std::chrono::steady_clock::now();
-  ::setenv("CYCLONEDDS_URI", coordinator_config.c_str(), 1);
-  const pid_t coordinator = spawn({evo, "coordinator", (dir / "job.textproto").string(), "--run-dir",
-                                   run_dir.string(), "--quiet"}, dir / "coordinator.out");
+  std::vector<pid_t> coordinators;
+  std::vector<fs::path> run_dirs;
+  for (int k = 0; k < shards; ++k) {
+    const std::string config =
+        write_config("coordinator" + std::to_string(k) + ".xml", std::to_string(k), coordinator_peers);
+    ::setenv("CYCLONEDDS_URI", config.c_str(), 1);
+    run_dirs.push_back(shards > 1 ? run_dir / ("s" + std::to_string(k)) : run_dir);
+    std::vector<std::string> args = {evo, "coordinator", (dir / "job.textproto").string(),
+                                     "--run-dir", run_dirs.back().string(), "--quiet"};
+    if (shards > 1) args.insert(args.end(), {"--shard", std::to_string(k)});
+    coordinators.push_back(spawn(args, dir / ("coordinator" + std::to_string(k) + ".out")));
+  }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  ::setenv("CYCLONEDDS_URI", worker_config.c_str(), 1);
   std::vector<pid_t> swarms;
   std::vector<fs::path> outputs;
   auto start_swarm = [&](int index) {
     const fs::path out = dir / ("swarm" + std::to_string(index) + ".out");
     outputs.push_back(out);
+    ::setenv("CYCLONEDDS_URI", worker_configs[static_cast<std::size_t>(index % shards)].c_str(), 1);
     swarms.push_back(spawn({swarm, "--job", "load", "--workers", std::to_string(workers / procs),
                             "--prefix", "s" + std::to_string(index), "--churn", std::to_string(churn),
                             "--seed", std::to_string(index + 1)}, out));
   };
   for (int p = 0; p < procs; ++p) start_swarm(p);
 
-  ProcSample last{};
+  std::vector<ProcSample> last(coordinators.size());
+  std::vector<int> codes(coordinators.size(), -1);
+  std::vector<bool> ended(coordinators.size(), false);
   bool killed = false;
-  int code = -1;
-  while (!exited(coordinator, &code)) {
-    if (auto s = sample(coordinator)) last = *s;
-    if (!killed && progress(run_dir) >= budget * 4 / 10) {
+  auto all_ended = [&] {
+    for (std::size_t k = 0; k < coordinators.size(); ++k) {
+      if (!ended[k]) ended[k] = exited(coordinators[k], &codes[k]);
+    }
+    return std::all_of(ended.begin(), ended.end(), [](bool e) { return e; });
+  };
+  while (!all_ended()) {
+    std::uint64_t done_so_far = 0;
+    for (std::size_t k = 0; k < coordinators.size(); ++k) {
+      if (ended[k]) continue;
+      if (auto s = sample(coordinators[k])) last[k] = *s;
+      done_so_far += progress(run_dirs[k]);
+    }
+    if (!killed && done_so_far >= budget * 4 / 10) {
       ::kill(swarms[0], SIGKILL);  // N/P workers vanish at once
       killed = true;
       start_swarm(procs);
     }
     if (std::chrono::steady_clock::now() - t0 > std::chrono::minutes(10)) {
-      ::kill(coordinator, SIGKILL);
+      for (std::size_t k = 0; k < coordinators.size(); ++k) {
+        if (!ended[k]) ::kill(coordinators[k], SIGKILL);
+      }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
@@ -232,28 +271,41 @@ int main(int argc, char** argv) {
     }
   }
   std::sort(first_ms.begin(), first_ms.end());
-  const std::string summary = read_file(run_dir / "summary.json");
-  const double evaluations = json_number(summary, "evaluations").value_or(-1);
-  const double job_wall = json_number(summary, "wall_seconds").value_or(wall);
-  double applied = 0;
-  if (const auto at = summary.find("\"applied_by_worker\": {"); at != std::string::npos) {
-    std::istringstream fields(summary.substr(at + 22, summary.find('}', at) - at - 22));
-    std::string field;
-    while (std::getline(fields, field, ',')) applied += std::strtod(field.c_str() + field.find(':') + 1, nullptr);
+  double evaluations = 0, job_wall = 0, applied = 0, reissued = 0, cpu = 0, rss = 0;
+  bool done = true;
+  int code = 0;
+  for (std::size_t k = 0; k < run_dirs.size(); ++k) {
+    const std::string summary = read_file(run_dirs[k] / "summary.json");
+    evaluations += json_number(summary, "evaluations").value_or(-1);
+    job_wall = std::max(job_wall, json_number(summary, "wall_seconds").value_or(wall));
+    reissued += json_number(summary, "reissued").value_or(-1);
+    if (const auto at = summary.find("\"applied_by_worker\": {"); at != std::string::npos) {
+      std::istringstream fields(summary.substr(at + 22, summary.find('}', at) - at - 22));
+      std::string field;
+      while (std::getline(fields, field, ',')) applied += std::strtod(field.c_str() + field.find(':') + 1, nullptr);
+    }
+    done = done && summary.find("\"state\": \"DONE\"") != std::string::npos;
+    cpu += last[k].cpu_seconds;
+    rss = std::max(rss, last[k].peak_rss_mib);
+    code = std::max(code, codes[k]);
   }
-  const bool done = summary.find("\"state\": \"DONE\"") != std::string::npos;
 
-  std::printf("load_bench: %d workers in %d processes (+1 replacement), bench.cost %.1f ms, budget %llu\n",
-              workers, procs, millis, static_cast<unsigned long long>(budget));
+  std::printf("load_bench: %d workers in %d processes (+1 replacement), bench.cost %.1f ms, budget %llu, %d coordinator shard%s\n",
+              workers, procs, millis, static_cast<unsigned long long>(budget), shards, shards > 1 ? "s" : "");
   std::printf("  %-44s %s\n", "job", done ? "DONE" : "NOT DONE");
   std::printf("  %-44s %.0f (applied once each: %.0f)\n", "evaluations", evaluations, applied);
   std::printf("  %-44s %d started, %d left and were replaced, %d killed (SIGKILL)\n", "workers",
               started, left, killed ? workers / procs : 0);
-  std::printf("  %-44s %.0f\n", "re-issued tasks", json_number(summary, "reissued").value_or(-1));
+  std::printf("  %-44s %.0f\n", "re-issued tasks", reissued);
   std::printf("  %-44s %.0f tasks/s over %.1f s\n", "throughput", evaluations / job_wall, job_wall);
-  std::printf("  %-44s %.2f s = %.0f%% of one core, %.0f us per task\n", "coordinator CPU",
-              last.cpu_seconds, 100.0 * last.cpu_seconds / job_wall, 1e6 * last.cpu_seconds / evaluations);
-  std::printf("  %-44s %.1f MiB\n", "coordinator peak RSS", last.peak_rss_mib);
+  std::printf("  %-44s %.2f s = %.0f%% of one core, %.0f us per task\n",
+              shards > 1 ? "coordinator CPU (all shards)" : "coordinator CPU", cpu,
+              100.0 * cpu / job_wall, 1e6 * cpu / evaluations);
+  for (std::size_t k = 0; shards > 1 && k < last.size(); ++k) {
+    std::printf("  %-44s %.2f s = %.0f%% of one core\n", ("  shard " + std::to_string(k)).c_str(),
+                last[k].cpu_seconds, 100.0 * last[k].cpu_seconds / job_wall);
+  }
+  std::printf("  %-44s %.1f MiB\n", shards > 1 ? "coordinator peak RSS (largest shard)" : "coordinator peak RSS", rss);
   std::printf("  %-44s median %.0f ms, p90 %.0f ms, max %.0f ms (%zu workers)\n",
               "discovery: worker start -> first task", percentile(first_ms, 0.5),
               percentile(first_ms, 0.9), first_ms.empty() ? -1.0 : first_ms.back(), first_ms.size());
