@@ -33,6 +33,15 @@ std::string sharded_job(const std::string& name, const std::string& problem,
   return t.str();
 }
 
+// `evo coordinator` of shard `k` into `run_dir`, and a worker of the job that exits with it.
+std::vector<std::string> shard_args(const std::filesystem::path& job, int k,
+                                    const std::filesystem::path& run_dir) {
+  return {"coordinator", job.string(), "--shard", std::to_string(k), "--run-dir", run_dir.string()};
+}
+std::vector<std::string> worker_args(const std::string& job, const std::string& name) {
+  return {"worker", "--jobs", job, "--name", name, "--exit-when-done"};
+}
+
 // Rows of a shard's migrations.csv that came from the other shard's demes.
 std::size_t remote_rows(const std::filesystem::path& run_dir, int shard) {
   std::size_t rows = 0;
@@ -63,11 +72,11 @@ TEST(ShardsEndToEnd, TwoShardsSpendTheExactBudgetAndApplyEveryMigrantBatchOnce) 
                                    "params { key: \"dim\" value: 10 }", 16000, 2000));
   const auto s0 = env.dir() / "s0";
   const auto s1 = env.dir() / "s1";
-  Process shard0(env.dir(), "shard0", {"coordinator", job.string(), "--shard", "0", "--run-dir", s0.string()});
-  Process shard1(env.dir(), "shard1", {"coordinator", job.string(), "--shard", "1", "--run-dir", s1.string()});
+  Process shard0(env.dir(), "shard0", shard_args(job, 0, s0));
+  Process shard1(env.dir(), "shard1", shard_args(job, 1, s1));
   // w0 serves shard 0 first, w1 shard 1 (the number a name ends with, modulo the shards).
-  Process w0(env.dir(), "w0", {"worker", "--jobs", "e2e-shards", "--name", "w0", "--exit-when-done"});
-  Process w1(env.dir(), "w1", {"worker", "--jobs", "e2e-shards", "--name", "w1", "--exit-when-done"});
+  Process w0(env.dir(), "w0", worker_args("e2e-shards", "w0"));
+  Process w1(env.dir(), "w1", worker_args("e2e-shards", "w1"));
   ASSERT_EQ(shard0.wait(milliseconds(90000)), 0) << shard0.err();
   ASSERT_EQ(shard1.wait(milliseconds(90000)), 0) << shard1.err();
   EXPECT_EQ(w0.wait(milliseconds(15000)), 0) << w0.err();
@@ -132,17 +141,16 @@ TEST(ShardsEndToEnd, AShardKilledAndResumedFromItsCheckpointLosesNoEvaluationOrB
                                    "params { key: \"millis\" value: 1 }", 8000, 500));
   const auto s0 = env.dir() / "s0";
   const auto s1 = env.dir() / "s1";
-  Process shard0(env.dir(), "shard0", {"coordinator", job.string(), "--shard", "0", "--run-dir", s0.string()});
-  auto first = std::make_unique<Process>(
-      env.dir(), "shard1-first",
-      std::vector<std::string>{"coordinator", job.string(), "--shard", "1", "--run-dir", s1.string()});
-  Process w0(env.dir(), "w0", {"worker", "--jobs", "e2e-shardkill", "--name", "w0", "--exit-when-done"});
-  Process w1(env.dir(), "w1", {"worker", "--jobs", "e2e-shardkill", "--name", "w1", "--exit-when-done"});
+  Process shard0(env.dir(), "shard0", shard_args(job, 0, s0));
+  auto first = std::make_unique<Process>(env.dir(), "shard1-first", shard_args(job, 1, s1));
+  Process w0(env.dir(), "w0", worker_args("e2e-shardkill", "w0"));
+  Process w1(env.dir(), "w1", worker_args("e2e-shardkill", "w1"));
   ASSERT_TRUE(eventually([&] { return recorded_evaluations(s1) >= 1500; }, milliseconds(60000)));
   first->kill(SIGKILL);
   first.reset();
-  Process second(env.dir(), "shard1-second",
-                 {"coordinator", job.string(), "--shard", "1", "--run-dir", s1.string(), "--resume"});
+  std::vector<std::string> resume = shard_args(job, 1, s1);
+  resume.push_back("--resume");
+  Process second(env.dir(), "shard1-second", resume);
   ASSERT_EQ(second.wait(milliseconds(120000)), 0) << second.err();
   ASSERT_EQ(shard0.wait(milliseconds(120000)), 0) << shard0.err();
   EXPECT_EQ(w0.wait(milliseconds(15000)), 0) << w0.err();
