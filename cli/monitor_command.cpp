@@ -2,11 +2,15 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <deque>
 #include <map>
+#include <set>
 #include <sstream>
+#include <string_view>
 
 #include <google/protobuf/util/json_util.h>
 
@@ -100,6 +104,17 @@ void draw(const View& view, bool tty) {
   std::fflush(stdout);
 }
 
+// True if `sample_job` is `job` or one of its shards ("<job>.s<k>").
+bool same_job(std::string_view sample_job, std::string_view job) {
+  if (sample_job == job) return true;
+  if (sample_job.size() <= job.size() + 2 || sample_job.compare(0, job.size(), job) != 0 ||
+      sample_job.compare(job.size(), 2, ".s") != 0) {
+    return false;
+  }
+  return std::all_of(sample_job.begin() + static_cast<std::ptrdiff_t>(job.size() + 2),
+                     sample_job.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
+}
+
 }  // namespace
 
 int monitor_command(int argc, char** argv) {
@@ -118,7 +133,9 @@ int monitor_command(int argc, char** argv) {
   transport::Reader best(participant, Topic::kBest, {transport::global_partition()});
   // Heartbeats live in the job partitions; a wildcard partition sees every job's.
   transport::Reader workers(participant, Topic::kWorkers,
-                            {job.empty() ? std::string("evo.job.*") : transport::job_partition(job)});
+                            job.empty() ? std::vector<std::string>{"evo.job.*"}
+                                        : std::vector<std::string>{transport::job_partition(job),
+                                                                   transport::job_partition(job) + ".s*"});
   transport::Waiter waiter(participant);
   for (const auto* r : {&stats, &migrations, &status, &best, &workers}) waiter.attach(*r);
   signals.on_signal([&](int) {
@@ -137,7 +154,7 @@ int monitor_command(int argc, char** argv) {
   auto take = [&]<class Message>(transport::Reader& reader, const char* topic, auto&& apply) {
     reader.take([&](const transport::Sample& sample) {
       if (!sample.alive) return;
-      if (!job.empty() && sample.job != job) return;
+      if (!job.empty() && !same_job(sample.job, job)) return;
       auto message = transport::decode<Message>(sample);
       if (!message) {
         ++view.rejected;
@@ -150,6 +167,14 @@ int monitor_command(int argc, char** argv) {
   while (!stop) {
     take.operator()<proto::StatsSample>(stats, "stats", [&](const proto::StatsSample& m) {
       view.stats[m.job()] = m;
+      // The coordinator's own worker table: the job's workers are exactly these now.
+      std::set<std::string> relayed;
+      for (const auto& w : m.workers()) relayed.insert(w.worker());
+      for (auto it = view.workers.begin(); it != view.workers.end();) {
+        const bool gone = it->second.job() == m.job() && !relayed.count(it->first);
+        it = gone ? view.workers.erase(it) : std::next(it);
+      }
+      for (const auto& w : m.workers()) view.workers[w.worker()] = w;
     });
     take.operator()<proto::MigrationEvent>(migrations, "migrations", [&](const proto::MigrationEvent& m) {
       ++view.migration_count[m.job()];
@@ -158,7 +183,11 @@ int monitor_command(int argc, char** argv) {
     });
     take.operator()<proto::JobStatus>(status, "status", [&](const proto::JobStatus& m) {
       view.status[m.job()] = m;
-      if (until_done && finished(m)) done = true;
+      // Done when every job seen is (all shards of a sharded job).
+      if (until_done && finished(m)) {
+        done = std::all_of(view.status.begin(), view.status.end(),
+                           [](const auto& entry) { return finished(entry.second); });
+      }
     });
     take.operator()<proto::BestIndividual>(best, "best", [&](const proto::BestIndividual& m) {
       view.best[m.job()] = m;
@@ -198,7 +227,7 @@ int status_command(int argc, char** argv) {
     status.take([&](const transport::Sample& sample) {
       if (!sample.alive) return;
       auto message = transport::decode<proto::JobStatus>(sample);
-      if (message && (job.empty() || message->job() == job)) seen[message->job()] = *message;
+      if (message && (job.empty() || same_job(message->job(), job))) seen[message->job()] = *message;
     });
     if (!job.empty() && seen.count(job)) break;
     waiter.wait(DDS_MSECS(100));

@@ -41,6 +41,8 @@ constexpr double kWorkerRowSeconds = 2.0;  // workers.csv: a row per worker this
 // A worker silent for this long is given up even if DDS has not reported it lost yet.
 constexpr double kWorkerSilenceSeconds = 3.0 * transport::kWorkerLivelinessSeconds + 1.0;
 constexpr std::uint32_t kMaxWindow = 4096;
+// Workers relayed in each StatsSample for monitors (a sample stays under ~60 kB).
+constexpr std::size_t kRelayedWorkers = 1000;
 // How long a starting coordinator listens for another one announcing its job name, and how
 // long a resumed one waits for a killed predecessor's announcement to expire (its DDS
 // participant lease: 2 s in deploy/, 10 s with Cyclone's defaults).
@@ -884,6 +886,10 @@ void Coordinator::Impl::publish_stats(double now) {
   sample.set_evals_per_second(rate);
   sample.set_eta_seconds(eta);
   for (auto& deme : model->stats()) *sample.add_demes() = std::move(deme);
+  for (const auto& [name, status] : worker_status) {
+    if (sample.workers_size() >= static_cast<int>(kRelayedWorkers)) break;
+    *sample.add_workers() = status;
+  }
   stats_writer.write(job, 0, sample);
 
   std::ostringstream line;

@@ -68,10 +68,11 @@ double migrations_out(const std::filesystem::path& run_dir) {
 TEST(ShardsEndToEnd, TwoShardsSpendTheExactBudgetAndApplyEveryMigrantBatchOnce) {
   TestEnv env("shards");
   const auto job = env.write_file(
-      "job.textproto", sharded_job("e2e-shards", "bench.rastrigin",
-                                   "params { key: \"dim\" value: 10 }", 16000, 2000));
+      "job.textproto", sharded_job("e2e-shards", "bench.cost",
+                                   "params { key: \"millis\" value: 0.5 }", 16000, 2000));
   const auto s0 = env.dir() / "s0";
   const auto s1 = env.dir() / "s1";
+  Process monitor(env.dir(), "monitor", {"monitor", "--jsonl", "--job", "e2e-shards", "--until-done"});
   Process shard0(env.dir(), "shard0", shard_args(job, 0, s0));
   Process shard1(env.dir(), "shard1", shard_args(job, 1, s1));
   // w0 serves shard 0 first, w1 shard 1 (the number a name ends with, modulo the shards).
@@ -81,6 +82,24 @@ TEST(ShardsEndToEnd, TwoShardsSpendTheExactBudgetAndApplyEveryMigrantBatchOnce) 
   ASSERT_EQ(shard1.wait(milliseconds(90000)), 0) << shard1.err();
   EXPECT_EQ(w0.wait(milliseconds(15000)), 0) << w0.err();
   EXPECT_EQ(w1.wait(milliseconds(15000)), 0) << w1.err();
+  ASSERT_EQ(monitor.wait(milliseconds(15000)), 0) << monitor.err();
+
+  // `evo monitor --job NAME` follows both shards, to the end of both, and sees each shard's
+  // workers in its stats (relayed by the coordinator, for monitors that cannot discover them).
+  const std::string seen = monitor.out();
+  bool relayed0 = false;
+  bool relayed1 = false;
+  std::istringstream lines(seen);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("\"topic\":\"stats\"") == std::string::npos) continue;
+    relayed0 |= line.find("\"job\":\"e2e-shards.s0\"") != std::string::npos &&
+                line.find("\"worker\":\"w0\"") != std::string::npos;
+    relayed1 |= line.find("\"job\":\"e2e-shards.s1\"") != std::string::npos &&
+                line.find("\"worker\":\"w1\"") != std::string::npos;
+  }
+  EXPECT_TRUE(relayed0) << seen.substr(0, 2000);
+  EXPECT_TRUE(relayed1);
+  EXPECT_GE(count_of(seen, "\"state\":\"DONE\""), 2u);
 
   // Each shard spends its half of the budget, exactly; together the job's.
   EXPECT_EQ(summary_value(s0, "evaluations"), 8000);
