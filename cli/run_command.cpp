@@ -341,7 +341,7 @@ int coordinator_command(int argc, char** argv) {
 int worker_command(int argc, char** argv) {
   SignalWatcher signals;
   const Args args(argc, argv, 2,
-                  {"jobs", "name", "window", "procs", "idle-exit", "lost-grace", "gait-out", "t-sg"},
+                  {"jobs", "name", "window", "procs", "idle-exit", "lost-grace", "heartbeat", "gait-out", "t-sg"},
                   {"exit-when-done", "operator"});
   worker::WorkerOptions options;
   options.jobs = split_list(args.value_or("jobs", ""));
@@ -350,6 +350,7 @@ int worker_command(int argc, char** argv) {
   options.exit_when_done = args.flag("exit-when-done");
   options.idle_exit_seconds = args.number_or("idle-exit", 0.0, 0.0, 1e9);
   options.lost_job_grace_seconds = args.number_or("lost-grace", 120.0, 0.0, 1e9);
+  options.heartbeat_seconds = args.number_or("heartbeat", 0.5, 0.1, 30.0);
   options.registry = &sim::builtin_problems();
   // --operator: a person evaluates on the physical robot (worker/operator_evaluator.hpp):
   // one task at a time, the genome shown on stdout (and written to --gait-out), the outcome
@@ -381,6 +382,9 @@ int worker_command(int argc, char** argv) {
       }
       if (args.value("lost-grace")) {
         child.insert(child.end(), {"--lost-grace", args.value_or("lost-grace", "120")});
+      }
+      if (args.value("heartbeat")) {
+        child.insert(child.end(), {"--heartbeat", args.value_or("heartbeat", "0.5")});
       }
       children.push_back(spawn_self(std::move(child)));
     }

@@ -173,6 +173,8 @@ struct Coordinator::Impl {
   std::map<std::string, TaskChannel> task_writers;
   std::map<std::uint64_t, std::string> worker_by_key;
   std::map<std::string, proto::WorkerStatus> worker_status;
+  // Heartbeat periods that workers announced in their requests, when not the default.
+  std::map<std::string, double> heartbeat_period;
 
   std::atomic<bool> stop_requested{false};
   bool stopping{false};            // no more tasks handed out; draining
@@ -503,6 +505,12 @@ void Coordinator::Impl::handle_requests(double now) {
                                      transport::worker_partition(job, name), true)});
     }
     worker_by_key[transport::key_of(name)] = name;
+    // Periods from the network are bounded: at most 30 s (the flag's limit), NaN ignored.
+    if (request->heartbeat_seconds() > 0.5 && request->heartbeat_seconds() <= 30.0) {
+      heartbeat_period[name] = request->heartbeat_seconds();
+    } else {
+      heartbeat_period.erase(name);
+    }
     if (!known) spdlog::info("worker {} joined (window {})", name, request->window());
   });
 }
@@ -813,6 +821,7 @@ void Coordinator::Impl::lose_worker(const std::string& name, const char* why) {
   const std::size_t requeued = dispatcher.release_worker(name);
   const bool had_writer = task_writers.erase(name) > 0;
   worker_status.erase(name);
+  heartbeat_period.erase(name);
   if (had_writer || requeued > 0) {
     spdlog::info("worker {} {}: {} tasks re-issued", name, why, requeued);
   }
@@ -831,6 +840,12 @@ void Coordinator::Impl::timers(double now) {
   }
   if (requeued > 0) spdlog::info("{} leases expired: re-issued", requeued);
   for (const auto& name : dispatcher.silent_workers(now, kWorkerSilenceSeconds)) {
+    // A worker with a slower heartbeat (evo worker --heartbeat) is given three of its periods.
+    const auto period = heartbeat_period.find(name);
+    const auto seen = dispatcher.last_seen(name);
+    if (period != heartbeat_period.end() && seen && now - *seen < 3.0 * period->second + 1.0) {
+      continue;
+    }
     lose_worker(name, "silent");
   }
   const double wall_budget = spec.budget().wall_seconds();

@@ -74,6 +74,12 @@ std::vector<std::string> Dispatcher::silent_workers(double now, double silence) 
   return out;
 }
 
+std::optional<double> Dispatcher::last_seen(const std::string& worker) const {
+  const auto it = workers_.find(worker);
+  if (it == workers_.end()) return std::nullopt;
+  return it->second.last_seen;
+}
+
 bool Dispatcher::has_capacity(const std::string& worker) const {
   const auto it = workers_.find(worker);
   return it != workers_.end() && it->second.leased.size() < it->second.window;

@@ -51,6 +51,8 @@ class Dispatcher {
   std::size_t return_tasks(const std::string& worker, const std::vector<std::uint64_t>& ids);
   /// Workers whose last sign of life is older than `now - silence`.
   std::vector<std::string> silent_workers(double now, double silence) const;
+  /// When `worker` last gave a sign of life; nullopt if unknown.
+  std::optional<double> last_seen(const std::string& worker) const;
 
   /// True if `worker` is known and holds fewer leases than its window.
   bool has_capacity(const std::string& worker) const;

@@ -25,7 +25,6 @@ namespace evo::worker {
 namespace {
 
 using transport::Topic;
-constexpr double kHeartbeatSeconds = 0.5;
 constexpr double kRequestRetrySeconds = 0.5;   // until the first task arrives
 constexpr double kRequestKeepaliveSeconds = 2.0;
 
@@ -95,6 +94,7 @@ struct Worker::Impl {
     EVO_DEMAND(options.registry != nullptr);
     if (options.name.empty()) options.name = default_worker_name();
     if (options.window == 0) options.window = 1;
+    if (!(options.heartbeat_seconds > 0)) options.heartbeat_seconds = 0.5;
     waiter.attach(jobs_reader);
     pulse = std::thread([this] { pulse_loop(); });
   }
@@ -285,6 +285,7 @@ void Worker::Impl::send_request(double now, bool leaving) {
   request.set_window(leaving ? 0 : options.window);
   request.set_incarnation(incarnation);
   request.set_coordinator_incarnation(serving->coordinator_incarnation);
+  request.set_heartbeat_seconds(options.heartbeat_seconds);
   if (leaving) {
     for (const auto& task : serving->queue) request.add_returned(task.task_id());
     report.tasks_returned += serving->queue.size();
@@ -296,10 +297,10 @@ void Worker::Impl::send_request(double now, bool leaving) {
 void Worker::Impl::pulse_loop() {
   std::unique_lock<std::mutex> lock(pulse_mutex);
   while (!pulse_quit) {
-    pulse_wake.wait_for(lock, std::chrono::duration<double>(kHeartbeatSeconds));
+    pulse_wake.wait_for(lock, std::chrono::duration<double>(options.heartbeat_seconds));
     if (pulse_quit || !evaluating || !serving) continue;
     const double now = seconds_now();
-    if (now - last_heartbeat >= kHeartbeatSeconds) heartbeat(now, false, true);
+    if (now - last_heartbeat >= options.heartbeat_seconds) heartbeat(now, false, true);
   }
 }
 
@@ -322,6 +323,7 @@ void Worker::Impl::heartbeat(double now, bool leaving, bool busy) {
                                 interval);
   }
   status.set_leaving(leaving);
+  status.set_heartbeat_seconds(options.heartbeat_seconds);
   busy_since_heartbeat = 0.0;
   done_at_heartbeat = report.tasks_done;
   last_heartbeat = now;
@@ -467,7 +469,7 @@ WorkerReport Worker::Impl::run() {
         // workers it has not heard from for a while.
         const double busy_now =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-        if (busy_now - last_heartbeat >= kHeartbeatSeconds) heartbeat(busy_now, false);
+        if (busy_now - last_heartbeat >= options.heartbeat_seconds) heartbeat(busy_now, false);
         // Batch results of fast evaluations (one packet per ~1 ms), send slow ones at once.
         const auto now_flush = std::chrono::steady_clock::now();
         if (serving->queue.empty() || now_flush - last_flush > std::chrono::milliseconds(1)) {
@@ -476,9 +478,11 @@ WorkerReport Worker::Impl::run() {
         }
       }
       serving->results.flush();
-      const double period = serving->got_task ? kRequestKeepaliveSeconds : kRequestRetrySeconds;
+      const double period = serving->got_task
+                                ? std::max(kRequestKeepaliveSeconds, options.heartbeat_seconds)
+                                : kRequestRetrySeconds;
       if (now - serving->last_request >= period) send_request(now, false);
-      if (now - last_heartbeat >= kHeartbeatSeconds) heartbeat(now, false);
+      if (now - last_heartbeat >= options.heartbeat_seconds) heartbeat(now, false);
     }
     waiter.wait(DDS_MSECS(50));
   }

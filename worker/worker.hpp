@@ -28,6 +28,10 @@ struct WorkerOptions {
   // disposed: a partition or a crashed coordinator about to be resumed) is still served.
   // Queued tasks are evaluated meanwhile; after this the worker leaves the job.
   double lost_job_grace_seconds{120.0};
+  // Heartbeat period. At thousands of workers a slower one (2-5 s) saves the coordinator
+  // most of its per-worker cost; the coordinator gives a worker 3 periods (at least 7 s)
+  // before it takes it for silent. Request keepalives follow at max(2 s, this).
+  double heartbeat_seconds{0.5};
   const algorithms::ProblemRegistry* registry{nullptr};
 };
 

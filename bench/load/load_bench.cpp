@@ -11,7 +11,7 @@
 // result applied once (CTest runs `load_bench --quick --check`).
 //
 //   load_bench [--workers N] [--procs P] [--budget E] [--millis M] [--churn R] [--quick]
-//              [--shards S] [--check]
+//              [--shards S] [--heartbeat SECONDS] [--check]
 //   --shards S: the job split over S coordinator shards (sharding.shards), CPU per shard.
 //   defaults: 200 workers in 4 processes, 40000 evaluations of 2 ms, churn 2/s per process;
 //   --quick: 200 workers, 8000 evaluations of 1 ms.
@@ -129,6 +129,7 @@ int main(int argc, char** argv) {
   double millis = 2.0, churn = 2.0;
   bool check = false;
   int shards = 1;
+  std::string heartbeat = "0.5";  // the workers' heartbeat period
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return std::string(i + 1 < argc ? argv[++i] : "0"); };
@@ -139,6 +140,7 @@ int main(int argc, char** argv) {
     else if (a == "--churn") churn = std::stod(next());
     else if (a == "--quick") { budget = 8000; millis = 1.0; }
     else if (a == "--check") check = true;
+    else if (a == "--heartbeat") heartbeat = next();
     else if (a == "--shards") shards = std::max(1, std::stoi(next()));
     else { std::cerr << "load_bench: unknown option " << a << "\n"; return 2; }
   }
@@ -215,7 +217,7 @@ int main(int argc, char** argv) {
     ::setenv("CYCLONEDDS_URI", worker_configs[static_cast<std::size_t>(index % shards)].c_str(), 1);
     swarms.push_back(spawn({swarm, "--job", "load", "--workers", std::to_string(workers / procs),
                             "--prefix", "s" + std::to_string(index), "--churn", std::to_string(churn),
-                            "--seed", std::to_string(index + 1)}, out));
+                            "--seed", std::to_string(index + 1), "--heartbeat", heartbeat}, out));
   };
   for (int p = 0; p < procs; ++p) start_swarm(p);
 
@@ -290,8 +292,8 @@ int main(int argc, char** argv) {
     code = std::max(code, codes[k]);
   }
 
-  std::printf("load_bench: %d workers in %d processes (+1 replacement), bench.cost %.1f ms, budget %llu, %d coordinator shard%s\n",
-              workers, procs, millis, static_cast<unsigned long long>(budget), shards, shards > 1 ? "s" : "");
+  std::printf("load_bench: %d workers in %d processes (+1 replacement), bench.cost %.1f ms, budget %llu, %d coordinator shard%s, heartbeat %s s\n",
+              workers, procs, millis, static_cast<unsigned long long>(budget), shards, shards > 1 ? "s" : "", heartbeat.c_str());
   std::printf("  %-44s %s\n", "job", done ? "DONE" : "NOT DONE");
   std::printf("  %-44s %.0f (applied once each: %.0f)\n", "evaluations", evaluations, applied);
   std::printf("  %-44s %d started, %d left and were replaced, %d killed (SIGKILL)\n", "workers",

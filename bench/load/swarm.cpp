@@ -7,6 +7,7 @@
 // bench.cost or bench.sinc.
 //
 //   evo_swarm --job J --workers N [--prefix P] [--churn R] [--seed S] [--window W]
+//             [--heartbeat SECONDS]
 //     N workers serve job J (exit when it is done). With --churn R, on average R times a
 //     second one worker (chosen at random) leaves (SIGTERM-style: hands its tasks back) and a
 //     fresh one with a new name joins. Prints one JSON line at the end:
@@ -36,6 +37,7 @@ struct Options {
   double churn = 0.0;
   unsigned seed = 1;
   std::uint32_t window = 2;
+  double heartbeat = 0.5;
 };
 
 Options parse(int argc, char** argv) {
@@ -48,6 +50,7 @@ Options parse(int argc, char** argv) {
     else if (flag == "--workers") o.workers = std::stoi(value);
     else if (flag == "--churn") o.churn = std::stod(value);
     else if (flag == "--seed") o.seed = static_cast<unsigned>(std::stoul(value));
+    else if (flag == "--heartbeat") o.heartbeat = std::stod(value);
     else if (flag == "--window") o.window = static_cast<std::uint32_t>(std::stoul(value));
     else throw std::invalid_argument("unknown option " + flag);
   }
@@ -84,6 +87,7 @@ int main(int argc, char** argv) {
     wo.name = options.prefix + "-" + std::to_string(serial++);
     wo.jobs = {options.job};
     wo.window = options.window;
+    wo.heartbeat_seconds = options.heartbeat;
     wo.exit_when_done = true;
     wo.registry = &evo::sim::builtin_problems();
     slot->worker = std::make_unique<evo::worker::Worker>(std::move(wo));

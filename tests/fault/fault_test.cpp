@@ -108,6 +108,25 @@ TEST(WorkerFaults, AWorkerInOneLongEvaluationIsNotGivenUp) {
   EXPECT_THAT(coordinator.err(), ::testing::Not(HasSubstr("silent")));
 }
 
+TEST(WorkerFaults, AWorkerWithASlowHeartbeatIsGivenThreeOfItsPeriods) {
+  // --heartbeat 8 (a knob for thousands of workers): during one 10 s evaluation the worker
+  // is heard from every 8 s, longer than the default 7 s silence timeout; the coordinator
+  // allows 3 periods of the worker's own (it says its period in every heartbeat).
+  TestEnv env("slowbeat");
+  std::string text = cost_job("f-slowbeat", 1, 1000, 10000);
+  text.replace(text.find("count: 2 size: 40"), 17, "count: 1 size: 4");
+  text.replace(text.find("in_flight: 8"), 12, "in_flight: 1");
+  const auto job = env.write_file("job.textproto", text);
+  const auto run_dir = env.dir() / "run";
+  Process coordinator(env.dir(), "coordinator", {"coordinator", job.string(), "--run-dir", run_dir.string()});
+  Process w0(env.dir(), "w0", {"worker", "--jobs", "f-slowbeat", "--name", "w0", "--window", "1",
+                               "--heartbeat", "8", "--exit-when-done"});
+  ASSERT_EQ(coordinator.wait(milliseconds(120000)), 0) << coordinator.err();
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 1);
+  EXPECT_EQ(summary_value(run_dir, "reissued"), 0);
+  EXPECT_THAT(coordinator.err(), ::testing::Not(HasSubstr("silent")));
+}
+
 TEST(WorkerFaults, TasksPinnedToOneWorkerGoOnlyToIt) {
   // dispatch.workers pins a job to named workers (an operator at a robot): another worker on
   // the domain asks too but gets nothing.
