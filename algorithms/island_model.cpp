@@ -10,6 +10,7 @@
 #include "algorithms/detail/rng_state.hpp"
 #include "algorithms/migration.hpp"
 #include "algorithms/representation.hpp"
+#include "algorithms/representations/seeded.hpp"
 #include "algorithms/topology.hpp"
 
 namespace evo::algorithms {
@@ -105,7 +106,7 @@ IslandModel::Impl::Impl(const proto::JobSpec& spec, const proto::GenomeSchema& s
   selection = {migration.selection(), tournament};
   replacement = {migration.replacement(), tournament};
 
-  representation = make_representation(schema, deme_spec.variation());
+  representation = seed_representation(make_representation(schema, deme_spec.variation()), spec);
   topology = make_topology(migration, count);
   demes.resize(count);
   for (Deme& deme : demes) deme.engine = make_engine(deme_spec, representation, rng.split());

@@ -54,6 +54,9 @@ class Problem {
                             const std::string& /*stem*/) const {
     return false;
   }
+  /// Named groups of gene indices (e.g. the genes of one joint's CPG), so job files can pick
+  /// genes by name (initial_population.randomise); default: none.
+  virtual std::map<std::string, std::vector<std::uint32_t>> gene_groups() const { return {}; }
 };
 
 /// Name -> factory for every problem a process knows. Factories validate the ProblemSpec and

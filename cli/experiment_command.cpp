@@ -464,6 +464,7 @@ int experiment_command(int argc, char** argv) {
       for (const auto& [field, value] : set.common) coordinator::set_job_field(job.spec, field, value);
       for (const auto& [field, value] : m.overrides) coordinator::set_job_field(job.spec, field, value);
       if (set.budget > 0) job.spec.mutable_budget()->set_evaluations(set.budget);
+      coordinator::resolve_initial_population(job.spec, sim::builtin_problems());
       job.schema = coordinator::validate_job(job.spec, sim::builtin_problems());
     } catch (const InvalidInput& error) {
       throw InvalidInput(where + ": " + m.label + ": " + error.what());

@@ -15,10 +15,11 @@ namespace {
 
 const char* const kUsage = R"(usage: evo COMMAND [options]
 
-  run [JOB] [--workers N] [--run-dir DIR] [--resume] [--window W] [--quiet]
+  run [JOB] [--workers N] [--run-dir DIR] [--resume] [--window W] [--quiet] [--seed-from RUN]
         run a job with a coordinator and N local worker processes (default 2) over DDS;
-        without JOB, the embedded default (bench.rastrigin, 4 demes in a ring)
-  coordinator JOB [--run-dir DIR] [--resume | --restartable] [--quiet]
+        without JOB, the embedded default (bench.rastrigin, 4 demes in a ring);
+        --seed-from RUN seeds every deme from RUN's best genome (initial_population.from_run)
+  coordinator JOB [--run-dir DIR] [--resume | --restartable] [--quiet] [--seed-from RUN]
         run only the coordinator of a job; workers attach from anywhere on the domain;
         --restartable resumes if the run folder has a checkpoint, else starts (supervisors)
   worker [--jobs A,B] [--name NAME] [--window W] [--procs N] [--exit-when-done]

@@ -16,6 +16,7 @@
 #include "algorithms/contracts.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "coordinator/genome_file.hpp"
 #include "coordinator/job_file.hpp"
 #include "coordinator/job_override.hpp"
 #include "coordinator/report.hpp"
@@ -26,50 +27,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Keeps the first syntax error instead of logging it.
-class FirstError final : public google::protobuf::io::ErrorCollector {
- public:
-  void AddError(int line, google::protobuf::io::ColumnNumber column,
-                const std::string& message) override {
-    if (error.empty()) error = std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
-  }
-  std::string error;
-};
-
-std::string read_text(const fs::path& path, const std::string& what) {
-  std::ifstream in(path);
-  if (!in) throw InvalidInput(path.string() + ": cannot read the " + what);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-template <class Message>
-bool parse_text(const std::string& text, Message& message, std::string& error) {
-  FirstError errors;
-  google::protobuf::TextFormat::Parser parser;
-  parser.RecordErrorsTo(&errors);
-  if (parser.ParseFromString(text, &message)) return true;
-  error = errors.error;
-  return false;
-}
-
-// A BestIndividual or a Genome in text format; `fitness` is set for a BestIndividual.
 proto::Genome read_genome(const fs::path& path, std::optional<double>& fitness) {
-  const std::string text = read_text(path, "genome");
-  proto::BestIndividual best;
-  std::string best_error;
-  if (parse_text(text, best, best_error) && best.has_genome()) {
-    fitness = best.fitness();
-    return best.genome();
-  }
-  proto::Genome genome;
-  std::string genome_error;
-  if (parse_text(text, genome, genome_error) && genome.kind_case() != proto::Genome::KIND_NOT_SET) {
-    return genome;
-  }
-  throw InvalidInput(path.string() + ": neither a BestIndividual nor a Genome in text format (" +
-                     (best_error.empty() ? "no genome" : best_error) + ")");
+  return coordinator::read_genome_file(path, fitness);
 }
 
 std::string format_number(double value) {

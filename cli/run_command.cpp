@@ -33,7 +33,16 @@ namespace evo::cli {
 
 void apply_set_options(const Args& args, coordinator::LoadedJob& job) {
   const auto sets = args.values("set");
-  if (sets.empty()) return;
+  const auto seed_from = args.value("seed-from");
+  if (sets.empty() && !seed_from) return;
+  if (seed_from) {
+    // --seed-from RUN_DIR: phase 2 of a two-phase run (Paper VI Methods 2 and 3) seeds every
+    // deme from the best genome of the phase 1 run in RUN_DIR.
+    auto* initial = job.spec.mutable_initial_population();
+    initial->clear_genome();
+    initial->clear_genome_file();
+    initial->set_from_run(*seed_from);
+  }
   for (const std::string& assignment : sets) {
     const auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == assignment.size()) {
@@ -46,9 +55,10 @@ void apply_set_options(const Args& args, coordinator::LoadedJob& job) {
     }
   }
   try {
+    coordinator::resolve_initial_population(job.spec, sim::builtin_problems());
     job.schema = coordinator::validate_job(job.spec, sim::builtin_problems());
   } catch (const InvalidInput& error) {
-    throw InvalidInput("--set: " + std::string(error.what()));
+    throw InvalidInput((sets.empty() ? "--seed-from: " : "--set: ") + std::string(error.what()));
   }
 }
 
@@ -220,7 +230,8 @@ proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesys
 
 int run_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"workers", "run-dir", "window", "set"}, {"resume", "quiet"});
+  const Args args(argc, argv, 2, {"workers", "run-dir", "window", "set", "seed-from"},
+                  {"resume", "quiet"});
   LocalRunOptions local;
   local.workers = args.integer_or("workers", 2, 0, 512);
   local.window = args.integer_or("window", 8, 1, 4096);
@@ -232,7 +243,8 @@ int run_command(int argc, char** argv) {
 
 int coordinator_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"run-dir", "set"}, {"resume", "restartable", "quiet"});
+  const Args args(argc, argv, 2, {"run-dir", "set", "seed-from"},
+                  {"resume", "restartable", "quiet"});
   const coordinator::LoadedJob job = load(args, false);
   coordinator::Coordinator coordinator(coordinator_options(args, job));
   signals.on_signal([&](int) { coordinator.stop(); });

@@ -3,7 +3,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <set>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -16,6 +19,7 @@
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/island_model.hpp"
+#include "coordinator/genome_file.hpp"
 
 namespace evo::coordinator {
 namespace {
@@ -249,7 +253,79 @@ void require_non_negative(double value, const std::string& field) {
   }
 }
 
+// The genes `entry` of initial_population.randomise names: "12", "12-20" or a group name.
+std::vector<std::uint32_t> genes_of(const std::string& entry,
+                                    const std::map<std::string, std::vector<std::uint32_t>>& groups,
+                                    const std::string& problem) {
+  if (const auto it = groups.find(entry); it != groups.end()) return it->second;
+  const auto number = [](const std::string& text, std::uint32_t& out) {
+    if (text.empty() || text.size() > 9) return false;
+    for (const char c : text) {
+      if (c < '0' || c > '9') return false;
+    }
+    out = static_cast<std::uint32_t>(std::stoul(text));
+    return true;
+  };
+  std::uint32_t first = 0, last = 0;
+  const auto dash = entry.find('-');
+  if (dash == std::string::npos ? number(entry, first) && number(entry, last)
+                                : number(entry.substr(0, dash), first) &&
+                                      number(entry.substr(dash + 1), last) && first <= last) {
+    std::vector<std::uint32_t> genes;
+    for (std::uint32_t g = first; g <= last; ++g) genes.push_back(g);
+    return genes;
+  }
+  std::string names;
+  for (const auto& [name, genes] : groups) names += (names.empty() ? "" : ", ") + name;
+  throw InvalidInput("initial_population.randomise: '" + entry +
+                     "' is not a gene index, a range a-b or a gene group of " + problem +
+                     (names.empty() ? " (it has none)" : " (groups: " + names + ")"));
+}
+
 }  // namespace
+
+void resolve_initial_population(proto::JobSpec& spec, const algorithms::ProblemRegistry& registry) {
+  if (!spec.has_initial_population()) return;
+  proto::InitialPopulationSpec& initial = *spec.mutable_initial_population();
+  if (!initial.genome_file().empty() && !initial.from_run().empty()) {
+    throw InvalidInput("initial_population.from_run: give genome_file or from_run, not both");
+  }
+  if (!initial.has_genome()) {
+    std::filesystem::path path;
+    std::string field;
+    if (!initial.genome_file().empty()) {
+      path = initial.genome_file();
+      field = "initial_population.genome_file";
+    } else if (!initial.from_run().empty()) {
+      field = "initial_population.from_run";
+      if (!std::filesystem::is_directory(initial.from_run())) {
+        throw InvalidInput(field + ": '" + initial.from_run() + "' is not a run folder");
+      }
+      path = std::filesystem::path(initial.from_run()) / "best.textproto";
+    } else {
+      throw InvalidInput("initial_population: no seed (set genome_file, from_run or genome)");
+    }
+    if (!std::filesystem::exists(path)) {
+      throw InvalidInput(field + ": " + path.string() + " does not exist");
+    }
+    std::optional<double> fitness;
+    try {
+      *initial.mutable_genome() = read_genome_file(path, fitness);
+    } catch (const InvalidInput& error) {
+      throw InvalidInput(field + ": " + error.what());
+    }
+    spdlog::info("initial population seeded from {}{}", path.string(),
+                 fitness ? " (fitness " + std::to_string(*fitness) + ")" : std::string());
+  }
+  if (initial.randomise_size() == 0) return;
+  const auto groups = registry.make(spec.problem())->gene_groups();
+  std::set<std::uint32_t> genes(initial.randomise_genes().begin(), initial.randomise_genes().end());
+  for (const std::string& entry : initial.randomise()) {
+    for (const std::uint32_t g : genes_of(entry, groups, spec.problem().name())) genes.insert(g);
+  }
+  initial.clear_randomise_genes();
+  for (const std::uint32_t g : genes) initial.add_randomise_genes(g);
+}
 
 proto::JobSpec parse_job_text(const std::string& text, const std::string& source_name) {
   if (looks_like_json(text)) return parse_json(text, source_name);
@@ -288,7 +364,22 @@ proto::GenomeSchema validate_job(const proto::JobSpec& spec,
     }
   }
 
-  // Demes, engine, variation and migration are validated by the model that will run them.
+  if (spec.has_initial_population()) {
+    const auto& initial = spec.initial_population();
+    const std::set<std::uint32_t> resolved(initial.randomise_genes().begin(),
+                                           initial.randomise_genes().end());
+    const auto groups = problem->gene_groups();
+    for (const std::string& entry : initial.randomise()) {
+      for (const std::uint32_t g : genes_of(entry, groups, spec.problem().name())) {
+        if (resolved.count(g) == 0) {
+          throw InvalidInput("initial_population.randomise: '" + entry +
+                             "' is not resolved into randomise_genes (resolve_initial_population)");
+        }
+      }
+    }
+  }
+  // Demes, engine, variation, migration and the initial population are validated by the
+  // model that will run them.
   const algorithms::IslandModel model(spec, schema);
   return schema;
 }
@@ -306,6 +397,7 @@ LoadedJob load_job_from_text(const std::string& text, const std::string& source_
     job.spec = parse_text_format(text, source_name, tree.get());
   }
   try {
+    resolve_initial_population(job.spec, registry);
     job.schema = validate_job(job.spec, registry);
   } catch (const InvalidInput& error) {
     throw InvalidInput(locate(error.what(), source_name, tree.get(), text));

@@ -44,6 +44,14 @@ LoadedJob load_job_from_text(const std::string& text, const std::string& source_
 proto::GenomeSchema validate_job(const proto::JobSpec& spec,
                                  const algorithms::ProblemRegistry& registry);
 
+/// Completes `spec.initial_population` from files and names: reads `genome_file`, or
+/// `from_run`/best.textproto, into `genome` (unless `genome` is already set), and adds the
+/// genes named in `randomise` (indices, "a-b" ranges, the problem's gene groups) to
+/// `randomise_genes`. load_job_from_text calls it; call it again after changing those fields.
+/// Paths are relative to the working directory. @throws InvalidInput
+/// "initial_population.FIELD: ..." naming the file or the entry.
+void resolve_initial_population(proto::JobSpec& spec, const algorithms::ProblemRegistry& registry);
+
 /// The job `evo run` uses without a job file: bench.rastrigin in 10 dimensions, 4 steady-state
 /// demes of 50 in a ring, 40 000 evaluations. It validates against the built-in problems.
 std::string default_job_text();

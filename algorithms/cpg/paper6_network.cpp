@@ -1,5 +1,7 @@
 #include "algorithms/cpg/paper6_network.hpp"
 
+#include <algorithm>
+
 #include "algorithms/contracts.hpp"
 #include "algorithms/cpg/network_genome.hpp"
 
@@ -96,6 +98,45 @@ void Paper6Network::add_bias_scale(double scale, double* external) {
     external[2 * j] += (scale - 1.0) * kPaper6U0;
     external[2 * j + 1] += (scale - 1.0) * kPaper6U0;
   }
+}
+
+std::map<std::string, std::vector<std::uint32_t>> Paper6Network::gene_groups() {
+  // Connection group g (see the header) holds connections 4g..4g+3; feedback pair i (1..8)
+  // is genes 64 + 2(i-1) and 65 + 2(i-1); the constants c1..c4 are genes 80..83.
+  constexpr std::uint32_t kFeedback = 2 * kPaper6Connections;
+  auto joint = [](int group, int pair, std::vector<std::uint32_t> constants) {
+    std::vector<std::uint32_t> genes;
+    for (int k = 0; k < 4; ++k) {
+      const auto c = static_cast<std::uint32_t>(4 * group + k);
+      genes.push_back(c);
+      genes.push_back(kPaper6Connections + c);
+    }
+    genes.push_back(kFeedback + 2 * static_cast<std::uint32_t>(pair - 1));
+    genes.push_back(kFeedback + 2 * static_cast<std::uint32_t>(pair - 1) + 1);
+    for (const std::uint32_t c : constants) genes.push_back(kFeedback + 16 + c);
+    std::sort(genes.begin(), genes.end());
+    return genes;
+  };
+  std::map<std::string, std::vector<std::uint32_t>> groups;
+  groups["hip2"] = joint(0, 4, {});
+  groups["hip3"] = joint(1, 5, {});
+  groups["knee"] = joint(2, 6, {});
+  groups["ankle"] = joint(3, 7, {});
+  groups["foot"] = joint(4, 8, {3});
+  groups["hip1"] = joint(5, 3, {2});
+  groups["waist1"] = joint(6, 1, {0, 1});
+  groups["waist2"] = joint(7, 2, {});
+  auto join = [&](const char* a, const char* b) {
+    std::vector<std::uint32_t> genes = groups[a];
+    genes.insert(genes.end(), groups[b].begin(), groups[b].end());
+    std::sort(genes.begin(), genes.end());
+    return genes;
+  };
+  groups["ankles"] = join("ankle", "foot");
+  groups["waist"] = join("waist1", "waist2");
+  for (std::uint32_t g = 0; g < kFeedback; ++g) groups["connections"].push_back(g);
+  for (std::uint32_t g = kFeedback; g < kPaper6Genes; ++g) groups["feedback"].push_back(g);
+  return groups;
 }
 
 void Paper6Network::feedback(const Paper6Sensors& s, double* external) const {

@@ -33,6 +33,9 @@
 // vertical in the sagittal plane; θhip3 the hip3 joint angle (the right one mirrored).
 
 #include <array>
+#include <cstdint>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "algorithms/cpg/models.hpp"
@@ -91,6 +94,12 @@ class Paper6Network {
   /// input to scale · u0: the amplitude follows (∝ u0) and scale 0 stops the rhythm
   /// (stop-and-go); ramping it back restarts the gait. Adds to `external` (28 values).
   static void add_bias_scale(double scale, double* external);
+  /// The genes of each joint's CPG, by name: its incoming connections (presence and weight
+  /// genes) and its feedback weights and constants. "hip1" (the contralateral hip1
+  /// connections, w3, c3), "hip2", "hip3", "knee", "ankle" (sagittal), "foot" (frontal
+  /// ankle, w8, c4), "waist1" (w1, c1, c2), "waist2"; and "ankles" (ankle and foot), "waist"
+  /// (both waist CPGs), "connections" (genes 0-63) and "feedback" (64-83).
+  static std::map<std::string, std::vector<std::uint32_t>> gene_groups();
 
  private:
   CpgNetwork network_;

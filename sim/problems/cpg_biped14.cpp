@@ -116,6 +116,10 @@ class CpgBiped14 final : public algorithms::Problem {
     return schema;
   }
 
+  std::map<std::string, std::vector<std::uint32_t>> gene_groups() const override {
+    return cpg::Paper6Network::gene_groups();
+  }
+
   algorithms::Evaluation evaluate(const proto::Genome& genome, std::uint64_t seed) const override {
     return run(genome, seed, config_.duration, nullptr);
   }

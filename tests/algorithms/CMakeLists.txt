@@ -7,6 +7,7 @@ set(EVO_ALGORITHM_TESTS
   vector_test:representations/vector_test.cpp
   utility_test:representations/utility_test.cpp
   gait_test:representations/gait_test.cpp
+  seeded_test:representations/seeded_test.cpp
   utility_set_test:uf/utility_set_test.cpp
   terms_test:uf/terms_test.cpp
   steady_state_test:engines/steady_state_test.cpp

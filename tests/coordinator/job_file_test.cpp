@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -248,6 +249,84 @@ TEST(JobFile, DefaultJobLoads) {
   EXPECT_DOUBLE_EQ(job.spec.checkpoint().every_seconds(), 5.0);
 }
 
+// The base job with an initial_population block in place of the seed line.
+std::string seeded_job(const std::string& block) { return with_line(16, "seed: 1\n" + block); }
+
+std::filesystem::path write_temp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream out(path);
+  out << text;
+  return path;
+}
+
+TEST(JobFile, InitialPopulationGenomeFileIsReadIntoTheSpec) {
+  const auto path = write_temp("evo_seed_genome.textproto", "real { values: [0.5, -1, 2] }\n");
+  const auto job = load(seeded_job("initial_population {\n  genome_file: \"" + path.string() +
+                                   "\"\n  randomise: \"1-2\"\n}"));
+  ASSERT_TRUE(job.spec.initial_population().has_genome());
+  EXPECT_THAT(job.spec.initial_population().genome().real().values(),
+              ::testing::ElementsAre(0.5, -1.0, 2.0));
+  EXPECT_THAT(job.spec.initial_population().randomise_genes(), ::testing::ElementsAre(1u, 2u));
+  std::filesystem::remove(path);
+}
+
+TEST(JobFile, InitialPopulationFromRunTakesItsBestGenome) {
+  const auto dir = std::filesystem::temp_directory_path() / "evo_seed_run";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream out(dir / "best.textproto");
+    out << "job: \"p1\" fitness: 7 genome { real { values: [1, 2, 3] } }\n";
+  }
+  const auto job =
+      load(seeded_job("initial_population { from_run: \"" + dir.string() + "\" }"));
+  EXPECT_THAT(job.spec.initial_population().genome().real().values(),
+              ::testing::ElementsAre(1.0, 2.0, 3.0));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(JobFile, MissingSeedFileIsANamedError) {
+  EXPECT_EQ(load_error(seeded_job("initial_population {\n  genome_file: \"/nonexistent/g.textproto\"\n}")),
+            "job.textproto:18: initial_population.genome_file: /nonexistent/g.textproto does not "
+            "exist");
+  EXPECT_EQ(load_error(seeded_job("initial_population { from_run: \"/nonexistent/run\" }")),
+            "job.textproto:17: initial_population.from_run: '/nonexistent/run' is not a run "
+            "folder");
+}
+
+TEST(JobFile, SeedOfTheWrongShapeIsANamedError) {
+  const auto path = write_temp("evo_seed_short.textproto", "real { values: [0.5, -1] }\n");
+  EXPECT_THAT(load_error(seeded_job("initial_population { genome_file: \"" + path.string() + "\" }")),
+              StartsWith("job.textproto:17: initial_population.genome: the seed does not fit the "
+                         "problem's genomes"));
+  std::filesystem::remove(path);
+}
+
+TEST(JobFile, RandomisedGenesOutsideTheGenomeOrUnknownNamesAreNamedErrors) {
+  const std::string genome = "  genome { real { values: [0, 0, 0] } }\n";
+  EXPECT_THAT(load_error(seeded_job("initial_population {\n" + genome + "  randomise: \"3\"\n}")),
+              HasSubstr("initial_population.randomise_genes: gene 3 is outside the genome"));
+  EXPECT_THAT(load_error(seeded_job("initial_population {\n" + genome + "  randomise: \"hip2\"\n}")),
+              StartsWith("job.textproto:19: initial_population.randomise: 'hip2' is not a gene "
+                         "index, a range a-b or a gene group of bench.rastrigin (it has none)"));
+}
+
+TEST(JobFile, CpgBiped14GeneGroupsResolveToTheirGenes) {
+  std::string genome = "  genome { real { values: [";
+  for (int i = 0; i < 84; ++i) genome += (i ? ", " : "") + std::string("0");
+  genome += "] } }\n";
+  auto lines = base_lines();
+  lines[2] = "  name: \"cpg.biped14\"";
+  lines[3] = "  params { key: \"duration\" value: 1 }";
+  lines[15] += "\ninitial_population {\n" + genome +
+               "  randomise: \"hip2\"\n  randomise: \"waist2\"\n}";
+  const auto job = load(join(lines));
+  // hip2: connections 0-3 (presence 0-3, weights 32-35) and feedback w4 (70, 71); waist2:
+  // connections 28-31 (28-31, 60-63) and w2 (66, 67).
+  EXPECT_THAT(job.spec.initial_population().randomise_genes(),
+              ::testing::ElementsAre(0u, 1u, 2u, 3u, 28u, 29u, 30u, 31u, 32u, 33u, 34u, 35u, 60u,
+                                     61u, 62u, 63u, 66u, 67u, 70u, 71u));
+}
+
 TEST(JobFile, EveryExampleLoads) {
   const char* from_environment = std::getenv("EVO_SOURCE_DIR");
   const std::string source_dir =
@@ -259,7 +338,24 @@ TEST(JobFile, EveryExampleLoads) {
     SCOPED_TRACE(entry.path().string());
     EXPECT_NO_THROW({
       try {
-        load_job(entry.path().string(), sim::builtin_problems());
+        std::ifstream in(entry.path());
+        std::stringstream text;
+        text << in.rdbuf();
+        proto::JobSpec spec = parse_job_text(text.str(), entry.path().string());
+        if (spec.has_initial_population() && !spec.initial_population().has_genome()) {
+          // Phase 2 of a two-phase run seeds from a phase 1 run folder that a test does not
+          // have: seed from a genome of the right shape (the lower bounds) instead.
+          const proto::GenomeSchema schema =
+              sim::builtin_problems().make(spec.problem())->schema();
+          auto* initial = spec.mutable_initial_population();
+          initial->clear_from_run();
+          initial->clear_genome_file();
+          for (const double lower : schema.lower()) initial->mutable_genome()->mutable_real()->add_values(lower);
+          resolve_initial_population(spec, sim::builtin_problems());
+          validate_job(spec, sim::builtin_problems());
+        } else {
+          load_job(entry.path().string(), sim::builtin_problems());
+        }
       } catch (const InvalidInput& error) {
         ADD_FAILURE() << error.what();
       }

@@ -148,6 +148,23 @@ std::vector<double> run_modulated(Rk4Integrator& rk4, double seconds, int joint,
   return out;
 }
 
+TEST(Paper6Network, JointGeneGroupsPartitionTheGenome) {
+  const auto groups = Paper6Network::gene_groups();
+  std::vector<int> owners(kPaper6Genes, 0);
+  for (const char* joint : {"hip1", "hip2", "hip3", "knee", "ankle", "foot", "waist1", "waist2"}) {
+    ASSERT_EQ(groups.count(joint), 1u) << joint;
+    for (const std::uint32_t g : groups.at(joint)) ++owners[g];
+  }
+  for (int g = 0; g < kPaper6Genes; ++g) EXPECT_EQ(owners[static_cast<std::size_t>(g)], 1) << "gene " << g;
+  // The feedback constants: c1, c2 are waist1's (genes 80, 81), c3 hip1's, c4 the foot's.
+  EXPECT_EQ(groups.at("waist1").back(), 81u);
+  EXPECT_EQ(groups.at("hip1").back(), 82u);
+  EXPECT_EQ(groups.at("foot").back(), 83u);
+  EXPECT_EQ(groups.at("ankles").size(), groups.at("ankle").size() + groups.at("foot").size());
+  EXPECT_EQ(groups.at("connections").size(), 64u);
+  EXPECT_EQ(groups.at("feedback").front(), 64u);
+}
+
 TEST(Paper6Modulation, BiasScaleSetsTheAmplitudeAndZeroStopsTheGaitUntilItIsRampedBack) {
   const Paper6Network net(no_connections(), false);
   Rk4Integrator hip(net.network(), 0.001);
