@@ -11,14 +11,19 @@
 // locked = comma-separated DOF names held at 0 (e.g. Method 2 phase 1:
 // left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2).
 // Params: duration (s), feedback (0/1), support_height, support_distance, support_seconds,
-// hip_threshold, angle_gain; gait modulation (thesis §5.5.2): bias_scale, time_scale,
-// stop_at / go_at / ramp (stop-and-go). write_replay adds <stem>_joints.csv/.svg (joint
-// angles and the left knee's phase portrait).
+// hip_threshold, angle_gain; gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
+// bias_scale and time_scale (initial levels), option schedule ("T bias=S; T time=S; T stop;
+// T go; T switch"), option switch_genome (the genome file of the network `switch` changes
+// to), ramp, switch_bias, switch_ramp; stop_at / go_at add stop and go events. max_time (the
+// replay's --duration) overrides duration. write_replay adds <stem>_joints.csv/.svg (joint
+// angles and the left knee's phase portrait) and <stem>_speed.csv/.svg (forward speed over
+// the last second against time, the schedule's events marked).
 // Not here: the torque-generating mode (the motors of BipedData are velocity servos).
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <google/protobuf/text_format.h>
 #include <stdexcept>
 #include <memory>
 #include <sstream>
@@ -26,6 +31,7 @@
 #include <vector>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/cpg/gait_schedule.hpp"
 #include "algorithms/cpg/paper6_network.hpp"
 #include "algorithms/problem.hpp"
 #include "sim/gait_recording.hpp"
@@ -62,32 +68,57 @@ struct Config {
   bool feedback{true};
   double angle_gain{kDefaultAngleGain};
   std::vector<int> locked;  // DOF indices
-  // Gait modulation (thesis §5.5.2): the tonic input scaled by bias_scale (hip2 excepted),
-  // time constants by time_scale; stop-and-go: the bias ramped to 0 over `ramp` s from
-  // stop_at, held, and ramped back from go_at (stop_at < 0: never).
-  double bias_scale{1.0};
+  // Gait modulation (thesis §5.5.2): the initial time-constant scale and the schedule of
+  // bias, time-scale, stop, go and switch events (the initial bias level is in it).
   double time_scale{1.0};
-  double stop_at{-1.0};
-  double go_at{-1.0};
-  double ramp{0.5};
+  cpg::GaitSchedule schedule;
+  std::vector<double> switch_genes;  // the network `switch` changes to (empty: none)
 };
-
-// The bias scale at time t.
-double modulation(const Config& c, double t) {
-  double s = c.bias_scale;
-  if (c.stop_at >= 0.0 && t >= c.stop_at) {
-    const double down = std::min(1.0, (t - c.stop_at) / c.ramp);
-    double factor = 1.0 - down;
-    if (c.go_at >= 0.0 && t >= c.go_at) factor = std::min(1.0, (t - c.go_at) / c.ramp);
-    s *= factor;
-  }
-  return s;
-}
 
 // Joint angles for the replay's plots.
 struct JointTrace {
   std::vector<double> time, hip, knee, knee_rate, ankle, bias;
+  std::vector<double> forward, time_scale;  // pelvis forward distance x; τ scale
+  std::vector<int> network;                 // 0 the genome's, 1 after a switch
 };
+
+// Forward speed over the trailing second (or the time so far) at sample i.
+double trailing_speed(const JointTrace& j, std::size_t i) {
+  std::size_t k = i;
+  while (k > 0 && j.time[i] - j.time[k - 1] <= 1.0) --k;
+  const double dt = j.time[i] - j.time[k];
+  return dt > 0.0 ? (j.forward[i] - j.forward[k]) / dt : 0.0;
+}
+
+// Reads the genome of a BestIndividual or Genome text file for option `field`.
+std::vector<double> read_switch_genes(const std::string& path, const std::string& field) {
+  std::ifstream in(path);
+  if (!in) throw InvalidInput(field + ": cannot read '" + path + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  proto::BestIndividual best;
+  proto::Genome genome;
+  google::protobuf::TextFormat::Parser parser;
+  parser.AllowPartialMessage(true);
+  if (google::protobuf::TextFormat::ParseFromString(text.str(), &best) && best.has_genome()) {
+    genome = best.genome();
+  } else if (!google::protobuf::TextFormat::ParseFromString(text.str(), &genome)) {
+    throw InvalidInput(field + ": '" + path + "' is neither a BestIndividual nor a Genome in text format");
+  }
+  if (!genome.has_real() || genome.real().values_size() != cpg::kPaper6Genes) {
+    throw InvalidInput(field + ": '" + path + "' does not hold a genome of " +
+                       std::to_string(cpg::kPaper6Genes) + " real genes");
+  }
+  const auto lo = cpg::Paper6Network::lower();
+  const auto hi = cpg::Paper6Network::upper();
+  std::vector<double> genes(genome.real().values().begin(), genome.real().values().end());
+  for (std::size_t i = 0; i < genes.size(); ++i) {
+    if (!(genes[i] >= lo[i] && genes[i] <= hi[i])) {
+      throw InvalidInput(field + ": gene " + std::to_string(i) + " of '" + path + "' is outside its bounds");
+    }
+  }
+  return genes;
+}
 
 std::string option_or(const proto::ProblemSpec& spec, const std::string& key, const std::string& fallback) {
   const auto it = spec.options().find(key);
@@ -136,7 +167,8 @@ class CpgBiped14 final : public algorithms::Problem {
           title << "cpg.biped14: F = " << e.fitness << " m in " << e.measures.at("time") << " s";
           write_gait_svg(recording, title.str(), svg);
         });
-    write_joint_files(out_dir, stem, joints);  // after write_replay_files made out_dir
+    write_joint_files(out_dir, stem, joints, config_.schedule);  // after write_replay_files made out_dir
+    write_speed_files(out_dir, stem, joints, config_.schedule);
     return true;
   }
 
@@ -152,14 +184,22 @@ class CpgBiped14 final : public algorithms::Problem {
         throw InvalidInput("genome.real.values[" + std::to_string(i) + "]: outside its bounds (problem cpg.biped14)");
       }
     }
-    const cpg::Paper6Network net(genes, config_.feedback, config_.time_scale);
+    // The networks the schedule moves through (a time-scale change or a switch adds one);
+    // the integrator keeps its state across them (thesis §5.5.2).
+    std::vector<std::unique_ptr<const cpg::Paper6Network>> networks;
+    networks.push_back(std::make_unique<const cpg::Paper6Network>(genes, config_.feedback, config_.time_scale));
+    const cpg::Paper6Network* net = networks.back().get();
+    const auto& events = config_.schedule.events();
+    std::size_t next_event = 0;
+    double time_scale = config_.time_scale;
+    int network_index = 0;
     const WorldConfig world = biped14_world_config();
     // Paper VI (EvoDyn) has no noise: every individual runs under identical conditions, so
     // the task seed is not used and dRand (QuickStep's constraint order) starts the same.
     (void)seed;
     Biped14 robot(model_, world, config_.support, kSimulationSeed);
     for (const int dof : config_.locked) robot.set_locked(dof, true);
-    cpg::Rk4Integrator rk4(net.network(), world.time_step);
+    cpg::Rk4Integrator rk4(net->network(), world.time_step);
     const int pelvis = model_.find_link("pelvis");
     const dReal* p0 = dBodyGetPosition(robot.data().body(pelvis));
     const double x0 = p0[0], y0 = p0[1];
@@ -188,8 +228,23 @@ class CpgBiped14 final : public algorithms::Problem {
       s.hip3 = {robot.data().joint_angle()[static_cast<std::size_t>(hip3_[0])],
                 -robot.data().joint_angle()[static_cast<std::size_t>(hip3_[1])]};
       s.contact = {robot.foot_contact(Side::kLeft), robot.foot_contact(Side::kRight)};
-      net.feedback(s, external.data());
-      const double bias = modulation(config_, robot.data().time());
+      const double now = robot.data().time();
+      while (next_event < events.size() && events[next_event].time <= now) {
+        const cpg::GaitEvent& event = events[next_event++];
+        if (event.kind == cpg::GaitEvent::Kind::kTimeScale) {
+          time_scale = event.value;
+        } else if (event.kind == cpg::GaitEvent::Kind::kSwitch) {
+          network_index = 1;
+        } else {
+          continue;
+        }
+        networks.push_back(std::make_unique<const cpg::Paper6Network>(
+            network_index == 1 ? config_.switch_genes : genes, config_.feedback, time_scale));
+        net = networks.back().get();
+        rk4.set_network(net->network());
+      }
+      net->feedback(s, external.data());
+      const double bias = config_.schedule.bias(now);
       if (bias != 1.0) cpg::Paper6Network::add_bias_scale(bias, external.data());
       if (!rk4.step(external.data())) {
         e.measures["diverged"] = 1.0;
@@ -218,6 +273,9 @@ class CpgBiped14 final : public algorithms::Problem {
         joints->knee_rate.push_back(rate);
         joints->ankle.push_back(a[static_cast<std::size_t>(dof_[cpg::kLeftAnkle])]);
         joints->bias.push_back(bias);
+        joints->forward.push_back(x);
+        joints->time_scale.push_back(time_scale);
+        joints->network.push_back(network_index);
       }
       if (robot.hip_on_ground()) {
         e.measures["fell"] = 1.0;
@@ -237,7 +295,66 @@ class CpgBiped14 final : public algorithms::Problem {
   // <stem>_joints.csv (left hip1, knee and ankle angles, knee rate, bias scale over time)
   // and <stem>_joints.svg: the angles against time and the left knee's phase portrait
   // θ̇ against θ (thesis Figures 4.4, 5.7, 5.8).
-  static void write_joint_files(const std::filesystem::path& dir, const std::string& stem, const JointTrace& j) {
+  // Vertical dashed lines with labels at the schedule's events, for a plot of t in [0, t_end]
+  // drawn at x = 10 + 580 t / t_end between heights top and bottom.
+  static void mark_events(std::ostream& svg, const cpg::GaitSchedule& schedule, double t_end, double top,
+                          double bottom) {
+    for (const cpg::GaitEvent& e : schedule.events()) {
+      if (e.time > t_end) continue;
+      const double x = 10 + 580 * e.time / t_end;
+      svg << "<line x1=\"" << x << "\" y1=\"" << top << "\" x2=\"" << x << "\" y2=\"" << bottom
+          << "\" stroke=\"orange\" stroke-dasharray=\"4,3\"/>\n"
+          << "<text x=\"" << x + 2 << "\" y=\"" << top + 10 << "\" font-size=\"10\" fill=\"darkorange\">"
+          << cpg::GaitSchedule::label(e) << "</text>\n";
+    }
+  }
+
+  // <stem>_speed.csv (t, forward distance, speed over the last second, bias scale, time
+  // scale, network) and <stem>_speed.svg: the speed against time with the schedule marked.
+  static void write_speed_files(const std::filesystem::path& dir, const std::string& stem, const JointTrace& j,
+                                const cpg::GaitSchedule& schedule) {
+    const std::size_t n = j.time.size();
+    std::vector<double> speed(n);
+    for (std::size_t i = 0; i < n; ++i) speed[i] = trailing_speed(j, i);
+    {
+      const auto path = dir / (stem + "_speed.csv");
+      std::ofstream csv(path);
+      if (!csv) throw std::runtime_error("cannot write " + path.string());
+      csv << "t,x,speed,bias_scale,time_scale,network\n";
+      for (std::size_t i = 0; i < n; ++i) {
+        csv << j.time[i] << ',' << j.forward[i] << ',' << speed[i] << ',' << j.bias[i] << ',' << j.time_scale[i]
+            << ',' << j.network[i] << '\n';
+      }
+    }
+    const auto path = dir / (stem + "_speed.svg");
+    std::ofstream svg(path);
+    if (!svg) throw std::runtime_error("cannot write " + path.string());
+    double top = 0.5;
+    for (const double v : speed) top = std::max(top, v);
+    svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"600\" height=\"320\">\n"
+        << "<text x=\"10\" y=\"14\" font-size=\"12\">forward speed over the last second (blue, 0 to "
+        << top << " m/s) and bias scale (grey, 0 to 2) vs t (0 to " << (n ? j.time.back() : 0.0)
+        << " s); schedule events (orange)</text>\n"
+        << "<line x1=\"10\" y1=\"300\" x2=\"590\" y2=\"300\" stroke=\"black\" stroke-width=\"0.5\"/>\n";
+    if (n >= 2) {
+      const double t_end = j.time.back();
+      mark_events(svg, schedule, t_end, 20, 300);
+      auto series = [&](const std::vector<double>& v, const char* colour, double lo, double hi) {
+        svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"0.8\" points=\"";
+        const std::size_t stride = std::max<std::size_t>(1, n / 1500);
+        for (std::size_t i = 0; i < n; i += stride) {
+          svg << 10 + 580 * j.time[i] / t_end << ',' << 300 - 270 * (std::clamp(v[i], lo, hi) - lo) / (hi - lo) << ' ';
+        }
+        svg << "\"/>\n";
+      };
+      series(speed, "blue", 0.0, top);
+      series(j.bias, "grey", 0.0, 2.0);
+    }
+    svg << "</svg>\n";
+  }
+
+  static void write_joint_files(const std::filesystem::path& dir, const std::string& stem, const JointTrace& j,
+                                const cpg::GaitSchedule& schedule) {
     {
       const auto path = dir / (stem + "_joints.csv");
       std::ofstream csv(path);
@@ -261,7 +378,8 @@ class CpgBiped14 final : public algorithms::Problem {
       const double t_end = j.time.back();
       auto series = [&](const std::vector<double>& v, const char* colour, double lo, double hi) {
         svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"0.7\" points=\"";
-        for (std::size_t i = 0; i < n; i += 2) {
+        const std::size_t stride = std::max<std::size_t>(2, n / 4000);
+        for (std::size_t i = 0; i < n; i += stride) {
           svg << 10 + 580 * j.time[i] / t_end << ',' << 300 - 270 * (v[i] - lo) / (hi - lo) << ' ';
         }
         svg << "\"/>\n";
@@ -270,6 +388,7 @@ class CpgBiped14 final : public algorithms::Problem {
       series(j.knee, "red", -1.5, 1.5);
       series(j.ankle, "green", -1.5, 1.5);
       series(j.bias, "grey", -1.5, 1.5);
+      mark_events(svg, schedule, t_end, 20, 300);
       double lo = 0, hi = 0, rlo = 0, rhi = 0;
       for (std::size_t i = 0; i < n; ++i) {
         lo = std::min(lo, j.knee[i]);
@@ -303,7 +422,8 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         algorithms::reject_unknown_params(
             spec, {"model", "support", "support_duration", "locked", "duration", "feedback", "support_height",
                    "support_distance", "support_seconds", "hip_threshold", "angle_gain", "bias_scale",
-                   "time_scale", "stop_at", "go_at", "ramp"});
+                   "time_scale", "stop_at", "go_at", "ramp", "schedule", "switch_genome", "switch_bias",
+                   "switch_ramp", "max_time"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -333,13 +453,38 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.duration = algorithms::param_or(spec, "duration", kPaper6Seconds, 0.01, 3600.0);
         c.feedback = algorithms::param_or(spec, "feedback", 1.0, 0.0, 1.0) >= 0.5;
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
-        c.bias_scale = algorithms::param_or(spec, "bias_scale", 1.0, 0.0, 2.0);
-        c.time_scale = algorithms::param_or(spec, "time_scale", 1.0, 0.25, 4.0);
-        c.stop_at = algorithms::param_or(spec, "stop_at", -1.0, -1.0, 1e6);
-        c.go_at = algorithms::param_or(spec, "go_at", -1.0, -1.0, 1e6);
-        c.ramp = algorithms::param_or(spec, "ramp", 0.5, 0.01, 100.0);
-        if (c.go_at >= 0.0 && !(c.stop_at >= 0.0 && c.go_at > c.stop_at)) {
+        if (spec.params().count("max_time") > 0) {
+          c.duration = algorithms::param_or(spec, "max_time", kPaper6Seconds, 0.01, 1e6);
+        }
+        cpg::GaitScheduleSettings modulation;
+        modulation.initial_bias = algorithms::param_or(spec, "bias_scale", 1.0, 0.0, cpg::GaitSchedule::kMaxBias);
+        c.time_scale = algorithms::param_or(spec, "time_scale", 1.0, cpg::GaitSchedule::kMinTimeScale,
+                                            cpg::GaitSchedule::kMaxTimeScale);
+        modulation.ramp = algorithms::param_or(spec, "ramp", 0.5, 0.01, 100.0);
+        modulation.switch_bias = algorithms::param_or(spec, "switch_bias", modulation.switch_bias, 0.0, 1.0);
+        modulation.switch_ramp = algorithms::param_or(spec, "switch_ramp", modulation.switch_ramp, 0.01, 100.0);
+        const double stop_at = algorithms::param_or(spec, "stop_at", -1.0, -1.0, 1e6);
+        const double go_at = algorithms::param_or(spec, "go_at", -1.0, -1.0, 1e6);
+        if (go_at >= 0.0 && !(stop_at >= 0.0 && go_at > stop_at)) {
           throw InvalidInput("problem.params.go_at: needs stop_at >= 0 before it");
+        }
+        const std::string schedule = option_or(spec, "schedule", "");
+        if (stop_at >= 0.0 || go_at >= 0.0) {
+          if (!schedule.empty()) {
+            throw InvalidInput("problem.params.stop_at: give stop and go in problem.options.schedule or as "
+                               "stop_at/go_at, not both");
+          }
+          std::vector<cpg::GaitEvent> events{{stop_at, cpg::GaitEvent::Kind::kStop, 0.0}};
+          if (go_at >= 0.0) events.push_back({go_at, cpg::GaitEvent::Kind::kGo, 0.0});
+          c.schedule = cpg::GaitSchedule(modulation, std::move(events));
+        } else {
+          c.schedule = cpg::GaitSchedule::parse(schedule, modulation, "problem.options.schedule");
+        }
+        const std::string switch_genome = option_or(spec, "switch_genome", "");
+        if (!switch_genome.empty()) c.switch_genes = read_switch_genes(switch_genome, "problem.options.switch_genome");
+        if (c.schedule.has_switch() && c.switch_genes.empty()) {
+          throw InvalidInput("problem.options.schedule: 'switch' needs problem.options.switch_genome (the "
+                             "genome file of the network to switch to)");
         }
         const std::string locked = option_or(spec, "locked", "");
         std::stringstream list(locked);
