@@ -35,12 +35,14 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
         check job files; errors name the file, line and field
   problems
         list the built-in problems
-  replay RUN_DIR [--out DIR] [--seed S]
-  replay JOB_FILE GENOME_FILE [--out DIR] [--seed S]
+  replay RUN_DIR [--out DIR] [--seed S] [--duration SECONDS] [--schedule EVENTS] [--switch-to GENOME]
+  replay JOB_FILE GENOME_FILE [--out DIR] [--seed S] [...]
         re-simulate a run's best genome (or a BestIndividual/Genome text proto) with
         recording: prints fitness and measures, writes best_path.{svg,csv,json} to DIR
         (default RUN_DIR, or the genome file's folder); problems without a simulation
-        have nothing to replay (exit 0)
+        have nothing to replay (exit 0); cpg.biped14: --schedule "10 bias=0.7; 20 stop;
+        25 go; 30 time=1.3; 40 switch" modulates the gait (thesis §5.5.2), --switch-to names
+        the genome `switch` changes to; writes best_path_speed.svg and best_path_joints.svg
   report RUN_DIR
         (re)write RUN_DIR/report.html: summary, fitness per deme, migrations, worker
         utilisation, best individual (written at the end of every job; no network needed)

@@ -96,11 +96,12 @@ int report_command(int argc, char** argv) {
 }
 
 int replay_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"out", "seed", "set", "duration"}, {});
+  const Args args(argc, argv, 2, {"out", "seed", "set", "duration", "schedule", "switch-to"}, {});
   const auto& positional = args.positional();
   if (positional.empty() || positional.size() > 2) {
     throw InvalidInput("usage: evo replay RUN_DIR [--out DIR] [--seed S] [--duration SECONDS] "
-                       "[--set FIELD.PATH=VALUE]..., or evo replay JOB_FILE GENOME_FILE [...]");
+                       "[--schedule EVENTS] [--switch-to GENOME_FILE] [--set FIELD.PATH=VALUE]..., "
+                       "or evo replay JOB_FILE GENOME_FILE [...]");
   }
   std::uint64_t seed = kReplaySeed;
   if (const auto text = args.value("seed")) {
@@ -135,6 +136,21 @@ int replay_command(int argc, char** argv) {
     const double seconds = args.number_or("duration", 0.0, 1e-3, 1e7);
     (void)duration;
     coordinator::set_job_field(job.spec, "problem.params.max_time", std::to_string(seconds));
+  }
+  // Gait modulation at run time (cpg.biped14, thesis §5.5.2): the schedule of bias, time-scale,
+  // stop, go and switch events, and the genome a switch changes to.
+  if (const auto schedule = args.value("schedule")) {
+    (*job.spec.mutable_problem()->mutable_options())["schedule"] = *schedule;
+  }
+  if (const auto other = args.value("switch-to")) {
+    (*job.spec.mutable_problem()->mutable_options())["switch_genome"] = *other;
+  }
+  if (args.value("schedule") || args.value("switch-to")) {
+    try {
+      sim::builtin_problems().make(job.spec.problem());
+    } catch (const InvalidInput& error) {
+      throw InvalidInput(std::string(args.value("schedule") ? "--schedule: " : "--switch-to: ") + error.what());
+    }
   }
   apply_set_options(args, job);
   std::optional<double> recorded;

@@ -33,16 +33,7 @@ namespace evo::cli {
 
 void apply_set_options(const Args& args, coordinator::LoadedJob& job) {
   const auto sets = args.values("set");
-  const auto seed_from = args.value("seed-from");
-  if (sets.empty() && !seed_from) return;
-  if (seed_from) {
-    // --seed-from RUN_DIR: phase 2 of a two-phase run (Paper VI Methods 2 and 3) seeds every
-    // deme from the best genome of the phase 1 run in RUN_DIR.
-    auto* initial = job.spec.mutable_initial_population();
-    initial->clear_genome();
-    initial->clear_genome_file();
-    initial->set_from_run(*seed_from);
-  }
+  if (sets.empty()) return;
   for (const std::string& assignment : sets) {
     const auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == assignment.size()) {
@@ -58,7 +49,7 @@ void apply_set_options(const Args& args, coordinator::LoadedJob& job) {
     coordinator::resolve_initial_population(job.spec, sim::builtin_problems());
     job.schema = coordinator::validate_job(job.spec, sim::builtin_problems());
   } catch (const InvalidInput& error) {
-    throw InvalidInput((sets.empty() ? "--seed-from: " : "--set: ") + std::string(error.what()));
+    throw InvalidInput("--set: " + std::string(error.what()));
   }
 }
 
@@ -75,17 +66,31 @@ const char* const kLoopbackConfig =
     "<Internal><WriteBatch>true</WriteBatch></Internal>"
     "</Domain></CycloneDDS>";
 
+// --seed-from RUN_DIR: phase 2 of a two-phase run (Paper VI Methods 2 and 3) seeds every deme
+// from the best genome of the phase 1 run in RUN_DIR (initial_population.from_run).
+coordinator::JobEdit seed_from_edit(const Args& args) {
+  const auto seed_from = args.value("seed-from");
+  if (!seed_from) return {};
+  return [run = *seed_from](proto::JobSpec& spec) {
+    auto* initial = spec.mutable_initial_population();
+    initial->clear_genome();
+    initial->clear_genome_file();
+    initial->set_from_run(run);
+  };
+}
+
 coordinator::LoadedJob load(const Args& args, bool default_allowed) {
   const auto& registry = sim::builtin_problems();
   if (args.positional().empty()) {
     if (!default_allowed) throw InvalidInput("a job file is required (see examples/)");
-    coordinator::LoadedJob job = coordinator::load_job_from_text(coordinator::default_job_text(),
-                                                                 "<default job>", registry);
+    coordinator::LoadedJob job = coordinator::load_job_from_text(
+        coordinator::default_job_text(), "<default job>", registry, seed_from_edit(args));
     apply_set_options(args, job);
     return job;
   }
   if (args.positional().size() > 1) throw InvalidInput("one job file at a time");
-  coordinator::LoadedJob job = coordinator::load_job(args.positional()[0], registry);
+  coordinator::LoadedJob job =
+      coordinator::load_job(args.positional()[0], registry, seed_from_edit(args));
   apply_set_options(args, job);
   return job;
 }

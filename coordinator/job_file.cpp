@@ -385,7 +385,7 @@ proto::GenomeSchema validate_job(const proto::JobSpec& spec,
 }
 
 LoadedJob load_job_from_text(const std::string& text, const std::string& source_name,
-                             const algorithms::ProblemRegistry& registry) {
+                             const algorithms::ProblemRegistry& registry, const JobEdit& edit) {
   LoadedJob job;
   job.source = source_name;
   job.text = text;
@@ -397,6 +397,7 @@ LoadedJob load_job_from_text(const std::string& text, const std::string& source_
     job.spec = parse_text_format(text, source_name, tree.get());
   }
   try {
+    if (edit) edit(job.spec);
     resolve_initial_population(job.spec, registry);
     job.schema = validate_job(job.spec, registry);
   } catch (const InvalidInput& error) {
@@ -408,7 +409,8 @@ LoadedJob load_job_from_text(const std::string& text, const std::string& source_
   return job;
 }
 
-LoadedJob load_job(const std::string& path, const algorithms::ProblemRegistry& registry) {
+LoadedJob load_job(const std::string& path, const algorithms::ProblemRegistry& registry,
+                   const JobEdit& edit) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InvalidInput(path + ": cannot open the job file: " + std::strerror(errno));
@@ -416,7 +418,7 @@ LoadedJob load_job(const std::string& path, const algorithms::ProblemRegistry& r
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InvalidInput(path + ": cannot read the job file");
-  return load_job_from_text(text.str(), path, registry);
+  return load_job_from_text(text.str(), path, registry, edit);
 }
 
 std::string default_job_text() {

@@ -9,6 +9,7 @@
 // its default, the line of the nearest enclosing message that is written; JSON input has no
 // line information, so its errors name the file only.
 
+#include <functional>
 #include <string>
 
 #include "algorithms/problem.hpp"
@@ -29,15 +30,20 @@ struct LoadedJob {
 /// "SOURCE: message" for JSON errors.
 proto::JobSpec parse_job_text(const std::string& text, const std::string& source_name);
 
+/// A change made to a parsed job before it is validated (e.g. `evo run --seed-from`).
+using JobEdit = std::function<void(proto::JobSpec&)>;
+
 /// Reads, parses and validates the job file at `path`; see load_job_from_text.
 /// @throws InvalidInput naming the file (and line and field where known).
-LoadedJob load_job(const std::string& path, const algorithms::ProblemRegistry& registry);
+LoadedJob load_job(const std::string& path, const algorithms::ProblemRegistry& registry,
+                   const JobEdit& edit = {});
 
 /// Parses and validates a job given as text: name, problem and params, budget, checkpoint,
 /// dispatch, then demes, engine and migration (by building the IslandModel once).
 /// @throws InvalidInput "SOURCE:LINE: field.path: message".
 LoadedJob load_job_from_text(const std::string& text, const std::string& source_name,
-                             const algorithms::ProblemRegistry& registry);
+                             const algorithms::ProblemRegistry& registry,
+                             const JobEdit& edit = {});
 
 /// Validates a JobSpec that has no file (e.g. one received over DDS) and returns its problem's
 /// genome schema. @throws InvalidInput "field.path: message".

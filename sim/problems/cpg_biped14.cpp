@@ -1,28 +1,29 @@
 // cpg.biped14: Paper VI (SPEC §8): the 14-DOF biped (examples/models/biped14.model) driven by
-// Paper VI's CPG network (algorithms/cpg/paper6_network.hpp) in angle-generating mode (thesis
-// §5.5.1: each joint's CPG output ψ, times angle_gain, is the joint's target angle, which its
-// servo follows). Fitness F = x − |y|: the pelvis' forward distance minus its sideways
+// Paper VI's CPG network (algorithms/cpg/paper6_network.hpp). Option mode: "angle" (default;
+// thesis §5.5.1: each joint's CPG output ψ, times angle_gain, is the joint's target angle,
+// which its servo follows) or "torque" (Paper VI: ψ times torque_gain times the DOF's max
+// torque is the joint torque, clamped to the max; locked joints are servoed to 0). Fitness F = x − |y|: the pelvis' forward distance minus its sideways
 // deviation (Paper VI §III-C). A hip-ground contact (a link other than the feet on the
 // ground, or the upper body down) ends the evaluation with the F reached so far (Paper VI:
 // "prevents crawling"). A diverging CPG network or a physics blow-up ends it with fitness 0
 // and measure diverged / blown_up 1.
 //
-// Options: model; support = none | four | two; support_duration = whole | first | until_hip;
+// Options: model; mode = angle | torque; support = none | four | two; support_duration = whole | first | until_hip;
 // locked = comma-separated DOF names held at 0 (e.g. Method 2 phase 1:
 // left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2).
 // Params: duration (s), feedback (0/1), support_height, support_distance, support_seconds,
-// hip_threshold, angle_gain; gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
+// hip_threshold, angle_gain, torque_gain; gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
 // bias_scale and time_scale (initial levels), option schedule ("T bias=S; T time=S; T stop;
 // T go; T switch"), option switch_genome (the genome file of the network `switch` changes
 // to), ramp, switch_bias, switch_ramp; stop_at / go_at add stop and go events. max_time (the
 // replay's --duration) overrides duration. write_replay adds <stem>_joints.csv/.svg (joint
 // angles and the left knee's phase portrait) and <stem>_speed.csv/.svg (forward speed over
 // the last second against time, the schedule's events marked).
-// Not here: the torque-generating mode (the motors of BipedData are velocity servos).
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 #include <stdexcept>
 #include <memory>
@@ -51,6 +52,9 @@ constexpr double kPaper6Seconds = 40.0;
 constexpr std::uint64_t kSimulationSeed = 0;
 // Ours: one radian of target angle per unit of ψ (a half-centre's ψ spans about ±0.56).
 constexpr double kDefaultAngleGain = 1.0;
+// Ours (Paper VI gives no scale): ψ = ±1 is the DOF's max torque (the half-centre's ψ peaks
+// near ±0.56, about half the max torque).
+constexpr double kDefaultTorqueGain = 1.0;
 
 // The DOF each joint CPG drives, and whether its output is mirrored on the right side.
 struct JointDof {
@@ -67,6 +71,8 @@ struct Config {
   double duration{kPaper6Seconds};
   bool feedback{true};
   double angle_gain{kDefaultAngleGain};
+  bool torque_mode{false};
+  double torque_gain{kDefaultTorqueGain};
   std::vector<int> locked;  // DOF indices
   // Gait modulation (thesis §5.5.2): the initial time-constant scale and the schedule of
   // bias, time-scale, stop, go and switch events (the initial bias level is in it).
@@ -96,13 +102,18 @@ std::vector<double> read_switch_genes(const std::string& path, const std::string
   if (!in) throw InvalidInput(field + ": cannot read '" + path + "'");
   std::stringstream text;
   text << in.rdbuf();
+  // Quiet: a Genome file is expected to fail as a BestIndividual.
+  class Quiet final : public google::protobuf::io::ErrorCollector {
+   public:
+    void AddError(int, google::protobuf::io::ColumnNumber, const std::string&) override {}
+  } quiet;
+  google::protobuf::TextFormat::Parser parser;
+  parser.RecordErrorsTo(&quiet);
   proto::BestIndividual best;
   proto::Genome genome;
-  google::protobuf::TextFormat::Parser parser;
-  parser.AllowPartialMessage(true);
-  if (google::protobuf::TextFormat::ParseFromString(text.str(), &best) && best.has_genome()) {
+  if (parser.ParseFromString(text.str(), &best) && best.has_genome()) {
     genome = best.genome();
-  } else if (!google::protobuf::TextFormat::ParseFromString(text.str(), &genome)) {
+  } else if (!parser.ParseFromString(text.str(), &genome)) {
     throw InvalidInput(field + ": '" + path + "' is neither a BestIndividual nor a Genome in text format");
   }
   if (!genome.has_real() || genome.real().values_size() != cpg::kPaper6Genes) {
@@ -228,7 +239,9 @@ class CpgBiped14 final : public algorithms::Problem {
       s.hip3 = {robot.data().joint_angle()[static_cast<std::size_t>(hip3_[0])],
                 -robot.data().joint_angle()[static_cast<std::size_t>(hip3_[1])]};
       s.contact = {robot.foot_contact(Side::kLeft), robot.foot_contact(Side::kRight)};
-      const double now = robot.data().time();
+      // The step's start time from the step count (exact at the schedule's times, where the
+      // accumulated world time may fall a rounding error short).
+      const double now = static_cast<double>(t) * world.time_step;
       while (next_event < events.size() && events[next_event].time <= now) {
         const cpg::GaitEvent& event = events[next_event++];
         if (event.kind == cpg::GaitEvent::Kind::kTimeScale) {
@@ -252,10 +265,16 @@ class CpgBiped14 final : public algorithms::Problem {
         return e;  // fitness 0
       }
       for (int j = 0; j < cpg::kPaper6Joints; ++j) {
-        targets[static_cast<std::size_t>(dof_[static_cast<std::size_t>(j)])] =
-            config_.angle_gain * kJointDofs[j].mirror * cpg::Paper6Network::joint_output(rk4, j);
+        const auto dof = static_cast<std::size_t>(dof_[static_cast<std::size_t>(j)]);
+        const double psi = kJointDofs[j].mirror * cpg::Paper6Network::joint_output(rk4, j);
+        targets[dof] = config_.torque_mode ? config_.torque_gain * model_.dof_max_torque[dof] * psi
+                                           : config_.angle_gain * psi;
       }
-      robot.set_targets(targets);
+      if (config_.torque_mode) {
+        robot.set_torques(targets);
+      } else {
+        robot.set_targets(targets);
+      }
       if (robot.step() != StepStatus::kOk) {
         e.measures["blown_up"] = 1.0;
         e.measures["time"] = robot.data().time();
@@ -417,13 +436,13 @@ class CpgBiped14 final : public algorithms::Problem {
 
 void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
   registry.add(
-      "cpg.biped14", "Paper VI: a CPG network walks the 14-DOF biped (angle mode), F = x - |y|",
+      "cpg.biped14", "Paper VI: a CPG network walks the 14-DOF biped (angle or torque mode), F = x - |y|",
       [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
         algorithms::reject_unknown_params(
             spec, {"model", "support", "support_duration", "locked", "duration", "feedback", "support_height",
                    "support_distance", "support_seconds", "hip_threshold", "angle_gain", "bias_scale",
                    "time_scale", "stop_at", "go_at", "ramp", "schedule", "switch_genome", "switch_bias",
-                   "switch_ramp", "max_time"});
+                   "switch_ramp", "max_time", "mode", "torque_gain"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -453,6 +472,12 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.duration = algorithms::param_or(spec, "duration", kPaper6Seconds, 0.01, 3600.0);
         c.feedback = algorithms::param_or(spec, "feedback", 1.0, 0.0, 1.0) >= 0.5;
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
+        c.torque_gain = algorithms::param_or(spec, "torque_gain", kDefaultTorqueGain, 0.0, 10.0);
+        const std::string mode = option_or(spec, "mode", "angle");
+        if (mode != "angle" && mode != "torque") {
+          throw InvalidInput("problem.options.mode: '" + mode + "' is not angle or torque");
+        }
+        c.torque_mode = mode == "torque";
         if (spec.params().count("max_time") > 0) {
           c.duration = algorithms::param_or(spec, "max_time", kPaper6Seconds, 0.01, 1e6);
         }

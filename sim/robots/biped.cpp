@@ -424,6 +424,18 @@ void set_servo_targets(const ArticulatedModel& model, BipedData& data,
   }
 }
 
+void set_joint_torques(const ArticulatedModel& model, BipedData& data,
+                       std::span<const double> torques) {
+  data.check(model);
+  EVO_DEMAND(torques.size() == model.num_dofs());
+  data.mode_ = MotorMode::kTorque;
+  for (std::size_t d = 0; d < torques.size(); ++d) {
+    const double limit = model.dof_max_torque[d];
+    data.command_[d] = std::isnan(torques[d]) ? std::numeric_limits<double>::quiet_NaN()
+                                              : std::clamp(torques[d], -limit, limit);
+  }
+}
+
 void push_link(const ArticulatedModel& model, BipedData& data, int link, const Vec3& impulse) {
   data.check(model);
   EVO_DEMAND(link >= 0 && static_cast<std::size_t>(link) < model.num_links());
@@ -452,6 +464,20 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
         speed = std::clamp(data.options_.servo_gain * (data.hold_angle_[d] - data.angle_[d]),
                            -preset, preset);
       }
+    } else if (data.mode_ == MotorMode::kTorque) {
+      if (!std::isnan(data.command_[d])) {
+        // The motor is off (no force); the torque acts between parent and child.
+        set_motor(data.joints_[j], model.joint_type[j], model.dof_axis[d], 0.0, 0.0);
+        if (model.joint_type[j] == JointType::kHinge) {
+          dJointAddHingeTorque(data.joints_[j], data.command_[d]);
+        } else if (model.dof_axis[d] == 0) {
+          dJointAddUniversalTorques(data.joints_[j], data.command_[d], 0.0);
+        } else {
+          dJointAddUniversalTorques(data.joints_[j], 0.0, data.command_[d]);
+        }
+        continue;
+      }
+      speed = std::clamp(-data.options_.servo_gain * data.angle_[d], -preset, preset);
     } else if (!std::isnan(data.command_[d])) {
       speed = std::clamp(data.options_.servo_gain * (data.command_[d] - data.angle_[d]), -preset,
                          preset);

@@ -95,6 +95,7 @@ WorldConfig paper2_world_config();
 enum class MotorMode {
   kDirection,    // -1 / 0 / +1 times the preset speed (Paper III)
   kServoTarget,  // move towards a target angle (Paper II)
+  kTorque,       // a joint torque per DOF, motors off (Paper VI's torque-generating CPGs)
 };
 
 /// Optional set-ups of Paper III and settings of the simulation; all off by default.
@@ -177,6 +178,8 @@ class BipedData {
                                      std::span<const int> directions);
   friend void set_servo_targets(const ArticulatedModel& model, BipedData& data,
                                 std::span<const double> targets);
+  friend void set_joint_torques(const ArticulatedModel& model, BipedData& data,
+                                std::span<const double> torques);
   friend void push_link(const ArticulatedModel& model, BipedData& data, int link,
                         const Vec3& impulse);
   friend StepStatus step_biped(const ArticulatedModel& model, BipedData& data);
@@ -232,6 +235,12 @@ void set_direction_commands(const ArticulatedModel& model, BipedData& data,
 /// target holds that joint. @pre size num_dofs.
 void set_servo_targets(const ArticulatedModel& model, BipedData& data,
                        std::span<const double> targets);
+
+/// Torque mode: a torque (N m, num_dofs) applied about each DOF's axis in the next steps,
+/// clamped to the DOF's max torque; a NaN torque servos that DOF to angle 0 instead (a
+/// locked joint). @pre size num_dofs.
+void set_joint_torques(const ArticulatedModel& model, BipedData& data,
+                       std::span<const double> torques);
 
 /// Adds a force impulse (N s, world frame) to `link`'s centre of mass, spread over the next
 /// step (force = impulse / time_step). For tests and disturbance set-ups.

@@ -1,6 +1,7 @@
 #include "sim/robots/biped14.hpp"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "algorithms/contracts.hpp"
@@ -74,6 +75,14 @@ void Biped14::set_targets(std::span<const double> targets) {
   EVO_DEMAND(targets.size() == targets_.size());
   for (std::size_t i = 0; i < targets_.size(); ++i) targets_[i] = locked_[i] != 0 ? 0.0 : targets[i];
   set_servo_targets(*model_, data_, targets_);
+}
+
+void Biped14::set_torques(std::span<const double> torques) {
+  EVO_DEMAND(torques.size() == targets_.size());
+  for (std::size_t i = 0; i < targets_.size(); ++i) {
+    targets_[i] = locked_[i] != 0 ? std::numeric_limits<double>::quiet_NaN() : torques[i];
+  }
+  set_joint_torques(*model_, data_, targets_);
 }
 
 void Biped14::drop_support() {

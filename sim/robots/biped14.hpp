@@ -74,6 +74,9 @@ class Biped14 {
   bool locked(int dof) const { return locked_[static_cast<std::size_t>(dof)] != 0; }
   /// Angle mode: target angles (num_dofs, rad); locked DOFs get 0. @pre size num_dofs.
   void set_targets(std::span<const double> targets);
+  /// Torque mode (Paper VI): joint torques (num_dofs, N m, clamped to each DOF's max); a
+  /// locked DOF is servoed to 0 instead.
+  void set_torques(std::span<const double> torques);
   /// A force impulse (N s, world frame) on `link`'s centre of mass over the next step.
   void push(int link, const Vec3& impulse) { push_link(*model_, data_, link, impulse); }
   /// One step: support drop rules, then the world step. kBlownUp as step_biped.

@@ -1,5 +1,6 @@
 // cpg.biped14 (Paper VI): evaluation of CPG networks on the 14-DOF biped: determinism,
 // fitness F = x - |y| with the measures, hip-ground abort, divergence and bad input.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -139,6 +140,176 @@ TEST(CpgBiped14, StopAndGoHaltsTheJointsAndStartsThemAgainInTheReplayPlots) {
   std::stringstream text;
   text << svg.rdbuf();
   EXPECT_NE(text.str().find("phase portrait"), std::string::npos);
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
+// Rows of a replay CSV (header skipped).
+std::vector<std::vector<double>> read_rows(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) row.push_back(std::stod(f));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The mean period of column `column` over [from, to) s from its upward crossings of the mean.
+double mean_period(const std::vector<std::vector<double>>& rows, std::size_t column, double from, double to) {
+  double sum = 0.0;
+  int count = 0;
+  for (const auto& r : rows) {
+    if (r[0] >= from && r[0] < to) sum += r[column], ++count;
+  }
+  const double mean = sum / count;
+  double lo = 1e9, hi = -1e9;
+  for (const auto& r : rows) {
+    if (r[0] >= from && r[0] < to) lo = std::min(lo, r[column]), hi = std::max(hi, r[column]);
+  }
+  // Crossings with hysteresis (a quarter of the swing), so joint jitter does not count.
+  const double band = 0.25 * (hi - lo);
+  std::vector<double> ups;
+  bool below = false;
+  for (const auto& r : rows) {
+    if (r[0] < from || r[0] >= to) continue;
+    if (r[column] < mean - band) below = true;
+    if (below && r[column] > mean + band) {
+      ups.push_back(r[0]);
+      below = false;
+    }
+  }
+  if (ups.size() < 2) return 0.0;
+  return (ups.back() - ups.front()) / static_cast<double>(ups.size() - 1);
+}
+
+// The four-point support (0.02 m, 2 m) holds the robot up whatever the network does.
+proto::ProblemSpec supported(double duration) {
+  auto s = spec(duration);
+  (*s.mutable_options())["support"] = "four";
+  (*s.mutable_params())["support_height"] = 0.02;
+  (*s.mutable_params())["feedback"] = 0;
+  return s;
+}
+
+std::vector<double> unconnected() {
+  std::vector<double> g = cpg::Paper6Network::lower();
+  for (int c = 0; c < cpg::kPaper6Connections; ++c) g[static_cast<std::size_t>(c)] = 0.0;
+  return g;
+}
+
+std::filesystem::path replay_dir(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("cpg_biped14_" + name + "_" + std::to_string(::getpid()));
+}
+
+TEST(CpgBiped14, TimeConstantScalingAtRunTimeSlowsTheJointOscillation) {
+  auto s = supported(12.0);
+  (*s.mutable_options())["schedule"] = "6 time=1.5";
+  const auto dir = replay_dir("time");
+  ASSERT_TRUE(builtin_problems().make(s)->write_replay(genome_of(unconnected()), 1, dir, "best"));
+  const auto rows = read_rows(dir / "best_joints.csv");
+  ASSERT_EQ(rows.size(), 2400u);
+  const double before = mean_period(rows, 4, 2.0, 6.0);  // left ankle (the hip touches down noisily)
+  const double after = mean_period(rows, 4, 7.5, 12.0);
+  EXPECT_NEAR(before, 0.563, 0.05);  // the paper's half-centre period
+  EXPECT_NEAR(after / before, 1.5, 0.1);
+  const auto speed = read_rows(dir / "best_speed.csv");
+  EXPECT_EQ(speed[1000][4], 1.0);  // time_scale column, t = 5 s
+  EXPECT_EQ(speed[1300][4], 1.5);  // t = 6.5 s
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
+TEST(CpgBiped14, SwitchingNetworksLowersTheBiasAndRampsItBackWhileTheJointsChangeTheirRhythm) {
+  const auto dir = replay_dir("switch");
+  std::filesystem::create_directories(dir);
+  // The network switched to: the same unconnected CPGs, but every hip1 output fed to the
+  // knee with weight 2 (connection group 2), which changes the knee's rhythm.
+  std::vector<double> other = unconnected();
+  for (int c = 8; c < 12; ++c) {
+    other[static_cast<std::size_t>(c)] = 1.0;
+    other[static_cast<std::size_t>(cpg::kPaper6Connections + c)] = (c % 2 == 0) ? 1.0 : -1.0;
+  }
+  {
+    std::ofstream out(dir / "other.textproto");
+    out << "real { values: [";
+    for (std::size_t i = 0; i < other.size(); ++i) out << (i ? ", " : "") << other[i];
+    out << "] }\n";
+  }
+  auto s = supported(10.0);
+  (*s.mutable_options())["schedule"] = "4 switch";
+  (*s.mutable_options())["switch_genome"] = (dir / "other.textproto").string();
+  (*s.mutable_params())["switch_bias"] = 0.5;
+  (*s.mutable_params())["switch_ramp"] = 2.0;
+  ASSERT_TRUE(builtin_problems().make(s)->write_replay(genome_of(unconnected()), 1, dir, "switched"));
+  auto plain = supported(10.0);
+  ASSERT_TRUE(builtin_problems().make(plain)->write_replay(genome_of(unconnected()), 1, dir, "plain"));
+  const auto switched = read_rows(dir / "switched_speed.csv");
+  const auto joints = read_rows(dir / "switched_joints.csv");
+  const auto unswitched = read_rows(dir / "plain_joints.csv");
+  ASSERT_EQ(switched.size(), 2000u);
+  EXPECT_EQ(switched[799][5], 0.0);          // network column: before t = 4 s
+  EXPECT_EQ(switched[800][5], 1.0);          // after
+  EXPECT_DOUBLE_EQ(switched[800][3], 0.5);   // bias lowered at the switch
+  EXPECT_NEAR(switched[1000][3], 0.75, 1e-9);  // half-way back at 5 s
+  EXPECT_DOUBLE_EQ(switched[1400][3], 1.0);  // back at 7 s
+  // Identical before the switch, a different knee rhythm after it.
+  EXPECT_EQ(joints[700][2], unswitched[700][2]);
+  double difference = 0.0;
+  for (std::size_t i = 1600; i < 2000; ++i) difference = std::max(difference, std::abs(joints[i][2] - unswitched[i][2]));
+  EXPECT_GT(difference, 0.1);
+  std::ifstream svg(dir / "switched_speed.svg");
+  std::stringstream text;
+  text << svg.rdbuf();
+  EXPECT_NE(text.str().find(">switch</text>"), std::string::npos);
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
+TEST(CpgBiped14, ScheduleErrorsNameTheOption) {
+  auto s = spec(1.0);
+  (*s.mutable_options())["schedule"] = "2 switch";
+  EXPECT_THAT([&] { builtin_problems().make(s); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
+                  "problem.options.schedule: 'switch' needs problem.options.switch_genome")));
+  (*s.mutable_options())["switch_genome"] = "/nonexistent/genome.textproto";
+  EXPECT_THAT([&] { builtin_problems().make(s); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
+                  "problem.options.switch_genome: cannot read '/nonexistent/genome.textproto'")));
+  auto t = spec(1.0);
+  (*t.mutable_options())["schedule"] = "1 sprint";
+  EXPECT_THAT([&] { builtin_problems().make(t); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
+                  "problem.options.schedule: event 1 ('1 sprint'): unknown action 'sprint'")));
+}
+
+TEST(CpgBiped14, TorqueModeMovesTheJointsOtherwiseThanTheServos) {
+  auto s = supported(6.0);
+  (*s.mutable_options())["mode"] = "torque";
+  (*s.mutable_options())["locked"] = "left_hip.2,right_hip.2";
+  const auto problem = builtin_problems().make(s);
+  const auto a = problem->evaluate(genome_of(unconnected()), 1);
+  const auto b = problem->evaluate(genome_of(unconnected()), 1);
+  EXPECT_EQ(a.fitness, b.fitness);
+  EXPECT_EQ(a.measures.at("blown_up"), 0.0);
+  const auto dir = replay_dir("torque");
+  ASSERT_TRUE(problem->write_replay(genome_of(unconnected()), 1, dir, "torque"));
+  auto angle = supported(6.0);
+  (*angle.mutable_options())["locked"] = "left_hip.2,right_hip.2";
+  ASSERT_TRUE(builtin_problems().make(angle)->write_replay(genome_of(unconnected()), 1, dir, "angle"));
+  const auto torque_rows = read_rows(dir / "torque_joints.csv");
+  const auto angle_rows = read_rows(dir / "angle_joints.csv");
+  EXPECT_GT(knee_swing(torque_rows, 3.0, 6.0), 0.1);  // the torques move the knee
+  double difference = 0.0;
+  for (std::size_t i = 0; i < torque_rows.size(); ++i) {
+    difference = std::max(difference, std::abs(torque_rows[i][2] - angle_rows[i][2]));
+  }
+  EXPECT_GT(difference, 0.05);  // not the servo's trajectory
+  auto bad = spec(1.0);
+  (*bad.mutable_options())["mode"] = "force";
+  EXPECT_THAT([&] { builtin_problems().make(bad); },
+              ::testing::ThrowsMessage<InvalidInput>("problem.options.mode: 'force' is not angle or torque"));
   if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
 }
 
