@@ -205,6 +205,67 @@ std::filesystem::path replay_dir(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("cpg_biped14_" + name + "_" + std::to_string(::getpid()));
 }
 
+// The best of a 3 000-evaluation Method 1 run (examples/genomes/cpg_biped14_m1_best.textproto):
+// on the four-point support (0.1 m, 1 m), no feedback, it shuffles forward at about 0.25 m/s.
+const std::vector<double> kMethod1Walker = {
+    0.03879938196346655, 0.41347733139695353, 0.99066290220066577, 0.37023967597664431,
+    0.010231688546089024, 0.13484363195665261, 0.15867790598109111, 0.38507167739741166,
+    0.51197929733402381, 0.24334855544666978, 0.98241147296080755, 0.82362405040060549,
+    0.78515850150079014, 0.21776596352566613, 0.95717670052066606, 0.33283754751896633,
+    0.87458223679727742, 0.35622851086697616, 0.80837531018627129, 0.43547786358727003,
+    0.38767380682029617, 0.71009826494131, 0.35538526224455913, 0.4899969081060026,
+    0.088204926154462626, 0.80537546581549946, 0.043186136377953654, 0.2708738827186008,
+    0.54872185129529139, 0.074071957443089476, 0.94857665922291445, 0.997075783064326,
+    1.6868250122477821, -1.426336115357913, 0.015385785146681652, 0.075343664478738415,
+    1.3281354835483805, -1.3509263739707564, -0.58461879350804669, -0.902971220414043,
+    -1.5578817764304942, 1.0022606138050687, 0.582891997622458, -0.12817014732908971,
+    0.7207897705476376, -1.3382762430150428, -1.9769523829264015, 1.1627230926997281,
+    1.8053332943673666, -1.0515811504427797, -1.4221278374417783, -1.7532845935886625,
+    -0.8489658518012102, -1.5623553984141521, 0.25445489867265536, -1.9449591841566112,
+    -0.74517522944934189, 1.9632318397072615, -1.6646512557614845, 1.3536770968460252,
+    -1.7939098283360813, -0.27609788383561451, -0.61656673047335575, 1.7591909020961674,
+    -1.556550398241197, 0.59922451820414047, 0.99096912735225917, -1.8594846254359076,
+    1.1632153961902616, 0.66790992941764626, -1.0198594998832444, 1.9425719520526679,
+    -1.7516444592201252, 0.40678402102019096, -1.6347468891908519, -1.5798522679848799,
+    1.5013756498087516, -1.5794466548024317, 1.7902309046854676, 1.1899646986793484,
+    -0.026019805232034621, 0.69823553070876, -1.1092301426644751, 0.030716072126797833,
+};
+
+proto::ProblemSpec method1(double duration) {
+  auto s = spec(duration);
+  (*s.mutable_options())["support"] = "four";
+  (*s.mutable_options())["locked"] =
+      "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
+  (*s.mutable_params())["support_height"] = 0.1;
+  (*s.mutable_params())["support_distance"] = 1.0;
+  (*s.mutable_params())["feedback"] = 0;
+  return s;
+}
+
+// Mean forward speed over [from, to) from a _speed.csv's x column.
+double mean_speed(const std::vector<std::vector<double>>& rows, double from, double to) {
+  double x0 = 0.0, x1 = 0.0;
+  for (const auto& r : rows) {
+    if (r[0] <= from) x0 = r[1];
+    if (r[0] <= to) x1 = r[1];
+  }
+  return (x1 - x0) / (to - from);
+}
+
+TEST(CpgBiped14, StoppingBringsTheForwardSpeedToZeroAndGoingResumesIt) {
+  auto s = method1(20.0);
+  (*s.mutable_options())["schedule"] = "6 stop; 12 go";
+  const auto dir = replay_dir("stop_go");
+  ASSERT_TRUE(builtin_problems().make(s)->write_replay(genome_of(kMethod1Walker), 1, dir, "best"));
+  const auto rows = read_rows(dir / "best_speed.csv");
+  ASSERT_EQ(rows.size(), 4000u);
+  const double walking = mean_speed(rows, 3.0, 6.0);
+  EXPECT_GT(walking, 0.15);
+  EXPECT_LT(std::abs(mean_speed(rows, 9.0, 12.0)), 0.02);  // stopped (2.5 s after the ramp)
+  EXPECT_GT(mean_speed(rows, 14.0, 17.0), 0.6 * walking);  // going again
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
 TEST(CpgBiped14, TimeConstantScalingAtRunTimeSlowsTheJointOscillation) {
   auto s = supported(12.0);
   (*s.mutable_options())["schedule"] = "6 time=1.5";
