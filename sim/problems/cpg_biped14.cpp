@@ -12,7 +12,8 @@
 // locked = comma-separated DOF names held at 0 (e.g. Method 2 phase 1:
 // left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2).
 // Params: duration (s), feedback (0/1), support_height, support_distance, support_seconds,
-// hip_threshold, angle_gain, torque_gain; gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
+// hip_threshold, angle_gain, torque_gain, initial_state_noise (random initial CPG states
+// drawn from the task seed, thesis §5.5.2's robustness test); gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
 // bias_scale and time_scale (initial levels), option schedule ("T bias=S; T time=S; T stop;
 // T go; T switch"), option switch_genome (the genome file of the network `switch` changes
 // to), ramp, switch_bias, switch_ramp; stop_at / go_at add stop and go events. max_time (the
@@ -35,6 +36,7 @@
 #include "algorithms/cpg/gait_schedule.hpp"
 #include "algorithms/cpg/paper6_network.hpp"
 #include "algorithms/problem.hpp"
+#include "algorithms/rng.hpp"
 #include "sim/gait_recording.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/real_genome.hpp"
@@ -71,6 +73,7 @@ struct Config {
   double duration{kPaper6Seconds};
   bool feedback{true};
   double angle_gain{kDefaultAngleGain};
+  double initial_state_noise{0.0};  // thesis §5.5.2 robustness test; 0: fixed initial states
   bool torque_mode{false};
   double torque_gain{kDefaultTorqueGain};
   std::vector<int> locked;  // DOF indices
@@ -206,11 +209,19 @@ class CpgBiped14 final : public algorithms::Problem {
     int network_index = 0;
     const WorldConfig world = biped14_world_config();
     // Paper VI (EvoDyn) has no noise: every individual runs under identical conditions, so
-    // the task seed is not used and dRand (QuickStep's constraint order) starts the same.
-    (void)seed;
+    // the task seed is used only for random initial CPG states (initial_state_noise > 0),
+    // and dRand (QuickStep's constraint order) always starts the same.
     Biped14 robot(model_, world, config_.support, kSimulationSeed);
     for (const int dof : config_.locked) robot.set_locked(dof, true);
     cpg::Rk4Integrator rk4(net->network(), world.time_step);
+    if (config_.initial_state_noise > 0.0) {
+      // Thesis §5.5.2: the best walkers tested from random initial CPG states (evolution
+      // starts them from fixed ones): every state variable moved by U(-noise, noise).
+      algorithms::Rng rng(seed);
+      std::vector<double> state = rk4.state();
+      for (double& v : state) v += rng.uniform(-config_.initial_state_noise, config_.initial_state_noise);
+      rk4.set_state(state);
+    }
     const int pelvis = model_.find_link("pelvis");
     const dReal* p0 = dBodyGetPosition(robot.data().body(pelvis));
     const double x0 = p0[0], y0 = p0[1];
@@ -442,7 +453,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
             spec, {"model", "support", "support_duration", "locked", "duration", "feedback", "support_height",
                    "support_distance", "support_seconds", "hip_threshold", "angle_gain", "bias_scale",
                    "time_scale", "stop_at", "go_at", "ramp", "schedule", "switch_genome", "switch_bias",
-                   "switch_ramp", "max_time", "mode", "torque_gain"});
+                   "switch_ramp", "max_time", "mode", "torque_gain", "initial_state_noise"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -472,6 +483,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.duration = algorithms::param_or(spec, "duration", kPaper6Seconds, 0.01, 3600.0);
         c.feedback = algorithms::param_or(spec, "feedback", 1.0, 0.0, 1.0) >= 0.5;
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
+        c.initial_state_noise = algorithms::param_or(spec, "initial_state_noise", 0.0, 0.0, 10.0);
         c.torque_gain = algorithms::param_or(spec, "torque_gain", kDefaultTorqueGain, 0.0, 10.0);
         const std::string mode = option_or(spec, "mode", "angle");
         if (mode != "angle" && mode != "torque") {

@@ -374,6 +374,19 @@ TEST(CpgBiped14, TorqueModeMovesTheJointsOtherwiseThanTheServos) {
   if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
 }
 
+TEST(CpgBiped14, RandomInitialCpgStatesFollowTheTaskSeed) {
+  auto s = method1(4.0);
+  (*s.mutable_params())["initial_state_noise"] = 0.3;
+  const auto noisy = builtin_problems().make(s);
+  const auto fixed = builtin_problems().make(method1(4.0));
+  const auto g = genome_of(kMethod1Walker);
+  EXPECT_EQ(fixed->evaluate(g, 1).fitness, fixed->evaluate(g, 2).fitness);  // seed unused
+  const double a = noisy->evaluate(g, 1).fitness;
+  EXPECT_EQ(noisy->evaluate(g, 1).fitness, a);  // same seed, same start
+  EXPECT_NE(noisy->evaluate(g, 2).fitness, a);
+  EXPECT_NE(fixed->evaluate(g, 1).fitness, a);
+}
+
 TEST(CpgBiped14, BadGenomesAndOptionsAreInvalidInput) {
   const auto problem = builtin_problems().make(spec(1.0));
   auto g = random_genes(1);
