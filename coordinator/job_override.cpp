@@ -134,6 +134,10 @@ void set_job_field(proto::JobSpec& spec, const std::string& path, const std::str
     }
     message = message->GetReflection()->MutableMessage(message, field);
   }
+  // A new seed source replaces the seed the loader read from the old one.
+  if (path == "initial_population.from_run" || path == "initial_population.genome_file") {
+    copy.mutable_initial_population()->clear_genome();
+  }
   spec = std::move(copy);
 }
 

@@ -70,5 +70,17 @@ TEST(JobOverride, UnknownFieldsAndBadValuesNameThePathAndChangeNothing) {
   EXPECT_EQ(spec.DebugString(), before.DebugString());
 }
 
+TEST(JobOverride, ANewSeedSourceClearsTheSeedReadFromTheOldOne) {
+  proto::JobSpec spec = sample();
+  auto* initial = spec.mutable_initial_population();
+  initial->set_from_run("runs/phase1");
+  initial->mutable_genome()->mutable_real()->add_values(1.0);
+  set_job_field(spec, "initial_population.randomise", "[\"3\"]");
+  EXPECT_TRUE(spec.initial_population().has_genome());  // other fields keep the seed
+  set_job_field(spec, "initial_population.from_run", "/tmp/other-phase1");
+  EXPECT_EQ(spec.initial_population().from_run(), "/tmp/other-phase1");
+  EXPECT_FALSE(spec.initial_population().has_genome());
+}
+
 }  // namespace
 }  // namespace evo::coordinator
