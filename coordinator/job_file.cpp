@@ -31,6 +31,8 @@ using ParseInfoTree = TextFormat::ParseInfoTree;
 
 // A job name is also a DDS partition and a folder name: keep it to a safe alphabet.
 constexpr std::size_t kMaxJobNameLength = 64;
+// Ours: far above any genome's text (an 84-gene CPG genome is about 2 KiB).
+constexpr std::uintmax_t kMaxGenomeFileBytes = std::uintmax_t{16} << 20;
 
 // Collects the text-format parser's errors as "SOURCE:LINE:COL: message" (1-based).
 class CollectErrors final : public google::protobuf::io::ErrorCollector {
@@ -307,6 +309,13 @@ void resolve_initial_population(proto::JobSpec& spec, const algorithms::ProblemR
     }
     if (!std::filesystem::exists(path)) {
       throw InvalidInput(field + ": " + path.string() + " does not exist");
+    }
+    // A genome file is small text; never read a device or a huge file (fuzzed job files).
+    std::error_code size_error;
+    if (!std::filesystem::is_regular_file(path) ||
+        std::filesystem::file_size(path, size_error) > kMaxGenomeFileBytes || size_error) {
+      throw InvalidInput(field + ": " + path.string() + " is not a genome file (a regular file of at most " +
+                         std::to_string(kMaxGenomeFileBytes >> 20) + " MiB)");
     }
     std::optional<double> fitness;
     try {

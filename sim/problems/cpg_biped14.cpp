@@ -23,14 +23,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
-#include <google/protobuf/io/tokenizer.h>
-#include <google/protobuf/text_format.h>
 #include <stdexcept>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/cpg/gait_schedule.hpp"
@@ -101,6 +103,11 @@ double trailing_speed(const JointTrace& j, std::size_t i) {
 
 // Reads the genome of a BestIndividual or Genome text file for option `field`.
 std::vector<double> read_switch_genes(const std::string& path, const std::string& field) {
+  // A genome file is small text; never read a device or a huge file (fuzzed job files).
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error) || std::filesystem::file_size(path, error) > (1u << 24) || error) {
+    throw InvalidInput(field + ": cannot read '" + path + "' (not a regular file of at most 16 MiB)");
+  }
   std::ifstream in(path);
   if (!in) throw InvalidInput(field + ": cannot read '" + path + "'");
   std::stringstream text;

@@ -293,6 +293,12 @@ TEST(JobFile, MissingSeedFileIsANamedError) {
             "folder");
 }
 
+TEST(JobFile, ASeedFileMustBeARegularFile) {
+  EXPECT_THAT(load_error(seeded_job("initial_population { genome_file: \"/dev/zero\" }")),
+              StartsWith("job.textproto:17: initial_population.genome_file: /dev/zero is not a "
+                         "genome file (a regular file of at most 16 MiB)"));
+}
+
 TEST(JobFile, SeedOfTheWrongShapeIsANamedError) {
   const auto path = write_temp("evo_seed_short.textproto", "real { values: [0.5, -1] }\n");
   EXPECT_THAT(load_error(seeded_job("initial_population { genome_file: \"" + path.string() + "\" }")),
