@@ -15,10 +15,11 @@ namespace {
 
 const char* const kUsage = R"(usage: evo COMMAND [options]
 
-  run [JOB] [--workers N] [--run-dir DIR] [--resume] [--window W] [--quiet]
+  run [JOB] [--workers N] [--run-dir DIR] [--resume] [--window W] [--quiet] [--seed-from RUN]
         run a job with a coordinator and N local worker processes (default 2) over DDS;
-        without JOB, the embedded default (bench.rastrigin, 4 demes in a ring)
-  coordinator JOB [--run-dir DIR] [--resume | --restartable] [--shard K] [--quiet]
+        without JOB, the embedded default (bench.rastrigin, 4 demes in a ring);
+        --seed-from RUN seeds every deme from RUN's best genome (initial_population.from_run)
+  coordinator JOB [--run-dir DIR] [--resume | --restartable] [--shard K] [--quiet] [--seed-from RUN]
         run only the coordinator of a job; workers attach from anywhere on the domain;
         --restartable resumes if the run folder has a checkpoint, else starts (supervisors);
         --shard K runs shard K of a job with sharding.shards (run folder runs/NAME.sK);
@@ -38,12 +39,14 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
         check job files; errors name the file, line and field
   problems
         list the built-in problems
-  replay RUN_DIR [--out DIR] [--seed S]
-  replay JOB_FILE GENOME_FILE [--out DIR] [--seed S]
+  replay RUN_DIR [--out DIR] [--seed S] [--duration SECONDS] [--schedule EVENTS] [--switch-to GENOME]
+  replay JOB_FILE GENOME_FILE [--out DIR] [--seed S] [...]
         re-simulate a run's best genome (or a BestIndividual/Genome text proto) with
         recording: prints fitness and measures, writes best_path.{svg,csv,json} to DIR
         (default RUN_DIR, or the genome file's folder); problems without a simulation
-        have nothing to replay (exit 0)
+        have nothing to replay (exit 0); cpg.biped14: --schedule "10 bias=0.7; 20 stop;
+        25 go; 30 time=1.3; 40 switch" modulates the gait (thesis §5.5.2), --switch-to names
+        the genome `switch` changes to; writes best_path_speed.svg and best_path_joints.svg
   report RUN_DIR
         (re)write RUN_DIR/report.html: summary, fitness per deme, migrations, worker
         utilisation, best individual (written at the end of every job; no network needed)

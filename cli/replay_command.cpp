@@ -16,6 +16,7 @@
 #include "algorithms/contracts.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "coordinator/genome_file.hpp"
 #include "coordinator/job_file.hpp"
 #include "coordinator/job_override.hpp"
 #include "coordinator/report.hpp"
@@ -26,50 +27,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Keeps the first syntax error instead of logging it.
-class FirstError final : public google::protobuf::io::ErrorCollector {
- public:
-  void AddError(int line, google::protobuf::io::ColumnNumber column,
-                const std::string& message) override {
-    if (error.empty()) error = std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
-  }
-  std::string error;
-};
-
-std::string read_text(const fs::path& path, const std::string& what) {
-  std::ifstream in(path);
-  if (!in) throw InvalidInput(path.string() + ": cannot read the " + what);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-template <class Message>
-bool parse_text(const std::string& text, Message& message, std::string& error) {
-  FirstError errors;
-  google::protobuf::TextFormat::Parser parser;
-  parser.RecordErrorsTo(&errors);
-  if (parser.ParseFromString(text, &message)) return true;
-  error = errors.error;
-  return false;
-}
-
-// A BestIndividual or a Genome in text format; `fitness` is set for a BestIndividual.
 proto::Genome read_genome(const fs::path& path, std::optional<double>& fitness) {
-  const std::string text = read_text(path, "genome");
-  proto::BestIndividual best;
-  std::string best_error;
-  if (parse_text(text, best, best_error) && best.has_genome()) {
-    fitness = best.fitness();
-    return best.genome();
-  }
-  proto::Genome genome;
-  std::string genome_error;
-  if (parse_text(text, genome, genome_error) && genome.kind_case() != proto::Genome::KIND_NOT_SET) {
-    return genome;
-  }
-  throw InvalidInput(path.string() + ": neither a BestIndividual nor a Genome in text format (" +
-                     (best_error.empty() ? "no genome" : best_error) + ")");
+  return coordinator::read_genome_file(path, fitness);
 }
 
 std::string format_number(double value) {
@@ -137,11 +96,12 @@ int report_command(int argc, char** argv) {
 }
 
 int replay_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"out", "seed", "set", "duration"}, {});
+  const Args args(argc, argv, 2, {"out", "seed", "set", "duration", "schedule", "switch-to"}, {});
   const auto& positional = args.positional();
   if (positional.empty() || positional.size() > 2) {
     throw InvalidInput("usage: evo replay RUN_DIR [--out DIR] [--seed S] [--duration SECONDS] "
-                       "[--set FIELD.PATH=VALUE]..., or evo replay JOB_FILE GENOME_FILE [...]");
+                       "[--schedule EVENTS] [--switch-to GENOME_FILE] [--set FIELD.PATH=VALUE]..., "
+                       "or evo replay JOB_FILE GENOME_FILE [...]");
   }
   std::uint64_t seed = kReplaySeed;
   if (const auto text = args.value("seed")) {
@@ -176,6 +136,21 @@ int replay_command(int argc, char** argv) {
     const double seconds = args.number_or("duration", 0.0, 1e-3, 1e7);
     (void)duration;
     coordinator::set_job_field(job.spec, "problem.params.max_time", std::to_string(seconds));
+  }
+  // Gait modulation at run time (cpg.biped14, thesis §5.5.2): the schedule of bias, time-scale,
+  // stop, go and switch events, and the genome a switch changes to.
+  if (const auto schedule = args.value("schedule")) {
+    (*job.spec.mutable_problem()->mutable_options())["schedule"] = *schedule;
+  }
+  if (const auto other = args.value("switch-to")) {
+    (*job.spec.mutable_problem()->mutable_options())["switch_genome"] = *other;
+  }
+  if (args.value("schedule") || args.value("switch-to")) {
+    try {
+      sim::builtin_problems().make(job.spec.problem());
+    } catch (const InvalidInput& error) {
+      throw InvalidInput(std::string(args.value("schedule") ? "--schedule: " : "--switch-to: ") + error.what());
+    }
   }
   apply_set_options(args, job);
   std::optional<double> recorded;

@@ -50,6 +50,7 @@ void apply_set_options(const Args& args, coordinator::LoadedJob& job) {
     }
   }
   try {
+    coordinator::resolve_initial_population(job.spec, sim::builtin_problems());
     job.schema = coordinator::validate_job(job.spec, sim::builtin_problems());
   } catch (const InvalidInput& error) {
     throw InvalidInput("--set: " + std::string(error.what()));
@@ -69,17 +70,31 @@ const char* const kLoopbackConfig =
     "<Internal><WriteBatch>true</WriteBatch></Internal>"
     "</Domain></CycloneDDS>";
 
+// --seed-from RUN_DIR: phase 2 of a two-phase run (Paper VI Methods 2 and 3) seeds every deme
+// from the best genome of the phase 1 run in RUN_DIR (initial_population.from_run).
+coordinator::JobEdit seed_from_edit(const Args& args) {
+  const auto seed_from = args.value("seed-from");
+  if (!seed_from) return {};
+  return [run = *seed_from](proto::JobSpec& spec) {
+    auto* initial = spec.mutable_initial_population();
+    initial->clear_genome();
+    initial->clear_genome_file();
+    initial->set_from_run(run);
+  };
+}
+
 coordinator::LoadedJob load(const Args& args, bool default_allowed) {
   const auto& registry = sim::builtin_problems();
   if (args.positional().empty()) {
     if (!default_allowed) throw InvalidInput("a job file is required (see examples/)");
-    coordinator::LoadedJob job = coordinator::load_job_from_text(coordinator::default_job_text(),
-                                                                 "<default job>", registry);
+    coordinator::LoadedJob job = coordinator::load_job_from_text(
+        coordinator::default_job_text(), "<default job>", registry, seed_from_edit(args));
     apply_set_options(args, job);
     return job;
   }
   if (args.positional().size() > 1) throw InvalidInput("one job file at a time");
-  coordinator::LoadedJob job = coordinator::load_job(args.positional()[0], registry);
+  coordinator::LoadedJob job =
+      coordinator::load_job(args.positional()[0], registry, seed_from_edit(args));
   apply_set_options(args, job);
   return job;
 }
@@ -317,7 +332,8 @@ proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesys
 
 int run_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"workers", "run-dir", "window", "set"}, {"resume", "quiet"});
+  const Args args(argc, argv, 2, {"workers", "run-dir", "window", "set", "seed-from"},
+                  {"resume", "quiet"});
   LocalRunOptions local;
   local.workers = args.integer_or("workers", 2, 0, 512);
   local.window = args.integer_or("window", 8, 1, 4096);
@@ -329,7 +345,8 @@ int run_command(int argc, char** argv) {
 
 int coordinator_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"run-dir", "set", "shard"}, {"resume", "restartable", "quiet"});
+  const Args args(argc, argv, 2, {"run-dir", "set", "shard", "seed-from"},
+                  {"resume", "restartable", "quiet"});
   const coordinator::LoadedJob job = load(args, false);
   coordinator::Coordinator coordinator(coordinator_options(args, job));
   signals.on_signal([&](int) { coordinator.stop(); });

@@ -9,6 +9,7 @@
 // its default, the line of the nearest enclosing message that is written; JSON input has no
 // line information, so its errors name the file only.
 
+#include <functional>
 #include <string>
 
 #include "algorithms/problem.hpp"
@@ -29,20 +30,33 @@ struct LoadedJob {
 /// "SOURCE: message" for JSON errors.
 proto::JobSpec parse_job_text(const std::string& text, const std::string& source_name);
 
+/// A change made to a parsed job before it is validated (e.g. `evo run --seed-from`).
+using JobEdit = std::function<void(proto::JobSpec&)>;
+
 /// Reads, parses and validates the job file at `path`; see load_job_from_text.
 /// @throws InvalidInput naming the file (and line and field where known).
-LoadedJob load_job(const std::string& path, const algorithms::ProblemRegistry& registry);
+LoadedJob load_job(const std::string& path, const algorithms::ProblemRegistry& registry,
+                   const JobEdit& edit = {});
 
 /// Parses and validates a job given as text: name, problem and params, budget, checkpoint,
 /// dispatch, then demes, engine and migration (by building the IslandModel once).
 /// @throws InvalidInput "SOURCE:LINE: field.path: message".
 LoadedJob load_job_from_text(const std::string& text, const std::string& source_name,
-                             const algorithms::ProblemRegistry& registry);
+                             const algorithms::ProblemRegistry& registry,
+                             const JobEdit& edit = {});
 
 /// Validates a JobSpec that has no file (e.g. one received over DDS) and returns its problem's
 /// genome schema. @throws InvalidInput "field.path: message".
 proto::GenomeSchema validate_job(const proto::JobSpec& spec,
                                  const algorithms::ProblemRegistry& registry);
+
+/// Completes `spec.initial_population` from files and names: reads `genome_file`, or
+/// `from_run`/best.textproto, into `genome` (unless `genome` is already set), and adds the
+/// genes named in `randomise` (indices, "a-b" ranges, the problem's gene groups) to
+/// `randomise_genes`. load_job_from_text calls it; call it again after changing those fields.
+/// Paths are relative to the working directory. @throws InvalidInput
+/// "initial_population.FIELD: ..." naming the file or the entry.
+void resolve_initial_population(proto::JobSpec& spec, const algorithms::ProblemRegistry& registry);
 
 /// The job `evo run` uses without a job file: bench.rastrigin in 10 dimensions, 4 steady-state
 /// demes of 50 in a ring, 40 000 evaluations. It validates against the built-in problems.

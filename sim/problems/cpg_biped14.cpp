@@ -1,23 +1,29 @@
 // cpg.biped14: Paper VI (SPEC §8): the 14-DOF biped (examples/models/biped14.model) driven by
-// Paper VI's CPG network (algorithms/cpg/paper6_network.hpp) in angle-generating mode (thesis
-// §5.5.1: each joint's CPG output ψ, times angle_gain, is the joint's target angle, which its
-// servo follows). Fitness F = x − |y|: the pelvis' forward distance minus its sideways
+// Paper VI's CPG network (algorithms/cpg/paper6_network.hpp). Option mode: "angle" (default;
+// thesis §5.5.1: each joint's CPG output ψ, times angle_gain, is the joint's target angle,
+// which its servo follows) or "torque" (Paper VI: ψ times torque_gain times the DOF's max
+// torque is the joint torque, clamped to the max; locked joints are servoed to 0). Fitness F = x − |y|: the pelvis' forward distance minus its sideways
 // deviation (Paper VI §III-C). A hip-ground contact (a link other than the feet on the
 // ground, or the upper body down) ends the evaluation with the F reached so far (Paper VI:
 // "prevents crawling"). A diverging CPG network or a physics blow-up ends it with fitness 0
 // and measure diverged / blown_up 1.
 //
-// Options: model; support = none | four | two; support_duration = whole | first | until_hip;
+// Options: model; mode = angle | torque; support = none | four | two; support_duration = whole | first | until_hip;
 // locked = comma-separated DOF names held at 0 (e.g. Method 2 phase 1:
 // left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2).
 // Params: duration (s), feedback (0/1), support_height, support_distance, support_seconds,
-// hip_threshold, angle_gain; gait modulation (thesis §5.5.2): bias_scale, time_scale,
-// stop_at / go_at / ramp (stop-and-go). write_replay adds <stem>_joints.csv/.svg (joint
-// angles and the left knee's phase portrait).
-// Not here: the torque-generating mode (the motors of BipedData are velocity servos).
+// hip_threshold, angle_gain, torque_gain, initial_state_noise (random initial CPG states
+// drawn from the task seed, thesis §5.5.2's robustness test); gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
+// bias_scale and time_scale (initial levels), option schedule ("T bias=S; T time=S; T stop;
+// T go; T switch"), option switch_genome (the genome file of the network `switch` changes
+// to), ramp, switch_bias, switch_ramp; stop_at / go_at add stop and go events. max_time (the
+// replay's --duration) overrides duration. write_replay adds <stem>_joints.csv/.svg (joint
+// angles and the left knee's phase portrait) and <stem>_speed.csv/.svg (forward speed over
+// the last second against time, the schedule's events marked).
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <memory>
@@ -25,9 +31,14 @@
 #include <string>
 #include <vector>
 
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
 #include "algorithms/contracts.hpp"
+#include "algorithms/cpg/gait_schedule.hpp"
 #include "algorithms/cpg/paper6_network.hpp"
 #include "algorithms/problem.hpp"
+#include "algorithms/rng.hpp"
 #include "sim/gait_recording.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/real_genome.hpp"
@@ -45,6 +56,9 @@ constexpr double kPaper6Seconds = 40.0;
 constexpr std::uint64_t kSimulationSeed = 0;
 // Ours: one radian of target angle per unit of ψ (a half-centre's ψ spans about ±0.56).
 constexpr double kDefaultAngleGain = 1.0;
+// Ours (Paper VI gives no scale): ψ = ±1 is the DOF's max torque (the half-centre's ψ peaks
+// near ±0.56, about half the max torque).
+constexpr double kDefaultTorqueGain = 1.0;
 
 // The DOF each joint CPG drives, and whether its output is mirrored on the right side.
 struct JointDof {
@@ -61,33 +75,71 @@ struct Config {
   double duration{kPaper6Seconds};
   bool feedback{true};
   double angle_gain{kDefaultAngleGain};
+  double initial_state_noise{0.0};  // thesis §5.5.2 robustness test; 0: fixed initial states
+  bool torque_mode{false};
+  double torque_gain{kDefaultTorqueGain};
   std::vector<int> locked;  // DOF indices
-  // Gait modulation (thesis §5.5.2): the tonic input scaled by bias_scale (hip2 excepted),
-  // time constants by time_scale; stop-and-go: the bias ramped to 0 over `ramp` s from
-  // stop_at, held, and ramped back from go_at (stop_at < 0: never).
-  double bias_scale{1.0};
+  // Gait modulation (thesis §5.5.2): the initial time-constant scale and the schedule of
+  // bias, time-scale, stop, go and switch events (the initial bias level is in it).
   double time_scale{1.0};
-  double stop_at{-1.0};
-  double go_at{-1.0};
-  double ramp{0.5};
+  cpg::GaitSchedule schedule;
+  std::vector<double> switch_genes;  // the network `switch` changes to (empty: none)
 };
-
-// The bias scale at time t.
-double modulation(const Config& c, double t) {
-  double s = c.bias_scale;
-  if (c.stop_at >= 0.0 && t >= c.stop_at) {
-    const double down = std::min(1.0, (t - c.stop_at) / c.ramp);
-    double factor = 1.0 - down;
-    if (c.go_at >= 0.0 && t >= c.go_at) factor = std::min(1.0, (t - c.go_at) / c.ramp);
-    s *= factor;
-  }
-  return s;
-}
 
 // Joint angles for the replay's plots.
 struct JointTrace {
   std::vector<double> time, hip, knee, knee_rate, ankle, bias;
+  std::vector<double> forward, time_scale;  // pelvis forward distance x; τ scale
+  std::vector<int> network;                 // 0 the genome's, 1 after a switch
 };
+
+// Forward speed over the trailing second (or the time so far) at sample i.
+double trailing_speed(const JointTrace& j, std::size_t i) {
+  std::size_t k = i;
+  while (k > 0 && j.time[i] - j.time[k - 1] <= 1.0) --k;
+  const double dt = j.time[i] - j.time[k];
+  return dt > 0.0 ? (j.forward[i] - j.forward[k]) / dt : 0.0;
+}
+
+// Reads the genome of a BestIndividual or Genome text file for option `field`.
+std::vector<double> read_switch_genes(const std::string& path, const std::string& field) {
+  // A genome file is small text; never read a device or a huge file (fuzzed job files).
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error) || std::filesystem::file_size(path, error) > (1u << 24) || error) {
+    throw InvalidInput(field + ": cannot read '" + path + "' (not a regular file of at most 16 MiB)");
+  }
+  std::ifstream in(path);
+  if (!in) throw InvalidInput(field + ": cannot read '" + path + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  // Quiet: a Genome file is expected to fail as a BestIndividual.
+  class Quiet final : public google::protobuf::io::ErrorCollector {
+   public:
+    void AddError(int, google::protobuf::io::ColumnNumber, const std::string&) override {}
+  } quiet;
+  google::protobuf::TextFormat::Parser parser;
+  parser.RecordErrorsTo(&quiet);
+  proto::BestIndividual best;
+  proto::Genome genome;
+  if (parser.ParseFromString(text.str(), &best) && best.has_genome()) {
+    genome = best.genome();
+  } else if (!parser.ParseFromString(text.str(), &genome)) {
+    throw InvalidInput(field + ": '" + path + "' is neither a BestIndividual nor a Genome in text format");
+  }
+  if (!genome.has_real() || genome.real().values_size() != cpg::kPaper6Genes) {
+    throw InvalidInput(field + ": '" + path + "' does not hold a genome of " +
+                       std::to_string(cpg::kPaper6Genes) + " real genes");
+  }
+  const auto lo = cpg::Paper6Network::lower();
+  const auto hi = cpg::Paper6Network::upper();
+  std::vector<double> genes(genome.real().values().begin(), genome.real().values().end());
+  for (std::size_t i = 0; i < genes.size(); ++i) {
+    if (!(genes[i] >= lo[i] && genes[i] <= hi[i])) {
+      throw InvalidInput(field + ": gene " + std::to_string(i) + " of '" + path + "' is outside its bounds");
+    }
+  }
+  return genes;
+}
 
 std::string option_or(const proto::ProblemSpec& spec, const std::string& key, const std::string& fallback) {
   const auto it = spec.options().find(key);
@@ -116,6 +168,10 @@ class CpgBiped14 final : public algorithms::Problem {
     return schema;
   }
 
+  std::map<std::string, std::vector<std::uint32_t>> gene_groups() const override {
+    return cpg::Paper6Network::gene_groups();
+  }
+
   algorithms::Evaluation evaluate(const proto::Genome& genome, std::uint64_t seed) const override {
     return run(genome, seed, config_.duration, nullptr);
   }
@@ -132,7 +188,8 @@ class CpgBiped14 final : public algorithms::Problem {
           title << "cpg.biped14: F = " << e.fitness << " m in " << e.measures.at("time") << " s";
           write_gait_svg(recording, title.str(), svg);
         });
-    write_joint_files(out_dir, stem, joints);  // after write_replay_files made out_dir
+    write_joint_files(out_dir, stem, joints, config_.schedule);  // after write_replay_files made out_dir
+    write_speed_files(out_dir, stem, joints, config_.schedule);
     return true;
   }
 
@@ -148,14 +205,30 @@ class CpgBiped14 final : public algorithms::Problem {
         throw InvalidInput("genome.real.values[" + std::to_string(i) + "]: outside its bounds (problem cpg.biped14)");
       }
     }
-    const cpg::Paper6Network net(genes, config_.feedback, config_.time_scale);
+    // The networks the schedule moves through (a time-scale change or a switch adds one);
+    // the integrator keeps its state across them (thesis §5.5.2).
+    std::vector<std::unique_ptr<const cpg::Paper6Network>> networks;
+    networks.push_back(std::make_unique<const cpg::Paper6Network>(genes, config_.feedback, config_.time_scale));
+    const cpg::Paper6Network* net = networks.back().get();
+    const auto& events = config_.schedule.events();
+    std::size_t next_event = 0;
+    double time_scale = config_.time_scale;
+    int network_index = 0;
     const WorldConfig world = biped14_world_config();
     // Paper VI (EvoDyn) has no noise: every individual runs under identical conditions, so
-    // the task seed is not used and dRand (QuickStep's constraint order) starts the same.
-    (void)seed;
+    // the task seed is used only for random initial CPG states (initial_state_noise > 0),
+    // and dRand (QuickStep's constraint order) always starts the same.
     Biped14 robot(model_, world, config_.support, kSimulationSeed);
     for (const int dof : config_.locked) robot.set_locked(dof, true);
-    cpg::Rk4Integrator rk4(net.network(), world.time_step);
+    cpg::Rk4Integrator rk4(net->network(), world.time_step);
+    if (config_.initial_state_noise > 0.0) {
+      // Thesis §5.5.2: the best walkers tested from random initial CPG states (evolution
+      // starts them from fixed ones): every state variable moved by U(-noise, noise).
+      algorithms::Rng rng(seed);
+      std::vector<double> state = rk4.state();
+      for (double& v : state) v += rng.uniform(-config_.initial_state_noise, config_.initial_state_noise);
+      rk4.set_state(state);
+    }
     const int pelvis = model_.find_link("pelvis");
     const dReal* p0 = dBodyGetPosition(robot.data().body(pelvis));
     const double x0 = p0[0], y0 = p0[1];
@@ -184,8 +257,25 @@ class CpgBiped14 final : public algorithms::Problem {
       s.hip3 = {robot.data().joint_angle()[static_cast<std::size_t>(hip3_[0])],
                 -robot.data().joint_angle()[static_cast<std::size_t>(hip3_[1])]};
       s.contact = {robot.foot_contact(Side::kLeft), robot.foot_contact(Side::kRight)};
-      net.feedback(s, external.data());
-      const double bias = modulation(config_, robot.data().time());
+      // The step's start time from the step count (exact at the schedule's times, where the
+      // accumulated world time may fall a rounding error short).
+      const double now = static_cast<double>(t) * world.time_step;
+      while (next_event < events.size() && events[next_event].time <= now) {
+        const cpg::GaitEvent& event = events[next_event++];
+        if (event.kind == cpg::GaitEvent::Kind::kTimeScale) {
+          time_scale = event.value;
+        } else if (event.kind == cpg::GaitEvent::Kind::kSwitch) {
+          network_index = 1;
+        } else {
+          continue;
+        }
+        networks.push_back(std::make_unique<const cpg::Paper6Network>(
+            network_index == 1 ? config_.switch_genes : genes, config_.feedback, time_scale));
+        net = networks.back().get();
+        rk4.set_network(net->network());
+      }
+      net->feedback(s, external.data());
+      const double bias = config_.schedule.bias(now);
       if (bias != 1.0) cpg::Paper6Network::add_bias_scale(bias, external.data());
       if (!rk4.step(external.data())) {
         e.measures["diverged"] = 1.0;
@@ -193,10 +283,16 @@ class CpgBiped14 final : public algorithms::Problem {
         return e;  // fitness 0
       }
       for (int j = 0; j < cpg::kPaper6Joints; ++j) {
-        targets[static_cast<std::size_t>(dof_[static_cast<std::size_t>(j)])] =
-            config_.angle_gain * kJointDofs[j].mirror * cpg::Paper6Network::joint_output(rk4, j);
+        const auto dof = static_cast<std::size_t>(dof_[static_cast<std::size_t>(j)]);
+        const double psi = kJointDofs[j].mirror * cpg::Paper6Network::joint_output(rk4, j);
+        targets[dof] = config_.torque_mode ? config_.torque_gain * model_.dof_max_torque[dof] * psi
+                                           : config_.angle_gain * psi;
       }
-      robot.set_targets(targets);
+      if (config_.torque_mode) {
+        robot.set_torques(targets);
+      } else {
+        robot.set_targets(targets);
+      }
       if (robot.step() != StepStatus::kOk) {
         e.measures["blown_up"] = 1.0;
         e.measures["time"] = robot.data().time();
@@ -214,6 +310,9 @@ class CpgBiped14 final : public algorithms::Problem {
         joints->knee_rate.push_back(rate);
         joints->ankle.push_back(a[static_cast<std::size_t>(dof_[cpg::kLeftAnkle])]);
         joints->bias.push_back(bias);
+        joints->forward.push_back(x);
+        joints->time_scale.push_back(time_scale);
+        joints->network.push_back(network_index);
       }
       if (robot.hip_on_ground()) {
         e.measures["fell"] = 1.0;
@@ -233,7 +332,66 @@ class CpgBiped14 final : public algorithms::Problem {
   // <stem>_joints.csv (left hip1, knee and ankle angles, knee rate, bias scale over time)
   // and <stem>_joints.svg: the angles against time and the left knee's phase portrait
   // θ̇ against θ (thesis Figures 4.4, 5.7, 5.8).
-  static void write_joint_files(const std::filesystem::path& dir, const std::string& stem, const JointTrace& j) {
+  // Vertical dashed lines with labels at the schedule's events, for a plot of t in [0, t_end]
+  // drawn at x = 10 + 580 t / t_end between heights top and bottom.
+  static void mark_events(std::ostream& svg, const cpg::GaitSchedule& schedule, double t_end, double top,
+                          double bottom) {
+    for (const cpg::GaitEvent& e : schedule.events()) {
+      if (e.time > t_end) continue;
+      const double x = 10 + 580 * e.time / t_end;
+      svg << "<line x1=\"" << x << "\" y1=\"" << top << "\" x2=\"" << x << "\" y2=\"" << bottom
+          << "\" stroke=\"orange\" stroke-dasharray=\"4,3\"/>\n"
+          << "<text x=\"" << x + 2 << "\" y=\"" << top + 10 << "\" font-size=\"10\" fill=\"darkorange\">"
+          << cpg::GaitSchedule::label(e) << "</text>\n";
+    }
+  }
+
+  // <stem>_speed.csv (t, forward distance, speed over the last second, bias scale, time
+  // scale, network) and <stem>_speed.svg: the speed against time with the schedule marked.
+  static void write_speed_files(const std::filesystem::path& dir, const std::string& stem, const JointTrace& j,
+                                const cpg::GaitSchedule& schedule) {
+    const std::size_t n = j.time.size();
+    std::vector<double> speed(n);
+    for (std::size_t i = 0; i < n; ++i) speed[i] = trailing_speed(j, i);
+    {
+      const auto path = dir / (stem + "_speed.csv");
+      std::ofstream csv(path);
+      if (!csv) throw std::runtime_error("cannot write " + path.string());
+      csv << "t,x,speed,bias_scale,time_scale,network\n";
+      for (std::size_t i = 0; i < n; ++i) {
+        csv << j.time[i] << ',' << j.forward[i] << ',' << speed[i] << ',' << j.bias[i] << ',' << j.time_scale[i]
+            << ',' << j.network[i] << '\n';
+      }
+    }
+    const auto path = dir / (stem + "_speed.svg");
+    std::ofstream svg(path);
+    if (!svg) throw std::runtime_error("cannot write " + path.string());
+    double top = 0.5;
+    for (const double v : speed) top = std::max(top, v);
+    svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"600\" height=\"320\">\n"
+        << "<text x=\"10\" y=\"14\" font-size=\"12\">forward speed over the last second (blue, 0 to "
+        << top << " m/s) and bias scale (grey, 0 to 2) vs t (0 to " << (n ? j.time.back() : 0.0)
+        << " s); schedule events (orange)</text>\n"
+        << "<line x1=\"10\" y1=\"300\" x2=\"590\" y2=\"300\" stroke=\"black\" stroke-width=\"0.5\"/>\n";
+    if (n >= 2) {
+      const double t_end = j.time.back();
+      mark_events(svg, schedule, t_end, 20, 300);
+      auto series = [&](const std::vector<double>& v, const char* colour, double lo, double hi) {
+        svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"0.8\" points=\"";
+        const std::size_t stride = std::max<std::size_t>(1, n / 1500);
+        for (std::size_t i = 0; i < n; i += stride) {
+          svg << 10 + 580 * j.time[i] / t_end << ',' << 300 - 270 * (std::clamp(v[i], lo, hi) - lo) / (hi - lo) << ' ';
+        }
+        svg << "\"/>\n";
+      };
+      series(speed, "blue", 0.0, top);
+      series(j.bias, "grey", 0.0, 2.0);
+    }
+    svg << "</svg>\n";
+  }
+
+  static void write_joint_files(const std::filesystem::path& dir, const std::string& stem, const JointTrace& j,
+                                const cpg::GaitSchedule& schedule) {
     {
       const auto path = dir / (stem + "_joints.csv");
       std::ofstream csv(path);
@@ -257,7 +415,8 @@ class CpgBiped14 final : public algorithms::Problem {
       const double t_end = j.time.back();
       auto series = [&](const std::vector<double>& v, const char* colour, double lo, double hi) {
         svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"0.7\" points=\"";
-        for (std::size_t i = 0; i < n; i += 2) {
+        const std::size_t stride = std::max<std::size_t>(2, n / 4000);
+        for (std::size_t i = 0; i < n; i += stride) {
           svg << 10 + 580 * j.time[i] / t_end << ',' << 300 - 270 * (v[i] - lo) / (hi - lo) << ' ';
         }
         svg << "\"/>\n";
@@ -266,6 +425,7 @@ class CpgBiped14 final : public algorithms::Problem {
       series(j.knee, "red", -1.5, 1.5);
       series(j.ankle, "green", -1.5, 1.5);
       series(j.bias, "grey", -1.5, 1.5);
+      mark_events(svg, schedule, t_end, 20, 300);
       double lo = 0, hi = 0, rlo = 0, rhi = 0;
       for (std::size_t i = 0; i < n; ++i) {
         lo = std::min(lo, j.knee[i]);
@@ -294,12 +454,13 @@ class CpgBiped14 final : public algorithms::Problem {
 
 void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
   registry.add(
-      "cpg.biped14", "Paper VI: a CPG network walks the 14-DOF biped (angle mode), F = x - |y|",
+      "cpg.biped14", "Paper VI: a CPG network walks the 14-DOF biped (angle or torque mode), F = x - |y|",
       [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
         algorithms::reject_unknown_params(
             spec, {"model", "support", "support_duration", "locked", "duration", "feedback", "support_height",
                    "support_distance", "support_seconds", "hip_threshold", "angle_gain", "bias_scale",
-                   "time_scale", "stop_at", "go_at", "ramp"});
+                   "time_scale", "stop_at", "go_at", "ramp", "schedule", "switch_genome", "switch_bias",
+                   "switch_ramp", "max_time", "mode", "torque_gain", "initial_state_noise"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -329,13 +490,45 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.duration = algorithms::param_or(spec, "duration", kPaper6Seconds, 0.01, 3600.0);
         c.feedback = algorithms::param_or(spec, "feedback", 1.0, 0.0, 1.0) >= 0.5;
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
-        c.bias_scale = algorithms::param_or(spec, "bias_scale", 1.0, 0.0, 2.0);
-        c.time_scale = algorithms::param_or(spec, "time_scale", 1.0, 0.25, 4.0);
-        c.stop_at = algorithms::param_or(spec, "stop_at", -1.0, -1.0, 1e6);
-        c.go_at = algorithms::param_or(spec, "go_at", -1.0, -1.0, 1e6);
-        c.ramp = algorithms::param_or(spec, "ramp", 0.5, 0.01, 100.0);
-        if (c.go_at >= 0.0 && !(c.stop_at >= 0.0 && c.go_at > c.stop_at)) {
+        c.initial_state_noise = algorithms::param_or(spec, "initial_state_noise", 0.0, 0.0, 10.0);
+        c.torque_gain = algorithms::param_or(spec, "torque_gain", kDefaultTorqueGain, 0.0, 10.0);
+        const std::string mode = option_or(spec, "mode", "angle");
+        if (mode != "angle" && mode != "torque") {
+          throw InvalidInput("problem.options.mode: '" + mode + "' is not angle or torque");
+        }
+        c.torque_mode = mode == "torque";
+        if (spec.params().count("max_time") > 0) {
+          c.duration = algorithms::param_or(spec, "max_time", kPaper6Seconds, 0.01, 1e6);
+        }
+        cpg::GaitScheduleSettings modulation;
+        modulation.initial_bias = algorithms::param_or(spec, "bias_scale", 1.0, 0.0, cpg::GaitSchedule::kMaxBias);
+        c.time_scale = algorithms::param_or(spec, "time_scale", 1.0, cpg::GaitSchedule::kMinTimeScale,
+                                            cpg::GaitSchedule::kMaxTimeScale);
+        modulation.ramp = algorithms::param_or(spec, "ramp", 0.5, 0.01, 100.0);
+        modulation.switch_bias = algorithms::param_or(spec, "switch_bias", modulation.switch_bias, 0.0, 1.0);
+        modulation.switch_ramp = algorithms::param_or(spec, "switch_ramp", modulation.switch_ramp, 0.01, 100.0);
+        const double stop_at = algorithms::param_or(spec, "stop_at", -1.0, -1.0, 1e6);
+        const double go_at = algorithms::param_or(spec, "go_at", -1.0, -1.0, 1e6);
+        if (go_at >= 0.0 && !(stop_at >= 0.0 && go_at > stop_at)) {
           throw InvalidInput("problem.params.go_at: needs stop_at >= 0 before it");
+        }
+        const std::string schedule = option_or(spec, "schedule", "");
+        if (stop_at >= 0.0 || go_at >= 0.0) {
+          if (!schedule.empty()) {
+            throw InvalidInput("problem.params.stop_at: give stop and go in problem.options.schedule or as "
+                               "stop_at/go_at, not both");
+          }
+          std::vector<cpg::GaitEvent> events{{stop_at, cpg::GaitEvent::Kind::kStop, 0.0}};
+          if (go_at >= 0.0) events.push_back({go_at, cpg::GaitEvent::Kind::kGo, 0.0});
+          c.schedule = cpg::GaitSchedule(modulation, std::move(events));
+        } else {
+          c.schedule = cpg::GaitSchedule::parse(schedule, modulation, "problem.options.schedule");
+        }
+        const std::string switch_genome = option_or(spec, "switch_genome", "");
+        if (!switch_genome.empty()) c.switch_genes = read_switch_genes(switch_genome, "problem.options.switch_genome");
+        if (c.schedule.has_switch() && c.switch_genes.empty()) {
+          throw InvalidInput("problem.options.schedule: 'switch' needs problem.options.switch_genome (the "
+                             "genome file of the network to switch to)");
         }
         const std::string locked = option_or(spec, "locked", "");
         std::stringstream list(locked);

@@ -1,5 +1,6 @@
 // cpg.biped14 (Paper VI): evaluation of CPG networks on the 14-DOF biped: determinism,
 // fitness F = x - |y| with the measures, hip-ground abort, divergence and bad input.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -140,6 +141,250 @@ TEST(CpgBiped14, StopAndGoHaltsTheJointsAndStartsThemAgainInTheReplayPlots) {
   text << svg.rdbuf();
   EXPECT_NE(text.str().find("phase portrait"), std::string::npos);
   if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
+// Rows of a replay CSV (header skipped).
+std::vector<std::vector<double>> read_rows(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) row.push_back(std::stod(f));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The mean period of column `column` over [from, to) s from its upward crossings of the mean.
+double mean_period(const std::vector<std::vector<double>>& rows, std::size_t column, double from, double to) {
+  double sum = 0.0;
+  int count = 0;
+  for (const auto& r : rows) {
+    if (r[0] >= from && r[0] < to) sum += r[column], ++count;
+  }
+  const double mean = sum / count;
+  double lo = 1e9, hi = -1e9;
+  for (const auto& r : rows) {
+    if (r[0] >= from && r[0] < to) lo = std::min(lo, r[column]), hi = std::max(hi, r[column]);
+  }
+  // Crossings with hysteresis (a quarter of the swing), so joint jitter does not count.
+  const double band = 0.25 * (hi - lo);
+  std::vector<double> ups;
+  bool below = false;
+  for (const auto& r : rows) {
+    if (r[0] < from || r[0] >= to) continue;
+    if (r[column] < mean - band) below = true;
+    if (below && r[column] > mean + band) {
+      ups.push_back(r[0]);
+      below = false;
+    }
+  }
+  if (ups.size() < 2) return 0.0;
+  return (ups.back() - ups.front()) / static_cast<double>(ups.size() - 1);
+}
+
+// The four-point support (0.02 m, 2 m) holds the robot up whatever the network does.
+proto::ProblemSpec supported(double duration) {
+  auto s = spec(duration);
+  (*s.mutable_options())["support"] = "four";
+  (*s.mutable_params())["support_height"] = 0.02;
+  (*s.mutable_params())["feedback"] = 0;
+  return s;
+}
+
+std::vector<double> unconnected() {
+  std::vector<double> g = cpg::Paper6Network::lower();
+  for (int c = 0; c < cpg::kPaper6Connections; ++c) g[static_cast<std::size_t>(c)] = 0.0;
+  return g;
+}
+
+std::filesystem::path replay_dir(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("cpg_biped14_" + name + "_" + std::to_string(::getpid()));
+}
+
+// The best of a 3 000-evaluation Method 1 run (examples/genomes/cpg_biped14_m1_best.textproto):
+// on the four-point support (0.1 m, 1 m), no feedback, it shuffles forward at about 0.25 m/s.
+const std::vector<double> kMethod1Walker = {
+    0.03879938196346655, 0.41347733139695353, 0.99066290220066577, 0.37023967597664431,
+    0.010231688546089024, 0.13484363195665261, 0.15867790598109111, 0.38507167739741166,
+    0.51197929733402381, 0.24334855544666978, 0.98241147296080755, 0.82362405040060549,
+    0.78515850150079014, 0.21776596352566613, 0.95717670052066606, 0.33283754751896633,
+    0.87458223679727742, 0.35622851086697616, 0.80837531018627129, 0.43547786358727003,
+    0.38767380682029617, 0.71009826494131, 0.35538526224455913, 0.4899969081060026,
+    0.088204926154462626, 0.80537546581549946, 0.043186136377953654, 0.2708738827186008,
+    0.54872185129529139, 0.074071957443089476, 0.94857665922291445, 0.997075783064326,
+    1.6868250122477821, -1.426336115357913, 0.015385785146681652, 0.075343664478738415,
+    1.3281354835483805, -1.3509263739707564, -0.58461879350804669, -0.902971220414043,
+    -1.5578817764304942, 1.0022606138050687, 0.582891997622458, -0.12817014732908971,
+    0.7207897705476376, -1.3382762430150428, -1.9769523829264015, 1.1627230926997281,
+    1.8053332943673666, -1.0515811504427797, -1.4221278374417783, -1.7532845935886625,
+    -0.8489658518012102, -1.5623553984141521, 0.25445489867265536, -1.9449591841566112,
+    -0.74517522944934189, 1.9632318397072615, -1.6646512557614845, 1.3536770968460252,
+    -1.7939098283360813, -0.27609788383561451, -0.61656673047335575, 1.7591909020961674,
+    -1.556550398241197, 0.59922451820414047, 0.99096912735225917, -1.8594846254359076,
+    1.1632153961902616, 0.66790992941764626, -1.0198594998832444, 1.9425719520526679,
+    -1.7516444592201252, 0.40678402102019096, -1.6347468891908519, -1.5798522679848799,
+    1.5013756498087516, -1.5794466548024317, 1.7902309046854676, 1.1899646986793484,
+    -0.026019805232034621, 0.69823553070876, -1.1092301426644751, 0.030716072126797833,
+};
+
+proto::ProblemSpec method1(double duration) {
+  auto s = spec(duration);
+  (*s.mutable_options())["support"] = "four";
+  (*s.mutable_options())["locked"] =
+      "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
+  (*s.mutable_params())["support_height"] = 0.1;
+  (*s.mutable_params())["support_distance"] = 1.0;
+  (*s.mutable_params())["feedback"] = 0;
+  return s;
+}
+
+// Mean forward speed over [from, to) from a _speed.csv's x column.
+double mean_speed(const std::vector<std::vector<double>>& rows, double from, double to) {
+  double x0 = 0.0, x1 = 0.0;
+  for (const auto& r : rows) {
+    if (r[0] <= from) x0 = r[1];
+    if (r[0] <= to) x1 = r[1];
+  }
+  return (x1 - x0) / (to - from);
+}
+
+TEST(CpgBiped14, StoppingBringsTheForwardSpeedToZeroAndGoingResumesIt) {
+  auto s = method1(20.0);
+  (*s.mutable_options())["schedule"] = "6 stop; 12 go";
+  const auto dir = replay_dir("stop_go");
+  ASSERT_TRUE(builtin_problems().make(s)->write_replay(genome_of(kMethod1Walker), 1, dir, "best"));
+  const auto rows = read_rows(dir / "best_speed.csv");
+  ASSERT_EQ(rows.size(), 4000u);
+  const double walking = mean_speed(rows, 3.0, 6.0);
+  EXPECT_GT(walking, 0.15);
+  EXPECT_LT(std::abs(mean_speed(rows, 9.0, 12.0)), 0.02);  // stopped (2.5 s after the ramp)
+  EXPECT_GT(mean_speed(rows, 14.0, 17.0), 0.6 * walking);  // going again
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
+TEST(CpgBiped14, TimeConstantScalingAtRunTimeSlowsTheJointOscillation) {
+  auto s = supported(12.0);
+  (*s.mutable_options())["schedule"] = "6 time=1.5";
+  const auto dir = replay_dir("time");
+  ASSERT_TRUE(builtin_problems().make(s)->write_replay(genome_of(unconnected()), 1, dir, "best"));
+  const auto rows = read_rows(dir / "best_joints.csv");
+  ASSERT_EQ(rows.size(), 2400u);
+  const double before = mean_period(rows, 4, 2.0, 6.0);  // left ankle (the hip touches down noisily)
+  const double after = mean_period(rows, 4, 7.5, 12.0);
+  EXPECT_NEAR(before, 0.563, 0.05);  // the paper's half-centre period
+  EXPECT_NEAR(after / before, 1.5, 0.1);
+  const auto speed = read_rows(dir / "best_speed.csv");
+  EXPECT_EQ(speed[1000][4], 1.0);  // time_scale column, t = 5 s
+  EXPECT_EQ(speed[1300][4], 1.5);  // t = 6.5 s
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
+TEST(CpgBiped14, SwitchingNetworksLowersTheBiasAndRampsItBackWhileTheJointsChangeTheirRhythm) {
+  const auto dir = replay_dir("switch");
+  std::filesystem::create_directories(dir);
+  // The network switched to: the same unconnected CPGs, but every hip1 output fed to the
+  // knee with weight 2 (connection group 2), which changes the knee's rhythm.
+  std::vector<double> other = unconnected();
+  for (int c = 8; c < 12; ++c) {
+    other[static_cast<std::size_t>(c)] = 1.0;
+    other[static_cast<std::size_t>(cpg::kPaper6Connections + c)] = (c % 2 == 0) ? 1.0 : -1.0;
+  }
+  {
+    std::ofstream out(dir / "other.textproto");
+    out << "real { values: [";
+    for (std::size_t i = 0; i < other.size(); ++i) out << (i ? ", " : "") << other[i];
+    out << "] }\n";
+  }
+  auto s = supported(10.0);
+  (*s.mutable_options())["schedule"] = "4 switch";
+  (*s.mutable_options())["switch_genome"] = (dir / "other.textproto").string();
+  (*s.mutable_params())["switch_bias"] = 0.5;
+  (*s.mutable_params())["switch_ramp"] = 2.0;
+  ASSERT_TRUE(builtin_problems().make(s)->write_replay(genome_of(unconnected()), 1, dir, "switched"));
+  auto plain = supported(10.0);
+  ASSERT_TRUE(builtin_problems().make(plain)->write_replay(genome_of(unconnected()), 1, dir, "plain"));
+  const auto switched = read_rows(dir / "switched_speed.csv");
+  const auto joints = read_rows(dir / "switched_joints.csv");
+  const auto unswitched = read_rows(dir / "plain_joints.csv");
+  ASSERT_EQ(switched.size(), 2000u);
+  EXPECT_EQ(switched[799][5], 0.0);          // network column: before t = 4 s
+  EXPECT_EQ(switched[800][5], 1.0);          // after
+  EXPECT_DOUBLE_EQ(switched[800][3], 0.5);   // bias lowered at the switch
+  EXPECT_NEAR(switched[1000][3], 0.75, 1e-9);  // half-way back at 5 s
+  EXPECT_DOUBLE_EQ(switched[1400][3], 1.0);  // back at 7 s
+  // Identical before the switch, a different knee rhythm after it.
+  EXPECT_EQ(joints[700][2], unswitched[700][2]);
+  double difference = 0.0;
+  for (std::size_t i = 1600; i < 2000; ++i) difference = std::max(difference, std::abs(joints[i][2] - unswitched[i][2]));
+  EXPECT_GT(difference, 0.1);
+  std::ifstream svg(dir / "switched_speed.svg");
+  std::stringstream text;
+  text << svg.rdbuf();
+  EXPECT_NE(text.str().find(">switch</text>"), std::string::npos);
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
+TEST(CpgBiped14, ScheduleErrorsNameTheOption) {
+  auto s = spec(1.0);
+  (*s.mutable_options())["schedule"] = "2 switch";
+  EXPECT_THAT([&] { builtin_problems().make(s); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
+                  "problem.options.schedule: 'switch' needs problem.options.switch_genome")));
+  (*s.mutable_options())["switch_genome"] = "/nonexistent/genome.textproto";
+  EXPECT_THAT([&] { builtin_problems().make(s); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
+                  "problem.options.switch_genome: cannot read '/nonexistent/genome.textproto'")));
+  auto t = spec(1.0);
+  (*t.mutable_options())["schedule"] = "1 sprint";
+  EXPECT_THAT([&] { builtin_problems().make(t); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
+                  "problem.options.schedule: event 1 ('1 sprint'): unknown action 'sprint'")));
+}
+
+TEST(CpgBiped14, TorqueModeMovesTheJointsOtherwiseThanTheServos) {
+  auto s = supported(6.0);
+  (*s.mutable_options())["mode"] = "torque";
+  (*s.mutable_options())["locked"] = "left_hip.2,right_hip.2";
+  const auto problem = builtin_problems().make(s);
+  const auto a = problem->evaluate(genome_of(unconnected()), 1);
+  const auto b = problem->evaluate(genome_of(unconnected()), 1);
+  EXPECT_EQ(a.fitness, b.fitness);
+  EXPECT_EQ(a.measures.at("blown_up"), 0.0);
+  const auto dir = replay_dir("torque");
+  ASSERT_TRUE(problem->write_replay(genome_of(unconnected()), 1, dir, "torque"));
+  auto angle = supported(6.0);
+  (*angle.mutable_options())["locked"] = "left_hip.2,right_hip.2";
+  ASSERT_TRUE(builtin_problems().make(angle)->write_replay(genome_of(unconnected()), 1, dir, "angle"));
+  const auto torque_rows = read_rows(dir / "torque_joints.csv");
+  const auto angle_rows = read_rows(dir / "angle_joints.csv");
+  EXPECT_GT(knee_swing(torque_rows, 3.0, 6.0), 0.1);  // the torques move the knee
+  double difference = 0.0;
+  for (std::size_t i = 0; i < torque_rows.size(); ++i) {
+    difference = std::max(difference, std::abs(torque_rows[i][2] - angle_rows[i][2]));
+  }
+  EXPECT_GT(difference, 0.05);  // not the servo's trajectory
+  auto bad = spec(1.0);
+  (*bad.mutable_options())["mode"] = "force";
+  EXPECT_THAT([&] { builtin_problems().make(bad); },
+              ::testing::ThrowsMessage<InvalidInput>("problem.options.mode: 'force' is not angle or torque"));
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
+TEST(CpgBiped14, RandomInitialCpgStatesFollowTheTaskSeed) {
+  auto s = method1(4.0);
+  (*s.mutable_params())["initial_state_noise"] = 0.3;
+  const auto noisy = builtin_problems().make(s);
+  const auto fixed = builtin_problems().make(method1(4.0));
+  const auto g = genome_of(kMethod1Walker);
+  EXPECT_EQ(fixed->evaluate(g, 1).fitness, fixed->evaluate(g, 2).fitness);  // seed unused
+  const double a = noisy->evaluate(g, 1).fitness;
+  EXPECT_EQ(noisy->evaluate(g, 1).fitness, a);  // same seed, same start
+  EXPECT_NE(noisy->evaluate(g, 2).fitness, a);
+  EXPECT_NE(fixed->evaluate(g, 1).fitness, a);
 }
 
 TEST(CpgBiped14, BadGenomesAndOptionsAreInvalidInput) {
