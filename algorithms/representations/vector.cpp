@@ -80,6 +80,25 @@ VectorRepresentation::VectorRepresentation(const proto::GenomeSchema& schema,
   }
   gaussian_sigma_ =
       variation.gaussian_sigma() == 0.0 ? kDefaultGaussianSigma : variation.gaussian_sigma();
+  if (const int period = variation.creep_range_pattern_size(); period > 0) {
+    if (n % static_cast<std::size_t>(period) != 0) {
+      throw InvalidInput(std::string(kVariationPath) + "creep_range_pattern: has " +
+                         std::to_string(period) + " values, which does not divide the " +
+                         std::to_string(n) + " genes");
+    }
+    for (int k = 0; k < period; ++k) {
+      const double value = variation.creep_range_pattern(k);
+      if (!std::isfinite(value) || value <= 0.0 || value > 1.0) {
+        throw InvalidInput(std::string(kVariationPath) + "creep_range_pattern: value " +
+                           std::to_string(k) + " is " + format_number(value) +
+                           ", outside (0, 1]");
+      }
+    }
+    creep_ranges_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      creep_ranges_[i] = variation.creep_range_pattern(static_cast<int>(i % static_cast<std::size_t>(period)));
+    }
+  }
   gene_probability_ = fraction_or(variation.gene_probability(), 1.0 / static_cast<double>(n),
                                   "gene_probability");
 }
@@ -183,7 +202,7 @@ void VectorRepresentation::mutate(proto::Genome& genome, Rng& rng) const {
           1, static_cast<std::size_t>(std::lround(gene_fraction_ * static_cast<double>(n))));
       for (std::size_t k = 0; k < count; ++k) {
         const auto gene = static_cast<std::size_t>(rng.below(n));
-        const double step = rng.uniform(0.0, creep_range_ * (upper_[gene] - lower_[gene]));
+        const double step = rng.uniform(0.0, creep_range(gene) * (upper_[gene] - lower_[gene]));
         genes[gene] = clamp_gene(gene, genes[gene] + (rng.bernoulli(0.5) ? step : -step));
       }
       break;

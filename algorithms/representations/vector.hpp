@@ -7,7 +7,9 @@
 //     each gene with probability 1/2), NO_CROSSOVER (copies).
 // Mutations (proto::VectorVariationSpec::Mutation):
 //   CREEP (Paper I): round(gene_fraction * n) genes (at least one), chosen at random with
-//     repeats, each get c +- m with m uniform in [0, creep_range * range);
+//     repeats, each get c +- m with m uniform in [0, creep_range * range); with a
+//     creep_range_pattern gene i's largest step is pattern[i mod pattern length] * range
+//     instead (Paper I: 6% for delay genes, 33% for speed and servo genes);
 //   GAUSSIAN: each gene with probability gene_probability gets N(0, gaussian_sigma * range);
 //   UNIFORM_RESET: each gene with probability gene_probability is redrawn in its bounds.
 // Every result is clamped to the bounds; integer genes are rounded first, and their bounds are
@@ -51,6 +53,10 @@ class VectorRepresentation final : public Representation {
   /// The effective CREEP gene fraction, creep range, Gaussian sigma and per-gene probability.
   double gene_fraction() const { return gene_fraction_; }
   double creep_range() const { return creep_range_; }
+  /// CREEP's largest step of `gene` as a fraction of its range.
+  double creep_range(std::size_t gene) const {
+    return creep_ranges_.empty() ? creep_range_ : creep_ranges_[gene];
+  }
   double gaussian_sigma() const { return gaussian_sigma_; }
   double gene_probability() const { return gene_probability_; }
 
@@ -69,6 +75,7 @@ class VectorRepresentation final : public Representation {
   proto::VectorVariationSpec::Mutation mutation_{proto::VectorVariationSpec::CREEP};
   double gene_fraction_{kPaper1GeneFraction};
   double creep_range_{kPaper1CreepRange};
+  std::vector<double> creep_ranges_;  // (length) from creep_range_pattern, or empty
   double gaussian_sigma_{kDefaultGaussianSigma};
   double gene_probability_{0.0};
 };

@@ -14,6 +14,7 @@ void register_builtin_problems(algorithms::ProblemRegistry& registry) {
   register_cpg_pilot(registry);
   register_cpg_biped14(registry);
   register_gait_kondo17(registry);
+  register_es_gait(registry);
 }
 
 const algorithms::ProblemRegistry& builtin_problems() {

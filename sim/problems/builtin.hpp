@@ -32,5 +32,6 @@ void register_cpg_pilot(algorithms::ProblemRegistry& registry);
 void register_cpg_biped14(algorithms::ProblemRegistry& registry);
 /// Paper VII: gait.kondo17 (sim/problems/gait_kondo17.cpp).
 void register_gait_kondo17(algorithms::ProblemRegistry& registry);
+void register_es_gait(algorithms::ProblemRegistry& registry);
 
 }  // namespace evo::sim

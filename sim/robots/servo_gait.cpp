@@ -41,30 +41,56 @@ ServoMapping make_servo_mapping(const ArticulatedModel& model, std::span<const S
   return mapping;
 }
 
-GaitPlayback::GaitPlayback(const proto::GaitGenome& gait, const ServoMapping& mapping,
-                           const GaitTiming& timing)
-    : servos_(mapping.servos()), states_(gait.states_size()) {
-  EVO_DEMAND(states_ > 0 && timing.max_states > 0);
+void GaitPlayback::load_rows(const proto::GaitGenome& gait, const ServoMapping& mapping) {
+  servos_ = mapping.servos();
+  states_ = gait.states_size();
+  EVO_DEMAND(states_ > 0);
   values_.reserve((static_cast<std::size_t>(states_) + 1) * servos_);
   for (std::size_t s = 0; s < servos_; ++s) values_.push_back(mapping.channels[s].zero);
   for (const proto::GaitState& state : gait.states()) {
     EVO_DEMAND(static_cast<std::size_t>(state.angles_size()) == servos_);
     for (const int value : state.angles()) values_.push_back(value);
   }
-  ends_.reserve(static_cast<std::size_t>(timing.max_states) + 1);
+}
+
+void GaitPlayback::add_segment(std::size_t from, std::size_t to, double end, int transitions) {
+  from_row_.push_back(from);
+  to_row_.push_back(to);
+  ends_.push_back(end);
+  transitions_.push_back(transitions);
+}
+
+GaitPlayback::GaitPlayback(const proto::GaitGenome& gait, const ServoMapping& mapping,
+                           const GaitTiming& timing) {
+  load_rows(gait, mapping);
+  EVO_DEMAND(timing.max_states > 0);
+  const auto states = static_cast<std::size_t>(states_);
+  // Row i + 1 holds gait state i; segment k >= 1 moves from state (k - 1) mod N to k mod N.
   double t = timing.start_step_time;
-  ends_.push_back(t);
+  add_segment(0, 1, t, 0);
   for (int k = 1; k <= timing.max_states; ++k) {
+    const std::size_t from = static_cast<std::size_t>(k - 1) % states;
     // A state's ramp times the transition from it to the next state (Paper VII §II-C).
-    const int ramp = gait.states(state_of_segment(k - 1)).ramp();
-    t += timing.ramp_base + timing.ramp_step * ramp;
-    ends_.push_back(t);
+    t += timing.ramp_base + timing.ramp_step * gait.states(static_cast<int>(from)).ramp();
+    add_segment(from + 1, static_cast<std::size_t>(k) % states + 1, t, k);
   }
 }
 
-int GaitPlayback::state_of_segment(int k) const {
-  EVO_DEMAND(k >= 0);
-  return k % states_;
+GaitPlayback::GaitPlayback(const proto::GaitGenome& gait, const ServoMapping& mapping,
+                           const GaitTiming& timing, std::span<const GaitStateTiming> per_state) {
+  load_rows(gait, mapping);
+  EVO_DEMAND(timing.max_states > 0 && per_state.size() == static_cast<std::size_t>(states_));
+  const auto states = static_cast<std::size_t>(states_);
+  double t = timing.start_step_time;
+  add_segment(0, 1, t, 0);
+  if (per_state[0].hold > 0.0) add_segment(1, 1, t += per_state[0].hold, 0);
+  for (int k = 1; k <= timing.max_states; ++k) {
+    const std::size_t from = static_cast<std::size_t>(k - 1) % states;
+    const std::size_t to = static_cast<std::size_t>(k) % states;
+    EVO_DEMAND(per_state[to].transition >= 0.0 && per_state[to].hold >= 0.0);
+    add_segment(from + 1, to + 1, t += per_state[to].transition, k);
+    if (per_state[to].hold > 0.0) add_segment(to + 1, to + 1, t += per_state[to].hold, k);
+  }
 }
 
 bool GaitPlayback::set_values_at(double t, std::span<double> out) {
@@ -72,20 +98,16 @@ bool GaitPlayback::set_values_at(double t, std::span<double> out) {
   const int segments = static_cast<int>(ends_.size());
   while (segment_ < segments && t >= ends_[static_cast<std::size_t>(segment_)]) ++segment_;
   if (segment_ >= segments) {
-    const std::size_t row = static_cast<std::size_t>(state_of_segment(segments - 1)) + 1;
+    const std::size_t row = to_row_.back();
     for (std::size_t s = 0; s < servos_; ++s) out[s] = values_[row * servos_ + s];
     return false;
   }
-  // Segment 0 is the start step from the start pose (row 0) to state 1 (row 1); segment
-  // k >= 1 moves from gait state (k - 1) mod N to k mod N (rows one higher).
-  const int k = segment_;
-  const std::size_t from = k == 0 ? 0 : static_cast<std::size_t>(state_of_segment(k - 1)) + 1;
-  const std::size_t to = static_cast<std::size_t>(state_of_segment(k)) + 1;
-  const double begin = k == 0 ? 0.0 : ends_[static_cast<std::size_t>(k - 1)];
-  const double end = ends_[static_cast<std::size_t>(k)];
+  const auto k = static_cast<std::size_t>(segment_);
+  const double begin = k == 0 ? 0.0 : ends_[k - 1];
+  const double end = ends_[k];
   const double w = end > begin ? std::clamp((t - begin) / (end - begin), 0.0, 1.0) : 1.0;
-  const double* a = &values_[from * servos_];
-  const double* b = &values_[to * servos_];
+  const double* a = &values_[from_row_[k] * servos_];
+  const double* b = &values_[to_row_[k] * servos_];
   for (std::size_t s = 0; s < servos_; ++s) out[s] = a[s] + w * (b[s] - a[s]);
   return true;
 }

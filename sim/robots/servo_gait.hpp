@@ -11,8 +11,10 @@
 // speed of the transition from the current state to the next one"), during which the set
 // values move linearly from state k's to the next state's. The servos follow the set values with
 // their own speed and torque limits (BipedData's servo-target mode). Playback ends when
-// max_states states (Paper VII: 100, the board's limit) have been executed. The schedule is
-// built once in the constructor; set_values_at allocates nothing.
+// max_states states (Paper VII: 100, the board's limit) have been executed. A second
+// constructor times each state on its own (Paper I's board: per state a transition time into
+// it and a delay held at it; GaitStateTiming). The schedule is built once in the
+// constructor; set_values_at allocates nothing.
 
 #include <algorithm>
 #include <cstdint>
@@ -63,28 +65,50 @@ struct GaitTiming {
   int max_states{100};          // executed gait states (the start step not counted)
 };
 
+/// Paper I's timing of one state: the transition into it lasts `transition` s, then the
+/// set values stay at it for `hold` s before the next transition begins.
+struct GaitStateTiming {
+  double transition{0.0};
+  double hold{0.0};
+};
+
 /// A GaitGenome's schedule of set values over time (see the file comment).
 class GaitPlayback {
  public:
+  /// Paper VII's playback: the transition from state k takes ramp_base + ramp_step R_k.
   /// @pre `gait` has states with `mapping.servos()` set values each (validated).
   GaitPlayback(const proto::GaitGenome& gait, const ServoMapping& mapping,
                const GaitTiming& timing);
+  /// Paper I's playback: the start step into state 1 (timing.start_step_time), state 1's hold,
+  /// then for k = 1 .. timing.max_states the transition into state k mod N and its hold
+  /// (`per_state`, one per state; the ramps and timing.ramp_* are not used).
+  /// @pre as above, per_state.size() == states, every time >= 0.
+  GaitPlayback(const proto::GaitGenome& gait, const ServoMapping& mapping,
+               const GaitTiming& timing, std::span<const GaitStateTiming> per_state);
 
   /// Set values at time `t` (s since the start) into `out` (servos). Returns false once
   /// playback has ended (out then holds the last state). Calls must have non-decreasing t.
   bool set_values_at(double t, std::span<double> out);
   /// Gait transitions begun by the last call (0 during the start step).
-  int executed_states() const { return std::min(segment_, static_cast<int>(ends_.size()) - 1); }
-  /// Time at which the last state's transition ends, s.
+  int executed_states() const {
+    return transitions_[static_cast<std::size_t>(
+        std::min(segment_, static_cast<int>(ends_.size()) - 1))];
+  }
+  /// Time at which the last state's transition (or hold) ends, s.
   double end_time() const { return ends_.back(); }
-  /// Index (0-based) in the gait of the state reached by segment k (k = 0: the start step).
-  int state_of_segment(int k) const;
 
  private:
+  void load_rows(const proto::GaitGenome& gait, const ServoMapping& mapping);
+  void add_segment(std::size_t from, std::size_t to, double end, int transitions);
+
   std::size_t servos_{0};
   int states_{0};
   std::vector<double> values_;  // (states + 1) x servos: row 0 the start pose, row i state i-1
-  std::vector<double> ends_;    // (segments) end time of each segment; segment 0 = start step
+  // Segments: segment 0 is the start step; a hold is a segment with from == to.
+  std::vector<double> ends_;           // (segments) end time, s
+  std::vector<std::size_t> from_row_;  // (segments) row of values_ at the segment's start
+  std::vector<std::size_t> to_row_;    // (segments) row at its end
+  std::vector<int> transitions_;       // (segments) gait transitions begun by this segment
   int segment_{0};
 };
 

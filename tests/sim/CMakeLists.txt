@@ -56,3 +56,9 @@ evo_test(gait_kondo17_test
   robots/kondo17_test.cpp
   problems/gait_kondo17_test.cpp)
 target_link_libraries(gait_kondo17_test PRIVATE evo_sim)
+
+# Paper I: the elvina12 servo humanoid and the es.gait problem.
+evo_test(es_gait_test
+  robots/elvina12_test.cpp
+  problems/es_gait_test.cpp)
+target_link_libraries(es_gait_test PRIVATE evo_sim)

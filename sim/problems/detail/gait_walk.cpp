@@ -12,6 +12,13 @@ namespace evo::sim::detail {
 GaitWalkResult walk_gait(const ArticulatedModel& model, const ServoMapping& mapping,
                          const proto::GaitGenome& gait, const GaitWalkSettings& settings,
                          std::uint64_t seed, const GaitWalkObserver& observer) {
+  return walk_playback(model, mapping, GaitPlayback(gait, mapping, settings.timing), settings,
+                       seed, observer);
+}
+
+GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& mapping,
+                             GaitPlayback playback, const GaitWalkSettings& settings,
+                             std::uint64_t seed, const GaitWalkObserver& observer) {
   WorldConfig world = settings.world;
   std::vector<double> offset(mapping.servos(), 0.0);  // set-value units
   if (settings.slip > 0.0 || settings.backlash > 0.0) {
@@ -23,7 +30,6 @@ GaitWalkResult walk_gait(const ArticulatedModel& model, const ServoMapping& mapp
     }
   }
   BipedData data(model, world, settings.options, seed);
-  GaitPlayback playback(gait, mapping, settings.timing);
   std::vector<double> set_values(mapping.servos());
   std::vector<double> shifted(mapping.servos());
   std::vector<double> targets(model.num_dofs());
@@ -63,6 +69,12 @@ GaitWalkResult walk_gait(const ArticulatedModel& model, const ServoMapping& mapp
       break;
     }
   }
+  // The torso's forward axis (body-fixed: every link starts with the world's orientation).
+  const dReal* r = dBodyGetRotation(data.body(torso));
+  const Vec3 axis{r[0] * forward[0] + r[1] * forward[1] + r[2] * forward[2],
+                  r[4] * forward[0] + r[5] * forward[1] + r[6] * forward[2], 0.0};
+  result.heading = std::atan2(axis[0] * side[0] + axis[1] * side[1],
+                              axis[0] * forward[0] + axis[1] * forward[1]);
   result.time = data.time();
   result.executed_states = playback.executed_states();
   result.steps = data.steps();

@@ -53,6 +53,7 @@ struct GaitWalkResult {
   double forward{0.0};   // m, torso displacement along the forward axis at the end
   double lateral{0.0};   // m, torso sideways position at the end (+ left)
   double max_lateral{0.0};  // m, largest |sideways position| during the walk
+  double heading{0.0};   // rad, the torso's forward axis against the course's at the end (+ left)
   int executed_states{0};
   std::uint64_t steps{0};
 };
@@ -64,5 +65,11 @@ using GaitWalkObserver = std::function<void(const BipedData&, std::span<const do
 GaitWalkResult walk_gait(const ArticulatedModel& model, const ServoMapping& mapping,
                          const proto::GaitGenome& gait, const GaitWalkSettings& settings,
                          std::uint64_t seed, const GaitWalkObserver& observer = {});
+
+/// Walks once with a playback built by the caller (Paper I's per-state timing); the
+/// settings' timing is not used. @pre `playback` was built for `mapping`.
+GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& mapping,
+                             GaitPlayback playback, const GaitWalkSettings& settings,
+                             std::uint64_t seed, const GaitWalkObserver& observer = {});
 
 }  // namespace evo::sim::detail

@@ -135,6 +135,43 @@ TEST(VectorRepresentation, CreepStepRespectsACustomRange) {
   EXPECT_GT(largest, 5.0);  // the whole range is used
 }
 
+TEST(VectorRepresentation, CreepRangePatternLimitsEachGeneTypeToItsOwnFraction) {
+  // Paper I's layout in miniature: per state 2 "servo" genes, a speed and a delay gene.
+  proto::VectorVariationSpec spec;
+  for (const double fraction : {0.33, 0.33, 0.33, 0.06}) spec.add_creep_range_pattern(fraction);
+  spec.set_gene_fraction(0.05);  // 1 of 20 genes per mutation: no gene moves twice
+  VectorRepresentation rep(real_schema(20, 0, 200), spec);
+  EXPECT_DOUBLE_EQ(rep.creep_range(7), 0.06);
+  EXPECT_DOUBLE_EQ(rep.creep_range(8), 0.33);
+  Rng rng(7);
+  double largest_delay = 0.0;
+  double largest_other = 0.0;
+  for (int round = 0; round < 2000; ++round) {
+    proto::Genome genome = real_genome(std::vector<double>(20, 100.0));
+    rep.mutate(genome, rng);
+    const std::vector<double> x = genes(genome);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      double& largest = i % 4 == 3 ? largest_delay : largest_other;
+      largest = std::max(largest, std::abs(x[i] - 100.0));
+    }
+  }
+  EXPECT_LE(largest_delay, 0.06 * 200);
+  EXPECT_GT(largest_delay, 0.05 * 200);
+  EXPECT_LE(largest_other, 0.33 * 200);
+  EXPECT_GT(largest_other, 0.30 * 200);
+}
+
+TEST(VectorRepresentation, CreepRangePatternMustDivideTheGenome) {
+  proto::VectorVariationSpec spec;
+  for (const double fraction : {0.33, 0.33, 0.06}) spec.add_creep_range_pattern(fraction);
+  EXPECT_EQ(message_of([&] { VectorRepresentation(real_schema(4, 0, 1), spec); }),
+            "demes.variation.vector.creep_range_pattern: has 3 values, which does not divide "
+            "the 4 genes");
+  spec.set_creep_range_pattern(2, 0.0);
+  EXPECT_THAT(message_of([&] { VectorRepresentation(real_schema(6, 0, 1), spec); }),
+              StartsWith("demes.variation.vector.creep_range_pattern: value 2 is 0"));
+}
+
 TEST(VectorRepresentation, GaussianChangesOneGeneOnAverage) {
   VectorRepresentation rep(real_schema(20, -1000, 1000),
                            variation(proto::VectorVariationSpec::NO_CROSSOVER,

@@ -1,0 +1,111 @@
+// es.gait (Paper I): score = v(d0, df, t) s(theta, df) from a range sensor and the heading;
+// 0 for a fall; the schema's search range around the hand-coded gait.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "algorithms/contracts.hpp"
+#include "algorithms/representations/vector.hpp"
+#include "sim/problems/builtin.hpp"
+#include "sim/problems/detail/es_gait_problem.hpp"
+#include "sim/robots/elvina12.hpp"
+
+namespace evo::sim {
+namespace {
+
+proto::Genome genome_of(const std::vector<std::int64_t>& genes) {
+  proto::Genome genome;
+  for (const std::int64_t gene : genes) genome.mutable_integer()->add_values(gene);
+  return genome;
+}
+
+const detail::EsGaitProblem& problem() {
+  static const std::unique_ptr<const algorithms::Problem> built = [] {
+    proto::ProblemSpec spec;
+    spec.set_name("es.gait");
+    return builtin_problems().make(spec);
+  }();
+  return dynamic_cast<const detail::EsGaitProblem&>(*built);
+}
+
+TEST(EsGaitScore, MatchesPaper1FormulaOnHandComputedValues) {
+  // Straight (theta 0, f = 1): s = (df * 0 + 150 - 10) / 140 = 1; v = (70 - 40) / 20 = 1.5.
+  EXPECT_DOUBLE_EQ(detail::paper1_score(70, 40, 20, 0, 90), 1.5);
+  // theta 45 of 90: f = 0.5, s = (40 * -0.5 + 150 - 5) / 140 = 125 / 140.
+  EXPECT_DOUBLE_EQ(detail::paper1_score(70, 40, 20, -45, 90), 1.5 * 125.0 / 140.0);
+  // theta beyond theta_max: f = 0, s = (150 - df) / 140: larger nearer the wall.
+  EXPECT_DOUBLE_EQ(detail::paper1_score(70, 40, 20, 120, 90), 1.5 * 110.0 / 140.0);
+  EXPECT_DOUBLE_EQ(detail::paper1_score(70, 10, 20, 120, 90), 3.0 * 1.0);
+  // Backwards: v < 0.
+  EXPECT_DOUBLE_EQ(detail::paper1_score(70, 80, 10, 0, 90), -1.0);
+}
+
+TEST(EsGaitScore, RawRangeIsLinearBetweenTheSensorLimitsAndClamped) {
+  const detail::EsGaitSensors sensors;  // 0.10 m -> 10, 0.80 m -> 150
+  EXPECT_DOUBLE_EQ(detail::paper1_raw_range(0.40, sensors), 70.0);
+  EXPECT_DOUBLE_EQ(detail::paper1_raw_range(0.10, sensors), 10.0);
+  EXPECT_DOUBLE_EQ(detail::paper1_raw_range(0.05, sensors), 10.0);
+  EXPECT_DOUBLE_EQ(detail::paper1_raw_range(2.0, sensors), 150.0);
+}
+
+TEST(EsGait, SchemaIsTheSearchRangeAroundTheHandCodedGenes) {
+  const proto::GenomeSchema schema = problem().schema();
+  EXPECT_EQ(schema.kind(), proto::GenomeSchema::INT_VECTOR);
+  ASSERT_EQ(schema.lower_size(), 126);
+  const std::vector<std::int64_t> hand = elvina12::hand_coded_genes();
+  EXPECT_EQ(schema.lower(4), hand[4] - 8);   // a servo gene: radius 8
+  EXPECT_EQ(schema.upper(12), hand[12] + 20 > 255 ? 255 : hand[12] + 20);  // speed: 20
+  EXPECT_EQ(schema.lower(13), 0);            // delay 5 - 10, clamped to 0
+  EXPECT_EQ(schema.upper(13), 15);
+}
+
+TEST(EsGait, HandCodedGaitWalksTowardsTheWallAndScoresPositive) {
+  const algorithms::Evaluation hand = problem().evaluate(genome_of(elvina12::hand_coded_genes()), 1);
+  EXPECT_EQ(hand.measures.at("fell"), 0.0);
+  EXPECT_GT(hand.measures.at("distance"), 0.05);
+  EXPECT_DOUBLE_EQ(hand.measures.at("d0"), 70.0);
+  EXPECT_LT(hand.measures.at("df"), 70.0);
+  EXPECT_GT(hand.fitness, 0.0);
+  EXPECT_NEAR(hand.fitness,
+              detail::paper1_score(70.0, hand.measures.at("df"), hand.measures.at("time"),
+                                   hand.measures.at("theta"), 90.0),
+              1e-12);
+  // Deterministic without noise, whatever the seed.
+  EXPECT_EQ(problem().evaluate(genome_of(elvina12::hand_coded_genes()), 2).fitness, hand.fitness);
+}
+
+TEST(EsGait, FallScoresZero) {
+  std::vector<std::int64_t> genes = elvina12::hand_coded_genes();
+  // Every transition as fast as the search range allows, no delays: the robot falls.
+  const proto::GenomeSchema schema = problem().schema();
+  for (int i = 0; i < 126; ++i) {
+    if (i % 14 == 12) genes[static_cast<std::size_t>(i)] = static_cast<std::int64_t>(schema.upper(i));
+    if (i % 14 == 13) genes[static_cast<std::size_t>(i)] = 0;
+  }
+  const algorithms::Evaluation fast = problem().evaluate(genome_of(genes), 0);
+  EXPECT_EQ(fast.measures.at("fell"), 1.0);
+  EXPECT_EQ(fast.fitness, 0.0);
+}
+
+TEST(EsGait, GenomeOutsideTheSearchRangeIsRejectedNamingTheGene) {
+  std::vector<std::int64_t> genes = elvina12::hand_coded_genes();
+  genes[13] = 200;
+  try {
+    problem().evaluate(genome_of(genes), 0);
+    FAIL() << "no InvalidInput";
+  } catch (const InvalidInput& error) {
+    EXPECT_THAT(error.what(), ::testing::HasSubstr("gene 13 is 200"));
+  }
+}
+
+TEST(EsGait, UnknownParameterIsRejected) {
+  proto::ProblemSpec spec;
+  spec.set_name("es.gait");
+  (*spec.mutable_params())["cycels"] = 3;
+  EXPECT_THROW(builtin_problems().make(spec), InvalidInput);
+}
+
+}  // namespace
+}  // namespace evo::sim
