@@ -5,12 +5,15 @@
 // recombination, CREEP mutation with the per-gene creep pattern of examples/es_gait.textproto).
 //
 // Parameters (paper values; ours where the paper gives none):
-//   cycles 3 gait cycles per trial (ours; the paper: "a fixed number of gait cycles"),
+//   cycles 2 gait cycles per trial (ours; the paper: "a fixed number of gait cycles"; with
+//   3 the better gaits reached the sensor's 0.10 m minimum and the score saturated),
 //   wall_distance 0.40 m (Paper I: "about 40cm from the wall"), range_min 0.10 m and
 //   range_max 0.80 m (ours: the distances of the raw readings 10 and 150), theta_max 90
-//   degrees (ours: f(theta) = 0 from there), servo_radius 8, speed_radius 20, delay_radius 10
+//   degrees (ours: f(theta) = 0 from there), servo_radius 3, speed_radius 10, delay_radius 5
 //   (ours: the per-type search ranges around the hand-coded genes; Paper I set them "from
-//   experience"), start_step_time 2 s and settle_time 0.5 s, time_step 0.01 s with dWorldStep,
+//   experience" so that enough of the initial population performs well: with servo genes
+//   +-8 every one of 30 initial gaits fell, with +-4 the initial mean score was 0.59, with +-2
+//   1.44, the hand-coded gait's 1.92 at 3 cycles), start_step_time 2 s and settle_time 0.5 s, time_step 0.01 s with dWorldStep,
 //   friction 1 and servo_gain 60 /s (as gait.kondo17), slip 0 and backlash 0 (evaluation noise,
 //   see gait_walk.hpp).
 // Option model: a model file (default models/elvina12.model).
@@ -46,7 +49,7 @@ void register_es_gait(algorithms::ProblemRegistry& registry) {
         walk.settle_time = algorithms::param_or(spec, "settle_time", 0.5, 0.0, 100.0);
         walk.slip = algorithms::param_or(spec, "slip", 0.0, 0.0, 1.0);
         walk.backlash = algorithms::param_or(spec, "backlash", 0.0, 0.0, 45.0);
-        settings.cycles = detail::int_param_or(spec, "cycles", 3, 1, 1000);
+        settings.cycles = detail::int_param_or(spec, "cycles", 2, 1, 1000);
         auto& sensors = settings.sensors;
         sensors.wall_distance = algorithms::param_or(spec, "wall_distance",
                                                      detail::kPaper1WallDistance, 0.01, 100.0);
@@ -56,9 +59,9 @@ void register_es_gait(algorithms::ProblemRegistry& registry) {
           throw InvalidInput("problem.params.range_max: must exceed range_min");
         }
         sensors.theta_max = algorithms::param_or(spec, "theta_max", 90.0, 1.0, 180.0);
-        settings.servo_radius = detail::int_param_or(spec, "servo_radius", 8, 0, 255);
-        settings.speed_radius = detail::int_param_or(spec, "speed_radius", 20, 0, 255);
-        settings.delay_radius = detail::int_param_or(spec, "delay_radius", 10, 0, 255);
+        settings.servo_radius = detail::int_param_or(spec, "servo_radius", 3, 0, 255);
+        settings.speed_radius = detail::int_param_or(spec, "speed_radius", 10, 0, 255);
+        settings.delay_radius = detail::int_param_or(spec, "delay_radius", 5, 0, 255);
         return std::make_unique<detail::EsGaitProblem>(std::move(model), std::move(settings));
       });
 }

@@ -61,11 +61,11 @@ double paper1_raw_range(double distance, const EsGaitSensors& sensors);
 struct EsGaitSettings {
   GaitWalkSettings walk;  // world, servo options, noise; walk.timing.start_step_time used
   EsGaitSensors sensors;
-  int cycles{3};  // gait cycles per trial
+  int cycles{2};  // gait cycles per trial
   // Search radius around the hand-coded gene per gene type: the schema's bounds.
-  int servo_radius{8};
-  int speed_radius{20};
-  int delay_radius{10};
+  int servo_radius{3};
+  int speed_radius{10};
+  int delay_radius{5};
 };
 
 /// The es.gait problem; see the file comment.

@@ -55,10 +55,12 @@ TEST(EsGait, SchemaIsTheSearchRangeAroundTheHandCodedGenes) {
   EXPECT_EQ(schema.kind(), proto::GenomeSchema::INT_VECTOR);
   ASSERT_EQ(schema.lower_size(), 126);
   const std::vector<std::int64_t> hand = elvina12::hand_coded_genes();
-  EXPECT_EQ(schema.lower(4), hand[4] - 8);   // a servo gene: radius 8
-  EXPECT_EQ(schema.upper(12), hand[12] + 20 > 255 ? 255 : hand[12] + 20);  // speed: 20
-  EXPECT_EQ(schema.lower(13), 0);            // delay 5 - 10, clamped to 0
-  EXPECT_EQ(schema.upper(13), 15);
+  EXPECT_EQ(schema.lower(4), hand[4] - 3);   // a servo gene: radius 3
+  EXPECT_EQ(schema.upper(4), hand[4] + 3);
+  EXPECT_EQ(schema.upper(12), hand[12] + 10);  // a speed gene: radius 10
+  EXPECT_EQ(schema.lower(13), 0);              // a delay gene: 5 - 5
+  EXPECT_EQ(schema.upper(13), 10);
+  EXPECT_EQ(schema.lower(14 + 13), 0);         // delay 0 - 5, clamped to 0
 }
 
 TEST(EsGait, HandCodedGaitWalksTowardsTheWallAndScoresPositive) {
@@ -77,14 +79,17 @@ TEST(EsGait, HandCodedGaitWalksTowardsTheWallAndScoresPositive) {
 }
 
 TEST(EsGait, FallScoresZero) {
+  proto::ProblemSpec spec;
+  spec.set_name("es.gait");
+  (*spec.mutable_params())["speed_radius"] = 255;
+  const auto wide = builtin_problems().make(spec);
   std::vector<std::int64_t> genes = elvina12::hand_coded_genes();
-  // Every transition as fast as the search range allows, no delays: the robot falls.
-  const proto::GenomeSchema schema = problem().schema();
+  // Every transition at speed 236 (0.2 s), no delays: the robot falls.
   for (int i = 0; i < 126; ++i) {
-    if (i % 14 == 12) genes[static_cast<std::size_t>(i)] = static_cast<std::int64_t>(schema.upper(i));
+    if (i % 14 == 12) genes[static_cast<std::size_t>(i)] = 236;
     if (i % 14 == 13) genes[static_cast<std::size_t>(i)] = 0;
   }
-  const algorithms::Evaluation fast = problem().evaluate(genome_of(genes), 0);
+  const algorithms::Evaluation fast = wide->evaluate(genome_of(genes), 0);
   EXPECT_EQ(fast.measures.at("fell"), 1.0);
   EXPECT_EQ(fast.fitness, 0.0);
 }
