@@ -7,8 +7,9 @@
 // Parameters (paper values; ours where the paper gives none):
 //   cycles 2 gait cycles per trial (ours; the paper: "a fixed number of gait cycles"; with
 //   3 the better gaits reached the sensor's 0.10 m minimum and the score saturated),
-//   wall_distance 0.40 m (Paper I: "about 40cm from the wall"), range_min 0.10 m and
-//   range_max 0.80 m (ours: the distances of the raw readings 10 and 150), theta_max 90
+//   wall_distance 0.40 m (Paper I: "about 40cm from the wall"), range_min 0.04 m and
+//   range_max 0.80 m (ours: the distances of the raw readings 10 and 150; with 0.10 m the
+//   best gaits reached the minimum within the trial and the score saturated), theta_max 90
 //   degrees (ours: f(theta) = 0 from there), servo_radius 3, speed_radius 10, delay_radius 5
 //   (ours: the per-type search ranges around the hand-coded genes; Paper I set them "from
 //   experience" so that enough of the initial population performs well: with servo genes
@@ -53,7 +54,7 @@ void register_es_gait(algorithms::ProblemRegistry& registry) {
         auto& sensors = settings.sensors;
         sensors.wall_distance = algorithms::param_or(spec, "wall_distance",
                                                      detail::kPaper1WallDistance, 0.01, 100.0);
-        sensors.range_min = algorithms::param_or(spec, "range_min", 0.10, 0.0, 100.0);
+        sensors.range_min = algorithms::param_or(spec, "range_min", 0.04, 0.0, 100.0);
         sensors.range_max = algorithms::param_or(spec, "range_max", 0.80, 0.0, 100.0);
         if (sensors.range_max <= sensors.range_min) {
           throw InvalidInput("problem.params.range_max: must exceed range_min");

@@ -46,7 +46,7 @@ inline constexpr double kPaper1WallDistance = 0.40;
 /// Paper I's range sensor and camera, as configured by the job.
 struct EsGaitSensors {
   double wall_distance{kPaper1WallDistance};  // m, from the torso's start position
-  double range_min{0.10};                     // m, raw 10 (ours)
+  double range_min{0.04};                     // m, raw 10 (ours)
   double range_max{0.80};                     // m, raw 150 (ours)
   double theta_max{90.0};                     // degrees, f(theta) = 0 beyond (ours)
 };

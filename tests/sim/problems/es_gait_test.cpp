@@ -43,7 +43,8 @@ TEST(EsGaitScore, MatchesPaper1FormulaOnHandComputedValues) {
 }
 
 TEST(EsGaitScore, RawRangeIsLinearBetweenTheSensorLimitsAndClamped) {
-  const detail::EsGaitSensors sensors;  // 0.10 m -> 10, 0.80 m -> 150
+  detail::EsGaitSensors sensors;
+  sensors.range_min = 0.10;  // 0.10 m -> 10, 0.80 m -> 150
   EXPECT_DOUBLE_EQ(detail::paper1_raw_range(0.40, sensors), 70.0);
   EXPECT_DOUBLE_EQ(detail::paper1_raw_range(0.10, sensors), 10.0);
   EXPECT_DOUBLE_EQ(detail::paper1_raw_range(0.05, sensors), 10.0);
@@ -67,11 +68,12 @@ TEST(EsGait, HandCodedGaitWalksTowardsTheWallAndScoresPositive) {
   const algorithms::Evaluation hand = problem().evaluate(genome_of(elvina12::hand_coded_genes()), 1);
   EXPECT_EQ(hand.measures.at("fell"), 0.0);
   EXPECT_GT(hand.measures.at("distance"), 0.05);
-  EXPECT_DOUBLE_EQ(hand.measures.at("d0"), 70.0);
-  EXPECT_LT(hand.measures.at("df"), 70.0);
+  const double d0 = 10 + 140 * (0.40 - 0.04) / (0.80 - 0.04);  // the default sensor
+  EXPECT_DOUBLE_EQ(hand.measures.at("d0"), d0);
+  EXPECT_LT(hand.measures.at("df"), d0);
   EXPECT_GT(hand.fitness, 0.0);
   EXPECT_NEAR(hand.fitness,
-              detail::paper1_score(70.0, hand.measures.at("df"), hand.measures.at("time"),
+              detail::paper1_score(d0, hand.measures.at("df"), hand.measures.at("time"),
                                    hand.measures.at("theta"), 90.0),
               1e-12);
   // Deterministic without noise, whatever the seed.
