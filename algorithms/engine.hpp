@@ -39,6 +39,10 @@ namespace evo::algorithms {
 struct Individual {
   proto::Genome genome;
   double fitness{-std::numeric_limits<double>::infinity()};
+  // Heritage fitness (algorithms/detail/heritage.hpp): once evaluated, the weight W of the
+  // fitness estimate (0 counts as 1); before, the parents' discounted weight and estimate.
+  double heritage_weight{0.0};
+  double heritage_prior{0.0};
 };
 
 /// One evaluation an engine asks for; `id` is engine-local.

@@ -8,6 +8,7 @@
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/detail/checks.hpp"
+#include "algorithms/detail/heritage.hpp"
 #include "algorithms/detail/rng_state.hpp"
 
 namespace evo::algorithms {
@@ -26,7 +27,7 @@ std::vector<Individual> individuals_from(
   out.reserve(static_cast<std::size_t>(saved.size()));
   for (const proto::IndividualState& member : saved) {
     representation.validate(member.genome());
-    out.push_back({member.genome(), member.fitness()});
+    out.push_back(detail::load_individual(member));
   }
   return out;
 }
@@ -56,6 +57,7 @@ GenerationalEngine::GenerationalEngine(const proto::DemeSpec& spec,
       checked_probability(engine.crossover_probability(), "crossover_probability");
   mutation_probability_ =
       checked_probability(engine.mutation_probability(), "mutation_probability");
+  heritage_ = detail::checked_heritage(spec.heritage());
   elitism_ = engine.elitism();
   if (elitism_ >= size_) {
     throw InvalidInput(std::string(kSpecPath) + "elitism: " + std::to_string(elitism_) +
@@ -121,14 +123,29 @@ void GenerationalEngine::breed() {
   }
   const std::size_t first = select_parent();
   const std::size_t second = select_parent();
+  const bool crossed = rng_.bernoulli(crossover_probability_);
   std::pair<proto::Genome, proto::Genome> children =
-      rng_.bernoulli(crossover_probability_)
-          ? representation_->crossover(parents_[first].genome, parents_[second].genome, rng_)
-          : std::pair{parents_[first].genome, parents_[second].genome};
+      crossed ? representation_->crossover(parents_[first].genome, parents_[second].genome, rng_)
+              : std::pair{parents_[first].genome, parents_[second].genome};
   if (rng_.bernoulli(mutation_probability_)) representation_->mutate(children.first, rng_);
   if (rng_.bernoulli(mutation_probability_)) representation_->mutate(children.second, rng_);
+  // Heritage: a crossed child descends from both parents, a copied one from its own.
+  const Individual* a = &parents_[first];
+  const Individual* b = &parents_[second];
+  if (crossed) {
+    detail::set_heritage_prior(offspring_[created_], heritage_, {a, b});
+  } else {
+    detail::set_heritage_prior(offspring_[created_], heritage_, {a});
+  }
   offspring_[created_++].genome = std::move(children.first);
-  if (created_ < offspring_.size()) offspring_[created_++].genome = std::move(children.second);
+  if (created_ < offspring_.size()) {
+    if (crossed) {
+      detail::set_heritage_prior(offspring_[created_], heritage_, {a, b});
+    } else {
+      detail::set_heritage_prior(offspring_[created_], heritage_, {b});
+    }
+    offspring_[created_++].genome = std::move(children.second);
+  }
 }
 
 std::vector<EvalRequest> GenerationalEngine::do_ask(std::size_t n) {
@@ -146,7 +163,7 @@ bool GenerationalEngine::do_tell(std::uint64_t id, double fitness) {
   const std::size_t slot = id - base_id_;
   if (offspring_told_[slot]) return false;
   offspring_told_[slot] = 1;
-  offspring_[slot].fitness = fitness;
+  detail::tell_heritage(offspring_[slot], fitness);
   ++told_;
   ++evaluations_;
   if (told_ == offspring_.size()) complete_generation();
@@ -183,16 +200,10 @@ proto::EngineSnapshot GenerationalEngine::snapshot() const {
   out.set_evaluations(evaluations_);
   proto::GenerationalSnapshot& state = *out.mutable_generational();
   for (const Individual& parent : parents_) {
-    proto::IndividualState& saved = *state.add_parents();
-    *saved.mutable_genome() = parent.genome;
-    saved.set_fitness(parent.fitness);
-    saved.set_evaluated(true);
+    detail::save_individual(parent, true, *state.add_parents());
   }
   for (std::size_t i = 0; i < created_; ++i) {
-    proto::IndividualState& saved = *state.add_offspring();
-    *saved.mutable_genome() = offspring_[i].genome;
-    saved.set_fitness(offspring_[i].fitness);
-    saved.set_evaluated(offspring_told_[i] != 0);
+    detail::save_individual(offspring_[i], offspring_told_[i] != 0, *state.add_offspring());
   }
   state.set_created(created_);
   state.set_handed(handed_);
@@ -224,7 +235,7 @@ void GenerationalEngine::restore(const proto::EngineSnapshot& snapshot) {
   for (std::size_t i = 0; i < state.created(); ++i) {
     const proto::IndividualState& saved = state.offspring(static_cast<int>(i));
     representation_->validate(saved.genome());
-    restored_offspring[i] = {saved.genome(), saved.fitness()};
+    restored_offspring[i] = detail::load_individual(saved);
     told[i] = saved.evaluated() ? 1 : 0;
     if (told[i] && i >= state.handed()) {
       throw InvalidInput("snapshot: offspring told before handed");

@@ -10,7 +10,9 @@
 // only one slot is left. A generation completes when all its offspring are told; until then
 // ask() returns nothing once every offspring is handed out. Immigrants go into the current
 // parent population (in generation 0: into the members already told), so later offspring and
-// the next elites can come from them.
+// the next elites can come from them. With DemeSpec.heritage = gamma > 0 a child's fitness is
+// its evaluation blended with its parents' discounted estimates (algorithms/detail/heritage.hpp;
+// a crossed child has both parents, a copied one its own); elites keep theirs.
 
 #include <cstdint>
 #include <memory>
@@ -67,6 +69,7 @@ class GenerationalEngine final : public Engine {
   double crossover_probability_{0.0};
   double mutation_probability_{0.0};
   std::uint32_t elitism_{0};
+  double heritage_{0.0};  // DemeSpec.heritage: the discount gamma, 0 = off
 
   std::vector<Individual> parents_;
   std::vector<Individual> offspring_;        // (offspring_count()) the generation being built

@@ -7,6 +7,7 @@
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/detail/checks.hpp"
+#include "algorithms/detail/heritage.hpp"
 #include "algorithms/detail/rng_state.hpp"
 
 namespace evo::algorithms {
@@ -45,6 +46,7 @@ SteadyStateEngine::SteadyStateEngine(const proto::DemeSpec& spec,
       checked_probability(engine.crossover_probability(), "crossover_probability");
   mutation_probability_ =
       checked_probability(engine.mutation_probability(), "mutation_probability");
+  heritage_ = detail::checked_heritage(spec.heritage());
 
   members_.resize(spec.size());
   for (Individual& member : members_) member.genome = representation_->random_genome(rng_);
@@ -150,7 +152,7 @@ bool SteadyStateEngine::do_tell(std::uint64_t id, double fitness) {
   if (id >= 1 && id <= members_.size()) {
     const std::size_t position = id - 1;
     if (position >= init_asked_ || evaluated_[position]) return false;
-    members_[position].fitness = fitness;
+    detail::tell_heritage(members_[position], fitness);
     evaluated_[position] = 1;
     ++init_told_;
     ++evaluations_;
@@ -166,9 +168,16 @@ bool SteadyStateEngine::do_tell(std::uint64_t id, double fitness) {
       ++evaluations_;
       --pending_;
       if (it->told[0] && it->told[1]) {
+        // Heritage: both children descend from both parents (locked, so unchanged since
+        // the tournament began); they replace the two losers.
+        std::array<Individual, 2> children;
         for (std::size_t k = 0; k < 2; ++k) {
-          members_[it->members[2 + k]] = {std::move(it->children[k]), it->fitness[k]};
+          children[k].genome = std::move(it->children[k]);
+          detail::set_heritage_prior(children[k], heritage_,
+                                     {&members_[it->members[0]], &members_[it->members[1]]});
+          detail::tell_heritage(children[k], it->fitness[k]);
         }
+        for (std::size_t k = 0; k < 2; ++k) members_[it->members[2 + k]] = std::move(children[k]);
         for (const std::uint32_t position : it->members) locked_[position] = 0;
         tournaments_.erase(it);
       }
@@ -186,10 +195,7 @@ proto::EngineSnapshot SteadyStateEngine::snapshot() const {
   out.set_evaluations(evaluations_);
   proto::SteadyStateSnapshot& state = *out.mutable_steady_state();
   for (std::size_t i = 0; i < members_.size(); ++i) {
-    proto::IndividualState& member = *state.add_members();
-    *member.mutable_genome() = members_[i].genome;
-    member.set_fitness(members_[i].fitness);
-    member.set_evaluated(evaluated_[i] != 0);
+    detail::save_individual(members_[i], evaluated_[i] != 0, *state.add_members());
   }
   state.set_init_asked(init_asked_);
   state.set_init_told(init_told_);
@@ -230,7 +236,7 @@ void SteadyStateEngine::restore(const proto::EngineSnapshot& snapshot) {
   for (std::size_t i = 0; i < members.size(); ++i) {
     const proto::IndividualState& saved = state.members(static_cast<int>(i));
     representation_->validate(saved.genome());
-    members[i] = {saved.genome(), saved.fitness()};
+    members[i] = detail::load_individual(saved);
     evaluated[i] = saved.evaluated() ? 1 : 0;
     told += evaluated[i];
   }

@@ -11,6 +11,9 @@
 // tournaments run at once; their 4 members are locked (not drawn by another tournament and
 // never replaced by immigrants) until they complete. Ties between equal fitnesses go to the
 // member drawn first.
+// With DemeSpec.heritage = gamma > 0, a child's fitness is its evaluation blended with its two
+// parents' discounted estimates (algorithms/detail/heritage.hpp), computed when the tournament
+// completes; members' heritage weights are saved in snapshots.
 
 #include <array>
 #include <cstdint>
@@ -76,6 +79,7 @@ class SteadyStateEngine final : public Engine {
   std::uint32_t in_flight_{1};
   double crossover_probability_{0.0};
   double mutation_probability_{0.0};
+  double heritage_{0.0};  // DemeSpec.heritage: the discount gamma, 0 = off
 
   std::vector<Individual> members_;
   std::vector<std::uint8_t> evaluated_;  // (size) initial member told

@@ -150,6 +150,70 @@ TEST_F(GenerationalEngineTest, SnapshotRestoreGivesIdenticalNextAsks) {
   EXPECT_EQ(restored.snapshot().SerializeAsString(), original.snapshot().SerializeAsString());
 }
 
+TEST_F(GenerationalEngineTest, HeritageBlendsEachEvaluationWithTheParentsDiscountedEstimate) {
+  proto::DemeSpec spec = generational_deme(4, 4, 1.0, 0, 0, 0);  // copies of the deme's best
+  spec.set_heritage(0.5);
+  GenerationalEngine engine(spec, copying_, 9);
+  run_generation(engine, 4, [](std::size_t k) { return k == 2 ? 9.0 : 0.0; });
+  // Generation 1: copies of the 9.0 (weight 1) evaluated at 3: (3 + 0.5 * 9) / 1.5.
+  run_generation(engine, 4, [](std::size_t) { return 3.0; });
+  for (const Individual& parent : engine.parents()) {
+    EXPECT_DOUBLE_EQ(parent.fitness, 5.0);
+    EXPECT_DOUBLE_EQ(parent.heritage_weight, 1.5);
+  }
+  // Generation 2: evaluated at 1, the parent 5.0 of weight 1.5: (1 + 0.75 * 5) / 1.75.
+  run_generation(engine, 4, [](std::size_t) { return 1.0; });
+  for (const Individual& parent : engine.parents()) {
+    EXPECT_DOUBLE_EQ(parent.fitness, 4.75 / 1.75);
+    EXPECT_DOUBLE_EQ(parent.heritage_weight, 1.75);
+  }
+}
+
+TEST_F(GenerationalEngineTest, HeritageOffIsTheChildsOwnEvaluation) {
+  GenerationalEngine engine(generational_deme(4, 4, 1.0, 0, 0, 0), copying_, 9);
+  run_generation(engine, 4, [](std::size_t k) { return k == 2 ? 9.0 : 0.0; });
+  run_generation(engine, 4, [](std::size_t) { return 3.0; });
+  for (const Individual& parent : engine.parents()) EXPECT_EQ(parent.fitness, 3.0);
+}
+
+TEST_F(GenerationalEngineTest, SnapshotRestoreWithHeritageGivesIdenticalNextAsks) {
+  proto::DemeSpec spec = generational_deme(7, 3, 0.7, 0.5, 0.5, 1);
+  spec.set_heritage(0.6);
+  GenerationalEngine original(spec, paper1_, 7);
+  for (int generation = 0; generation < 3; ++generation) {
+    for (const auto& request : original.ask(100)) original.tell(request.id, sphere(request.genome));
+  }
+  const auto open = original.ask(3);  // mid-generation: children with priors not yet told
+  original.tell(open[1].id, sphere(open[1].genome));
+  GenerationalEngine restored(spec, paper1_, 12345);
+  restored.restore(original.snapshot());
+  EXPECT_EQ(restored.snapshot().SerializeAsString(), original.snapshot().SerializeAsString());
+  for (GenerationalEngine* engine : {&original, &restored}) {
+    engine->tell(open[0].id, sphere(open[0].genome));
+    engine->tell(open[2].id, sphere(open[2].genome));
+  }
+  for (int round = 0; round < 40; ++round) {
+    const auto a = original.ask(2);
+    const auto b = restored.ask(2);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].genome.SerializeAsString(), b[i].genome.SerializeAsString());
+      original.tell(a[i].id, sphere(a[i].genome));
+      restored.tell(b[i].id, sphere(b[i].genome));
+    }
+  }
+  EXPECT_EQ(restored.snapshot().SerializeAsString(), original.snapshot().SerializeAsString());
+  bool inherited = false;
+  for (const Individual& parent : original.parents()) inherited |= parent.heritage_weight > 1.0;
+  EXPECT_TRUE(inherited);
+}
+
+TEST_F(GenerationalEngineTest, HeritageOutsideTheUnitIntervalNamesTheField) {
+  proto::DemeSpec spec = generational_deme(4, 2, 1.0, 0, 0, 0);
+  spec.set_heritage(1.0);
+  EXPECT_EQ(build_error(spec), "demes.heritage: 1 is outside [0, 1)");
+}
+
 TEST_F(GenerationalEngineTest, SpecErrorsNameTheField) {
   EXPECT_EQ(build_error(generational_deme(1, 1, 1, 0, 0, 0)),
             "demes.size: 1 is below 2, the minimum for generational");

@@ -228,6 +228,58 @@ TEST_F(SteadyStateEngineTest, SnapshotRestoreGivesIdenticalNextAsks) {
   EXPECT_EQ(restored.snapshot().SerializeAsString(), original.snapshot().SerializeAsString());
 }
 
+TEST_F(SteadyStateEngineTest, HeritageBlendsChildrenWithTheirParentsEstimates) {
+  proto::DemeSpec spec = steady_state_deme(4, 0, 0);
+  spec.set_heritage(0.5);
+  SteadyStateEngine engine(spec, paper1_, 3);
+  const auto initial = engine.ask(4);
+  for (std::size_t k = 0; k < 4; ++k) engine.tell(initial[k].id, 4.0 - static_cast<double>(k));
+  const auto children = engine.ask(2);  // the whole deme: parents 4 and 3, losers 2 and 1
+  ASSERT_EQ(children.size(), 2u);
+  engine.tell(children[0].id, 10.0);
+  engine.tell(children[1].id, 0.0);
+  // Prior: weight 0.5 x 1, estimate (4 + 3) / 2; the children replace positions 2 and 3.
+  EXPECT_DOUBLE_EQ(engine.members()[2].fitness, (10.0 + 0.5 * 3.5) / 1.5);
+  EXPECT_DOUBLE_EQ(engine.members()[3].fitness, (0.0 + 0.5 * 3.5) / 1.5);
+  EXPECT_DOUBLE_EQ(engine.members()[2].heritage_weight, 1.5);
+  EXPECT_DOUBLE_EQ(engine.members()[0].fitness, 4.0);
+}
+
+TEST_F(SteadyStateEngineTest, SnapshotRestoreWithHeritageGivesIdenticalNextAsks) {
+  proto::DemeSpec spec = steady_state_deme(10, 0.8, 0.5, 2);
+  spec.set_heritage(0.7);
+  SteadyStateEngine original(spec, paper1_, 8);
+  std::vector<EvalRequest> open = original.ask(10);
+  for (const auto& request : open) original.tell(request.id, sphere(request.genome));
+  for (int round = 0; round < 20; ++round) {
+    for (const auto& request : original.ask(2)) original.tell(request.id, sphere(request.genome));
+  }
+  open = original.ask(3);
+  ASSERT_EQ(open.size(), 3u);
+  original.tell(open[0].id, sphere(open[0].genome));
+  SteadyStateEngine restored(spec, paper1_, 999);
+  restored.restore(original.snapshot());
+  EXPECT_EQ(restored.snapshot().SerializeAsString(), original.snapshot().SerializeAsString());
+  for (SteadyStateEngine* engine : {&original, &restored}) {
+    engine->tell(open[1].id, sphere(open[1].genome));
+    engine->tell(open[2].id, sphere(open[2].genome));
+  }
+  for (int round = 0; round < 30; ++round) {
+    const auto a = original.ask(3);
+    const auto b = restored.ask(3);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].genome.SerializeAsString(), b[i].genome.SerializeAsString());
+      original.tell(a[i].id, sphere(a[i].genome));
+      restored.tell(b[i].id, sphere(b[i].genome));
+    }
+  }
+  EXPECT_EQ(restored.snapshot().SerializeAsString(), original.snapshot().SerializeAsString());
+  bool inherited = false;
+  for (const Individual& member : original.members()) inherited |= member.heritage_weight > 1.0;
+  EXPECT_TRUE(inherited);
+}
+
 TEST_F(SteadyStateEngineTest, RestoreRejectsAForeignSnapshot) {
   SteadyStateEngine engine(steady_state_deme(8, 1, 1), paper1_, 9);
   SteadyStateEngine smaller(steady_state_deme(4, 1, 1), paper1_, 9);
