@@ -15,8 +15,9 @@
 //   experience" so that enough of the initial population performs well: with servo genes
 //   +-8 every one of 30 initial gaits fell, with +-4 the initial mean score was 0.59, with +-2
 //   1.44, the hand-coded gait's 1.92 at 3 cycles), start_step_time 2 s and settle_time 0.5 s, time_step 0.01 s with dWorldStep,
-//   friction 1 and servo_gain 60 /s (as gait.kondo17), slip 0 and backlash 0 (evaluation noise,
-//   see gait_walk.hpp).
+//   friction 1 and servo_gain 60 /s (as gait.kondo17), slip, backlash, deadband and jitter 0
+//   (evaluation noise, see gait_walk.hpp), trials 1 (the score is the mean of that many noisy
+//   trials, as gait.kondo17's).
 // Option model: a model file (default models/elvina12.model).
 #include <memory>
 
@@ -35,7 +36,8 @@ void register_es_gait(algorithms::ProblemRegistry& registry) {
         algorithms::reject_unknown_params(
             spec, {"model", "cycles", "wall_distance", "range_min", "range_max", "theta_max",
                    "servo_radius", "speed_radius", "delay_radius", "start_step_time",
-                   "settle_time", "time_step", "friction", "servo_gain", "slip", "backlash"});
+                   "settle_time", "time_step", "friction", "servo_gain", "slip", "backlash",
+                   "deadband", "jitter", "trials"});
         const auto option = spec.options().find("model");
         ArticulatedModel model = load_articulated_model(
             option == spec.options().end() ? "models/elvina12.model" : option->second);
@@ -50,6 +52,9 @@ void register_es_gait(algorithms::ProblemRegistry& registry) {
         walk.settle_time = algorithms::param_or(spec, "settle_time", 0.5, 0.0, 100.0);
         walk.slip = algorithms::param_or(spec, "slip", 0.0, 0.0, 1.0);
         walk.backlash = algorithms::param_or(spec, "backlash", 0.0, 0.0, 45.0);
+        walk.deadband = algorithms::param_or(spec, "deadband", 0.0, 0.0, 45.0);
+        walk.jitter = algorithms::param_or(spec, "jitter", 0.0, 0.0, 0.5);
+        walk.trials = detail::int_param_or(spec, "trials", 1, 1, 100);
         settings.cycles = detail::int_param_or(spec, "cycles", 2, 1, 1000);
         auto& sensors = settings.sensors;
         sensors.wall_distance = algorithms::param_or(spec, "wall_distance",

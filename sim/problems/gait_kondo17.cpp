@@ -12,7 +12,9 @@
 //   start_step_time 2 s (ours: the fixed first step into state 1), settle_time 0.5 s,
 //   time_step 0.01 s with ODE's dWorldStep (ours: QuickStep at up to 40 iterations could
 //   not hold the 40 g servos under the 1.2 kg robot), friction 1, servo_gain 60 /s,
-//   slip 0 and backlash 0 (the evaluation-noise model; see gait_walk.hpp).
+//   slip 0, backlash 0, deadband 0 and jitter 0 (the evaluation-noise model; see
+//   gait_walk.hpp), trials 1 (with noise: the fitness is the mean of that many walks, each
+//   with its own noise drawn from the evaluation's seed, trial_seed in gait_walk.hpp).
 // Option model: a model file (default models/kondo17.model).
 #include <memory>
 
@@ -43,7 +45,7 @@ void register_gait_kondo17(algorithms::ProblemRegistry& registry) {
         algorithms::reject_unknown_params(
             spec, {"model", "distance", "gate_half_width", "max_states", "ramp_base", "ramp_step",
                    "start_step_time", "settle_time", "time_step", "friction", "servo_gain", "slip",
-                   "backlash"});
+                   "backlash", "deadband", "jitter", "trials"});
         const auto option = spec.options().find("model");
         ArticulatedModel model = load_articulated_model(
             option == spec.options().end() ? "models/kondo17.model" : option->second);
@@ -67,6 +69,9 @@ void register_gait_kondo17(algorithms::ProblemRegistry& registry) {
         settings.settle_time = algorithms::param_or(spec, "settle_time", kDefaultSettleTime, 0.0, 100.0);
         settings.slip = algorithms::param_or(spec, "slip", 0.0, 0.0, 1.0);
         settings.backlash = algorithms::param_or(spec, "backlash", 0.0, 0.0, 45.0);
+        settings.deadband = algorithms::param_or(spec, "deadband", 0.0, 0.0, 45.0);
+        settings.jitter = algorithms::param_or(spec, "jitter", 0.0, 0.0, 0.5);
+        settings.trials = detail::int_param_or(spec, "trials", 1, 1, 100);
         return std::make_unique<detail::GaitKondo17Problem>(std::move(model), std::move(settings));
       });
 }

@@ -106,7 +106,17 @@ algorithms::Evaluation EsGaitProblem::score(const GaitWalkResult& walk) const {
 
 algorithms::Evaluation EsGaitProblem::evaluate(const proto::Genome& genome,
                                                std::uint64_t seed) const {
-  return score(trial(genome, seed));
+  algorithms::Evaluation evaluation = score(trial(genome, seed));
+  const GaitWalkSettings& walk = settings_.walk;
+  if (walk.trials > 1 && walk.noisy()) {
+    // Re-evaluation (Paper I's hand-coded gait: "averaged over three trials"): the mean
+    // score of `trials` noisy trials; the measures are the first trial's.
+    double sum = evaluation.fitness;
+    for (int k = 1; k < walk.trials; ++k) sum += score(trial(genome, trial_seed(seed, k))).fitness;
+    evaluation.fitness = sum / walk.trials;
+    evaluation.measures["trials"] = walk.trials;
+  }
+  return evaluation;
 }
 
 double EsGaitProblem::lateral_after(const proto::Genome& genome, double distance,

@@ -27,6 +27,8 @@ GaitKondo17Problem::GaitKondo17Problem(ArticulatedModel model, GaitWalkSettings 
   GaitWalkSettings quiet = settings_;
   quiet.slip = 0.0;
   quiet.backlash = 0.0;
+  quiet.deadband = 0.0;
+  quiet.jitter = 0.0;
   const GaitWalkResult sg = walk_gait(model_, mapping_, kondo17::standard_gait(), quiet, 0);
   if (!sg.crossed || !sg.in_gate) {
     char what[256];
@@ -68,7 +70,19 @@ algorithms::Evaluation GaitKondo17Problem::evaluate(const proto::Genome& genome,
                                                     std::uint64_t seed) const {
   algorithms::validate_gait(genome, bounds_);
   const GaitWalkResult walk = walk_gait(model_, mapping_, genome.gait(), settings_, seed);
-  return score(genome, walk);
+  algorithms::Evaluation evaluation = score(genome, walk);
+  if (settings_.trials > 1 && settings_.noisy()) {
+    // Re-evaluation: the mean fitness of `trials` noisy walks; measures of the first.
+    double sum = evaluation.fitness;
+    for (int k = 1; k < settings_.trials; ++k) {
+      sum += score(genome, walk_gait(model_, mapping_, genome.gait(), settings_,
+                                     trial_seed(seed, k)))
+                 .fitness;
+    }
+    evaluation.fitness = sum / settings_.trials;
+    evaluation.measures["trials"] = settings_.trials;
+  }
+  return evaluation;
 }
 
 bool GaitKondo17Problem::write_replay(const proto::Genome& genome, std::uint64_t seed,

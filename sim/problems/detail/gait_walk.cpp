@@ -9,6 +9,11 @@
 
 namespace evo::sim::detail {
 
+std::uint64_t trial_seed(std::uint64_t seed, int k) {
+  // splitmix64's increment: distinct, well-mixed seeds for the trials of one evaluation.
+  return seed + static_cast<std::uint64_t>(k) * 0x9e3779b97f4a7c15ULL;
+}
+
 GaitWalkResult walk_gait(const ArticulatedModel& model, const ServoMapping& mapping,
                          const proto::GaitGenome& gait, const GaitWalkSettings& settings,
                          std::uint64_t seed, const GaitWalkObserver& observer) {
@@ -21,13 +26,16 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
                              std::uint64_t seed, const GaitWalkObserver& observer) {
   WorldConfig world = settings.world;
   std::vector<double> offset(mapping.servos(), 0.0);  // set-value units
-  if (settings.slip > 0.0 || settings.backlash > 0.0) {
+  double clock_rate = 1.0;
+  if (settings.noisy()) {
     algorithms::Rng rng(seed ^ 0x6a09e667f3bcc908ULL);
     world.contact.friction *= 1.0 - settings.slip * rng.uniform01();
     for (std::size_t s = 0; s < offset.size(); ++s) {
       const double degrees = settings.backlash * rng.uniform(-1.0, 1.0);
       offset[s] = degrees / (mapping.channels[s].rad_per_unit * 180.0 / std::numbers::pi);
     }
+    // Drawn after the offsets so that slip and backlash draw what they drew before.
+    if (settings.jitter > 0.0) clock_rate = 1.0 + settings.jitter * rng.uniform(-1.0, 1.0);
   }
   BipedData data(model, world, settings.options, seed);
   std::vector<double> set_values(mapping.servos());
@@ -41,12 +49,23 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
     return Vec3{p[0], p[1], p[2]};
   };
   const Vec3 start = torso_position();
-  const double end_time = playback.end_time() + settings.settle_time;
+  const double end_time = playback.end_time() / clock_rate + settings.settle_time;
+  // Gear play per servo, in set-value units; `held` is where the horn's play leaves it.
+  std::vector<double> band(mapping.servos(), 0.0);
+  std::vector<double> held(mapping.servos(), 0.0);
+  for (std::size_t s = 0; s < band.size(); ++s) {
+    band[s] = settings.deadband / (mapping.channels[s].rad_per_unit * 180.0 / std::numbers::pi);
+    held[s] = mapping.channels[s].zero + offset[s];
+  }
   GaitWalkResult result;
   while (true) {
-    const bool playing = playback.set_values_at(data.time(), set_values);
+    const bool playing = playback.set_values_at(data.time() * clock_rate, set_values);
     if (!playing && data.time() >= end_time) break;
-    for (std::size_t s = 0; s < set_values.size(); ++s) shifted[s] = set_values[s] + offset[s];
+    for (std::size_t s = 0; s < set_values.size(); ++s) {
+      const double wanted = set_values[s] + offset[s];
+      held[s] = std::clamp(held[s], wanted - band[s], wanted + band[s]);
+      shifted[s] = held[s];
+    }
     mapping.angles(shifted, targets);
     set_servo_targets(model, data, targets);
     if (step_biped(model, data) == StepStatus::kBlownUp) {

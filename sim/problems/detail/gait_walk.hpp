@@ -16,7 +16,12 @@
 // Noise (thesis future work, ours): with slip > 0 the floor friction is drawn per walk
 // uniformly in [mu (1 - slip), mu]; with backlash > 0 every servo gets a fixed offset drawn
 // uniformly in [-backlash, backlash] degrees per walk (gear play and horn misalignment), both
-// from the walk's seed. With both 0 the walk is deterministic and the same for every seed.
+// from the walk's seed; with deadband > 0 every servo has gear play of that many degrees (a
+// play operator: the horn follows the set value only once it is more than the band away,
+// and then lags it by the band); with jitter > 0 the board's clock runs fast or slow by a
+// factor drawn uniformly in [1 - jitter, 1 + jitter] per walk (every transition and hold
+// lasts that much longer or shorter). With all four 0 the walk is deterministic and the same
+// for every seed.
 
 #include <cstdint>
 #include <functional>
@@ -41,7 +46,16 @@ struct GaitWalkSettings {
   double settle_time{0.5};           // s after the last transition, ours
   double slip{0.0};                  // fraction of friction, noise
   double backlash{0.0};              // degrees, noise
+  double deadband{0.0};              // degrees, noise
+  double jitter{0.0};                // fraction of the board's clock rate, noise
+  int trials{1};                     // walks per evaluation, their mean fitness (problems)
+
+  bool noisy() const { return slip > 0.0 || backlash > 0.0 || deadband > 0.0 || jitter > 0.0; }
 };
+
+/// Seed of trial `k` (0-based) of an evaluation with seed `seed` that takes several noisy
+/// trials (the problems' `trials` parameter); trial 0 uses the evaluation's own seed.
+std::uint64_t trial_seed(std::uint64_t seed, int k);
 
 /// How one walk ended and what was measured.
 struct GaitWalkResult {

@@ -107,6 +107,40 @@ TEST(EsGait, GenomeOutsideTheSearchRangeIsRejectedNamingTheGene) {
   }
 }
 
+std::unique_ptr<const algorithms::Problem> noisy_problem(int trials) {
+  proto::ProblemSpec spec;
+  spec.set_name("es.gait");
+  auto& params = *spec.mutable_params();
+  params["slip"] = 0.3;
+  params["backlash"] = 1.0;
+  params["deadband"] = 1.0;
+  params["jitter"] = 0.05;
+  params["trials"] = trials;
+  return builtin_problems().make(spec);
+}
+
+TEST(EsGait, NoiseIsDrawnFromTheEvaluationSeed) {
+  const auto noisy = noisy_problem(1);
+  const proto::Genome hand = genome_of(elvina12::hand_coded_genes());
+  const double quiet = problem().evaluate(hand, 1).fitness;
+  const double a = noisy->evaluate(hand, 11).fitness;
+  const double b = noisy->evaluate(hand, 12).fitness;
+  EXPECT_EQ(noisy->evaluate(hand, 11).fitness, a);  // reproducible
+  EXPECT_NE(a, b);
+  EXPECT_NE(a, quiet);
+}
+
+TEST(EsGait, TrialsScoreTheMeanOfThatManyNoisyTrials) {
+  const auto single = noisy_problem(1);
+  const auto three = noisy_problem(3);
+  const proto::Genome hand = genome_of(elvina12::hand_coded_genes());
+  double sum = 0.0;
+  for (int k = 0; k < 3; ++k) sum += single->evaluate(hand, detail::trial_seed(21, k)).fitness;
+  const algorithms::Evaluation mean = three->evaluate(hand, 21);
+  EXPECT_DOUBLE_EQ(mean.fitness, sum / 3);
+  EXPECT_EQ(mean.measures.at("trials"), 3.0);
+}
+
 TEST(EsGait, UnknownParameterIsRejected) {
   proto::ProblemSpec spec;
   spec.set_name("es.gait");
