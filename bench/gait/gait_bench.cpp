@@ -95,6 +95,37 @@ int main(int argc, char** argv) {
   quick_settings.world = evo::sim::biped_world_config(0.01, evo::sim::StepMethod::kQuick, 20);
   const Row q = walk_all(model, mapping, generation0, quick_settings);
   print("generation 0, QuickStep 20 iter.", q);
+  // A 20 ms step with the servo gain halved (gain x step stays 0.6, no overshoot): the same
+  // gaits' fitness under both, each with its own T_SG, as evidence it models the same walk.
+  auto coarse_settings = settings;
+  coarse_settings.world = evo::sim::biped_world_config(0.02, evo::sim::StepMethod::kStandard);
+  coarse_settings.options.servo_gain = 30.0;
+  const Row c = walk_all(model, mapping, generation0, coarse_settings);
+  print("generation 0, dWorldStep 20 ms", c);
+  {
+    const evo::sim::detail::GaitKondo17Problem coarse(model, coarse_settings);
+    int same_outcome = 0;
+    double largest = 0.0;
+    double sum_difference = 0.0;
+    for (const auto& genome : generation0) {
+      const auto fine_eval = problem.evaluate(genome, 1);
+      const auto coarse_eval = coarse.evaluate(genome, 1);
+      const auto outcome = [](const evo::algorithms::Evaluation& e) {
+        return e.measures.at("fell") != 0.0 ? 0 : (e.measures.at("in_gate") != 0.0 &&
+                                                   e.measures.at("crossed") != 0.0) ? 2 : 1;
+      };
+      same_outcome += outcome(fine_eval) == outcome(coarse_eval) ? 1 : 0;
+      const double difference = std::abs(fine_eval.fitness - coarse_eval.fitness);
+      largest = std::max(largest, difference);
+      sum_difference += difference;
+    }
+    std::printf("20 ms vs 10 ms: T_SG %.2f s vs %.2f s; same outcome (fell / missed / crossed) "
+                "for %d of %d gaits; |fitness difference| mean %.3f, largest %.3f\n",
+                coarse.t_sg(), problem.t_sg(), same_outcome, mutants,
+                sum_difference / mutants, largest);
+    std::printf("dWorldStep 20 ms vs 10 ms CPU per evaluation: %.2fx faster\n",
+                (g0.cpu / g0.evaluations) / (c.cpu / c.evaluations));
+  }
 
   // The evaluation-noise model: the standard gait under slip 0.3 and 2 degrees of backlash,
   // one walk per seed.
