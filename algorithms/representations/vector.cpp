@@ -96,7 +96,8 @@ VectorRepresentation::VectorRepresentation(const proto::GenomeSchema& schema,
     }
     creep_ranges_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-      creep_ranges_[i] = variation.creep_range_pattern(static_cast<int>(i % static_cast<std::size_t>(period)));
+      const auto slot = static_cast<int>(i % static_cast<std::size_t>(period));
+      creep_ranges_[i] = variation.creep_range_pattern(slot);
     }
   }
   gene_probability_ = fraction_or(variation.gene_probability(), 1.0 / static_cast<double>(n),

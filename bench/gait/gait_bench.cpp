@@ -110,17 +110,18 @@ int main(int argc, char** argv) {
     for (const auto& genome : generation0) {
       const auto fine_eval = problem.evaluate(genome, 1);
       const auto coarse_eval = coarse.evaluate(genome, 1);
+      // 0 fell, 1 missed the gate (or stopped short), 2 crossed inside it.
       const auto outcome = [](const evo::algorithms::Evaluation& e) {
-        return e.measures.at("fell") != 0.0 ? 0 : (e.measures.at("in_gate") != 0.0 &&
-                                                   e.measures.at("crossed") != 0.0) ? 2 : 1;
+        if (e.measures.at("fell") != 0.0) return 0;
+        return e.measures.at("in_gate") != 0.0 && e.measures.at("crossed") != 0.0 ? 2 : 1;
       };
       same_outcome += outcome(fine_eval) == outcome(coarse_eval) ? 1 : 0;
       const double difference = std::abs(fine_eval.fitness - coarse_eval.fitness);
       largest = std::max(largest, difference);
       sum_difference += difference;
     }
-    std::printf("20 ms vs 10 ms: T_SG %.2f s vs %.2f s; same outcome (fell / missed / crossed) "
-                "for %d of %d gaits; |fitness difference| mean %.3f, largest %.3f\n",
+    std::printf("20 ms vs 10 ms: T_SG %.2f s vs %.2f s; same outcome (fell / missed / "
+                "crossed) for %d of %d gaits; |fitness difference| mean %.3f, largest %.3f\n",
                 coarse.t_sg(), problem.t_sg(), same_outcome, mutants,
                 sum_difference / mutants, largest);
     std::printf("dWorldStep 20 ms vs 10 ms CPU per evaluation: %.2fx faster\n",

@@ -14,7 +14,8 @@
 //   (ours: the per-type search ranges around the hand-coded genes; Paper I set them "from
 //   experience" so that enough of the initial population performs well: with servo genes
 //   +-8 every one of 30 initial gaits fell, with +-4 the initial mean score was 0.59, with +-2
-//   1.44, the hand-coded gait's 1.92 at 3 cycles), start_step_time 2 s and settle_time 0.5 s, time_step 0.01 s with dWorldStep,
+//   1.44, the hand-coded gait's 1.92 at 3 cycles), start_step_time 2 s and settle_time
+//   0.5 s, time_step 0.01 s with dWorldStep,
 //   friction 1 and servo_gain 60 /s (as gait.kondo17), slip, backlash, deadband and jitter 0
 //   (evaluation noise, see gait_walk.hpp), trials 1 (the score is the mean of that many noisy
 //   trials, as gait.kondo17's).
@@ -35,16 +36,16 @@ void register_es_gait(algorithms::ProblemRegistry& registry) {
       [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
         algorithms::reject_unknown_params(
             spec, {"model", "cycles", "wall_distance", "range_min", "range_max", "theta_max",
-                   "servo_radius", "speed_radius", "delay_radius", "start_step_time",
-                   "settle_time", "time_step", "friction", "servo_gain", "slip", "backlash",
-                   "deadband", "jitter", "trials"});
+                   "servo_radius", "speed_radius", "delay_radius", "start_step_time", "settle_time",
+                   "time_step", "friction", "servo_gain", "slip", "backlash", "deadband", "jitter",
+                   "trials"});
         const auto option = spec.options().find("model");
         ArticulatedModel model = load_articulated_model(
             option == spec.options().end() ? "models/elvina12.model" : option->second);
         detail::EsGaitSettings settings;
         auto& walk = settings.walk;
-        walk.world = biped_world_config(
-            algorithms::param_or(spec, "time_step", 0.01, 1e-4, 0.05), StepMethod::kStandard);
+        walk.world = biped_world_config(algorithms::param_or(spec, "time_step", 0.01, 1e-4, 0.05),
+                                        StepMethod::kStandard);
         walk.world.contact.friction = algorithms::param_or(spec, "friction", 1.0, 0.01, 100.0);
         walk.options.servo_gain = algorithms::param_or(spec, "servo_gain", 60.0, 0.1, 1e4);
         walk.timing.start_step_time =
@@ -57,8 +58,8 @@ void register_es_gait(algorithms::ProblemRegistry& registry) {
         walk.trials = detail::int_param_or(spec, "trials", 1, 1, 100);
         settings.cycles = detail::int_param_or(spec, "cycles", 2, 1, 1000);
         auto& sensors = settings.sensors;
-        sensors.wall_distance = algorithms::param_or(spec, "wall_distance",
-                                                     detail::kPaper1WallDistance, 0.01, 100.0);
+        sensors.wall_distance =
+            algorithms::param_or(spec, "wall_distance", detail::kPaper1WallDistance, 0.01, 100.0);
         sensors.range_min = algorithms::param_or(spec, "range_min", 0.04, 0.0, 100.0);
         sensors.range_max = algorithms::param_or(spec, "range_max", 0.80, 0.0, 100.0);
         if (sensors.range_max <= sensors.range_min) {

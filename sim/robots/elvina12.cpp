@@ -7,7 +7,8 @@ namespace evo::sim::elvina12 {
 std::vector<std::int64_t> hand_coded_genes() {
   std::vector<std::int64_t> genes;
   genes.reserve(kGenes);
-  for (const auto& state : kHandCodedGait) genes.insert(genes.end(), std::begin(state), std::end(state));
+  for (const auto& state : kHandCodedGait)
+    genes.insert(genes.end(), std::begin(state), std::end(state));
   return genes;
 }
 
@@ -17,7 +18,8 @@ proto::GaitGenome gait_states(std::span<const std::int64_t> genes) {
   for (int i = 0; i < kStates; ++i) {
     proto::GaitState& state = *gait.add_states();
     for (int s = 0; s < kServos; ++s) {
-      state.add_angles(static_cast<std::int32_t>(genes[static_cast<std::size_t>(i * kGenesPerState + s)]));
+      state.add_angles(
+          static_cast<std::int32_t>(genes[static_cast<std::size_t>(i * kGenesPerState + s)]));
     }
   }
   return gait;

@@ -29,8 +29,8 @@ double paper1_score(double d0, double df, double t, double theta, double theta_m
   EVO_DEMAND(t > 0.0 && theta_max > 0.0);
   const double f = std::max(0.0, 1.0 - std::abs(theta) / theta_max);
   const double v = (d0 - df) / t;
-  const double s = (df * (f - 1.0) + kPaper1RawFar - kPaper1RawNear * f) /
-                   (kPaper1RawFar - kPaper1RawNear);
+  const double s =
+      (df * (f - 1.0) + kPaper1RawFar - kPaper1RawNear * f) / (kPaper1RawFar - kPaper1RawNear);
   return v * s;
 }
 
@@ -49,7 +49,7 @@ EsGaitProblem::EsGaitProblem(ArticulatedModel model, EsGaitSettings settings)
   const std::vector<std::int64_t> hand = elvina12::hand_coded_genes();
   for (std::size_t i = 0; i < hand.size(); ++i) {
     const int slot = static_cast<int>(i) % elvina12::kGenesPerState;
-    const int radius = slot < elvina12::kServos       ? settings_.servo_radius
+    const int radius = slot < elvina12::kServos    ? settings_.servo_radius
                        : slot == elvina12::kServos ? settings_.speed_radius
                                                    : settings_.delay_radius;
     const auto gene = static_cast<int>(hand[i]);

@@ -56,16 +56,17 @@ TEST(EsGait, SchemaIsTheSearchRangeAroundTheHandCodedGenes) {
   EXPECT_EQ(schema.kind(), proto::GenomeSchema::INT_VECTOR);
   ASSERT_EQ(schema.lower_size(), 126);
   const std::vector<std::int64_t> hand = elvina12::hand_coded_genes();
-  EXPECT_EQ(schema.lower(4), hand[4] - 3);   // a servo gene: radius 3
+  EXPECT_EQ(schema.lower(4), hand[4] - 3);  // a servo gene: radius 3
   EXPECT_EQ(schema.upper(4), hand[4] + 3);
   EXPECT_EQ(schema.upper(12), hand[12] + 10);  // a speed gene: radius 10
   EXPECT_EQ(schema.lower(13), 0);              // a delay gene: 5 - 5
   EXPECT_EQ(schema.upper(13), 10);
-  EXPECT_EQ(schema.lower(14 + 13), 0);         // delay 0 - 5, clamped to 0
+  EXPECT_EQ(schema.lower(14 + 13), 0);  // delay 0 - 5, clamped to 0
 }
 
 TEST(EsGait, HandCodedGaitWalksTowardsTheWallAndScoresPositive) {
-  const algorithms::Evaluation hand = problem().evaluate(genome_of(elvina12::hand_coded_genes()), 1);
+  const algorithms::Evaluation hand =
+      problem().evaluate(genome_of(elvina12::hand_coded_genes()), 1);
   EXPECT_EQ(hand.measures.at("fell"), 0.0);
   EXPECT_GT(hand.measures.at("distance"), 0.05);
   const double d0 = 10 + 140 * (0.40 - 0.04) / (0.80 - 0.04);  // the default sensor
