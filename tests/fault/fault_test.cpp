@@ -88,15 +88,20 @@ TEST(WorkerFaults, BusyWorkerWithAFullWindowIsNotGivenUp) {
   EXPECT_THAT(coordinator.err(), ::testing::Not(HasSubstr("not outstanding")));
 }
 
+// One deme of 4 with one tournament in flight: a job of a few long evaluations.
+std::string long_evaluation_job(const std::string& name, std::uint64_t budget, double millis) {
+  std::string text = cost_job(name, budget, 1000, millis);
+  text.replace(text.find("count: 2 size: 40"), 17, "count: 1 size: 4");
+  text.replace(text.find("in_flight: 8"), 12, "in_flight: 1");
+  return text;
+}
+
 TEST(WorkerFaults, AWorkerInOneLongEvaluationIsNotGivenUp) {
   // One evaluation of 8.5 s, longer than the coordinator's 7 s silence timeout (a long
   // simulation, or a person timing a robot with `evo worker --operator`): the worker's pulse
   // thread keeps heartbeating while it evaluates, so nothing is re-issued.
   TestEnv env("longeval");
-  std::string text = cost_job("f-long", 4, 1000, 8500);
-  text.replace(text.find("count: 2 size: 40"), 17, "count: 1 size: 4");
-  text.replace(text.find("in_flight: 8"), 12, "in_flight: 1");
-  const auto job = env.write_file("job.textproto", text);
+  const auto job = env.write_file("job.textproto", long_evaluation_job("f-long", 4, 8500));
   const auto run_dir = env.dir() / "run";
   Process coordinator(env.dir(), "coordinator", {"coordinator", job.string(), "--run-dir", run_dir.string()});
   Process w0(env.dir(), "w0", {"worker", "--jobs", "f-long", "--name", "w0", "--window", "1", "--exit-when-done"});
@@ -113,10 +118,7 @@ TEST(WorkerFaults, AWorkerWithASlowHeartbeatIsGivenThreeOfItsPeriods) {
   // is heard from every 8 s, longer than the default 7 s silence timeout; the coordinator
   // allows 3 periods of the worker's own (it says its period in every heartbeat).
   TestEnv env("slowbeat");
-  std::string text = cost_job("f-slowbeat", 1, 1000, 10000);
-  text.replace(text.find("count: 2 size: 40"), 17, "count: 1 size: 4");
-  text.replace(text.find("in_flight: 8"), 12, "in_flight: 1");
-  const auto job = env.write_file("job.textproto", text);
+  const auto job = env.write_file("job.textproto", long_evaluation_job("f-slowbeat", 1, 10000));
   const auto run_dir = env.dir() / "run";
   Process coordinator(env.dir(), "coordinator", {"coordinator", job.string(), "--run-dir", run_dir.string()});
   Process w0(env.dir(), "w0", {"worker", "--jobs", "f-slowbeat", "--name", "w0", "--window", "1",
