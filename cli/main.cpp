@@ -25,12 +25,13 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
         --shard K runs shard K of a job with sharding.shards (run folder runs/NAME.sK);
         `evo run` runs every shard of a sharded job in one process (RUN_DIR/sK)
   worker [--jobs A,B] [--name NAME] [--window W] [--procs N] [--exit-when-done]
-         [--idle-exit SECONDS] [--lost-grace SECONDS] [--heartbeat SECONDS]
+         [--idle-exit SECONDS] [--lost-grace SECONDS] [--heartbeat SECONDS] [--lease SECONDS]
          [--operator [--gait-out FILE] [--t-sg SECONDS]]
         serve jobs: ask for work, evaluate, report (N processes with --procs); a job whose
         coordinator is unreachable is kept --lost-grace seconds (default 120); heartbeats
-        every --heartbeat seconds (default 0.5; 2-5 at thousands of workers); with
-        --operator a person evaluates each genome on the robot and types the outcome
+        every --heartbeat seconds (default 0.5; 2-5 at thousands of workers); --lease asks
+        for a longer lease per task than the job's; with --operator a person evaluates each
+        genome on the robot and types the outcome (one task at a time, lease 900 s)
   monitor [--job J] [--jsonl] [--duration SECONDS] [--until-done]
         live view of demes, workers and migrations
   status [--job J] [--wait SECONDS]

@@ -24,6 +24,7 @@
 #include "cli/local_run.hpp"
 #include "cli/signals.hpp"
 #include "coordinator/coordinator.hpp"
+#include "coordinator/dispatcher.hpp"
 #include "coordinator/job_file.hpp"
 #include "coordinator/job_override.hpp"
 #include "coordinator/run_folder.hpp"
@@ -358,7 +359,8 @@ int coordinator_command(int argc, char** argv) {
 int worker_command(int argc, char** argv) {
   SignalWatcher signals;
   const Args args(argc, argv, 2,
-                  {"jobs", "name", "window", "procs", "idle-exit", "lost-grace", "heartbeat", "gait-out", "t-sg"},
+                  {"jobs", "name", "window", "procs", "idle-exit", "lost-grace", "heartbeat", "lease",
+                   "gait-out", "t-sg"},
                   {"exit-when-done", "operator"});
   worker::WorkerOptions options;
   options.jobs = split_list(args.value_or("jobs", ""));
@@ -383,6 +385,10 @@ int worker_command(int argc, char** argv) {
         worker::operator_registry(sim::builtin_problems(), io));
     options.registry = operator_problems.get();
     options.window = 1;
+    options.lease_seconds = worker::kOperatorLeaseSeconds;
+  }
+  if (args.value("lease")) {
+    options.lease_seconds = args.number_or("lease", 0.0, 1.0, coordinator::kMaxWorkerLeaseSeconds);
   }
   const long procs = operator_problems ? 1 : args.integer_or("procs", 1, 1, 256);
   if (procs > 1) {

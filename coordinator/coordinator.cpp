@@ -505,6 +505,7 @@ void Coordinator::Impl::handle_requests(double now) {
                                      transport::worker_partition(job, name), true)});
     }
     worker_by_key[transport::key_of(name)] = name;
+    dispatcher.set_worker_lease(name, request->lease_seconds());
     // Periods from the network are bounded: at most 30 s (the flag's limit), NaN ignored.
     if (request->heartbeat_seconds() > 0.5 && request->heartbeat_seconds() <= 30.0) {
       heartbeat_period[name] = request->heartbeat_seconds();

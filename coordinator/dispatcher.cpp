@@ -1,5 +1,7 @@
 #include "coordinator/dispatcher.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "algorithms/contracts.hpp"
@@ -97,6 +99,13 @@ void Dispatcher::enqueue(algorithms::Task task) {
   queue_.push_back(id);
 }
 
+void Dispatcher::set_worker_lease(const std::string& worker, double seconds) {
+  const auto it = workers_.find(worker);
+  if (it == workers_.end()) return;
+  const bool valid = std::isfinite(seconds) && seconds > 0.0 && seconds <= kMaxWorkerLeaseSeconds;
+  it->second.lease_seconds = valid ? seconds : 0.0;
+}
+
 std::optional<std::uint64_t> Dispatcher::next_queued() {
   while (!queue_.empty()) {
     const std::uint64_t id = queue_.front();
@@ -119,7 +128,8 @@ const Dispatcher::Entry& Dispatcher::lease(std::uint64_t id, const std::string& 
   // the k-1 before it, so its lease is k times as long (a full window of long simulations
   // must not expire while it queues).
   const double queued_ahead = static_cast<double>(wit->second.leased.size());
-  it->second.deadline = now + lease_seconds_ * (1.0 + queued_ahead);
+  const double base = std::max(lease_seconds_, wit->second.lease_seconds);
+  it->second.deadline = now + base * (1.0 + queued_ahead);
   wit->second.leased.insert(id);
   note_capacity(worker);
   return it->second;

@@ -16,6 +16,9 @@
 
 namespace evo::coordinator {
 
+/// The longest lease a worker may ask for: one day (an operator's evaluation takes minutes).
+inline constexpr double kMaxWorkerLeaseSeconds = 86400.0;
+
 /// Leases of tasks to workers, with expiry, re-issue and duplicate detection.
 class Dispatcher {
  public:
@@ -35,6 +38,7 @@ class Dispatcher {
     double last_seen{0.0};
     std::uint64_t done{0};
     std::uint64_t lost{0};   // leases re-issued because of this worker
+    double lease_seconds{0.0};  // the lease it asked for (WorkRequest.lease_seconds); 0 = job's
   };
 
   Dispatcher(double lease_seconds, std::uint32_t max_attempts);
@@ -43,6 +47,9 @@ class Dispatcher {
   /// the process restarted: its old leases are re-queued. Returns how many were re-queued.
   std::size_t on_request(const std::string& worker, std::uint64_t incarnation,
                          std::uint32_t window, double now);
+  /// Sets the lease `worker` asked for (0 = the job's); the larger of it and the job's lease is
+  /// used for its next leases. Values outside [0, kMaxWorkerLeaseSeconds] or NaN count as 0.
+  void set_worker_lease(const std::string& worker, double seconds);
   /// Notes that `worker` is alive now (a heartbeat).
   void on_heartbeat(const std::string& worker, double now);
   /// Forgets `worker` and re-queues all its leases at the front. Returns how many.
@@ -62,7 +69,8 @@ class Dispatcher {
   void enqueue(algorithms::Task task);
   /// The id of the next queued task, skipping none; nullopt if the queue is empty.
   std::optional<std::uint64_t> next_queued();
-  /// Leases task `id` to `worker` until now + lease x (1 + tasks the worker already holds).
+  /// Leases task `id` to `worker` until now + lease x (1 + tasks the worker already holds),
+  /// lease the larger of the job's and the one the worker asked for.
   /// @pre id is known and unleased.
   const Entry& lease(std::uint64_t id, const std::string& worker, double now);
   /// Removes task `id` and returns it, or nullopt if unknown (a duplicate or stale result).

@@ -11,8 +11,9 @@
 // and asked again. Fitness as Paper VII: T_SG / T, 0 for a fall, 0.1 for a missed gate; T_SG
 // is the operator's own measurement of the standard gait (--t-sg, default Paper VII's
 // 36.4 s). End of input throws, and the worker reports the task as failed.
-// The worker holds one task at a time (window 1); a job meant for operators should set a
-// long dispatch.lease_seconds (e.g. 900), since one evaluation takes a person a minute.
+// The worker holds one task at a time (window 1) and asks the coordinator for a lease of
+// kOperatorLeaseSeconds per task (`--lease S` sets another), whatever the job's
+// dispatch.lease_seconds; dispatch.workers pins a job's tasks to named operator workers.
 //
 // Gait text format (one state a line, set values in servo order, then the ramp):
 //   gait <N states> <K servos>
@@ -29,6 +30,10 @@
 #include "algorithms/problem.hpp"
 
 namespace evo::worker {
+
+/// Ours: the lease an operator worker asks for per task (WorkRequest.lease_seconds): placing
+/// the robot, running the gait and typing the outcome takes a person minutes.
+inline constexpr double kOperatorLeaseSeconds = 900.0;
 
 /// Paper VII: T_SG = 36.4 s on the robot.
 inline constexpr double kPaper7StandardGaitTime = 36.4;

@@ -286,6 +286,7 @@ void Worker::Impl::send_request(double now, bool leaving) {
   request.set_incarnation(incarnation);
   request.set_coordinator_incarnation(serving->coordinator_incarnation);
   request.set_heartbeat_seconds(options.heartbeat_seconds);
+  request.set_lease_seconds(options.lease_seconds);
   if (leaving) {
     for (const auto& task : serving->queue) request.add_returned(task.task_id());
     report.tasks_returned += serving->queue.size();

@@ -32,6 +32,9 @@ struct WorkerOptions {
   // most of its per-worker cost; the coordinator gives a worker 3 periods (at least 7 s)
   // before it takes it for silent. Request keepalives follow at max(2 s, this).
   double heartbeat_seconds{0.5};
+  // The lease this worker asks for per task (WorkRequest.lease_seconds): the coordinator
+  // uses the larger of it and the job's. 0 = the job's; `evo worker --operator`: 900 s.
+  double lease_seconds{0.0};
   const algorithms::ProblemRegistry* registry{nullptr};
 };
 

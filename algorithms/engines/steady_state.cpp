@@ -138,6 +138,7 @@ void SteadyStateEngine::start_tournament() {
     tournament.children = {std::move(children.first), std::move(children.second)};
   } else {
     tournament.children = {first, second};
+    tournament.without_crossover = true;
   }
   for (std::size_t c = 0; c < 2; ++c) {
     if (rng_.bernoulli(mutation_probability_)) {
@@ -168,13 +169,18 @@ bool SteadyStateEngine::do_tell(std::uint64_t id, double fitness) {
       ++evaluations_;
       --pending_;
       if (it->told[0] && it->told[1]) {
-        // Heritage: both children descend from both parents (locked, so unchanged since
-        // the tournament began); they replace the two losers.
+        // Heritage: crossover children descend from both parents (locked, so unchanged
+        // since the tournament began), a copy from its own parent alone; they replace the
+        // two losers.
         std::array<Individual, 2> children;
         for (std::size_t k = 0; k < 2; ++k) {
           children[k].genome = std::move(it->children[k]);
-          detail::set_heritage_prior(children[k], heritage_,
-                                     {&members_[it->members[0]], &members_[it->members[1]]});
+          if (it->without_crossover) {
+            detail::set_heritage_prior(children[k], heritage_, {&members_[it->members[k]]});
+          } else {
+            detail::set_heritage_prior(children[k], heritage_,
+                                       {&members_[it->members[0]], &members_[it->members[1]]});
+          }
           detail::tell_heritage(children[k], it->fitness[k]);
         }
         for (std::size_t k = 0; k < 2; ++k) members_[it->members[2 + k]] = std::move(children[k]);
@@ -209,6 +215,7 @@ proto::EngineSnapshot SteadyStateEngine::snapshot() const {
       saved.add_told(tournament.told[c]);
       saved.add_fitness(tournament.fitness[c]);
     }
+    saved.set_without_crossover(tournament.without_crossover);
   }
   return out;
 }
@@ -271,6 +278,7 @@ void SteadyStateEngine::restore(const proto::EngineSnapshot& snapshot) {
       }
       if (tournament.handed[c] && !tournament.told[c]) ++pending;
     }
+    tournament.without_crossover = saved.without_crossover();
     tournaments.push_back(std::move(tournament));
   }
   rng_ = rng;

@@ -65,6 +65,7 @@ class SteadyStateEngine final : public Engine {
     std::array<bool, 2> handed{};
     std::array<bool, 2> told{};
     std::array<double, 2> fitness{};
+    bool without_crossover{false};  // child c is a copy of parent c (heritage)
   };
 
   std::vector<EvalRequest> do_ask(std::size_t n) override;

@@ -3,11 +3,14 @@
 //
 // Rows: the standard gait (SG), and mutated copies of it as generation 0 of a run draws
 // them (the gait representation's seeded random genomes: some fall early, most walk the
-// course). For each: ODE steps per CPU second, evaluations per CPU second, mean simulated
-// seconds per evaluation. Then the projected wall time of the 900-evaluation experiment on
-// this machine's cores (evaluations spread evenly, no dispatch overhead), and the same
-// stepping with QuickStep at 20 iterations for comparison (the robot does not stay up with
-// it: see gait_kondo17.cpp). Ratios only, no assertions; exit 0.
+// course), at the problem's defaults (dWorldStep, 20 ms, servo gain 50 /s) and at the finer
+// set-up the problem had before (10 ms, gain 60 /s); Table II's best gait stands for the
+// faster gaits of later generations. For each: ODE steps per CPU second, evaluations per CPU
+// second, mean simulated seconds per evaluation. Then how far the step size moves outcomes
+// (fell / missed the gate / crossed inside it) against the 10 ms walk, for 20 ms and for
+// 5 ms, the same stepping with QuickStep for comparison (the robot does not stay up with it:
+// see gait_kondo17.cpp), the noise model on the SG, and the projected CPU time of the
+// 900-evaluation experiment on this machine's cores. Ratios only, no assertions; exit 0.
 //
 // Usage: gait_bench [--quick] (default 30 mutated gaits, --quick 6).
 
@@ -22,11 +25,15 @@
 
 #include "algorithms/representation.hpp"
 #include "algorithms/rng.hpp"
+#include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/gait_problem.hpp"
 #include "sim/problems/detail/gait_walk.hpp"
 #include "sim/robots/kondo17.hpp"
 
 namespace {
+
+using evo::sim::detail::GaitWalkResult;
+using evo::sim::detail::GaitWalkSettings;
 
 double thread_cpu_seconds() {
   timespec now{};
@@ -39,17 +46,17 @@ struct Row {
   double steps{0.0};
   double simulated{0.0};
   int evaluations{0};
+  std::vector<GaitWalkResult> walks;
 };
 
 Row walk_all(const evo::sim::ArticulatedModel& model, const evo::sim::ServoMapping& mapping,
-             const std::vector<evo::proto::Genome>& genomes,
-             const evo::sim::detail::GaitWalkSettings& settings) {
+             const std::vector<evo::proto::Genome>& genomes, const GaitWalkSettings& settings) {
   Row row;
   const double start = thread_cpu_seconds();
   for (const auto& genome : genomes) {
-    const auto walk = evo::sim::detail::walk_gait(model, mapping, genome.gait(), settings, 1);
-    row.steps += static_cast<double>(walk.steps);
-    row.simulated += walk.time;
+    row.walks.push_back(evo::sim::detail::walk_gait(model, mapping, genome.gait(), settings, 1));
+    row.steps += static_cast<double>(row.walks.back().steps);
+    row.simulated += row.walks.back().time;
     ++row.evaluations;
   }
   row.cpu = thread_cpu_seconds() - start;
@@ -57,9 +64,50 @@ Row walk_all(const evo::sim::ArticulatedModel& model, const evo::sim::ServoMappi
 }
 
 void print(const char* label, const Row& row) {
-  std::printf("%-34s %6d evals %9.0f steps/s %7.2f evals/s %6.1f s simulated/eval %7.1f ms/eval\n",
+  std::printf("%-38s %4d evals %7.0f steps/s %6.2f evals/s %5.1f s simulated/eval %6.1f ms/eval\n",
               label, row.evaluations, row.steps / row.cpu, row.evaluations / row.cpu,
               row.simulated / row.evaluations, 1000.0 * row.cpu / row.evaluations);
+}
+
+double ms_per_eval(const Row& row) { return 1000.0 * row.cpu / row.evaluations; }
+
+// 0 fell, 1 missed the gate (or stopped short), 2 crossed inside it.
+int outcome(const GaitWalkResult& walk) {
+  if (walk.fell || walk.blown_up) return 0;
+  return walk.crossed && walk.in_gate ? 2 : 1;
+}
+
+// Fitness as the problem scores it, with `t_sg` the standard gait's time in that set-up.
+double fitness(const GaitWalkResult& walk, double t_sg) {
+  const int o = outcome(walk);
+  return o == 0 ? 0.0 : (o == 1 ? evo::sim::detail::kPaper7MissedGateFitness : t_sg / walk.time);
+}
+
+GaitWalkSettings with_step(GaitWalkSettings settings, double time_step, double servo_gain,
+                           evo::sim::StepMethod method = evo::sim::StepMethod::kStandard) {
+  settings.world.time_step = time_step;
+  settings.world.method = method;
+  settings.options.servo_gain = servo_gain;
+  return settings;
+}
+
+// How `other`'s walks of the same gaits compare with `reference`'s.
+void compare(const char* label, const Row& other, double other_t_sg, const Row& reference,
+             double reference_t_sg) {
+  int same = 0;
+  double sum = 0.0;
+  double largest = 0.0;
+  for (std::size_t i = 0; i < reference.walks.size(); ++i) {
+    same += outcome(other.walks[i]) == outcome(reference.walks[i]) ? 1 : 0;
+    const double difference = std::abs(fitness(other.walks[i], other_t_sg) -
+                                       fitness(reference.walks[i], reference_t_sg));
+    sum += difference;
+    largest = std::max(largest, difference);
+  }
+  std::printf("%s vs 10 ms: same outcome (fell / missed / crossed) for %d of %zu gaits; "
+              "|fitness difference| mean %.3f, largest %.3f\n",
+              label, same, reference.walks.size(), sum / static_cast<double>(reference.walks.size()),
+              largest);
 }
 
 }  // namespace
@@ -69,68 +117,57 @@ int main(int argc, char** argv) {
   const int mutants = quick ? 6 : 30;
   evo::proto::ProblemSpec spec;
   spec.set_name("gait.kondo17");
-  evo::sim::ArticulatedModel model = evo::sim::load_articulated_model("models/kondo17.model");
+  const auto built = evo::sim::builtin_problems().make(spec);
+  const auto& problem = dynamic_cast<const evo::sim::detail::GaitKondo17Problem&>(*built);
+  const evo::sim::ArticulatedModel& model = problem.model();
   const evo::sim::ServoMapping mapping = evo::sim::kondo17::servo_mapping(model);
-  evo::sim::detail::GaitWalkSettings settings;
-  settings.world = evo::sim::biped_world_config(0.01, evo::sim::StepMethod::kStandard);
-  settings.timing.ramp_base = 0.1;
-  settings.timing.ramp_step = 0.2;
-  settings.timing.start_step_time = 2.0;
-  settings.gate_half_width = 0.15;
-  const evo::sim::detail::GaitKondo17Problem problem(model, settings);
-  std::printf("gait.kondo17: T_SG %.2f s simulated (Paper VII robot: 36.4 s)\n", problem.t_sg());
+  const GaitWalkSettings& settings = problem.settings();
+  std::printf("gait.kondo17 defaults: %.0f ms step, servo gain %.0f /s; T_SG %.2f s simulated "
+              "(Paper VII robot: 36.4 s)\n",
+              1000.0 * settings.world.time_step, settings.options.servo_gain, problem.t_sg());
 
   const auto representation = evo::algorithms::make_representation(problem.schema(), {});
   evo::algorithms::Rng rng(42);
   std::vector<evo::proto::Genome> sg(1);
   *sg[0].mutable_gait() = evo::sim::kondo17::standard_gait();
+  std::vector<evo::proto::Genome> best(1);
+  *best[0].mutable_gait() = evo::sim::kondo17::paper7_best_gait();
   std::vector<evo::proto::Genome> generation0;
   for (int i = 0; i < mutants; ++i) generation0.push_back(representation->random_genome(rng));
 
+  const GaitWalkSettings fine = with_step(settings, 0.01, 60.0);
+  const GaitWalkSettings finer = with_step(settings, 0.005, 60.0);
   const Row sg_row = walk_all(model, mapping, sg, settings);
-  print("standard gait, dWorldStep", sg_row);
+  print("standard gait, defaults", sg_row);
+  const Row sg_fine = walk_all(model, mapping, sg, fine);
+  print("standard gait, 10 ms", sg_fine);
+  const Row sg_finer = walk_all(model, mapping, sg, finer);
   const Row g0 = walk_all(model, mapping, generation0, settings);
-  print("generation 0 (SG mutated once)", g0);
-  auto quick_settings = settings;
-  quick_settings.world = evo::sim::biped_world_config(0.01, evo::sim::StepMethod::kQuick, 20);
-  const Row q = walk_all(model, mapping, generation0, quick_settings);
-  print("generation 0, QuickStep 20 iter.", q);
-  // A 20 ms step with the servo gain halved (gain x step stays 0.6, no overshoot): the same
-  // gaits' fitness under both, each with its own T_SG, as evidence it models the same walk.
-  auto coarse_settings = settings;
-  coarse_settings.world = evo::sim::biped_world_config(0.02, evo::sim::StepMethod::kStandard);
-  coarse_settings.options.servo_gain = 30.0;
-  const Row c = walk_all(model, mapping, generation0, coarse_settings);
-  print("generation 0, dWorldStep 20 ms", c);
-  {
-    const evo::sim::detail::GaitKondo17Problem coarse(model, coarse_settings);
-    int same_outcome = 0;
-    double largest = 0.0;
-    double sum_difference = 0.0;
-    for (const auto& genome : generation0) {
-      const auto fine_eval = problem.evaluate(genome, 1);
-      const auto coarse_eval = coarse.evaluate(genome, 1);
-      // 0 fell, 1 missed the gate (or stopped short), 2 crossed inside it.
-      const auto outcome = [](const evo::algorithms::Evaluation& e) {
-        if (e.measures.at("fell") != 0.0) return 0;
-        return e.measures.at("in_gate") != 0.0 && e.measures.at("crossed") != 0.0 ? 2 : 1;
-      };
-      same_outcome += outcome(fine_eval) == outcome(coarse_eval) ? 1 : 0;
-      const double difference = std::abs(fine_eval.fitness - coarse_eval.fitness);
-      largest = std::max(largest, difference);
-      sum_difference += difference;
-    }
-    std::printf("20 ms vs 10 ms: T_SG %.2f s vs %.2f s; same outcome (fell / missed / "
-                "crossed) for %d of %d gaits; |fitness difference| mean %.3f, largest %.3f\n",
-                coarse.t_sg(), problem.t_sg(), same_outcome, mutants,
-                sum_difference / mutants, largest);
-    std::printf("dWorldStep 20 ms vs 10 ms CPU per evaluation: %.2fx faster\n",
-                (g0.cpu / g0.evaluations) / (c.cpu / c.evaluations));
-  }
+  print("generation 0 (SG mutated once), defaults", g0);
+  const Row g0_fine = walk_all(model, mapping, generation0, fine);
+  print("generation 0, 10 ms", g0_fine);
+  const Row g0_finer = walk_all(model, mapping, generation0, finer);
+  print("generation 0, 5 ms", g0_finer);
+  const Row best_row = walk_all(model, mapping, best, settings);
+  print("Table II's best gait, defaults", best_row);
+  const Row q = walk_all(model, mapping, generation0,
+                         with_step(settings, 0.01, 60.0, evo::sim::StepMethod::kQuick));
+  print("generation 0, QuickStep 20 iter. 10 ms", q);
+
+  std::printf("defaults vs 10 ms CPU per evaluation of generation 0: %.2fx faster\n",
+              ms_per_eval(g0_fine) / ms_per_eval(g0));
+  const double t_sg_fine = sg_fine.walks[0].time;
+  compare("defaults (20 ms)", g0, problem.t_sg(), g0_fine, t_sg_fine);
+  compare("5 ms", g0_finer, sg_finer.walks[0].time, g0_fine, t_sg_fine);
+  std::printf("standard gait's end, sideways: %.3f m at the defaults, %.3f m at 10 ms, %.3f m at "
+              "5 ms (gate half-width %.2f m; %s at 5 ms)\n",
+              sg_row.walks[0].lateral, sg_fine.walks[0].lateral, sg_finer.walks[0].lateral,
+              settings.gate_half_width,
+              outcome(sg_finer.walks[0]) == 2 ? "inside" : "outside the gate");
 
   // The evaluation-noise model: the standard gait under slip 0.3 and 2 degrees of backlash,
   // one walk per seed.
-  auto noisy = settings;
+  GaitWalkSettings noisy = settings;
   noisy.slip = 0.3;
   noisy.backlash = 2.0;
   const int seeds = quick ? 4 : 10;
@@ -141,9 +178,9 @@ int main(int argc, char** argv) {
   for (int seed = 1; seed <= seeds; ++seed) {
     const auto walk = evo::sim::detail::walk_gait(model, mapping, sg[0].gait(), noisy,
                                                   static_cast<std::uint64_t>(seed));
-    const double f = walk.fell ? 0.0 : (walk.crossed && walk.in_gate ? problem.t_sg() / walk.time : 0.1);
-    fell += walk.fell ? 1 : 0;
-    missed += !walk.fell && !(walk.crossed && walk.in_gate) ? 1 : 0;
+    const double f = fitness(walk, problem.t_sg());
+    fell += outcome(walk) == 0 ? 1 : 0;
+    missed += outcome(walk) == 1 ? 1 : 0;
     sum += f;
     sum2 += f * f;
   }
@@ -153,11 +190,14 @@ int main(int argc, char** argv) {
               seeds, mean, std::sqrt(std::max(0.0, sum2 / seeds - mean * mean)), fell, missed);
 
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const double per_eval = g0.cpu / g0.evaluations;
-  std::printf("dWorldStep vs QuickStep CPU per step: %.2fx\n",
-              (g0.cpu / g0.steps) / (q.cpu / q.steps));
-  std::printf("Paper VII's 900 evaluations at generation 0's cost: %.0f s on 1 core, %.0f s on %u "
-              "cores (target: under 120 s)\n",
-              900 * per_eval, 900 * per_eval / cores, cores);
+  std::printf("dWorldStep vs QuickStep CPU per step (10 ms): %.2fx\n",
+              (g0_fine.cpu / g0_fine.steps) / (q.cpu / q.steps));
+  for (const auto& [label, row] : {std::pair<const char*, const Row*>{"generation 0's", &g0},
+                                   {"Table II's best gait's", &best_row}}) {
+    const double per_eval = row->cpu / row->evaluations;
+    std::printf("Paper VII's 900 evaluations at %s cost: %.0f s CPU, %.0f s on %u cores "
+                "(target: under 120 s)\n",
+                label, 900 * per_eval, 900 * per_eval / cores, cores);
+  }
   return 0;
 }

@@ -10,8 +10,13 @@
 //   the standard gait's cycle lasts 5.4 s: Paper VII's 36.4 s for about 16 steps, i.e. 8
 //   cycles, is 4.6 s per cycle; faster ramps made our standard gait fall sideways),
 //   start_step_time 2 s (ours: the fixed first step into state 1), settle_time 0.5 s,
-//   time_step 0.01 s with ODE's dWorldStep (ours: QuickStep at up to 40 iterations could
-//   not hold the 40 g servos under the 1.2 kg robot), friction 1, servo_gain 60 /s,
+//   time_step 0.02 s with ODE's dWorldStep and servo_gain 50 /s (ours: QuickStep at up to
+//   150 iterations could not hold the 40 g servos under the 1.2 kg robot; gain x step = 1
+//   makes each servo command the speed that reaches its target in one step, within its
+//   speed and torque limits. The walks are not converged in the step: the standard gait
+//   ends 0.06 m to the side at 10 ms and outside the gate at 5 ms, so no step is the
+//   "true" walk; 20 ms with gain 50 agrees with 10 ms with gain 60 on 23 of 24 mutated
+//   gaits' outcomes, mean |fitness difference| 0.045, and costs half: bench/gait), friction 1,
 //   slip 0, backlash 0, deadband 0 and jitter 0 (the evaluation-noise model; see
 //   gait_walk.hpp), trials 1 (with noise: the fitness is the mean of that many walks, each
 //   with its own noise drawn from the evaluation's seed, trial_seed in gait_walk.hpp).
@@ -31,8 +36,8 @@ constexpr double kDefaultRampBase = 0.1;         // s, ours
 constexpr double kDefaultRampStep = 0.2;         // s per unit of R, ours
 constexpr double kDefaultStartStepTime = 2.0;    // s, ours
 constexpr double kDefaultSettleTime = 0.5;       // s, ours
-constexpr double kDefaultTimeStep = 0.01;        // s, ours
-constexpr double kDefaultServoGain = 60.0;       // 1/s, as the bipeds
+constexpr double kDefaultTimeStep = 0.02;        // s, ours
+constexpr double kDefaultServoGain = 50.0;       // 1/s, ours: 1 / time_step
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <set>
@@ -302,6 +303,31 @@ TEST(Dispatcher, SilentWorkersAreThoseNotSeenWithinTheSilence) {
   EXPECT_EQ(dispatcher.silent_workers(10.0, 6.0), std::vector<std::string>({"a"}));
   EXPECT_TRUE(dispatcher.silent_workers(10.0, 20.0).empty());
   EXPECT_EQ(dispatcher.workers().count("ghost"), 0u);
+}
+
+TEST(Dispatcher, AWorkerThatAsksForALongerLeaseGetsItOthersKeepTheJobs) {
+  Dispatcher dispatcher(10.0, 3);
+  dispatcher.on_request("robot", 1, 1, 0.0);
+  dispatcher.on_request("sim", 1, 1, 0.0);
+  dispatcher.set_worker_lease("robot", 900.0);
+  for (std::uint64_t id = 1; id <= 4; ++id) dispatcher.add(make_task(id));
+  EXPECT_DOUBLE_EQ(dispatcher.lease(1, "robot", 0.0).deadline, 900.0);
+  EXPECT_DOUBLE_EQ(dispatcher.lease(2, "sim", 0.0).deadline, 10.0);
+  std::size_t requeued = 0;
+  dispatcher.expire(100.0, &requeued);  // the simulating worker's lease is gone, not the robot's
+  EXPECT_EQ(requeued, 1u);
+  EXPECT_EQ(leases_of(dispatcher, "robot"), std::set<std::uint64_t>{1});
+  // NaN, negative or more than a day from the network count as not asked.
+  for (const double asked : {std::nan(""), 2 * kMaxWorkerLeaseSeconds, -1.0}) {
+    dispatcher.set_worker_lease("sim", 300.0);
+    dispatcher.set_worker_lease("sim", asked);
+    EXPECT_EQ(dispatcher.workers().at("sim").lease_seconds, 0.0) << asked;
+  }
+  dispatcher.set_worker_lease("sim", 5.0);  // shorter than the job's: the job's is used
+  EXPECT_DOUBLE_EQ(dispatcher.lease(3, "sim", 200.0).deadline, 210.0);
+  dispatcher.set_worker_lease("robot", 0.0);  // asked for the job's again
+  dispatcher.complete(1, "robot");
+  EXPECT_DOUBLE_EQ(dispatcher.lease(4, "robot", 200.0).deadline, 210.0);
 }
 
 }  // namespace

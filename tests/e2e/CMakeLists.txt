@@ -34,3 +34,7 @@ add_dependencies(gait_kondo17_e2e_test evo)
 evo_test(shards_e2e_test shards_e2e_test.cpp)
 target_link_libraries(shards_e2e_test PRIVATE evo_test_harness)
 add_dependencies(shards_e2e_test evo)
+
+evo_test(operator_e2e_test operator_e2e_test.cpp)
+target_link_libraries(operator_e2e_test PRIVATE evo_test_harness)
+add_dependencies(operator_e2e_test evo)

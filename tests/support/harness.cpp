@@ -61,7 +61,7 @@ fs::path TestEnv::write_file(const std::string& name, const std::string& text) c
 }
 
 Process::Process(const fs::path& log_dir, const std::string& label,
-                 const std::vector<std::string>& args)
+                 const std::vector<std::string>& args, const fs::path& stdin_path)
     : out_path_(log_dir / (label + ".out")), err_path_(log_dir / (label + ".err")) {
   const std::string binary = env_or("EVO_BIN", EVO_BIN_DEFAULT);
   std::vector<std::string> all = {binary};
@@ -71,7 +71,7 @@ Process::Process(const fs::path& log_dir, const std::string& label,
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 0, stdin_path.c_str(), O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&actions, 2, err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   const int rc = posix_spawn(&pid_, binary.c_str(), &actions, nullptr, argv.data(), environ);

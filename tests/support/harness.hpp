@@ -36,9 +36,11 @@ class TestEnv {
 /// One child process running the evo binary, its output captured to files.
 class Process {
  public:
-  /// Starts `$EVO_BIN args...` with stdout/stderr in `log_dir`/`label`.{out,err}.
+  /// Starts `$EVO_BIN args...` with stdout/stderr in `log_dir`/`label`.{out,err} and stdin
+  /// read from `stdin_path` (a scripted operator's answers, say).
   Process(const std::filesystem::path& log_dir, const std::string& label,
-          const std::vector<std::string>& args);
+          const std::vector<std::string>& args,
+          const std::filesystem::path& stdin_path = "/dev/null");
   ~Process();  // kills the process if it still runs
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;

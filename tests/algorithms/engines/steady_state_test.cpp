@@ -228,8 +228,8 @@ TEST_F(SteadyStateEngineTest, SnapshotRestoreGivesIdenticalNextAsks) {
   EXPECT_EQ(restored.snapshot().SerializeAsString(), original.snapshot().SerializeAsString());
 }
 
-TEST_F(SteadyStateEngineTest, HeritageBlendsChildrenWithTheirParentsEstimates) {
-  proto::DemeSpec spec = steady_state_deme(4, 0, 0);
+TEST_F(SteadyStateEngineTest, HeritageBlendsCopiesWithTheirOwnParentsEstimate) {
+  proto::DemeSpec spec = steady_state_deme(4, 0, 0);  // no crossover: children are copies
   spec.set_heritage(0.5);
   SteadyStateEngine engine(spec, paper1_, 3);
   const auto initial = engine.ask(4);
@@ -238,11 +238,27 @@ TEST_F(SteadyStateEngineTest, HeritageBlendsChildrenWithTheirParentsEstimates) {
   ASSERT_EQ(children.size(), 2u);
   engine.tell(children[0].id, 10.0);
   engine.tell(children[1].id, 0.0);
-  // Prior: weight 0.5 x 1, estimate (4 + 3) / 2; the children replace positions 2 and 3.
-  EXPECT_DOUBLE_EQ(engine.members()[2].fitness, (10.0 + 0.5 * 3.5) / 1.5);
-  EXPECT_DOUBLE_EQ(engine.members()[3].fitness, (0.0 + 0.5 * 3.5) / 1.5);
+  // Child c copies parent c: prior weight 0.5 x 1 and that parent's estimate; the children
+  // replace positions 2 and 3.
+  EXPECT_DOUBLE_EQ(engine.members()[2].fitness, (10.0 + 0.5 * 4.0) / 1.5);
+  EXPECT_DOUBLE_EQ(engine.members()[3].fitness, (0.0 + 0.5 * 3.0) / 1.5);
   EXPECT_DOUBLE_EQ(engine.members()[2].heritage_weight, 1.5);
   EXPECT_DOUBLE_EQ(engine.members()[0].fitness, 4.0);
+}
+
+TEST_F(SteadyStateEngineTest, HeritageBlendsCrossoverChildrenWithBothParents) {
+  proto::DemeSpec spec = steady_state_deme(4, 1, 0);  // always crossover, no mutation
+  spec.set_heritage(0.5);
+  SteadyStateEngine engine(spec, paper1_, 3);
+  const auto initial = engine.ask(4);
+  for (std::size_t k = 0; k < 4; ++k) engine.tell(initial[k].id, 4.0 - static_cast<double>(k));
+  const auto children = engine.ask(2);
+  ASSERT_EQ(children.size(), 2u);
+  engine.tell(children[0].id, 10.0);
+  engine.tell(children[1].id, 0.0);
+  // Prior: weight 0.5 x 1, estimate (4 + 3) / 2 for both children.
+  EXPECT_DOUBLE_EQ(engine.members()[2].fitness, (10.0 + 0.5 * 3.5) / 1.5);
+  EXPECT_DOUBLE_EQ(engine.members()[3].fitness, (0.0 + 0.5 * 3.5) / 1.5);
 }
 
 TEST_F(SteadyStateEngineTest, SnapshotRestoreWithHeritageGivesIdenticalNextAsks) {
