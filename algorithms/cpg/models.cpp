@@ -49,6 +49,15 @@ CpgNetwork::CpgNetwork(Model model, ModelConstants constants, std::vector<CpgUni
   EVO_DEMAND(weights_.size() == n * n);
   EVO_DEMAND(model_ == Model::kOscillator ? velocity_weights_.size() == n * n
                                           : velocity_weights_.empty());
+  row_start_.reserve(n + 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    row_start_.push_back(sparse_.size());
+    for (std::size_t j = 0; j < n; ++j) {
+      const double w = weights_[i * n + j];
+      if (w != 0.0) sparse_.emplace_back(static_cast<int>(j), w);
+    }
+  }
+  row_start_.push_back(sparse_.size());
   for (const CpgUnit& u : units_) {
     EVO_DEMAND(u.time_scale > 0.0);
     EVO_DEMAND(u.sign == 1.0 || u.sign == -1.0);
@@ -129,12 +138,16 @@ void CpgNetwork::derivative(const double* s, const double* external, double* ds)
       return;
     }
     case Model::kMatsuoka: {
+      // Each unit's output y_j = max(0, u_j) once, then the non-zero weights only: the same
+      // terms in the same order as the dense sum over j.
+      std::array<double, kMaxUnits> out{};
+      for (int j = 0; j < n; ++j) out[static_cast<std::size_t>(j)] = std::max(0.0, s[2 * j]);
       for (int i = 0; i < n; ++i) {
         const CpgUnit& ui = units_[static_cast<std::size_t>(i)];
         double drive = ui.bias + (external != nullptr ? external[i] : 0.0);
-        for (int j = 0; j < n; ++j) {
-          const double w = weights_[index(i, j)];
-          if (w != 0.0) drive += w * std::max(0.0, s[2 * j]);
+        const std::size_t end = row_start_[static_cast<std::size_t>(i) + 1];
+        for (std::size_t k = row_start_[static_cast<std::size_t>(i)]; k < end; ++k) {
+          drive += sparse_[k].second * out[static_cast<std::size_t>(sparse_[k].first)];
         }
         const double u = s[2 * i];
         const double v = s[2 * i + 1];

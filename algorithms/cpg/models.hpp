@@ -24,6 +24,7 @@
 // The network output is Σ_{i output} s_i · out_i.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace evo::algorithms::cpg {
@@ -124,6 +125,10 @@ class CpgNetwork {
   std::vector<CpgUnit> units_;
   std::vector<double> weights_;
   std::vector<double> velocity_weights_;
+  // The non-zero w_ij by row (j ascending): unit i's inputs are sparse_[row_start_[i] ..
+  // row_start_[i + 1]) (Matsuoka's derivative: the same sums as the dense loop, fewer steps).
+  std::vector<std::pair<int, double>> sparse_;
+  std::vector<std::size_t> row_start_;
   int per_unit_;
 };
 
