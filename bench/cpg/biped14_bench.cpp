@@ -1,18 +1,40 @@
 // cpg_biped14_bench: the cost of Paper VI's evaluations on one core, measured in one run:
 //  - ODE steps/s of biped14 (Biped14::step with servo targets, four-point support so the
-//    robot stays up for the whole run: the worst case for contacts);
+//    robot stays up for the whole run: the worst case for contacts), in the reference
+//    physics (the earlier sessions' world) and the fast one (the default);
 //  - the CPG part of a control step alone (Paper VI's 28-neuron network: feedback + one RK4
 //    step) and its share of a whole control step (CPG + ODE);
-//  - CPU seconds of one 40 s cpg.biped14 evaluation with that support, and evaluations/s.
+//  - CPU seconds of one 40 s cpg.biped14 evaluation with that support, and evaluations/s,
+//    per physics variant, with the ratio to the reference;
+//  - the evolved walkers (--walker FILE:PRESET, and the Method 1 best of examples/genomes by
+//    default): F and the time walked per physics variant, so a faster physics that stops them
+//    walking shows here.
 // Issue targets: CPG integration <= 10 % of a step; a 40 s evaluation in <= 0.2 s CPU.
-// Usage: cpg_biped14_bench [--quick]   (--quick: 10 s evaluations instead of 40 s)
+// Usage: cpg_biped14_bench [--quick] [--perturb K] [--try "key=value,..."]... [--walker FILE:PRESET]...
+//   --perturb K: K more runs of each walker from CPG states nudged by 1e-3 (mean F, how many
+//          stay up): the spread a chaotic walker has anyway;
+//   --quick: 10 s evaluations instead of 40 s (walkers keep their own durations);
+//   --try: one more physics variant: cpg.biped14 params over the fast physics (time_step,
+//          iterations, sor_w, contacts, soft_erp, soft_cfm, self_collision) or
+//          physics=reference to start from the reference;
+//   PRESET: m1 (four-point 0.1 m / 1 m, 7 s, Method 1's locks, no feedback), m3p1 (Method 3
+//          phase 1: two-point support for 1 s, 40 s, hip2/hip3/ankles locked), m3p2 (Method 3
+//          phase 2: hip3 locked), each at the job files' settings (Method 3 with angle_gain 0.5, as
+//          the README's runs); FILE a BestIndividual or
+//          Genome text file.
 
 #include <time.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <vector>
+
+#include <google/protobuf/text_format.h>
 
 #include "algorithms/cpg/paper6_network.hpp"
 #include "algorithms/rng.hpp"
@@ -21,22 +43,138 @@
 
 namespace {
 
+namespace cpg = evo::algorithms::cpg;
+using evo::proto::ProblemSpec;
+
+// --perturb: the nudge of the initial CPG states (ours).
+constexpr double kPerturbation = 1e-3;
+
 double cpu_seconds() {
   timespec now{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
   return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
+struct Variant {
+  std::string label;
+  std::vector<std::pair<std::string, std::string>> settings;  // key=value
+};
+
+struct Walker {
+  std::string file, preset;
+  evo::proto::Genome genome;
+};
+
+// "k=v,k=v" into pairs.
+std::vector<std::pair<std::string, std::string>> parse_settings(const std::string& text) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::stringstream list(text);
+  for (std::string item; std::getline(list, item, ',');) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) continue;
+    out.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+  }
+  return out;
+}
+
+void apply(const Variant& v, ProblemSpec& spec) {
+  for (const auto& [key, value] : v.settings) {
+    if (key == "physics") {
+      (*spec.mutable_options())[key] = value;
+    } else {
+      (*spec.mutable_params())[key] = std::stod(value);
+    }
+  }
+}
+
+ProblemSpec preset_spec(const std::string& preset) {
+  ProblemSpec spec;
+  spec.set_name("cpg.biped14");
+  auto& o = *spec.mutable_options();
+  auto& p = *spec.mutable_params();
+  const std::string all_locked =
+      "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
+  if (preset == "m1") {
+    o["support"] = "four";
+    o["support_duration"] = "whole";
+    o["locked"] = all_locked;
+    p["support_height"] = 0.1;
+    p["support_distance"] = 1.0;
+    p["feedback"] = 0;
+    p["duration"] = 7;
+  } else {
+    o["support"] = "two";
+    o["support_duration"] = "first";
+    o["locked"] = preset == "m3p1" ? all_locked : "left_hip3,right_hip3";
+    p["support_height"] = 0.25;
+    p["support_distance"] = 2.0;
+    p["support_seconds"] = 1.0;
+    p["feedback"] = 1;
+    p["duration"] = 40;
+    p["angle_gain"] = 0.5;  // as the README's Method 3 runs
+  }
+  return spec;
+}
+
+bool read_genome(const std::string& path, evo::proto::Genome& genome) {
+  std::ifstream in(path);
+  if (!in) return false;
+  std::stringstream text;
+  text << in.rdbuf();
+  evo::proto::BestIndividual best;
+  if (google::protobuf::TextFormat::ParseFromString(text.str(), &best) && best.has_genome()) {
+    genome = best.genome();
+    return true;
+  }
+  return google::protobuf::TextFormat::ParseFromString(text.str(), &genome);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  namespace cpg = evo::algorithms::cpg;
   using namespace evo::sim;
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  bool quick = false;
+  int perturb = 0;  // --perturb K: K more runs per walker from CPG states moved by 1e-3
+  std::vector<Variant> variants = {{"reference", {{"physics", "reference"}}}, {"fast (default)", {}}};
+  std::vector<Walker> walkers;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--quick") {
+      quick = true;
+    } else if (arg == "--perturb" && i + 1 < argc) {
+      perturb = std::atoi(argv[++i]);
+    } else if (arg == "--try" && i + 1 < argc) {
+      variants.push_back({argv[i + 1], parse_settings(argv[i + 1])});
+      ++i;
+    } else if (arg == "--walker" && i + 1 < argc) {
+      const std::string w = argv[++i];
+      const auto colon = w.rfind(':');
+      walkers.push_back({w.substr(0, colon), colon == std::string::npos ? "m3p1" : w.substr(colon + 1), {}});
+    } else {
+      std::fprintf(stderr, "usage: cpg_biped14_bench [--quick] [--try \"k=v,...\"]... [--walker FILE:PRESET]...\n");
+      return 2;
+    }
+  }
+  // The Method 1 best of examples/genomes (the bench runs from build/, where examples/ is
+  // reachable as ../examples, or from the source tree).
+  for (const char* m1 : {"../examples/genomes/cpg_biped14_m1_best.textproto", "examples/genomes/cpg_biped14_m1_best.textproto",
+                         "../../examples/genomes/cpg_biped14_m1_best.textproto"}) {
+    evo::proto::Genome g;
+    if (read_genome(m1, g)) {
+      walkers.insert(walkers.begin(), {m1, "m1", g});
+      break;
+    }
+  }
+  for (Walker& w : walkers) {
+    if (w.genome.has_real()) continue;
+    if (!read_genome(w.file, w.genome)) {
+      std::fprintf(stderr, "cannot read a genome from %s\n", w.file.c_str());
+      return 2;
+    }
+  }
+
   const double seconds = quick ? 10.0 : 40.0;
   const ArticulatedModel model = load_articulated_model("models/biped14.model");
-  const WorldConfig world = biped14_world_config();
-  const long steps = static_cast<long>(seconds / world.time_step);
 
   evo::algorithms::Rng rng(5);
   std::vector<double> genes(cpg::kPaper6Genes);
@@ -47,8 +185,10 @@ int main(int argc, char** argv) {
   for (int c = 20; c < 24; ++c) genes[static_cast<std::size_t>(c)] = 0.0;
   const cpg::Paper6Network net(genes, true);
 
-  // CPG alone.
-  cpg::Rk4Integrator rk4(net.network(), world.time_step);
+  // CPG alone, 5 ms steps.
+  const WorldConfig reference_world = biped14_world_config();
+  const long steps = static_cast<long>(seconds / reference_world.time_step);
+  cpg::Rk4Integrator rk4(net.network(), reference_world.time_step);
   std::vector<double> external(28, 0.0);
   cpg::Paper6Sensors sensors;
   sensors.thigh = {0.1, -0.1};
@@ -64,40 +204,85 @@ int main(int argc, char** argv) {
   const double cpg_seconds = cpu_seconds() - c0;
 
   // ODE alone (robot held up by a four-point support, joints servoed to a swinging target).
-  SupportConfig support;
-  support.kind = SupportKind::kFourPoint;
-  support.height = 0.02;
-  support.distance = 2.0;
-  Biped14 robot(model, world, support, 1);
-  std::vector<double> targets(model.num_dofs(), 0.0);
-  const double o0 = cpu_seconds();
-  for (long t = 0; t < steps; ++t) {
-    for (std::size_t d = 0; d < targets.size(); ++d) targets[d] = 0.2 * std::sin(0.01 * static_cast<double>(t) + static_cast<double>(d));
-    robot.set_targets(targets);
-    robot.step();
-  }
-  const double ode_seconds = cpu_seconds() - o0;
+  auto ode_run = [&](const Biped14Physics& physics) {
+    SupportConfig support;
+    support.kind = SupportKind::kFourPoint;
+    support.height = 0.02;
+    support.distance = 2.0;
+    const WorldConfig world = biped14_world_config(physics);
+    const long n = static_cast<long>(seconds / world.time_step);
+    Biped14 robot(model, world, support, 1, physics);
+    std::vector<double> targets(model.num_dofs(), 0.0);
+    const double o0 = cpu_seconds();
+    for (long t = 0; t < n; ++t) {
+      const double time = static_cast<double>(t) * world.time_step;
+      for (std::size_t d = 0; d < targets.size(); ++d) targets[d] = 0.2 * std::sin(2.0 * time + static_cast<double>(d));
+      robot.set_targets(targets);
+      robot.step();
+    }
+    return std::pair<double, long>(cpu_seconds() - o0, n);
+  };
+  const auto [ode_ref, ode_ref_steps] = ode_run(Biped14Physics::reference());
+  const auto [ode_fast, ode_fast_steps] = ode_run(Biped14Physics{});
 
-  // A whole evaluation.
-  evo::proto::ProblemSpec spec;
-  spec.set_name("cpg.biped14");
-  (*spec.mutable_options())["support"] = "four";
-  (*spec.mutable_params())["support_height"] = 0.02;
-  (*spec.mutable_params())["support_distance"] = 2.0;
-  (*spec.mutable_params())["duration"] = seconds;
-  const auto problem = builtin_problems().make(spec);
-  evo::proto::Genome genome;
-  for (const double g : genes) genome.mutable_real()->add_values(g);
-  const double e0 = cpu_seconds();
-  const auto e = problem->evaluate(genome, 1);
-  const double eval_seconds = cpu_seconds() - e0;
-
-  std::printf("biped14, %.0f s runs, time step %.3f s (%ld steps)%s\n", seconds, world.time_step, steps,
-              sink == 12345.0 ? " " : "");
-  std::printf("ODE steps/s (Biped14::step)          %10.0f  (%.1f us/step)\n", steps / ode_seconds, 1e6 * ode_seconds / steps);
+  std::printf("biped14, %.0f s runs%s\n", seconds, sink == 12345.0 ? " " : "");
+  std::printf("ODE alone, reference (5 ms):  %8.0f steps/s (%.1f us/step), %.3f s CPU per %.0f s\n",
+              ode_ref_steps / ode_ref, 1e6 * ode_ref / ode_ref_steps, ode_ref, seconds);
+  const Biped14Physics fast;
+  std::printf("ODE alone, fast (%.0f ms):      %8.0f steps/s (%.1f us/step), %.3f s CPU per %.0f s (%.2fx)\n",
+              1e3 * fast.time_step, ode_fast_steps / ode_fast, 1e6 * ode_fast / ode_fast_steps, ode_fast, seconds,
+              ode_ref / ode_fast);
   std::printf("CPG control steps/s (feedback + RK4) %10.0f  (%.2f us/step)\n", steps / cpg_seconds, 1e6 * cpg_seconds / steps);
-  std::printf("CPG share of a control step          %9.1f %%\n", 100.0 * cpg_seconds / (cpg_seconds + ode_seconds));
-  std::printf("one cpg.biped14 evaluation: %.3f s CPU for %.1f s simulated (fell %g), %.2f evaluations/s per core\n",
-              eval_seconds, e.measures.at("time"), e.measures.at("fell"), 1.0 / eval_seconds);
+  std::printf("CPG share of a control step, reference %5.1f %%\n", 100.0 * cpg_seconds / (cpg_seconds + ode_ref));
+
+  // Whole evaluations per variant: the random genome on the four-point support, then walkers.
+  ProblemSpec supported;
+  supported.set_name("cpg.biped14");
+  (*supported.mutable_options())["support"] = "four";
+  (*supported.mutable_params())["support_height"] = 0.02;
+  (*supported.mutable_params())["support_distance"] = 2.0;
+  (*supported.mutable_params())["duration"] = seconds;
+  evo::proto::Genome random_genome;
+  for (const double g : genes) random_genome.mutable_real()->add_values(g);
+
+  std::printf("\none cpg.biped14 evaluation (random genome, four-point support, %.0f s) and the walkers:\n", seconds);
+  std::printf("%-40s %10s %8s %8s", "physics", "CPU s", "ratio", "eval/s");
+  for (const Walker& w : walkers) std::printf(" | %s %s: F m, walked s, CPU s", w.preset.c_str(), w.file.substr(w.file.rfind('/') + 1).c_str());
+  std::printf("\n");
+  double reference_cpu = 0.0;
+  for (const Variant& v : variants) {
+    ProblemSpec spec = supported;
+    apply(v, spec);
+    const auto problem = builtin_problems().make(spec);
+    const double e0 = cpu_seconds();
+    const auto e = problem->evaluate(random_genome, 1);
+    const double cpu = cpu_seconds() - e0;
+    if (reference_cpu == 0.0) reference_cpu = cpu;
+    std::printf("%-40s %10.3f %7.2fx %8.2f", v.label.c_str(), cpu, reference_cpu / cpu, 1.0 / cpu);
+    if (e.measures.at("time") < seconds - 0.01) std::printf(" (ended at %.2f s)", e.measures.at("time"));
+    for (const Walker& w : walkers) {
+      ProblemSpec ws = preset_spec(w.preset);
+      apply(v, ws);
+      const auto wp = builtin_problems().make(ws);
+      const double w0 = cpu_seconds();
+      const auto we = wp->evaluate(w.genome, 1);
+      std::printf(" | %7.2f %6.2f %6.3f", we.fitness, we.measures.at("time"), cpu_seconds() - w0);
+      if (perturb > 0) {
+        // The walkers are chaotic: a 1e-3 nudge of the CPG states moves F about as much as a
+        // change of physics may. Mean F and the runs that lasted the whole duration.
+        (*ws.mutable_params())["initial_state_noise"] = kPerturbation;
+        const auto pp = builtin_problems().make(ws);
+        double sum = 0.0;
+        int lasted = 0;
+        for (int k = 1; k <= perturb; ++k) {
+          const auto pe = pp->evaluate(w.genome, static_cast<std::uint64_t>(k));
+          sum += pe.fitness;
+          if (pe.measures.at("fell") == 0.0) ++lasted;
+        }
+        std::printf(" (nudged: mean %.2f, %d/%d stay up)", sum / perturb, lasted, perturb);
+      }
+    }
+    std::printf("\n");
+  }
   return 0;
 }

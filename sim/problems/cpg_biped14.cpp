@@ -20,11 +20,20 @@
 // replay's --duration) overrides duration. write_replay adds <stem>_joints.csv/.svg (joint
 // angles and the left knee's phase portrait) and <stem>_speed.csv/.svg (forward speed over
 // the last second against time, the schedule's events marked).
+// Physics (sim/robots/biped14.hpp Biped14Physics; README "bench"): option physics = fast
+// (default) | reference (the world of the earlier sessions' walkers), and params over it:
+// time_step, iterations, sor_w, contacts, soft_erp, soft_cfm, world_cfm, world_erp,
+// hash_min_level, hash_max_level, self_collision (0/1). The CPG
+// network is integrated in 5 ms RK4 steps whatever the world's step.
+// Option joint_gains ("hip2=0.3,ankle=0.5,foot=0.3", ours): factors on a joint CPG's output
+// (both sides), e.g. for the joints a phase 2 unlocks.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <stdexcept>
 #include <memory>
 #include <sstream>
@@ -59,6 +68,9 @@ constexpr double kDefaultAngleGain = 1.0;
 // Ours (Paper VI gives no scale): ψ = ±1 is the DOF's max torque (the half-centre's ψ peaks
 // near ±0.56, about half the max torque).
 constexpr double kDefaultTorqueGain = 1.0;
+// Ours: the CPG network is integrated with 5 ms RK4 steps whatever the physics step (a
+// 10 ms world step takes two of them, with the sensors of the step's start).
+constexpr double kCpgTimeStep = 0.005;
 
 // The DOF each joint CPG drives, and whether its output is mirrored on the right side.
 struct JointDof {
@@ -72,9 +84,13 @@ const JointDof kJointDofs[cpg::kPaper6Joints] = {
 
 struct Config {
   SupportConfig support;
+  Biped14Physics physics;
   double duration{kPaper6Seconds};
   bool feedback{true};
   double angle_gain{kDefaultAngleGain};
+  // Ours: a factor on angle_gain (torque_gain) per joint CPG, from option joint_gains
+  // ("hip2=0.3,ankle=0.5": the joint on both sides); 1 = Paper VI.
+  std::array<double, cpg::kPaper6Joints> joint_gain{1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
   double initial_state_noise{0.0};  // thesis §5.5.2 robustness test; 0: fixed initial states
   bool torque_mode{false};
   double torque_gain{kDefaultTorqueGain};
@@ -146,6 +162,38 @@ std::string option_or(const proto::ProblemSpec& spec, const std::string& key, co
   return it == spec.options().end() ? fallback : it->second;
 }
 
+// Option joint_gains: "NAME=FACTOR,..." with NAME a joint CPG of both sides (hip1, hip2,
+// hip3, knee, ankle, foot) or waist1, waist2; FACTOR in [0, 10].
+std::array<double, cpg::kPaper6Joints> parse_joint_gains(const std::string& text) {
+  std::array<double, cpg::kPaper6Joints> gains;
+  gains.fill(1.0);
+  const std::map<std::string, std::vector<int>> names = {
+      {"hip1", {cpg::kLeftHip1, cpg::kLeftHip1 + 6}}, {"hip2", {cpg::kLeftHip2, cpg::kLeftHip2 + 6}},
+      {"hip3", {cpg::kLeftHip3, cpg::kLeftHip3 + 6}}, {"knee", {cpg::kLeftKnee, cpg::kLeftKnee + 6}},
+      {"ankle", {cpg::kLeftAnkle, cpg::kLeftAnkle + 6}}, {"foot", {cpg::kLeftFoot, cpg::kLeftFoot + 6}},
+      {"waist1", {12}}, {"waist2", {13}}};
+  std::stringstream list(text);
+  for (std::string item; std::getline(list, item, ',');) {
+    if (item.empty()) continue;
+    const auto eq = item.find('=');
+    const auto it = names.find(item.substr(0, eq));
+    double value = -1.0;
+    if (eq != std::string::npos) {
+      try {
+        value = std::stod(item.substr(eq + 1));
+      } catch (const std::exception&) {
+        value = -1.0;
+      }
+    }
+    if (it == names.end() || !(value >= 0.0 && value <= 10.0)) {
+      throw InvalidInput("problem.options.joint_gains: '" + item +
+                         "' is not JOINT=FACTOR (hip1, hip2, hip3, knee, ankle, foot, waist1, waist2; 0 to 10)");
+    }
+    for (const int j : it->second) gains[static_cast<std::size_t>(j)] = value;
+  }
+  return gains;
+}
+
 class CpgBiped14 final : public algorithms::Problem {
  public:
   CpgBiped14(ArticulatedModel model, Config config) : model_(std::move(model)), config_(std::move(config)) {
@@ -214,13 +262,14 @@ class CpgBiped14 final : public algorithms::Problem {
     std::size_t next_event = 0;
     double time_scale = config_.time_scale;
     int network_index = 0;
-    const WorldConfig world = biped14_world_config();
+    const WorldConfig world = biped14_world_config(config_.physics);
+    const int cpg_substeps = std::max(1, static_cast<int>(std::lround(world.time_step / kCpgTimeStep)));
     // Paper VI (EvoDyn) has no noise: every individual runs under identical conditions, so
     // the task seed is used only for random initial CPG states (initial_state_noise > 0),
     // and dRand (QuickStep's constraint order) always starts the same.
-    Biped14 robot(model_, world, config_.support, kSimulationSeed);
+    Biped14 robot(model_, world, config_.support, kSimulationSeed, config_.physics);
     for (const int dof : config_.locked) robot.set_locked(dof, true);
-    cpg::Rk4Integrator rk4(net->network(), world.time_step);
+    cpg::Rk4Integrator rk4(net->network(), world.time_step / cpg_substeps);
     if (config_.initial_state_noise > 0.0) {
       // Thesis §5.5.2: the best walkers tested from random initial CPG states (evolution
       // starts them from fixed ones): every state variable moved by U(-noise, noise).
@@ -277,14 +326,17 @@ class CpgBiped14 final : public algorithms::Problem {
       net->feedback(s, external.data());
       const double bias = config_.schedule.bias(now);
       if (bias != 1.0) cpg::Paper6Network::add_bias_scale(bias, external.data());
-      if (!rk4.step(external.data())) {
+      bool finite = true;
+      for (int k = 0; k < cpg_substeps && finite; ++k) finite = rk4.step(external.data());
+      if (!finite) {
         e.measures["diverged"] = 1.0;
         e.measures["time"] = robot.data().time();
         return e;  // fitness 0
       }
       for (int j = 0; j < cpg::kPaper6Joints; ++j) {
         const auto dof = static_cast<std::size_t>(dof_[static_cast<std::size_t>(j)]);
-        const double psi = kJointDofs[j].mirror * cpg::Paper6Network::joint_output(rk4, j);
+        const double psi = kJointDofs[j].mirror * config_.joint_gain[static_cast<std::size_t>(j)] *
+                           cpg::Paper6Network::joint_output(rk4, j);
         targets[dof] = config_.torque_mode ? config_.torque_gain * model_.dof_max_torque[dof] * psi
                                            : config_.angle_gain * psi;
       }
@@ -460,7 +512,10 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
             spec, {"model", "support", "support_duration", "locked", "duration", "feedback", "support_height",
                    "support_distance", "support_seconds", "hip_threshold", "angle_gain", "bias_scale",
                    "time_scale", "stop_at", "go_at", "ramp", "schedule", "switch_genome", "switch_bias",
-                   "switch_ramp", "max_time", "mode", "torque_gain", "initial_state_noise"});
+                   "switch_ramp", "max_time", "mode", "torque_gain", "initial_state_noise", "physics",
+                   "time_step", "iterations", "sor_w", "contacts", "soft_erp", "soft_cfm", "self_collision",
+                   "world_cfm", "world_erp", "hash_min_level", "hash_max_level",
+                   "joint_gains"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -487,6 +542,26 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.support.distance = algorithms::param_or(spec, "support_distance", kPaper6TwoPointDistance, 0.05, 10.0);
         c.support.seconds = algorithms::param_or(spec, "support_seconds", kPaper6Method3SupportSeconds, 0.0, 1000.0);
         c.support.hip_threshold = algorithms::param_or(spec, "hip_threshold", c.support.hip_threshold, 0.0, 1.0);
+        const std::string physics = option_or(spec, "physics", "fast");
+        if (physics == "reference") {
+          c.physics = Biped14Physics::reference();
+        } else if (physics == "fast") {
+          c.physics = Biped14Physics{};
+        } else {
+          throw InvalidInput("problem.options.physics: '" + physics + "' is not fast or reference");
+        }
+        Biped14Physics& ph = c.physics;
+        ph.time_step = algorithms::param_or(spec, "time_step", ph.time_step, 0.001, 0.02);
+        ph.iterations = static_cast<int>(algorithms::param_or(spec, "iterations", ph.iterations, 1, 200));
+        ph.sor_w = algorithms::param_or(spec, "sor_w", ph.sor_w, 0.1, 1.9);
+        ph.max_contacts = static_cast<int>(algorithms::param_or(spec, "contacts", ph.max_contacts, 1, 8));
+        ph.soft_erp = algorithms::param_or(spec, "soft_erp", ph.soft_erp, 0.01, 1.0);
+        ph.soft_cfm = algorithms::param_or(spec, "soft_cfm", ph.soft_cfm, 0.0, 0.1);
+        ph.world_cfm = algorithms::param_or(spec, "world_cfm", ph.world_cfm, 0.0, 0.1);
+        ph.world_erp = algorithms::param_or(spec, "world_erp", ph.world_erp, 0.01, 1.0);
+        ph.hash_min_level = static_cast<int>(algorithms::param_or(spec, "hash_min_level", ph.hash_min_level, -10, 10));
+        ph.hash_max_level = static_cast<int>(algorithms::param_or(spec, "hash_max_level", ph.hash_max_level, ph.hash_min_level, 20));
+        ph.self_collision = algorithms::param_or(spec, "self_collision", ph.self_collision ? 1.0 : 0.0, 0.0, 1.0) >= 0.5;
         c.duration = algorithms::param_or(spec, "duration", kPaper6Seconds, 0.01, 3600.0);
         c.feedback = algorithms::param_or(spec, "feedback", 1.0, 0.0, 1.0) >= 0.5;
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
@@ -530,6 +605,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
           throw InvalidInput("problem.options.schedule: 'switch' needs problem.options.switch_genome (the "
                              "genome file of the network to switch to)");
         }
+        c.joint_gain = parse_joint_gains(option_or(spec, "joint_gains", ""));
         const std::string locked = option_or(spec, "locked", "");
         std::stringstream list(locked);
         for (std::string name; std::getline(list, name, ',');) {

@@ -4,6 +4,8 @@
 #include <limits>
 #include <string>
 
+#include <spdlog/spdlog.h>
+
 #include "algorithms/contracts.hpp"
 
 namespace evo::sim {
@@ -22,11 +24,29 @@ int required_link(const ArticulatedModel& model, const std::string& name) {
 
 }  // namespace
 
-WorldConfig biped14_world_config() { return biped_world_config(0.005, StepMethod::kQuick, 20); }
+WorldConfig biped14_world_config() { return biped14_world_config(Biped14Physics::reference()); }
+
+WorldConfig biped14_world_config(const Biped14Physics& physics) {
+  WorldConfig config = biped_world_config(physics.time_step, StepMethod::kQuick, physics.iterations);
+  config.max_contacts_per_pair = physics.max_contacts;
+  config.contact.soft_erp = physics.soft_erp;
+  config.contact.soft_cfm = physics.soft_cfm;
+  return config;
+}
 
 Biped14::Biped14(const ArticulatedModel& model, const WorldConfig& config,
-                 const SupportConfig& support, std::uint64_t seed)
+                 const SupportConfig& support, std::uint64_t seed, const Biped14Physics& physics)
     : model_(&model), support_(support), data_(model, config, BipedOptions{}, seed) {
+  dWorldSetQuickStepW(data_.world().world(), physics.sor_w);
+  dWorldSetCFM(data_.world().world(), physics.world_cfm);
+  dWorldSetERP(data_.world().world(), physics.world_erp);
+  int min_level = 0, max_level = 0;
+  dHashSpaceGetLevels(data_.world().space(), &min_level, &max_level);
+  if (min_level != physics.hash_min_level || max_level != physics.hash_max_level) {
+    spdlog::debug("biped14: hash space levels {}..{} (were {}..{})", physics.hash_min_level,
+                  physics.hash_max_level, min_level, max_level);
+    dHashSpaceSetLevels(data_.world().space(), physics.hash_min_level, physics.hash_max_level);
+  }
   pelvis_ = required_link(model, "pelvis");
   torso_ = required_link(model, "torso");
   thigh_ = {required_link(model, "left_thigh"), required_link(model, "right_thigh")};
@@ -34,11 +54,22 @@ Biped14::Biped14(const ArticulatedModel& model, const WorldConfig& config,
   locked_.assign(model.num_dofs(), 0);
   targets_.assign(model.num_dofs(), 0.0);
   set_servo_targets(model, data_, targets_);
+  if (!physics.self_collision) {
+    // The links' geoms in a space of their own inside the world's: the world's collide pass
+    // tests that space only against the floor's space and the support ends (never its own
+    // pairs), so no link-link pair is looked at.
+    robot_space_ = dSimpleSpaceCreate(data_.world().space());
+    dSpaceSetCleanup(robot_space_, 1);
+  }
   for (std::size_t link = 0; link < model.num_links(); ++link) {
     for (dGeomID g = dBodyGetFirstGeom(data_.body(static_cast<int>(link))); g != nullptr;
          g = dBodyGetNextGeom(g)) {
       dGeomSetCategoryBits(g, kPartCategory);
       dGeomSetCollideBits(g, ~kSupportCategory);
+      if (robot_space_ != nullptr) {
+        dSpaceRemove(data_.world().space(), g);
+        dSpaceAdd(robot_space_, g);
+      }
     }
   }
   if (support.kind == SupportKind::kNone) return;

@@ -54,17 +54,42 @@ struct SupportConfig {
   double hip_threshold{0.35};  // kUntilHipBelow: m, pelvis centre height (ours; start 0.475)
 };
 
+/// The solver and collision settings of a biped14 world (all ours; issue 5: the CPU of a
+/// 40 s evaluation). reference() is the world the walkers of the first sessions were
+/// evolved in; the default-constructed settings are the faster ones (README "bench").
+struct Biped14Physics {
+  double time_step{0.005};          // s
+  int iterations{20};               // QuickStep SOR iterations per step
+  double sor_w{1.3};                // QuickStep over-relaxation (ODE's default 1.3)
+  int max_contacts{4};              // contact points per geom pair (a foot sole on the floor)
+  double soft_erp{0.2};             // contact ERP
+  double soft_cfm{1e-5};            // contact CFM
+  double world_cfm{1e-10};          // joints' CFM (dWorldSetCFM; ODE's double default 1e-10)
+  double world_erp{0.2};            // joints' ERP (dWorldSetERP; ODE's default 0.2)
+  int hash_min_level{-3};           // the world's hash space cells: 2^level m (ODE's -3 .. 10)
+  int hash_max_level{10};
+  bool self_collision{true};        // link-link pairs collided (false: every link against the
+                                    // floor and the support ends only)
+  /// The settings of the earlier sessions: 5 ms, 20 iterations, link-link collisions.
+  static Biped14Physics reference() { return Biped14Physics{}; }
+};
+
 /// The world biped14 runs in (ours): 5 ms steps, QuickStep with 20 iterations, the bipeds'
-/// contact settings.
+/// contact settings (Biped14Physics::reference()).
 WorldConfig biped14_world_config();
+/// The world of `physics`: its step, iterations, contacts per pair and contact softness.
+WorldConfig biped14_world_config(const Biped14Physics& physics);
 
 /// One biped14 evaluation: the BipedData plus supports, locks and Paper VI's sensors. The
 /// model must outlive it; the DOF and link names of examples/models/biped14.model are
 /// required (@throws InvalidInput naming the missing one).
 class Biped14 {
  public:
+  /// `physics` gives the collision set-up (self_collision) and QuickStep's over-relaxation;
+  /// its step, iterations and contacts take effect through `config`
+  /// (biped14_world_config(physics)).
   Biped14(const ArticulatedModel& model, const WorldConfig& config, const SupportConfig& support,
-          std::uint64_t seed = 0);
+          std::uint64_t seed = 0, const Biped14Physics& physics = Biped14Physics::reference());
 
   const ArticulatedModel& model() const { return *model_; }
   const BipedData& data() const { return data_; }
@@ -105,6 +130,7 @@ class Biped14 {
   SupportConfig support_;
   BipedData data_;
   std::vector<dGeomID> ends_;  // support ends (geoms on the pelvis, in the world's space)
+  dSpaceID robot_space_{nullptr};  // !self_collision: the links' geoms (owned by the world's space)
   std::vector<char> locked_;   // (num_dofs)
   std::vector<double> targets_;  // (num_dofs)
   bool support_active_{false};
