@@ -34,3 +34,7 @@ add_dependencies(gait_kondo17_e2e_test evo)
 evo_test(shards_e2e_test shards_e2e_test.cpp)
 target_link_libraries(shards_e2e_test PRIVATE evo_test_harness)
 add_dependencies(shards_e2e_test evo)
+
+evo_test(seeded_resume_e2e_test seeded_resume_e2e_test.cpp)
+target_link_libraries(seeded_resume_e2e_test PRIVATE evo_test_harness evo_proto)
+add_dependencies(seeded_resume_e2e_test evo)
