@@ -252,6 +252,49 @@ double mean_speed(const std::vector<std::vector<double>>& rows, double from, dou
   return (x1 - x0) / (to - from);
 }
 
+TEST(CpgBiped14, ReferencePhysicsReproducesTheMethod1WalkersRecordedFitness) {
+  // The walker's file records F = 1.4672689650595951 m, from the run that evolved it in the
+  // world of the earlier sessions (options.physics "reference" now).
+  auto s = method1(7.0);
+  (*s.mutable_options())["physics"] = "reference";
+  const auto e = builtin_problems().make(s)->evaluate(genome_of(kMethod1Walker), 1);
+  EXPECT_NEAR(e.fitness, 1.4672689650595951, 1e-9);
+  EXPECT_EQ(e.measures.at("fell"), 0.0);
+}
+
+TEST(CpgBiped14, AJointGainOfZeroHoldsTheJointsAsALockDoes) {
+  auto locked = method1(3.0);
+  auto zero_gain = method1(3.0);
+  (*zero_gain.mutable_options())["locked"] = "left_hip3,right_hip3";
+  (*zero_gain.mutable_options())["joint_gains"] = "hip2=0,ankle=0,foot=0";
+  const auto g = genome_of(kMethod1Walker);
+  const double f = builtin_problems().make(locked)->evaluate(g, 1).fitness;
+  EXPECT_EQ(builtin_problems().make(zero_gain)->evaluate(g, 1).fitness, f);
+  // Unlocked at full gain the same genome moves otherwise.
+  (*zero_gain.mutable_options())["joint_gains"] = "";
+  EXPECT_NE(builtin_problems().make(zero_gain)->evaluate(g, 1).fitness, f);
+}
+
+TEST(CpgBiped14, PhysicsAndJointGainOptionsOutsideTheirRangesAreInvalidInput) {
+  const auto bad = [](const std::string& key, const std::string& value, bool option) {
+    auto s = method1(1.0);
+    if (option) {
+      (*s.mutable_options())[key] = value;
+    } else {
+      (*s.mutable_params())[key] = std::stod(value);
+    }
+    EXPECT_THROW(builtin_problems().make(s), InvalidInput) << key << "=" << value;
+  };
+  bad("physics", "exact", true);
+  bad("joint_gains", "elbow=1", true);
+  bad("joint_gains", "hip2=-1", true);
+  bad("joint_gains", "hip2", true);
+  bad("time_step", "0.5", false);
+  bad("iterations", "0", false);
+  bad("sor_w", "2.5", false);
+  bad("contacts", "0", false);
+}
+
 TEST(CpgBiped14, StoppingBringsTheForwardSpeedToZeroAndGoingResumesIt) {
   auto s = method1(20.0);
   (*s.mutable_options())["schedule"] = "6 stop; 12 go";
