@@ -10,26 +10,33 @@
 //    default): F and the time walked per physics variant, so a faster physics that stops them
 //    walking shows here.
 // Issue targets: CPG integration <= 10 % of a step; a 40 s evaluation in <= 0.2 s CPU.
-// Usage: cpg_biped14_bench [--quick] [--perturb K] [--try "key=value,..."]... [--walker FILE:PRESET]...
+// Usage: cpg_biped14_bench [--quick] [--repeat R] [--perturb K] [--try "key=value,..."]... [--walker FILE:PRESET]...
+//   --repeat R: every CPU figure of an evaluation is the least of R runs (default 1);
 //   --perturb K: K more runs of each walker from CPG states nudged by 1e-3 (mean F, how many
 //          stay up): the spread a chaotic walker has anyway;
 //   --quick: 10 s evaluations instead of 40 s (walkers keep their own durations);
 //   --try: one more physics variant: cpg.biped14 params over the fast physics (time_step,
 //          iterations, sor_w, contacts, soft_erp, soft_cfm, self_collision) or
 //          physics=reference to start from the reference;
-//   PRESET: m1 (four-point 0.1 m / 1 m, 7 s, Method 1's locks, no feedback), m3p1 (Method 3
+//   PRESET: held (four-point 0.02 m / 2 m, 10 s, no feedback, nothing locked), m1 (four-point 0.1 m / 1 m, 7 s, Method 1's locks, no feedback), m3p1 (Method 3
 //          phase 1: two-point support for 1 s, 40 s, hip2/hip3/ankles locked), m3p2 (Method 3
 //          phase 2: hip3 locked), each at the job files' settings (Method 3 with angle_gain 0.5, as
 //          the README's runs); FILE a BestIndividual or
 //          Genome text file.
 
+#include <linux/perf_event.h>
+#include <sys/ioctl.h>
+#include <sys/syscall.h>
 #include <time.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -48,6 +55,35 @@ using evo::proto::ProblemSpec;
 
 // --perturb: the nudge of the initial CPG states (ours).
 constexpr double kPerturbation = 1e-3;
+
+// User-space instructions of this thread (perf_event_open), a load-independent measure of
+// the work: on the shared 2-core machine CPU seconds vary by 1.5x from run to run. -1 when
+// the kernel does not allow counting.
+class InstructionCounter {
+ public:
+  InstructionCounter() {
+    perf_event_attr attr{};
+    attr.type = PERF_TYPE_HARDWARE;
+    attr.size = sizeof attr;
+    attr.config = PERF_COUNT_HW_INSTRUCTIONS;
+    attr.exclude_kernel = 1;
+    attr.exclude_hv = 1;
+    fd_ = static_cast<int>(syscall(SYS_perf_event_open, &attr, 0, -1, -1, 0));
+  }
+  ~InstructionCounter() {
+    if (fd_ >= 0) close(fd_);
+  }
+  InstructionCounter(const InstructionCounter&) = delete;
+  InstructionCounter& operator=(const InstructionCounter&) = delete;
+  double read() const {
+    long long count = 0;
+    if (fd_ < 0 || ::read(fd_, &count, sizeof count) != static_cast<ssize_t>(sizeof count)) return -1.0;
+    return static_cast<double>(count);
+  }
+
+ private:
+  int fd_{-1};
+};
 
 double cpu_seconds() {
   timespec now{};
@@ -94,7 +130,12 @@ ProblemSpec preset_spec(const std::string& preset) {
   auto& p = *spec.mutable_params();
   const std::string all_locked =
       "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
-  if (preset == "m1") {
+  if (preset == "held") {
+    o["support"] = "four";
+    p["support_height"] = 0.02;
+    p["feedback"] = 0;
+    p["duration"] = 10;
+  } else if (preset == "m1") {
     o["support"] = "four";
     o["support_duration"] = "whole";
     o["locked"] = all_locked;
@@ -134,13 +175,16 @@ bool read_genome(const std::string& path, evo::proto::Genome& genome) {
 int main(int argc, char** argv) {
   using namespace evo::sim;
   bool quick = false;
-  int perturb = 0;  // --perturb K: K more runs per walker from CPG states moved by 1e-3
+  int perturb = 0;
+  int repeat = 1;  // --repeat R: CPU figures are the least of R runs (the machine is shared)  // --perturb K: K more runs per walker from CPG states moved by 1e-3
   std::vector<Variant> variants = {{"reference", {{"physics", "reference"}}}, {"fast (default)", {}}};
   std::vector<Walker> walkers;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--quick") {
       quick = true;
+    } else if (arg == "--repeat" && i + 1 < argc) {
+      repeat = std::max(1, std::atoi(argv[++i]));
     } else if (arg == "--perturb" && i + 1 < argc) {
       perturb = std::atoi(argv[++i]);
     } else if (arg == "--try" && i + 1 < argc) {
@@ -246,36 +290,80 @@ int main(int argc, char** argv) {
   for (const double g : genes) random_genome.mutable_real()->add_values(g);
 
   std::printf("\none cpg.biped14 evaluation (random genome, four-point support, %.0f s) and the walkers:\n", seconds);
-  std::printf("%-40s %10s %8s %8s", "physics", "CPU s", "ratio", "eval/s");
-  for (const Walker& w : walkers) std::printf(" | %s %s: F m, walked s, CPU s", w.preset.c_str(), w.file.substr(w.file.rfind('/') + 1).c_str());
+  std::printf("%-40s %10s %8s %8s%s", "physics", "CPU s", "ratio", "eval/s",
+              InstructionCounter().read() >= 0.0 ? "  G instr    ratio" : "");
+  for (const Walker& w : walkers) std::printf(" | %s %s: F m, walked s, CPU s, ratio[, G instr, ratio]", w.preset.c_str(), w.file.substr(w.file.rfind('/') + 1).c_str());
   std::printf("\n");
-  double reference_cpu = 0.0;
+  // Rounds over all variants, so a busy spell of the shared machine hits every variant
+  // alike; each CPU figure is the least over the rounds.
+  struct Row {
+    std::unique_ptr<const evo::algorithms::Problem> problem;
+    std::vector<std::unique_ptr<const evo::algorithms::Problem>> walker_problems;
+    double cpu{1e9};
+    double instructions{0.0};
+    evo::algorithms::Evaluation e;
+    std::vector<double> walker_cpu, walker_instructions;
+    std::vector<evo::algorithms::Evaluation> walker_e;
+  };
+  std::vector<Row> rows;
   for (const Variant& v : variants) {
     ProblemSpec spec = supported;
     apply(v, spec);
-    const auto problem = builtin_problems().make(spec);
-    const double e0 = cpu_seconds();
-    const auto e = problem->evaluate(random_genome, 1);
-    const double cpu = cpu_seconds() - e0;
-    if (reference_cpu == 0.0) reference_cpu = cpu;
-    std::printf("%-40s %10.3f %7.2fx %8.2f", v.label.c_str(), cpu, reference_cpu / cpu, 1.0 / cpu);
-    if (e.measures.at("time") < seconds - 0.01) std::printf(" (ended at %.2f s)", e.measures.at("time"));
+    Row row;
+    row.problem = builtin_problems().make(spec);
     for (const Walker& w : walkers) {
       ProblemSpec ws = preset_spec(w.preset);
       apply(v, ws);
-      const auto wp = builtin_problems().make(ws);
-      const double w0 = cpu_seconds();
-      const auto we = wp->evaluate(w.genome, 1);
-      std::printf(" | %7.2f %6.2f %6.3f", we.fitness, we.measures.at("time"), cpu_seconds() - w0);
+      row.walker_problems.push_back(builtin_problems().make(ws));
+    }
+    row.walker_cpu.assign(walkers.size(), 1e9);
+    row.walker_instructions.assign(walkers.size(), 0.0);
+    row.walker_e.resize(walkers.size());
+    rows.push_back(std::move(row));
+  }
+  const InstructionCounter counter;
+  for (int r = 0; r < repeat; ++r) {
+    for (Row& row : rows) {
+      const double i0 = counter.read();
+      const double e0 = cpu_seconds();
+      row.e = row.problem->evaluate(random_genome, 1);
+      row.cpu = std::min(row.cpu, cpu_seconds() - e0);
+      row.instructions = counter.read() - i0;
+      for (std::size_t k = 0; k < walkers.size(); ++k) {
+        const double j0 = counter.read();
+        const double w0 = cpu_seconds();
+        row.walker_e[k] = row.walker_problems[k]->evaluate(walkers[k].genome, 1);
+        row.walker_cpu[k] = std::min(row.walker_cpu[k], cpu_seconds() - w0);
+        row.walker_instructions[k] = counter.read() - j0;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& row = rows[i];
+    std::printf("%-40s %10.3f %7.2fx %8.2f", variants[i].label.c_str(), row.cpu, rows[0].cpu / row.cpu, 1.0 / row.cpu);
+    if (row.instructions > 0.0) {
+      std::printf(" %8.3f %7.2fx", 1e-9 * row.instructions, rows[0].instructions / row.instructions);
+    }
+    if (row.e.measures.at("time") < seconds - 0.01) std::printf(" (ended at %.2f s)", row.e.measures.at("time"));
+    for (std::size_t k = 0; k < walkers.size(); ++k) {
+      const auto& we = row.walker_e[k];
+      std::printf(" | %7.2f %6.2f %6.3f %5.2fx", we.fitness, we.measures.at("time"), row.walker_cpu[k],
+                  rows[0].walker_cpu[k] / row.walker_cpu[k]);
+      if (row.walker_instructions[k] > 0.0) {
+        std::printf(" %6.3f %5.2fx", 1e-9 * row.walker_instructions[k],
+                    rows[0].walker_instructions[k] / row.walker_instructions[k]);
+      }
       if (perturb > 0) {
         // The walkers are chaotic: a 1e-3 nudge of the CPG states moves F about as much as a
         // change of physics may. Mean F and the runs that lasted the whole duration.
+        ProblemSpec ws = preset_spec(walkers[k].preset);
+        apply(variants[i], ws);
         (*ws.mutable_params())["initial_state_noise"] = kPerturbation;
         const auto pp = builtin_problems().make(ws);
         double sum = 0.0;
         int lasted = 0;
-        for (int k = 1; k <= perturb; ++k) {
-          const auto pe = pp->evaluate(w.genome, static_cast<std::uint64_t>(k));
+        for (int n = 1; n <= perturb; ++n) {
+          const auto pe = pp->evaluate(walkers[k].genome, static_cast<std::uint64_t>(n));
           sum += pe.fitness;
           if (pe.measures.at("fell") == 0.0) ++lasted;
         }

@@ -55,23 +55,33 @@ struct SupportConfig {
 };
 
 /// The solver and collision settings of a biped14 world (all ours; issue 5: the CPU of a
-/// 40 s evaluation). reference() is the world the walkers of the first sessions were
-/// evolved in; the default-constructed settings are the faster ones (README "bench").
+/// 40 s evaluation). The defaults are the fast world cpg.biped14 uses: 16 instead of 20
+/// QuickStep iterations, made possible by joints a little softer than ODE's default
+/// (CFM 1e-5 instead of 1e-10: the SOR converges faster; 18 µm of give under the robot's
+/// weight). reference() is the world the walkers of the earlier sessions were evolved in.
+/// Measured (README "bench"): a 5 ms step is kept (6.25 ms and 7.5 ms steps make the evolved
+/// walkers fall), and so are the link-link collisions (the thigh capsules touch the pelvis
+/// when the hips flex; without those contacts Method 3's phase 1 walker falls at 0.5 s).
 struct Biped14Physics {
   double time_step{0.005};          // s
-  int iterations{20};               // QuickStep SOR iterations per step
+  int iterations{16};               // QuickStep SOR iterations per step
   double sor_w{1.3};                // QuickStep over-relaxation (ODE's default 1.3)
   int max_contacts{4};              // contact points per geom pair (a foot sole on the floor)
   double soft_erp{0.2};             // contact ERP
   double soft_cfm{1e-5};            // contact CFM
-  double world_cfm{1e-10};          // joints' CFM (dWorldSetCFM; ODE's double default 1e-10)
+  double world_cfm{1e-5};           // joints' CFM (dWorldSetCFM; ODE's double default 1e-10)
   double world_erp{0.2};            // joints' ERP (dWorldSetERP; ODE's default 0.2)
   int hash_min_level{-3};           // the world's hash space cells: 2^level m (ODE's -3 .. 10)
   int hash_max_level{10};
   bool self_collision{true};        // link-link pairs collided (false: every link against the
                                     // floor and the support ends only)
-  /// The settings of the earlier sessions: 5 ms, 20 iterations, link-link collisions.
-  static Biped14Physics reference() { return Biped14Physics{}; }
+  /// The settings of the earlier sessions: 20 iterations, ODE's joint CFM.
+  static Biped14Physics reference() {
+    Biped14Physics p;
+    p.iterations = 20;
+    p.world_cfm = 1e-10;
+    return p;
+  }
 };
 
 /// The world biped14 runs in (ours): 5 ms steps, QuickStep with 20 iterations, the bipeds'

@@ -187,8 +187,12 @@ double mean_period(const std::vector<std::vector<double>>& rows, std::size_t col
 }
 
 // The four-point support (0.02 m, 2 m) holds the robot up whatever the network does.
+// The support-held and Method 1 tests run in the world the Method 1 walker was evolved in
+// (physics "reference"): the walkers and the unconnected network on the low support are
+// chaotic, and in the faster default world they fall at other times (README "bench").
 proto::ProblemSpec supported(double duration) {
   auto s = spec(duration);
+  (*s.mutable_options())["physics"] = "reference";
   (*s.mutable_options())["support"] = "four";
   (*s.mutable_params())["support_height"] = 0.02;
   (*s.mutable_params())["feedback"] = 0;
@@ -233,6 +237,7 @@ const std::vector<double> kMethod1Walker = {
 
 proto::ProblemSpec method1(double duration) {
   auto s = spec(duration);
+  (*s.mutable_options())["physics"] = "reference";
   (*s.mutable_options())["support"] = "four";
   (*s.mutable_options())["locked"] =
       "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
@@ -354,6 +359,8 @@ TEST(CpgBiped14, SwitchingNetworksLowersTheBiasAndRampsItBackWhileTheJointsChang
   const auto joints = read_rows(dir / "switched_joints.csv");
   const auto unswitched = read_rows(dir / "plain_joints.csv");
   ASSERT_EQ(switched.size(), 2000u);
+  ASSERT_EQ(joints.size(), 2000u);
+  ASSERT_EQ(unswitched.size(), 2000u);
   EXPECT_EQ(switched[799][5], 0.0);          // network column: before t = 4 s
   EXPECT_EQ(switched[800][5], 1.0);          // after
   EXPECT_DOUBLE_EQ(switched[800][3], 0.5);   // bias lowered at the switch
