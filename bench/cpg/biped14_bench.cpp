@@ -16,8 +16,10 @@
 //          stay up): the spread a chaotic walker has anyway;
 //   --quick: 10 s evaluations instead of 40 s (walkers keep their own durations);
 //   --try: one more physics variant: cpg.biped14 params over the fast physics (time_step,
-//          iterations, sor_w, contacts, soft_erp, soft_cfm, self_collision) or
-//          physics=reference to start from the reference;
+//          iterations, sor_w, contacts, soft_erp, soft_cfm, world_cfm, world_erp, hash_min_level,
+//          hash_max_level, self_collision), physics=reference to start from the reference, or
+//          the options joint_gains and locked ('/' for the list's ','), e.g.
+//          --try "joint_gains=hip2=0.2/ankle=0.2/foot=0.2";
 //   PRESET: held (four-point 0.02 m / 2 m, 10 s, no feedback, nothing locked), m1 (four-point 0.1 m / 1 m, 7 s, Method 1's locks, no feedback), m3p1 (Method 3
 //          phase 1: two-point support for 1 s, 40 s, hip2/hip3/ankles locked), m3p2 (Method 3
 //          phase 2: hip3 locked), each at the job files' settings (Method 3 with angle_gain 0.5, as
@@ -115,8 +117,11 @@ std::vector<std::pair<std::string, std::string>> parse_settings(const std::strin
 
 void apply(const Variant& v, ProblemSpec& spec) {
   for (const auto& [key, value] : v.settings) {
-    if (key == "physics") {
-      (*spec.mutable_options())[key] = value;
+    if (key == "physics" || key == "joint_gains" || key == "locked") {
+      // Options; '/' stands for the ',' of a list (the --try list splits on ',').
+      std::string text = value;
+      std::replace(text.begin(), text.end(), '/', ',');
+      (*spec.mutable_options())[key] = text;
     } else {
       (*spec.mutable_params())[key] = std::stod(value);
     }
@@ -163,7 +168,8 @@ bool read_genome(const std::string& path, evo::proto::Genome& genome) {
   std::stringstream text;
   text << in.rdbuf();
   evo::proto::BestIndividual best;
-  if (google::protobuf::TextFormat::ParseFromString(text.str(), &best) && best.has_genome()) {
+  if (text.str().find("genome") != std::string::npos &&
+      google::protobuf::TextFormat::ParseFromString(text.str(), &best) && best.has_genome()) {
     genome = best.genome();
     return true;
   }
