@@ -13,9 +13,13 @@
 
 #include <unistd.h>
 
+#include <google/protobuf/text_format.h>
+
 #include "algorithms/contracts.hpp"
 #include "algorithms/cpg/paper6_network.hpp"
 #include "algorithms/rng.hpp"
+#include "proto/evo.pb.h"
+#include "sim/data_files.hpp"
 #include "sim/problems/builtin.hpp"
 
 namespace evo::sim {
@@ -298,6 +302,42 @@ TEST(CpgBiped14, PhysicsAndJointGainOptionsOutsideTheirRangesAreInvalidInput) {
   bad("iterations", "0", false);
   bad("sor_w", "2.5", false);
   bad("contacts", "0", false);
+}
+
+// Method 3 phase 2 (examples/cpg_biped14_m3_phase2.textproto): its file's problem.
+proto::ProblemSpec method3_phase2() {
+  auto s = spec(40.0);
+  (*s.mutable_options())["support"] = "two";
+  (*s.mutable_options())["support_duration"] = "first";
+  (*s.mutable_options())["locked"] = "left_hip3,right_hip3";
+  (*s.mutable_options())["joint_gains"] = "hip2=0.25,ankle=0.25,foot=0.25";
+  (*s.mutable_params())["angle_gain"] = 0.5;
+  return s;
+}
+
+proto::Genome genome_file(const std::string& name) {
+  std::ifstream in(find_data_file(name, "genome file"));
+  std::stringstream text;
+  text << in.rdbuf();
+  proto::BestIndividual best;
+  EXPECT_TRUE(google::protobuf::TextFormat::ParseFromString(text.str(), &best)) << name;
+  return best.genome();
+}
+
+TEST(CpgBiped14, TheMethod3Phase2WalkerWalksTheFortySecondsAtAQuarterOfItsFrontalOutput) {
+  // examples/genomes/cpg_biped14_m3_phase2_best.textproto, evolved in the default physics.
+  const auto g = genome_file("genomes/cpg_biped14_m3_phase2_best.textproto");
+  const auto e = builtin_problems().make(method3_phase2())->evaluate(g, 1);
+  EXPECT_EQ(e.measures.at("fell"), 0.0);
+  EXPECT_NEAR(e.fitness, 14.342268221407394, 1e-6);
+  EXPECT_NEAR(e.measures.at("support_dropped_at"), 1.0, 1e-9);
+  // Its phase 1 seed, cloned with hip2 and the ankles unlocked at full output, falls soon
+  // after the support drops (README "Where it stands").
+  auto full = method3_phase2();
+  (*full.mutable_options())["joint_gains"] = "";
+  const auto clone = builtin_problems().make(full)->evaluate(genome_file("genomes/cpg_biped14_m3_phase1_best.textproto"), 1);
+  EXPECT_EQ(clone.measures.at("fell"), 1.0);
+  EXPECT_LT(clone.measures.at("time"), 3.0);
 }
 
 TEST(CpgBiped14, StoppingBringsTheForwardSpeedToZeroAndGoingResumesIt) {
