@@ -13,9 +13,13 @@
 
 #include <unistd.h>
 
+#include <google/protobuf/text_format.h>
+
 #include "algorithms/contracts.hpp"
 #include "algorithms/cpg/paper6_network.hpp"
 #include "algorithms/rng.hpp"
+#include "proto/evo.pb.h"
+#include "sim/data_files.hpp"
 #include "sim/problems/builtin.hpp"
 
 namespace evo::sim {
@@ -187,8 +191,12 @@ double mean_period(const std::vector<std::vector<double>>& rows, std::size_t col
 }
 
 // The four-point support (0.02 m, 2 m) holds the robot up whatever the network does.
+// The support-held and Method 1 tests run in the world the Method 1 walker was evolved in
+// (physics "reference"): the walkers and the unconnected network on the low support are
+// chaotic, and in the faster default world they fall at other times (README "bench").
 proto::ProblemSpec supported(double duration) {
   auto s = spec(duration);
+  (*s.mutable_options())["physics"] = "reference";
   (*s.mutable_options())["support"] = "four";
   (*s.mutable_params())["support_height"] = 0.02;
   (*s.mutable_params())["feedback"] = 0;
@@ -233,6 +241,7 @@ const std::vector<double> kMethod1Walker = {
 
 proto::ProblemSpec method1(double duration) {
   auto s = spec(duration);
+  (*s.mutable_options())["physics"] = "reference";
   (*s.mutable_options())["support"] = "four";
   (*s.mutable_options())["locked"] =
       "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
@@ -250,6 +259,85 @@ double mean_speed(const std::vector<std::vector<double>>& rows, double from, dou
     if (r[0] <= to) x1 = r[1];
   }
   return (x1 - x0) / (to - from);
+}
+
+TEST(CpgBiped14, ReferencePhysicsReproducesTheMethod1WalkersRecordedFitness) {
+  // The walker's file records F = 1.4672689650595951 m, from the run that evolved it in the
+  // world of the earlier sessions (options.physics "reference" now).
+  auto s = method1(7.0);
+  (*s.mutable_options())["physics"] = "reference";
+  const auto e = builtin_problems().make(s)->evaluate(genome_of(kMethod1Walker), 1);
+  EXPECT_NEAR(e.fitness, 1.4672689650595951, 1e-9);
+  EXPECT_EQ(e.measures.at("fell"), 0.0);
+}
+
+TEST(CpgBiped14, AJointGainOfZeroHoldsTheJointsAsALockDoes) {
+  auto locked = method1(3.0);
+  auto zero_gain = method1(3.0);
+  (*zero_gain.mutable_options())["locked"] = "left_hip3,right_hip3";
+  (*zero_gain.mutable_options())["joint_gains"] = "hip2=0,ankle=0,foot=0";
+  const auto g = genome_of(kMethod1Walker);
+  const double f = builtin_problems().make(locked)->evaluate(g, 1).fitness;
+  EXPECT_EQ(builtin_problems().make(zero_gain)->evaluate(g, 1).fitness, f);
+  // Unlocked at full gain the same genome moves otherwise.
+  (*zero_gain.mutable_options())["joint_gains"] = "";
+  EXPECT_NE(builtin_problems().make(zero_gain)->evaluate(g, 1).fitness, f);
+}
+
+TEST(CpgBiped14, PhysicsAndJointGainOptionsOutsideTheirRangesAreInvalidInput) {
+  const auto bad = [](const std::string& key, const std::string& value, bool option) {
+    auto s = method1(1.0);
+    if (option) {
+      (*s.mutable_options())[key] = value;
+    } else {
+      (*s.mutable_params())[key] = std::stod(value);
+    }
+    EXPECT_THROW(builtin_problems().make(s), InvalidInput) << key << "=" << value;
+  };
+  bad("physics", "exact", true);
+  bad("joint_gains", "elbow=1", true);
+  bad("joint_gains", "hip2=-1", true);
+  bad("joint_gains", "hip2", true);
+  bad("time_step", "0.5", false);
+  bad("iterations", "0", false);
+  bad("sor_w", "2.5", false);
+  bad("contacts", "0", false);
+}
+
+// Method 3 phase 2 (examples/cpg_biped14_m3_phase2.textproto): its file's problem.
+proto::ProblemSpec method3_phase2() {
+  auto s = spec(40.0);
+  (*s.mutable_options())["support"] = "two";
+  (*s.mutable_options())["support_duration"] = "first";
+  (*s.mutable_options())["locked"] = "left_hip3,right_hip3";
+  (*s.mutable_options())["joint_gains"] = "hip2=0.25,ankle=0.25,foot=0.25";
+  (*s.mutable_params())["angle_gain"] = 0.5;
+  return s;
+}
+
+proto::Genome genome_file(const std::string& name) {
+  std::ifstream in(find_data_file(name, "genome file"));
+  std::stringstream text;
+  text << in.rdbuf();
+  proto::BestIndividual best;
+  EXPECT_TRUE(google::protobuf::TextFormat::ParseFromString(text.str(), &best)) << name;
+  return best.genome();
+}
+
+TEST(CpgBiped14, TheMethod3Phase2WalkerWalksTheFortySecondsAtAQuarterOfItsFrontalOutput) {
+  // examples/genomes/cpg_biped14_m3_phase2_best.textproto, evolved in the default physics.
+  const auto g = genome_file("genomes/cpg_biped14_m3_phase2_best.textproto");
+  const auto e = builtin_problems().make(method3_phase2())->evaluate(g, 1);
+  EXPECT_EQ(e.measures.at("fell"), 0.0);
+  EXPECT_NEAR(e.fitness, 14.342268221407394, 1e-6);
+  EXPECT_NEAR(e.measures.at("support_dropped_at"), 1.0, 1e-9);
+  // Its phase 1 seed, cloned with hip2 and the ankles unlocked at full output, falls soon
+  // after the support drops (README "Where it stands").
+  auto full = method3_phase2();
+  (*full.mutable_options())["joint_gains"] = "";
+  const auto clone = builtin_problems().make(full)->evaluate(genome_file("genomes/cpg_biped14_m3_phase1_best.textproto"), 1);
+  EXPECT_EQ(clone.measures.at("fell"), 1.0);
+  EXPECT_LT(clone.measures.at("time"), 3.0);
 }
 
 TEST(CpgBiped14, StoppingBringsTheForwardSpeedToZeroAndGoingResumesIt) {
@@ -311,6 +399,8 @@ TEST(CpgBiped14, SwitchingNetworksLowersTheBiasAndRampsItBackWhileTheJointsChang
   const auto joints = read_rows(dir / "switched_joints.csv");
   const auto unswitched = read_rows(dir / "plain_joints.csv");
   ASSERT_EQ(switched.size(), 2000u);
+  ASSERT_EQ(joints.size(), 2000u);
+  ASSERT_EQ(unswitched.size(), 2000u);
   EXPECT_EQ(switched[799][5], 0.0);          // network column: before t = 4 s
   EXPECT_EQ(switched[800][5], 1.0);          // after
   EXPECT_DOUBLE_EQ(switched[800][3], 0.5);   // bias lowered at the switch
