@@ -38,6 +38,7 @@ add_dependencies(shards_e2e_test evo)
 evo_test(operator_e2e_test operator_e2e_test.cpp)
 target_link_libraries(operator_e2e_test PRIVATE evo_test_harness)
 add_dependencies(operator_e2e_test evo)
+
 evo_test(seeded_resume_e2e_test seeded_resume_e2e_test.cpp)
 target_link_libraries(seeded_resume_e2e_test PRIVATE evo_test_harness evo_proto)
 add_dependencies(seeded_resume_e2e_test evo)
