@@ -4,8 +4,9 @@
 // Rows: the standard gait (SG), and mutated copies of it as generation 0 of a run draws
 // them (the gait representation's seeded random genomes: some fall early, most walk the
 // course), at the problem's defaults (dWorldStep, 20 ms, servo gain 50 /s) and at the finer
-// set-up the problem had before (10 ms, gain 60 /s); Table II's best gait stands for the
-// faster gaits of later generations. For each: ODE steps per CPU second, evaluations per CPU
+// set-up the problem had before (10 ms, gain 60 /s); the best gait of a 900-evaluation run
+// (examples/genomes/gait_kondo17_best.textproto) stands for the faster gaits of later
+// generations. For each: ODE steps per CPU second, evaluations per CPU
 // second, mean simulated seconds per evaluation. Then how far the step size moves outcomes
 // (fell / missed the gate / crossed inside it) against the 10 ms walk, for 20 ms and for
 // 5 ms, the same stepping with QuickStep for comparison (the robot does not stay up with it:
@@ -14,17 +15,22 @@
 //
 // Usage: gait_bench [--quick] (default 30 mutated gaits, --quick 6).
 
+#include <google/protobuf/text_format.h>
 #include <time.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <thread>
 #include <vector>
 
 #include "algorithms/representation.hpp"
 #include "algorithms/rng.hpp"
+#include "proto/evo.pb.h"
+#include "sim/data_files.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/gait_problem.hpp"
 #include "sim/problems/detail/gait_walk.hpp"
@@ -131,7 +137,17 @@ int main(int argc, char** argv) {
   std::vector<evo::proto::Genome> sg(1);
   *sg[0].mutable_gait() = evo::sim::kondo17::standard_gait();
   std::vector<evo::proto::Genome> best(1);
-  *best[0].mutable_gait() = evo::sim::kondo17::paper7_best_gait();
+  {
+    std::ifstream in(evo::sim::find_data_file("genomes/gait_kondo17_best.textproto", "genome file"));
+    std::stringstream text;
+    text << in.rdbuf();
+    evo::proto::BestIndividual saved;
+    if (!google::protobuf::TextFormat::ParseFromString(text.str(), &saved)) {
+      std::fprintf(stderr, "gait_bench: genomes/gait_kondo17_best.textproto does not parse\n");
+      return 1;
+    }
+    best[0] = saved.genome();
+  }
   std::vector<evo::proto::Genome> generation0;
   for (int i = 0; i < mutants; ++i) generation0.push_back(representation->random_genome(rng));
 
@@ -149,7 +165,7 @@ int main(int argc, char** argv) {
   const Row g0_finer = walk_all(model, mapping, generation0, finer);
   print("generation 0, 5 ms", g0_finer);
   const Row best_row = walk_all(model, mapping, best, settings);
-  print("Table II's best gait, defaults", best_row);
+  print("an evolved gait (run's best), defaults", best_row);
   const Row q = walk_all(model, mapping, generation0,
                          with_step(settings, 0.01, 60.0, evo::sim::StepMethod::kQuick));
   print("generation 0, QuickStep 20 iter. 10 ms", q);
@@ -193,7 +209,7 @@ int main(int argc, char** argv) {
   std::printf("dWorldStep vs QuickStep CPU per step (10 ms): %.2fx\n",
               (g0_fine.cpu / g0_fine.steps) / (q.cpu / q.steps));
   for (const auto& [label, row] : {std::pair<const char*, const Row*>{"generation 0's", &g0},
-                                   {"Table II's best gait's", &best_row}}) {
+                                   {"the evolved gait's", &best_row}}) {
     const double per_eval = row->cpu / row->evaluations;
     std::printf("Paper VII's 900 evaluations at %s cost: %.0f s CPU, %.0f s on %u cores "
                 "(target: under 120 s)\n",
