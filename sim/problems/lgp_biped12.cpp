@@ -16,6 +16,7 @@
 //   min_swing_time 0.05 s, quick_step_iterations 40.
 // Option model: a model file (default models/biped12.model).
 #include <memory>
+#include <numbers>
 
 #include "algorithms/lgp/paper_defaults.hpp"
 #include "sim/problems/builtin.hpp"
@@ -29,6 +30,15 @@ constexpr double kPaperMaxTime = 20.0;   // s: 2500 steps
 constexpr double kPaperWeight = 10.0;    // "in the order of 10"
 constexpr double kDefaultMoveTolerance = 0.02;  // rad, ours
 constexpr int kDefaultMoveMaxSteps = 63;        // 0.5 s at 0.008 s, ours
+// Paper II: "a register state vector Reg = [Reg1, ..., Regk] of k integers, each of the
+// elements corresponding to one of the actuated joints"; the thesis (§5.1): each servo "is
+// assigned a target position by addressing it an integer value within the interval
+// [0, 255]". Ours: 128 is the start pose (angle 0), 180 degrees over 255 units (an RC
+// servo's range, as elvina12).
+constexpr double kPaperServoMaxValue = 255.0;
+constexpr double kServoZero = 128.0;                                 // ours
+constexpr double kServoRadPerUnit = std::numbers::pi / 255.0;  // ours
+constexpr double kDefaultServoUnits = 1.0;  // the paper's integer registers
 
 }  // namespace
 
@@ -41,7 +51,7 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
             spec, {"model", "time_step", "max_time", "w", "move_tolerance", "move_max_steps",
                    "initial_length_mean", "initial_length_min", "initial_length_max",
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
-                   "min_swing_time", "quick_step_iterations"});
+                   "min_swing_time", "quick_step_iterations", "servo_units"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kOpenLoopStates;
         settings.world = paper2_world_config();
@@ -55,6 +65,10 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
             algorithms::param_or(spec, "move_tolerance", kDefaultMoveTolerance, 1e-6, 10.0);
         settings.move_max_steps =
             detail::int_param_or(spec, "move_max_steps", kDefaultMoveMaxSteps, 1, 100000);
+        settings.servo_units = algorithms::param_or(spec, "servo_units", kDefaultServoUnits, 0.0, 1.0) >= 0.5;
+        settings.servo_zero = kServoZero;
+        settings.servo_max_value = kPaperServoMaxValue;
+        settings.servo_rad_per_unit = kServoRadPerUnit;
         settings.energy_budget = 0.0;
         settings.slow_progress = false;
         return std::make_unique<detail::LgpBipedProblem>("lgp.biped12", std::move(settings));

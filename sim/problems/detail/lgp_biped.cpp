@@ -90,6 +90,8 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   std::vector<double> registers = file.make_registers();
   std::vector<int> directions(dofs, 0);
   std::vector<double> targets(dofs, 0.0);
+  // Paper II: the state the program maps to the next one, in register units.
+  std::vector<double> state(dofs, settings_.servo_units ? settings_.servo_zero : 0.0);
   const double dt = settings_.world.time_step;
   const auto steps = static_cast<long>(std::llround(settings_.max_time / dt));
   if (recording != nullptr) recording->reserve(static_cast<std::size_t>(steps) + 1, dt, model.num_joints());
@@ -141,15 +143,17 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
     } else if (need_move) {
       // One program run = one move: from the current target state to the next.
       for (std::size_t j = 0; j < dofs; ++j) {
-        registers[file.io_begin() + j] = targets[j];
-        registers[file.calculation_begin() + j] = targets[j];
+        registers[file.io_begin() + j] = state[j];
+        registers[file.calculation_begin() + j] = state[j];
       }
       lgp::run(effective[0], registers.data());
       effective_instructions += static_cast<double>(effective[0].size());
       ++program_runs;
       for (std::size_t j = 0; j < dofs; ++j) {
-        const double x = registers[file.calculation_begin() + j];
-        if (std::isfinite(x)) targets[j] = std::clamp(x, model.dof_lower_limit[j], model.dof_upper_limit[j]);
+        const OpenLoopState next =
+            next_open_loop_state(settings_, j, registers[file.calculation_begin() + j], state[j], targets[j]);
+        state[j] = next.state;
+        targets[j] = next.target;
       }
       set_servo_targets(model, data, targets);
       need_move = false;
@@ -200,6 +204,7 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   m["end"] = static_cast<double>(end);
   m["effective_length"] = program_runs > 0 ? effective_instructions / static_cast<double>(program_runs) : 0.0;
   m["length"] = programs.empty() ? 0.0 : static_cast<double>(programs[0].size());
+  m["program_runs"] = static_cast<double>(program_runs);
   if (end == LgpBipedEnd::kBlowUp) {
     // The sensors are unspecified after a blow-up: a flagged result, nothing measured.
     m["blown_up"] = 1.0;
@@ -260,6 +265,23 @@ bool LgpBipedProblem::write_replay(const proto::Genome& genome, std::uint64_t se
       [&](std::ostream& out) { write_csv(recording, out); },
       [&](std::ostream& out) { write_gait_svg(recording, title, out); });
   return true;
+}
+
+OpenLoopState next_open_loop_state(const LgpBipedSettings& settings, std::size_t dof, double x,
+                                   double state, double target) {
+  if (!std::isfinite(x)) return {state, target};
+  const ArticulatedModel& model = settings.model;
+  const double lower = model.dof_lower_limit[dof], upper = model.dof_upper_limit[dof];
+  if (!settings.servo_units) {
+    const double angle = std::clamp(x, lower, upper);
+    return {angle, angle};
+  }
+  const double zero = settings.servo_zero, unit = settings.servo_rad_per_unit;
+  // The integer set values whose angles lie within the joint's limits.
+  const double lo = std::clamp(std::ceil(zero + lower / unit), 0.0, settings.servo_max_value);
+  const double hi = std::clamp(std::floor(zero + upper / unit), lo, settings.servo_max_value);
+  const double value = std::round(std::clamp(x, lo, hi));
+  return {value, std::clamp((value - zero) * unit, lower, upper)};
 }
 
 void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettings& settings,

@@ -12,6 +12,13 @@
 // move_max_steps steps (our choice: the paper says only "one program run = one move").
 // Fitness (eq. 1): W (1 - h_start / h_stop) + d_left + d_right, h the head height, d a foot's
 // displacement along the forward axis (signed: backward movement is punished).
+// State units: Paper II's registers are "a register state vector of k integers", the
+// robot's servo target positions, which the thesis gives as integers in [0, 255]. With
+// servo_units the registers hold such set values: the start pose is every joint at
+// servo_zero, the program's final calculation registers are rounded to integers and
+// clamped to the set values within the joint's limits, and set value s means the angle
+// (s - servo_zero) servo_rad_per_unit. Without it they hold the target angles in rad
+// (start pose 0, clamped to the limits, not rounded).
 //
 // Paper III, closed loop (Controller::kClosedLoopSignum): every control_interval (eta)
 // steps the joint angles are loaded into the io and the calculation registers and the
@@ -33,7 +40,7 @@
 // Measures: distance (m, the feet's midpoint along the forward axis), speed (m/s),
 // max_speed (m/s, the best distance covered in any 5 s window / 5 s), fell, time, energy (J),
 // steps_left, steps_right, effective_length (instructions run per control step), end
-// (1 time, 2 fall, 3 energy, 4 slow progress, 5 blow-up).
+// (1 time, 2 fall, 3 energy, 4 slow progress, 5 blow-up), program_runs (Paper II: moves).
 
 #include <cstdint>
 #include <filesystem>
@@ -75,6 +82,12 @@ struct LgpBipedSettings {
   double weight_w{10.0};
   double move_tolerance{0.02};  // rad
   int move_max_steps{63};
+  /// Paper II's state registers: false = target angles in rad (the start pose all 0); true
+  /// = servo set values (integers, the start pose at servo_zero; see the file comment).
+  bool servo_units{false};
+  double servo_zero{128.0};           // set value of angle 0
+  double servo_max_value{255.0};      // set values are integers in [0, servo_max_value]
+  double servo_rad_per_unit{0.0};     // rad per set-value unit
   // Footsteps: a foot that leaves the floor for at least this long and lands again.
   double min_swing_time{0.05};  // s
 };
@@ -107,6 +120,17 @@ class LgpBipedProblem final : public algorithms::Problem {
   algorithms::lgp::Vrm vrm_;
   std::vector<std::uint32_t> outputs_;  // the calculation registers
 };
+
+/// Paper II: a DOF's next state (register units) and target angle (rad) from the program's
+/// output x for it; a non-finite x keeps `state` and `target`. Radians: x clamped to the
+/// DOF's limits, both. Servo units: x clamped to the integer set values within the limits
+/// (and within [0, servo_max_value]) and rounded; the target is its angle.
+struct OpenLoopState {
+  double state;
+  double target;
+};
+OpenLoopState next_open_loop_state(const LgpBipedSettings& settings, std::size_t dof, double x,
+                                   double state, double target);
 
 /// Reads the parameters both problems share (model option, time_step, max_time, the
 /// optional set-ups) into `settings`. @throws InvalidInput naming the parameter.

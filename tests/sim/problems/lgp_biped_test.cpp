@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "algorithms/contracts.hpp"
@@ -220,10 +221,11 @@ TEST(LgpBiped26, RandomProgramsNeverCrashAndEvaluateTheSameForEverySeed) {
 }
 
 TEST(LgpBiped12, StandingStillScoresNearZeroAndFitnessFollowsEquationOne) {
-  const auto problem = make("lgp.biped12");
+  const auto problem = make("lgp.biped12", {{"servo_units", 0.0}});
   EXPECT_EQ(problem->schema().lgp().io_registers(), 12u);
   EXPECT_EQ(problem->schema().lgp().calculation_registers(), 12u);
-  // r12 = r0 * r0: joint 0's target stays 0 (the start pose), the others keep theirs.
+  // Radian states: r12 = r0 * r0: joint 0's target stays 0 (the start pose), the others
+  // keep theirs.
   Code hold;
   hold.op(0, 0, kMul, 12);
   const Evaluation e = problem->evaluate(hold.genome, 1);
@@ -245,6 +247,66 @@ TEST(LgpBiped12, ATargetStateBeyondTheLimitsIsClampedAndTheRobotFallsOrEndsFinit
   const Evaluation e = problem->evaluate(wild.genome, 1);
   EXPECT_EQ(measure(e, "blown_up"), 0.0);
   EXPECT_TRUE(std::isfinite(e.fitness));
+}
+
+// Paper II's integer state registers: servo set values, 128 = the start pose.
+TEST(LgpBiped12, ServoUnitStatesAreRoundedIntegersClampedToTheJointLimits) {
+  const auto problem = make("lgp.biped12");
+  const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
+  ASSERT_TRUE(settings.servo_units);
+  EXPECT_EQ(settings.servo_zero, 128.0);
+  const double unit = std::numbers::pi / 255.0;
+  EXPECT_NEAR(settings.servo_rad_per_unit, unit, 1e-15);
+  // DOF 0, left ankle roll, limits +-30 degrees = +-42.5 units: set values 86 .. 170.
+  auto next = detail::next_open_loop_state(settings, 0, 150.4, 128.0, 0.0);
+  EXPECT_EQ(next.state, 150.0);
+  EXPECT_NEAR(next.target, 22.0 * unit, 1e-12);
+  next = detail::next_open_loop_state(settings, 0, 128.0 + 128.0, 128.0, 0.0);
+  EXPECT_EQ(next.state, 170.0);
+  EXPECT_NEAR(next.target, 42.0 * unit, 1e-12);
+  next = detail::next_open_loop_state(settings, 0, 1e8, 128.0, 0.0);
+  EXPECT_EQ(next.state, 170.0);
+  next = detail::next_open_loop_state(settings, 0, -3.0, 128.0, 0.0);
+  EXPECT_EQ(next.state, 86.0);
+  EXPECT_NEAR(next.target, -42.0 * unit, 1e-12);
+  // DOF 10, left shoulder, limits -90 .. 150 degrees: the servo's range [0, 255] binds.
+  EXPECT_EQ(detail::next_open_loop_state(settings, 10, 1e8, 128.0, 0.0).state, 255.0);
+  EXPECT_EQ(detail::next_open_loop_state(settings, 10, -1e8, 128.0, 0.0).state, 1.0);
+  // A non-finite output keeps the state and the target.
+  next = detail::next_open_loop_state(settings, 0, std::nan(""), 140.0, 0.2);
+  EXPECT_EQ(next.state, 140.0);
+  EXPECT_EQ(next.target, 0.2);
+}
+
+TEST(LgpBiped12, RadianStatesAreClampedToTheLimitsNotRounded) {
+  const auto problem = make("lgp.biped12", {{"servo_units", 0.0}});
+  const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
+  ASSERT_FALSE(settings.servo_units);
+  auto next = detail::next_open_loop_state(settings, 0, 0.1234, 0.0, 0.0);
+  EXPECT_EQ(next.state, 0.1234);
+  EXPECT_EQ(next.target, 0.1234);
+  EXPECT_NEAR(detail::next_open_loop_state(settings, 0, 1e8, 0.0, 0.0).state, 30.0 * std::numbers::pi / 180.0, 1e-9);
+}
+
+TEST(LgpBiped12, InServoUnitsTheStartStateIsTheCentreSoAHoldingProgramStandsStill) {
+  const auto problem = make("lgp.biped12");
+  // r12 = r0 + r0 = 256, r12 = r12 - r0 = 128: every state stays at the start pose.
+  Code hold;
+  hold.op(0, 0, kAdd, 12).op(12, 0, kSub, 12);
+  const Evaluation e = problem->evaluate(hold.genome, 1);
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_NEAR(measure(e, "time"), 20.0, 1e-9);
+  EXPECT_NEAR(e.fitness, 0.0, 0.05);
+  // Every move is reached at once: one program run per step.
+  EXPECT_NEAR(measure(e, "program_runs"), 2500.0, 1.0);
+  // r12 = r0 - r0 = 0: the left ankle roll's target leaves the start pose (to -42 units),
+  // so the robot no longer stands still, unlike the same program on radian states.
+  Code drop;
+  drop.op(0, 0, kSub, 12);
+  const Evaluation moved = problem->evaluate(drop.genome, 1);
+  const Evaluation held = make("lgp.biped12", {{"servo_units", 0.0}})->evaluate(drop.genome, 1);
+  EXPECT_NEAR(held.fitness, 0.0, 0.05);
+  EXPECT_GT(std::abs(moved.fitness - held.fitness) + measure(moved, "fell"), 0.01);
 }
 
 }  // namespace
