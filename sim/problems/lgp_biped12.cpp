@@ -9,11 +9,31 @@
 // W (1 - h_start / h_stop) + d_left + d_right (h the head height, d the feet's forward
 // displacements). 2500 steps (20 s); a fall ends the evaluation.
 //
+// State units (servo_units, default 1): Paper II's registers are "a register state vector
+// of k integers", the servo target positions, integers in [0, 255] on the real robot
+// (thesis §5.1). So the state registers hold set values: the start pose is every servo at
+// 128 (angle 0), 180 degrees over 255 units (ours, as elvina12), outputs rounded and
+// clamped to the set values within the joint's limits. servo_units 0 is the earlier
+// reading: target angles in rad, the start pose all 0, so add, sub, mul and sin of the
+// start state give 0 and only a protected division by zero (1e8) moves a joint first.
+// Measured (first 800 evaluations, seed 2): set values mean -7.05, best 0.18; radians mean
+// -5.7, best 0.43 (a 0.13 m shuffle). The paper's text, not a measured gain, sets the
+// default; README "LGP bipeds" has the runs.
+//
+// Eq. 1 in our set-up: the start pose has straight legs, so standing still scores 0 and
+// standing on the toes raises the head by up to ~5 %, +0.5 with W = 10 (the best of a
+// 7 700-evaluation run does just that); a fall ends the run at head height 0.6 h_start
+// (the model's head rule; a body part on the floor may stop it higher) and then costs
+// W (1 / 0.6 - 1) = 6.7. Paper II reports ~1.5 for a standstill and 0.3-0.6 for falling
+// ahead, so its scale is offset from ours (its start pose, units and fall rule are not
+// given); "> 2.5" means d_left + d_right > 2.5 m here.
+//
 // Parameters (paper defaults; ours where the paper gives none):
 //   time_step 0.008 s (2500 steps = 20 s), max_time 20 s, w 10 (W), move_tolerance
 //   0.02 rad and move_max_steps 63 (0.5 s) (ours), initial_length_mean 20 (sd 5, in
 //   [1, 256]), max_length 256, obstacle_height_fraction 0, lift_spring_constant 0 N/m,
-//   min_swing_time 0.05 s, quick_step_iterations 40.
+//   min_swing_time 0.05 s, quick_step_iterations 40, servo_units 1 (paper: integer
+//   servo set values; 0 = target angles in rad).
 // Option model: a model file (default models/biped12.model).
 #include <memory>
 #include <numbers>
