@@ -13,16 +13,17 @@
 // of k integers", the servo target positions, integers in [0, 255] on the real robot
 // (thesis §5.1). So the state registers hold set values: the start pose is every servo at
 // 128 (angle 0), 180 degrees over 255 units (ours, as elvina12), outputs rounded and
-// clamped to the set values within the joint's limits. servo_units 0 is the earlier
+// clamped to the set values within the joint's limits (the servo's +-90 degrees narrow the
+// knees to -5..90 and the hip pitches to -90..30 degrees). servo_units 0 is the earlier
 // reading: target angles in rad, the start pose all 0, so add, sub, mul and sin of the
 // start state give 0 and only a protected division by zero (1e8) moves a joint first.
 // Measured (first 800 evaluations, seed 2): set values mean -7.05, best 0.18; radians mean
 // -5.7, best 0.43 (a 0.13 m shuffle). The paper's text, not a measured gain, sets the
 // default; README "LGP bipeds" has the runs.
 //
-// Eq. 1 in our set-up: the start pose has straight legs, so standing still scores 0 and
-// standing on the toes raises the head by up to ~5 %, +0.5 with W = 10 (the best of a
-// 7 700-evaluation run does just that); a fall ends the run at head height 0.6 h_start
+// Eq. 1 in our set-up: the start pose has straight legs, so standing still scores 0, and
+// a pose that raises the head (one foot tilted onto its edge, the other leg lifted) earns
+// up to ~+0.5 with W = 10 (+5 %: the best of a 7 700-evaluation run does just that); a fall ends the run at head height 0.6 h_start
 // (the model's head rule; a body part on the floor may stop it higher) and then costs
 // W (1 / 0.6 - 1) = 6.7. Paper II reports ~1.5 for a standstill and 0.3-0.6 for falling
 // ahead, so its scale is offset from ours (its start pose, units and fall rule are not
