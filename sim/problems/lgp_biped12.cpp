@@ -9,13 +9,35 @@
 // W (1 - h_start / h_stop) + d_left + d_right (h the head height, d the feet's forward
 // displacements). 2500 steps (20 s); a fall ends the evaluation.
 //
+// State units (servo_units, default 1): Paper II's registers are "a register state vector
+// of k integers", the servo target positions, integers in [0, 255] on the real robot
+// (thesis §5.1). So the state registers hold set values: the start pose is every servo at
+// 128 (angle 0), 180 degrees over 255 units (ours, as elvina12), outputs rounded and
+// clamped to the set values within the joint's limits (the servo's +-90 degrees narrow the
+// knees to -5..90 and the hip pitches to -90..30 degrees). servo_units 0 is the earlier
+// reading: target angles in rad, the start pose all 0, so add, sub, mul and sin of the
+// start state give 0 and only a protected division by zero (1e8) moves a joint first.
+// Measured (first 800 evaluations, seed 2): set values mean -7.05, best 0.18; radians mean
+// -5.7, best 0.43 (a 0.13 m shuffle). The paper's text, not a measured gain, sets the
+// default; README "LGP bipeds" has the runs.
+//
+// Eq. 1 in our set-up: the start pose has straight legs, so standing still scores 0, and
+// a pose that raises the head (one foot tilted onto its edge, the other leg lifted) earns
+// up to ~+0.5 with W = 10 (+5 %: the best of a 7 700-evaluation run does just that); a fall ends the run at head height 0.6 h_start
+// (the model's head rule; a body part on the floor may stop it higher) and then costs
+// W (1 / 0.6 - 1) = 6.7. Paper II reports ~1.5 for a standstill and 0.3-0.6 for falling
+// ahead, so its scale is offset from ours (its start pose, units and fall rule are not
+// given); "> 2.5" means d_left + d_right > 2.5 m here.
+//
 // Parameters (paper defaults; ours where the paper gives none):
 //   time_step 0.008 s (2500 steps = 20 s), max_time 20 s, w 10 (W), move_tolerance
 //   0.02 rad and move_max_steps 63 (0.5 s) (ours), initial_length_mean 20 (sd 5, in
 //   [1, 256]), max_length 256, obstacle_height_fraction 0, lift_spring_constant 0 N/m,
-//   min_swing_time 0.05 s, quick_step_iterations 40.
+//   min_swing_time 0.05 s, quick_step_iterations 40, servo_units 1 (paper: integer
+//   servo set values; 0 = target angles in rad).
 // Option model: a model file (default models/biped12.model).
 #include <memory>
+#include <numbers>
 
 #include "algorithms/lgp/paper_defaults.hpp"
 #include "sim/problems/builtin.hpp"
@@ -29,6 +51,15 @@ constexpr double kPaperMaxTime = 20.0;   // s: 2500 steps
 constexpr double kPaperWeight = 10.0;    // "in the order of 10"
 constexpr double kDefaultMoveTolerance = 0.02;  // rad, ours
 constexpr int kDefaultMoveMaxSteps = 63;        // 0.5 s at 0.008 s, ours
+// Paper II: "a register state vector Reg = [Reg1, ..., Regk] of k integers, each of the
+// elements corresponding to one of the actuated joints"; the thesis (§5.1): each servo "is
+// assigned a target position by addressing it an integer value within the interval
+// [0, 255]". Ours: 128 is the start pose (angle 0), 180 degrees over 255 units (an RC
+// servo's range, as elvina12).
+constexpr double kPaperServoMaxValue = 255.0;
+constexpr double kServoZero = 128.0;                                 // ours
+constexpr double kServoRadPerUnit = std::numbers::pi / 255.0;  // ours
+constexpr double kDefaultServoUnits = 1.0;  // the paper's integer registers
 
 }  // namespace
 
@@ -41,7 +72,7 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
             spec, {"model", "time_step", "max_time", "w", "move_tolerance", "move_max_steps",
                    "initial_length_mean", "initial_length_min", "initial_length_max",
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
-                   "min_swing_time", "quick_step_iterations"});
+                   "min_swing_time", "quick_step_iterations", "servo_units"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kOpenLoopStates;
         settings.world = paper2_world_config();
@@ -55,6 +86,10 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
             algorithms::param_or(spec, "move_tolerance", kDefaultMoveTolerance, 1e-6, 10.0);
         settings.move_max_steps =
             detail::int_param_or(spec, "move_max_steps", kDefaultMoveMaxSteps, 1, 100000);
+        settings.servo_units = algorithms::param_or(spec, "servo_units", kDefaultServoUnits, 0.0, 1.0) >= 0.5;
+        settings.servo_zero = kServoZero;
+        settings.servo_max_value = kPaperServoMaxValue;
+        settings.servo_rad_per_unit = kServoRadPerUnit;
         settings.energy_budget = 0.0;
         settings.slow_progress = false;
         return std::make_unique<detail::LgpBipedProblem>("lgp.biped12", std::move(settings));
