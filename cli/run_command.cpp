@@ -409,6 +409,7 @@ int worker_command(int argc, char** argv) {
       if (args.value("heartbeat")) {
         child.insert(child.end(), {"--heartbeat", args.value_or("heartbeat", "0.5")});
       }
+      if (args.value("lease")) child.insert(child.end(), {"--lease", args.value_or("lease", "")});
       children.push_back(spawn_self(std::move(child)));
     }
     signals.on_signal([&](int) {
