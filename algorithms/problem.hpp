@@ -4,7 +4,9 @@
 // Models: genome -> simulated (or computed) behaviour -> fitness, always maximised.
 // Required: name(), schema() (what a genome of this problem looks like, so the coordinator
 // can build populations without knowing the problem), evaluate().
-// Optional: write_replay() (default: nothing to replay), used by `evo replay` and after a run.
+// Optional: write_replay() (default: nothing to replay), used by `evo replay` and after a run;
+// seed_independent() (default false): true lets a job reuse a result for an identical genome
+// (dispatch.reuse_identical).
 // Thread-safety: evaluate() is const and must be safe to call from several threads at once;
 // all mutable state of one evaluation lives inside that call.
 // Determinism: evaluate(genome, seed) gives the same Evaluation on one build.
@@ -57,6 +59,10 @@ class Problem {
   /// Named groups of gene indices (e.g. the genes of one joint's CPG), so job files can pick
   /// genes by name (initial_population.randomise); default: none.
   virtual std::map<std::string, std::vector<std::uint32_t>> gene_groups() const { return {}; }
+  /// True if evaluate() ignores its seed: one genome always gets the same Evaluation (on one
+  /// build; measured timings aside), so a result may stand for every later evaluation of an identical genome. Problems
+  /// with evaluation noise drawn from the seed return false (default).
+  virtual bool seed_independent() const { return false; }
 };
 
 /// Name -> factory for every problem a process knows. Factories validate the ProblemSpec and

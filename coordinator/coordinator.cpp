@@ -17,14 +17,17 @@
 #include <set>
 #include <regex>
 #include <sstream>
+#include <unordered_map>
 
 #include <google/protobuf/util/message_differencer.h>
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/island_model.hpp"
 #include "coordinator/dispatcher.hpp"
+#include "coordinator/job_file.hpp"
 #include "coordinator/plot.hpp"
 #include "coordinator/report.hpp"
+#include "coordinator/result_cache.hpp"
 #include "coordinator/run_folder.hpp"
 #include "transport/reader.hpp"
 #include "transport/writer.hpp"
@@ -127,6 +130,7 @@ struct Coordinator::Impl {
   void apply(const proto::EvalResult& result, double now);
   void after_tell(double now);
   void refill(double now);
+  bool answer_from_cache(const algorithms::Task& task, double now);
   void send(const Dispatcher::Entry& entry);
   void lose_worker(const std::string& name, const char* why);
   void write_worker_rows(double now);
@@ -185,6 +189,11 @@ struct Coordinator::Impl {
   // Results applied per worker name since this coordinator started (summary.json).
   std::map<std::string, std::uint64_t> applied_by_worker;
   std::set<std::string> unpinned_seen;  // workers refused by dispatch.workers (logged once)
+  // dispatch.reuse_identical: recent results by genome (result_cache.hpp), the keys of the
+  // tasks sent out, and how many tasks were answered without a worker.
+  std::optional<ResultCache> reuse;
+  std::unordered_map<std::uint64_t, ResultCache::Key> reuse_keys;  // by task id
+  std::uint64_t reused{0};
   // Sharded jobs: migrants to and from the other shards (see the file comment).
   struct MigrantLink {
     std::uint64_t sent{0};     // last batch sent on this (from, to) link
@@ -312,6 +321,11 @@ void Coordinator::Impl::start() {
   check_job_name_free();
   problem = options.registry->make(spec.problem());
   schema = problem->schema();
+  require_reuse_allowed(spec, *problem);
+  if (spec.dispatch().reuse_identical()) {
+    reuse.emplace(spec.dispatch().reuse_capacity() > 0 ? spec.dispatch().reuse_capacity()
+                                                       : kDefaultReuseCapacity);
+  }
   const std::uint64_t stats_every =
       spec.stats_every() > 0 ? spec.stats_every() : std::max<std::uint64_t>(1, spec.demes().size());
   if (options.resume) {
@@ -446,6 +460,10 @@ proto::JobStatus Coordinator::Impl::run() {
   spdlog::info("job {}: {} after {} evaluations ({}), best {}", job,
                proto::JobStatus::State_Name(final_state), model->evaluations(), stop_reason,
                status.best());
+  if (reuse) {
+    spdlog::info("job {}: {} of them answered from the results of identical genomes "
+                 "(dispatch.reuse_identical)", job, reused);
+  }
   // Give reliable readers a moment to receive the final status and the dispose.
   dds_sleepfor(DDS_MSECS(200));
   return status;
@@ -585,6 +603,10 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
   if (model->tell(result.task_id(), fitness) != algorithms::TellOutcome::kApplied) {
     ++rejections.duplicates;
     return;
+  }
+  if (const auto key = reuse_keys.find(result.task_id()); key != reuse_keys.end()) {
+    if (!result.failed()) reuse->insert(key->second, fitness);
+    reuse_keys.erase(key);
   }
   ++applied_by_worker[result.worker()];
   after_tell(now);
@@ -795,6 +817,10 @@ void Coordinator::Impl::refill(double now) {
         if (stopping) return;
         auto task = model->ask_one();
         if (!task) return;
+        if (answer_from_cache(*task, now)) {
+          progress = true;
+          continue;
+        }
         id = task->id;
         dispatcher.add(std::move(*task));
       }
@@ -802,6 +828,24 @@ void Coordinator::Impl::refill(double now) {
       progress = true;
     }
   }
+}
+
+// dispatch.reuse_identical: a task whose genome was evaluated recently is told that result at
+// once (true); otherwise its key is kept until its result comes back (false).
+bool Coordinator::Impl::answer_from_cache(const algorithms::Task& task, double now) {
+  if (!reuse) return false;
+  const ResultCache::Key key = ResultCache::key_of(task.genome);
+  const std::optional<double> fitness = reuse->find(key);
+  if (!fitness) {
+    reuse_keys.emplace(task.id, key);
+    return false;
+  }
+  if (!std::isfinite(*fitness)) ++invalid_fitness;
+  if (model->tell(task.id, *fitness) == algorithms::TellOutcome::kApplied) {
+    ++reused;
+    after_tell(now);
+  }
+  return true;
 }
 
 void Coordinator::Impl::send(const Dispatcher::Entry& entry) {
@@ -834,6 +878,7 @@ void Coordinator::Impl::timers(double now) {
     spdlog::warn("task {} gave no result in {} attempts: fitness -inf", failed.task.id,
                  failed.attempt + 1);
     ++invalid_fitness;
+    reuse_keys.erase(failed.task.id);
     if (model->tell(failed.task.id, -std::numeric_limits<double>::infinity()) ==
         algorithms::TellOutcome::kApplied) {
       after_tell(now);
@@ -1032,6 +1077,7 @@ std::string Coordinator::Impl::summary_json(const proto::JobStatus& status) cons
       << ",\n  \"rejected_stale\": " << rejections.stale
       << ",\n  \"rejected_bad_worker\": " << rejections.bad_worker
       << ",\n  \"invalid_fitness\": " << invalid_fitness
+      << ",\n  \"reused\": " << reused
       << ",\n  \"resumes\": " << resumes << ",\n  \"resumed_from\": " << resumed_from
       << ",\n  \"redone\": " << redone << ",\n  \"redone_total\": " << redone_total
       << ",\n  \"shard\": " << shard << ",\n  \"shards\": " << shards

@@ -341,6 +341,14 @@ proto::JobSpec parse_job_text(const std::string& text, const std::string& source
   return parse_text_format(text, source_name, nullptr);
 }
 
+void require_reuse_allowed(const proto::JobSpec& spec, const algorithms::Problem& problem) {
+  if (spec.dispatch().reuse_identical() && !problem.seed_independent()) {
+    throw InvalidInput("dispatch.reuse_identical: problem " + spec.problem().name() +
+                       " as configured draws from the task seed (evaluation noise), so two "
+                       "evaluations of one genome may differ; remove reuse_identical or the noise");
+  }
+}
+
 proto::GenomeSchema validate_job(const proto::JobSpec& spec,
                                  const algorithms::ProblemRegistry& registry) {
   if (!is_valid_job_name(spec.name())) {
@@ -366,6 +374,7 @@ proto::GenomeSchema validate_job(const proto::JobSpec& spec,
   }
   require_non_negative(spec.checkpoint().every_seconds(), "checkpoint.every_seconds");
   require_non_negative(spec.dispatch().lease_seconds(), "dispatch.lease_seconds");
+  require_reuse_allowed(spec, *problem);
   for (const std::string& worker : spec.dispatch().workers()) {
     if (!is_valid_job_name(worker)) {  // worker names follow the job-name rules
       throw InvalidInput("dispatch.workers: '" + worker +

@@ -45,6 +45,10 @@ LoadedJob load_job_from_text(const std::string& text, const std::string& source_
                              const algorithms::ProblemRegistry& registry,
                              const JobEdit& edit = {});
 
+/// dispatch.reuse_identical needs a problem whose evaluations ignore the seed.
+/// @throws InvalidInput "dispatch.reuse_identical: ..." otherwise.
+void require_reuse_allowed(const proto::JobSpec& spec, const algorithms::Problem& problem);
+
 /// Validates a JobSpec that has no file (e.g. one received over DDS) and returns its problem's
 /// genome schema. @throws InvalidInput "field.path: message".
 proto::GenomeSchema validate_job(const proto::JobSpec& spec,

@@ -50,6 +50,7 @@ class BenchCost final : public algorithms::Problem {
   BenchCost(double millis, int dim) : millis_(millis), dim_(dim) {}
 
   std::string name() const override { return "bench.cost"; }
+  bool seed_independent() const override { return true; }
 
   proto::GenomeSchema schema() const override {
     return detail::real_schema(static_cast<std::size_t>(dim_), -kBound, kBound);

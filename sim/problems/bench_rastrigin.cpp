@@ -25,6 +25,7 @@ class BenchRastrigin final : public algorithms::Problem {
   explicit BenchRastrigin(int dim) : dim_(dim) {}
 
   std::string name() const override { return "bench.rastrigin"; }
+  bool seed_independent() const override { return true; }
 
   proto::GenomeSchema schema() const override {
     return detail::real_schema(static_cast<std::size_t>(dim_), -kBound, kBound);

@@ -34,6 +34,7 @@ class BenchSinc final : public algorithms::Problem {
   explicit BenchSinc(double half_width) : half_width_(half_width) {}
 
   std::string name() const override { return "bench.sinc"; }
+  bool seed_independent() const override { return true; }
 
   proto::GenomeSchema schema() const override {
     return detail::real_schema(2, -half_width_, half_width_);

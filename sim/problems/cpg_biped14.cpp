@@ -207,6 +207,8 @@ class CpgBiped14 final : public algorithms::Problem {
   }
 
   std::string name() const override { return "cpg.biped14"; }
+  /// The seed only draws random initial CPG states (initial_state_noise > 0).
+  bool seed_independent() const override { return config_.initial_state_noise == 0.0; }
 
   proto::GenomeSchema schema() const override {
     proto::GenomeSchema schema;

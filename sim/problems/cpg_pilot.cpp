@@ -106,6 +106,7 @@ class CpgOscillation final : public algorithms::Problem {
       : config_(config), layout_(config.model, config.max_units), duration_(duration) {}
 
   std::string name() const override { return "cpg.oscillation"; }
+  bool seed_independent() const override { return true; }
   proto::GenomeSchema schema() const override { return layout_schema(layout_); }
 
   algorithms::Evaluation evaluate(const proto::Genome& genome, std::uint64_t /*seed*/) const override {
@@ -140,6 +141,7 @@ class CpgSignal final : public algorithms::Problem {
       : config_(config), layout_(config.model, config.max_units), target_(std::move(target)), cycles_(cycles) {}
 
   std::string name() const override { return "cpg.signal"; }
+  bool seed_independent() const override { return true; }
   proto::GenomeSchema schema() const override { return layout_schema(layout_); }
 
   algorithms::Evaluation evaluate(const proto::Genome& genome, std::uint64_t /*seed*/) const override {

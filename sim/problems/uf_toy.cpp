@@ -40,6 +40,7 @@ class UfToy final : public algorithms::Problem {
   UfToy(std::uint32_t dimension, double range) : dimension_(dimension), range_(range) {}
 
   std::string name() const override { return "uf.toy"; }
+  bool seed_independent() const override { return true; }
 
   proto::GenomeSchema schema() const override {
     proto::GenomeSchema schema;

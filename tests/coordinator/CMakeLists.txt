@@ -15,3 +15,6 @@ target_link_libraries(plot_test PRIVATE evo_coordinator evo_test_harness)
 
 evo_test(job_override_test job_override_test.cpp)
 target_link_libraries(job_override_test PRIVATE evo_jobfile)
+
+evo_test(result_cache_test result_cache_test.cpp)
+target_link_libraries(result_cache_test PRIVATE evo_coordinator)

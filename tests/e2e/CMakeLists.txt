@@ -42,3 +42,7 @@ add_dependencies(operator_e2e_test evo)
 evo_test(seeded_resume_e2e_test seeded_resume_e2e_test.cpp)
 target_link_libraries(seeded_resume_e2e_test PRIVATE evo_test_harness evo_proto)
 add_dependencies(seeded_resume_e2e_test evo)
+
+evo_test(reuse_e2e_test reuse_e2e_test.cpp)
+target_link_libraries(reuse_e2e_test PRIVATE evo_test_harness)
+add_dependencies(reuse_e2e_test evo)

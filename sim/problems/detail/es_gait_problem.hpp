@@ -75,6 +75,8 @@ class EsGaitProblem final : public algorithms::Problem {
   EsGaitProblem(ArticulatedModel model, EsGaitSettings settings);
 
   std::string name() const override { return "es.gait"; }
+  /// Without evaluation noise every walk is the same.
+  bool seed_independent() const override { return !settings_.walk.noisy(); }
   proto::GenomeSchema schema() const override { return schema_; }
   algorithms::Evaluation evaluate(const proto::Genome& genome, std::uint64_t seed) const override;
   bool write_replay(const proto::Genome& genome, std::uint64_t seed,

@@ -37,6 +37,8 @@ class GaitKondo17Problem final : public algorithms::Problem {
   GaitKondo17Problem(ArticulatedModel model, GaitWalkSettings settings);
 
   std::string name() const override { return "gait.kondo17"; }
+  /// Without evaluation noise every walk is the same.
+  bool seed_independent() const override { return !settings_.noisy(); }
   proto::GenomeSchema schema() const override { return schema_; }
   algorithms::Evaluation evaluate(const proto::Genome& genome, std::uint64_t seed) const override;
   bool write_replay(const proto::Genome& genome, std::uint64_t seed,

@@ -102,6 +102,8 @@ class LgpBipedProblem final : public algorithms::Problem {
   LgpBipedProblem(std::string name, LgpBipedSettings settings);
 
   std::string name() const override { return name_; }
+  /// Paper III: every individual is evaluated under identical conditions.
+  bool seed_independent() const override { return true; }
   proto::GenomeSchema schema() const override;
   algorithms::Evaluation evaluate(const proto::Genome& genome, std::uint64_t seed) const override;
   /// Writes <stem>.csv (per-step samples), <stem>.svg (stick figures and feet heights) and

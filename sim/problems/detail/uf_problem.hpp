@@ -29,6 +29,8 @@ class UfRobotProblem final : public algorithms::Problem {
                  double coefficient_range);
 
   std::string name() const override { return name_; }
+  /// No noise (Papers IV and V); dWorldStep draws nothing from dRand.
+  bool seed_independent() const override { return true; }
   proto::GenomeSchema schema() const override;
   algorithms::Evaluation evaluate(const proto::Genome& genome,
                                   std::uint64_t seed) const override;

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/representation.hpp"
+#include "algorithms/rng.hpp"
 #include "sim/problems/builtin.hpp"
 #include "tests/sim/problems/test_genomes.hpp"
 
@@ -27,6 +29,41 @@ TEST(BuiltinProblems, SchemasHaveMatchingBounds) {
     ASSERT_EQ(schema.lower_size(), schema.upper_size()) << name;
     EXPECT_GT(schema.lower_size(), 0) << name;
     for (int i = 0; i < schema.lower_size(); ++i) EXPECT_LT(schema.lower(i), schema.upper(i));
+  }
+}
+
+// dispatch.reuse_identical trusts seed_independent(): such a problem must give the same
+// Evaluation, measures included (timings aside), whatever the seed.
+TEST(BuiltinProblems, ProblemsThatIgnoreTheSeedGiveTheSameEvaluationForAnySeed) {
+  int checked = 0;
+  for (const auto& [name, summary] : builtin_problems().list()) {
+    const auto problem = builtin_problems().make(test::spec_named(name));
+    if (!problem->seed_independent()) continue;
+    const auto representation = algorithms::make_representation(problem->schema(), {});
+    algorithms::Rng rng(5);
+    for (int g = 0; g < 2; ++g) {
+      const proto::Genome genome = representation->random_genome(rng);
+      const algorithms::Evaluation first = problem->evaluate(genome, 1);
+      const algorithms::Evaluation second = problem->evaluate(genome, 0x9e3779b97f4a7c15ULL);
+      EXPECT_EQ(first.fitness, second.fitness) << name;
+      auto measures = [](algorithms::Evaluation e) {
+        e.measures.erase("cpu_ms");  // bench.cost's measured CPU time
+        return e.measures;
+      };
+      EXPECT_EQ(measures(first), measures(second)) << name;
+    }
+    ++checked;
+  }
+  // Every built-in problem ignores the seed at its defaults (no evaluation noise).
+  EXPECT_EQ(checked, static_cast<int>(builtin_problems().list().size()));
+}
+
+TEST(BuiltinProblems, EvaluationNoiseMakesAProblemDependOnTheSeed) {
+  for (const auto& [name, param] : std::vector<std::pair<std::string, std::string>>{
+           {"gait.kondo17", "slip"}, {"es.gait", "backlash"}, {"cpg.biped14", "initial_state_noise"}}) {
+    proto::ProblemSpec spec = test::spec_named(name);
+    (*spec.mutable_params())[param] = 0.1;
+    EXPECT_FALSE(builtin_problems().make(spec)->seed_independent()) << name << " " << param;
   }
 }
 
