@@ -46,9 +46,7 @@ std::uint64_t word_hash(const std::string& bytes) {
 
 }  // namespace
 
-ResultCache::ResultCache(std::size_t capacity) : capacity_(capacity) {
-  EVO_DEMAND(capacity > 0);
-}
+ResultCache::ResultCache(std::size_t capacity) : capacity_(capacity) { EVO_DEMAND(capacity > 0); }
 
 ResultCache::Key ResultCache::key_of(const proto::Genome& genome) {
   std::string bytes;

@@ -21,8 +21,8 @@ proto::Genome real_genome(std::initializer_list<double> genes) {
 TEST(ResultCache, GenomesWithEqualFieldsHaveOneKeyHoweverTheyWereBuilt) {
   const proto::Genome built = real_genome({1.5, -2.0, 0.25});
   proto::Genome parsed;
-  ASSERT_TRUE(google::protobuf::TextFormat::ParseFromString("real { values: 1.5 values: -2 values: 0.25 }",
-                                                            &parsed));
+  ASSERT_TRUE(google::protobuf::TextFormat::ParseFromString(
+      "real { values: 1.5 values: -2 values: 0.25 }", &parsed));
   proto::Genome copied;
   copied = built;
   EXPECT_EQ(ResultCache::key_of(built), ResultCache::key_of(parsed));
@@ -38,7 +38,8 @@ TEST(ResultCache, AnyChangedGeneGivesAnotherKey) {
   proto::Genome genome = real_genome({0.0, 0.0, 0.0, 0.0});
   for (int i = 0; i < n; ++i) {
     // Neighbours differ in one gene by a small step, as a creep mutation makes them.
-    genome.mutable_real()->set_values(i % 4, genome.real().values(i % 4) + 0.125 * (1 + rng.below(3)));
+    genome.mutable_real()->set_values(i % 4,
+                                      genome.real().values(i % 4) + 0.125 * (1 + rng.below(3)));
     const ResultCache::Key key = ResultCache::key_of(genome);
     a_and_b.insert({key.a, key.b});
     a_only.insert(key.a);

@@ -21,7 +21,8 @@ std::string reuse_job(const std::string& name, bool reuse) {
     << "demes {\n  count: 1\n  size: 40\n"
     << "  engine { generational { tournament_size: 4 p_best: 0.8 crossover_probability: 0 "
     << "mutation_probability: 0.5 elitism: 2 } }\n"
-    << "  variation { vector { crossover: NO_CROSSOVER mutation: GAUSSIAN gaussian_sigma: 0.05 } }\n"
+    << "  variation { vector { crossover: NO_CROSSOVER mutation: GAUSSIAN gaussian_sigma: 0.05 } "
+       "}\n"
     << "}\n"
     << "budget { evaluations: 4000 }\n"
     << "seed: 11\n"
@@ -42,8 +43,9 @@ TEST(ReuseEndToEnd, IdenticalGenomesAreAnsweredWithoutAWorkerAndTheRunIsUnchange
   for (const bool reuse : {false, true}) {
     const std::string name = reuse ? "e2e-reuse-on" : "e2e-reuse-off";
     const auto job = env.write_file(name + ".textproto", reuse_job(name, reuse));
-    Process coordinator(env.dir(), "coordinator-" + name,
-                        {"coordinator", job.string(), "--run-dir", (env.dir() / name).string(), "--quiet"});
+    Process coordinator(
+        env.dir(), "coordinator-" + name,
+        {"coordinator", job.string(), "--run-dir", (env.dir() / name).string(), "--quiet"});
     Process worker(env.dir(), "worker-" + name, {"worker", "--jobs", name, "--exit-when-done"});
     ASSERT_EQ(coordinator.wait(milliseconds(60000)), 0) << coordinator.err();
     ASSERT_EQ(worker.wait(milliseconds(10000)), 0) << worker.err();
@@ -86,8 +88,9 @@ TEST(ReuseEndToEnd, ReuseWithEvaluationNoiseIsRefusedNamingTheField) {
       "dispatch {\n  reuse_identical: true\n}\n");
   Process validate(env.dir(), "validate", {"validate", job.string()});
   EXPECT_NE(validate.wait(milliseconds(30000)), 0);
-  EXPECT_THAT(validate.err(), ::testing::HasSubstr("job.textproto:6: dispatch.reuse_identical: problem "
-                                                   "gait.kondo17 as configured draws from the task seed"));
+  EXPECT_THAT(validate.err(),
+              ::testing::HasSubstr("job.textproto:6: dispatch.reuse_identical: problem "
+                                   "gait.kondo17 as configured draws from the task seed"));
 }
 
 }  // namespace

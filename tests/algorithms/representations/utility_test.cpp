@@ -234,44 +234,51 @@ TEST(UtilityRepresentation, SufCrossoverSwapsWholePolynomials) {
   representation.validate(first);
 }
 
+// Crosses `trials` pairs of random genomes (Rng(seed)) and calls check(p1, p2, c1, c2) for
+// every polynomial of the parents and their children; the children must validate.
+template <typename Check>
+void cross_random_pairs(const UtilityRepresentation& representation, std::uint64_t seed,
+                        int trials, Check check) {
+  Rng rng(seed);
+  for (int trial = 0; trial < trials; ++trial) {
+    const proto::Genome first = representation.random_genome(rng);
+    const proto::Genome second = representation.random_genome(rng);
+    const auto [a, b] = representation.crossover(first, second, rng);
+    for (int j = 0; j < first.utility().polynomials_size(); ++j) {
+      check(first.utility().polynomials(j), second.utility().polynomials(j),
+            a.utility().polynomials(j), b.utility().polynomials(j));
+    }
+    representation.validate(a);
+    representation.validate(b);
+  }
+}
+
 TEST(UtilityRepresentation, AlignedTwoPointCrossoverKeepsTermCountsAndSwapsOneSegment) {
   for (const Method m : {proto::UtilityVariationSpec::M1, proto::UtilityVariationSpec::M2}) {
     const UtilityRepresentation representation(utility_schema(kPaper5Variables, 3), method(m));
     EXPECT_EQ(representation.crossover_cuts(), proto::UtilityVariationSpec::ALIGNED);
-    Rng rng(8);
     int exchanged = 0;
-    for (int trial = 0; trial < 100; ++trial) {
-      const proto::Genome first = representation.random_genome(rng);
-      const proto::Genome second = representation.random_genome(rng);
-      const auto [a, b] = representation.crossover(first, second, rng);
-      for (int j = 0; j < 3; ++j) {
-        const auto& p1 = first.utility().polynomials(j);
-        const auto& p2 = second.utility().polynomials(j);
-        const auto& c1 = a.utility().polynomials(j);
-        const auto& c2 = b.utility().polynomials(j);
-        ASSERT_EQ(c1.terms_size(), p1.terms_size());
-        ASSERT_EQ(c2.terms_size(), p2.terms_size());
-        // Term t of a child is its own parent's outside one run [c1, c2) and the other
-        // parent's term t inside it; the run lies within the shorter parent.
-        int from_other = 0;
-        int first_swapped = -1;
-        int last_swapped = -1;
-        for (int t = 0; t < c1.terms_size(); ++t) {
-          const std::string got = c1.terms(t).SerializeAsString();
-          if (got == p1.terms(t).SerializeAsString()) continue;
-          ASSERT_LT(t, p2.terms_size());
-          EXPECT_EQ(got, p2.terms(t).SerializeAsString());
-          EXPECT_EQ(c2.terms(t).SerializeAsString(), p1.terms(t).SerializeAsString());
-          if (first_swapped < 0) first_swapped = t;
-          EXPECT_TRUE(last_swapped < 0 || last_swapped == t - 1) << "one contiguous segment";
-          last_swapped = t;
-          ++from_other;
-        }
-        if (from_other > 0) ++exchanged;
+    const auto check = [&](const proto::Polynomial& p1, const proto::Polynomial& p2,
+                           const proto::Polynomial& c1, const proto::Polynomial& c2) {
+      ASSERT_EQ(c1.terms_size(), p1.terms_size());
+      ASSERT_EQ(c2.terms_size(), p2.terms_size());
+      // Term t of a child is its own parent's outside one run [c1, c2) and the other
+      // parent's term t inside it; the run lies within the shorter parent.
+      int from_other = 0;
+      int last_swapped = -1;
+      for (int t = 0; t < c1.terms_size(); ++t) {
+        const std::string got = c1.terms(t).SerializeAsString();
+        if (got == p1.terms(t).SerializeAsString()) continue;
+        ASSERT_LT(t, p2.terms_size());
+        EXPECT_EQ(got, p2.terms(t).SerializeAsString());
+        EXPECT_EQ(c2.terms(t).SerializeAsString(), p1.terms(t).SerializeAsString());
+        EXPECT_TRUE(last_swapped < 0 || last_swapped == t - 1) << "one contiguous segment";
+        last_swapped = t;
+        ++from_other;
       }
-      representation.validate(a);
-      representation.validate(b);
-    }
+      if (from_other > 0) ++exchanged;
+    };
+    cross_random_pairs(representation, 8, 100, check);
     EXPECT_GT(exchanged, 200) << "of 300 polynomials";
   }
 }
@@ -281,33 +288,23 @@ TEST(UtilityRepresentation, IndependentTwoPointCrossoverChangesLengthsAndConserv
     proto::UtilityVariationSpec variation = method(m);
     variation.set_crossover_cuts(proto::UtilityVariationSpec::INDEPENDENT);
     const UtilityRepresentation representation(utility_schema(kPaper5Variables, 3), variation);
-    Rng rng(8);
     int changed_length = 0;
-    for (int trial = 0; trial < 100; ++trial) {
-      const proto::Genome first = representation.random_genome(rng);
-      const proto::Genome second = representation.random_genome(rng);
-      const auto [a, b] = representation.crossover(first, second, rng);
-      for (int j = 0; j < 3; ++j) {
-        const auto& p1 = first.utility().polynomials(j);
-        const auto& p2 = second.utility().polynomials(j);
-        const auto& c1 = a.utility().polynomials(j);
-        const auto& c2 = b.utility().polynomials(j);
-        EXPECT_GE(c1.terms_size(), 1);
-        EXPECT_GE(c2.terms_size(), 1);
-        EXPECT_EQ(c1.terms_size() + c2.terms_size(), p1.terms_size() + p2.terms_size());
-        // The children hold exactly the parents' terms (coefficients included).
-        std::multiset<std::string> parents;
-        std::multiset<std::string> children;
-        for (const auto& t : p1.terms()) parents.insert(t.SerializeAsString());
-        for (const auto& t : p2.terms()) parents.insert(t.SerializeAsString());
-        for (const auto& t : c1.terms()) children.insert(t.SerializeAsString());
-        for (const auto& t : c2.terms()) children.insert(t.SerializeAsString());
-        EXPECT_EQ(children, parents);
-        if (c1.terms_size() != p1.terms_size()) ++changed_length;
-      }
-      representation.validate(a);
-      representation.validate(b);
-    }
+    const auto check = [&](const proto::Polynomial& p1, const proto::Polynomial& p2,
+                           const proto::Polynomial& c1, const proto::Polynomial& c2) {
+      EXPECT_GE(c1.terms_size(), 1);
+      EXPECT_GE(c2.terms_size(), 1);
+      EXPECT_EQ(c1.terms_size() + c2.terms_size(), p1.terms_size() + p2.terms_size());
+      // The children hold exactly the parents' terms (coefficients included).
+      std::multiset<std::string> parents;
+      std::multiset<std::string> children;
+      for (const auto& t : p1.terms()) parents.insert(t.SerializeAsString());
+      for (const auto& t : p2.terms()) parents.insert(t.SerializeAsString());
+      for (const auto& t : c1.terms()) children.insert(t.SerializeAsString());
+      for (const auto& t : c2.terms()) children.insert(t.SerializeAsString());
+      EXPECT_EQ(children, parents);
+      if (c1.terms_size() != p1.terms_size()) ++changed_length;
+    };
+    cross_random_pairs(representation, 8, 100, check);
     EXPECT_GT(changed_length, 100) << "of 300 polynomials";
   }
 }

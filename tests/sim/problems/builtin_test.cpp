@@ -59,8 +59,9 @@ TEST(BuiltinProblems, ProblemsThatIgnoreTheSeedGiveTheSameEvaluationForAnySeed) 
 }
 
 TEST(BuiltinProblems, EvaluationNoiseMakesAProblemDependOnTheSeed) {
-  for (const auto& [name, param] : std::vector<std::pair<std::string, std::string>>{
-           {"gait.kondo17", "slip"}, {"es.gait", "backlash"}, {"cpg.biped14", "initial_state_noise"}}) {
+  const std::vector<std::pair<std::string, std::string>> noise{
+      {"gait.kondo17", "slip"}, {"es.gait", "backlash"}, {"cpg.biped14", "initial_state_noise"}};
+  for (const auto& [name, param] : noise) {
     proto::ProblemSpec spec = test::spec_named(name);
     (*spec.mutable_params())[param] = 0.1;
     EXPECT_FALSE(builtin_problems().make(spec)->seed_independent()) << name << " " << param;
