@@ -65,6 +65,16 @@ double migrations_out(const std::filesystem::path& run_dir) {
   return out;
 }
 
+// The lines of `log` that contain `needle`, each ending in a newline.
+std::string lines_with(const std::string& log, const std::string& needle) {
+  std::istringstream in(log);
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(needle) != std::string::npos) out += line + "\n";
+  }
+  return out;
+}
+
 TEST(ShardsEndToEnd, TwoShardsSpendTheExactBudgetAndApplyEveryMigrantBatchOnce) {
   TestEnv env("shards");
   const auto job = env.write_file(
@@ -104,7 +114,10 @@ TEST(ShardsEndToEnd, TwoShardsSpendTheExactBudgetAndApplyEveryMigrantBatchOnce) 
   // Each shard spends its half of the budget, exactly; together the job's.
   EXPECT_EQ(summary_value(s0, "evaluations"), 8000);
   EXPECT_EQ(summary_value(s1, "evaluations"), 8000);
-  EXPECT_EQ(summary_value(s0, "duplicates_dropped") + summary_value(s1, "duplicates_dropped"), 0);
+  // On failure, the coordinators' warnings say which results were dropped and why.
+  EXPECT_EQ(summary_value(s0, "duplicates_dropped") + summary_value(s1, "duplicates_dropped"), 0)
+      << "shard 0:\n" << lines_with(shard0.err(), "warn") << "shard 1:\n"
+      << lines_with(shard1.err(), "warn");
   EXPECT_EQ(read_csv(s0 / "stats.csv").back().at("evaluations"), "8000");
   // Both shards had a worker of their own from the start.
   EXPECT_THAT(shard0.err(), HasSubstr("worker w0 joined"));
