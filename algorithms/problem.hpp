@@ -60,8 +60,8 @@ class Problem {
   /// genes by name (initial_population.randomise); default: none.
   virtual std::map<std::string, std::vector<std::uint32_t>> gene_groups() const { return {}; }
   /// True if evaluate() ignores its seed: one genome always gets the same Evaluation (on one
-  /// build; measured timings aside), so a result may stand for every later evaluation of an identical genome. Problems
-  /// with evaluation noise drawn from the seed return false (default).
+  /// build; measured timings aside), so a result may stand for every later evaluation of an
+  /// identical genome. Problems with evaluation noise drawn from the seed return false.
   virtual bool seed_independent() const { return false; }
 };
 

@@ -66,9 +66,7 @@ std::optional<double> ResultCache::find(const Key& key) const {
 }
 
 void ResultCache::insert(const Key& key, double fitness) {
-  const auto [it, added] = fitness_.insert_or_assign(key, fitness);
-  (void)it;
-  if (!added) return;
+  if (!fitness_.insert_or_assign(key, fitness).second) return;  // known key: value replaced
   order_.push_back(key);
   if (order_.size() > capacity_) {
     fitness_.erase(order_.front());
