@@ -62,6 +62,7 @@ void draw(const View& view, bool tty) {
     if (status.budget() > 0) out << "/" << status.budget();
     out << " evaluations  best " << status.best() << "  workers " << status.workers()
         << "  reissued " << status.reissued() << "  duplicates " << status.duplicates_dropped()
+        << "  late " << status.late_results()
         << "  rejected " << status.rejected_samples() << "\n";
     const auto stats = view.stats.find(job);
     if (stats != view.stats.end()) {

@@ -364,6 +364,7 @@ void Coordinator::Impl::start() {
     migration_sequence = checkpoint->migration_sequence();
     next_stats_at = checkpoint->next_stats_at();
     rejections.duplicates = checkpoint->duplicates_dropped();
+    rejections.late = checkpoint->late_results();
     rejections.garbage = checkpoint->rejected_samples();
     reissued_before = checkpoint->reissued();
     folder.emplace(options.run_dir, &*checkpoint);
@@ -582,9 +583,17 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
   dispatcher.on_heartbeat(result.worker(), now);  // a result is a sign of life too
   auto entry = dispatcher.complete(result.task_id(), result.worker());
   if (!entry) {
+    if (dispatcher.answered_after_reissue(result.task_id())) {
+      // Expected: the task was re-issued (its first lessee left, restarted or was late) and
+      // one of its two lessees answered first. The evaluation is wasted, nothing is lost.
+      ++rejections.late;
+      spdlog::debug("evo/results: task {} from {}: already answered after its re-issue",
+                    result.task_id(), result.worker());
+      return;
+    }
     log_rejection(++rejections.duplicates,
                   "evo/results: task " + std::to_string(result.task_id()) +
-                      " is not outstanding (a duplicate or late result)");
+                      " is not outstanding (a duplicate or stale result)");
     return;
   }
   double fitness = result.fitness();
@@ -594,7 +603,7 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
     const std::uint32_t max_attempts =
         spec.dispatch().max_attempts() > 0 ? spec.dispatch().max_attempts() : kDefaultMaxAttempts;
     if (entry->attempt + 1 < max_attempts) {
-      dispatcher.enqueue(std::move(entry->task));
+      dispatcher.retry(std::move(*entry));
       return;
     }
     fitness = -std::numeric_limits<double>::infinity();
@@ -1009,6 +1018,7 @@ proto::JobStatus Coordinator::Impl::make_status(proto::JobStatus::State state) c
   status.set_best(best ? best->second.fitness : -std::numeric_limits<double>::infinity());
   status.set_workers(static_cast<std::uint32_t>(dispatcher.workers().size()));
   status.set_duplicates_dropped(rejections.duplicates);
+  status.set_late_results(rejections.late);
   status.set_rejected_samples(rejections.garbage + rejections.foreign + rejections.bad_worker);
   status.set_reissued(reissued_before + dispatcher.reissued());
   status.set_invalid_fitness(invalid_fitness);
@@ -1036,6 +1046,7 @@ void Coordinator::Impl::checkpoint(double now) {
   checkpoint.set_next_stats_at(next_stats_at);
   checkpoint.set_wall_seconds(wall_seconds(now));
   checkpoint.set_duplicates_dropped(rejections.duplicates);
+  checkpoint.set_late_results(rejections.late);
   checkpoint.set_rejected_samples(rejections.garbage);
   checkpoint.set_reissued(reissued_before + dispatcher.reissued());
   checkpoint.set_redone_total(redone_total);
@@ -1072,6 +1083,7 @@ std::string Coordinator::Impl::summary_json(const proto::JobStatus& status) cons
       << ",\n  \"migrations\": " << migration_sequence
       << ",\n  \"reissued\": " << status.reissued()
       << ",\n  \"duplicates_dropped\": " << rejections.duplicates
+      << ",\n  \"late_results\": " << rejections.late
       << ",\n  \"rejected_garbage\": " << rejections.garbage
       << ",\n  \"rejected_foreign\": " << rejections.foreign
       << ",\n  \"rejected_stale\": " << rejections.stale

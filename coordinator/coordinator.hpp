@@ -38,9 +38,12 @@ struct Rejections {
   std::uint64_t garbage{0};      // bodies that are not the expected protobuf message
   std::uint64_t foreign{0};      // samples of another job
   std::uint64_t stale{0};        // results for an earlier coordinator incarnation
-  std::uint64_t duplicates{0};   // results for a task already applied
+  std::uint64_t duplicates{0};   // results for a task already applied (not re-issued)
+  std::uint64_t late{0};         // results for a re-issued task its other lessee answered
   std::uint64_t bad_worker{0};   // requests with an unusable worker name or window
-  std::uint64_t total() const { return garbage + foreign + stale + duplicates + bad_worker; }
+  std::uint64_t total() const {
+    return garbage + foreign + stale + duplicates + late + bad_worker;
+  }
 };
 
 /// Runs one job to its end; see the file comment.

@@ -99,6 +99,14 @@ void Dispatcher::enqueue(algorithms::Task task) {
   queue_.push_back(id);
 }
 
+void Dispatcher::retry(Entry entry) {
+  const std::uint64_t id = entry.task.id;
+  const std::uint32_t attempt = entry.attempt;
+  add(std::move(entry.task));
+  entries_.at(id).attempt = attempt;
+  requeue(id, true);
+}
+
 void Dispatcher::set_worker_lease(const std::string& worker, double seconds) {
   const auto it = workers_.find(worker);
   if (it == workers_.end()) return;
@@ -148,6 +156,13 @@ std::optional<Dispatcher::Entry> Dispatcher::complete(std::uint64_t id,
   }
   const auto done = workers_.find(worker);
   if (done != workers_.end()) ++done->second.done;
+  if (entry.attempt > 0 && answered_reissued_.insert(id).second) {
+    answered_order_.push_back(id);
+    if (answered_order_.size() > kAnsweredMemory) {
+      answered_reissued_.erase(answered_order_.front());
+      answered_order_.pop_front();
+    }
+  }
   return entry;
 }
 

@@ -4,12 +4,14 @@
 // a task is leased to at most one worker at a time, every lease is answered or re-issued, and
 // completing a task twice is reported as a duplicate.
 
+#include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <map>
 #include <optional>
 #include <set>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "algorithms/island_model.hpp"
@@ -18,6 +20,9 @@ namespace evo::coordinator {
 
 /// The longest lease a worker may ask for: one day (an operator's evaluation takes minutes).
 inline constexpr double kMaxWorkerLeaseSeconds = 86400.0;
+/// How many re-issued, completed tasks the dispatcher remembers to tell late answers from
+/// duplicates (8 bytes each, twice).
+inline constexpr std::size_t kAnsweredMemory = 65536;
 
 /// Leases of tasks to workers, with expiry, re-issue and duplicate detection.
 class Dispatcher {
@@ -67,6 +72,9 @@ class Dispatcher {
   void add(algorithms::Task task);
   /// Queues a task for (re-)issue, e.g. one pending in a restored checkpoint.
   void enqueue(algorithms::Task task);
+  /// Queues `entry`, completed by a failed evaluation, for another attempt at the front: its
+  /// attempt count goes up by one, so a genome that always fails uses up max_attempts.
+  void retry(Entry entry);
   /// The id of the next queued task, skipping none; nullopt if the queue is empty.
   std::optional<std::uint64_t> next_queued();
   /// Leases task `id` to `worker` until now + lease x (1 + tasks the worker already holds),
@@ -75,6 +83,10 @@ class Dispatcher {
   const Entry& lease(std::uint64_t id, const std::string& worker, double now);
   /// Removes task `id` and returns it, or nullopt if unknown (a duplicate or stale result).
   std::optional<Entry> complete(std::uint64_t id, const std::string& worker);
+  /// True if task `id` was re-issued and then completed: a result for it now is the expected
+  /// late answer of its other lessee, not a worker answering twice. Remembers the last
+  /// kAnsweredMemory such tasks.
+  bool answered_after_reissue(std::uint64_t id) const { return answered_reissued_.count(id) > 0; }
   /// Re-queues every lease whose deadline has passed. Tasks that used up their attempts are
   /// removed and returned (the caller fails them).
   std::vector<Entry> expire(double now, std::size_t* requeued);
@@ -98,6 +110,8 @@ class Dispatcher {
   std::map<std::string, WorkerState> workers_;
   std::set<std::string> with_capacity_;
   std::uint64_t reissued_{0};
+  std::unordered_set<std::uint64_t> answered_reissued_;
+  std::deque<std::uint64_t> answered_order_;  // FIFO bound of answered_reissued_
 };
 
 }  // namespace evo::coordinator

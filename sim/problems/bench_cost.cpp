@@ -2,13 +2,16 @@
 // evaluation burns `millis` ms of this thread's CPU time (real work, not a sleep, so that
 // more workers really means more cores busy), then returns the negated sphere
 //   fitness = -sum_i x_i^2  on  x_i in [-5, 5],
-// which depends only on the genome, so runs stay deterministic.
+// which depends only on the genome, so runs stay deterministic. With `fail_above` set, an
+// evaluation whose first gene is above it throws (after burning its time), every time: fault
+// tests use it for genomes whose evaluation always fails.
 
 #include <time.h>
 
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "algorithms/problem.hpp"
@@ -23,6 +26,7 @@ constexpr double kMaxMillis = 60000.0;
 constexpr int kDefaultDim = 4;
 constexpr int kMaxDim = 100000;
 constexpr double kBound = 5.0;
+constexpr double kNeverFails = kBound + 1.0;  // fail_above's default: no gene is above it
 
 // CPU time of the calling thread, in ms: other threads and time spent descheduled don't count.
 double thread_cpu_ms() {
@@ -47,7 +51,8 @@ void burn_cpu(double millis) {
 
 class BenchCost final : public algorithms::Problem {
  public:
-  BenchCost(double millis, int dim) : millis_(millis), dim_(dim) {}
+  BenchCost(double millis, int dim, double fail_above)
+      : millis_(millis), dim_(dim), fail_above_(fail_above) {}
 
   std::string name() const override { return "bench.cost"; }
   bool seed_independent() const override { return true; }
@@ -61,6 +66,10 @@ class BenchCost final : public algorithms::Problem {
     const auto& genes = detail::real_genes(genome, static_cast<std::size_t>(dim_), name());
     const double start = thread_cpu_ms();
     burn_cpu(millis_);
+    if (genes[0] > fail_above_) {
+      throw std::runtime_error("bench.cost: gene 0 = " + std::to_string(genes[0]) +
+                               " is above fail_above " + std::to_string(fail_above_));
+    }
     double sum = 0.0;
     for (const double x : genes) sum += x * x;
     algorithms::Evaluation result;
@@ -73,6 +82,7 @@ class BenchCost final : public algorithms::Problem {
  private:
   double millis_{kDefaultMillis};
   int dim_{kDefaultDim};
+  double fail_above_{kNeverFails};
 };
 
 }  // namespace
@@ -80,11 +90,13 @@ class BenchCost final : public algorithms::Problem {
 void register_bench_cost(algorithms::ProblemRegistry& registry) {
   registry.add("bench.cost", "negated sphere that burns `millis` ms of CPU per evaluation",
                [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
-                 algorithms::reject_unknown_params(spec, {"millis", "dim"});
+                 algorithms::reject_unknown_params(spec, {"millis", "dim", "fail_above"});
                  const double millis =
                      algorithms::param_or(spec, "millis", kDefaultMillis, 0.0, kMaxMillis);
                  const int dim = detail::int_param_or(spec, "dim", kDefaultDim, 1, kMaxDim);
-                 return std::make_unique<BenchCost>(millis, dim);
+                 const double fail_above = algorithms::param_or(spec, "fail_above", kNeverFails,
+                                                                -kBound, kNeverFails);
+                 return std::make_unique<BenchCost>(millis, dim, fail_above);
                });
 }
 

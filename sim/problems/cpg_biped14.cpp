@@ -26,7 +26,9 @@
 // hash_min_level, hash_max_level, self_collision (0/1). The CPG
 // network is integrated in 5 ms RK4 steps whatever the world's step.
 // Option joint_gains ("hip2=0.3,ankle=0.5,foot=0.3", ours): factors on a joint CPG's output
-// (both sides), e.g. for the joints a phase 2 unlocks.
+// (both sides), e.g. for the joints a phase 2 unlocks. Option joint_offsets ("knee=0.3", ours,
+// angle mode): radians added to a joint's target angle (the left side's sense, mirrored on the
+// right), e.g. a knee bent at rest so that its CPG's swing is flexion, not the -5 degree stop.
 
 #include <algorithm>
 #include <array>
@@ -91,6 +93,8 @@ struct Config {
   // Ours: a factor on angle_gain (torque_gain) per joint CPG, from option joint_gains
   // ("hip2=0.3,ankle=0.5": the joint on both sides); 1 = Paper VI.
   std::array<double, cpg::kPaper6Joints> joint_gain{1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+  // Ours: radians added to a joint CPG's target angle, from option joint_offsets (angle mode).
+  std::array<double, cpg::kPaper6Joints> joint_offset{};
   double initial_state_noise{0.0};  // thesis §5.5.2 robustness test; 0: fixed initial states
   bool torque_mode{false};
   double torque_gain{kDefaultTorqueGain};
@@ -162,11 +166,13 @@ std::string option_or(const proto::ProblemSpec& spec, const std::string& key, co
   return it == spec.options().end() ? fallback : it->second;
 }
 
-// Option joint_gains: "NAME=FACTOR,..." with NAME a joint CPG of both sides (hip1, hip2,
-// hip3, knee, ankle, foot) or waist1, waist2; FACTOR in [0, 10].
-std::array<double, cpg::kPaper6Joints> parse_joint_gains(const std::string& text) {
-  std::array<double, cpg::kPaper6Joints> gains;
-  gains.fill(1.0);
+// Options joint_gains and joint_offsets: "NAME=VALUE,..." with NAME a joint CPG of both sides
+// (hip1, hip2, hip3, knee, ankle, foot) or waist1, waist2, and VALUE in [lo, hi]; joints not
+// named get `fallback`.
+std::array<double, cpg::kPaper6Joints> parse_joint_values(const std::string& text, const std::string& field,
+                                                          double fallback, double lo, double hi) {
+  std::array<double, cpg::kPaper6Joints> values;
+  values.fill(fallback);
   const std::map<std::string, std::vector<int>> names = {
       {"hip1", {cpg::kLeftHip1, cpg::kLeftHip1 + 6}}, {"hip2", {cpg::kLeftHip2, cpg::kLeftHip2 + 6}},
       {"hip3", {cpg::kLeftHip3, cpg::kLeftHip3 + 6}}, {"knee", {cpg::kLeftKnee, cpg::kLeftKnee + 6}},
@@ -177,21 +183,24 @@ std::array<double, cpg::kPaper6Joints> parse_joint_gains(const std::string& text
     if (item.empty()) continue;
     const auto eq = item.find('=');
     const auto it = names.find(item.substr(0, eq));
-    double value = -1.0;
+    double value = std::nan("");
     if (eq != std::string::npos) {
       try {
         value = std::stod(item.substr(eq + 1));
       } catch (const std::exception&) {
-        value = -1.0;
+        value = std::nan("");
       }
     }
-    if (it == names.end() || !(value >= 0.0 && value <= 10.0)) {
-      throw InvalidInput("problem.options.joint_gains: '" + item +
-                         "' is not JOINT=FACTOR (hip1, hip2, hip3, knee, ankle, foot, waist1, waist2; 0 to 10)");
+    if (it == names.end() || !(value >= lo && value <= hi)) {
+      std::ostringstream why;
+      why << "problem.options." << field << ": '" << item
+          << "' is not JOINT=VALUE (hip1, hip2, hip3, knee, ankle, foot, waist1, waist2; " << lo << " to "
+          << hi << ")";
+      throw InvalidInput(why.str());
     }
-    for (const int j : it->second) gains[static_cast<std::size_t>(j)] = value;
+    for (const int j : it->second) values[static_cast<std::size_t>(j)] = value;
   }
-  return gains;
+  return values;
 }
 
 class CpgBiped14 final : public algorithms::Problem {
@@ -339,8 +348,10 @@ class CpgBiped14 final : public algorithms::Problem {
         const auto dof = static_cast<std::size_t>(dof_[static_cast<std::size_t>(j)]);
         const double psi = kJointDofs[j].mirror * config_.joint_gain[static_cast<std::size_t>(j)] *
                            cpg::Paper6Network::joint_output(rk4, j);
-        targets[dof] = config_.torque_mode ? config_.torque_gain * model_.dof_max_torque[dof] * psi
-                                           : config_.angle_gain * psi;
+        targets[dof] = config_.torque_mode
+                           ? config_.torque_gain * model_.dof_max_torque[dof] * psi
+                           : config_.angle_gain * psi +
+                                 kJointDofs[j].mirror * config_.joint_offset[static_cast<std::size_t>(j)];
       }
       if (config_.torque_mode) {
         robot.set_torques(targets);
@@ -517,7 +528,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "switch_ramp", "max_time", "mode", "torque_gain", "initial_state_noise", "physics",
                    "time_step", "iterations", "sor_w", "contacts", "soft_erp", "soft_cfm", "self_collision",
                    "world_cfm", "world_erp", "hash_min_level", "hash_max_level",
-                   "joint_gains"});
+                   "joint_gains", "joint_offsets"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -607,7 +618,13 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
           throw InvalidInput("problem.options.schedule: 'switch' needs problem.options.switch_genome (the "
                              "genome file of the network to switch to)");
         }
-        c.joint_gain = parse_joint_gains(option_or(spec, "joint_gains", ""));
+        c.joint_gain = parse_joint_values(option_or(spec, "joint_gains", ""), "joint_gains", 1.0, 0.0, 10.0);
+        c.joint_offset =
+            parse_joint_values(option_or(spec, "joint_offsets", ""), "joint_offsets", 0.0, -1.5, 1.5);
+        if (c.torque_mode && std::any_of(c.joint_offset.begin(), c.joint_offset.end(),
+                                         [](double v) { return v != 0.0; })) {
+          throw InvalidInput("problem.options.joint_offsets: target-angle offsets need mode angle, not torque");
+        }
         const std::string locked = option_or(spec, "locked", "");
         std::stringstream list(locked);
         for (std::string name; std::getline(list, name, ',');) {

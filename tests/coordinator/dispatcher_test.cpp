@@ -291,6 +291,76 @@ TEST(Dispatcher, NextQueuedSkipsTasksCompletedWhileQueued) {
   EXPECT_EQ(dispatcher.next_queued(), std::nullopt);
 }
 
+TEST(Dispatcher, TheSecondAnswerToAReissuedTaskIsLateNotADuplicate) {
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.on_request("a", 1, 4, 0.0);
+  dispatcher.on_request("b", 1, 4, 0.0);
+  dispatcher.add(make_task(1));
+  dispatcher.add(make_task(2));
+  dispatcher.lease(1, "a", 0.0);
+  dispatcher.lease(2, "a", 0.0);
+  // a leaves (for its own shard) while its result for task 1 is still on the wire.
+  ASSERT_EQ(dispatcher.release_worker("a"), 2u);
+  ASSERT_EQ(dispatcher.next_queued(), std::optional<std::uint64_t>(1));
+  dispatcher.lease(1, "b", 1.0);
+  ASSERT_TRUE(dispatcher.complete(1, "a").has_value());  // a's result arrives after all
+  EXPECT_TRUE(dispatcher.answered_after_reissue(1));
+  EXPECT_EQ(dispatcher.complete(1, "b"), std::nullopt);  // b's answer: late
+  EXPECT_TRUE(dispatcher.answered_after_reissue(1));
+
+  // A task answered on its first lease is not remembered: a second answer is a duplicate.
+  dispatcher.add(make_task(3));
+  dispatcher.lease(3, "b", 1.0);
+  ASSERT_TRUE(dispatcher.complete(3, "b").has_value());
+  EXPECT_FALSE(dispatcher.answered_after_reissue(3));
+  EXPECT_EQ(dispatcher.complete(3, "b"), std::nullopt);
+  EXPECT_FALSE(dispatcher.answered_after_reissue(3));
+  EXPECT_FALSE(dispatcher.answered_after_reissue(99));  // never known
+}
+
+TEST(Dispatcher, AnsweredAfterReissueForgetsTheOldestBeyondItsMemory) {
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.on_request("a", 1, 1, 0.0);
+  for (std::uint64_t id = 0; id < kAnsweredMemory + 2; ++id) {
+    dispatcher.add(make_task(id));
+    dispatcher.lease(id, "a", 0.0);
+    std::size_t requeued = 0;
+    dispatcher.expire(100.0, &requeued);  // late: re-queued once
+    ASSERT_EQ(requeued, 1u);
+    ASSERT_TRUE(dispatcher.complete(id, "a").has_value());
+  }
+  EXPECT_FALSE(dispatcher.answered_after_reissue(0));
+  EXPECT_FALSE(dispatcher.answered_after_reissue(1));
+  EXPECT_TRUE(dispatcher.answered_after_reissue(2));
+  EXPECT_TRUE(dispatcher.answered_after_reissue(kAnsweredMemory + 1));
+  EXPECT_EQ(dispatcher.queued(), kAnsweredMemory + 2);  // stale queue ids, skipped on issue
+  EXPECT_EQ(dispatcher.next_queued(), std::nullopt);
+}
+
+TEST(Dispatcher, RetryOfAFailedEvaluationCountsTheAttempt) {
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.on_request("a", 1, 4, 0.0);
+  dispatcher.add(make_task(1));
+  dispatcher.add(make_task(2));
+  ASSERT_EQ(dispatcher.next_queued(), std::nullopt);
+  dispatcher.lease(2, "a", 0.0);
+  dispatcher.lease(1, "a", 0.0);
+  std::optional<Dispatcher::Entry> failed = dispatcher.complete(1, "a");
+  ASSERT_TRUE(failed.has_value());
+  EXPECT_EQ(failed->attempt, 0u);
+  dispatcher.retry(std::move(*failed));
+  EXPECT_EQ(dispatcher.outstanding(), 2u);
+  EXPECT_EQ(dispatcher.reissued(), 1u);
+  ASSERT_EQ(dispatcher.next_queued(), std::optional<std::uint64_t>(1));
+  EXPECT_EQ(dispatcher.lease(1, "a", 1.0).attempt, 1u);
+  failed = dispatcher.complete(1, "a");
+  ASSERT_TRUE(failed.has_value());
+  dispatcher.retry(std::move(*failed));
+  ASSERT_EQ(dispatcher.next_queued(), std::optional<std::uint64_t>(1));
+  EXPECT_EQ(dispatcher.lease(1, "a", 2.0).attempt, 2u);  // the caller stops at max_attempts
+  EXPECT_EQ(dispatcher.complete(1, "a")->task.genome.real().values(0), 1.0);
+}
+
 TEST(Dispatcher, SilentWorkersAreThoseNotSeenWithinTheSilence) {
   Dispatcher dispatcher(kLease, 3);
   dispatcher.on_request("a", 1, 1, 0.0);

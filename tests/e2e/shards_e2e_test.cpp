@@ -115,6 +115,11 @@ TEST(ShardsEndToEnd, TwoShardsSpendTheExactBudgetAndApplyEveryMigrantBatchOnce) 
   EXPECT_EQ(summary_value(s0, "evaluations"), 8000);
   EXPECT_EQ(summary_value(s1, "evaluations"), 8000);
   // On failure, the coordinators' warnings say which results were dropped and why.
+  // A worker that served the other shard first and moved to its own may leave results on the
+  // wire for tasks re-issued meanwhile: those second answers are late_results, expected; a
+  // duplicate (a task answered twice without a re-issue) is not.
+  EXPECT_LE(summary_value(s0, "late_results"), summary_value(s0, "reissued"));
+  EXPECT_LE(summary_value(s1, "late_results"), summary_value(s1, "reissued"));
   EXPECT_EQ(summary_value(s0, "duplicates_dropped") + summary_value(s1, "duplicates_dropped"), 0)
       << "shard 0:\n" << lines_with(shard0.err(), "warn") << "shard 1:\n"
       << lines_with(shard1.err(), "warn");

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <regex>
+
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -94,6 +96,36 @@ std::string long_evaluation_job(const std::string& name, std::uint64_t budget, d
   text.replace(text.find("count: 2 size: 40"), 17, "count: 1 size: 4");
   text.replace(text.find("in_flight: 8"), 12, "in_flight: 1");
   return text;
+}
+
+TEST(WorkerFaults, AnEvaluationThatAlwaysFailsIsTriedMaxAttemptsTimesThenStoredAsMinusInfinity) {
+  // bench.cost's fail_above: every genome whose first gene is above 4 throws in the worker,
+  // every time (about a tenth of the random initial genomes).
+  TestEnv env("alwaysfails");
+  std::string text = cost_job("f-fails", 1000, 500, 0.5);
+  text.replace(text.find("} }"), 3, "} params { key: \"fail_above\" value: 4 } }");
+  text.replace(text.find("lease_seconds: 30"), 17, "lease_seconds: 30 max_attempts: 3");
+  const auto job = env.write_file("job.textproto", text);
+  const auto run_dir = env.dir() / "run";
+  Process coordinator(env.dir(), "coordinator", {"coordinator", job.string(), "--run-dir", run_dir.string()});
+  Process worker(env.dir(), "worker", {"worker", "--jobs", "f-fails", "--name", "w0", "--exit-when-done"});
+  ASSERT_EQ(coordinator.wait(milliseconds(60000)), 0) << coordinator.err();
+  ASSERT_EQ(worker.wait(milliseconds(10000)), 0) << worker.err();
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 1000);
+  const double failed_tasks = summary_value(run_dir, "invalid_fitness");
+  EXPECT_GT(failed_tasks, 0);
+  // Each failed task was evaluated 3 times (2 retries), and nothing else was re-issued.
+  EXPECT_EQ(summary_value(run_dir, "reissued"), 2 * failed_tasks);
+  std::smatch exits;
+  const std::string log = worker.err();
+  ASSERT_TRUE(std::regex_search(log, exits, std::regex(R"((\d+) tasks done, (\d+) failed)"))) << log;
+  EXPECT_EQ(std::stod(exits[2].str()), 3 * failed_tasks);
+  EXPECT_EQ(std::stod(exits[1].str()) + failed_tasks, 1000);
+  EXPECT_EQ(summary_value(run_dir, "duplicates_dropped"), 0);
+  EXPECT_EQ(summary_value(run_dir, "late_results"), 0);
+  EXPECT_THAT(coordinator.err(), HasSubstr("above fail_above 4"));
+  EXPECT_LT(summary_value(run_dir, "best"), 0);  // a real fitness, not a failed one
+  EXPECT_GT(summary_value(run_dir, "best"), -100);
 }
 
 TEST(WorkerFaults, AWorkerInOneLongEvaluationIsNotGivenUp) {

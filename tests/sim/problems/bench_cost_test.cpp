@@ -75,5 +75,21 @@ TEST(BenchCost, RejectsWrongGenomeLength) {
               ::testing::ThrowsMessage<InvalidInput>(HasSubstr("needs 4 genes, got 5")));
 }
 
+TEST(BenchCost, FailAboveMakesEvaluationsOfGenomesAboveItThrowEveryTime) {
+  auto spec = spec_named("bench.cost");
+  (*spec.mutable_params())["millis"] = 0.0;
+  (*spec.mutable_params())["dim"] = 2;
+  (*spec.mutable_params())["fail_above"] = 4.0;
+  const auto problem = builtin_problems().make(spec);
+  EXPECT_DOUBLE_EQ(problem->evaluate(real_genome({4.0, 3.0}), 0).fitness, -25.0);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_THAT([&] { problem->evaluate(real_genome({4.5, 0.0}), 0); },
+                ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("above fail_above")));
+  }
+  (*spec.mutable_params())["fail_above"] = 7.0;
+  EXPECT_THAT([&] { builtin_problems().make(spec); },
+              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"fail_above\"]")));
+}
+
 }  // namespace
 }  // namespace evo::sim

@@ -284,6 +284,43 @@ TEST(CpgBiped14, AJointGainOfZeroHoldsTheJointsAsALockDoes) {
   EXPECT_NE(builtin_problems().make(zero_gain)->evaluate(g, 1).fitness, f);
 }
 
+// The left knee's mean angle over [1, 2) s of a replay of `s` (genome `g`).
+double mean_knee_angle(const proto::ProblemSpec& s, const std::vector<double>& g, const std::string& tag) {
+  const auto dir = std::filesystem::temp_directory_path() / ("cpg_biped14_knee_" + tag + std::to_string(::getpid()));
+  EXPECT_TRUE(builtin_problems().make(s)->write_replay(genome_of(g), 1, dir, "best"));
+  std::ifstream in(dir / "best_joints.csv");
+  std::string line;
+  std::getline(in, line);
+  double sum = 0.0;
+  int n = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) row.push_back(std::stod(f));
+    if (row[0] >= 1.0 && row[0] < 2.0) {
+      sum += row[2];
+      ++n;
+    }
+  }
+  std::filesystem::remove_all(dir);
+  return n > 0 ? sum / n : std::nan("");
+}
+
+TEST(CpgBiped14, AJointOffsetBendsTheJointsRestAngleInAngleMode) {
+  // On the four-point support, the knee's CPG output at gain 0: its servo holds the offset.
+  auto s = method1(2.0);
+  (*s.mutable_options())["joint_gains"] = "knee=0";
+  EXPECT_NEAR(mean_knee_angle(s, kMethod1Walker, "straight"), 0.0, 0.03);
+  (*s.mutable_options())["joint_offsets"] = "knee=0.4";
+  EXPECT_NEAR(mean_knee_angle(s, kMethod1Walker, "bent"), 0.4, 0.05);
+  // At full gain the CPG's swing sits on the offset: the mean knee angle is more bent.
+  (*s.mutable_options())["joint_gains"] = "";
+  const double bent_swing = mean_knee_angle(s, kMethod1Walker, "swing");
+  (*s.mutable_options())["joint_offsets"] = "";
+  const double straight_swing = mean_knee_angle(s, kMethod1Walker, "straight_swing");
+  EXPECT_GT(bent_swing, straight_swing + 0.1) << straight_swing;
+}
+
 TEST(CpgBiped14, PhysicsAndJointGainOptionsOutsideTheirRangesAreInvalidInput) {
   const auto bad = [](const std::string& key, const std::string& value, bool option) {
     auto s = method1(1.0);
@@ -298,6 +335,8 @@ TEST(CpgBiped14, PhysicsAndJointGainOptionsOutsideTheirRangesAreInvalidInput) {
   bad("joint_gains", "elbow=1", true);
   bad("joint_gains", "hip2=-1", true);
   bad("joint_gains", "hip2", true);
+  bad("joint_offsets", "knee=2", true);
+  bad("joint_offsets", "knee", true);
   bad("time_step", "0.5", false);
   bad("iterations", "0", false);
   bad("sor_w", "2.5", false);
@@ -338,6 +377,14 @@ TEST(CpgBiped14, TheMethod3Phase2WalkerWalksTheFortySecondsAtAQuarterOfItsFronta
   const auto clone = builtin_problems().make(full)->evaluate(genome_file("genomes/cpg_biped14_m3_phase1_best.textproto"), 1);
   EXPECT_EQ(clone.measures.at("fell"), 1.0);
   EXPECT_LT(clone.measures.at("time"), 3.0);
+}
+
+TEST(CpgBiped14, JointOffsetsNeedAngleMode) {
+  auto s = spec(1.0);
+  (*s.mutable_options())["mode"] = "torque";
+  (*s.mutable_options())["joint_offsets"] = "knee=0.3";
+  EXPECT_THAT([&] { builtin_problems().make(s); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("need mode angle")));
 }
 
 TEST(CpgBiped14, StoppingBringsTheForwardSpeedToZeroAndGoingResumesIt) {
