@@ -110,6 +110,11 @@ UtilityRepresentation::UtilityRepresentation(const proto::GenomeSchema& schema,
                        std::to_string(variation.crossover_cuts()));
   }
   cuts_ = variation.crossover_cuts();
+  if (!proto::UtilityVariationSpec::Redraw_IsValid(variation.redraw())) {
+    throw InvalidInput(std::string(kVariationPath) + "redraw: unknown value " +
+                       std::to_string(variation.redraw()));
+  }
+  redraw_mode_ = variation.redraw();
   complete_.reserve(variables_.size());
   position_.resize(variables_.size());
   for (std::size_t j = 0; j < variables_.size(); ++j) {
@@ -237,6 +242,8 @@ void UtilityRepresentation::mutate(proto::Genome& genome, Rng& rng) const {
   // Both rates use the term count before this mutation (a redraw keeps the count anyway).
   const double coefficient_probability = coefficient_rate(genome);
   const double redraw_probability = redraw_rate(genome);
+  const bool per_term =
+      redraw_probability > 0.0 && redraw_mode_ == proto::UtilityVariationSpec::PER_TERM;
   const double step = sigma_ * range_;
   auto& polynomials = *genome.mutable_utility()->mutable_polynomials();
   for (int j = 0; j < polynomials.size(); ++j) {
@@ -245,21 +252,38 @@ void UtilityRepresentation::mutate(proto::Genome& genome, Rng& rng) const {
       if (rng.bernoulli(coefficient_probability)) {
         term.set_coefficient(term.coefficient() + rng.normal(0.0, step));
       }
-      if (redraw_probability > 0.0 && rng.bernoulli(redraw_probability)) {
-        const std::vector<uf::Exponents>& complete = complete_[polynomial];
-        const std::int64_t current = complete_index(polynomial, term);
-        std::size_t pick = 0;
-        if (current >= 0 && complete.size() > 1) {
-          // Uniform among the other exponent vectors: the redraw always changes the term.
-          pick = static_cast<std::size_t>(rng.below(complete.size() - 1));
-          if (pick >= static_cast<std::size_t>(current)) ++pick;
-        } else {
-          pick = static_cast<std::size_t>(rng.below(complete.size()));
-        }
-        term = uf::make_term(complete[pick], range_, rng);
-      }
+      if (per_term && rng.bernoulli(redraw_probability)) redraw_term(polynomial, term, rng);
     }
   }
+  if (redraw_mode_ == proto::UtilityVariationSpec::ONE_TERM_RARELY && redraw_probability > 0.0 &&
+      rng.bernoulli(redraw_probability)) {
+    // One term of the whole genome, uniform over all its terms.
+    std::uint64_t pick = rng.below(term_count(genome));
+    for (int j = 0; j < polynomials.size(); ++j) {
+      const auto size = static_cast<std::uint64_t>(polynomials[j].terms_size());
+      if (pick < size) {
+        redraw_term(static_cast<std::size_t>(j),
+                    *polynomials[j].mutable_terms(static_cast<int>(pick)), rng);
+        break;
+      }
+      pick -= size;
+    }
+  }
+}
+
+void UtilityRepresentation::redraw_term(std::size_t polynomial, proto::PolynomialTerm& term,
+                                        Rng& rng) const {
+  const std::vector<uf::Exponents>& complete = complete_[polynomial];
+  const std::int64_t current = complete_index(polynomial, term);
+  std::size_t pick = 0;
+  if (current >= 0 && complete.size() > 1) {
+    // Uniform among the other exponent vectors: the redraw always changes the term.
+    pick = static_cast<std::size_t>(rng.below(complete.size() - 1));
+    if (pick >= static_cast<std::size_t>(current)) ++pick;
+  } else {
+    pick = static_cast<std::size_t>(rng.below(complete.size()));
+  }
+  term = uf::make_term(complete[pick], range_, rng);
 }
 
 void UtilityRepresentation::validate(const proto::Genome& genome) const {

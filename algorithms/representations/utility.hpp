@@ -22,7 +22,9 @@
 //   N = n_c, the current total terms of the genome (Paper V §V: "the (variable) total number
 //   of terms in the utility functions of a given individual"), scale 1. M5 and M6 then give
 //   each term with probability 1 / (5 n_c) a new coefficient (uniform in the range) and new
-//   exponents (uniform among the other exponent vectors of degree <= d). Coefficients are
+//   exponents (uniform among the other exponent vectors of degree <= d); with redraw
+//   ONE_TERM_RARELY (the other reading of Paper V) a child instead has, with probability
+//   1 / (5 n_c), one of its terms redrawn so, chosen uniformly. Coefficients are
 //   not clamped: fused coefficients may leave the range anyway, and the arbitration only
 //   compares utilities.
 // Diversity: the polynomials as functions: at each of the N_t complete exponent positions,
@@ -91,6 +93,8 @@ class UtilityRepresentation final : public Representation {
   double coefficient_sigma() const { return sigma_; }
   /// Where M1-M6's two-point crossover cuts the term sequences.
   proto::UtilityVariationSpec::Cuts crossover_cuts() const { return cuts_; }
+  /// How M5 and M6 apply their redraw rate (per term, or once per child).
+  proto::UtilityVariationSpec::Redraw redraw_mode() const { return redraw_mode_; }
   /// N_t: the terms of a complete genome (Paper V eq. (8): 214 for its three utilities).
   std::uint64_t complete_terms() const { return complete_terms_; }
   /// The complete exponent set of polynomial j, in the order of uf::complete_exponents.
@@ -105,13 +109,16 @@ class UtilityRepresentation final : public Representation {
   bool redraws() const;
   /// The per-coefficient mutation probability for `genome` (scale / N_t or scale / n_c).
   double coefficient_rate(const proto::Genome& genome) const;
-  /// The per-term redraw probability of M5 and M6 for `genome` (0 for the others).
+  /// The redraw probability of M5 and M6 for `genome` (0 for the others): per term
+  /// (PER_TERM) or per child (ONE_TERM_RARELY).
   double redraw_rate(const proto::Genome& genome) const;
 
  private:
   // Position of `term`'s exponents in complete_[polynomial], or -1 if it has none there.
   std::int64_t complete_index(std::size_t polynomial, const proto::PolynomialTerm& term) const;
   std::uint64_t term_count(const proto::Genome& genome) const;
+  // Gives `term` of polynomial j a new coefficient and other exponents of the complete set.
+  void redraw_term(std::size_t polynomial, proto::PolynomialTerm& term, Rng& rng) const;
 
   Method method_{proto::UtilityVariationSpec::SUF};
   std::vector<std::uint32_t> variables_;         // (polynomials)
@@ -120,6 +127,7 @@ class UtilityRepresentation final : public Representation {
   double scale_{kSufMutationScale};
   double sigma_{kDefaultCoefficientSigma};
   proto::UtilityVariationSpec::Cuts cuts_{proto::UtilityVariationSpec::ALIGNED};
+  proto::UtilityVariationSpec::Redraw redraw_mode_{proto::UtilityVariationSpec::PER_TERM};
   std::uint64_t complete_terms_{0};
   std::vector<std::vector<uf::Exponents>> complete_;            // (polynomials) x (N_t,j)
   std::vector<std::map<uf::Exponents, std::size_t>> position_;  // (polynomials) inverse

@@ -185,7 +185,12 @@ TEST(ExperimentEndToEnd, ShippedSetsAreValid) {
                                                       {"paper4_grid_reduced.set", 32},
                                                       {"paper5_table1.set", 7},
                                                       {"paper5_table1_reduced.set", 7},
-                                                      {"paper3_table3.set", 16}};
+                                                      {"paper5_table1_redraw.set", 2},
+                                                      {"paper3_table3.set", 16},
+                                                      {"cpg_pilot_signals.set", 20},
+                                                      {"cpg_pilot_signals_reduced.set", 20},
+                                                      {"es_gait_noise.set", 3},
+                                                      {"gait_kondo17_noise.set", 3}};
   for (const auto& [name, count] : methods) {
     const auto set = source_dir() / "examples" / name;
     Process dry(env.dir(), "dry-" + name, {"experiment", set.string(), "--dry-run"});

@@ -421,6 +421,51 @@ TEST(UtilityRepresentation, RedrawMutationChangesExponentsWithinTheDegree) {
   }
 }
 
+TEST(UtilityRepresentation, OneTermRarelyRedrawsAtMostOneTermPerChildAtTheRate) {
+  for (const Method m : {proto::UtilityVariationSpec::M5, proto::UtilityVariationSpec::M6}) {
+    proto::UtilityVariationSpec spec = method(m);
+    spec.set_redraw(proto::UtilityVariationSpec::ONE_TERM_RARELY);
+    const UtilityRepresentation representation(utility_schema(kPaper5Variables, 3), spec);
+    EXPECT_EQ(representation.redraw_mode(), proto::UtilityVariationSpec::ONE_TERM_RARELY);
+    Rng rng(13);
+    const proto::Genome genome = representation.random_genome(rng);
+    const double p = representation.redraw_rate(genome);
+    const double n = static_cast<double>(total_terms(genome));
+    EXPECT_DOUBLE_EQ(p, 1.0 / (5.0 * n));
+    // Enough children to see the rare redraw about 40 times.
+    const int mutations = static_cast<int>(40.0 / p);
+    int children_redrawn = 0;
+    std::vector<int> per_polynomial(3, 0);
+    for (int i = 0; i < mutations; ++i) {
+      proto::Genome child = genome;
+      representation.mutate(child, rng);
+      int redrawn = 0;
+      for (int j = 0; j < 3; ++j) {
+        const auto& before = genome.utility().polynomials(j);
+        const auto& after = child.utility().polynomials(j);
+        ASSERT_EQ(after.terms_size(), before.terms_size());
+        for (int t = 0; t < before.terms_size(); ++t) {
+          if (exponents_of(after.terms(t)) != exponents_of(before.terms(t))) {
+            ++redrawn;
+            ++per_polynomial[static_cast<std::size_t>(j)];
+          }
+        }
+      }
+      ASSERT_LE(redrawn, 1);
+      children_redrawn += redrawn;
+      representation.validate(child);
+    }
+    const double bound = 5.0 * std::sqrt(mutations * p * (1.0 - p));
+    EXPECT_NEAR(children_redrawn, mutations * p, bound);
+    // The term is uniform over the genome: U2, with most terms, is hit most often.
+    EXPECT_GT(per_polynomial[1], per_polynomial[2]);
+  }
+  proto::UtilityVariationSpec bad = method(proto::UtilityVariationSpec::M5);
+  bad.set_redraw(static_cast<proto::UtilityVariationSpec::Redraw>(7));
+  EXPECT_THAT([&] { UtilityRepresentation(utility_schema(kPaper5Variables, 3), bad); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("redraw: unknown value 7")));
+}
+
 TEST(UtilityRepresentation, OperatorsKeepGenomesValid) {
   for (const Method m : kAllMethods) {
     const UtilityRepresentation representation(utility_schema({4, 3, 1}, 2), method(m));
