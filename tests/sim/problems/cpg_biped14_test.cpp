@@ -288,15 +288,9 @@ TEST(CpgBiped14, AJointGainOfZeroHoldsTheJointsAsALockDoes) {
 double mean_knee_angle(const proto::ProblemSpec& s, const std::vector<double>& g, const std::string& tag) {
   const auto dir = std::filesystem::temp_directory_path() / ("cpg_biped14_knee_" + tag + std::to_string(::getpid()));
   EXPECT_TRUE(builtin_problems().make(s)->write_replay(genome_of(g), 1, dir, "best"));
-  std::ifstream in(dir / "best_joints.csv");
-  std::string line;
-  std::getline(in, line);
   double sum = 0.0;
   int n = 0;
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream fields(line);
-    for (std::string f; std::getline(fields, f, ',');) row.push_back(std::stod(f));
+  for (const auto& row : read_rows(dir / "best_joints.csv")) {
     if (row[0] >= 1.0 && row[0] < 2.0) {
       sum += row[2];
       ++n;
