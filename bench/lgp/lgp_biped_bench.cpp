@@ -5,7 +5,8 @@
 // off), timing each evaluation's thread CPU. The controller's share is measured by running
 // each genome's effective program, on the registers of a standing robot, as many times as
 // the evaluation ran it (time / (eta x time step)), timed the same way; the physics is the
-// rest. Prints CPU per evaluation and per step, evaluations/s per core, the controller's
+// rest. Prints CPU per evaluation and per step, evaluations/s per core, how the evaluations
+// ended (time, fall, energy, slow progress) with their mean and best fitness, the controller's
 // share (issue target <= 5 %), the step cost (target <= 70 us) and the projected wall time
 // of Paper III's 25 000 tournaments (50 000 evaluations) on this machine's cores at the
 // measured mean cost. Ratios only, no assertions; exit 0.
@@ -14,6 +15,8 @@
 
 #include <time.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstring>
 #include <thread>
@@ -39,6 +42,9 @@ struct Cost {
   double controller_seconds{0.0};
   double simulated_steps{0.0};
   int evaluations{0};
+  std::array<int, 6> ends{};  // by LgpBipedEnd: 1 time, 2 fall, 3 energy, 4 slow, 5 blow-up
+  double fitness{0.0};
+  double best{-1e300};
 };
 
 Cost measure(const evo::algorithms::Problem& problem, const std::vector<evo::proto::Genome>& genomes,
@@ -54,6 +60,10 @@ Cost measure(const evo::algorithms::Problem& problem, const std::vector<evo::pro
     const double steps = evaluation.measures.at("time") / time_step;
     cost.simulated_steps += steps;
     ++cost.evaluations;
+    const auto end = static_cast<std::size_t>(evaluation.measures.at("end"));
+    if (end < cost.ends.size()) ++cost.ends[end];
+    cost.fitness += evaluation.fitness;
+    cost.best = std::max(cost.best, evaluation.fitness);
     // The controller alone: the same program, the same number of runs.
     const auto programs = vrm.decode(genome);
     const lgp::Program effective = lgp::remove_introns(programs[0], outputs);
@@ -81,6 +91,10 @@ void report(const char* label, const Cost& c) {
               label, c.evaluations, 1e3 * per_eval, 1.0 / per_eval,
               1e6 * c.eval_seconds / c.simulated_steps,
               100.0 * c.controller_seconds / c.eval_seconds, c.simulated_steps / c.evaluations);
+  std::printf("%-34s ended by time %d, fall %d, energy %d, slow progress %d, blow-up %d; "
+              "fitness mean %.1f, best %.1f\n",
+              "", c.ends[1], c.ends[2], c.ends[3], c.ends[4], c.ends[5],
+              c.fitness / c.evaluations, c.best);
 }
 
 }  // namespace

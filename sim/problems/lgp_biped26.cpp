@@ -17,7 +17,12 @@
 //   footstep_penalty 0 (eq. 6 when 1), dual 0 (1: programs B1 for the first
 //   dual_switch_time = 3 s, B2 after), sensors 1 (0: no sensor registers),
 //   initial_length_mean 128 in [32, 512], max_length 1024, obstacle_height_fraction 0,
-//   lift_spring_constant 0 N/m, min_swing_time 0.05 s, quick_step_iterations 20.
+//   lift_spring_constant 0 N/m, min_swing_time 0.05 s, quick_step_iterations 20,
+//   motor_speed_scale 1 (multiplies the model file's preset joint speeds),
+//   calculation_angles 1 (the paper: the calculation registers start each control step
+//   with the joint angles; 0 starts them at 0, so an unwritten register holds its joint),
+//   imu_gravity 1 (the accelerometers read the specific force, 9.81 m/s^2 up at rest; 0:
+//   the kinematic acceleration alone, 0 at rest).
 // Option model: a model file (default models/biped26_adult.model).
 #include <memory>
 
@@ -52,7 +57,8 @@ void register_lgp_biped26(algorithms::ProblemRegistry& registry) {
                    "energy_unit", "slow_progress", "footstep_penalty", "dual", "dual_switch_time", "sensors",
                    "initial_length_mean", "initial_length_min", "initial_length_max",
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
-                   "min_swing_time", "quick_step_iterations"});
+                   "min_swing_time", "motor_speed_scale", "calculation_angles", "imu_gravity",
+                   "quick_step_iterations"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kClosedLoopSignum;
         settings.world = paper3_world_config();
@@ -72,6 +78,10 @@ void register_lgp_biped26(algorithms::ProblemRegistry& registry) {
         detail::read_common_lgp_biped_params(spec, settings, "models/biped26_adult.model");
         settings.control_interval = detail::int_param_or(spec, "eta", kDefaultEta, 1, 10000);
         settings.kappa = algorithms::param_or(spec, "kappa", kPaperKappa, 0.0, 1e6);
+        settings.options.accelerometer_gravity =
+            detail::int_param_or(spec, "imu_gravity", 1, 0, 1) == 1;
+        settings.calculation_angles =
+            detail::int_param_or(spec, "calculation_angles", 1, 0, 1) == 1;
         settings.energy_budget =
             algorithms::param_or(spec, "energy_budget", kPaperEnergyBudget, 0.0, 1e12) *
             algorithms::param_or(spec, "energy_unit", kDefaultEnergyUnit, 1e-9, 1e9);

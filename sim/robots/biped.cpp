@@ -324,11 +324,12 @@ void BipedData::read_sensors(const ArticulatedModel& model, bool first) {
   }
   total_energy_ += step_energy_;
 
+  const double sensed_gravity = options_.accelerometer_gravity ? config_.gravity : 0.0;
   const dBodyID imu = bodies_[static_cast<std::size_t>(model.imu_link)];
   const Vec3 head_velocity = point_velocity(imu, imu_offset_);
   if (first) previous_head_velocity_ = head_velocity;
   head_acceleration_ =
-      accelerometer(imu, head_velocity, previous_head_velocity_, dt, config_.gravity);
+      accelerometer(imu, head_velocity, previous_head_velocity_, dt, sensed_gravity);
   previous_head_velocity_ = head_velocity;
   const dReal* spin = dBodyGetAngularVel(imu);
   dVector3 local_spin;
@@ -345,7 +346,7 @@ void BipedData::read_sensors(const ArticulatedModel& model, bool first) {
     const Vec3 velocity = to_vec3(dBodyGetLinearVel(foot));
     if (first) previous_foot_velocity_[side] = velocity;
     foot_acceleration_[side] =
-        accelerometer(foot, velocity, previous_foot_velocity_[side], dt, config_.gravity);
+        accelerometer(foot, velocity, previous_foot_velocity_[side], dt, sensed_gravity);
     previous_foot_velocity_[side] = velocity;
     foot_position_[side] = to_vec3(dBodyGetPosition(foot));
     foot_on_floor_[side] = false;
@@ -451,7 +452,7 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
   // commands, angles => motor speeds
   for (std::size_t d = 0; d < model.num_dofs(); ++d) {
     const auto j = static_cast<std::size_t>(model.dof_joint[d]);
-    const double preset = model.dof_speed[d];
+    const double preset = model.dof_speed[d] * data.options_.speed_scale;
     double speed = 0.0;
     if (data.mode_ == MotorMode::kDirection) {
       if (data.command_[d] != 0.0) {

@@ -112,6 +112,13 @@ struct BipedOptions {
   /// 60 keeps gain x time step near 0.5 (no overshoot) and holds biped26 within 0.5 %
   /// (10 did not: the robot sagged and fell with QuickStep at 20 iterations).
   double servo_gain{60.0};
+  /// Scales every motor's preset speed (the model file's `speed`), in every mode: 0.5 runs
+  /// each joint at half its model speed. Dimensionless, > 0.
+  double speed_scale{1.0};
+  /// Accelerometers (head IMU, feet) read the specific force, as real ones do: 9.81 m/s^2
+  /// up while standing. false: the kinematic acceleration dv/dt of the body point alone
+  /// (0 while standing), read "directly from the rigid body simulation".
+  bool accelerometer_gravity{true};
   /// A non-foot link this close to the floor counts as a fall; a foot link this close
   /// counts as on the floor. m.
   double fall_contact_height{0.005};

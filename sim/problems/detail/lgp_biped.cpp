@@ -122,7 +122,7 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
         const auto& angle = data.joint_angle();
         for (std::size_t j = 0; j < dofs; ++j) {
           registers[file.io_begin() + j] = angle[j];
-          registers[file.calculation_begin() + j] = angle[j];
+          registers[file.calculation_begin() + j] = settings_.calculation_angles ? angle[j] : 0.0;
         }
         if (file.sensor_count() == kImuSensors) {
           double* s = registers.data() + file.sensor_begin();
@@ -298,6 +298,8 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
       algorithms::param_or(spec, "obstacle_height_fraction", 0.0, 0.0, 2.0);
   settings.options.lift_spring_constant =
       algorithms::param_or(spec, "lift_spring_constant", 0.0, 0.0, 1e6);
+  settings.options.speed_scale =
+      algorithms::param_or(spec, "motor_speed_scale", 1.0, 1e-3, 100.0);
   settings.min_swing_time = algorithms::param_or(spec, "min_swing_time", settings.min_swing_time, 0.0, 10.0);
   auto& schema = settings.schema;
   schema.set_initial_length_mean(

@@ -72,6 +72,10 @@ struct LgpBipedSettings {
   // Paper III.
   int control_interval{5};      // eta, steps between motor updates
   double kappa{0.12};           // signum dead zone
+  /// Paper III loads the joint angles into the calculation registers too, so a joint whose
+  /// register the program leaves alone keeps moving away from 0 once past kappa; false
+  /// starts them at 0 instead (such a joint holds). Not the paper's: a diagnostic.
+  bool calculation_angles{true};
   double dual_switch_time{3.0};  // s, used when schema.programs() == 2
   double energy_budget{1280.0};  // J, 0 = none
   bool slow_progress{true};

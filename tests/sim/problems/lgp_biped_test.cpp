@@ -117,6 +117,43 @@ TEST(LgpBiped26, DrivingEveryJointMakesItFall) {
   EXPECT_TRUE(std::isfinite(e.fitness));
 }
 
+TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
+  const Evaluation full = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
+                              ->evaluate(all_motors(kC1).genome, 1);
+  const Evaluation half =
+      make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}, {"motor_speed_scale", 0.5}})
+          ->evaluate(all_motors(kC1).genome, 1);
+  EXPECT_EQ(measure(half, "fell"), 1.0);
+  EXPECT_GT(measure(half, "time"), 1.3 * measure(full, "time"));
+  try {
+    make("lgp.biped12", {{"motor_speed_scale", 0}});
+    ADD_FAILURE() << "a zero speed scale was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("motor_speed_scale"), std::string::npos) << e.what();
+  }
+}
+
+// B1 bends the left elbow (DOF 17) for 0.5 s, B2 leaves its register alone. With the
+// paper's loading the register then holds the elbow's angle, past kappa, so the elbow
+// goes on bending to its limit; started at 0 the register holds the joint still.
+TEST(LgpBiped26, AnUnwrittenRegisterKeepsAJointPastKappaMovingUnlessItStartsAtZero) {
+  constexpr std::uint32_t kLeftElbow = 17;
+  Code code;
+  code.op(kC1, kC1, kAdd, kCalc + kLeftElbow);
+  auto* b2 = code.genome.mutable_lgp()->add_programs();
+  for (const std::uint32_t x : {kCalc, kC001, kMul, kCalc}) b2->add_code(x);  // the toe holds
+  std::map<std::string, double> params = {{"dual", 1},         {"dual_switch_time", 0.5},
+                                          {"max_time", 2.0},   {"energy_budget", 0},
+                                          {"slow_progress", 0}};
+  const Evaluation loaded = make("lgp.biped26", params)->evaluate(code.genome, 1);
+  params["calculation_angles"] = 0;
+  const Evaluation zero = make("lgp.biped26", params)->evaluate(code.genome, 1);
+  EXPECT_EQ(measure(loaded, "fell"), 0.0);
+  EXPECT_EQ(measure(zero, "fell"), 0.0);
+  EXPECT_GT(measure(zero, "energy"), 0.0);
+  EXPECT_GT(measure(loaded, "energy"), 1.5 * measure(zero, "energy"));
+}
+
 // The fitness is eq. 2 exactly: the per-step sum of both feet's forward displacements, as
 // recorded in the replay's CSV; the footstep penalty divides it by sqrt(steps).
 TEST(LgpBiped26, FitnessIsTheSumOfFeetProgressAndThePenaltyDividesBySqrtSteps) {

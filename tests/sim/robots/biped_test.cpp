@@ -209,6 +209,30 @@ TEST(BipedSensors, ImuReadsGravityInTheHeadFrame) {
   EXPECT_NEAR(std::abs(mean.head_acceleration[0]), 9.81 * std::sin(std::abs(angle)), 0.3);
 }
 
+TEST(BipedSensors, WithoutGravityTheAccelerometersReadOnlyTheBodysOwnAcceleration) {
+  const ArticulatedModel model = load("biped26_adult.model");
+  const WorldConfig config = paper3_world_config();
+  BipedOptions options;
+  options.accelerometer_gravity = false;
+  BipedData data(model, config, options);
+  ASSERT_TRUE(run(model, data, steps_for(config, 1.0)));
+  const MeanReadings still = mean_readings(model, data, steps_for(config, 1.0));
+  for (const double a : still.head_acceleration) EXPECT_NEAR(a, 0.0, 0.1);
+  for (const Vec3& foot : still.foot_acceleration) {
+    for (const double a : foot) EXPECT_NEAR(a, 0.0, 0.1);
+  }
+  // Pushed over, the head's kinematic acceleration is no longer 0.
+  std::vector<int> directions(model.num_dofs(), 1);
+  set_direction_commands(model, data, directions);
+  double largest = 0.0;
+  for (int i = 0; i < steps_for(config, 0.5) && !data.fallen(); ++i) {
+    ASSERT_EQ(step_biped(model, data), StepStatus::kOk);
+    largest = std::max(largest, std::hypot(data.head_acceleration()[0], data.head_acceleration()[1],
+                                           data.head_acceleration()[2]));
+  }
+  EXPECT_GT(largest, 1.0);
+}
+
 TEST(BipedFall, HorizontalPushOnTheTorsoIsDetectedAsAFall) {
   for (const Robot& robot : all_robots()) {
     SCOPED_TRACE(robot.file);
@@ -264,6 +288,25 @@ TEST(BipedMotors, DirectionCommandMovesTheJointAtThePresetSpeed) {
   ASSERT_TRUE(run(model, data, steps_for(config, 1.0)));
   EXPECT_NEAR(data.joint_angle()[elbow], held, 0.01);
   EXPECT_FALSE(data.fallen());
+}
+
+TEST(BipedMotors, SpeedScaleScalesThePresetSpeedOfEveryJoint) {
+  const ArticulatedModel model = load("biped26_adult.model");
+  const WorldConfig config = paper3_world_config();
+  BipedOptions options;
+  options.speed_scale = 0.5;
+  BipedData data(model, config, options);
+  const auto elbow = static_cast<std::size_t>(model.find_dof("left_elbow"));
+  const auto shoulder = static_cast<std::size_t>(model.find_dof("right_shoulder.1"));
+  std::vector<int> directions(model.num_dofs(), 0);
+  directions[elbow] = 1;
+  directions[shoulder] = 1;
+  set_direction_commands(model, data, directions);
+  ASSERT_TRUE(run(model, data, steps_for(config, 0.5)));
+  for (const std::size_t dof : {elbow, shoulder}) {
+    const double expected = 0.5 * 0.5 * model.dof_speed[dof];
+    EXPECT_NEAR(data.joint_angle()[dof], expected, 0.1 * expected) << model.dof_name[dof];
+  }
 }
 
 TEST(BipedMotors, DirectionCommandStopsAtTheJointLimit) {
