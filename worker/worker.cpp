@@ -7,6 +7,7 @@
 #include <chrono>
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
@@ -109,6 +110,7 @@ struct Worker::Impl {
 
   WorkerReport run();
   void take_jobs(double now);
+  void warn_no_job(double now);
   bool wanted(const std::string& job, const proto::JobAnnouncement& announcement) const;
   bool shard_left(const std::string& shard_of) const;
   bool own_shard_announced() const;
@@ -228,7 +230,27 @@ void Worker::Impl::take_jobs(double now) {
       spdlog::info("worker {}: the coordinator of job {} is back", options.name, job);
     }
     known[job] = std::move(*announcement);
+    report.saw_job = true;
   });
+}
+
+// Where this worker looks for jobs, for the no-job hint: the domain and the DDS configuration.
+std::string dds_setting_hint() {
+  const char* domain = std::getenv("EVO_DDS_DOMAIN");
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  std::string text = "EVO_DDS_DOMAIN=" + std::string(domain && *domain ? domain : "(unset: 0)");
+  text += ", CYCLONEDDS_URI=";
+  text += uri && *uri ? (std::string(uri).substr(0, 120)) : "(unset: Cyclone's defaults, multicast)";
+  return text;
+}
+
+void Worker::Impl::warn_no_job(double now) {
+  report.warned_no_job = true;
+  spdlog::warn("worker {}: no job announced after {:.0f} s ({}). Coordinators and workers must "
+               "share the domain and the DDS configuration: a local `evo run` announces on "
+               "loopback only, so attach with CYCLONEDDS_URI=file://<evo>/deploy/"
+               "cyclonedds-loopback.xml and its EVO_DDS_DOMAIN",
+               options.name, now, dds_setting_hint());
 }
 
 void Worker::Impl::start_serving(double now) {
@@ -409,6 +431,10 @@ WorkerReport Worker::Impl::run() {
     const double now =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     take_jobs(now);
+    if (!report.saw_job && !report.warned_no_job && options.no_job_warning_seconds > 0 &&
+        now >= options.no_job_warning_seconds) {
+      warn_no_job(now);
+    }
     // Jobs unreachable for longer than the grace are over for this worker.
     for (auto it = lost_since.begin(); it != lost_since.end();) {
       if (now - it->second > options.lost_job_grace_seconds) {
@@ -486,6 +512,11 @@ WorkerReport Worker::Impl::run() {
       if (now - last_heartbeat >= options.heartbeat_seconds) heartbeat(now, false);
     }
     waiter.wait(DDS_MSECS(50));
+  }
+  // An idle exit before the warning's time: say it now (not on a stop by signal).
+  if (!report.saw_job && !report.warned_no_job && options.no_job_warning_seconds > 0 &&
+      !stop_requested.load()) {
+    warn_no_job(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   }
   spdlog::info("worker {} exits: {} tasks done, {} failed, {} returned, {} samples rejected",
                options.name, report.tasks_done, report.tasks_failed, report.tasks_returned,

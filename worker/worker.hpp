@@ -35,6 +35,10 @@ struct WorkerOptions {
   // The lease this worker asks for per task (WorkRequest.lease_seconds): the coordinator
   // uses the larger of it and the job's. 0 = the job's; `evo worker --operator`: 900 s.
   double lease_seconds{0.0};
+  // With no job announced for this long after the start, the worker warns once that it may
+  // be on another domain or DDS configuration than the coordinators (a local `evo run`
+  // announces on loopback only). 0 = never.
+  double no_job_warning_seconds{10.0};
   const algorithms::ProblemRegistry* registry{nullptr};
 };
 
@@ -45,6 +49,8 @@ struct WorkerReport {
   std::uint64_t rejected_samples{0};
   std::uint64_t tasks_returned{0};
   std::uint32_t jobs_served{0};
+  bool saw_job{false};       // some job's announcement arrived (served or not)
+  bool warned_no_job{false};  // the no-job warning was logged (no_job_warning_seconds)
   // Seconds from the worker's start (participant creation) to discovering its first job and
   // to its first task; -1 if it never got that far. The discovery cost seen by one worker.
   double first_job_seconds{-1.0};

@@ -401,8 +401,24 @@ TEST(HostileInput, GarbageForeignAndNonFiniteSamplesAreCountedAndTheJobCompletes
   EXPECT_GT(summary_value(run_dir, "duplicates_dropped"), 0);  // the real results came later
   EXPECT_THAT(worker.err(), HasSubstr("rejected a malformed task"));
   EXPECT_THAT(open_worker.err(), HasSubstr("job foreign-job: cannot serve it"));
+  // Both saw announcements (one not theirs to serve): no "wrong domain?" hint.
+  EXPECT_THAT(worker.err(), ::testing::Not(HasSubstr("no job announced")));
+  EXPECT_THAT(open_worker.err(), ::testing::Not(HasSubstr("no job announced")));
   // The best is a real fitness, not one of the injected infinities.
   EXPECT_LT(summary_value(run_dir, "best"), 1e300);
+}
+
+TEST(WorkerDiscovery, AWorkerThatSeesNoJobSaysWhereItLookedAndHowToAttach) {
+  TestEnv env("nojob");
+  // No coordinator on this domain: the worker idles out after 1 s, before the 10 s warning,
+  // and says at its exit what it would have said then.
+  Process worker(env.dir(), "worker", {"worker", "--name", "lonely", "--idle-exit", "1"});
+  ASSERT_EQ(worker.wait(milliseconds(20000)), 0) << worker.err();
+  const std::string err = worker.err();
+  EXPECT_THAT(err, HasSubstr("worker lonely: no job announced after"));
+  EXPECT_THAT(err, HasSubstr("EVO_DDS_DOMAIN=" + std::to_string(env.domain())));
+  EXPECT_THAT(err, HasSubstr("CYCLONEDDS_URI=file://"));  // the harness's loopback file
+  EXPECT_THAT(err, HasSubstr("deploy/cyclonedds-loopback.xml"));
 }
 
 }  // namespace
