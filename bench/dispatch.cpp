@@ -1,8 +1,9 @@
 // bench/dispatch: what the DDS path costs. Runs bench.sinc (a trivial fitness) through the
 // full path (a Coordinator in this process, `evo worker` child processes on loopback DDS)
 // with 1 and 4 workers and a few windows, and the same engine calling the problem
-// in-process; then bench.cost (5 ms of CPU per evaluation) with 1 and 2 workers; then
-// uf.apartment (Paper V's robot) through one worker against the direct call; then the
+// in-process; then bench.cost (5 ms of CPU per evaluation) with 1 and 2 workers; then a
+// generational job of 40-200 ms evaluations on 2 workers with and without the holding cap;
+// then uf.apartment (Paper V's robot) through one worker against the direct call; then the
 // dispatcher's memory per in-flight task. Prints one table of measured values, ratios taken
 // in this run and the targets, and exits 0 whatever the numbers are.
 //
@@ -120,6 +121,8 @@ struct JobShape {
   std::uint32_t in_flight{16};    // tournaments per deme; 2 tasks each
   std::uint64_t budget{200000};
   std::string variation{"vector { crossover: UNIFORM mutation: GAUSSIAN gaussian_sigma: 0.02 }"};
+  std::string engine{};    // an engine block body; empty: steady state with `in_flight`
+  std::string dispatch{};  // extra dispatch fields
 };
 
 std::string job_text(const JobShape& shape) {
@@ -127,15 +130,22 @@ std::string job_text(const JobShape& shape) {
   out << "name: \"" << shape.name << "\"\n"
       << "problem { " << shape.problem << " }\n"
       << "demes {\n  count: " << shape.demes << "\n  size: " << shape.size << "\n"
-      << "  engine { steady_state { variant: FOUR_TOURNAMENT in_flight: " << shape.in_flight
-      << " crossover_probability: 0.9 mutation_probability: 1.0 } }\n"
+      << "  engine { ";
+  if (shape.engine.empty()) {
+    out << "steady_state { variant: FOUR_TOURNAMENT in_flight: " << shape.in_flight
+        << " crossover_probability: 0.9 mutation_probability: 1.0 }";
+  } else {
+    out << shape.engine;
+  }
+  out << " }\n"
       << "  variation { " << shape.variation << " }\n"
       << "}\n"
-      << "migration { topology: RING interval: 1000 count: 5 selection: SELECT_BEST "
-         "replacement: REPLACE_WORST }\n"
+      << (shape.demes > 1 ? "migration { topology: RING interval: 1000 count: 5 selection: "
+                            "SELECT_BEST replacement: REPLACE_WORST }\n"
+                          : "migration { topology: NO_TOPOLOGY }\n")
       << "budget { evaluations: " << shape.budget << " }\n"
       << "seed: 11\n"
-      << "dispatch { lease_seconds: 30 }\n";
+      << "dispatch { lease_seconds: 30 " << shape.dispatch << " }\n";
   return out.str();
 }
 
@@ -144,6 +154,10 @@ const char* const kApartment =
     "name: \"uf.apartment\" options { key: \"arena\" value: \"arenas/apartment.arena\" }";
 const char* const kCost =
     "name: \"bench.cost\" params { key: \"millis\" value: 5 } params { key: \"dim\" value: 4 }";
+// 40 to 200 ms per evaluation, the same for the same genome: walks that fall early or last.
+const char* const kSpreadCost =
+    "name: \"bench.cost\" params { key: \"millis\" value: 40 } "
+    "params { key: \"millis_spread\" value: 4 } params { key: \"dim\" value: 4 }";
 
 // ---- in-process baseline -------------------------------------------------------------------
 
@@ -552,6 +566,33 @@ int main(int argc, char** argv) {
   if (rates[1] > 0 && rates[2] > 0) {
     const double speedup = rates[2] / rates[1];
     table.row("  speed-up 2 workers / 1", fixed(speedup, 2) + "x", ">= 1.9x", speedup >= 1.9);
+  }
+
+  // The end of a generation: a generational deme of 30 (Paper VII's shape) whose evaluations
+  // cost 40-200 ms, 2 workers of window 8. With the whole window (hold_seconds -1) a worker
+  // can sit on queued tasks of the generation while the other has nothing left; the holding
+  // cap (the default) leaves them in the coordinator's queue for whichever frees first.
+  JobShape tail{"bench-tail", kSpreadCost, 1, 30, 0, quick ? 90u : 300u};
+  tail.engine = "generational { tournament_size: 5 p_best: 0.7 crossover_probability: 0 "
+                "mutation_probability: 1 elitism: 1 }";
+  double tail_rates[2] = {0.0, 0.0};
+  for (const bool held : {false, true}) {
+    tail.name = held ? "bench-tail-held" : "bench-tail-window";
+    tail.dispatch = held ? "" : "hold_seconds: -1";
+    const DdsRun run = run_dds(tail, 2, 8, 0.05);
+    const std::string label = std::string("generational 40-200 ms, 2 workers, ") +
+                              (held ? "holding cap (default)" : "whole window 8") + " (budget " +
+                              std::to_string(tail.budget) + ")";
+    if (!run.ok) {
+      table.row(label, "failed: " + run.error);
+      continue;
+    }
+    tail_rates[held ? 1 : 0] = run.whole_rate();
+    table.row(label, fixed(run.whole_rate(), 2) + " ev/s");
+    table.row("  other processes' CPU during the run", fixed(run.other_cores, 2) + " cores");
+  }
+  if (tail_rates[0] > 0 && tail_rates[1] > 0) {
+    table.row("  ratio holding cap / whole window", fixed(tail_rates[1] / tail_rates[0], 3));
   }
 
   // uf.apartment (Paper V): a real robot evaluation through a worker against calling the

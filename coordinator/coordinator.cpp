@@ -38,6 +38,10 @@ namespace {
 
 using transport::Topic;
 constexpr double kDefaultLeaseSeconds = 60.0;
+constexpr double kDefaultHoldSeconds = 0.05;  // dispatch.hold_seconds = 0
+// The evaluations' mean cost is a running mean over the first results, then an exponential
+// one with this weight (about the last 20 results).
+constexpr double kEvalCostWeight = 0.05;
 constexpr std::uint32_t kDefaultMaxAttempts = 5;
 constexpr double kDefaultCheckpointSeconds = 10.0;
 constexpr double kWorkerRowSeconds = 2.0;  // workers.csv: a row per worker this often
@@ -186,6 +190,10 @@ struct Coordinator::Impl {
   std::string stop_reason;
   Rejections rejections;
   std::uint64_t invalid_fitness{0};
+  // The evaluations' mean CPU cost as the workers report it, for the holding cap.
+  double mean_eval_seconds{0.0};
+  std::uint64_t eval_cost_samples{0};
+  void note_eval_cost(double seconds);
   // Results applied per worker name since this coordinator started (summary.json).
   std::map<std::string, std::uint64_t> applied_by_worker;
   std::set<std::string> unpinned_seen;  // workers refused by dispatch.workers (logged once)
@@ -618,7 +626,20 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
     reuse_keys.erase(key);
   }
   ++applied_by_worker[result.worker()];
+  if (!result.failed()) note_eval_cost(result.eval_seconds());
   after_tell(now);
+}
+
+// dispatch.hold_seconds: how many tasks a worker holds follows the evaluations' cost.
+void Coordinator::Impl::note_eval_cost(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0.0 || seconds > 1e6) return;  // a worker's word
+  ++eval_cost_samples;
+  const double weight =
+      std::max(kEvalCostWeight, 1.0 / static_cast<double>(eval_cost_samples));
+  mean_eval_seconds += weight * (seconds - mean_eval_seconds);
+  const double hold = spec.dispatch().hold_seconds() == 0.0 ? kDefaultHoldSeconds
+                                                            : spec.dispatch().hold_seconds();
+  dispatcher.set_holding_cap(holding_cap(mean_eval_seconds, hold));
 }
 
 // Shards: a shard whose budget is spent withdraws its announcement (its workers go to the

@@ -41,9 +41,6 @@ struct Rejections {
   std::uint64_t duplicates{0};   // results for a task already applied (not re-issued)
   std::uint64_t late{0};         // results for a re-issued task its other lessee answered
   std::uint64_t bad_worker{0};   // requests with an unusable worker name or window
-  std::uint64_t total() const {
-    return garbage + foreign + stale + duplicates + late + bad_worker;
-  }
 };
 
 /// Runs one job to its end; see the file comment.

@@ -13,9 +13,40 @@ Dispatcher::Dispatcher(double lease_seconds, std::uint32_t max_attempts)
   EVO_DEMAND(lease_seconds > 0.0);
 }
 
+std::uint32_t holding_cap(double mean_eval_seconds, double hold_seconds) {
+  if (!(mean_eval_seconds > 0.0) || !std::isfinite(mean_eval_seconds) || hold_seconds < 0.0) {
+    return 0;
+  }
+  const double held = 1.0 + std::floor(hold_seconds / mean_eval_seconds);
+  if (held <= 8.0) return static_cast<std::uint32_t>(held);
+  // Above 8, the power of two below: a cap that followed every wobble of the mean would
+  // re-sort all workers' capacity at each result.
+  std::uint32_t cap = 8;
+  while (cap < 4096 && static_cast<double>(2 * cap) <= held) cap *= 2;
+  return cap;
+}
+
+std::size_t Dispatcher::limit(const WorkerState& state) const {
+  if (holding_cap_ == 0 || workers_.size() < 2) return state.window;
+  return std::min(state.window, holding_cap_);
+}
+
+void Dispatcher::set_holding_cap(std::uint32_t cap) {
+  if (cap == holding_cap_) return;
+  holding_cap_ = cap;
+  note_capacity_of_all();
+}
+
+void Dispatcher::note_capacity_of_all() {
+  with_capacity_.clear();
+  for (const auto& [name, state] : workers_) {
+    if (state.leased.size() < limit(state)) with_capacity_.insert(name);
+  }
+}
+
 void Dispatcher::note_capacity(const std::string& worker) {
   const auto it = workers_.find(worker);
-  if (it != workers_.end() && it->second.leased.size() < it->second.window) {
+  if (it != workers_.end() && it->second.leased.size() < limit(it->second)) {
     with_capacity_.insert(worker);
   } else {
     with_capacity_.erase(worker);
@@ -30,11 +61,17 @@ std::size_t Dispatcher::on_request(const std::string& worker, std::uint64_t inca
     requeued = release_worker(worker);
     it = workers_.end();
   }
-  if (it == workers_.end()) it = workers_.emplace(worker, WorkerState{}).first;
+  const bool joined = it == workers_.end();
+  if (joined) it = workers_.emplace(worker, WorkerState{}).first;
   it->second.window = window;
   it->second.incarnation = incarnation;
   it->second.last_seen = now;
-  note_capacity(worker);
+  // A second worker puts the holding cap into force for the first one too.
+  if (joined && holding_cap_ != 0 && workers_.size() == 2) {
+    note_capacity_of_all();
+  } else {
+    note_capacity(worker);
+  }
   return requeued;
 }
 
@@ -49,6 +86,7 @@ std::size_t Dispatcher::release_worker(const std::string& worker) {
   const std::set<std::uint64_t> leased = std::move(it->second.leased);
   workers_.erase(it);
   with_capacity_.erase(worker);
+  if (holding_cap_ != 0 && workers_.size() == 1) note_capacity_of_all();  // back to the window
   // Front of the queue, in id order: the oldest work goes out first.
   for (auto rit = leased.rbegin(); rit != leased.rend(); ++rit) requeue(*rit, true);
   return leased.size();
@@ -84,7 +122,7 @@ std::optional<double> Dispatcher::last_seen(const std::string& worker) const {
 
 bool Dispatcher::has_capacity(const std::string& worker) const {
   const auto it = workers_.find(worker);
-  return it != workers_.end() && it->second.leased.size() < it->second.window;
+  return it != workers_.end() && it->second.leased.size() < limit(it->second);
 }
 
 void Dispatcher::add(algorithms::Task task) {

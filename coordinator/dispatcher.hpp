@@ -24,6 +24,11 @@ inline constexpr double kMaxWorkerLeaseSeconds = 86400.0;
 /// duplicates (8 bytes each, twice).
 inline constexpr std::size_t kAnsweredMemory = 65536;
 
+/// How many tasks a worker should hold when an evaluation costs `mean_eval_seconds`: the one
+/// it runs plus `hold_seconds` of queued work, at least 1. 0 (no cap) if the cost is unknown
+/// (not positive or not finite) or `hold_seconds` is negative.
+std::uint32_t holding_cap(double mean_eval_seconds, double hold_seconds);
+
 /// Leases of tasks to workers, with expiry, re-issue and duplicate detection.
 class Dispatcher {
  public:
@@ -66,8 +71,14 @@ class Dispatcher {
   /// When `worker` last gave a sign of life; nullopt if unknown.
   std::optional<double> last_seen(const std::string& worker) const;
 
-  /// True if `worker` is known and holds fewer leases than its window.
+  /// True if `worker` is known and holds fewer leases than its limit: its window, or the
+  /// holding cap if that is lower and two or more workers are known.
   bool has_capacity(const std::string& worker) const;
+  /// Caps the leases each worker holds below its window while two or more workers are known
+  /// (with one the window alone applies, so the asks of a one-worker run, and with them the
+  /// run, stay as they are). 0 = no cap. Leases already held are kept.
+  void set_holding_cap(std::uint32_t cap);
+  std::uint32_t holding_cap() const { return holding_cap_; }
   /// Registers a fresh task (not leased yet, not queued).
   void add(algorithms::Task task);
   /// Queues a task for (re-)issue, e.g. one pending in a restored checkpoint.
@@ -102,6 +113,8 @@ class Dispatcher {
  private:
   void requeue(std::uint64_t id, bool front);
   void note_capacity(const std::string& worker);
+  void note_capacity_of_all();
+  std::size_t limit(const WorkerState& state) const;
 
   double lease_seconds_;
   std::uint32_t max_attempts_;
@@ -110,6 +123,7 @@ class Dispatcher {
   std::map<std::string, WorkerState> workers_;
   std::set<std::string> with_capacity_;
   std::uint64_t reissued_{0};
+  std::uint32_t holding_cap_{0};
   std::unordered_set<std::uint64_t> answered_reissued_;
   std::deque<std::uint64_t> answered_order_;  // FIFO bound of answered_reissued_
 };

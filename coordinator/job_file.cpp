@@ -374,6 +374,10 @@ proto::GenomeSchema validate_job(const proto::JobSpec& spec,
   }
   require_non_negative(spec.checkpoint().every_seconds(), "checkpoint.every_seconds");
   require_non_negative(spec.dispatch().lease_seconds(), "dispatch.lease_seconds");
+  if (!std::isfinite(spec.dispatch().hold_seconds())) {
+    throw InvalidInput("dispatch.hold_seconds: " + std::to_string(spec.dispatch().hold_seconds()) +
+                       " is not finite");
+  }
   require_reuse_allowed(spec, *problem);
   for (const std::string& worker : spec.dispatch().workers()) {
     if (!is_valid_job_name(worker)) {  // worker names follow the job-name rules

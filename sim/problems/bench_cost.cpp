@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -51,8 +52,8 @@ void burn_cpu(double millis) {
 
 class BenchCost final : public algorithms::Problem {
  public:
-  BenchCost(double millis, int dim, double fail_above)
-      : millis_(millis), dim_(dim), fail_above_(fail_above) {}
+  BenchCost(double millis, int dim, double fail_above, double spread)
+      : millis_(millis), dim_(dim), fail_above_(fail_above), spread_(spread) {}
 
   std::string name() const override { return "bench.cost"; }
   bool seed_independent() const override { return true; }
@@ -65,7 +66,7 @@ class BenchCost final : public algorithms::Problem {
                                   std::uint64_t /*seed*/) const override {
     const auto& genes = detail::real_genes(genome, static_cast<std::size_t>(dim_), name());
     const double start = thread_cpu_ms();
-    burn_cpu(millis_);
+    burn_cpu(spread_ > 0.0 ? millis_ * (1.0 + spread_ * unit_hash(genes)) : millis_);
     if (genes[0] > fail_above_) {
       throw std::runtime_error("bench.cost: gene 0 = " + std::to_string(genes[0]) +
                                " is above fail_above " + std::to_string(fail_above_));
@@ -83,6 +84,23 @@ class BenchCost final : public algorithms::Problem {
   double millis_{kDefaultMillis};
   int dim_{kDefaultDim};
   double fail_above_{kNeverFails};
+  double spread_{0.0};
+
+  // A number in [0, 1) that depends only on the genes' bits (FNV-1a over them, then the top
+  // 53 bits of a 64-bit finaliser).
+  template <class Genes>
+  static double unit_hash(const Genes& genes) {
+    std::uint64_t h = 14695981039346656037ull;
+    for (const double x : genes) {
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, &x, sizeof bits);
+      h = (h ^ bits) * 1099511628211ull;
+    }
+    h ^= h >> 33;
+    h *= 0xff51afd7ed558ccdull;
+    h ^= h >> 33;
+    return static_cast<double>(h >> 11) * 0x1.0p-53;
+  }
 };
 
 }  // namespace
@@ -90,13 +108,15 @@ class BenchCost final : public algorithms::Problem {
 void register_bench_cost(algorithms::ProblemRegistry& registry) {
   registry.add("bench.cost", "negated sphere that burns `millis` ms of CPU per evaluation",
                [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
-                 algorithms::reject_unknown_params(spec, {"millis", "dim", "fail_above"});
+                 algorithms::reject_unknown_params(spec, {"millis", "dim", "fail_above", "millis_spread"});
                  const double millis =
                      algorithms::param_or(spec, "millis", kDefaultMillis, 0.0, kMaxMillis);
                  const int dim = detail::int_param_or(spec, "dim", kDefaultDim, 1, kMaxDim);
                  const double fail_above = algorithms::param_or(spec, "fail_above", kNeverFails,
                                                                 -kBound, kNeverFails);
-                 return std::make_unique<BenchCost>(millis, dim, fail_above);
+                 const double spread =
+                     algorithms::param_or(spec, "millis_spread", 0.0, 0.0, 1000.0);
+                 return std::make_unique<BenchCost>(millis, dim, fail_above, spread);
                });
 }
 

@@ -108,6 +108,62 @@ TEST(Dispatcher, CapacityIsTheWindow) {
   EXPECT_EQ(leases_of(dispatcher, "a"), std::set<std::uint64_t>({2, 3}));
 }
 
+TEST(HoldingCap, IsTheRunningTaskPlusTheQueuedWorkAtTheMeanCost) {
+  EXPECT_EQ(holding_cap(0.5, 0.05), 1u);     // a half-second walk: hold only the one it runs
+  EXPECT_EQ(holding_cap(0.05, 0.05), 2u);
+  EXPECT_EQ(holding_cap(0.016, 0.05), 4u);   // 1 + floor(3.1)
+  EXPECT_EQ(holding_cap(0.00625, 0.05), 8u); // 1 + 7 or 1 + 8, as rounding goes: 8
+  EXPECT_EQ(holding_cap(0.004, 0.05), 8u);   // 13, down to a power of two
+  EXPECT_EQ(holding_cap(0.001, 0.05), 32u);  // 51, down to a power of two
+  EXPECT_EQ(holding_cap(1e-9, 0.05), 4096u); // at most 4096, as the window
+  EXPECT_EQ(holding_cap(0.5, 0.0), 1u);      // no queued work at all
+  EXPECT_EQ(holding_cap(0.0, 0.05), 0u);     // unknown cost: no cap
+  EXPECT_EQ(holding_cap(std::nan(""), 0.05), 0u);
+  EXPECT_EQ(holding_cap(0.5, -1.0), 0u);     // switched off
+}
+
+TEST(Dispatcher, TheHoldingCapLimitsEachWorkerOnlyWhileTwoOrMoreAreKnown) {
+  using Names = std::set<std::string>;
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.set_holding_cap(1);
+  dispatcher.on_request("a", 1, 8, 0.0);
+  for (std::uint64_t id = 1; id <= 10; ++id) dispatcher.add(make_task(id));
+  // Alone, a worker holds its whole window: a one-worker run asks as it always did.
+  for (std::uint64_t id = 1; id <= 3; ++id) dispatcher.lease(id, "a", 0.0);
+  EXPECT_TRUE(dispatcher.has_capacity("a"));
+  // A second worker: both are held to 1. a keeps the 3 it has but gets no more.
+  dispatcher.on_request("b", 1, 8, 0.0);
+  EXPECT_FALSE(dispatcher.has_capacity("a"));
+  EXPECT_TRUE(dispatcher.has_capacity("b"));
+  EXPECT_EQ(dispatcher.with_capacity(), (Names{"b"}));
+  dispatcher.lease(4, "b", 0.0);
+  EXPECT_TRUE(dispatcher.with_capacity().empty());
+  ASSERT_TRUE(dispatcher.complete(1, "a").has_value());
+  ASSERT_TRUE(dispatcher.complete(2, "a").has_value());
+  EXPECT_FALSE(dispatcher.has_capacity("a"));  // still holds 1
+  ASSERT_TRUE(dispatcher.complete(3, "a").has_value());
+  EXPECT_EQ(dispatcher.with_capacity(), (Names{"a"}));
+  // A wider cap frees both at once; the cap never raises a window.
+  dispatcher.set_holding_cap(2);
+  EXPECT_EQ(dispatcher.with_capacity(), (Names{"a", "b"}));
+  dispatcher.on_request("c", 1, 1, 0.0);
+  dispatcher.lease(5, "c", 0.0);
+  EXPECT_FALSE(dispatcher.has_capacity("c"));
+  // Back to one worker: the window again.
+  dispatcher.set_holding_cap(1);
+  dispatcher.release_worker("b");
+  dispatcher.release_worker("c");
+  for (std::uint64_t id = 6; id <= 10; ++id) dispatcher.lease(id, "a", 0.0);
+  EXPECT_EQ(leases_of(dispatcher, "a").size(), 5u);
+  EXPECT_TRUE(dispatcher.has_capacity("a"));
+  // 0 lifts the cap.
+  dispatcher.on_request("b", 1, 8, 0.0);
+  EXPECT_FALSE(dispatcher.has_capacity("a"));
+  dispatcher.set_holding_cap(0);
+  EXPECT_TRUE(dispatcher.has_capacity("a"));
+  for (const auto& name : dispatcher.with_capacity()) EXPECT_TRUE(dispatcher.has_capacity(name));
+}
+
 TEST(Dispatcher, CompleteReturnsTheEntryOnceAndThenReportsADuplicate) {
   Dispatcher dispatcher(kLease, 3);
   dispatcher.on_request("a", 1, 4, 0.0);

@@ -1,5 +1,7 @@
 #include <time.h>
 
+#include <algorithm>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -44,6 +46,27 @@ TEST(BenchCost, FitnessIsTheNegatedSphereAndDeterministic) {
   EXPECT_DOUBLE_EQ(problem->evaluate(real_genome({1.0, 2.0, -2.0}), 0).fitness, -9.0);
   EXPECT_DOUBLE_EQ(problem->evaluate(real_genome({1.0, 2.0, -2.0}), 7).fitness, -9.0);
   EXPECT_DOUBLE_EQ(problem->evaluate(real_genome({0.0, 0.0, 0.0}), 0).fitness, 0.0);
+}
+
+TEST(BenchCost, MillisSpreadGivesEachGenomeItsOwnCostTheSameEveryTime) {
+  auto spec = spec_named("bench.cost");
+  (*spec.mutable_params())["millis"] = 2.0;
+  (*spec.mutable_params())["dim"] = 2;
+  (*spec.mutable_params())["millis_spread"] = 4.0;  // 2 to 10 ms
+  const auto problem = builtin_problems().make(spec);
+  double lowest = 1e9;
+  double highest = 0.0;
+  for (int i = 0; i < 12; ++i) {
+    const auto genome = real_genome({0.1 * i, -0.3 * i});
+    const double first = problem->evaluate(genome, 0).measures.at("cpu_ms");
+    const double again = problem->evaluate(genome, 5).measures.at("cpu_ms");
+    EXPECT_GE(first, 0.9 * 2.0);
+    EXPECT_LE(first, 10.0 * 1.5 + 2.0);  // a loaded machine can overshoot a little
+    EXPECT_NEAR(again, first, 0.5 + 0.25 * first);  // the cost follows the genome
+    lowest = std::min(lowest, first);
+    highest = std::max(highest, first);
+  }
+  EXPECT_GT(highest, 2.0 * lowest);  // 12 genomes do not all cost the same
 }
 
 TEST(BenchCost, DefaultsToFourGenes) {
