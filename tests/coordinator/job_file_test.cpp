@@ -187,6 +187,13 @@ TEST(JobFile, NegativeTimesAreRejected) {
               StartsWith("job.textproto:14: budget.wall_seconds: -3"));
 }
 
+TEST(JobFile, HoldSecondsMayBeNegativeButMustBeFinite) {
+  EXPECT_EQ(load_error(with_line(16, "dispatch { hold_seconds: -1 }")), "");  // whole window
+  EXPECT_EQ(load_error(with_line(16, "dispatch { hold_seconds: 0.2 }")), "");
+  EXPECT_THAT(load_error(with_line(16, "dispatch { hold_seconds: inf }")),
+              StartsWith("job.textproto:16: dispatch.hold_seconds: inf is not finite"));
+}
+
 TEST(JobFile, JsonIsAccepted) {
   const std::string json = R"({
     "name": "j",
