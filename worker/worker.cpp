@@ -235,7 +235,7 @@ void Worker::Impl::take_jobs(double now) {
 }
 
 // Where this worker looks for jobs, for the no-job hint: the domain and the DDS configuration.
-std::string dds_setting_hint() {
+static std::string dds_setting_hint() {
   const char* domain = std::getenv("EVO_DDS_DOMAIN");
   const char* uri = std::getenv("CYCLONEDDS_URI");
   std::string text = "EVO_DDS_DOMAIN=" + std::string(domain && *domain ? domain : "(unset: 0)");
