@@ -240,7 +240,7 @@ static std::string dds_setting_hint() {
   const char* uri = std::getenv("CYCLONEDDS_URI");
   std::string text = "EVO_DDS_DOMAIN=" + std::string(domain && *domain ? domain : "(unset: 0)");
   text += ", CYCLONEDDS_URI=";
-  text += uri && *uri ? (std::string(uri).substr(0, 120)) : "(unset: Cyclone's defaults, multicast)";
+  text += uri && *uri ? std::string(uri).substr(0, 120) : "(unset: Cyclone's defaults, multicast)";
   return text;
 }
 

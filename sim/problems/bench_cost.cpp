@@ -108,7 +108,8 @@ class BenchCost final : public algorithms::Problem {
 void register_bench_cost(algorithms::ProblemRegistry& registry) {
   registry.add("bench.cost", "negated sphere that burns `millis` ms of CPU per evaluation",
                [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
-                 algorithms::reject_unknown_params(spec, {"millis", "dim", "fail_above", "millis_spread"});
+                 algorithms::reject_unknown_params(spec,
+                                                   {"millis", "dim", "fail_above", "millis_spread"});
                  const double millis =
                      algorithms::param_or(spec, "millis", kDefaultMillis, 0.0, kMaxMillis);
                  const int dim = detail::int_param_or(spec, "dim", kDefaultDim, 1, kMaxDim);
