@@ -3,12 +3,14 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
-#include <string>
-#include <cmath>
 #include <mutex>
+#include <string>
 #include <utility>
+
+#include "algorithms/contracts.hpp"
 
 namespace evo::sim {
 namespace {
@@ -190,6 +192,45 @@ StepStatus step_world(const WorldConfig& config, World& world) {
   world.time_ += config.time_step;
   ++world.steps_;
   return world_is_sane(config, world) ? StepStatus::kOk : StepStatus::kBlownUp;
+}
+
+namespace {
+// Position 3, quaternion 4, linear and angular velocity 3 + 3, force and torque 3 + 3.
+constexpr std::size_t kSnapshotValuesPerBody = 19;
+}  // namespace
+
+void save_world(const World& world, WorldSnapshot& snapshot) {
+  snapshot.bodies.resize(kSnapshotValuesPerBody * world.bodies_.size());
+  dReal* out = snapshot.bodies.data();
+  const auto put = [&out](const dReal* values, int count) {
+    out = std::copy(values, values + count, out);
+  };
+  for (const dBodyID body : world.bodies_) {
+    put(dBodyGetPosition(body), 3);
+    put(dBodyGetQuaternion(body), 4);
+    put(dBodyGetLinearVel(body), 3);
+    put(dBodyGetAngularVel(body), 3);
+    put(dBodyGetForce(body), 3);
+    put(dBodyGetTorque(body), 3);
+  }
+  snapshot.time = world.time_;
+  snapshot.steps = world.steps_;
+}
+
+void restore_world(World& world, const WorldSnapshot& snapshot) {
+  EVO_DEMAND(snapshot.bodies.size() == kSnapshotValuesPerBody * world.bodies_.size());
+  const dReal* in = snapshot.bodies.data();
+  for (const dBodyID body : world.bodies_) {
+    dBodySetPosition(body, in[0], in[1], in[2]);
+    dBodySetQuaternion(body, in + 3);
+    dBodySetLinearVel(body, in[7], in[8], in[9]);
+    dBodySetAngularVel(body, in[10], in[11], in[12]);
+    dBodySetForce(body, in[13], in[14], in[15]);
+    dBodySetTorque(body, in[16], in[17], in[18]);
+    in += kSnapshotValuesPerBody;
+  }
+  world.time_ = snapshot.time;
+  world.steps_ = snapshot.steps;
 }
 
 bool world_is_sane(const WorldConfig& config, const World& world) {

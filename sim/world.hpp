@@ -15,12 +15,12 @@
 // `position_bound` marks the step kBlownUp, and the caller ends the evaluation with a flagged
 // result (DESIGN.md invariant 3: a genome that explodes the physics never crashes a worker).
 
+#include <ode/ode.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
-
-#include <ode/ode.h>
 
 namespace evo::sim {
 
@@ -32,8 +32,8 @@ enum class StepMethod {
 
 /// Surface parameters of every contact joint the world creates.
 struct ContactParameters {
-  double friction{1.0};       // Coulomb mu
-  double bounce{0.0};         // restitution, 0 = none
+  double friction{1.0};  // Coulomb mu
+  double bounce{0.0};    // restitution, 0 = none
   double bounce_velocity{0.1};
   double soft_erp{0.2};
   double soft_cfm{1e-5};
@@ -41,13 +41,13 @@ struct ContactParameters {
 
 /// Fixed settings of a world, part of an immutable model.
 struct WorldConfig {
-  double time_step{0.02};                    // s
+  double time_step{0.02};  // s
   StepMethod method{StepMethod::kStandard};
-  int quick_step_iterations{20};             // kQuick only
-  double gravity{-9.81};                     // m/s^2 along z
+  int quick_step_iterations{20};  // kQuick only
+  double gravity{-9.81};          // m/s^2 along z
   ContactParameters contact;
   int max_contacts_per_pair{4};
-  double position_bound{1000.0};             // m: a body beyond |x|, |y| or |z| blew up
+  double position_bound{1000.0};  // m: a body beyond |x|, |y| or |z| blew up
 };
 
 /// An internal error ODE reported while stepping (its dDebug/dError handlers throw this
@@ -61,6 +61,14 @@ class PhysicsError : public std::runtime_error {
 enum class StepStatus {
   kOk,
   kBlownUp,  // a NaN or a body beyond WorldConfig::position_bound: end the evaluation
+};
+
+/// The registered bodies' states (pose, velocities, accumulated force and torque) and the
+/// world's clock: what restore_world needs to take a step again from the same start.
+struct WorldSnapshot {
+  std::vector<dReal> bodies;  // (19 num_bodies) reused: no allocation after the first save
+  double time{0.0};
+  std::uint64_t steps{0};
 };
 
 /// The ODE objects of one evaluation. Move-only: it owns ODE handles.
@@ -100,6 +108,8 @@ class World {
  private:
   friend StepStatus step_world(const WorldConfig& config, World& world);
   friend bool world_is_sane(const WorldConfig& config, const World& world);
+  friend void save_world(const World& world, WorldSnapshot& snapshot);
+  friend void restore_world(World& world, const WorldSnapshot& snapshot);
   static void near_callback(void* data, dGeomID first, dGeomID second);
   void release();
 
@@ -108,10 +118,10 @@ class World {
   dSpaceID static_space_{nullptr};
   dJointGroupID contacts_{nullptr};
   dThreadingImplementationID threading_{nullptr};
-  bool abandoned_step_{false};  // an ODE internal error interrupted a step (see release())
-  std::vector<dBodyID> bodies_;             // (num_bodies) registered for the blow-up check
-  std::vector<dGeomID> detect_only_;        // (num_detect_only) few: searched linearly
-  std::vector<dContact> contact_scratch_;   // (max_contacts_per_pair), reused every step
+  bool abandoned_step_{false};        // an ODE internal error interrupted a step (see release())
+  std::vector<dBodyID> bodies_;       // (num_bodies) registered for the blow-up check
+  std::vector<dGeomID> detect_only_;  // (num_detect_only) few: searched linearly
+  std::vector<dContact> contact_scratch_;        // (max_contacts_per_pair), reused every step
   const WorldConfig* stepping_config_{nullptr};  // set only during step_world
   int touches_{0};
   bool quick_{false};
@@ -122,6 +132,13 @@ class World {
 /// One step: collide (contact joints, detect-only touches), integrate, clear contacts,
 /// check for blow-up. @pre `world` was built with `config`.
 StepStatus step_world(const WorldConfig& config, World& world);
+
+/// Saves the registered bodies and the clock into `snapshot`.
+void save_world(const World& world, WorldSnapshot& snapshot);
+/// Puts the registered bodies and the clock back as `snapshot` holds them. The orientation
+/// goes through dBodySetQuaternion, which normalises it again: a restored world may differ
+/// from the saved one in the last bit. @pre `snapshot` was saved from `world`.
+void restore_world(World& world, const WorldSnapshot& snapshot);
 
 /// True if every registered body has finite state within `position_bound`.
 bool world_is_sane(const WorldConfig& config, const World& world);

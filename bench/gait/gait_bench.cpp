@@ -50,6 +50,7 @@ double thread_cpu_seconds() {
 struct Row {
   double cpu{0.0};
   double steps{0.0};
+  double retaken{0.0};  // steps taken again (lazy motor bounds)
   double simulated{0.0};
   int evaluations{0};
   std::vector<GaitWalkResult> walks;
@@ -62,6 +63,7 @@ Row walk_all(const evo::sim::ArticulatedModel& model, const evo::sim::ServoMappi
   for (const auto& genome : genomes) {
     row.walks.push_back(evo::sim::detail::walk_gait(model, mapping, genome.gait(), settings, 1));
     row.steps += static_cast<double>(row.walks.back().steps);
+    row.retaken += static_cast<double>(row.walks.back().retaken_steps);
     row.simulated += row.walks.back().time;
     ++row.evaluations;
   }
@@ -97,23 +99,31 @@ GaitWalkSettings with_step(GaitWalkSettings settings, double time_step, double s
   return settings;
 }
 
+int same_outcomes(const Row& first, const Row& second) {
+  int same = 0;
+  for (std::size_t i = 0; i < first.walks.size(); ++i) {
+    same += outcome(first.walks[i]) == outcome(second.walks[i]) ? 1 : 0;
+  }
+  return same;
+}
+
 // How `other`'s walks of the same gaits compare with `reference`'s.
 void compare(const char* label, const Row& other, double other_t_sg, const Row& reference,
              double reference_t_sg) {
-  int same = 0;
+  const int same = same_outcomes(other, reference);
   double sum = 0.0;
   double largest = 0.0;
   for (std::size_t i = 0; i < reference.walks.size(); ++i) {
-    same += outcome(other.walks[i]) == outcome(reference.walks[i]) ? 1 : 0;
-    const double difference = std::abs(fitness(other.walks[i], other_t_sg) -
-                                       fitness(reference.walks[i], reference_t_sg));
+    const double difference =
+        std::abs(fitness(other.walks[i], other_t_sg) - fitness(reference.walks[i], reference_t_sg));
     sum += difference;
     largest = std::max(largest, difference);
   }
-  std::printf("%s vs 10 ms: same outcome (fell / missed / crossed) for %d of %zu gaits; "
-              "|fitness difference| mean %.3f, largest %.3f\n",
-              label, same, reference.walks.size(), sum / static_cast<double>(reference.walks.size()),
-              largest);
+  std::printf(
+      "%s vs 10 ms: same outcome (fell / missed / crossed) for %d of %zu gaits; "
+      "|fitness difference| mean %.3f, largest %.3f\n",
+      label, same, reference.walks.size(), sum / static_cast<double>(reference.walks.size()),
+      largest);
 }
 
 }  // namespace
@@ -128,9 +138,10 @@ int main(int argc, char** argv) {
   const evo::sim::ArticulatedModel& model = problem.model();
   const evo::sim::ServoMapping mapping = evo::sim::kondo17::servo_mapping(model);
   const GaitWalkSettings& settings = problem.settings();
-  std::printf("gait.kondo17 defaults: %.0f ms step, servo gain %.0f /s; T_SG %.2f s simulated "
-              "(Paper VII robot: 36.4 s)\n",
-              1000.0 * settings.world.time_step, settings.options.servo_gain, problem.t_sg());
+  std::printf(
+      "gait.kondo17 defaults: %.0f ms step, servo gain %.0f /s; T_SG %.2f s simulated "
+      "(Paper VII robot: 36.4 s)\n",
+      1000.0 * settings.world.time_step, settings.options.servo_gain, problem.t_sg());
 
   const auto representation = evo::algorithms::make_representation(problem.schema(), {});
   evo::algorithms::Rng rng(42);
@@ -138,7 +149,8 @@ int main(int argc, char** argv) {
   *sg[0].mutable_gait() = evo::sim::kondo17::standard_gait();
   std::vector<evo::proto::Genome> best(1);
   {
-    std::ifstream in(evo::sim::find_data_file("genomes/gait_kondo17_best.textproto", "genome file"));
+    std::ifstream in(
+        evo::sim::find_data_file("genomes/gait_kondo17_best.textproto", "genome file"));
     std::stringstream text;
     text << in.rdbuf();
     evo::proto::BestIndividual saved;
@@ -166,20 +178,30 @@ int main(int argc, char** argv) {
   print("generation 0, 5 ms", g0_finer);
   const Row best_row = walk_all(model, mapping, best, settings);
   print("an evolved gait (run's best), defaults", best_row);
+  GaitWalkSettings bounded = settings;
+  bounded.options.lazy_motor_bounds = false;
+  const Row g0_bounded = walk_all(model, mapping, generation0, bounded);
+  print("generation 0, every motor bounded", g0_bounded);
   const Row q = walk_all(model, mapping, generation0,
                          with_step(settings, 0.01, 60.0, evo::sim::StepMethod::kQuick));
   print("generation 0, QuickStep 20 iter. 10 ms", q);
 
   std::printf("defaults vs 10 ms CPU per evaluation of generation 0: %.2fx faster\n",
               ms_per_eval(g0_fine) / ms_per_eval(g0));
+  std::printf(
+      "lazy motor bounds (the default) vs every motor bounded, CPU per step of "
+      "generation 0: %.2fx faster (%.1f %% of the steps taken twice); same outcome for %d of "
+      "%zu gaits\n",
+      (g0_bounded.cpu / g0_bounded.steps) / (g0.cpu / g0.steps), 100.0 * g0.retaken / g0.steps,
+      same_outcomes(g0, g0_bounded), g0.walks.size());
   const double t_sg_fine = sg_fine.walks[0].time;
   compare("defaults (20 ms)", g0, problem.t_sg(), g0_fine, t_sg_fine);
   compare("5 ms", g0_finer, sg_finer.walks[0].time, g0_fine, t_sg_fine);
-  std::printf("standard gait's end, sideways: %.3f m at the defaults, %.3f m at 10 ms, %.3f m at "
-              "5 ms (gate half-width %.2f m; %s at 5 ms)\n",
-              sg_row.walks[0].lateral, sg_fine.walks[0].lateral, sg_finer.walks[0].lateral,
-              settings.gate_half_width,
-              outcome(sg_finer.walks[0]) == 2 ? "inside" : "outside the gate");
+  std::printf(
+      "standard gait's end, sideways: %.3f m at the defaults, %.3f m at 10 ms, %.3f m at "
+      "5 ms (gate half-width %.2f m; %s at 5 ms)\n",
+      sg_row.walks[0].lateral, sg_fine.walks[0].lateral, sg_finer.walks[0].lateral,
+      settings.gate_half_width, outcome(sg_finer.walks[0]) == 2 ? "inside" : "outside the gate");
 
   // The evaluation-noise model: the standard gait under slip 0.3 and 2 degrees of backlash,
   // one walk per seed.
@@ -201,9 +223,10 @@ int main(int argc, char** argv) {
     sum2 += f * f;
   }
   const double mean = sum / seeds;
-  std::printf("standard gait under noise (slip 0.3, backlash 2 deg), %d seeds: fitness %.3f +- %.3f "
-              "(sd), %d fell, %d missed the gate\n",
-              seeds, mean, std::sqrt(std::max(0.0, sum2 / seeds - mean * mean)), fell, missed);
+  std::printf(
+      "standard gait under noise (slip 0.3, backlash 2 deg), %d seeds: fitness %.3f +- %.3f "
+      "(sd), %d fell, %d missed the gate\n",
+      seeds, mean, std::sqrt(std::max(0.0, sum2 / seeds - mean * mean)), fell, missed);
 
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   std::printf("dWorldStep vs QuickStep CPU per step (10 ms): %.2fx\n",
@@ -211,9 +234,10 @@ int main(int argc, char** argv) {
   for (const auto& [label, row] : {std::pair<const char*, const Row*>{"generation 0's", &g0},
                                    {"the evolved gait's", &best_row}}) {
     const double per_eval = row->cpu / row->evaluations;
-    std::printf("Paper VII's 900 evaluations at %s cost: %.0f s CPU, %.0f s on %u cores "
-                "(target: under 120 s)\n",
-                label, 900 * per_eval, 900 * per_eval / cores, cores);
+    std::printf(
+        "Paper VII's 900 evaluations at %s cost: %.0f s CPU, %.0f s on %u cores "
+        "(target: under 120 s)\n",
+        label, 900 * per_eval, 900 * per_eval / cores, cores);
   }
   return 0;
 }

@@ -31,13 +31,13 @@ namespace evo::sim {
 namespace {
 
 constexpr double kPaper7MaxExecutedStates = 100;
-constexpr double kDefaultGateHalfWidth = 0.15;   // m, ours
-constexpr double kDefaultRampBase = 0.1;         // s, ours
-constexpr double kDefaultRampStep = 0.2;         // s per unit of R, ours
-constexpr double kDefaultStartStepTime = 2.0;    // s, ours
-constexpr double kDefaultSettleTime = 0.5;       // s, ours
-constexpr double kDefaultTimeStep = 0.02;        // s, ours
-constexpr double kDefaultServoGain = 50.0;       // 1/s, ours: 1 / time_step
+constexpr double kDefaultGateHalfWidth = 0.15;  // m, ours
+constexpr double kDefaultRampBase = 0.1;        // s, ours
+constexpr double kDefaultRampStep = 0.2;        // s per unit of R, ours
+constexpr double kDefaultStartStepTime = 2.0;   // s, ours
+constexpr double kDefaultSettleTime = 0.5;      // s, ours
+constexpr double kDefaultTimeStep = 0.02;       // s, ours
+constexpr double kDefaultServoGain = 50.0;      // 1/s, ours: 1 / time_step
 
 }  // namespace
 
@@ -50,7 +50,7 @@ void register_gait_kondo17(algorithms::ProblemRegistry& registry) {
         algorithms::reject_unknown_params(
             spec, {"model", "distance", "gate_half_width", "max_states", "ramp_base", "ramp_step",
                    "start_step_time", "settle_time", "time_step", "friction", "servo_gain", "slip",
-                   "backlash", "deadband", "jitter", "trials"});
+                   "backlash", "deadband", "jitter", "trials", "lazy_motor_bounds"});
         const auto option = spec.options().find("model");
         ArticulatedModel model = load_articulated_model(
             option == spec.options().end() ? "models/kondo17.model" : option->second);
@@ -61,17 +61,22 @@ void register_gait_kondo17(algorithms::ProblemRegistry& registry) {
         settings.world.contact.friction = algorithms::param_or(spec, "friction", 1.0, 0.01, 100.0);
         settings.options.servo_gain =
             algorithms::param_or(spec, "servo_gain", kDefaultServoGain, 0.1, 1e4);
+        settings.options.lazy_motor_bounds =
+            detail::int_param_or(spec, "lazy_motor_bounds", 1, 0, 1) == 1;
         settings.distance =
             algorithms::param_or(spec, "distance", detail::kPaper7Distance, 0.01, 100.0);
         settings.gate_half_width =
             algorithms::param_or(spec, "gate_half_width", kDefaultGateHalfWidth, 0.0, 100.0);
         settings.timing.max_states = detail::int_param_or(
             spec, "max_states", static_cast<int>(kPaper7MaxExecutedStates), 1, 100000);
-        settings.timing.ramp_base = algorithms::param_or(spec, "ramp_base", kDefaultRampBase, 0.0, 100.0);
-        settings.timing.ramp_step = algorithms::param_or(spec, "ramp_step", kDefaultRampStep, 0.0, 100.0);
+        settings.timing.ramp_base =
+            algorithms::param_or(spec, "ramp_base", kDefaultRampBase, 0.0, 100.0);
+        settings.timing.ramp_step =
+            algorithms::param_or(spec, "ramp_step", kDefaultRampStep, 0.0, 100.0);
         settings.timing.start_step_time =
             algorithms::param_or(spec, "start_step_time", kDefaultStartStepTime, 0.0, 100.0);
-        settings.settle_time = algorithms::param_or(spec, "settle_time", kDefaultSettleTime, 0.0, 100.0);
+        settings.settle_time =
+            algorithms::param_or(spec, "settle_time", kDefaultSettleTime, 0.0, 100.0);
         settings.slip = algorithms::param_or(spec, "slip", 0.0, 0.0, 1.0);
         settings.backlash = algorithms::param_or(spec, "backlash", 0.0, 0.0, 45.0);
         settings.deadband = algorithms::param_or(spec, "deadband", 0.0, 0.0, 45.0);

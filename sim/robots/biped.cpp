@@ -23,6 +23,12 @@ Vec3 to_vec3(const dReal* v) { return {v[0], v[1], v[2]}; }
 // blows up; 0.3 measured best: held joints jitter least (a quarter of the cold-start
 // jitter) and the robot stays up while swinging its arms or nodding.
 constexpr double kWarmStartShare = 0.3;
+// lazy_motor_bounds: a motor is bounded in a step if the last step used this share of its
+// limit, or if its joint is this close to a stop (rad); a free motor's solved torque may
+// exceed its limit by this relative tolerance (rounding) before the step is taken again.
+constexpr double kSaturatedShare = 0.98;
+constexpr double kStopMargin = 1e-6;
+constexpr double kLimitTolerance = 1e-9;
 
 // Sets a universal joint's axes without passing through parallel axes (ODE complains and
 // computes a degenerate reference rotation in between): ODE starts from axis1 = x, axis2 = y.
@@ -106,6 +112,40 @@ void set_motor(dJointID joint, JointType type, int axis, double speed, double to
   } else {
     dJointSetUniversalParam(joint, dParamVel2, speed);
     dJointSetUniversalParam(joint, dParamFMax2, torque);
+  }
+}
+
+// The actuation torques of joint j about its axes (1 for a hinge, 2 for a universal joint)
+// from its solved force `feedback`: the torque on the parent minus the moment of the
+// constraint force about the parent's centre of mass. Returns the number of axes.
+std::size_t actuation_torques(const ArticulatedModel& model, std::size_t j, dJointID joint,
+                              const std::vector<dBodyID>& bodies, const dJointFeedback& feedback,
+                              double torques[2]) {
+  dVector3 anchor;
+  dVector3 axes[2];
+  const bool hinge = model.joint_type[j] == JointType::kHinge;
+  if (hinge) {
+    dJointGetHingeAnchor(joint, anchor);
+    dJointGetHingeAxis(joint, axes[0]);
+  } else {
+    dJointGetUniversalAnchor(joint, anchor);
+    dJointGetUniversalAxis1(joint, axes[0]);
+    dJointGetUniversalAxis2(joint, axes[1]);
+  }
+  const dBodyID parent = bodies[static_cast<std::size_t>(model.joint_parent[j])];
+  const Vec3 lever = minus(to_vec3(anchor), to_vec3(dBodyGetPosition(parent)));
+  const Vec3 torque = minus(to_vec3(feedback.t1), cross(lever, to_vec3(feedback.f1)));
+  const std::size_t count = hinge ? 1 : 2;
+  for (std::size_t a = 0; a < count; ++a) torques[a] = dot(torque, to_vec3(axes[a]));
+  return count;
+}
+
+// Sets one DOF's max motor torque only.
+void set_motor_limit(dJointID joint, JointType type, int axis, double torque) {
+  if (type == JointType::kHinge) {
+    dJointSetHingeParam(joint, dParamFMax, torque);
+  } else {
+    dJointSetUniversalParam(joint, axis == 0 ? dParamFMax : dParamFMax2, torque);
   }
 }
 
@@ -272,6 +312,9 @@ BipedData::BipedData(const ArticulatedModel& model, const WorldConfig& config,
   hold_angle_.assign(model.num_dofs(), 0.0);
   counted_angle_.assign(model.num_dofs(), 0.0);
   axial_torque_.assign(model.num_dofs(), 0.0);
+  motor_limit_.assign(model.num_dofs(), 0.0);
+  motor_free_.assign(model.num_dofs(), 0);
+  motor_saturated_.assign(model.num_dofs(), 0);
   reset_biped(model, *this, seed);
 }
 
@@ -292,28 +335,14 @@ void BipedData::read_sensors(const ArticulatedModel& model, bool first) {
     for (std::size_t j = 0; j < model.num_joints(); ++j) {
       // Actuation torque about the anchor: the feedback torque on the parent minus the
       // moment of the constraint force about the parent's centre of mass.
-      const dJointID joint = joints_[j];
-      const dJointFeedback& feedback = joint_force_[j];
-      dVector3 anchor;
-      dVector3 axes[2];
-      const bool hinge = model.joint_type[j] == JointType::kHinge;
-      if (hinge) {
-        dJointGetHingeAnchor(joint, anchor);
-        dJointGetHingeAxis(joint, axes[0]);
-      } else {
-        dJointGetUniversalAnchor(joint, anchor);
-        dJointGetUniversalAxis1(joint, axes[0]);
-        dJointGetUniversalAxis2(joint, axes[1]);
-      }
-      const dBodyID parent = bodies_[static_cast<std::size_t>(model.joint_parent[j])];
-      const Vec3 lever = minus(to_vec3(anchor), to_vec3(dBodyGetPosition(parent)));
-      const Vec3 moment = cross(lever, to_vec3(feedback.f1));
-      const Vec3 torque = minus(to_vec3(feedback.t1), moment);
+      double torques[2];
+      const std::size_t axes =
+          actuation_torques(model, j, joints_[j], bodies_, joint_force_[j], torques);
       const auto first_dof = static_cast<std::size_t>(model.joint_first_dof[j]);
-      for (std::size_t a = 0; a < (hinge ? 1u : 2u); ++a) {
+      for (std::size_t a = 0; a < axes; ++a) {
         // The angle change counts once it reaches the encoder resolution (see the header).
         const std::size_t d = first_dof + a;
-        axial_torque_[d] = dot(torque, to_vec3(axes[a]));
+        axial_torque_[d] = torques[a];
         const double change =
             std::abs(std::remainder(angle_[d] - counted_angle_[d], 2.0 * std::numbers::pi));
         if (change < options_.energy_angle_resolution) continue;
@@ -387,6 +416,8 @@ void reset_biped(const ArticulatedModel& model, BipedData& data, std::uint64_t s
   std::fill(data.hold_angle_.begin(), data.hold_angle_.end(), 0.0);
   std::fill(data.counted_angle_.begin(), data.counted_angle_.end(), 0.0);
   std::fill(data.axial_torque_.begin(), data.axial_torque_.end(), 0.0);
+  std::fill(data.motor_saturated_.begin(), data.motor_saturated_.end(), 0);
+  data.retaken_steps_ = 0;
   data.pushed_link_ = -1;
   data.total_energy_ = 0.0;
   data.fallen_ = false;
@@ -445,13 +476,49 @@ void push_link(const ArticulatedModel& model, BipedData& data, int link, const V
   data.push_force_ = {impulse[0] / dt, impulse[1] / dt, impulse[2] / dt};
 }
 
+StepStatus BipedData::step_with_lazy_bounds(const ArticulatedModel& model) {
+  BipedData& data = *this;
+  save_world(data.world_, data.step_start_);
+  for (;;) {
+    const StepStatus status = step_world(data.config_, data.world_);
+    bool retake = false;
+    for (std::size_t j = 0; j < model.num_joints(); ++j) {
+      const auto first = static_cast<std::size_t>(model.joint_first_dof[j]);
+      const std::size_t count = model.joint_type[j] == JointType::kHinge ? 1 : 2;
+      if (!data.motor_free_[first] && (count == 1 || !data.motor_free_[first + 1])) continue;
+      double torques[2] = {0.0, 0.0};
+      // A blown-up step may have been the free motors' doing: bound them all and retake it.
+      if (status == StepStatus::kOk) {
+        actuation_torques(model, j, data.joints_[j], data.bodies_, data.feedback_[j], torques);
+      }
+      for (std::size_t a = 0; a < count; ++a) {
+        const std::size_t d = first + a;
+        if (!data.motor_free_[d]) continue;
+        if (status == StepStatus::kOk &&
+            std::abs(torques[a]) <= data.motor_limit_[d] * (1.0 + kLimitTolerance)) {
+          continue;
+        }
+        data.motor_free_[d] = 0;
+        set_motor_limit(data.joints_[j], model.joint_type[j], model.dof_axis[d],
+                        data.motor_limit_[d]);
+        retake = true;
+      }
+    }
+    if (!retake) return status;
+    ++data.retaken_steps_;
+    restore_world(data.world_, data.step_start_);
+  }
+}
+
 StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
   data.check(model);
   if (data.blown_up_) return StepStatus::kBlownUp;
   const bool warm = data.options_.warm_start && data.config_.method == StepMethod::kQuick;
+  const bool lazy = data.options_.lazy_motor_bounds && data.config_.method == StepMethod::kStandard;
   // commands, angles => motor speeds
   for (std::size_t d = 0; d < model.num_dofs(); ++d) {
     const auto j = static_cast<std::size_t>(model.dof_joint[d]);
+    data.motor_free_[d] = 0;
     const double preset = model.dof_speed[d] * data.options_.speed_scale;
     double speed = 0.0;
     if (data.mode_ == MotorMode::kDirection) {
@@ -486,8 +553,15 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
     // With the warm start part of last step's torque is applied ahead; the motor may add
     // only what keeps the sum within the model's max torque.
     const double ahead = warm ? kWarmStartShare * std::abs(data.axial_torque_[d]) : 0.0;
+    const double limit = std::max(0.0, model.dof_max_torque[d] - ahead);
+    data.motor_limit_[d] = limit;
+    // At a stop ODE applies the motor's limit as a torque of its own: never free there.
+    const bool free = lazy && limit > 0.0 && !data.motor_saturated_[d] &&
+                      data.angle_[d] > model.dof_lower_limit[d] + kStopMargin &&
+                      data.angle_[d] < model.dof_upper_limit[d] - kStopMargin;
+    data.motor_free_[d] = free ? 1 : 0;
     set_motor(data.joints_[j], model.joint_type[j], model.dof_axis[d], speed,
-              std::max(0.0, model.dof_max_torque[d] - ahead));
+              free ? dInfinity : limit);
   }
   if (data.options_.lift_spring_constant > 0.0) {
     const dBodyID torso = data.bodies_[static_cast<std::size_t>(model.torso_link)];
@@ -513,7 +587,9 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
       dBodyAddTorque(child, a * last.t2[0], a * last.t2[1], a * last.t2[2]);
     }
   }
-  if (step_world(data.config_, data.world_) == StepStatus::kBlownUp) {
+  const StepStatus status =
+      lazy ? data.step_with_lazy_bounds(model) : step_world(data.config_, data.world_);
+  if (status == StepStatus::kBlownUp) {
     data.blown_up_ = true;
     return StepStatus::kBlownUp;
   }
@@ -534,6 +610,12 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
     }
   }
   data.read_sensors(model, false);
+  if (lazy) {
+    for (std::size_t d = 0; d < model.num_dofs(); ++d) {
+      data.motor_saturated_[d] =
+          std::abs(data.axial_torque_[d]) >= kSaturatedShare * data.motor_limit_[d] ? 1 : 0;
+    }
+  }
   return StepStatus::kOk;
 }
 

@@ -129,6 +129,13 @@ struct BipedOptions {
   /// QuickStep only: carry a share of each step's joint forces into the next step (see
   /// biped.cpp; without it biped26 cannot hold its posture at 20 iterations).
   bool warm_start{true};
+  /// dWorldStep only: a motor whose torque stayed below its limit in the last step is solved
+  /// as an unbounded row in this one, which the LCP solver factorises at once instead of
+  /// pivoting on it. If the step's solution then needs more than the limit from such a
+  /// motor, the step is taken again from the same state with that motor bounded. The
+  /// accepted solution satisfies every limit, so it is the bounded problem's solution (up
+  /// to rounding): the same physics, fewer LCP pivots (bench/gait measures the gain).
+  bool lazy_motor_bounds{false};
 };
 
 /// One evaluation's robot: its World (floor, bodies, geoms, joints, motors), the motor
@@ -176,6 +183,9 @@ class BipedData {
   double total_energy() const { return total_energy_; }
   bool fallen() const { return fallen_; }
   bool blown_up() const { return blown_up_; }
+  /// Steps taken again because a motor solved unbounded needed more than its limit
+  /// (BipedOptions::lazy_motor_bounds).
+  std::uint64_t retaken_steps() const { return retaken_steps_; }
   double time() const { return world_.time(); }
   std::uint64_t steps() const { return world_.steps(); }
 
@@ -193,6 +203,7 @@ class BipedData {
   static std::size_t index(Side side) { return static_cast<std::size_t>(side); }
   void check(const ArticulatedModel& model) const;
   void read_sensors(const ArticulatedModel& model, bool first);
+  StepStatus step_with_lazy_bounds(const ArticulatedModel& model);
 
   const ArticulatedModel* model_{nullptr};  // for the same-model check only
   WorldConfig config_;
@@ -209,6 +220,11 @@ class BipedData {
   std::vector<double> hold_angle_;           // (num_dofs) where a held joint is kept; NaN: moving
   std::vector<double> counted_angle_;        // (num_dofs) angle up to which work is counted
   std::vector<double> axial_torque_;         // (num_dofs) N m about the axis, last step
+  std::vector<double> motor_limit_;          // (num_dofs) N m, this step's max motor torque
+  std::vector<char> motor_free_;             // (num_dofs) solved unbounded in this step
+  std::vector<char> motor_saturated_;        // (num_dofs) at its limit in the last step
+  WorldSnapshot step_start_;                 // lazy_motor_bounds: the state a step starts from
+  std::uint64_t retaken_steps_{0};           // lazy_motor_bounds: steps taken again
   MotorMode mode_{MotorMode::kDirection};
   Vec3 imu_offset_{};   // IMU site in the IMU link's frame
   Vec3 head_offset_{};  // head site in the head link's frame

@@ -41,6 +41,41 @@ TEST(World, ABoxRestsOnTheGroundThroughContacts) {
   EXPECT_NEAR(dBodyGetPosition(body)[2], 0.1, 0.01);
 }
 
+TEST(World, ARestoredWorldTakesTheSameStepAgain) {
+  // A tumbling box landing on the ground with a force applied ahead of the step: restoring
+  // the snapshot brings back pose, velocities, the applied force and the clock, and the
+  // step taken again lands where the first one did.
+  WorldConfig config;
+  World world(config);
+  dCreatePlane(world.static_space(), 0.0, 0.0, 1.0, 0.0);
+  const dBodyID body = world.add_body();
+  dMass mass;
+  dMassSetBoxTotal(&mass, 1.0, 0.2, 0.1, 0.05);
+  dBodySetMass(body, &mass);
+  dBodySetPosition(body, 0.0, 0.0, 0.12);
+  dBodySetAngularVel(body, 2.0, -1.0, 0.5);
+  const dGeomID box = dCreateBox(world.space(), 0.2, 0.1, 0.05);
+  dGeomSetBody(box, body);
+  for (int i = 0; i < 8; ++i) ASSERT_EQ(step_world(config, world), StepStatus::kOk);
+  dBodyAddForce(body, 3.0, 0.0, 0.0);
+  WorldSnapshot snapshot;
+  save_world(world, snapshot);
+  ASSERT_EQ(step_world(config, world), StepStatus::kOk);
+  const dReal* p = dBodyGetPosition(body);
+  const dReal* w = dBodyGetAngularVel(body);
+  const double first[6] = {p[0], p[1], p[2], w[0], w[1], w[2]};
+  const double first_time = world.time();
+  restore_world(world, snapshot);
+  EXPECT_EQ(world.steps(), 8u);
+  EXPECT_EQ(dBodyGetForce(body)[0], 3.0);
+  ASSERT_EQ(step_world(config, world), StepStatus::kOk);
+  const double again[6] = {p[0], p[1], p[2], w[0], w[1], w[2]};
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(again[k], first[k], 1e-12) << k;
+  EXPECT_NE(first[0], 0.0);  // the force moved it
+  EXPECT_EQ(world.time(), first_time);
+  EXPECT_EQ(world.steps(), 9u);
+}
+
 TEST(World, DetectOnlyGeomsAreCountedNotResolved) {
   WorldConfig config;
   World world(config);

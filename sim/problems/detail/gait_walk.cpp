@@ -17,8 +17,8 @@ std::uint64_t trial_seed(std::uint64_t seed, int k) {
 GaitWalkResult walk_gait(const ArticulatedModel& model, const ServoMapping& mapping,
                          const proto::GaitGenome& gait, const GaitWalkSettings& settings,
                          std::uint64_t seed, const GaitWalkObserver& observer) {
-  return walk_playback(model, mapping, GaitPlayback(gait, mapping, settings.timing), settings,
-                       seed, observer);
+  return walk_playback(model, mapping, GaitPlayback(gait, mapping, settings.timing), settings, seed,
+                       observer);
 }
 
 GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& mapping,
@@ -97,6 +97,7 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
   result.time = data.time();
   result.executed_states = playback.executed_states();
   result.steps = data.steps();
+  result.retaken_steps = data.retaken_steps();
   return result;
 }
 

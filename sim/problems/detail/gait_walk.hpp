@@ -59,17 +59,18 @@ std::uint64_t trial_seed(std::uint64_t seed, int k);
 
 /// How one walk ended and what was measured.
 struct GaitWalkResult {
-  bool crossed{false};   // the torso reached the finish line
-  bool in_gate{false};   // ... within the gate
+  bool crossed{false};  // the torso reached the finish line
+  bool in_gate{false};  // ... within the gate
   bool fell{false};
   bool blown_up{false};
-  double time{0.0};      // s: at the crossing, else when the walk ended
-  double forward{0.0};   // m, torso displacement along the forward axis at the end
-  double lateral{0.0};   // m, torso sideways position at the end (+ left)
+  double time{0.0};         // s: at the crossing, else when the walk ended
+  double forward{0.0};      // m, torso displacement along the forward axis at the end
+  double lateral{0.0};      // m, torso sideways position at the end (+ left)
   double max_lateral{0.0};  // m, largest |sideways position| during the walk
-  double heading{0.0};   // rad, the torso's forward axis against the course's at the end (+ left)
+  double heading{0.0};  // rad, the torso's forward axis against the course's at the end (+ left)
   int executed_states{0};
   std::uint64_t steps{0};
+  std::uint64_t retaken_steps{0};  // BipedOptions::lazy_motor_bounds: steps taken twice
 };
 
 /// Called after every step with the robot and the set values in force (for recording).

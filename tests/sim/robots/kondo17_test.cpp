@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <vector>
 
 #include "sim/problems/detail/gait_walk.hpp"
@@ -114,6 +115,48 @@ TEST(Kondo17, StandardGaitWalksForwardWithoutFalling) {
   EXPECT_LT(walk.executed_states, 100);
 }
 
+TEST(Kondo17, LazyMotorBoundsTakeTheStepsOfBoundingEveryMotor) {
+  // gait.kondo17's stepping (20 ms, gain 50 /s): the standard gait saturates servos in some
+  // steps, so both paths of BipedOptions::lazy_motor_bounds run: free motors, and steps
+  // taken again with a motor bounded.
+  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ServoMapping mapping = kondo17::servo_mapping(model);
+  detail::GaitWalkSettings settings = default_settings();
+  settings.world = biped_world_config(0.02, StepMethod::kStandard);
+  settings.options.servo_gain = 50.0;
+  std::vector<std::vector<double>> paths[2];
+  std::vector<std::uint64_t> retaken[2];  // steps taken again so far, after each step
+  for (int lazy = 0; lazy < 2; ++lazy) {
+    settings.options.lazy_motor_bounds = lazy == 1;
+    detail::walk_gait(model, mapping, kondo17::standard_gait(), settings, 0,
+                      [&](const BipedData& data, std::span<const double>) {
+                        std::vector<double> state;
+                        for (std::size_t l = 0; l < model.num_links(); ++l) {
+                          const dReal* p = dBodyGetPosition(data.body(static_cast<int>(l)));
+                          state.insert(state.end(), p, p + 3);
+                        }
+                        paths[lazy].push_back(state);
+                        retaken[lazy].push_back(data.retaken_steps());
+                      });
+  }
+  EXPECT_EQ(retaken[0].back(), 0u);
+  // 5 s: the start step and the first states. Later the rounding differences grow, as in
+  // any walk: 1e-13 m at 5 s is millimetres by 10 s.
+  const std::size_t compared = 250;
+  ASSERT_GE(paths[0].size(), compared);
+  ASSERT_GE(paths[1].size(), compared);
+  double largest = 0.0;
+  for (std::size_t k = 0; k < compared; ++k) {
+    for (std::size_t i = 0; i < paths[0][k].size(); ++i) {
+      largest = std::max(largest, std::abs(paths[0][k][i] - paths[1][k][i]));
+    }
+  }
+  EXPECT_LT(largest, 1e-9) << "m, largest link position difference in " << compared << " steps";
+  // Both paths ran within the compared steps; few steps are taken twice.
+  EXPECT_GT(retaken[1][compared - 1], 0u);
+  EXPECT_LT(retaken[1].back(), paths[1].size() / 4);
+}
+
 TEST(Kondo17, StandardGaitWithFastestRampsFalls) {
   // Paper VII §IV: reducing the ramps of the SG alone "was shown to lead to a highly
   // unstable gait".
@@ -121,7 +164,8 @@ TEST(Kondo17, StandardGaitWithFastestRampsFalls) {
   const ServoMapping mapping = kondo17::servo_mapping(model);
   proto::GaitGenome fast = kondo17::standard_gait();
   for (auto& state : *fast.mutable_states()) state.set_ramp(0);
-  const detail::GaitWalkResult walk = detail::walk_gait(model, mapping, fast, default_settings(), 0);
+  const detail::GaitWalkResult walk =
+      detail::walk_gait(model, mapping, fast, default_settings(), 0);
   EXPECT_TRUE(walk.fell);
   EXPECT_FALSE(walk.crossed);
 }
