@@ -10,7 +10,9 @@
 // second, mean simulated seconds per evaluation. Then how far the step size moves outcomes
 // (fell / missed the gate / crossed inside it) against the 10 ms walk, for 20 ms and for
 // 5 ms, the same stepping with QuickStep for comparison (the robot does not stay up with it:
-// see gait_kondo17.cpp), the noise model on the SG, and the projected CPU time of the
+// see gait_kondo17.cpp), the default lazy motor bounds against bounding every motor
+// (BipedOptions::lazy_motor_bounds: the same physics, fewer LCP pivots), the noise model on
+// the SG, and the projected CPU time of the
 // 900-evaluation experiment on this machine's cores. Ratios only, no assertions; exit 0.
 //
 // Usage: gait_bench [--quick] (default 30 mutated gaits, --quick 6).
@@ -178,10 +180,20 @@ int main(int argc, char** argv) {
   print("generation 0, 5 ms", g0_finer);
   const Row best_row = walk_all(model, mapping, best, settings);
   print("an evolved gait (run's best), defaults", best_row);
+  // Lazy against bounded motors: the CPU per step varies from minute to minute on this
+  // machine, so both alternate for three rounds and the least CPU of each counts.
   GaitWalkSettings bounded = settings;
   bounded.options.lazy_motor_bounds = false;
-  const Row g0_bounded = walk_all(model, mapping, generation0, bounded);
-  print("generation 0, every motor bounded", g0_bounded);
+  Row g0_bounded = walk_all(model, mapping, generation0, bounded);
+  double lazy_cpu = g0.cpu;
+  for (int round = 1; round < 3; ++round) {
+    lazy_cpu = std::min(lazy_cpu, walk_all(model, mapping, generation0, settings).cpu);
+    g0_bounded.cpu = std::min(g0_bounded.cpu, walk_all(model, mapping, generation0, bounded).cpu);
+  }
+  Row g0_least = g0;
+  g0_least.cpu = lazy_cpu;
+  print("generation 0, defaults, least of 3", g0_least);
+  print("generation 0, every motor bounded, least", g0_bounded);
   const Row q = walk_all(model, mapping, generation0,
                          with_step(settings, 0.01, 60.0, evo::sim::StepMethod::kQuick));
   print("generation 0, QuickStep 20 iter. 10 ms", q);
@@ -189,10 +201,11 @@ int main(int argc, char** argv) {
   std::printf("defaults vs 10 ms CPU per evaluation of generation 0: %.2fx faster\n",
               ms_per_eval(g0_fine) / ms_per_eval(g0));
   std::printf(
-      "lazy motor bounds (the default) vs every motor bounded, CPU per step of "
-      "generation 0: %.2fx faster (%.1f %% of the steps taken twice); same outcome for %d of "
+      "lazy motor bounds (the default) vs every motor bounded, least CPU per step of "
+      "generation 0 in 3 alternating rounds: %.2fx faster (%.1f %% of the steps taken twice); same "
+      "outcome for %d of "
       "%zu gaits\n",
-      (g0_bounded.cpu / g0_bounded.steps) / (g0.cpu / g0.steps), 100.0 * g0.retaken / g0.steps,
+      (g0_bounded.cpu / g0_bounded.steps) / (lazy_cpu / g0.steps), 100.0 * g0.retaken / g0.steps,
       same_outcomes(g0, g0_bounded), g0.walks.size());
   const double t_sg_fine = sg_fine.walks[0].time;
   compare("defaults (20 ms)", g0, problem.t_sg(), g0_fine, t_sg_fine);
