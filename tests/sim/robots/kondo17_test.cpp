@@ -157,6 +157,37 @@ TEST(Kondo17, LazyMotorBoundsTakeTheStepsOfBoundingEveryMotor) {
   EXPECT_LT(retaken[1].back(), paths[1].size() / 4);
 }
 
+TEST(Kondo17, LazyMotorBoundsDriveAJointIntoItsStopAsBoundedMotorsDo) {
+  // Both arms driven at full speed into their stops for 2 s: at a stop a motor stays bounded
+  // (ODE then applies its limit as a torque of its own; an unbounded one there would blow the
+  // world up), so the lazy and the bounded robot move alike.
+  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const int elbow = model.find_dof("left_elbow");
+  const int shoulder = model.find_dof("right_shoulder_pitch");
+  std::vector<int> directions(model.num_dofs(), 0);
+  directions[static_cast<std::size_t>(elbow)] = 1;
+  directions[static_cast<std::size_t>(shoulder)] = -1;
+  std::vector<double> angles[2];
+  for (int lazy = 0; lazy < 2; ++lazy) {
+    BipedOptions options;
+    options.lazy_motor_bounds = lazy == 1;
+    BipedData data(model, biped_world_config(0.02, StepMethod::kStandard), options);
+    for (int step = 0; step < 100; ++step) {
+      set_direction_commands(model, data, directions);
+      ASSERT_EQ(step_biped(model, data), StepStatus::kOk) << "lazy " << lazy << " step " << step;
+      angles[lazy].push_back(data.joint_angle()[static_cast<std::size_t>(elbow)]);
+      angles[lazy].push_back(data.joint_angle()[static_cast<std::size_t>(shoulder)]);
+    }
+    EXPECT_NEAR(data.joint_angle()[static_cast<std::size_t>(elbow)],
+                model.dof_upper_limit[static_cast<std::size_t>(elbow)], 0.02);
+    EXPECT_NEAR(data.joint_angle()[static_cast<std::size_t>(shoulder)],
+                model.dof_lower_limit[static_cast<std::size_t>(shoulder)], 0.02);
+  }
+  for (std::size_t k = 0; k < angles[0].size(); ++k) {
+    EXPECT_NEAR(angles[1][k], angles[0][k], 1e-9) << "sample " << k;
+  }
+}
+
 TEST(Kondo17, StandardGaitWithFastestRampsFalls) {
   // Paper VII §IV: reducing the ramps of the SG alone "was shown to lead to a highly
   // unstable gait".
