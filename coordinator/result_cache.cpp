@@ -7,19 +7,10 @@
 #include <string>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/hash.hpp"
 
 namespace evo::coordinator {
 namespace {
-
-// FNV-1a, 64 bit.
-std::uint64_t fnv1a(const std::string& bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
 // splitmix64's finaliser.
 std::uint64_t mix(std::uint64_t x) {
@@ -56,7 +47,7 @@ ResultCache::Key ResultCache::key_of(const proto::Genome& genome) {
     coded.SetSerializationDeterministic(true);
     genome.SerializeToCodedStream(&coded);
   }
-  return Key{fnv1a(bytes), word_hash(bytes)};
+  return Key{algorithms::fnv1a(bytes), word_hash(bytes)};
 }
 
 std::optional<double> ResultCache::find(const Key& key) const {

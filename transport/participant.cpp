@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "algorithms/hash.hpp"
 #include "proto/envelope.h"
 #include "transport/security.hpp"
 
@@ -25,14 +26,7 @@ const char* topic_name(Topic topic) {
   return "evo/unknown";
 }
 
-std::uint64_t key_of(const std::string& name) {
-  std::uint64_t hash = 14695981039346656037ull;  // FNV-1a 64-bit offset basis
-  for (unsigned char c : name) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  return hash;
-}
+std::uint64_t key_of(const std::string& name) { return algorithms::fnv1a(name); }
 
 dds_entity_t check_dds(dds_entity_t rc, const char* what) {
   if (rc < 0) {

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "algorithms/hash.hpp"
 #include "algorithms/problem.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/real_genome.hpp"
@@ -90,11 +91,11 @@ class BenchCost final : public algorithms::Problem {
   // 53 bits of a 64-bit finaliser).
   template <class Genes>
   static double unit_hash(const Genes& genes) {
-    std::uint64_t h = 14695981039346656037ull;
+    std::uint64_t h = algorithms::kFnv1aOffsetBasis;
     for (const double x : genes) {
       std::uint64_t bits = 0;
       std::memcpy(&bits, &x, sizeof bits);
-      h = (h ^ bits) * 1099511628211ull;
+      h = algorithms::fnv1a_step(h, bits);
     }
     h ^= h >> 33;
     h *= 0xff51afd7ed558ccdull;

@@ -1,6 +1,7 @@
 # Unit tests of algorithms/, mirroring its tree.
 set(EVO_ALGORITHM_TESTS
   rng_test:rng_test.cpp
+  hash_test:hash_test.cpp
   migration_test:migration_test.cpp
   topology_test:topology_test.cpp
   island_model_test:island_model_test.cpp

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "algorithms/hash.hpp"
+
 extern char** environ;
 
 namespace evo::testing {
@@ -36,8 +38,7 @@ fs::path make_temp_dir(const std::string& prefix) {
 TestEnv::TestEnv(const std::string& test_name) {
   dir_ = make_temp_dir("evo-test-" + test_name);
   // A domain of the test's own: parallel tests never see each other's participants.
-  std::uint64_t hash = 1469598103934665603ull;
-  for (unsigned char c : test_name) hash = (hash ^ c) * 1099511628211ull;
+  const std::uint64_t hash = algorithms::fnv1a(test_name);
   // Even ids only: a domain uses 250 ports and up to 120 participant indices (2 ports each)
   // overrun into the next id's range, so neighbouring tests keep one id apart.
   domain_ = 2 + 2 * static_cast<int>((hash ^ static_cast<std::uint64_t>(::getpid())) % 100);
