@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -69,6 +71,25 @@ TEST(GaitKondo17, FallScoresZeroAndStandingStillScoresTheMissedGateValue) {
   EXPECT_EQ(stood.measures.at("fell"), 0.0);
   EXPECT_EQ(stood.measures.at("crossed"), 0.0);
   EXPECT_EQ(stood.measures.at("executed_states"), 100.0);
+}
+
+TEST(GaitKondo17, LoweringTheStandardGaitsRampsDoesNotMakeItFaster) {
+  // Paper VII §III: reducing the standard gait's ramping parameters alone "was shown to lead
+  // to a highly unstable gait". Here every R - 1 walks out of the gate and every R - 2 falls.
+  for (const int lower : {1, 2}) {
+    proto::GaitGenome quicker = kondo17::standard_gait();
+    for (auto& state : *quicker.mutable_states()) state.set_ramp(std::max(0, state.ramp() - lower));
+    const algorithms::Evaluation walk = problem().evaluate(genome_of(quicker), 0);
+    EXPECT_LT(walk.fitness, 1.0) << "R - " << lower;
+    if (lower == 1) {
+      EXPECT_DOUBLE_EQ(walk.fitness, detail::kPaper7MissedGateFitness);
+      EXPECT_EQ(walk.measures.at("fell"), 0.0);
+      EXPECT_GT(std::abs(walk.measures.at("lateral")), 0.15);
+    } else {
+      EXPECT_EQ(walk.fitness, 0.0);
+      EXPECT_EQ(walk.measures.at("fell"), 1.0);
+    }
+  }
 }
 
 TEST(GaitKondo17, BadGenomesAndParametersAreRejected) {
