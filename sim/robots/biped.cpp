@@ -333,8 +333,6 @@ void BipedData::read_sensors(const ArticulatedModel& model, bool first) {
   }
   if (!first) {
     for (std::size_t j = 0; j < model.num_joints(); ++j) {
-      // Actuation torque about the anchor: the feedback torque on the parent minus the
-      // moment of the constraint force about the parent's centre of mass.
       double torques[2];
       const std::size_t axes =
           actuation_torques(model, j, joints_[j], bodies_, joint_force_[j], torques);
@@ -477,36 +475,35 @@ void push_link(const ArticulatedModel& model, BipedData& data, int link, const V
 }
 
 StepStatus BipedData::step_with_lazy_bounds(const ArticulatedModel& model) {
-  BipedData& data = *this;
-  save_world(data.world_, data.step_start_);
+  save_world(world_, step_start_);
   for (;;) {
-    const StepStatus status = step_world(data.config_, data.world_);
+    const StepStatus status = step_world(config_, world_);
     bool retake = false;
     for (std::size_t j = 0; j < model.num_joints(); ++j) {
       const auto first = static_cast<std::size_t>(model.joint_first_dof[j]);
       const std::size_t count = model.joint_type[j] == JointType::kHinge ? 1 : 2;
-      if (!data.motor_free_[first] && (count == 1 || !data.motor_free_[first + 1])) continue;
+      if (!motor_free_[first] && (count == 1 || !motor_free_[first + 1])) continue;
       double torques[2] = {0.0, 0.0};
       // A blown-up step may have been the free motors' doing: bound them all and retake it.
       if (status == StepStatus::kOk) {
-        actuation_torques(model, j, data.joints_[j], data.bodies_, data.feedback_[j], torques);
+        actuation_torques(model, j, joints_[j], bodies_, feedback_[j], torques);
       }
       for (std::size_t a = 0; a < count; ++a) {
         const std::size_t d = first + a;
-        if (!data.motor_free_[d]) continue;
+        if (!motor_free_[d]) continue;
         if (status == StepStatus::kOk &&
-            std::abs(torques[a]) <= data.motor_limit_[d] * (1.0 + kLimitTolerance)) {
+            std::abs(torques[a]) <= motor_limit_[d] * (1.0 + kLimitTolerance)) {
           continue;
         }
-        data.motor_free_[d] = 0;
-        set_motor_limit(data.joints_[j], model.joint_type[j], model.dof_axis[d],
-                        data.motor_limit_[d]);
+        motor_free_[d] = 0;
+        set_motor_limit(joints_[j], model.joint_type[j], model.dof_axis[d],
+                        motor_limit_[d]);
         retake = true;
       }
     }
     if (!retake) return status;
-    ++data.retaken_steps_;
-    restore_world(data.world_, data.step_start_);
+    ++retaken_steps_;
+    restore_world(world_, step_start_);
   }
 }
 

@@ -18,7 +18,9 @@ namespace {
 // The settings gait.kondo17 uses by default (sim/problems/gait_kondo17.cpp).
 detail::GaitWalkSettings default_settings() {
   detail::GaitWalkSettings settings;
-  settings.world = biped_world_config(0.01, StepMethod::kStandard);
+  settings.world = biped_world_config(0.02, StepMethod::kStandard);
+  settings.options.servo_gain = 50.0;
+  settings.options.lazy_motor_bounds = true;
   settings.timing.ramp_base = 0.1;
   settings.timing.ramp_step = 0.2;
   settings.timing.start_step_time = 2.0;
@@ -122,8 +124,6 @@ TEST(Kondo17, LazyMotorBoundsTakeTheStepsOfBoundingEveryMotor) {
   const ArticulatedModel model = load_articulated_model("models/kondo17.model");
   const ServoMapping mapping = kondo17::servo_mapping(model);
   detail::GaitWalkSettings settings = default_settings();
-  settings.world = biped_world_config(0.02, StepMethod::kStandard);
-  settings.options.servo_gain = 50.0;
   std::vector<std::vector<double>> paths[2];
   std::vector<std::uint64_t> retaken[2];  // steps taken again so far, after each step
   for (int lazy = 0; lazy < 2; ++lazy) {
