@@ -5,7 +5,9 @@
 // -1/0/+1 per DOF every 3 steps, Paper III's motor update interval; the robot usually falls
 // and is then stepped lying on the floor, the worst case for contacts) and standing still
 // (every joint held): CPU microseconds per step and steps/s, for dWorldStep (kStandard) and
-// dWorldQuickStep (kQuick, the paper configs' iterations, with and without the warm start),
+// dWorldStep with BipedOptions::lazy_motor_bounds (a motor's torque limit left out of the LCP
+// while it is not needed), dWorldQuickStep (kQuick, the paper configs' iterations, with and
+// without the warm start),
 // plus the share of a step spent in collision detection, timed by a second, separate
 // dSpaceCollide pass over the same geoms after each step (contacts generated into a scratch
 // buffer, no joints made).
@@ -152,7 +154,10 @@ int main(int argc, char** argv) {
       WorldConfig config;
       BipedOptions options;
     };
+    BipedOptions lazy;
+    lazy.lazy_motor_bounds = true;
     const Variant variants[] = {{"dWorldStep", standard, warm},
+                                {"dWorldStep, lazy motor bounds", standard, lazy},
                                 {quick_label + ", warm start", robot.quick, warm},
                                 {quick_label + ", cold", robot.quick, cold}};
     for (const Variant& variant : variants) {
