@@ -35,7 +35,7 @@
 //   [1, 256]), max_length 256, obstacle_height_fraction 0, lift_spring_constant 0 N/m,
 //   min_swing_time 0.05 s, quick_step_iterations 40, servo_units 1 (paper: integer
 //   servo set values; 0 = target angles in rad), motor_speed_scale 1 (multiplies the
-//   model file's preset joint speeds).
+//   model file's preset joint speeds), friction 1 (the floor's Coulomb mu, ours).
 // Option model: a model file (default models/biped12.model).
 #include <memory>
 #include <numbers>
@@ -73,7 +73,8 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
             spec, {"model", "time_step", "max_time", "w", "move_tolerance", "move_max_steps",
                    "initial_length_mean", "initial_length_min", "initial_length_max",
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
-                   "min_swing_time", "motor_speed_scale", "quick_step_iterations", "servo_units"});
+                   "min_swing_time", "motor_speed_scale", "quick_step_iterations", "servo_units",
+                   "friction"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kOpenLoopStates;
         settings.world = paper2_world_config();

@@ -294,6 +294,8 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
   settings.world.quick_step_iterations = int_param_or(
       spec, "quick_step_iterations", settings.world.quick_step_iterations, 1, 1000);
   settings.max_time = algorithms::param_or(spec, "max_time", settings.max_time, 0.01, 1e6);
+  settings.world.contact.friction =
+      algorithms::param_or(spec, "friction", settings.world.contact.friction, 0.01, 100.0);
   settings.options.obstacle_height_fraction =
       algorithms::param_or(spec, "obstacle_height_fraction", 0.0, 0.0, 2.0);
   settings.options.lift_spring_constant =

@@ -133,6 +133,27 @@ TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
   }
 }
 
+TEST(LgpBiped26, FrictionSetsTheFloorsMuAndChangesTheWalk) {
+  const auto slippery = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0},
+                                             {"friction", 0.05}});
+  EXPECT_DOUBLE_EQ(
+      dynamic_cast<const detail::LgpBipedProblem&>(*slippery).settings().world.contact.friction,
+      0.05);
+  const Evaluation grippy = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
+                                ->evaluate(all_motors(kC1).genome, 1);
+  const Evaluation slid = slippery->evaluate(all_motors(kC1).genome, 1);
+  EXPECT_TRUE(std::isfinite(slid.fitness));
+  EXPECT_NE(measure(slid, "distance"), measure(grippy, "distance"));
+  for (const char* problem : {"lgp.biped26", "lgp.biped12"}) {
+    try {
+      make(problem, {{"friction", 0}});
+      ADD_FAILURE() << problem << ": a floor without friction was accepted";
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("friction"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // B1 bends the left elbow (DOF 17) for 0.5 s, B2 leaves its register alone. With the
 // paper's loading the register then holds the elbow's angle, past kappa, so the elbow
 // goes on bending to its limit; started at 0 the register holds the joint still.
