@@ -11,7 +11,8 @@
 // (fell / missed the gate / crossed inside it) against the 10 ms walk, for 20 ms and for
 // 5 ms, the same stepping with QuickStep for comparison (the robot does not stay up with it:
 // see gait_kondo17.cpp), the default lazy motor bounds against bounding every motor
-// (BipedOptions::lazy_motor_bounds: the same physics, fewer LCP pivots), the noise model on
+// (BipedOptions::lazy_motor_bounds: the same physics, fewer LCP pivots), Paper VII's own
+// 4.6 s gait cycle (ramp_step 1/6) against the default 5.4 s, the noise model on
 // the SG, and the projected CPU time of the
 // 900-evaluation experiment on this machine's cores. Ratios only, no assertions; exit 0.
 //
@@ -197,6 +198,14 @@ int main(int argc, char** argv) {
   const Row q = walk_all(model, mapping, generation0,
                          with_step(settings, 0.01, 60.0, evo::sim::StepMethod::kQuick));
   print("generation 0, QuickStep 20 iter. 10 ms", q);
+  // Paper VII's own cycle: its robot walked the SG's 8 cycles in 36.4 s, 4.6 s a cycle,
+  // which is a ramp step of 1/6 s per unit of R.
+  GaitWalkSettings paper_cycle = settings;
+  paper_cycle.timing.ramp_step = 1.0 / 6.0;
+  const Row sg_paper = walk_all(model, mapping, sg, paper_cycle);
+  print("standard gait, Paper VII's 4.6 s cycle", sg_paper);
+  const Row g0_paper = walk_all(model, mapping, generation0, paper_cycle);
+  print("generation 0, Paper VII's 4.6 s cycle", g0_paper);
 
   std::printf("defaults vs 10 ms CPU per evaluation of generation 0: %.2fx faster\n",
               ms_per_eval(g0_fine) / ms_per_eval(g0));
@@ -240,6 +249,12 @@ int main(int argc, char** argv) {
       "standard gait under noise (slip 0.3, backlash 2 deg), %d seeds: fitness %.3f +- %.3f "
       "(sd), %d fell, %d missed the gate\n",
       seeds, mean, std::sqrt(std::max(0.0, sum2 / seeds - mean * mean)), fell, missed);
+
+  std::printf(
+      "Paper VII's 4.6 s cycle vs the default 5.4 s: T_SG %.2f s vs %.2f s, CPU per evaluation "
+      "of generation 0 %.2fx lower (same outcome for %d of %zu gaits)\n",
+      sg_paper.walks[0].time, problem.t_sg(), ms_per_eval(g0) / ms_per_eval(g0_paper),
+      same_outcomes(g0, g0_paper), g0.walks.size());
 
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   std::printf("dWorldStep vs QuickStep CPU per step (10 ms): %.2fx\n",
