@@ -251,10 +251,11 @@ int main(int argc, char** argv) {
       seeds, mean, std::sqrt(std::max(0.0, sum2 / seeds - mean * mean)), fell, missed);
 
   std::printf(
-      "Paper VII's 4.6 s cycle vs the default 5.4 s: T_SG %.2f s vs %.2f s, CPU per evaluation "
-      "of generation 0 %.2fx lower (same outcome for %d of %zu gaits)\n",
-      sg_paper.walks[0].time, problem.t_sg(), ms_per_eval(g0) / ms_per_eval(g0_paper),
-      same_outcomes(g0, g0_paper), g0.walks.size());
+      "Paper VII's 4.6 s cycle vs the default 5.4 s: T_SG %.2f s vs %.2f s; generation 0 takes "
+      "%.2fx fewer steps per evaluation (CPU %.2fx, one round each: the machine's speed drifts); "
+      "same outcome for %d of %zu gaits\n",
+      sg_paper.walks[0].time, problem.t_sg(), g0.steps / g0_paper.steps,
+      ms_per_eval(g0) / ms_per_eval(g0_paper), same_outcomes(g0, g0_paper), g0.walks.size());
 
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   std::printf("dWorldStep vs QuickStep CPU per step (10 ms): %.2fx\n",
