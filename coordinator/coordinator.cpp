@@ -375,11 +375,22 @@ void Coordinator::Impl::start() {
     rejections.late = checkpoint->late_results();
     rejections.garbage = checkpoint->rejected_samples();
     reissued_before = checkpoint->reissued();
+    if (reuse) reuse->restore(checkpoint->reuse());
+    reused = checkpoint->reused();
     folder.emplace(options.run_dir, &*checkpoint);
-    for (auto& task : model->pending()) dispatcher.enqueue(std::move(task));
+    for (auto& task : model->pending()) {
+      // Their results go into the restored cache like any task's.
+      if (reuse) reuse_keys.emplace(task.id, ResultCache::key_of(task.genome));
+      dispatcher.enqueue(std::move(task));
+    }
     spdlog::info("job {}: resumed from the checkpoint at {} evaluations; {} evaluations done "
                  "after it are lost and will be redone; {} pending tasks re-queued",
                  job, resumed_from, redone, dispatcher.queued());
+    if (reuse) {
+      spdlog::info("job {}: {} recent results restored (dispatch.reuse_identical), {} tasks "
+                   "answered from them so far",
+                   job, reuse->size(), reused);
+    }
   } else {
     model.emplace(spec, schema, shard);
     folder.emplace(options.run_dir, nullptr);
@@ -1073,6 +1084,8 @@ void Coordinator::Impl::checkpoint(double now) {
   checkpoint.set_redone_total(redone_total);
   checkpoint.set_resumes(resumes);
   checkpoint.set_shard(shard);
+  if (reuse) reuse->save(*checkpoint.mutable_reuse());
+  checkpoint.set_reused(reused);
   for (const auto& [key, link] : links) {
     proto::MigrantLinkState& saved = *checkpoint.add_migrant_links();
     saved.set_from_deme(static_cast<std::uint32_t>(key >> 32));

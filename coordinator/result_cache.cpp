@@ -3,6 +3,7 @@
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -62,6 +63,34 @@ void ResultCache::insert(const Key& key, double fitness) {
   if (order_.size() > capacity_) {
     fitness_.erase(order_.front());
     order_.pop_front();
+  }
+}
+
+void ResultCache::save(proto::ReuseCacheState& state) const {
+  state.Clear();
+  for (const Key& key : order_) {
+    state.add_key_a(key.a);
+    state.add_key_b(key.b);
+    state.add_fitness(fitness_.at(key));
+  }
+}
+
+void ResultCache::restore(const proto::ReuseCacheState& state) {
+  if (state.key_b_size() != state.key_a_size() || state.fitness_size() != state.key_a_size()) {
+    throw InvalidInput("checkpoint reuse: " + std::to_string(state.key_a_size()) + " key_a, " +
+                       std::to_string(state.key_b_size()) + " key_b and " +
+                       std::to_string(state.fitness_size()) + " fitness entries; they must match");
+  }
+  for (int i = 0; i < state.fitness_size(); ++i) {
+    // -inf is what the coordinator records for an invalid result; NaN it never records.
+    if (std::isnan(state.fitness(i))) {
+      throw InvalidInput("checkpoint reuse.fitness[" + std::to_string(i) + "]: not a number");
+    }
+  }
+  fitness_.clear();
+  order_.clear();
+  for (int i = 0; i < state.key_a_size(); ++i) {
+    insert(Key{state.key_a(i), state.key_b(i)}, state.fitness(i));
   }
 }
 

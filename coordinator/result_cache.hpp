@@ -8,8 +8,8 @@
 // Key: two independent 64-bit hashes of the genome's deterministic serialisation (a false
 // match needs a 128-bit collision). Bounded: beyond `capacity` distinct genomes the oldest
 // entry is dropped (FIFO), so a week-long job holds at most capacity x 24 bytes of keys.
-// Not checkpointed: a resumed coordinator starts empty, which changes which tasks are sent
-// to workers, never a fitness. Thread-safety: none; the coordinator's loop owns it.
+// Checkpointed (save / restore, Checkpoint.reuse): a resumed coordinator holds what it held
+// at the checkpoint. Thread-safety: none; the coordinator's loop owns it.
 
 #include <cstddef>
 #include <cstdint>
@@ -17,6 +17,7 @@
 #include <optional>
 #include <unordered_map>
 
+#include "proto/checkpoint.pb.h"
 #include "proto/evo.pb.h"
 
 namespace evo::coordinator {
@@ -45,6 +46,12 @@ class ResultCache {
   /// Records `fitness` under `key` (replacing an earlier one); drops the oldest key beyond
   /// the capacity.
   void insert(const Key& key, double fitness);
+
+  /// Writes every entry, oldest first, into `state` (replacing what it held).
+  void save(proto::ReuseCacheState& state) const;
+  /// Replaces the entries with `state`'s, oldest first; beyond the capacity the oldest go.
+  /// @throws InvalidInput if the three lists differ in length or a fitness is NaN.
+  void restore(const proto::ReuseCacheState& state);
 
   std::size_t size() const { return fitness_.size(); }
   std::size_t capacity() const { return capacity_; }

@@ -1,12 +1,16 @@
 // ResultCache (dispatch.reuse_identical): content keys, lookups and the FIFO bound.
 #include "coordinator/result_cache.hpp"
 
+#include <gmock/gmock.h>
 #include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <set>
 #include <utility>
 
+#include "algorithms/contracts.hpp"
 #include "algorithms/rng.hpp"
 
 namespace evo::coordinator {
@@ -84,6 +88,64 @@ TEST(ResultCache, InsertingAKeyAgainReplacesItsFitnessAndKeepsItsPlace) {
   cache.insert(key(3), 3.0);  // key 1 is still the oldest
   EXPECT_FALSE(cache.find(key(1)).has_value());
   EXPECT_EQ(*cache.find(key(2)), 2.0);
+}
+
+TEST(ResultCache, ARestoredCacheHoldsTheSameResultsAndForgetsInTheSameOrder) {
+  ResultCache cache(3);
+  const auto key = [](double g) { return ResultCache::key_of(real_genome({g})); };
+  cache.insert(key(1), 10.0);
+  cache.insert(key(2), 20.0);
+  cache.insert(key(3), 30.0);
+  cache.insert(key(1), 11.0);  // replaced, still the oldest
+  proto::ReuseCacheState state;
+  cache.save(state);
+  ASSERT_EQ(state.fitness_size(), 3);
+  EXPECT_EQ(state.fitness(0), 11.0);
+  EXPECT_EQ(state.key_a(2), key(3).a);
+  EXPECT_EQ(state.key_b(2), key(3).b);
+
+  ResultCache restored(3);
+  restored.insert(key(9), 90.0);  // replaced by the restore
+  restored.restore(state);
+  EXPECT_EQ(restored.size(), 3u);
+  EXPECT_FALSE(restored.find(key(9)).has_value());
+  EXPECT_EQ(*restored.find(key(1)), 11.0);
+  EXPECT_EQ(*restored.find(key(3)), 30.0);
+  restored.insert(key(4), 40.0);  // key 1 goes first, as it would have in `cache`
+  EXPECT_FALSE(restored.find(key(1)).has_value());
+  EXPECT_EQ(*restored.find(key(2)), 20.0);
+
+  // A smaller capacity keeps the newest entries.
+  ResultCache small(2);
+  small.restore(state);
+  EXPECT_EQ(small.size(), 2u);
+  EXPECT_FALSE(small.find(key(1)).has_value());
+  EXPECT_EQ(*small.find(key(2)), 20.0);
+}
+
+TEST(ResultCache, AMalformedSavedCacheIsRejectedNamingTheField) {
+  ResultCache cache(4);
+  proto::ReuseCacheState uneven;
+  uneven.add_key_a(1);
+  uneven.add_key_b(2);
+  try {
+    cache.restore(uneven);
+    ADD_FAILURE() << "lists of different lengths were accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("fitness entries"));
+  }
+  uneven.add_fitness(std::nan(""));
+  try {
+    cache.restore(uneven);
+    ADD_FAILURE() << "a NaN fitness was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("reuse.fitness[0]: not a number"));
+  }
+  EXPECT_EQ(cache.size(), 0u);
+  // An invalid result is recorded as -inf, and restored as such.
+  uneven.set_fitness(0, -std::numeric_limits<double>::infinity());
+  cache.restore(uneven);
+  EXPECT_EQ(cache.size(), 1u);
 }
 
 TEST(ResultCacheDeathTest, ZeroCapacityIsAProgrammerError) {

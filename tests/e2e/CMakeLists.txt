@@ -44,5 +44,5 @@ target_link_libraries(seeded_resume_e2e_test PRIVATE evo_test_harness evo_proto)
 add_dependencies(seeded_resume_e2e_test evo)
 
 evo_test(reuse_e2e_test reuse_e2e_test.cpp)
-target_link_libraries(reuse_e2e_test PRIVATE evo_test_harness)
+target_link_libraries(reuse_e2e_test PRIVATE evo_test_harness evo_proto)
 add_dependencies(reuse_e2e_test evo)

@@ -1,12 +1,17 @@
 // End-to-end: dispatch.reuse_identical over real Cyclone DDS with a real worker process. A
 // generational deme whose children are often unchanged copies (mutation probability 0.5, no
 // crossover) runs once with reuse and once without; the runs must be the same run, with
-// fewer tasks sent to the worker.
+// fewer tasks sent to the worker. A coordinator killed with SIGKILL resumes with the results
+// it had checkpointed.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <csignal>
+#include <fstream>
 #include <regex>
+#include <sstream>
 
+#include "proto/checkpoint.pb.h"
 #include "tests/support/harness.hpp"
 
 namespace evo::testing {
@@ -92,6 +97,54 @@ TEST(ReuseEndToEnd, ReuseWithEvaluationNoiseIsRefusedNamingTheField) {
   EXPECT_THAT(validate.err(),
               ::testing::HasSubstr("job.textproto:6: dispatch.reuse_identical: problem "
                                    "gait.kondo17 as configured draws from the task seed"));
+}
+
+TEST(ReuseEndToEnd, AKilledCoordinatorResumesWithTheResultsItHadCheckpointed) {
+  TestEnv env("reuse-resume");
+  // bench.cost burns 3 ms an evaluation so that the run is still going when it is killed.
+  std::string text = reuse_job("e2e-reuse-resume", true);
+  text = std::regex_replace(text, std::regex("problem \\{[^\n]*\\}"),
+                            "problem { name: \"bench.cost\" params { key: \"millis\" value: 3 } "
+                            "params { key: \"dim\" value: 6 } }");
+  text += "checkpoint { every_evaluations: 400 }\n";
+  ASSERT_NE(text.find("bench.cost"), std::string::npos);
+  const auto job = env.write_file("job.textproto", text);
+  const auto run_dir = env.dir() / "run";
+  Process worker(env.dir(), "worker", {"worker", "--jobs", "e2e-reuse-resume", "--idle-exit", "60"});
+  {
+    Process first(env.dir(), "first",
+                  {"coordinator", job.string(), "--run-dir", run_dir.string()});
+    ASSERT_TRUE(eventually([&] { return recorded_evaluations(run_dir) >= 1600; },
+                           milliseconds(60000)))
+        << first.err();
+    first.kill(SIGKILL);
+    first.wait(milliseconds(5000));
+  }
+  ASSERT_LT(recorded_evaluations(run_dir), 4000u) << "the run finished before the kill";
+  proto::Checkpoint crashed;
+  {
+    std::ifstream in(run_dir / "checkpoint.pb", std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    ASSERT_TRUE(crashed.ParseFromString(bytes.str()));
+  }
+  // The checkpoint holds the recent results, one entry per distinct genome walked, and the
+  // count of tasks answered from them.
+  const int held = crashed.reuse().fitness_size();
+  EXPECT_GT(held, 100);
+  EXPECT_EQ(crashed.reuse().key_a_size(), held);
+  EXPECT_EQ(crashed.reuse().key_b_size(), held);
+  EXPECT_GT(crashed.reused(), 100u);
+  EXPECT_LT(static_cast<std::uint64_t>(held) + crashed.reused(), crashed.evaluations() + 1);
+
+  Process second(env.dir(), "second",
+                 {"coordinator", job.string(), "--run-dir", run_dir.string(), "--resume"});
+  ASSERT_EQ(second.wait(milliseconds(120000)), 0) << second.err();
+  EXPECT_THAT(second.err(), ::testing::HasSubstr(std::to_string(held) +
+                                                 " recent results restored"));
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 4000);
+  // The count goes on from the checkpoint's instead of starting again at 0.
+  EXPECT_GT(summary_value(run_dir, "reused"), static_cast<double>(crashed.reused()));
 }
 
 }  // namespace
