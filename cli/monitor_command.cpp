@@ -63,7 +63,16 @@ void draw(const View& view, bool tty) {
     out << " evaluations  best " << status.best() << "  workers " << status.workers()
         << "  reissued " << status.reissued() << "  duplicates " << status.duplicates_dropped()
         << "  late " << status.late_results()
-        << "  rejected " << status.rejected_samples() << "\n";
+        << "  rejected " << status.rejected_samples();
+    if (status.reused() > 0) out << "  reused " << status.reused();
+    if (status.mean_eval_seconds() > 0.0) {
+      char cost[96];
+      std::snprintf(cost, sizeof cost, "  cost %.3g ms, hold %s", 1000.0 * status.mean_eval_seconds(),
+                    status.holding_cap() > 0 ? std::to_string(status.holding_cap()).c_str()
+                                             : "window");
+      out << cost;
+    }
+    out << "\n";
     const auto stats = view.stats.find(job);
     if (stats != view.stats.end()) {
       char line[160];

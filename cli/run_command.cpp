@@ -213,7 +213,7 @@ proto::JobStatus combine_shards(const proto::JobSpec& spec,
   proto::JobStatus all = statuses[best_shard(statuses)];
   all.set_job(spec.name());
   all.set_budget(spec.budget().evaluations());
-  std::uint64_t evaluations = 0, reissued = 0, duplicates = 0, late = 0, invalid = 0;
+  std::uint64_t evaluations = 0, reissued = 0, duplicates = 0, late = 0, invalid = 0, reused = 0;
   std::uint32_t workers = 0;
   for (const auto& s : statuses) {
     evaluations += s.evaluations();
@@ -221,6 +221,7 @@ proto::JobStatus combine_shards(const proto::JobSpec& spec,
     duplicates += s.duplicates_dropped();
     late += s.late_results();
     invalid += s.invalid_fitness();
+    reused += s.reused();
     workers = std::max(workers, s.workers());
     if (s.state() != proto::JobStatus::DONE && all.state() == proto::JobStatus::DONE) {
       all.set_state(s.state());
@@ -232,6 +233,7 @@ proto::JobStatus combine_shards(const proto::JobSpec& spec,
   all.set_duplicates_dropped(duplicates);
   all.set_late_results(late);
   all.set_invalid_fitness(invalid);
+  all.set_reused(reused);
   all.set_workers(workers);
   all.clear_migrant_batches_sent();
   return all;

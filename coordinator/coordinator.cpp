@@ -1054,6 +1054,9 @@ proto::JobStatus Coordinator::Impl::make_status(proto::JobStatus::State state) c
   status.set_rejected_samples(rejections.garbage + rejections.foreign + rejections.bad_worker);
   status.set_reissued(reissued_before + dispatcher.reissued());
   status.set_invalid_fitness(invalid_fitness);
+  status.set_reused(reused);
+  status.set_mean_eval_seconds(mean_eval_seconds);
+  status.set_holding_cap(dispatcher.holding_cap());
   status.set_stop_reason(stop_reason);
   status.set_resumed_from(resumed_from);
   status.set_redone(redone);

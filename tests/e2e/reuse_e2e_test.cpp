@@ -8,6 +8,7 @@
 
 #include <csignal>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -46,9 +47,15 @@ long tasks_done(const std::string& log) {
 TEST(ReuseEndToEnd, IdenticalGenomesAreAnsweredWithoutAWorkerAndTheRunIsUnchanged) {
   TestEnv env("reuse");
   std::map<bool, long> done;
+  std::string last_status;  // the monitor's last evo/status sample of the reusing run
   for (const bool reuse : {false, true}) {
     const std::string name = reuse ? "e2e-reuse-on" : "e2e-reuse-off";
     const auto job = env.write_file(name + ".textproto", reuse_job(name, reuse));
+    std::optional<Process> monitor;
+    if (reuse) {
+      monitor.emplace(env.dir(), "monitor",
+                      std::vector<std::string>{"monitor", "--jsonl", "--job", name, "--until-done"});
+    }
     Process coordinator(
         env.dir(), "coordinator-" + name,
         {"coordinator", job.string(), "--run-dir", (env.dir() / name).string(), "--quiet"});
@@ -57,6 +64,13 @@ TEST(ReuseEndToEnd, IdenticalGenomesAreAnsweredWithoutAWorkerAndTheRunIsUnchange
     ASSERT_EQ(worker.wait(milliseconds(10000)), 0) << worker.err();
     done[reuse] = tasks_done(worker.err());
     EXPECT_EQ(summary_value(env.dir() / name, "evaluations"), 4000);
+    if (monitor) {
+      ASSERT_EQ(monitor->wait(milliseconds(10000)), 0) << monitor->err();
+      std::istringstream lines(monitor->out());
+      for (std::string line; std::getline(lines, line);) {
+        if (line.find("\"topic\":\"status\"") != std::string::npos) last_status = line;
+      }
+    }
   }
   const auto off = env.dir() / "e2e-reuse-off";
   const auto on = env.dir() / "e2e-reuse-on";
@@ -67,6 +81,15 @@ TEST(ReuseEndToEnd, IdenticalGenomesAreAnsweredWithoutAWorkerAndTheRunIsUnchange
   const double reused = summary_value(on, "reused");
   EXPECT_GT(reused, 1500);
   EXPECT_EQ(static_cast<double>(done[true]) + reused, 4000);
+  // The job's status (what `evo monitor` shows) carries the count and the dispatch cost.
+  EXPECT_THAT(last_status, ::testing::HasSubstr("\"state\":\"DONE\""));
+  EXPECT_THAT(last_status,
+              ::testing::HasSubstr("\"reused\":\"" + std::to_string(static_cast<long>(reused)) + "\""));
+  std::smatch cost;
+  ASSERT_TRUE(std::regex_search(last_status, cost, std::regex("\"mean_eval_seconds\":([0-9.e-]+)")))
+      << last_status;
+  EXPECT_GT(std::stod(cost[1]), 0.0);
+  EXPECT_THAT(last_status, ::testing::HasSubstr("\"holding_cap\":"));
   // The same run: every stats row and the best genome agree.
   const std::string stats = read_file(off / "stats.csv");
   ASSERT_GT(stats.size(), 1000u);
