@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
-#include <fstream>
 #include <optional>
 #include <regex>
 #include <sstream>
@@ -145,12 +144,7 @@ TEST(ReuseEndToEnd, AKilledCoordinatorResumesWithTheResultsItHadCheckpointed) {
   }
   ASSERT_LT(recorded_evaluations(run_dir), 4000u) << "the run finished before the kill";
   proto::Checkpoint crashed;
-  {
-    std::ifstream in(run_dir / "checkpoint.pb", std::ios::binary);
-    std::stringstream bytes;
-    bytes << in.rdbuf();
-    ASSERT_TRUE(crashed.ParseFromString(bytes.str()));
-  }
+  ASSERT_TRUE(crashed.ParseFromString(read_file(run_dir / "checkpoint.pb")));
   // The checkpoint holds the recent results, one entry per distinct genome walked, and the
   // count of tasks answered from them.
   const int held = crashed.reuse().fitness_size();

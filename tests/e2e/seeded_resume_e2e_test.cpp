@@ -54,10 +54,7 @@ std::string phase2_job(const std::string& name) {
 
 proto::Checkpoint read_checkpoint(const std::filesystem::path& file) {
   proto::Checkpoint checkpoint;
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  EXPECT_TRUE(checkpoint.ParseFromString(bytes.str())) << file;
+  EXPECT_TRUE(checkpoint.ParseFromString(read_file(file))) << file;
   return checkpoint;
 }
 
