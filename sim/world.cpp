@@ -83,6 +83,7 @@ World& World::operator=(World&& other) noexcept {
     bodies_ = std::move(other.bodies_);
     detect_only_ = std::move(other.detect_only_);
     contact_scratch_ = std::move(other.contact_scratch_);
+    geom_order_ = std::move(other.geom_order_);
     touches_ = other.touches_;
     quick_ = other.quick_;
     time_ = other.time_;
@@ -215,6 +216,7 @@ void save_world(const World& world, WorldSnapshot& snapshot) {
   }
   snapshot.time = world.time_;
   snapshot.steps = world.steps_;
+  snapshot.touches = world.touches_;
 }
 
 void restore_world(World& world, const WorldSnapshot& snapshot) {
@@ -231,6 +233,21 @@ void restore_world(World& world, const WorldSnapshot& snapshot) {
   }
   world.time_ = snapshot.time;
   world.steps_ = snapshot.steps;
+  world.touches_ = snapshot.touches;
+}
+
+void canonicalise_space(World& world) {
+  const dSpaceID space = world.space_;
+  world.geom_order_.clear();
+  for (const dBodyID body : world.bodies_) {
+    for (dGeomID geom = dBodyGetFirstGeom(body); geom != nullptr; geom = dBodyGetNextGeom(geom)) {
+      if (dGeomGetSpace(geom) == space) world.geom_order_.push_back(geom);
+    }
+  }
+  // Re-added geoms go to the front, dirty, as ODE's hash space expects of moved geoms; the
+  // static space stays behind them. (Re-adding it too trips ODE's AABB assertion.)
+  for (const dGeomID geom : world.geom_order_) dSpaceRemove(space, geom);
+  for (const dGeomID geom : world.geom_order_) dSpaceAdd(space, geom);
 }
 
 bool world_is_sane(const WorldConfig& config, const World& world) {

@@ -63,12 +63,13 @@ enum class StepStatus {
   kBlownUp,  // a NaN or a body beyond WorldConfig::position_bound: end the evaluation
 };
 
-/// The registered bodies' states (pose, velocities, accumulated force and torque) and the
-/// world's clock: what restore_world needs to take a step again from the same start.
+/// The registered bodies' states (pose, velocities, accumulated force and torque), the
+/// world's clock and the last step's touches: what restore_world needs to take a step again from the same start.
 struct WorldSnapshot {
   std::vector<dReal> bodies;  // (19 num_bodies) reused: no allocation after the first save
   double time{0.0};
   std::uint64_t steps{0};
+  int touches{0};
 };
 
 /// The ODE objects of one evaluation. Move-only: it owns ODE handles.
@@ -110,6 +111,7 @@ class World {
   friend bool world_is_sane(const WorldConfig& config, const World& world);
   friend void save_world(const World& world, WorldSnapshot& snapshot);
   friend void restore_world(World& world, const WorldSnapshot& snapshot);
+  friend void canonicalise_space(World& world);
   static void near_callback(void* data, dGeomID first, dGeomID second);
   void release();
 
@@ -122,6 +124,7 @@ class World {
   std::vector<dBodyID> bodies_;       // (num_bodies) registered for the blow-up check
   std::vector<dGeomID> detect_only_;  // (num_detect_only) few: searched linearly
   std::vector<dContact> contact_scratch_;        // (max_contacts_per_pair), reused every step
+  std::vector<dGeomID> geom_order_;              // canonicalise_space: their fixed order
   const WorldConfig* stepping_config_{nullptr};  // set only during step_world
   int touches_{0};
   bool quick_{false};
@@ -139,6 +142,15 @@ void save_world(const World& world, WorldSnapshot& snapshot);
 /// goes through dBodySetQuaternion, which normalises it again: a restored world may differ
 /// from the saved one in the last bit. @pre `snapshot` was saved from `world`.
 void restore_world(World& world, const WorldSnapshot& snapshot);
+
+/// Re-adds the registered bodies' geoms to the moving geoms' space in a fixed order: body
+/// order, each body's geoms in its own list order, all before the static space. ODE's
+/// hash space keeps its geoms in the order they last moved, and that order decides the order
+/// in which contact pairs are found (and which geom of a pair comes first), so two worlds
+/// whose bodies are equal can still step apart in the last bits. After restore_world and this
+/// call, a step depends on the restored state only: every world restored from one snapshot
+/// steps the same. Allocates nothing after the first call.
+void canonicalise_space(World& world);
 
 /// True if every registered body has finite state within `position_bound`.
 bool world_is_sane(const WorldConfig& config, const World& world);

@@ -12,7 +12,8 @@
 // 5 ms, the same stepping with QuickStep for comparison (the robot does not stay up with it:
 // see gait_kondo17.cpp), the default lazy motor bounds against bounding every motor
 // (BipedOptions::lazy_motor_bounds: the same physics, fewer LCP pivots), Paper VII's own
-// 4.6 s gait cycle (ramp_step 1/6) against the default 5.4 s, the noise model on
+// 4.6 s gait cycle (ramp_step 1/6) against the default 5.4 s, the walk cache against
+// none (generation 0 and children of it, as a run walks them), the noise model on
 // the SG, and the projected CPU time of the
 // 900-evaluation experiment on this machine's cores. Ratios only, no assertions; exit 0.
 //
@@ -60,11 +61,13 @@ struct Row {
 };
 
 Row walk_all(const evo::sim::ArticulatedModel& model, const evo::sim::ServoMapping& mapping,
-             const std::vector<evo::proto::Genome>& genomes, const GaitWalkSettings& settings) {
+             const std::vector<evo::proto::Genome>& genomes, const GaitWalkSettings& settings,
+             evo::sim::detail::GaitWalkCache* cache = nullptr) {
   Row row;
   const double start = thread_cpu_seconds();
   for (const auto& genome : genomes) {
-    row.walks.push_back(evo::sim::detail::walk_gait(model, mapping, genome.gait(), settings, 1));
+    row.walks.push_back(
+        evo::sim::detail::walk_gait(model, mapping, genome.gait(), settings, 1, {}, cache));
     row.steps += static_cast<double>(row.walks.back().steps);
     row.retaken += static_cast<double>(row.walks.back().retaken_steps);
     row.simulated += row.walks.back().time;
@@ -207,6 +210,41 @@ int main(int argc, char** argv) {
   const Row g0_paper = walk_all(model, mapping, generation0, paper_cycle);
   print("generation 0, Paper VII's 4.6 s cycle", g0_paper);
 
+  // The walk cache (the default): generation 0 and then as many children of its gaits, in
+  // order, through one cache that the standard gait's walk filled first (as the problem's
+  // T_SG walk does), against no cache; the least CPU of 3 alternating rounds each.
+  std::vector<evo::proto::Genome> lineage = generation0;
+  for (int i = 0; i < mutants; ++i) {
+    evo::proto::Genome child = generation0[static_cast<std::size_t>(
+        rng.uniform_int(0, static_cast<int>(generation0.size()) - 1))];
+    representation->mutate(child, rng);
+    lineage.push_back(child);
+  }
+  Row uncached;
+  Row cached;
+  evo::sim::detail::GaitWalkCache::Counts cache_counts;
+  for (int round = 0; round < 3; ++round) {
+    evo::sim::detail::GaitWalkCache cache(2048);
+    walk_all(model, mapping, sg, settings, &cache);
+    Row with = walk_all(model, mapping, lineage, settings, &cache);
+    Row without = walk_all(model, mapping, lineage, settings);
+    if (round == 0 || with.cpu < cached.cpu) cached = with;
+    if (round == 0 || without.cpu < uncached.cpu) uncached = without;
+    cache_counts = cache.counts();
+  }
+  int identical = 0;
+  for (std::size_t i = 0; i < lineage.size(); ++i) {
+    const GaitWalkResult& a = cached.walks[i];
+    const GaitWalkResult& b = uncached.walks[i];
+    identical += a.time == b.time && a.forward == b.forward && a.lateral == b.lateral &&
+                         a.max_lateral == b.max_lateral && a.steps == b.steps &&
+                         a.fell == b.fell && a.crossed == b.crossed
+                     ? 1
+                     : 0;
+  }
+  print("generation 0 + children, walk cache", cached);
+  print("generation 0 + children, no cache", uncached);
+
   std::printf("defaults vs 10 ms CPU per evaluation of generation 0: %.2fx faster\n",
               ms_per_eval(g0_fine) / ms_per_eval(g0));
   std::printf(
@@ -216,6 +254,17 @@ int main(int argc, char** argv) {
       "%zu gaits\n",
       (g0_bounded.cpu / g0_bounded.steps) / (lazy_cpu / g0.steps), 100.0 * g0.retaken / g0.steps,
       same_outcomes(g0, g0_bounded), g0.walks.size());
+  std::printf(
+      "walk cache (the default) vs none, generation 0 and %d children of it, least CPU of 3 "
+      "alternating rounds: %.2fx faster; %llu of %llu walks resumed from a checkpoint, %.1f %% of "
+      "the steps not taken (the standard gait's walk included); the same walk, bit for bit, "
+      "for %d of %zu\n",
+      mutants, uncached.cpu / cached.cpu,
+      static_cast<unsigned long long>(cache_counts.resumed),
+      static_cast<unsigned long long>(cache_counts.walks),
+      100.0 * static_cast<double>(cache_counts.skipped_steps) /
+          static_cast<double>(cache_counts.steps),
+      identical, lineage.size());
   const double t_sg_fine = sg_fine.walks[0].time;
   compare("defaults (20 ms)", g0, problem.t_sg(), g0_fine, t_sg_fine);
   compare("5 ms", g0_finer, sg_finer.walks[0].time, g0_fine, t_sg_fine);

@@ -22,6 +22,10 @@
 //   slip 0, backlash 0, deadband 0 and jitter 0 (the evaluation-noise model; see
 //   gait_walk.hpp), trials 1 (with noise: the fitness is the mean of that many walks, each
 //   with its own noise drawn from the evaluation's seed, trial_seed in gait_walk.hpp).
+//   Walk cache (ours, sim/problems/detail/gait_problem.hpp): the robot is saved and put back
+//   from the copy every 10 steps (part of the physics: a run with walk_cache 0 is the same
+//   run), and walk_cache 2048 checkpoints (about 17 MB) are kept for later walks to resume
+//   from; 0 keeps none.
 // Option model: a model file (default models/kondo17.model).
 #include <memory>
 
@@ -40,6 +44,8 @@ constexpr double kDefaultStartStepTime = 2.0;   // s, ours
 constexpr double kDefaultSettleTime = 0.5;      // s, ours
 constexpr double kDefaultTimeStep = 0.02;       // s, ours
 constexpr double kDefaultServoGain = 50.0;      // 1/s, ours: 1 / time_step
+constexpr int kCheckpointSteps = 10;            // ours: 0.2 s at the default step
+constexpr int kDefaultWalkCache = 2048;         // checkpoints kept, ours: about 17 MB
 
 }  // namespace
 
@@ -52,7 +58,8 @@ void register_gait_kondo17(algorithms::ProblemRegistry& registry) {
         algorithms::reject_unknown_params(
             spec, {"model", "distance", "gate_half_width", "max_states", "ramp_base", "ramp_step",
                    "start_step_time", "settle_time", "time_step", "friction", "servo_gain", "slip",
-                   "backlash", "deadband", "jitter", "trials", "lazy_motor_bounds"});
+                   "backlash", "deadband", "jitter", "trials", "lazy_motor_bounds",
+                   "walk_cache"});
         const auto option = spec.options().find("model");
         ArticulatedModel model = load_articulated_model(
             option == spec.options().end() ? "models/kondo17.model" : option->second);
@@ -84,7 +91,11 @@ void register_gait_kondo17(algorithms::ProblemRegistry& registry) {
         settings.deadband = algorithms::param_or(spec, "deadband", 0.0, 0.0, 45.0);
         settings.jitter = algorithms::param_or(spec, "jitter", 0.0, 0.0, 0.5);
         settings.trials = detail::int_param_or(spec, "trials", 1, 1, 100);
-        return std::make_unique<detail::GaitKondo17Problem>(std::move(model), std::move(settings));
+        settings.checkpoint_steps = kCheckpointSteps;
+        const int walk_cache =
+            detail::int_param_or(spec, "walk_cache", kDefaultWalkCache, 0, 1 << 20);
+        return std::make_unique<detail::GaitKondo17Problem>(
+            std::move(model), std::move(settings), static_cast<std::size_t>(walk_cache));
       });
 }
 

@@ -425,6 +425,21 @@ void reset_biped(const ArticulatedModel& model, BipedData& data, std::uint64_t s
   data.total_energy_ = 0.0;
 }
 
+void save_biped(const BipedData& data, BipedSnapshot& snapshot) {
+  save_world(data.world_, snapshot.world);
+  snapshot.feedback.assign(data.feedback_.begin(), data.feedback_.end());
+  snapshot.state = static_cast<const BipedState&>(data);
+}
+
+void restore_biped(BipedData& data, const BipedSnapshot& snapshot) {
+  EVO_DEMAND(snapshot.feedback.size() == data.feedback_.size());
+  restore_world(data.world_, snapshot.world);
+  canonicalise_space(data.world_);
+  // Element by element: ODE holds the feedback structs' addresses.
+  std::copy(snapshot.feedback.begin(), snapshot.feedback.end(), data.feedback_.begin());
+  static_cast<BipedState&>(data) = snapshot.state;
+}
+
 void set_direction_commands(const ArticulatedModel& model, BipedData& data,
                             std::span<const int> directions) {
   data.check(model);

@@ -91,6 +91,9 @@ WorldConfig paper3_world_config();
 /// 0.74 kg torso need more iterations than biped26 to stand still within 1 %).
 WorldConfig paper2_world_config();
 
+class BipedData;
+struct BipedSnapshot;
+
 /// How a BipedData's motor commands are read.
 enum class MotorMode {
   kDirection,    // -1 / 0 / +1 times the preset speed (Paper III)
@@ -138,11 +141,43 @@ struct BipedOptions {
   bool lazy_motor_bounds{false};
 };
 
+/// What a BipedData holds besides its ODE objects and changes as it steps: commands, motor
+/// states, sensors, energy and flags (BipedData's private base, so that BipedSnapshot can
+/// copy it whole). Every such member of BipedData belongs here.
+struct BipedState {
+  std::vector<dJointFeedback> joint_force_;  // (num_joints) total joint forces of the last step
+  std::vector<double> command_;              // (num_dofs) direction or target
+  std::vector<double> angle_;                // (num_dofs)
+  std::vector<double> previous_angle_;       // (num_dofs)
+  std::vector<double> hold_angle_;           // (num_dofs) where a held joint is kept; NaN: moving
+  std::vector<double> counted_angle_;        // (num_dofs) angle up to which work is counted
+  std::vector<double> axial_torque_;         // (num_dofs) N m about the axis, last step
+  std::vector<double> motor_limit_;          // (num_dofs) N m, this step's max motor torque
+  std::vector<char> motor_free_;             // (num_dofs) solved unbounded in this step
+  std::vector<char> motor_saturated_;        // (num_dofs) at its limit in the last step
+  std::uint64_t retaken_steps_{0};           // lazy_motor_bounds: steps taken again
+  MotorMode mode_{MotorMode::kDirection};
+  int pushed_link_{-1};  // a push waiting for the next step
+  Vec3 push_force_{};
+  Vec3 previous_head_velocity_{};
+  std::array<Vec3, 2> previous_foot_velocity_{};
+  Vec3 head_acceleration_{};
+  Vec3 head_angular_rate_{};
+  std::array<Vec3, 2> foot_acceleration_{};
+  std::array<Vec3, 2> foot_position_{};
+  std::array<bool, 2> foot_on_floor_{};
+  Vec3 head_position_{};
+  double step_energy_{0.0};
+  double total_energy_{0.0};
+  bool fallen_{false};
+  bool blown_up_{false};
+};
+
 /// One evaluation's robot: its World (floor, bodies, geoms, joints, motors), the motor
 /// commands in force and the sensor readings after the last step. Made from an
 /// ArticulatedModel that must outlive it and be passed to every call. Move-only: it owns
 /// ODE handles.
-class BipedData {
+class BipedData : private BipedState {
  public:
   BipedData(const BipedData&) = delete;
   BipedData& operator=(const BipedData&) = delete;
@@ -200,6 +235,8 @@ class BipedData {
   friend void push_link(const ArticulatedModel& model, BipedData& data, int link,
                         const Vec3& impulse);
   friend StepStatus step_biped(const ArticulatedModel& model, BipedData& data);
+  friend void save_biped(const BipedData& data, BipedSnapshot& snapshot);
+  friend void restore_biped(BipedData& data, const BipedSnapshot& snapshot);
   static std::size_t index(Side side) { return static_cast<std::size_t>(side); }
   void check(const ArticulatedModel& model) const;
   void read_sensors(const ArticulatedModel& model, bool first);
@@ -213,38 +250,30 @@ class BipedData {
   std::vector<dGeomID> part_geoms_;          // (num_parts) in the World's space
   std::vector<dJointID> joints_;             // (num_joints) owned by the World
   std::vector<dJointFeedback> feedback_;     // (num_joints) addresses handed to ODE: never resized
-  std::vector<dJointFeedback> joint_force_;  // (num_joints) total joint forces of the last step
-  std::vector<double> command_;              // (num_dofs) direction or target
-  std::vector<double> angle_;                // (num_dofs)
-  std::vector<double> previous_angle_;       // (num_dofs)
-  std::vector<double> hold_angle_;           // (num_dofs) where a held joint is kept; NaN: moving
-  std::vector<double> counted_angle_;        // (num_dofs) angle up to which work is counted
-  std::vector<double> axial_torque_;         // (num_dofs) N m about the axis, last step
-  std::vector<double> motor_limit_;          // (num_dofs) N m, this step's max motor torque
-  std::vector<char> motor_free_;             // (num_dofs) solved unbounded in this step
-  std::vector<char> motor_saturated_;        // (num_dofs) at its limit in the last step
   WorldSnapshot step_start_;                 // lazy_motor_bounds: the state a step starts from
-  std::uint64_t retaken_steps_{0};           // lazy_motor_bounds: steps taken again
-  MotorMode mode_{MotorMode::kDirection};
   Vec3 imu_offset_{};   // IMU site in the IMU link's frame
   Vec3 head_offset_{};  // head site in the head link's frame
   double torso_start_height_{0.0};
   double start_head_height_{0.0};
-  int pushed_link_{-1};  // a push waiting for the next step
-  Vec3 push_force_{};
-  Vec3 previous_head_velocity_{};
-  std::array<Vec3, 2> previous_foot_velocity_{};
-  Vec3 head_acceleration_{};
-  Vec3 head_angular_rate_{};
-  std::array<Vec3, 2> foot_acceleration_{};
-  std::array<Vec3, 2> foot_position_{};
-  std::array<bool, 2> foot_on_floor_{};
-  Vec3 head_position_{};
-  double step_energy_{0.0};
-  double total_energy_{0.0};
-  bool fallen_{false};
-  bool blown_up_{false};
 };
+
+/// A BipedData's whole changing state: its World's bodies and clock, the joint force
+/// feedback and the BipedState. Reused: no allocation after the first save.
+struct BipedSnapshot {
+  WorldSnapshot world;
+  std::vector<dJointFeedback> feedback;
+  BipedState state;
+};
+
+/// Saves `data`'s changing state into `snapshot`.
+void save_biped(const BipedData& data, BipedSnapshot& snapshot);
+/// Puts `data` into the state `snapshot` holds and canonicalises its space
+/// (canonicalise_space): every BipedData of the same model and settings restored from one
+/// snapshot steps bit for bit the same from there, whatever it did before. The restored
+/// state may differ in the last bit from the one saved (restore_world), so a run that
+/// restores at some step is reproducible, but not bit-identical to one that does not.
+/// @pre `snapshot` was saved from a BipedData of the same model and settings.
+void restore_biped(BipedData& data, const BipedSnapshot& snapshot);
 
 /// Puts the robot back into the start pose at rest, clears commands (all hold), sensors,
 /// energy and flags, and reseeds dRand (kQuick). @pre `data` was made from `model`.

@@ -93,6 +93,12 @@ GaitPlayback::GaitPlayback(const proto::GaitGenome& gait, const ServoMapping& ma
   }
 }
 
+double GaitPlayback::cycle_end() const {
+  double end = ends_.front();
+  for (std::size_t k = 0; k < ends_.size() && transitions_[k] <= states_; ++k) end = ends_[k];
+  return end;
+}
+
 bool GaitPlayback::set_values_at(double t, std::span<double> out) {
   EVO_DEMAND(out.size() == servos_);
   const int segments = static_cast<int>(ends_.size());

@@ -96,6 +96,10 @@ class GaitPlayback {
   }
   /// Time at which the last state's transition (or hold) ends, s.
   double end_time() const { return ends_.back(); }
+  /// Time at which the first cycle ends: every state's set values and timing have been
+  /// played by then (the transition back into state 1 and, Paper I, its hold), s. Two
+  /// different gaits' schedules part before it.
+  double cycle_end() const;
 
  private:
   void load_rows(const proto::GaitGenome& gait, const ServoMapping& mapping);

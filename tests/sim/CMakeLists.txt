@@ -54,7 +54,8 @@ target_link_libraries(cpg_biped14_test PRIVATE evo_sim)
 # Paper VII: the kondo17 servo humanoid, its gait playback and the gait.kondo17 problem.
 evo_test(gait_kondo17_test
   robots/kondo17_test.cpp
-  problems/gait_kondo17_test.cpp)
+  problems/gait_kondo17_test.cpp
+  problems/gait_walk_cache_test.cpp)
 target_link_libraries(gait_kondo17_test PRIVATE evo_sim)
 
 # Paper I: the elvina12 servo humanoid and the es.gait problem.

@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include <spdlog/spdlog.h>
+
 #include "algorithms/contracts.hpp"
 #include "sim/gait_recording.hpp"
 #include "sim/problems/detail/gait_replay.hpp"
@@ -14,10 +16,12 @@
 
 namespace evo::sim::detail {
 
-GaitKondo17Problem::GaitKondo17Problem(ArticulatedModel model, GaitWalkSettings settings)
+GaitKondo17Problem::GaitKondo17Problem(ArticulatedModel model, GaitWalkSettings settings,
+                                       std::size_t walk_cache)
     : model_(std::move(model)),
       mapping_(kondo17::servo_mapping(model_)),
-      settings_(std::move(settings)) {
+      settings_(std::move(settings)),
+      cache_(std::make_unique<GaitWalkCache>(walk_cache)) {
   schema_.set_kind(proto::GenomeSchema::GAIT);
   auto& gait = *schema_.mutable_gait();
   gait.set_servos(kondo17::kServos);
@@ -29,7 +33,9 @@ GaitKondo17Problem::GaitKondo17Problem(ArticulatedModel model, GaitWalkSettings 
   quiet.backlash = 0.0;
   quiet.deadband = 0.0;
   quiet.jitter = 0.0;
-  const GaitWalkResult sg = walk_gait(model_, mapping_, kondo17::standard_gait(), quiet, 0);
+  // Through the cache: generation 0's children resume from the standard gait's checkpoints.
+  const GaitWalkResult sg =
+      walk_gait(model_, mapping_, kondo17::standard_gait(), quiet, 0, {}, cache_.get());
   if (!sg.crossed || !sg.in_gate) {
     char what[256];
     std::snprintf(what, sizeof what,
@@ -39,6 +45,16 @@ GaitKondo17Problem::GaitKondo17Problem(ArticulatedModel model, GaitWalkSettings 
     throw InvalidInput(what);
   }
   t_sg_ = sg.time;
+}
+
+GaitKondo17Problem::~GaitKondo17Problem() {
+  const GaitWalkCache::Counts counts = cache_->counts();
+  if (counts.resumed == 0 || counts.steps == 0) return;  // e.g. a problem built to check a job
+  spdlog::info("gait.kondo17 walk cache: {} of {} walks resumed from a checkpoint, {} of {} steps "
+               "({:.1f} %) not taken",
+               counts.resumed, counts.walks, counts.skipped_steps, counts.steps,
+               100.0 * static_cast<double>(counts.skipped_steps) /
+                   static_cast<double>(counts.steps));
 }
 
 algorithms::Evaluation GaitKondo17Problem::score(const proto::Genome& genome,
@@ -69,7 +85,8 @@ algorithms::Evaluation GaitKondo17Problem::score(const proto::Genome& genome,
 algorithms::Evaluation GaitKondo17Problem::evaluate(const proto::Genome& genome,
                                                     std::uint64_t seed) const {
   algorithms::validate_gait(genome, bounds_);
-  const GaitWalkResult walk = walk_gait(model_, mapping_, genome.gait(), settings_, seed);
+  const GaitWalkResult walk =
+      walk_gait(model_, mapping_, genome.gait(), settings_, seed, {}, cache_.get());
   algorithms::Evaluation evaluation = score(genome, walk);
   if (settings_.trials > 1 && settings_.noisy()) {
     // Re-evaluation: the mean fitness of `trials` noisy walks; measures of the first.

@@ -10,11 +10,16 @@
 // standard gait with the job's settings and no noise (Paper VII measured it on the robot:
 // 36.4 s); building fails if the standard gait does not reach the gate then. With noise
 // (slip, backlash) each evaluation draws its own conditions from the seed.
+// Walk cache (gait_walk.hpp): the problem keeps its walks' checkpoints (every
+// checkpoint_steps steps, settings) in a GaitWalkCache of `walk_cache` entries; a child
+// resumes its parent's walk where it first commands something else. The fitness and
+// measures are the same with or without it (tests/sim/problems/gait_walk_cache_test.cpp).
 // Measures: time (s), distance (m, torso forward), lateral (m, at the end), max_lateral,
 // fell, crossed, in_gate, blown_up, states (N), executed_states, t_sg (s).
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "algorithms/problem.hpp"
@@ -34,7 +39,10 @@ class GaitKondo17Problem final : public algorithms::Problem {
   /// Loads the model, builds the mapping and measures T_SG.
   /// @throws InvalidInput if the model lacks a servo's DOF or the standard gait does not
   /// reach the finish gate with these settings.
-  GaitKondo17Problem(ArticulatedModel model, GaitWalkSettings settings);
+  GaitKondo17Problem(ArticulatedModel model, GaitWalkSettings settings,
+                     std::size_t walk_cache = 0);
+  /// Logs what the walk cache saved.
+  ~GaitKondo17Problem() override;
 
   std::string name() const override { return "gait.kondo17"; }
   /// Without evaluation noise every walk is the same.
@@ -48,6 +56,8 @@ class GaitKondo17Problem final : public algorithms::Problem {
   double t_sg() const { return t_sg_; }
   const GaitWalkSettings& settings() const { return settings_; }
   const ArticulatedModel& model() const { return model_; }
+  /// What the walk cache saved so far.
+  GaitWalkCache::Counts walk_cache_counts() const { return cache_->counts(); }
 
  private:
   algorithms::Evaluation score(const proto::Genome& genome, const GaitWalkResult& walk) const;
@@ -58,6 +68,7 @@ class GaitKondo17Problem final : public algorithms::Problem {
   proto::GenomeSchema schema_;
   algorithms::gait::GaitBounds bounds_;
   double t_sg_{0.0};
+  std::unique_ptr<GaitWalkCache> cache_;  // evaluations are const; the cache locks itself
 };
 
 }  // namespace evo::sim::detail

@@ -5,9 +5,74 @@
 #include <numbers>
 #include <vector>
 
+#include <bit>
+
+#include "algorithms/hash.hpp"
 #include "algorithms/rng.hpp"
 
 namespace evo::sim::detail {
+namespace {
+
+constexpr GaitWalkCache::Key kEmptyKey{algorithms::kFnv1aOffsetBasis, 0x243f6a8885a308d3ULL};
+
+// Folds one step's commanded set values into the key: FNV-1a and a multiply-xorshift mix
+// over their bit patterns.
+void fold(GaitWalkCache::Key& key, std::span<const double> values) {
+  for (const double v : values) {
+    const auto bits = std::bit_cast<std::uint64_t>(v);
+    key.a = algorithms::fnv1a_step(key.a, bits);
+    key.b = (key.b ^ bits) * 0x9e3779b97f4a7c15ULL;
+    key.b ^= key.b >> 29;
+  }
+}
+
+}  // namespace
+
+GaitWalkCache::Counts GaitWalkCache::counts() const {
+  const std::lock_guard lock(mutex_);
+  return counts_;
+}
+
+std::size_t GaitWalkCache::size() const {
+  const std::lock_guard lock(mutex_);
+  return entries_.size();
+}
+
+bool GaitWalkCache::find(const Key& key, Checkpoint& out) {
+  const std::lock_guard lock(mutex_);
+  const auto it = index_.find(key.a);
+  if (it == index_.end() || it->second->first.b != key.b) return false;
+  entries_.splice(entries_.begin(), entries_, it->second);
+  out = it->second->second;
+  return true;
+}
+
+void GaitWalkCache::insert(const Key& key, const Checkpoint& checkpoint) {
+  if (capacity_ == 0) return;
+  const std::lock_guard lock(mutex_);
+  const auto it = index_.find(key.a);
+  if (it != index_.end()) {
+    entries_.splice(entries_.begin(), entries_, it->second);
+    return;
+  }
+  if (entries_.size() >= capacity_) {
+    // The oldest entry's storage is reused for the new one.
+    index_.erase(entries_.back().first.a);
+    entries_.splice(entries_.begin(), entries_, std::prev(entries_.end()));
+    entries_.front() = {key, checkpoint};
+  } else {
+    entries_.emplace_front(key, checkpoint);
+  }
+  index_[key.a] = entries_.begin();
+}
+
+void GaitWalkCache::count(bool resumed, std::uint64_t steps, std::uint64_t skipped_steps) {
+  const std::lock_guard lock(mutex_);
+  ++counts_.walks;
+  if (resumed) ++counts_.resumed;
+  counts_.steps += steps;
+  counts_.skipped_steps += skipped_steps;
+}
 
 std::uint64_t trial_seed(std::uint64_t seed, int k) {
   // splitmix64's increment: distinct, well-mixed seeds for the trials of one evaluation.
@@ -16,14 +81,16 @@ std::uint64_t trial_seed(std::uint64_t seed, int k) {
 
 GaitWalkResult walk_gait(const ArticulatedModel& model, const ServoMapping& mapping,
                          const proto::GaitGenome& gait, const GaitWalkSettings& settings,
-                         std::uint64_t seed, const GaitWalkObserver& observer) {
+                         std::uint64_t seed, const GaitWalkObserver& observer,
+                         GaitWalkCache* cache) {
   return walk_playback(model, mapping, GaitPlayback(gait, mapping, settings.timing), settings, seed,
-                       observer);
+                       observer, cache);
 }
 
 GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& mapping,
                              GaitPlayback playback, const GaitWalkSettings& settings,
-                             std::uint64_t seed, const GaitWalkObserver& observer) {
+                             std::uint64_t seed, const GaitWalkObserver& observer,
+                             GaitWalkCache* cache) {
   WorldConfig world = settings.world;
   std::vector<double> offset(mapping.servos(), 0.0);  // set-value units
   double clock_rate = 1.0;
@@ -58,6 +125,39 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
     held[s] = mapping.channels[s].zero + offset[s];
   }
   GaitWalkResult result;
+  // Checkpoints (file comment): a noiseless walk's steps depend on the set values alone.
+  const std::uint64_t period = static_cast<std::uint64_t>(std::max(0, settings.checkpoint_steps));
+  const bool caching = cache != nullptr && period > 0 && !settings.noisy() && !observer;
+  const double cycle_end = playback.cycle_end();
+  GaitWalkCache::Key key = kEmptyKey;
+  GaitWalkCache::Checkpoint checkpoint;
+  std::uint64_t skipped_steps = 0;
+  if (caching) {
+    // The keys of this walk's checkpoints in its first cycle, from its schedule alone, as
+    // the loop below forms them (the same clock, the same values); then the last one kept.
+    std::vector<GaitWalkCache::Key> keys;
+    GaitPlayback schedule = playback;
+    double t = 0.0;
+    for (std::uint64_t step = 1;; ++step) {
+      const bool playing = schedule.set_values_at(t, set_values);
+      if (!playing && t >= end_time) break;
+      fold(key, set_values);
+      t += world.time_step;
+      if (step % period != 0) continue;
+      if (t > cycle_end) break;
+      keys.push_back(key);
+    }
+    key = kEmptyKey;
+    for (auto k = keys.rbegin(); k != keys.rend(); ++k) {
+      if (!cache->find(*k, checkpoint)) continue;
+      restore_biped(data, checkpoint.robot);
+      result.max_lateral = checkpoint.max_lateral;
+      held = checkpoint.held;
+      key = *k;
+      skipped_steps = data.steps();
+      break;
+    }
+  }
   while (true) {
     const bool playing = playback.set_values_at(data.time() * clock_rate, set_values);
     if (!playing && data.time() >= end_time) break;
@@ -66,6 +166,7 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
       held[s] = std::clamp(held[s], wanted - band[s], wanted + band[s]);
       shifted[s] = held[s];
     }
+    if (caching) fold(key, set_values);
     mapping.angles(shifted, targets);
     set_servo_targets(model, data, targets);
     if (step_biped(model, data) == StepStatus::kBlownUp) {
@@ -87,7 +188,17 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
       result.in_gate = std::abs(result.lateral) <= settings.gate_half_width;
       break;
     }
+    if (period > 0 && data.steps() % period == 0) {
+      save_biped(data, checkpoint.robot);
+      restore_biped(data, checkpoint.robot);
+      if (caching && data.time() <= cycle_end) {
+        checkpoint.max_lateral = result.max_lateral;
+        checkpoint.held = held;
+        cache->insert(key, checkpoint);
+      }
+    }
   }
+  if (caching) cache->count(skipped_steps > 0, data.steps(), skipped_steps);
   // The torso's forward axis (body-fixed: every link starts with the world's orientation).
   const dReal* r = dBodyGetRotation(data.body(torso));
   const Vec3 axis{r[0] * forward[0] + r[1] * forward[1] + r[2] * forward[2],

@@ -22,9 +22,22 @@
 // factor drawn uniformly in [1 - jitter, 1 + jitter] per walk (every transition and hold
 // lasts that much longer or shorter). With all four 0 the walk is deterministic and the same
 // for every seed.
+//
+// Checkpoints and the walk cache (ours): with checkpoint_steps > 0 the walk saves the robot
+// every that many steps and puts it back from the copy (restore_biped), so from each
+// checkpoint on it depends on the copy only. A GaitWalkCache keeps those copies, keyed by
+// the set values commanded up to them: a later walk that commands the same values over its
+// first steps (a child shares its parent's walk up to the first state it changed) resumes
+// from the last checkpoint they share and walks bit for bit as it would have from the
+// start. Only checkpoints within the first cycle are kept (two different gaits part there
+// at the latest), and only for noiseless walks without an observer.
 
 #include <cstdint>
 #include <functional>
+#include <list>
+#include <mutex>
+#include <unordered_map>
+#include <vector>
 
 #include "proto/evo.pb.h"
 #include "sim/robots/articulated_model.hpp"
@@ -49,6 +62,7 @@ struct GaitWalkSettings {
   double deadband{0.0};              // degrees, noise
   double jitter{0.0};                // fraction of the board's clock rate, noise
   int trials{1};                     // walks per evaluation, their mean fitness (problems)
+  int checkpoint_steps{0};           // steps between checkpoints (file comment); 0: none
 
   bool noisy() const { return slip > 0.0 || backlash > 0.0 || deadband > 0.0 || jitter > 0.0; }
 };
@@ -76,15 +90,63 @@ struct GaitWalkResult {
 /// Called after every step with the robot and the set values in force (for recording).
 using GaitWalkObserver = std::function<void(const BipedData&, std::span<const double>)>;
 
-/// Walks `gait` once (see the file comment). @pre the gait fits `mapping` (validated).
+/// The robot states at earlier walks' checkpoints (file comment), for the walks of one
+/// problem: same model and settings. Keeps at most `capacity` checkpoints, the least
+/// recently used dropped first (about 8 kB each for kondo17). Thread-safe.
+class GaitWalkCache {
+ public:
+  explicit GaitWalkCache(std::size_t capacity) : capacity_(capacity) {}
+
+  /// What the cache saved so far.
+  struct Counts {
+    std::uint64_t walks{0};           // walks that looked
+    std::uint64_t resumed{0};         // ... and resumed from a checkpoint
+    std::uint64_t steps{0};           // steps of those walks, in all
+    std::uint64_t skipped_steps{0};   // ... not taken because a checkpoint had them
+  };
+  Counts counts() const;
+  std::size_t size() const;
+
+  /// Two independent 64-bit hashes of the set values commanded so far.
+  struct Key {
+    std::uint64_t a{0};
+    std::uint64_t b{0};
+  };
+  /// A walk's state at a checkpoint.
+  struct Checkpoint {
+    BipedSnapshot robot;
+    double max_lateral{0.0};
+    std::vector<double> held;  // the gear play's horn positions (walk_playback)
+  };
+  /// Copies the checkpoint for `key` into `out` (and marks it used); false if there is none.
+  bool find(const Key& key, Checkpoint& out);
+  /// Keeps a copy of `checkpoint` under `key` unless one is kept already.
+  void insert(const Key& key, const Checkpoint& checkpoint);
+  /// Adds one walk to the counts.
+  void count(bool resumed, std::uint64_t steps, std::uint64_t skipped_steps);
+
+ private:
+  using Entries = std::list<std::pair<Key, Checkpoint>>;
+  mutable std::mutex mutex_;
+  std::size_t capacity_;
+  Entries entries_;  // most recently used first
+  std::unordered_map<std::uint64_t, Entries::iterator> index_;  // by Key::a
+  Counts counts_;
+};
+
+/// Walks `gait` once (see the file comment), resuming from and adding to `cache` if given.
+/// @pre the gait fits `mapping` (validated); `cache` serves only walks with these
+/// model, mapping and settings.
 GaitWalkResult walk_gait(const ArticulatedModel& model, const ServoMapping& mapping,
                          const proto::GaitGenome& gait, const GaitWalkSettings& settings,
-                         std::uint64_t seed, const GaitWalkObserver& observer = {});
+                         std::uint64_t seed, const GaitWalkObserver& observer = {},
+                         GaitWalkCache* cache = nullptr);
 
 /// Walks once with a playback built by the caller (Paper I's per-state timing); the
-/// settings' timing is not used. @pre `playback` was built for `mapping`.
+/// settings' timing is not used. @pre `playback` was built for `mapping`; `cache` as above.
 GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& mapping,
                              GaitPlayback playback, const GaitWalkSettings& settings,
-                             std::uint64_t seed, const GaitWalkObserver& observer = {});
+                             std::uint64_t seed, const GaitWalkObserver& observer = {},
+                             GaitWalkCache* cache = nullptr);
 
 }  // namespace evo::sim::detail

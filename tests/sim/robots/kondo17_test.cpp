@@ -25,6 +25,7 @@ detail::GaitWalkSettings default_settings() {
   settings.timing.ramp_step = 0.2;
   settings.timing.start_step_time = 2.0;
   settings.gate_half_width = 0.15;
+  settings.checkpoint_steps = 10;
   return settings;
 }
 
@@ -86,6 +87,50 @@ TEST(GaitPlayback, StartStepThenCyclicStatesTimedByTheRampOfTheStateLeft) {
   EXPECT_EQ(playback.executed_states(), 1);
   EXPECT_FALSE(playback.set_values_at(100.0, out));
   EXPECT_EQ(out[13], 107);  // the 7th transition ends in state 2
+}
+
+TEST(Kondo17, ARobotRestoredIntoAFreshWorldStepsAsTheCopyItWasSavedFrom) {
+  // The standard gait's set values for 3 s, a save and restore, then 1 s more: the robot
+  // restored into a fresh BipedData and the one restored into itself step bit for bit alike.
+  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ServoMapping mapping = kondo17::servo_mapping(model);
+  const detail::GaitWalkSettings settings = default_settings();
+  GaitPlayback playback(kondo17::standard_gait(), mapping, settings.timing);
+  BipedData walked(model, settings.world, settings.options);
+  std::vector<double> values(mapping.servos());
+  std::vector<double> targets(model.num_dofs());
+  const auto command = [&](BipedData& data) {
+    playback.set_values_at(data.time(), values);
+    mapping.angles(values, targets);
+    set_servo_targets(model, data, targets);
+  };
+  while (walked.time() < 3.0) {
+    command(walked);
+    ASSERT_EQ(step_biped(model, walked), StepStatus::kOk);
+  }
+  BipedSnapshot snapshot;
+  save_biped(walked, snapshot);
+  restore_biped(walked, snapshot);
+  BipedData fresh(model, settings.world, settings.options);
+  restore_biped(fresh, snapshot);
+  EXPECT_EQ(fresh.steps(), walked.steps());
+  EXPECT_EQ(fresh.time(), walked.time());
+  for (int step = 0; step < 50; ++step) {
+    command(walked);
+    ASSERT_EQ(step_biped(model, walked), StepStatus::kOk);
+    command(fresh);  // the same time: the same set values
+    ASSERT_EQ(step_biped(model, fresh), StepStatus::kOk);
+  }
+  for (std::size_t l = 0; l < model.num_links(); ++l) {
+    const dReal* a = dBodyGetPosition(walked.body(static_cast<int>(l)));
+    const dReal* b = dBodyGetPosition(fresh.body(static_cast<int>(l)));
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(a[k], b[k]) << model.link_name[l];
+  }
+  EXPECT_EQ(walked.joint_angle(), fresh.joint_angle());
+  EXPECT_EQ(walked.total_energy(), fresh.total_energy());
+  EXPECT_EQ(walked.retaken_steps(), fresh.retaken_steps());
+  // The robot moved in those steps: the comparison is not of two robots at rest.
+  EXPECT_NE(walked.joint_angle(), snapshot.state.angle_);
 }
 
 TEST(Kondo17, StandsStillWithNoCommands) {
