@@ -36,7 +36,8 @@
 //   min_swing_time 0.05 s, quick_step_iterations 40, servo_units 1 (paper: integer
 //   servo set values; 0 = target angles in rad), motor_speed_scale 1 (multiplies the
 //   model file's preset joint speeds), friction 1 (the floor's Coulomb mu, ours).
-// Option model: a model file (default models/biped12.model).
+// Option model: a model file (default models/biped12.model). Option active_joints: the
+// joints the program moves (comma-separated), the others keep their start state; unset: all.
 #include <memory>
 #include <numbers>
 
@@ -74,7 +75,7 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
                    "initial_length_mean", "initial_length_min", "initial_length_max",
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "quick_step_iterations", "servo_units",
-                   "friction"});
+                   "friction", "active_joints"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kOpenLoopStates;
         settings.world = paper2_world_config();

@@ -23,7 +23,10 @@
 //   with the joint angles; 0 starts them at 0, so an unwritten register holds its joint),
 //   imu_gravity 1 (the accelerometers read the specific force, 9.81 m/s^2 up at rest; 0:
 //   the kinematic acceleration alone, 0 at rest), friction 1 (the floor's Coulomb mu, ours).
-// Option model: a model file (default models/biped26_adult.model).
+// Option model: a model file (default models/biped26_adult.model). Option active_joints
+// (ours): a comma-separated list of the model's joints that the program drives; every other
+// DOF holds its start angle (e.g. "left_hip,right_hip": Paper III's walkers "activated the
+// hip joints primarily"). Unset: every joint.
 #include <memory>
 
 #include "algorithms/lgp/paper_defaults.hpp"
@@ -58,7 +61,7 @@ void register_lgp_biped26(algorithms::ProblemRegistry& registry) {
                    "initial_length_mean", "initial_length_min", "initial_length_max",
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "calculation_angles", "imu_gravity",
-                   "quick_step_iterations", "friction"});
+                   "quick_step_iterations", "friction", "active_joints"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kClosedLoopSignum;
         settings.world = paper3_world_config();

@@ -92,6 +92,9 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   std::vector<double> targets(dofs, 0.0);
   // Paper II: the state the program maps to the next one, in register units.
   std::vector<double> state(dofs, settings_.servo_units ? settings_.servo_zero : 0.0);
+  const auto active = [&](std::size_t d) {
+    return settings_.active_dofs.empty() || settings_.active_dofs[d] != 0;
+  };
   const double dt = settings_.world.time_step;
   const auto steps = static_cast<long>(std::llround(settings_.max_time / dt));
   if (recording != nullptr) recording->reserve(static_cast<std::size_t>(steps) + 1, dt, model.num_joints());
@@ -136,7 +139,9 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
         effective_instructions += static_cast<double>(effective[part].size());
         ++program_runs;
         for (std::size_t j = 0; j < dofs; ++j) {
-          directions[j] = signum_direction(registers[file.calculation_begin() + j], settings_.kappa);
+          directions[j] = active(j) ? signum_direction(registers[file.calculation_begin() + j],
+                                                       settings_.kappa)
+                                    : 0;
         }
         set_direction_commands(model, data, directions);
       }
@@ -150,6 +155,7 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
       effective_instructions += static_cast<double>(effective[0].size());
       ++program_runs;
       for (std::size_t j = 0; j < dofs; ++j) {
+        if (!active(j)) continue;  // keeps its start state
         const OpenLoopState next =
             next_open_loop_state(settings_, j, registers[file.calculation_begin() + j], state[j], targets[j]);
         state[j] = next.state;
@@ -303,6 +309,27 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
   settings.options.speed_scale =
       algorithms::param_or(spec, "motor_speed_scale", 1.0, 1e-3, 100.0);
   settings.min_swing_time = algorithms::param_or(spec, "min_swing_time", settings.min_swing_time, 0.0, 10.0);
+  const auto joints = spec.options().find("active_joints");
+  if (joints != spec.options().end()) {
+    const ArticulatedModel& m = settings.model;
+    settings.active_dofs.assign(m.num_dofs(), 0);
+    std::size_t begin = 0;
+    const std::string& list = joints->second;
+    while (begin <= list.size()) {
+      const std::size_t comma = std::min(list.find(',', begin), list.size());
+      const std::string name = list.substr(begin, comma - begin);
+      const int joint = m.find_joint(name);
+      if (joint < 0) {
+        throw InvalidInput("problem.options[\"active_joints\"]: the model has no joint \"" +
+                           name + "\" (joints are named in " + model + ")");
+      }
+      const auto first = static_cast<std::size_t>(m.joint_first_dof[static_cast<std::size_t>(joint)]);
+      const std::size_t count =
+          m.joint_type[static_cast<std::size_t>(joint)] == JointType::kHinge ? 1 : 2;
+      for (std::size_t d = first; d < first + count; ++d) settings.active_dofs[d] = 1;
+      begin = comma + 1;
+    }
+  }
   auto& schema = settings.schema;
   schema.set_initial_length_mean(
       algorithms::param_or(spec, "initial_length_mean", schema.initial_length_mean(), 1, 1 << 16));

@@ -94,6 +94,10 @@ struct LgpBipedSettings {
   double servo_rad_per_unit{0.0};     // rad per set-value unit
   // Footsteps: a foot that leaves the floor for at least this long and lands again.
   double min_swing_time{0.05};  // s
+  /// (num_dofs) 1: the program drives this DOF; 0: it holds its start angle (option
+  /// active_joints, ours: a stage of Paper III's walkers "activated the hip joints
+  /// primarily"). Empty: every DOF is driven.
+  std::vector<char> active_dofs;
 };
 
 /// Why an evaluation ended (the `end` measure).

@@ -117,6 +117,28 @@ TEST(LgpBiped26, DrivingEveryJointMakesItFall) {
   EXPECT_TRUE(std::isfinite(e.fitness));
 }
 
+TEST(LgpBiped26, OnlyTheActiveJointsMoveSoDrivingEveryMotorWithTheNeckAloneStands) {
+  proto::ProblemSpec spec;
+  spec.set_name("lgp.biped26");
+  (*spec.mutable_params())["energy_budget"] = 0;
+  (*spec.mutable_params())["slow_progress"] = 0;
+  (*spec.mutable_options())["active_joints"] = "neck_yaw,neck";
+  const Evaluation e = builtin_problems().make(spec)->evaluate(all_motors(kC1).genome, 1);
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_EQ(measure(e, "end"), 1.0);  // the whole 36 s
+  EXPECT_GT(measure(e, "energy"), 0.0);  // the neck did turn
+  (*spec.mutable_options())["active_joints"] = "left_hip,right_hip";
+  const Evaluation hips = builtin_problems().make(spec)->evaluate(all_motors(kC1).genome, 1);
+  EXPECT_GT(measure(hips, "energy"), measure(e, "energy"));
+  (*spec.mutable_options())["active_joints"] = "left_hip,tail";
+  try {
+    builtin_problems().make(spec);
+    ADD_FAILURE() << "an unknown joint was accepted";
+  } catch (const InvalidInput& error) {
+    EXPECT_NE(std::string(error.what()).find("\"tail\""), std::string::npos) << error.what();
+  }
+}
+
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
   const Evaluation full = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
                               ->evaluate(all_motors(kC1).genome, 1);
