@@ -1,11 +1,10 @@
 #include "sim/problems/detail/gait_walk.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <vector>
-
-#include <bit>
 
 #include "algorithms/hash.hpp"
 #include "algorithms/rng.hpp"
@@ -151,6 +150,8 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
     for (auto k = keys.rbegin(); k != keys.rend(); ++k) {
       if (!cache->find(*k, checkpoint)) continue;
       restore_biped(data, checkpoint.robot);
+      result.forward = checkpoint.forward;
+      result.lateral = checkpoint.lateral;
       result.max_lateral = checkpoint.max_lateral;
       held = checkpoint.held;
       key = *k;
@@ -192,6 +193,8 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
       save_biped(data, checkpoint.robot);
       restore_biped(data, checkpoint.robot);
       if (caching && data.time() <= cycle_end) {
+        checkpoint.forward = result.forward;
+        checkpoint.lateral = result.lateral;
         checkpoint.max_lateral = result.max_lateral;
         checkpoint.held = held;
         cache->insert(key, checkpoint);

@@ -115,6 +115,8 @@ class GaitWalkCache {
   /// A walk's state at a checkpoint.
   struct Checkpoint {
     BipedSnapshot robot;
+    double forward{0.0};  // GaitWalkResult's fields so far
+    double lateral{0.0};
     double max_lateral{0.0};
     std::vector<double> held;  // the gear play's horn positions (walk_playback)
   };
