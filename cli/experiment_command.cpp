@@ -23,6 +23,7 @@
 #include "coordinator/job_override.hpp"
 #include "coordinator/run_folder.hpp"
 #include "sim/problems/builtin.hpp"
+#include "sim/text_tokens.hpp"
 
 namespace evo::cli {
 namespace {
@@ -77,14 +78,6 @@ std::string label_safe(std::string text) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '.' && c != '-') c = '_';
   }
   return text;
-}
-
-std::vector<std::string> split_on(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::string part;
-  for (std::istringstream in(text); std::getline(in, part, separator);) parts.push_back(part);
-  if (!text.empty() && text.back() == separator) parts.emplace_back();
-  return parts;
 }
 
 // "PATH=VALUE" words after a job file.
@@ -165,9 +158,9 @@ ExperimentSet read_set(const fs::path& path) {
       if (grids.empty()) throw InvalidInput(where + ": 'axis' before any 'grid' line");
       if (w.size() < 4) throw InvalidInput(where + ": expected 'axis NAME FIELD.PATH VALUE VALUE ...'");
       if (label_safe(w[1]) != w[1]) throw InvalidInput(where + ": axis name '" + w[1] + "' may hold only A-Z a-z 0-9 _ . -");
-      Axis axis{w[1], split_on(w[2], ','), {}, number};
+      Axis axis{w[1], sim::split_on(w[2], ','), {}, number};
       for (std::size_t i = 3; i < w.size(); ++i) {
-        auto tuple = split_on(w[i], ',');
+        auto tuple = sim::split_on(w[i], ',');
         if (tuple.size() != axis.paths.size()) {
           throw InvalidInput(where + ": value '" + w[i] + "' has " + std::to_string(tuple.size()) +
                              " parts for " + std::to_string(axis.paths.size()) + " field paths");

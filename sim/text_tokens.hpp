@@ -22,6 +22,19 @@ inline std::vector<std::string> split_words(std::string_view line) {
   return tokens;
 }
 
+/// The parts of `text` between `separator`s, empty ones included ("a,,b" has 3, "" has 1:
+/// the empty string).
+inline std::vector<std::string> split_on(std::string_view text, char separator) {
+  std::vector<std::string> parts;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t end = std::min(text.find(separator, begin), text.size());
+    parts.emplace_back(text.substr(begin, end - begin));
+    if (end == text.size()) return parts;
+    begin = end + 1;
+  }
+}
+
 /// The lines of a text data file in order, each as its words with any `#` comment removed
 /// (blank and comment-only lines give no words). Line numbers start at 1.
 class DataLines {

@@ -167,7 +167,7 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
       held[s] = std::clamp(held[s], wanted - band[s], wanted + band[s]);
       shifted[s] = held[s];
     }
-    if (caching) fold(key, set_values);
+    if (caching && data.time() < cycle_end) fold(key, set_values);  // no key needed later
     mapping.angles(shifted, targets);
     set_servo_targets(model, data, targets);
     if (step_biped(model, data) == StepStatus::kBlownUp) {

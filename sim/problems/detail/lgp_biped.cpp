@@ -6,6 +6,7 @@
 #include "algorithms/contracts.hpp"
 #include "sim/problems/detail/real_genome.hpp"
 #include "sim/problems/detail/replay_files.hpp"
+#include "sim/text_tokens.hpp"
 
 namespace evo::sim::detail {
 namespace {
@@ -313,11 +314,7 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
   if (joints != spec.options().end()) {
     const ArticulatedModel& m = settings.model;
     settings.active_dofs.assign(m.num_dofs(), 0);
-    std::size_t begin = 0;
-    const std::string& list = joints->second;
-    while (begin <= list.size()) {
-      const std::size_t comma = std::min(list.find(',', begin), list.size());
-      const std::string name = list.substr(begin, comma - begin);
+    for (const std::string& name : split_on(joints->second, ',')) {
       const int joint = m.find_joint(name);
       if (joint < 0) {
         throw InvalidInput("problem.options[\"active_joints\"]: the model has no joint \"" +
@@ -327,7 +324,6 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
       const std::size_t count =
           m.joint_type[static_cast<std::size_t>(joint)] == JointType::kHinge ? 1 : 2;
       for (std::size_t d = first; d < first + count; ++d) settings.active_dofs[d] = 1;
-      begin = comma + 1;
     }
   }
   auto& schema = settings.schema;
