@@ -111,6 +111,8 @@ struct JointTrace {
   std::vector<double> time, hip, knee, knee_rate, ankle, bias;
   std::vector<double> forward, time_scale;  // pelvis forward distance x; τ scale
   std::vector<int> network;                 // 0 the genome's, 1 after a switch
+  std::vector<int> left_contact, right_contact;  // the feet's touch sensors (e)
+  std::vector<double> hip_target, knee_target;   // the left hip1 and knee commands
 };
 
 // Forward speed over the trailing second (or the time so far) at sample i.
@@ -378,6 +380,10 @@ class CpgBiped14 final : public algorithms::Problem {
         joints->forward.push_back(x);
         joints->time_scale.push_back(time_scale);
         joints->network.push_back(network_index);
+        joints->left_contact.push_back(s.contact[0] ? 1 : 0);
+        joints->right_contact.push_back(s.contact[1] ? 1 : 0);
+        joints->hip_target.push_back(targets[static_cast<std::size_t>(dof_[cpg::kLeftHip1])]);
+        joints->knee_target.push_back(targets[static_cast<std::size_t>(dof_[cpg::kLeftKnee])]);
       }
       if (robot.hip_on_ground()) {
         e.measures["fell"] = 1.0;
@@ -461,10 +467,12 @@ class CpgBiped14 final : public algorithms::Problem {
       const auto path = dir / (stem + "_joints.csv");
       std::ofstream csv(path);
       if (!csv) throw std::runtime_error("cannot write " + path.string());
-      csv << "t,left_hip1,left_knee,left_knee_rate,left_ankle,bias_scale\n";
+      csv << "t,left_hip1,left_knee,left_knee_rate,left_ankle,bias_scale,left_contact,right_contact,"
+             "left_hip1_command,left_knee_command\n";
       for (std::size_t i = 0; i < j.time.size(); ++i) {
         csv << j.time[i] << ',' << j.hip[i] << ',' << j.knee[i] << ',' << j.knee_rate[i] << ',' << j.ankle[i] << ','
-            << j.bias[i] << '\n';
+            << j.bias[i] << ',' << j.left_contact[i] << ',' << j.right_contact[i] << ',' << j.hip_target[i] << ','
+            << j.knee_target[i] << '\n';
       }
     }
     const auto path = dir / (stem + "_joints.svg");
@@ -527,7 +535,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "time_scale", "stop_at", "go_at", "ramp", "schedule", "switch_genome", "switch_bias",
                    "switch_ramp", "max_time", "mode", "torque_gain", "initial_state_noise", "physics",
                    "time_step", "iterations", "sor_w", "contacts", "soft_erp", "soft_cfm", "self_collision",
-                   "world_cfm", "world_erp", "hash_min_level", "hash_max_level",
+                   "world_cfm", "world_erp", "hash_min_level", "hash_max_level", "stop_margin",
                    "joint_gains", "joint_offsets"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
@@ -575,6 +583,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         ph.hash_min_level = static_cast<int>(algorithms::param_or(spec, "hash_min_level", ph.hash_min_level, -10, 10));
         ph.hash_max_level = static_cast<int>(algorithms::param_or(spec, "hash_max_level", ph.hash_max_level, ph.hash_min_level, 20));
         ph.self_collision = algorithms::param_or(spec, "self_collision", ph.self_collision ? 1.0 : 0.0, 0.0, 1.0) >= 0.5;
+        ph.stop_margin = algorithms::param_or(spec, "stop_margin", ph.stop_margin, 0.0, 0.5);
         c.duration = algorithms::param_or(spec, "duration", kPaper6Seconds, 0.01, 3600.0);
         c.feedback = algorithms::param_or(spec, "feedback", 1.0, 0.0, 1.0) >= 0.5;
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);

@@ -461,11 +461,14 @@ void set_servo_targets(const ArticulatedModel& model, BipedData& data,
   data.check(model);
   EVO_DEMAND(targets.size() == model.num_dofs());
   data.mode_ = MotorMode::kServoTarget;
+  const double margin = data.options_.servo_stop_margin;
   for (std::size_t d = 0; d < targets.size(); ++d) {
-    // Targets come from evolved programs: NaN holds, infinities clamp to the limits.
+    // Targets come from evolved programs: NaN holds, infinities clamp to the limits (less
+    // the stop margin; a range narrower than two margins clamps to its middle).
+    double lo = model.dof_lower_limit[d] + margin, hi = model.dof_upper_limit[d] - margin;
+    if (lo > hi) lo = hi = 0.5 * (model.dof_lower_limit[d] + model.dof_upper_limit[d]);
     data.command_[d] = std::isnan(targets[d]) ? std::numeric_limits<double>::quiet_NaN()
-                                              : std::clamp(targets[d], model.dof_lower_limit[d],
-                                                           model.dof_upper_limit[d]);
+                                              : std::clamp(targets[d], lo, hi);
   }
 }
 
@@ -540,7 +543,13 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
       } else {
         // Hold: a speed-0 motor alone lets QuickStep's iterative solution creep under load,
         // so the joint is servoed back to where the hold began.
-        if (std::isnan(data.hold_angle_[d])) data.hold_angle_[d] = data.angle_[d];
+        // The hold keeps the stop margin: a servo holding on a stop chatters (BipedOptions).
+        if (std::isnan(data.hold_angle_[d])) {
+          const double m = data.options_.servo_stop_margin;
+          data.hold_angle_[d] = m > 0.0 ? std::clamp(data.angle_[d], model.dof_lower_limit[d] + m,
+                                                     model.dof_upper_limit[d] - m)
+                                        : data.angle_[d];
+        }
         speed = std::clamp(data.options_.servo_gain * (data.hold_angle_[d] - data.angle_[d]),
                            -preset, preset);
       }

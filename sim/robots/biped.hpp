@@ -115,6 +115,12 @@ struct BipedOptions {
   /// 60 keeps gain x time step near 0.5 (no overshoot) and holds biped26 within 0.5 %
   /// (10 did not: the robot sagged and fell with QuickStep at 20 iterations).
   double servo_gain{60.0};
+  /// Servo-target mode: set points are kept this far inside each joint's stops (rad). ODE
+  /// 0.16 powers a motor that sits on a stop with a constant fmax torque (dParamFudgeFactor
+  /// times it away from the stop) instead of a velocity row, so a servo whose set point is the
+  /// stop is a bang-bang actuator there: the joint chatters (biped14's knees at 16 Hz, enough
+  /// to carry a robot holding one pose 4 m in 20 s). 0: set points may sit on the stops.
+  double servo_stop_margin{0.0};
   /// Scales every motor's preset speed (the model file's `speed`), in every mode: 0.5 runs
   /// each joint at half its model speed. Dimensionless, > 0.
   double speed_scale{1.0};

@@ -16,6 +16,12 @@ namespace {
 constexpr unsigned long kPartCategory = 4;
 constexpr unsigned long kSupportCategory = 2;
 
+BipedOptions biped14_options(const Biped14Physics& physics) {
+  BipedOptions options;
+  options.servo_stop_margin = physics.stop_margin;
+  return options;
+}
+
 int required_link(const ArticulatedModel& model, const std::string& name) {
   const int link = model.find_link(name);
   if (link < 0) throw InvalidInput(model.source + ": biped14 needs a link called " + name);
@@ -36,7 +42,7 @@ WorldConfig biped14_world_config(const Biped14Physics& physics) {
 
 Biped14::Biped14(const ArticulatedModel& model, const WorldConfig& config,
                  const SupportConfig& support, std::uint64_t seed, const Biped14Physics& physics)
-    : model_(&model), support_(support), data_(model, config, BipedOptions{}, seed) {
+    : model_(&model), support_(support), data_(model, config, biped14_options(physics), seed) {
   dWorldSetQuickStepW(data_.world().world(), physics.sor_w);
   dWorldSetCFM(data_.world().world(), physics.world_cfm);
   dWorldSetERP(data_.world().world(), physics.world_erp);

@@ -75,11 +75,15 @@ struct Biped14Physics {
   int hash_max_level{10};
   bool self_collision{true};        // link-link pairs collided (false: every link against the
                                     // floor and the support ends only)
-  /// The settings of the earlier sessions: 20 iterations, ODE's joint CFM.
+  double stop_margin{0.035};        // servo set points kept this far inside the stops (rad, 2
+                                    // degrees; BipedOptions::servo_stop_margin)
+  /// The settings of the earlier sessions: 20 iterations, ODE's joint CFM, set points on the
+  /// stops.
   static Biped14Physics reference() {
     Biped14Physics p;
     p.iterations = 20;
     p.world_cfm = 1e-10;
+    p.stop_margin = 0.0;
     return p;
   }
 };

@@ -99,15 +99,17 @@ TEST(CpgBiped14, ADivergingNetworkEndsWithFitnessZero) {
   EXPECT_EQ(e.fitness, 0.0);
 }
 
-// The left knee angle's peak-to-peak over [from, to) s in a replay's _joints.csv.
+// The left knee angle's swing over [from, to) s in a replay's _joints.csv: the range from its
+// 5th to its 95th percentile (a few steps of solver jitter are not a swing).
 double knee_swing(const std::vector<std::vector<double>>& rows, double from, double to) {
-  double lo = 1e9, hi = -1e9;
+  std::vector<double> knee;
   for (const auto& r : rows) {
-    if (r[0] < from || r[0] >= to) continue;
-    lo = std::min(lo, r[2]);
-    hi = std::max(hi, r[2]);
+    if (r[0] >= from && r[0] < to) knee.push_back(r[2]);
   }
-  return hi - lo;
+  if (knee.empty()) return 0.0;
+  std::sort(knee.begin(), knee.end());
+  const auto at = [&](double q) { return knee[static_cast<std::size_t>(q * static_cast<double>(knee.size() - 1))]; };
+  return at(0.95) - at(0.05);
 }
 
 TEST(CpgBiped14, StopAndGoHaltsTheJointsAndStartsThemAgainInTheReplayPlots) {
@@ -118,6 +120,9 @@ TEST(CpgBiped14, StopAndGoHaltsTheJointsAndStartsThemAgainInTheReplayPlots) {
   (*s.mutable_params())["go_at"] = 5.0;
   (*s.mutable_params())["ramp"] = 0.5;
   (*s.mutable_params())["feedback"] = 0;
+  // 20 solver iterations: in the fast world's 16, the lifted knee of this halted robot
+  // jitters for 30 ms at 4.2 s (±0.03 rad, step to step), which is not what is tested here.
+  (*s.mutable_params())["iterations"] = 20;
   const auto problem = builtin_problems().make(s);
   std::vector<double> g = cpg::Paper6Network::lower();
   for (int c = 0; c < cpg::kPaper6Connections; ++c) g[static_cast<std::size_t>(c)] = 0.0;
@@ -126,7 +131,9 @@ TEST(CpgBiped14, StopAndGoHaltsTheJointsAndStartsThemAgainInTheReplayPlots) {
   std::ifstream in(dir / "best_joints.csv");
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "t,left_hip1,left_knee,left_knee_rate,left_ankle,bias_scale");
+  EXPECT_EQ(line,
+            "t,left_hip1,left_knee,left_knee_rate,left_ankle,bias_scale,left_contact,right_contact,"
+            "left_hip1_command,left_knee_command");
   std::vector<std::vector<double>> rows;
   while (std::getline(in, line)) {
     std::vector<double> row;
@@ -137,7 +144,15 @@ TEST(CpgBiped14, StopAndGoHaltsTheJointsAndStartsThemAgainInTheReplayPlots) {
   ASSERT_EQ(rows.size(), 1600u);  // 8 s of 5 ms steps
   const double walking = knee_swing(rows, 1.0, 2.0);
   EXPECT_GT(walking, 0.3);
-  EXPECT_LT(knee_swing(rows, 4.0, 5.0), 0.1 * walking);  // stopped
+  // Stopped: the knee's command is still and, once the robot has settled, so is the knee.
+  double command_lo = 1e9, command_hi = -1e9;
+  for (const auto& r : rows) {
+    if (r[0] < 4.0 || r[0] >= 5.0) continue;
+    command_lo = std::min(command_lo, r[9]);
+    command_hi = std::max(command_hi, r[9]);
+  }
+  EXPECT_LT(command_hi - command_lo, 0.01 * walking);
+  EXPECT_LT(knee_swing(rows, 4.0, 5.0), 0.1 * walking);
   EXPECT_GT(knee_swing(rows, 7.0, 8.0), 0.8 * walking);  // going again
   EXPECT_EQ(rows[1000][5], 0.0);                         // bias 0 at t = 5.0 s
   std::ifstream svg(dir / "best_joints.svg");
@@ -337,9 +352,11 @@ TEST(CpgBiped14, PhysicsAndJointGainOptionsOutsideTheirRangesAreInvalidInput) {
   bad("contacts", "0", false);
 }
 
-// Method 3 phase 2 (examples/cpg_biped14_m3_phase2.textproto): its file's problem.
+// Method 3 phase 2 (examples/cpg_biped14_m3_phase2.textproto): its file's problem, in the
+// world its shipped walker was evolved in: servo set points allowed on the stops.
 proto::ProblemSpec method3_phase2() {
   auto s = spec(40.0);
+  (*s.mutable_params())["stop_margin"] = 0.0;
   (*s.mutable_options())["support"] = "two";
   (*s.mutable_options())["support_duration"] = "first";
   (*s.mutable_options())["locked"] = "left_hip3,right_hip3";
@@ -358,12 +375,20 @@ proto::Genome genome_file(const std::string& name) {
 }
 
 TEST(CpgBiped14, TheMethod3Phase2WalkerWalksTheFortySecondsAtAQuarterOfItsFrontalOutput) {
-  // examples/genomes/cpg_biped14_m3_phase2_best.textproto, evolved in the default physics.
+  // examples/genomes/cpg_biped14_m3_phase2_best.textproto, evolved in the fast physics with
+  // set points on the stops.
   const auto g = genome_file("genomes/cpg_biped14_m3_phase2_best.textproto");
   const auto e = builtin_problems().make(method3_phase2())->evaluate(g, 1);
   EXPECT_EQ(e.measures.at("fell"), 0.0);
   EXPECT_NEAR(e.fitness, 14.342268221407394, 1e-6);
   EXPECT_NEAR(e.measures.at("support_dropped_at"), 1.0, 1e-9);
+  // It rides the knee stops' chatter (Biped14Servos): with set points 2 degrees inside the
+  // stops, the default, it falls as the support drops.
+  auto margin = method3_phase2();
+  margin.mutable_params()->erase("stop_margin");
+  const auto without = builtin_problems().make(margin)->evaluate(g, 1);
+  EXPECT_EQ(without.measures.at("fell"), 1.0);
+  EXPECT_LT(without.measures.at("time"), 2.0);
   // Its phase 1 seed, cloned with hip2 and the ankles unlocked at full output, falls soon
   // after the support drops (README "Where it stands").
   auto full = method3_phase2();

@@ -151,3 +151,61 @@ TEST(Biped14Sensors, LinkPitchFollowsALeaningTorso) {
 
 }  // namespace
 }  // namespace evo::sim
+
+namespace evo::sim {
+namespace {
+
+// The pelvis' horizontal travel from 1 s to `seconds` of the robot holding `pose` (angle-mode
+// targets) in `physics`, and the largest step of the left knee's angle after the first second.
+struct Held {
+  double travel{0.0};
+  double knee_jump{0.0};
+  bool fell{false};
+};
+Held hold_pose(const std::vector<double>& pose, double seconds, const Biped14Physics& physics) {
+  Biped14 robot(model(), biped14_world_config(physics), {}, 0, physics);
+  robot.set_targets(pose);
+  const int pelvis = model().find_link("pelvis");
+  const auto knee = static_cast<std::size_t>(model().find_dof("left_knee"));
+  const dReal* p = dBodyGetPosition(robot.data().body(pelvis));
+  double x0 = p[0], y0 = p[1];
+  Held held;
+  double last = robot.data().joint_angle()[knee];
+  for (int i = 0; i < steps(seconds); ++i) {
+    EXPECT_EQ(robot.step(), StepStatus::kOk);
+    if (i == steps(1.0)) {  // from when the pose is reached
+      x0 = p[0];
+      y0 = p[1];
+    }
+    const double a = robot.data().joint_angle()[knee];
+    if (i > steps(1.0)) held.knee_jump = std::max(held.knee_jump, std::abs(a - last));
+    last = a;
+    if (robot.hip_on_ground()) {
+      held.fell = true;
+      break;
+    }
+  }
+  p = dBodyGetPosition(robot.data().body(pelvis));
+  held.travel = std::hypot(p[0] - x0, p[1] - y0);
+  return held;
+}
+
+TEST(Biped14Servos, APoseHeldWithTheKneesCommandedPastTheirStopStaysWhereItStands) {
+  std::vector<double> pose(model().num_dofs(), 0.0);
+  for (const char* dof : {"left_hip.1", "right_hip.1"}) pose[static_cast<std::size_t>(model().find_dof(dof))] = -0.25;
+  for (const char* dof : {"left_knee", "right_knee"}) pose[static_cast<std::size_t>(model().find_dof(dof))] = -0.25;
+  // The default world keeps servo set points 2 degrees inside the stops: the knees rest
+  // beside theirs and the robot stands (3 mm of creep in 19 s).
+  const Held held = hold_pose(pose, 20.0, Biped14Physics{});
+  EXPECT_FALSE(held.fell);
+  EXPECT_LT(held.travel, 0.01);
+  EXPECT_LT(held.knee_jump, 0.01);
+  // Set points on the stops (the reference world of the earlier walkers): ODE drives a motor
+  // on a stop with its full torque, the knees chatter and the held pose travels metres.
+  const Held on_stops = hold_pose(pose, 20.0, Biped14Physics::reference());
+  EXPECT_GT(on_stops.travel, 1.0);
+  EXPECT_GT(on_stops.knee_jump, 0.1);
+}
+
+}  // namespace
+}  // namespace evo::sim
