@@ -13,7 +13,8 @@
 // left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2).
 // Params: duration (s), feedback (0/1), support_height, support_distance, support_seconds,
 // hip_threshold, angle_gain, torque_gain, initial_state_noise (random initial CPG states
-// drawn from the task seed, thesis §5.5.2's robustness test); gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
+// drawn from the task seed, thesis §5.5.2's robustness test), fall_scaling (0/1, ours: a run
+// that ends in a fall keeps F times the share of the duration it lasted); gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
 // bias_scale and time_scale (initial levels), option schedule ("T bias=S; T time=S; T stop;
 // T go; T switch"), option switch_genome (the genome file of the network `switch` changes
 // to), ramp, switch_bias, switch_ramp; stop_at / go_at add stop and go events. max_time (the
@@ -23,7 +24,8 @@
 // Physics (sim/robots/biped14.hpp Biped14Physics; README "bench"): option physics = fast
 // (default) | reference (the world of the earlier sessions' walkers), and params over it:
 // time_step, iterations, sor_w, contacts, soft_erp, soft_cfm, world_cfm, world_erp,
-// hash_min_level, hash_max_level, self_collision (0/1). The CPG
+// hash_min_level, hash_max_level, self_collision (0/1), stop_margin (rad: servo set points kept
+// this far inside the stops; fast 0.035, reference 0, where knees chatter on their stops). The CPG
 // network is integrated in 5 ms RK4 steps whatever the world's step.
 // Option joint_gains ("hip2=0.3,ankle=0.5,foot=0.3", ours): factors on a joint CPG's output
 // (both sides), e.g. for the joints a phase 2 unlocks. Option joint_offsets ("knee=0.3", ours,
@@ -96,6 +98,7 @@ struct Config {
   // Ours: radians added to a joint CPG's target angle, from option joint_offsets (angle mode).
   std::array<double, cpg::kPaper6Joints> joint_offset{};
   double initial_state_noise{0.0};  // thesis §5.5.2 robustness test; 0: fixed initial states
+  bool fall_scaling{false};         // ours: a fall keeps F times the share of the run it lasted
   bool torque_mode{false};
   double torque_gain{kDefaultTorqueGain};
   std::vector<int> locked;  // DOF indices
@@ -392,6 +395,9 @@ class CpgBiped14 final : public algorithms::Problem {
     }
     e.fitness = fitness_now(x, y);
     const double time = robot.data().time();
+    // Ours (fall_scaling): a run that ends in a fall keeps only the share of F of the time it
+    // lasted, so a lunge that falls at 2 s of 40 earns a twentieth of its distance.
+    if (config_.fall_scaling && e.measures["fell"] == 1.0 && e.fitness > 0.0) e.fitness *= time / duration;
     e.measures["time"] = time;
     e.measures["distance"] = x;
     e.measures["deviation"] = y;
@@ -535,7 +541,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "time_scale", "stop_at", "go_at", "ramp", "schedule", "switch_genome", "switch_bias",
                    "switch_ramp", "max_time", "mode", "torque_gain", "initial_state_noise", "physics",
                    "time_step", "iterations", "sor_w", "contacts", "soft_erp", "soft_cfm", "self_collision",
-                   "world_cfm", "world_erp", "hash_min_level", "hash_max_level", "stop_margin",
+                   "world_cfm", "world_erp", "hash_min_level", "hash_max_level", "stop_margin", "fall_scaling",
                    "joint_gains", "joint_offsets"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
@@ -586,6 +592,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         ph.stop_margin = algorithms::param_or(spec, "stop_margin", ph.stop_margin, 0.0, 0.5);
         c.duration = algorithms::param_or(spec, "duration", kPaper6Seconds, 0.01, 3600.0);
         c.feedback = algorithms::param_or(spec, "feedback", 1.0, 0.0, 1.0) >= 0.5;
+        c.fall_scaling = algorithms::param_or(spec, "fall_scaling", 0.0, 0.0, 1.0) >= 0.5;
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
         c.initial_state_noise = algorithms::param_or(spec, "initial_state_noise", 0.0, 0.0, 10.0);
         c.torque_gain = algorithms::param_or(spec, "torque_gain", kDefaultTorqueGain, 0.0, 10.0);

@@ -350,6 +350,8 @@ TEST(CpgBiped14, PhysicsAndJointGainOptionsOutsideTheirRangesAreInvalidInput) {
   bad("iterations", "0", false);
   bad("sor_w", "2.5", false);
   bad("contacts", "0", false);
+  bad("stop_margin", "0.6", false);
+  bad("fall_scaling", "2", false);
 }
 
 // Method 3 phase 2 (examples/cpg_biped14_m3_phase2.textproto): its file's problem, in the
@@ -396,6 +398,25 @@ TEST(CpgBiped14, TheMethod3Phase2WalkerWalksTheFortySecondsAtAQuarterOfItsFronta
   const auto clone = builtin_problems().make(full)->evaluate(genome_file("genomes/cpg_biped14_m3_phase1_best.textproto"), 1);
   EXPECT_EQ(clone.measures.at("fell"), 1.0);
   EXPECT_LT(clone.measures.at("time"), 3.0);
+}
+
+TEST(CpgBiped14, FallScalingKeepsTheShareOfFOfTheTimeARunLasted) {
+  // The shipped phase 2 walker in the default world falls soon after its support drops.
+  auto s = method3_phase2();
+  s.mutable_params()->erase("stop_margin");
+  const auto g = genome_file("genomes/cpg_biped14_m3_phase2_best.textproto");
+  const auto plain = builtin_problems().make(s)->evaluate(g, 1);
+  (*s.mutable_params())["fall_scaling"] = 1;
+  const auto scaled = builtin_problems().make(s)->evaluate(g, 1);
+  ASSERT_EQ(plain.measures.at("fell"), 1.0);
+  ASSERT_GT(plain.fitness, 0.0);
+  EXPECT_EQ(scaled.measures.at("time"), plain.measures.at("time"));
+  EXPECT_NEAR(scaled.fitness, plain.fitness * plain.measures.at("time") / 40.0, 1e-12);
+  // A run that lasts is not scaled.
+  (*s.mutable_params())["stop_margin"] = 0.0;
+  const auto walker = builtin_problems().make(s)->evaluate(g, 1);
+  EXPECT_EQ(walker.measures.at("fell"), 0.0);
+  EXPECT_NEAR(walker.fitness, 14.342268221407394, 1e-6);
 }
 
 TEST(CpgBiped14, JointOffsetsNeedAngleMode) {

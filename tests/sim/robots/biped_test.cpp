@@ -321,6 +321,24 @@ TEST(BipedMotors, DirectionCommandStopsAtTheJointLimit) {
   EXPECT_NEAR(data.joint_angle()[shoulder], model.dof_lower_limit[shoulder], 0.05);
 }
 
+TEST(BipedMotors, AHoldOnAStopServoesTheStopMarginInsideIt) {
+  const ArticulatedModel model = load("biped12.model");
+  const WorldConfig config = paper2_world_config();
+  BipedOptions options;
+  options.servo_stop_margin = 0.035;
+  BipedData data(model, config, options);
+  const auto shoulder = static_cast<std::size_t>(model.find_dof("left_shoulder"));
+  std::vector<int> directions(model.num_dofs(), 0);
+  directions[shoulder] = -1;
+  set_direction_commands(model, data, directions);
+  ASSERT_TRUE(run(model, data, steps_for(config, 1.5)));
+  EXPECT_NEAR(data.joint_angle()[shoulder], model.dof_lower_limit[shoulder], 0.02);  // on its stop
+  directions[shoulder] = 0;  // hold
+  set_direction_commands(model, data, directions);
+  ASSERT_TRUE(run(model, data, steps_for(config, 1.0)));
+  EXPECT_NEAR(data.joint_angle()[shoulder], model.dof_lower_limit[shoulder] + 0.035, 0.01);
+}
+
 TEST(BipedMotors, ServoTargetIsReachedAtThePresetSpeed) {
   const ArticulatedModel model = load("biped12.model");
   const WorldConfig config = paper2_world_config();
