@@ -10,6 +10,16 @@
 namespace evo::sim {
 namespace {
 
+// `value` clamped to DOF d's range less options.servo_stop_margin at each end (BipedOptions);
+// a range narrower than two margins clamps to its middle.
+double clamp_inside_stops(const ArticulatedModel& model, const BipedOptions& options, std::size_t d,
+                          double value) {
+  double lo = model.dof_lower_limit[d] + options.servo_stop_margin;
+  double hi = model.dof_upper_limit[d] - options.servo_stop_margin;
+  if (lo > hi) lo = hi = 0.5 * (model.dof_lower_limit[d] + model.dof_upper_limit[d]);
+  return std::clamp(value, lo, hi);
+}
+
 // Radius of the sphere a point mass is given for ODE's mass routines: small enough that its
 // own inertia is negligible against the parallel-axis term.
 constexpr double kPointMassRadius = 0.005;
@@ -461,14 +471,11 @@ void set_servo_targets(const ArticulatedModel& model, BipedData& data,
   data.check(model);
   EVO_DEMAND(targets.size() == model.num_dofs());
   data.mode_ = MotorMode::kServoTarget;
-  const double margin = data.options_.servo_stop_margin;
   for (std::size_t d = 0; d < targets.size(); ++d) {
     // Targets come from evolved programs: NaN holds, infinities clamp to the limits (less
-    // the stop margin; a range narrower than two margins clamps to its middle).
-    double lo = model.dof_lower_limit[d] + margin, hi = model.dof_upper_limit[d] - margin;
-    if (lo > hi) lo = hi = 0.5 * (model.dof_lower_limit[d] + model.dof_upper_limit[d]);
+    // the stop margin).
     data.command_[d] = std::isnan(targets[d]) ? std::numeric_limits<double>::quiet_NaN()
-                                              : std::clamp(targets[d], lo, hi);
+                                              : clamp_inside_stops(model, data.options_, d, targets[d]);
   }
 }
 
@@ -545,10 +552,9 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
         // so the joint is servoed back to where the hold began.
         // The hold keeps the stop margin: a servo holding on a stop chatters (BipedOptions).
         if (std::isnan(data.hold_angle_[d])) {
-          const double m = data.options_.servo_stop_margin;
-          data.hold_angle_[d] = m > 0.0 ? std::clamp(data.angle_[d], model.dof_lower_limit[d] + m,
-                                                     model.dof_upper_limit[d] - m)
-                                        : data.angle_[d];
+          data.hold_angle_[d] = data.options_.servo_stop_margin > 0.0
+                                    ? clamp_inside_stops(model, data.options_, d, data.angle_[d])
+                                    : data.angle_[d];
         }
         speed = std::clamp(data.options_.servo_gain * (data.hold_angle_[d] - data.angle_[d]),
                            -preset, preset);

@@ -149,12 +149,6 @@ TEST(Biped14Sensors, LinkPitchFollowsALeaningTorso) {
   EXPECT_NEAR(std::abs(robot.torso_angle() - pelvis), 0.3, 0.03);
 }
 
-}  // namespace
-}  // namespace evo::sim
-
-namespace evo::sim {
-namespace {
-
 // The pelvis' horizontal travel from 1 s to `seconds` of the robot holding `pose` (angle-mode
 // targets) in `physics`, and the largest step of the left knee's angle after the first second.
 struct Held {
