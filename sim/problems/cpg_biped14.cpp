@@ -21,6 +21,9 @@
 // replay's --duration) overrides duration. write_replay adds <stem>_joints.csv/.svg (joint
 // angles and the left knee's phase portrait) and <stem>_speed.csv/.svg (forward speed over
 // the last second against time, the schedule's events marked).
+// Option servo = velocity (default: BipedData's proportional velocity servo) | pd (thesis
+// §5.5.1's PD regulators: tau = T (pd_stiffness (target - angle) - pd_damping rate), T the
+// DOF's max torque; params pd_stiffness 1/rad, default 5, and pd_damping s/rad, default 0.1).
 // Physics (sim/robots/biped14.hpp Biped14Physics; README "bench"): option physics = fast
 // (default) | reference (the world of the earlier sessions' walkers), and params over it:
 // time_step, iterations, sor_w, contacts, soft_erp, soft_cfm, world_cfm, world_erp,
@@ -72,6 +75,10 @@ constexpr double kDefaultAngleGain = 1.0;
 // Ours (Paper VI gives no scale): ψ = ±1 is the DOF's max torque (the half-centre's ψ peaks
 // near ±0.56, about half the max torque).
 constexpr double kDefaultTorqueGain = 1.0;
+// Ours (the thesis gives no gains): servo pd's regulator, per unit of the DOF's max torque:
+// 5 per rad (a hip's 30 N m over 0.2 rad of error) and 0.1 s/rad of damping.
+constexpr double kDefaultPdStiffness = 5.0;
+constexpr double kDefaultPdDamping = 0.1;
 // Ours: the CPG network is integrated with 5 ms RK4 steps whatever the physics step (a
 // 10 ms world step takes two of them, with the sensors of the step's start).
 constexpr double kCpgTimeStep = 0.005;
@@ -542,7 +549,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "switch_ramp", "max_time", "mode", "torque_gain", "initial_state_noise", "physics",
                    "time_step", "iterations", "sor_w", "contacts", "soft_erp", "soft_cfm", "self_collision",
                    "world_cfm", "world_erp", "hash_min_level", "hash_max_level", "stop_margin", "fall_scaling",
-                   "joint_gains", "joint_offsets"});
+                   "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -601,6 +608,22 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
           throw InvalidInput("problem.options.mode: '" + mode + "' is not angle or torque");
         }
         c.torque_mode = mode == "torque";
+        // Thesis §5.5.1: "the appropriate motor torques were generated via a set of standard PD
+        // regulators"; our velocity servo is the default the earlier runs used.
+        const std::string servo = option_or(spec, "servo", "velocity");
+        if (servo != "velocity" && servo != "pd") {
+          throw InvalidInput("problem.options.servo: '" + servo + "' is not velocity or pd");
+        }
+        if (servo == "pd" && c.torque_mode) {
+          throw InvalidInput("problem.options.servo: pd servos follow target angles; they need mode angle, not torque");
+        }
+        if (servo == "velocity" && (spec.params().count("pd_stiffness") > 0 || spec.params().count("pd_damping") > 0)) {
+          throw InvalidInput("problem.params.pd_stiffness: PD gains need problem.options.servo pd");
+        }
+        if (servo == "pd") {
+          ph.pd_stiffness = algorithms::param_or(spec, "pd_stiffness", kDefaultPdStiffness, 0.01, 1000.0);
+          ph.pd_damping = algorithms::param_or(spec, "pd_damping", kDefaultPdDamping, 0.001, 10.0);
+        }
         if (spec.params().count("max_time") > 0) {
           c.duration = algorithms::param_or(spec, "max_time", kPaper6Seconds, 0.01, 1e6);
         }

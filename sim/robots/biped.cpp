@@ -164,6 +164,20 @@ double dof_angle(dJointID joint, JointType type, int axis) {
   return axis == 0 ? dJointGetUniversalAngle1(joint) : dJointGetUniversalAngle2(joint);
 }
 
+double dof_rate(dJointID joint, JointType type, int axis) {
+  if (type == JointType::kHinge) return dJointGetHingeAngleRate(joint);
+  return axis == 0 ? dJointGetUniversalAngle1Rate(joint) : dJointGetUniversalAngle2Rate(joint);
+}
+
+// Sets one DOF's motor CFM (ODE: the motor row's softness while the joint is off its stops).
+void set_motor_cfm(dJointID joint, JointType type, int axis, double cfm) {
+  if (type == JointType::kHinge) {
+    dJointSetHingeParam(joint, dParamCFM, cfm);
+  } else {
+    dJointSetUniversalParam(joint, axis == 0 ? dParamCFM : dParamCFM2, cfm);
+  }
+}
+
 // Specific force at a body point: (v - v_previous) / dt - g, in the body's frame.
 Vec3 accelerometer(dBodyID body, const Vec3& velocity, const Vec3& previous, double time_step,
                    double gravity) {
@@ -319,6 +333,7 @@ BipedData::BipedData(const ArticulatedModel& model, const WorldConfig& config,
   command_.assign(model.num_dofs(), 0.0);
   angle_.assign(model.num_dofs(), 0.0);
   previous_angle_.assign(model.num_dofs(), 0.0);
+  rate_.assign(model.num_dofs(), 0.0);
   hold_angle_.assign(model.num_dofs(), 0.0);
   counted_angle_.assign(model.num_dofs(), 0.0);
   axial_torque_.assign(model.num_dofs(), 0.0);
@@ -340,6 +355,7 @@ void BipedData::read_sensors(const ArticulatedModel& model, bool first) {
     const auto j = static_cast<std::size_t>(model.dof_joint[d]);
     previous_angle_[d] = angle_[d];
     angle_[d] = dof_angle(joints_[j], model.joint_type[j], model.dof_axis[d]);
+    rate_[d] = dof_rate(joints_[j], model.joint_type[j], model.dof_axis[d]);
   }
   if (!first) {
     for (std::size_t j = 0; j < model.num_joints(); ++j) {
@@ -421,6 +437,7 @@ void reset_biped(const ArticulatedModel& model, BipedData& data, std::uint64_t s
   data.mode_ = MotorMode::kDirection;
   std::fill(data.command_.begin(), data.command_.end(), 0.0);
   std::fill(data.angle_.begin(), data.angle_.end(), 0.0);
+  std::fill(data.rate_.begin(), data.rate_.end(), 0.0);
   std::fill(data.hold_angle_.begin(), data.hold_angle_.end(), 0.0);
   std::fill(data.counted_angle_.begin(), data.counted_angle_.end(), 0.0);
   std::fill(data.axial_torque_.begin(), data.axial_torque_.end(), 0.0);
@@ -532,17 +549,47 @@ StepStatus BipedData::step_with_lazy_bounds(const ArticulatedModel& model) {
   }
 }
 
+// PD servo-target mode (BipedOptions::pd_stiffness): DOF d's motor row is a damper of
+// coefficient kd = T pd_damping (CFM 1 / kd) towards the speed that makes its force the
+// spring's torque, so tau = kp (target - angle) - kd rate_after_step, bounded by T (less the
+// warm start's share applied ahead, which the speed discounts so the sum stays the PD's).
+// On a stop ODE replaces the row by the stop's and applies the motor's limit as a torque
+// (BipedOptions::servo_stop_margin); the limit is then the PD's explicit torque, so the joint
+// is pushed off the stop with the regulator's torque, not with T.
+void BipedData::set_pd_motor(const ArticulatedModel& model, std::size_t d, bool warm) {
+  BipedData& data = *this;
+  const auto j = static_cast<std::size_t>(model.dof_joint[d]);
+  const double max_torque = model.dof_max_torque[d];
+  const double kp = data.options_.pd_stiffness * max_torque;
+  const double kd = data.options_.pd_damping * max_torque;
+  const double error = data.command_[d] - data.angle_[d];
+  const double ahead = warm ? kWarmStartShare * data.axial_torque_[d] : 0.0;
+  double limit = std::max(0.0, max_torque - std::abs(ahead));
+  const bool on_stop = data.angle_[d] <= model.dof_lower_limit[d] || data.angle_[d] >= model.dof_upper_limit[d];
+  if (on_stop) limit = std::min(limit, std::abs(kp * error - kd * data.rate_[d]));
+  data.motor_limit_[d] = limit;
+  set_motor_cfm(data.joints_[j], model.joint_type[j], model.dof_axis[d], 1.0 / kd);
+  set_motor(data.joints_[j], model.joint_type[j], model.dof_axis[d], (kp * error - ahead) / kd, limit);
+}
+
 StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
   data.check(model);
   if (data.blown_up_) return StepStatus::kBlownUp;
   const bool warm = data.options_.warm_start && data.config_.method == StepMethod::kQuick;
   const bool lazy = data.options_.lazy_motor_bounds && data.config_.method == StepMethod::kStandard;
+  const bool pd = data.options_.pd_stiffness > 0.0;
+  const double world_cfm = pd ? dWorldGetCFM(data.world_.world()) : 0.0;
   // commands, angles => motor speeds
   for (std::size_t d = 0; d < model.num_dofs(); ++d) {
     const auto j = static_cast<std::size_t>(model.dof_joint[d]);
     data.motor_free_[d] = 0;
     const double preset = model.dof_speed[d] * data.options_.speed_scale;
     double speed = 0.0;
+    if (pd && data.mode_ == MotorMode::kServoTarget && !std::isnan(data.command_[d])) {
+      data.set_pd_motor(model, d, warm);
+      continue;
+    }
+    if (pd) set_motor_cfm(data.joints_[j], model.joint_type[j], model.dof_axis[d], world_cfm);
     if (data.mode_ == MotorMode::kDirection) {
       if (data.command_[d] != 0.0) {
         speed = data.command_[d] * preset;

@@ -121,6 +121,15 @@ struct BipedOptions {
   /// stop is a bang-bang actuator there: the joint chatters (biped14's knees at 16 Hz, enough
   /// to carry a robot holding one pose 4 m in 20 s). 0: set points may sit on the stops.
   double servo_stop_margin{0.0};
+  /// Servo-target mode as a PD regulator (thesis §5.5.1: "a set of standard PD regulators"):
+  /// > 0 makes each DOF's motor apply tau = T (pd_stiffness (target - angle) - pd_damping
+  /// angle_rate), bounded by T, the DOF's max torque, instead of the velocity servo. Units: per
+  /// unit of T, 1/rad and s/rad. The damping is solved implicitly (the motor row's CFM is
+  /// 1 / (T pd_damping), its speed the spring's torque over that damping), so any damping is
+  /// stable at any step; the spring is explicit (stiffness x step^2 / inertia must stay small).
+  /// 0: the proportional velocity servo above. The preset speed does not bound a PD joint.
+  double pd_stiffness{0.0};
+  double pd_damping{0.1};
   /// Scales every motor's preset speed (the model file's `speed`), in every mode: 0.5 runs
   /// each joint at half its model speed. Dimensionless, > 0.
   double speed_scale{1.0};
@@ -155,6 +164,7 @@ struct BipedState {
   std::vector<double> command_;              // (num_dofs) direction or target
   std::vector<double> angle_;                // (num_dofs)
   std::vector<double> previous_angle_;       // (num_dofs)
+  std::vector<double> rate_;                 // (num_dofs) rad/s, ODE's joint angle rates
   std::vector<double> hold_angle_;           // (num_dofs) where a held joint is kept; NaN: moving
   std::vector<double> counted_angle_;        // (num_dofs) angle up to which work is counted
   std::vector<double> axial_torque_;         // (num_dofs) N m about the axis, last step
@@ -206,6 +216,8 @@ class BipedData : private BipedState {
   MotorMode motor_mode() const { return mode_; }
   /// (num_dofs) rad, after the last step (0 in the start pose).
   const std::vector<double>& joint_angle() const { return angle_; }
+  /// (num_dofs) rad/s, ODE's angle rates after the last step.
+  const std::vector<double>& joint_rate() const { return rate_; }
   /// Specific force at the IMU site in the IMU link's frame, m/s^2.
   const Vec3& head_acceleration() const { return head_acceleration_; }
   /// Angular velocity of the IMU link in its frame, rad/s.
@@ -247,6 +259,8 @@ class BipedData : private BipedState {
   void check(const ArticulatedModel& model) const;
   void read_sensors(const ArticulatedModel& model, bool first);
   StepStatus step_with_lazy_bounds(const ArticulatedModel& model);
+  // BipedOptions::pd_stiffness: sets DOF d's motor for this step (biped.cpp).
+  void set_pd_motor(const ArticulatedModel& model, std::size_t d, bool warm);
 
   const ArticulatedModel* model_{nullptr};  // for the same-model check only
   WorldConfig config_;

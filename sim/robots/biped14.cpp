@@ -19,6 +19,8 @@ constexpr unsigned long kSupportCategory = 2;
 BipedOptions biped14_options(const Biped14Physics& physics) {
   BipedOptions options;
   options.servo_stop_margin = physics.stop_margin;
+  options.pd_stiffness = physics.pd_stiffness;
+  options.pd_damping = physics.pd_damping;
   return options;
 }
 

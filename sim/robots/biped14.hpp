@@ -77,6 +77,10 @@ struct Biped14Physics {
                                     // floor and the support ends only)
   double stop_margin{0.035};        // servo set points kept this far inside the stops (rad, 2
                                     // degrees; BipedOptions::servo_stop_margin)
+  /// The servos (angle mode): 0 = the proportional velocity servo; > 0 = PD regulators of
+  /// this stiffness and pd_damping (BipedOptions::pd_stiffness, per unit of max torque).
+  double pd_stiffness{0.0};         // 1/rad
+  double pd_damping{0.1};           // s/rad
   /// The settings of the earlier sessions: 20 iterations, ODE's joint CFM, set points on the
   /// stops.
   static Biped14Physics reference() {

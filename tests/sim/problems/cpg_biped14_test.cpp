@@ -419,6 +419,46 @@ TEST(CpgBiped14, FallScalingKeepsTheShareOfFOfTheTimeARunLasted) {
   EXPECT_NEAR(walker.fitness, 14.342268221407394, 1e-6);
 }
 
+TEST(CpgBiped14, PdServosHoldTheStartPoseAtTheirDefaultStiffnessAndNotAtAQuarterOfIt) {
+  // Every CPG output times 0: every target is the start pose, unsupported, for 6 s.
+  auto s = spec(6.0);
+  (*s.mutable_options())["joint_gains"] = "hip1=0,hip2=0,hip3=0,knee=0,ankle=0,foot=0,waist1=0,waist2=0";
+  const auto g = genome_of(random_genes(3));
+  const auto velocity = builtin_problems().make(s)->evaluate(g, 1);
+  (*s.mutable_options())["servo"] = "pd";
+  const auto pd = builtin_problems().make(s)->evaluate(g, 1);
+  for (const auto& e : {velocity, pd}) {
+    EXPECT_EQ(e.measures.at("fell"), 0.0);
+    EXPECT_NEAR(e.measures.at("time"), 6.0, 1e-9);
+    EXPECT_LT(std::abs(e.measures.at("distance")), 0.03);
+  }
+  // 1.25 per rad: 25 N m/rad per ankle against the 7 kg robot's 24 N m/rad of toppling
+  // moment (its centre of mass 0.35 m above the ankles), less the give of knees and hips.
+  (*s.mutable_params())["pd_stiffness"] = 1.25;
+  const auto soft = builtin_problems().make(s)->evaluate(g, 1);
+  EXPECT_EQ(soft.measures.at("fell"), 1.0);
+  EXPECT_LT(soft.measures.at("time"), 4.0);
+}
+
+TEST(CpgBiped14, PdServosNeedAngleModeAndTheirGainsNeedThem) {
+  auto s = spec(1.0);
+  (*s.mutable_options())["servo"] = "pd";
+  (*s.mutable_options())["mode"] = "torque";
+  EXPECT_THAT([&] { builtin_problems().make(s); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("need mode angle")));
+  s = spec(1.0);
+  (*s.mutable_params())["pd_stiffness"] = 5;
+  EXPECT_THAT([&] { builtin_problems().make(s); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("servo pd")));
+  (*s.mutable_options())["servo"] = "spring";
+  EXPECT_THAT([&] { builtin_problems().make(s); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("'spring' is not velocity or pd")));
+  (*s.mutable_options())["servo"] = "pd";
+  (*s.mutable_params())["pd_stiffness"] = 0;
+  EXPECT_THAT([&] { builtin_problems().make(s); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("pd_stiffness")));
+}
+
 TEST(CpgBiped14, JointOffsetsNeedAngleMode) {
   auto s = spec(1.0);
   (*s.mutable_options())["mode"] = "torque";
