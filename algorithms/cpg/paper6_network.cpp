@@ -78,17 +78,17 @@ Paper6Network::Paper6Network(const std::vector<double>& genes, bool feedback, do
   for (std::size_t i = 0; i < 4; ++i) c_[i] = genes[f + 16 + i];
 }
 
-std::vector<double> Paper6Network::lower() {
+std::vector<double> Paper6Network::lower(double weight_bound, double feedback_bound) {
   std::vector<double> lo(kPaper6Genes, 0.0);
-  for (int c = 0; c < kPaper6Connections; ++c) lo[static_cast<std::size_t>(kPaper6Connections + c)] = -kPaper6WeightBound;
-  for (int i = 0; i < kPaper6FeedbackParams; ++i) lo[static_cast<std::size_t>(2 * kPaper6Connections + i)] = -kPaper6FeedbackBound;
+  for (int c = 0; c < kPaper6Connections; ++c) lo[static_cast<std::size_t>(kPaper6Connections + c)] = -weight_bound;
+  for (int i = 0; i < kPaper6FeedbackParams; ++i) lo[static_cast<std::size_t>(2 * kPaper6Connections + i)] = -feedback_bound;
   return lo;
 }
 
-std::vector<double> Paper6Network::upper() {
+std::vector<double> Paper6Network::upper(double weight_bound, double feedback_bound) {
   std::vector<double> hi(kPaper6Genes, 1.0);
-  for (int c = 0; c < kPaper6Connections; ++c) hi[static_cast<std::size_t>(kPaper6Connections + c)] = kPaper6WeightBound;
-  for (int i = 0; i < kPaper6FeedbackParams; ++i) hi[static_cast<std::size_t>(2 * kPaper6Connections + i)] = kPaper6FeedbackBound;
+  for (int c = 0; c < kPaper6Connections; ++c) hi[static_cast<std::size_t>(kPaper6Connections + c)] = weight_bound;
+  for (int i = 0; i < kPaper6FeedbackParams; ++i) hi[static_cast<std::size_t>(2 * kPaper6Connections + i)] = feedback_bound;
   return hi;
 }
 

@@ -76,9 +76,12 @@ class Paper6Network {
   Paper6Network(const std::vector<double>& genes, bool feedback, double time_scale = 1.0);
 
   const CpgNetwork& network() const { return network_; }
-  /// Per-gene bounds of the 84 genes.
-  static std::vector<double> lower();
-  static std::vector<double> upper();
+  /// Per-gene bounds of the 84 genes: presence genes [0, 1], connection weights
+  /// [-weight_bound, weight_bound], feedback parameters [-feedback_bound, feedback_bound].
+  static std::vector<double> lower(double weight_bound = kPaper6WeightBound,
+                                   double feedback_bound = kPaper6FeedbackBound);
+  static std::vector<double> upper(double weight_bound = kPaper6WeightBound,
+                                   double feedback_bound = kPaper6FeedbackBound);
 
   /// The weight from neuron `from` to neuron `to` (0 = absent).
   double weight(int to, int from) const { return network_.weight(to, from); }

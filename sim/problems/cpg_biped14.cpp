@@ -14,13 +14,19 @@
 // Params: duration (s), feedback (0/1), support_height, support_distance, support_seconds,
 // hip_threshold, angle_gain, torque_gain, initial_state_noise (random initial CPG states
 // drawn from the task seed, thesis §5.5.2's robustness test), fall_scaling (0/1, ours: a run
-// that ends in a fall keeps F times the share of the duration it lasted); gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
+// that ends in a fall keeps F times the share of the duration it lasted), support_penalty (0/1,
+// Paper VI Method 1's second strategy, "punished for using" the support: F times the share of
+// the steps on which no support end touched the ground; measure on_support is that share's
+// complement, reported always); gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
 // bias_scale and time_scale (initial levels), option schedule ("T bias=S; T time=S; T stop;
 // T go; T switch"), option switch_genome (the genome file of the network `switch` changes
 // to), ramp, switch_bias, switch_ramp; stop_at / go_at add stop and go events. max_time (the
 // replay's --duration) overrides duration. write_replay adds <stem>_joints.csv/.svg (joint
 // angles and the left knee's phase portrait) and <stem>_speed.csv/.svg (forward speed over
 // the last second against time, the schedule's events marked).
+// Params weight_bound and feedback_bound (ours; default 2 and 2, Paper VI gives none): the
+// genes' ranges, |connection weight| <= weight_bound, |feedback weight or constant| <=
+// feedback_bound (genomes outside them are invalid input).
 // Option servo = velocity (default: BipedData's proportional velocity servo) | pd (thesis
 // §5.5.1's PD regulators: tau = T (pd_stiffness (target - angle) - pd_damping rate), T the
 // DOF's max torque; params pd_stiffness 1/rad, default 5, and pd_damping s/rad, default 0.1).
@@ -106,6 +112,9 @@ struct Config {
   std::array<double, cpg::kPaper6Joints> joint_offset{};
   double initial_state_noise{0.0};  // thesis §5.5.2 robustness test; 0: fixed initial states
   bool fall_scaling{false};         // ours: a fall keeps F times the share of the run it lasted
+  // Paper VI Method 1's second strategy: F times the share of the run's steps on which no
+  // support end touched the ground.
+  bool support_penalty{false};
   bool torque_mode{false};
   double torque_gain{kDefaultTorqueGain};
   std::vector<int> locked;  // DOF indices
@@ -114,6 +123,9 @@ struct Config {
   double time_scale{1.0};
   cpg::GaitSchedule schedule;
   std::vector<double> switch_genes;  // the network `switch` changes to (empty: none)
+  // The genes' bounds (params weight_bound, feedback_bound; Paper6Network::lower/upper).
+  std::vector<double> lower{cpg::Paper6Network::lower()};
+  std::vector<double> upper{cpg::Paper6Network::upper()};
 };
 
 // Joint angles for the replay's plots.
@@ -134,7 +146,8 @@ double trailing_speed(const JointTrace& j, std::size_t i) {
 }
 
 // Reads the genome of a BestIndividual or Genome text file for option `field`.
-std::vector<double> read_switch_genes(const std::string& path, const std::string& field) {
+std::vector<double> read_switch_genes(const std::string& path, const std::string& field, const std::vector<double>& lo,
+                                      const std::vector<double>& hi) {
   // A genome file is small text; never read a device or a huge file (fuzzed job files).
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error) || std::filesystem::file_size(path, error) > (1u << 24) || error) {
@@ -162,8 +175,6 @@ std::vector<double> read_switch_genes(const std::string& path, const std::string
     throw InvalidInput(field + ": '" + path + "' does not hold a genome of " +
                        std::to_string(cpg::kPaper6Genes) + " real genes");
   }
-  const auto lo = cpg::Paper6Network::lower();
-  const auto hi = cpg::Paper6Network::upper();
   std::vector<double> genes(genome.real().values().begin(), genome.real().values().end());
   for (std::size_t i = 0; i < genes.size(); ++i) {
     if (!(genes[i] >= lo[i] && genes[i] <= hi[i])) {
@@ -234,8 +245,8 @@ class CpgBiped14 final : public algorithms::Problem {
   proto::GenomeSchema schema() const override {
     proto::GenomeSchema schema;
     schema.set_kind(proto::GenomeSchema::REAL_VECTOR);
-    for (const double v : cpg::Paper6Network::lower()) schema.add_lower(v);
-    for (const double v : cpg::Paper6Network::upper()) schema.add_upper(v);
+    for (const double v : config_.lower) schema.add_lower(v);
+    for (const double v : config_.upper) schema.add_upper(v);
     return schema;
   }
 
@@ -269,8 +280,8 @@ class CpgBiped14 final : public algorithms::Problem {
                              GaitRecording* recording, JointTrace* joints = nullptr) const {
     const auto& values = detail::real_genes(genome, cpg::kPaper6Genes, name());
     std::vector<double> genes(values.begin(), values.end());
-    const auto lo = cpg::Paper6Network::lower();
-    const auto hi = cpg::Paper6Network::upper();
+    const auto& lo = config_.lower;
+    const auto& hi = config_.upper;
     for (std::size_t i = 0; i < genes.size(); ++i) {
       if (genes[i] < lo[i] || genes[i] > hi[i]) {
         throw InvalidInput("genome.real.values[" + std::to_string(i) + "]: outside its bounds (problem cpg.biped14)");
@@ -321,6 +332,7 @@ class CpgBiped14 final : public algorithms::Problem {
       return x - std::abs(y);
     };
     double x = 0.0, y = 0.0;
+    long steps_run = 0, steps_on_support = 0;
     for (long t = 0; t < steps; ++t) {
       cpg::Paper6Sensors s;
       s.torso = robot.torso_angle();
@@ -375,6 +387,8 @@ class CpgBiped14 final : public algorithms::Problem {
         e.measures["time"] = robot.data().time();
         return e;  // fitness 0
       }
+      ++steps_run;
+      if (robot.support_touching()) ++steps_on_support;
       const double f = fitness_now(x, y);
       if (recording != nullptr) recording->add(model_, robot.data(), f);
       if (joints != nullptr) {
@@ -405,6 +419,9 @@ class CpgBiped14 final : public algorithms::Problem {
     // Ours (fall_scaling): a run that ends in a fall keeps only the share of F of the time it
     // lasted, so a lunge that falls at 2 s of 40 earns a twentieth of its distance.
     if (config_.fall_scaling && e.measures["fell"] == 1.0 && e.fitness > 0.0) e.fitness *= time / duration;
+    const double on_support = steps_run > 0 ? static_cast<double>(steps_on_support) / static_cast<double>(steps_run) : 0.0;
+    if (config_.support_penalty && e.fitness > 0.0) e.fitness *= 1.0 - on_support;
+    e.measures["on_support"] = on_support;
     e.measures["time"] = time;
     e.measures["distance"] = x;
     e.measures["deviation"] = y;
@@ -549,7 +566,8 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "switch_ramp", "max_time", "mode", "torque_gain", "initial_state_noise", "physics",
                    "time_step", "iterations", "sor_w", "contacts", "soft_erp", "soft_cfm", "self_collision",
                    "world_cfm", "world_erp", "hash_min_level", "hash_max_level", "stop_margin", "fall_scaling",
-                   "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping"});
+                   "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping",
+                   "support_penalty", "weight_bound", "feedback_bound"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -600,6 +618,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.duration = algorithms::param_or(spec, "duration", kPaper6Seconds, 0.01, 3600.0);
         c.feedback = algorithms::param_or(spec, "feedback", 1.0, 0.0, 1.0) >= 0.5;
         c.fall_scaling = algorithms::param_or(spec, "fall_scaling", 0.0, 0.0, 1.0) >= 0.5;
+        c.support_penalty = algorithms::param_or(spec, "support_penalty", 0.0, 0.0, 1.0) >= 0.5;
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
         c.initial_state_noise = algorithms::param_or(spec, "initial_state_noise", 0.0, 0.0, 10.0);
         c.torque_gain = algorithms::param_or(spec, "torque_gain", kDefaultTorqueGain, 0.0, 10.0);
@@ -652,7 +671,14 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
           c.schedule = cpg::GaitSchedule::parse(schedule, modulation, "problem.options.schedule");
         }
         const std::string switch_genome = option_or(spec, "switch_genome", "");
-        if (!switch_genome.empty()) c.switch_genes = read_switch_genes(switch_genome, "problem.options.switch_genome");
+        const double weight_bound = algorithms::param_or(spec, "weight_bound", cpg::kPaper6WeightBound, 0.01, 10.0);
+        const double feedback_bound =
+            algorithms::param_or(spec, "feedback_bound", cpg::kPaper6FeedbackBound, 0.01, 10.0);
+        c.lower = cpg::Paper6Network::lower(weight_bound, feedback_bound);
+        c.upper = cpg::Paper6Network::upper(weight_bound, feedback_bound);
+        if (!switch_genome.empty()) {
+          c.switch_genes = read_switch_genes(switch_genome, "problem.options.switch_genome", c.lower, c.upper);
+        }
         if (c.schedule.has_switch() && c.switch_genes.empty()) {
           throw InvalidInput("problem.options.schedule: 'switch' needs problem.options.switch_genome (the "
                              "genome file of the network to switch to)");

@@ -1,5 +1,6 @@
 #include "sim/robots/biped14.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -139,6 +140,12 @@ StepStatus Biped14::step() {
     }
   }
   return step_biped(*model_, data_);
+}
+
+bool Biped14::support_touching() const {
+  if (!support_active_) return false;
+  const double reach = kSupportEndRadius + data_.options().fall_contact_height;
+  return std::any_of(ends_.begin(), ends_.end(), [&](dGeomID g) { return dGeomGetPosition(g)[2] < reach; });
 }
 
 double Biped14::hip_height() const { return dBodyGetPosition(data_.body(pelvis_))[2]; }

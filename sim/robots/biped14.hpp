@@ -129,6 +129,9 @@ class Biped14 {
   bool support_active() const { return support_active_; }
   /// Time the support was dropped (s), or -1.
   double support_dropped_at() const { return dropped_at_; }
+  /// The support is active and one of its ends is on the ground (its sphere within
+  /// BipedOptions::fall_contact_height of the floor).
+  bool support_touching() const;
   /// A non-foot link is on the ground or the upper body is down: abort the evaluation.
   bool hip_on_ground() const { return data_.fallen(); }
   /// Pelvis centre height, m.

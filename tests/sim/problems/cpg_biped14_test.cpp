@@ -459,6 +459,44 @@ TEST(CpgBiped14, PdServosNeedAngleModeAndTheirGainsNeedThem) {
               ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("pd_stiffness")));
 }
 
+TEST(CpgBiped14, SupportPenaltyKeepsTheShareOfFOfTheStepsOffTheSupport) {
+  // The Method 1 walker leans on its four-point support part of the time.
+  auto s = method1(7.0);
+  const auto g = genome_of(kMethod1Walker);
+  const auto plain = builtin_problems().make(s)->evaluate(g, 1);
+  const double share = plain.measures.at("on_support");
+  EXPECT_GT(share, 0.05);
+  EXPECT_LT(share, 0.95);
+  (*s.mutable_params())["support_penalty"] = 1;
+  const auto punished = builtin_problems().make(s)->evaluate(g, 1);
+  EXPECT_EQ(punished.measures.at("on_support"), share);
+  EXPECT_NEAR(punished.fitness, plain.fitness * (1.0 - share), 1e-12);
+  // Without a support nothing is on it.
+  auto none = spec(1.0);
+  EXPECT_EQ(builtin_problems().make(none)->evaluate(g, 1).measures.at("on_support"), 0.0);
+}
+
+TEST(CpgBiped14, WeightAndFeedbackBoundsSetTheGenesRangesAndGenomesOutsideThemAreInvalid) {
+  auto s = spec(0.5);
+  (*s.mutable_params())["weight_bound"] = 0.5;
+  (*s.mutable_params())["feedback_bound"] = 0.25;
+  const auto problem = builtin_problems().make(s);
+  const auto schema = problem->schema();
+  ASSERT_EQ(schema.lower_size(), cpg::kPaper6Genes);
+  EXPECT_EQ(schema.lower(0), 0.0);  // presence
+  EXPECT_EQ(schema.upper(0), 1.0);
+  EXPECT_EQ(schema.lower(cpg::kPaper6Connections), -0.5);  // a connection weight
+  EXPECT_EQ(schema.upper(2 * cpg::kPaper6Connections - 1), 0.5);
+  EXPECT_EQ(schema.lower(2 * cpg::kPaper6Connections), -0.25);  // feedback
+  EXPECT_EQ(schema.upper(cpg::kPaper6Genes - 1), 0.25);
+  std::vector<double> g(cpg::kPaper6Genes, 0.0);
+  EXPECT_NO_THROW(problem->evaluate(genome_of(g), 1));
+  g[cpg::kPaper6Connections] = 0.75;  // within the default 2, outside 0.5
+  EXPECT_THAT([&] { problem->evaluate(genome_of(g), 1); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("outside its bounds")));
+  EXPECT_NO_THROW(builtin_problems().make(spec(0.5))->evaluate(genome_of(g), 1));
+}
+
 TEST(CpgBiped14, JointOffsetsNeedAngleMode) {
   auto s = spec(1.0);
   (*s.mutable_options())["mode"] = "torque";
