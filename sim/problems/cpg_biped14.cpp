@@ -14,7 +14,9 @@
 // Params: duration (s), feedback (0/1), support_height, support_distance, support_seconds,
 // hip_threshold, angle_gain, torque_gain, initial_state_noise (random initial CPG states
 // drawn from the task seed, thesis §5.5.2's robustness test), fall_scaling (0/1, ours: a run
-// that ends in a fall keeps F times the share of the duration it lasted), support_penalty (0/1,
+// that ends in a fall keeps F times the share of the duration it lasted), fall_lookback (s, ours:
+// a run that falls keeps the F it had this long before the fall, 0 if it fell sooner; applied
+// before fall_scaling), support_penalty (0/1,
 // Paper VI Method 1's second strategy, "punished for using" the support: F times the share of
 // the steps on which no support end touched the ground; measure on_support is that share's
 // complement, reported always); gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
@@ -112,6 +114,7 @@ struct Config {
   std::array<double, cpg::kPaper6Joints> joint_offset{};
   double initial_state_noise{0.0};  // thesis §5.5.2 robustness test; 0: fixed initial states
   bool fall_scaling{false};         // ours: a fall keeps F times the share of the run it lasted
+  double fall_lookback{0.0};        // ours: a fall keeps the F of this many seconds before it
   // Paper VI Method 1's second strategy: F times the share of the run's steps on which no
   // support end touched the ground.
   bool support_penalty{false};
@@ -333,6 +336,9 @@ class CpgBiped14 final : public algorithms::Problem {
     };
     double x = 0.0, y = 0.0;
     long steps_run = 0, steps_on_support = 0;
+    // fall_lookback: F over the last lookback_steps + 1 steps (a ring), allocated here.
+    const long lookback_steps = std::lround(config_.fall_lookback / world.time_step);
+    std::vector<double> recent_f(static_cast<std::size_t>(lookback_steps + 1), 0.0);
     for (long t = 0; t < steps; ++t) {
       cpg::Paper6Sensors s;
       s.torso = robot.torso_angle();
@@ -390,6 +396,7 @@ class CpgBiped14 final : public algorithms::Problem {
       ++steps_run;
       if (robot.support_touching()) ++steps_on_support;
       const double f = fitness_now(x, y);
+      recent_f[static_cast<std::size_t>(steps_run % (lookback_steps + 1))] = f;
       if (recording != nullptr) recording->add(model_, robot.data(), f);
       if (joints != nullptr) {
         const auto& a = robot.data().joint_angle();
@@ -416,6 +423,13 @@ class CpgBiped14 final : public algorithms::Problem {
     }
     e.fitness = fitness_now(x, y);
     const double time = robot.data().time();
+    // Ours (fall_lookback): a run that falls keeps the F it had fall_lookback s before the
+    // fall (0 if it fell sooner), so the dive of the fall itself earns nothing.
+    if (lookback_steps > 0 && e.measures["fell"] == 1.0) {
+      e.fitness = steps_run > lookback_steps
+                      ? recent_f[static_cast<std::size_t>((steps_run - lookback_steps) % (lookback_steps + 1))]
+                      : 0.0;
+    }
     // Ours (fall_scaling): a run that ends in a fall keeps only the share of F of the time it
     // lasted, so a lunge that falls at 2 s of 40 earns a twentieth of its distance.
     if (config_.fall_scaling && e.measures["fell"] == 1.0 && e.fitness > 0.0) e.fitness *= time / duration;
@@ -567,7 +581,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "time_step", "iterations", "sor_w", "contacts", "soft_erp", "soft_cfm", "self_collision",
                    "world_cfm", "world_erp", "hash_min_level", "hash_max_level", "stop_margin", "fall_scaling",
                    "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping",
-                   "support_penalty", "weight_bound", "feedback_bound"});
+                   "support_penalty", "weight_bound", "feedback_bound", "fall_lookback"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -618,6 +632,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.duration = algorithms::param_or(spec, "duration", kPaper6Seconds, 0.01, 3600.0);
         c.feedback = algorithms::param_or(spec, "feedback", 1.0, 0.0, 1.0) >= 0.5;
         c.fall_scaling = algorithms::param_or(spec, "fall_scaling", 0.0, 0.0, 1.0) >= 0.5;
+        c.fall_lookback = algorithms::param_or(spec, "fall_lookback", 0.0, 0.0, 60.0);
         c.support_penalty = algorithms::param_or(spec, "support_penalty", 0.0, 0.0, 1.0) >= 0.5;
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
         c.initial_state_noise = algorithms::param_or(spec, "initial_state_noise", 0.0, 0.0, 10.0);

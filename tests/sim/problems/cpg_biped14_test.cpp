@@ -497,6 +497,35 @@ TEST(CpgBiped14, WeightAndFeedbackBoundsSetTheGenesRangesAndGenomesOutsideThemAr
   EXPECT_NO_THROW(builtin_problems().make(spec(0.5))->evaluate(genome_of(g), 1));
 }
 
+TEST(CpgBiped14, FallLookbackKeepsTheFitnessOfThatLongBeforeTheFall) {
+  // The shipped phase 2 walker in the default world falls soon after its support drops.
+  auto s = method3_phase2();
+  s.mutable_params()->erase("stop_margin");
+  const auto g = genome_file("genomes/cpg_biped14_m3_phase2_best.textproto");
+  const auto plain = builtin_problems().make(s)->evaluate(g, 1);
+  ASSERT_EQ(plain.measures.at("fell"), 1.0);
+  const double fell_at = plain.measures.at("time");
+  // Its F step by step, from a replay.
+  const auto dir = std::filesystem::temp_directory_path() / ("cpg_biped14_lookback_" + std::to_string(::getpid()));
+  ASSERT_TRUE(builtin_problems().make(s)->write_replay(g, 1, dir, "best"));
+  const auto rows = read_rows(dir / "best.csv");
+  std::filesystem::remove_all(dir);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_NEAR(rows.back()[0], fell_at, 1e-9);
+  EXPECT_NEAR(rows.back()[10], plain.fitness, 1e-5);  // the CSV has 6 digits
+  (*s.mutable_params())["fall_lookback"] = 0.5;
+  const auto looked_back = builtin_problems().make(s)->evaluate(g, 1);
+  const auto before = std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r[0] > fell_at - 0.5 - 1e-6; });
+  ASSERT_NE(before, rows.end());
+  EXPECT_NEAR((*before)[0], fell_at - 0.5, 1e-6);
+  EXPECT_NEAR(looked_back.fitness, (*before)[10], 1e-5);
+  EXPECT_NE(looked_back.fitness, plain.fitness);
+  EXPECT_EQ(looked_back.measures.at("distance"), plain.measures.at("distance"));  // the measures stay
+  // Looking back past the start gives 0.
+  (*s.mutable_params())["fall_lookback"] = fell_at + 1.0;
+  EXPECT_EQ(builtin_problems().make(s)->evaluate(g, 1).fitness, 0.0);
+}
+
 TEST(CpgBiped14, JointOffsetsNeedAngleMode) {
   auto s = spec(1.0);
   (*s.mutable_options())["mode"] = "torque";
