@@ -260,6 +260,10 @@ bool world_is_sane(const WorldConfig& config, const World& world) {
     for (int axis = 0; axis < 3; ++axis) {
       if (std::abs(position[axis]) > config.position_bound) return false;
     }
+    if (config.speed_bound > 0.0) {
+      const dReal* v = dBodyGetLinearVel(body);
+      if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > config.speed_bound * config.speed_bound) return false;
+    }
   }
   return true;
 }

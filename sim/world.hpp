@@ -11,8 +11,8 @@
 // Concurrent QuickStep worlds in one process are therefore *not* reproducible; robots that
 // need determinism under threads use StepMethod::kStandard.
 //
-// Blow-up: after each step every registered body is checked; a NaN or a body beyond
-// `position_bound` marks the step kBlownUp, and the caller ends the evaluation with a flagged
+// Blow-up: after each step every registered body is checked; a NaN, a body beyond
+// `position_bound` or one faster than `speed_bound` marks the step kBlownUp, and the caller ends the evaluation with a flagged
 // result (DESIGN.md invariant 3: a genome that explodes the physics never crashes a worker).
 
 #include <ode/ode.h>
@@ -48,6 +48,7 @@ struct WorldConfig {
   ContactParameters contact;
   int max_contacts_per_pair{4};
   double position_bound{1000.0};  // m: a body beyond |x|, |y| or |z| blew up
+  double speed_bound{0.0};        // m/s: a body faster than this blew up (0: no bound)
 };
 
 /// An internal error ODE reported while stepping (its dDebug/dError handlers throw this
@@ -152,7 +153,7 @@ void restore_world(World& world, const WorldSnapshot& snapshot);
 /// steps the same. Allocates nothing after the first call.
 void canonicalise_space(World& world);
 
-/// True if every registered body has finite state within `position_bound`.
+/// True if every registered body has finite state within `position_bound` and `speed_bound`.
 bool world_is_sane(const WorldConfig& config, const World& world);
 
 }  // namespace evo::sim

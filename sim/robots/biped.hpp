@@ -77,8 +77,12 @@ inline constexpr double kPaper3TimeStep = 0.009;
 /// Paper II: 2500 steps for about 20 s.
 inline constexpr double kPaper2TimeStep = 0.008;
 
+/// A biped body faster than this blew up (WorldConfig::speed_bound), m/s.
+inline constexpr double kBipedSpeedBound = 20.0;
+
 /// The world settings the bipeds are tuned and tested with: friction 1, soft contacts
-/// (ERP 0.2, CFM 1e-5), up to 4 contacts per geom pair, the given stepper.
+/// (ERP 0.2, CFM 1e-5), up to 4 contacts per geom pair, the given stepper, bodies bounded at
+/// kBipedSpeedBound.
 WorldConfig biped_world_config(double time_step, StepMethod method = StepMethod::kQuick,
                                int quick_step_iterations = 20);
 

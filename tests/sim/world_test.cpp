@@ -136,6 +136,20 @@ TEST(World, ABodyBeyondTheBoundIsABlowUp) {
   EXPECT_EQ(step_world(config, world), StepStatus::kBlownUp);
 }
 
+TEST(World, ABodyFasterThanTheSpeedBoundIsABlowUp) {
+  WorldConfig config;
+  config.gravity = 0.0;
+  World world(config);
+  const dBodyID body = world.add_body();
+  dBodySetLinearVel(body, 12.0, 0.0, 16.0);  // 20 m/s
+  EXPECT_EQ(step_world(config, world), StepStatus::kOk);  // no bound by default
+  config.speed_bound = 19.9;
+  EXPECT_EQ(step_world(config, world), StepStatus::kBlownUp);
+  World slower(config);
+  dBodySetLinearVel(slower.add_body(), 0.0, 19.8, 0.0);
+  EXPECT_EQ(step_world(config, slower), StepStatus::kOk);
+}
+
 TEST(World, QuickStepRepeatsAfterReseeding) {
   const auto run = [] {
     WorldConfig config;
