@@ -87,6 +87,9 @@ constexpr double kDefaultTorqueGain = 1.0;
 // 5 per rad (a hip's 30 N m over 0.2 rad of error) and 0.1 s/rad of damping.
 constexpr double kDefaultPdStiffness = 5.0;
 constexpr double kDefaultPdDamping = 0.1;
+// The largest time_step x pd_stiffness / pd_damping accepted (biped14 standing with its
+// CPG outputs at 0 stays up at 1.2 and topples at 1.3).
+constexpr double kMaxPdStepRatio = 1.0;
 // Ours: the CPG network is integrated with 5 ms RK4 steps whatever the physics step (a
 // 10 ms world step takes two of them, with the sensors of the step's start).
 constexpr double kCpgTimeStep = 0.005;
@@ -657,6 +660,18 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         if (servo == "pd") {
           ph.pd_stiffness = algorithms::param_or(spec, "pd_stiffness", kDefaultPdStiffness, 0.01, 1000.0);
           ph.pd_damping = algorithms::param_or(spec, "pd_damping", kDefaultPdDamping, 0.001, 10.0);
+          // The spring is explicit: over one step it moves a joint by time_step k_p / k_d of its
+          // error (the damping limits the speed to the spring's torque over it), so at 2 it
+          // overshoots as far as it started; biped14 standing still topples from 1.3 (measured).
+          const double ratio = ph.pd_stiffness * ph.time_step / ph.pd_damping;
+          if (ratio > kMaxPdStepRatio) {
+            std::ostringstream why;
+            why << "problem.params.pd_stiffness: " << ph.pd_stiffness << " x time_step " << ph.time_step
+                << " / pd_damping " << ph.pd_damping << " = " << ratio << " exceeds " << kMaxPdStepRatio
+                << ": the PD's spring outruns its damping within a step and the joints oscillate; lower "
+                   "pd_stiffness or time_step, or raise pd_damping";
+            throw InvalidInput(why.str());
+          }
         }
         if (spec.params().count("max_time") > 0) {
           c.duration = algorithms::param_or(spec, "max_time", kPaper6Seconds, 0.01, 1e6);

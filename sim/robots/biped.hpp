@@ -130,7 +130,8 @@ struct BipedOptions {
   /// angle_rate), bounded by T, the DOF's max torque, instead of the velocity servo. Units: per
   /// unit of T, 1/rad and s/rad. The damping is solved implicitly (the motor row's CFM is
   /// 1 / (T pd_damping), its speed the spring's torque over that damping), so any damping is
-  /// stable at any step; the spring is explicit (stiffness x step^2 / inertia must stay small).
+  /// stable at any step; the spring is explicit: over a step it closes step x pd_stiffness /
+  /// pd_damping of the error, which must stay below about 1 (biped14 topples from 1.3).
   /// 0: the proportional velocity servo above. The preset speed does not bound a PD joint.
   double pd_stiffness{0.0};
   double pd_damping{0.1};

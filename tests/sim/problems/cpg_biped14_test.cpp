@@ -457,6 +457,12 @@ TEST(CpgBiped14, PdServosNeedAngleModeAndTheirGainsNeedThem) {
   (*s.mutable_params())["pd_stiffness"] = 0;
   EXPECT_THAT([&] { builtin_problems().make(s); },
               ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("pd_stiffness")));
+  // 40 x 0.005 s / 0.1: the explicit spring would outrun its damping in a step.
+  (*s.mutable_params())["pd_stiffness"] = 40;
+  EXPECT_THAT([&] { builtin_problems().make(s); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("outruns its damping")));
+  (*s.mutable_params())["pd_damping"] = 0.2;  // 1.0
+  EXPECT_NO_THROW(builtin_problems().make(s));
 }
 
 TEST(CpgBiped14, SupportPenaltyKeepsTheShareOfFOfTheStepsOffTheSupport) {
