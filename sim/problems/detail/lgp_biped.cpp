@@ -11,6 +11,9 @@
 namespace evo::sim::detail {
 namespace {
 
+constexpr double kLgpStopMargin = 0.035;  // rad
+
+
 namespace lgp = algorithms::lgp;
 
 constexpr double kMaxSpeedWindow = 5.0;  // s, for the max_speed measure
@@ -309,8 +312,9 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
       algorithms::param_or(spec, "lift_spring_constant", 0.0, 0.0, 1e6);
   settings.options.speed_scale =
       algorithms::param_or(spec, "motor_speed_scale", 1.0, 1e-3, 100.0);
-  settings.options.servo_stop_margin =
-      algorithms::param_or(spec, "stop_margin", settings.options.servo_stop_margin, 0.0, 0.5);
+  // Holds are kept 2 degrees inside the stops (BipedOptions::servo_stop_margin: on a stop ODE
+  // drives a motor with full-torque pulses); 0 is the world of the runs before 2026-12-18.
+  settings.options.servo_stop_margin = algorithms::param_or(spec, "stop_margin", kLgpStopMargin, 0.0, 0.5);
   settings.min_swing_time = algorithms::param_or(spec, "min_swing_time", settings.min_swing_time, 0.0, 10.0);
   const auto joints = spec.options().find("active_joints");
   if (joints != spec.options().end()) {
