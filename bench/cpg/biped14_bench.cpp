@@ -17,12 +17,14 @@
 //   --quick: 10 s evaluations instead of 40 s (walkers keep their own durations);
 //   --try: one more physics variant: cpg.biped14 params over the fast physics (time_step,
 //          iterations, sor_w, contacts, soft_erp, soft_cfm, world_cfm, world_erp, hash_min_level,
-//          hash_max_level, self_collision), physics=reference to start from the reference, or
-//          the options joint_gains and locked ('/' for the list's ','), e.g.
+//          hash_max_level, self_collision, pd_stiffness, pd_damping), physics=reference to start
+//          from the reference, or the options servo, joint_gains and locked ('/' for the list's
+//          ','), e.g. --try servo=pd or
 //          --try "joint_gains=hip2=0.2/ankle=0.2/foot=0.2";
 //   PRESET: held (four-point 0.02 m / 2 m, 10 s, no feedback, nothing locked), m1 (four-point 0.1 m / 1 m, 7 s, Method 1's locks, no feedback), m3p1 (Method 3
 //          phase 1: two-point support for 1 s, 40 s, hip2/hip3/ankles locked), m3p2 (Method 3
-//          phase 2: hip3 locked), each at the job files' settings (Method 3 with angle_gain 0.5, as
+//          phase 2: hip3 locked), apd (cpg_biped14_angle_pd: PD servos, two-point support for
+//          2 s, hip3 locked, 20 s), each at the job files' settings (Method 3 with angle_gain 0.5, as
 //          the README's runs); FILE a BestIndividual or
 //          Genome text file.
 
@@ -117,7 +119,7 @@ std::vector<std::pair<std::string, std::string>> parse_settings(const std::strin
 
 void apply(const Variant& v, ProblemSpec& spec) {
   for (const auto& [key, value] : v.settings) {
-    if (key == "physics" || key == "joint_gains" || key == "locked") {
+    if (key == "physics" || key == "joint_gains" || key == "locked" || key == "servo") {
       // Options; '/' stands for the ',' of a list (the --try list splits on ',').
       std::string text = value;
       std::replace(text.begin(), text.end(), '/', ',');
@@ -158,6 +160,11 @@ ProblemSpec preset_spec(const std::string& preset) {
     p["feedback"] = 1;
     p["duration"] = 40;
     p["angle_gain"] = 0.5;  // as the README's Method 3 runs
+    if (preset == "apd") {  // examples/cpg_biped14_angle_pd.textproto (thesis §5.5.1)
+      o["servo"] = "pd";
+      p["support_seconds"] = 2.0;
+      p["duration"] = 20;
+    }
   }
   return spec;
 }

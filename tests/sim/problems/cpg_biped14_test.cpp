@@ -512,7 +512,7 @@ TEST(CpgBiped14, FallLookbackKeepsTheFitnessOfThatLongBeforeTheFall) {
   ASSERT_EQ(plain.measures.at("fell"), 1.0);
   const double fell_at = plain.measures.at("time");
   // Its F step by step, from a replay.
-  const auto dir = std::filesystem::temp_directory_path() / ("cpg_biped14_lookback_" + std::to_string(::getpid()));
+  const auto dir = replay_dir("lookback");
   ASSERT_TRUE(builtin_problems().make(s)->write_replay(g, 1, dir, "best"));
   const auto rows = read_rows(dir / "best.csv");
   std::filesystem::remove_all(dir);
