@@ -561,19 +561,18 @@ StepStatus BipedData::step_with_lazy_bounds(const ArticulatedModel& model) {
 // (BipedOptions::servo_stop_margin); the limit is then the PD's explicit torque, so the joint
 // is pushed off the stop with the regulator's torque, not with T.
 void BipedData::set_pd_motor(const ArticulatedModel& model, std::size_t d, bool warm) {
-  BipedData& data = *this;
   const auto j = static_cast<std::size_t>(model.dof_joint[d]);
   const double max_torque = model.dof_max_torque[d];
-  const double kp = data.options_.pd_stiffness * max_torque;
-  const double kd = data.options_.pd_damping * max_torque;
-  const double error = data.command_[d] - data.angle_[d];
-  const double ahead = warm ? kWarmStartShare * data.axial_torque_[d] : 0.0;
+  const double kp = options_.pd_stiffness * max_torque;
+  const double kd = options_.pd_damping * max_torque;
+  const double error = command_[d] - angle_[d];
+  const double ahead = warm ? kWarmStartShare * axial_torque_[d] : 0.0;
   double limit = std::max(0.0, max_torque - std::abs(ahead));
-  const bool on_stop = data.angle_[d] <= model.dof_lower_limit[d] || data.angle_[d] >= model.dof_upper_limit[d];
-  if (on_stop) limit = std::min(limit, std::abs(kp * error - kd * data.rate_[d]));
-  data.motor_limit_[d] = limit;
-  set_motor_cfm(data.joints_[j], model.joint_type[j], model.dof_axis[d], 1.0 / kd);
-  set_motor(data.joints_[j], model.joint_type[j], model.dof_axis[d], (kp * error - ahead) / kd, limit);
+  const bool on_stop = angle_[d] <= model.dof_lower_limit[d] || angle_[d] >= model.dof_upper_limit[d];
+  if (on_stop) limit = std::min(limit, std::abs(kp * error - kd * rate_[d]));
+  motor_limit_[d] = limit;
+  set_motor_cfm(joints_[j], model.joint_type[j], model.dof_axis[d], 1.0 / kd);
+  set_motor(joints_[j], model.joint_type[j], model.dof_axis[d], (kp * error - ahead) / kd, limit);
 }
 
 StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {

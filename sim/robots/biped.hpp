@@ -19,7 +19,8 @@
 // clamp(servo_gain (hold - angle), -preset, +preset): a plain speed-0 motor creeps under
 // load with QuickStep's iterative solver, and the robot would sag and fall). Servo-target
 // mode (Paper II): speed = clamp(servo_gain (target - angle), -preset, +preset), recomputed
-// every step, so the joint moves to the target at the preset speed and settles there. The
+// every step, so the joint moves to the target at the preset speed and settles there; with
+// BipedOptions::pd_stiffness > 0 a PD regulator follows the target instead. The
 // last command stays in force until the next one; after construction or reset every joint
 // holds the start pose.
 //

@@ -16,7 +16,8 @@
 //
 // Joint locking: a locked DOF is servoed to 0 (the start pose) whatever the controller asks.
 // Angle mode only: the controller gives target angles and each joint's servo (BipedData's
-// servo-target mode, a proportional velocity servo) follows them.
+// servo-target mode: a proportional velocity servo, or a PD regulator with
+// Biped14Physics::pd_stiffness > 0) follows them.
 //
 // Hip-ground contact (Paper VI: aborts an evaluation, so crawling does not pay): a link other
 // than the feet comes within BipedOptions::fall_contact_height of the ground, or the head
