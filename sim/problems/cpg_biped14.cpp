@@ -19,7 +19,9 @@
 // before fall_scaling), support_penalty (0/1,
 // Paper VI Method 1's second strategy, "punished for using" the support: F times the share of
 // the steps on which no support end touched the ground; measure on_support is that share's
-// complement, reported always); gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
+// complement, reported always); measures single_support and airborne (the shares of steps
+// with one foot and with no foot on the ground) and foot_lift (m, the highest either foot's
+// centre of mass rose above its start); gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
 // bias_scale and time_scale (initial levels), option schedule ("T bias=S; T time=S; T stop;
 // T go; T switch"), option switch_genome (the genome file of the network `switch` changes
 // to), ramp, switch_bias, switch_ramp; stop_at / go_at add stop and go events. max_time (the
@@ -338,7 +340,9 @@ class CpgBiped14 final : public algorithms::Problem {
       return x - std::abs(y);
     };
     double x = 0.0, y = 0.0;
-    long steps_run = 0, steps_on_support = 0;
+    long steps_run = 0, steps_on_support = 0, steps_single = 0, steps_airborne = 0;
+    const double foot_start[2] = {robot.data().foot_position(Side::kLeft)[2], robot.data().foot_position(Side::kRight)[2]};
+    double foot_lift = 0.0;
     // fall_lookback: F over the last lookback_steps + 1 steps (a ring), allocated here.
     const long lookback_steps = std::lround(config_.fall_lookback / world.time_step);
     std::vector<double> recent_f(static_cast<std::size_t>(lookback_steps + 1), 0.0);
@@ -398,6 +402,11 @@ class CpgBiped14 final : public algorithms::Problem {
       }
       ++steps_run;
       if (robot.support_touching()) ++steps_on_support;
+      const int feet_down = (robot.foot_contact(Side::kLeft) ? 1 : 0) + (robot.foot_contact(Side::kRight) ? 1 : 0);
+      if (feet_down == 1) ++steps_single;
+      if (feet_down == 0) ++steps_airborne;
+      foot_lift = std::max({foot_lift, robot.data().foot_position(Side::kLeft)[2] - foot_start[0],
+                            robot.data().foot_position(Side::kRight)[2] - foot_start[1]});
       const double f = fitness_now(x, y);
       recent_f[static_cast<std::size_t>(steps_run % (lookback_steps + 1))] = f;
       if (recording != nullptr) recording->add(model_, robot.data(), f);
@@ -439,6 +448,11 @@ class CpgBiped14 final : public algorithms::Problem {
     const double on_support = steps_run > 0 ? static_cast<double>(steps_on_support) / static_cast<double>(steps_run) : 0.0;
     if (config_.support_penalty && e.fitness > 0.0) e.fitness *= 1.0 - on_support;
     e.measures["on_support"] = on_support;
+    // What kind of gait: a shuffle keeps both feet down and lifts them a centimetre or two.
+    const double run_steps = std::max<double>(1.0, static_cast<double>(steps_run));
+    e.measures["single_support"] = static_cast<double>(steps_single) / run_steps;
+    e.measures["airborne"] = static_cast<double>(steps_airborne) / run_steps;
+    e.measures["foot_lift"] = foot_lift;
     e.measures["time"] = time;
     e.measures["distance"] = x;
     e.measures["deviation"] = y;

@@ -432,6 +432,11 @@ TEST(CpgBiped14, PdServosHoldTheStartPoseAtTheirDefaultStiffnessAndNotAtAQuarter
     EXPECT_NEAR(e.measures.at("time"), 6.0, 1e-9);
     EXPECT_LT(std::abs(e.measures.at("distance")), 0.03);
   }
+  for (const auto& e : {velocity, pd}) {  // standing: both feet down, none lifted
+    EXPECT_EQ(e.measures.at("single_support"), 0.0);
+    EXPECT_EQ(e.measures.at("airborne"), 0.0);
+    EXPECT_LT(e.measures.at("foot_lift"), 0.002);
+  }
   // 1.25 per rad: 25 N m/rad per ankle against the 7 kg robot's 24 N m/rad of toppling
   // moment (its centre of mass 0.35 m above the ankles), less the give of knees and hips.
   (*s.mutable_params())["pd_stiffness"] = 1.25;
@@ -473,6 +478,9 @@ TEST(CpgBiped14, SupportPenaltyKeepsTheShareOfFOfTheStepsOffTheSupport) {
   const double share = plain.measures.at("on_support");
   EXPECT_GT(share, 0.05);
   EXPECT_LT(share, 0.95);
+  // It shuffles on the support, one foot off the ground at times, lifting it about 2 cm.
+  EXPECT_GT(plain.measures.at("single_support"), 0.05);
+  EXPECT_NEAR(plain.measures.at("foot_lift"), 0.0226, 0.001);
   (*s.mutable_params())["support_penalty"] = 1;
   const auto punished = builtin_problems().make(s)->evaluate(g, 1);
   EXPECT_EQ(punished.measures.at("on_support"), share);
