@@ -28,6 +28,9 @@
 // replay's --duration) overrides duration. write_replay adds <stem>_joints.csv/.svg (joint
 // angles and the left knee's phase portrait) and <stem>_speed.csv/.svg (forward speed over
 // the last second against time, the schedule's events marked).
+// Param step_fitness (ours, 0/1): F = min(x, half the forward travel of the feet in their
+// swings) - |y|, a swing being a foot at least swing_time s (0.1) off the floor that rose
+// swing_height m (0.01) above its start; measures swings and swing_travel are always reported.
 // Params weight_bound and feedback_bound (ours; default 2 and 2, Paper VI gives none): the
 // genes' ranges, |connection weight| <= weight_bound, |feedback weight or constant| <=
 // feedback_bound (genomes outside them are invalid input).
@@ -70,6 +73,7 @@
 #include "sim/problems/detail/real_genome.hpp"
 #include "sim/problems/detail/replay_files.hpp"
 #include "sim/robots/biped14.hpp"
+#include "sim/robots/footsteps.hpp"
 
 namespace evo::sim {
 namespace {
@@ -95,6 +99,10 @@ constexpr double kMaxPdStepRatio = 1.0;
 // Ours: the CPG network is integrated with 5 ms RK4 steps whatever the physics step (a
 // 10 ms world step takes two of them, with the sensors of the step's start).
 constexpr double kCpgTimeStep = 0.005;
+// Ours (step_fitness): a swing is a foot 0.1 s off the floor that rose 1 cm (a fifth of a
+// human step's time, the shuffles' feet rise 1-3 cm while sliding and touch down within 50 ms).
+constexpr double kDefaultSwingTime = 0.1;
+constexpr double kDefaultSwingHeight = 0.01;
 
 // The DOF each joint CPG drives, and whether its output is mirrored on the right side.
 struct JointDof {
@@ -123,6 +131,12 @@ struct Config {
   // Paper VI Method 1's second strategy: F times the share of the run's steps on which no
   // support end touched the ground.
   bool support_penalty{false};
+  // Ours: F = min(x, half the feet's swing travel) - |y| (Footsteps), so distance made
+  // without steps does not count; a swing is at least swing_time s off the floor and
+  // swing_height m up.
+  bool step_fitness{false};
+  double swing_time{kDefaultSwingTime};
+  double swing_height{kDefaultSwingHeight};
   bool torque_mode{false};
   double torque_gain{kDefaultTorqueGain};
   std::vector<int> locked;  // DOF indices
@@ -331,17 +345,20 @@ class CpgBiped14 final : public algorithms::Problem {
     e.measures["diverged"] = 0.0;
     e.measures["blown_up"] = 0.0;
     e.measures["fell"] = 0.0;
+    const Vec3& fwd = model_.forward;
+    auto forward_of = [&](const Vec3& p) { return (p[0] - x0) * fwd[0] + (p[1] - y0) * fwd[1]; };
+    const std::array<double, 2> foot_start = {robot.data().foot_position(Side::kLeft)[2],
+                                              robot.data().foot_position(Side::kRight)[2]};
+    Footsteps swings(config_.swing_time, config_.swing_height, foot_start);
     auto fitness_now = [&](double& x, double& y) {
       const dReal* p = dBodyGetPosition(robot.data().body(pelvis));
-      const Vec3& f = model_.forward;
       const double dx = p[0] - x0, dy = p[1] - y0;
-      x = dx * f[0] + dy * f[1];
-      y = -dx * f[1] + dy * f[0];
-      return x - std::abs(y);
+      x = dx * fwd[0] + dy * fwd[1];
+      y = -dx * fwd[1] + dy * fwd[0];
+      return (config_.step_fitness ? std::min(x, 0.5 * swings.swing_travel()) : x) - std::abs(y);
     };
     double x = 0.0, y = 0.0;
     long steps_run = 0, steps_on_support = 0, steps_single = 0, steps_airborne = 0;
-    const double foot_start[2] = {robot.data().foot_position(Side::kLeft)[2], robot.data().foot_position(Side::kRight)[2]};
     double foot_lift = 0.0;
     // fall_lookback: F over the last lookback_steps + 1 steps (a ring), allocated here.
     const long lookback_steps = std::lround(config_.fall_lookback / world.time_step);
@@ -407,6 +424,10 @@ class CpgBiped14 final : public algorithms::Problem {
       if (feet_down == 0) ++steps_airborne;
       foot_lift = std::max({foot_lift, robot.data().foot_position(Side::kLeft)[2] - foot_start[0],
                             robot.data().foot_position(Side::kRight)[2] - foot_start[1]});
+      for (const Side side : {Side::kLeft, Side::kRight}) {
+        const Vec3& foot = robot.data().foot_position(side);
+        swings.update(side, robot.foot_contact(side), forward_of(foot), foot[2], robot.data().time());
+      }
       const double f = fitness_now(x, y);
       recent_f[static_cast<std::size_t>(steps_run % (lookback_steps + 1))] = f;
       if (recording != nullptr) recording->add(model_, robot.data(), f);
@@ -453,6 +474,8 @@ class CpgBiped14 final : public algorithms::Problem {
     e.measures["single_support"] = static_cast<double>(steps_single) / run_steps;
     e.measures["airborne"] = static_cast<double>(steps_airborne) / run_steps;
     e.measures["foot_lift"] = foot_lift;
+    e.measures["swings"] = swings.steps();
+    e.measures["swing_travel"] = swings.swing_travel();
     e.measures["time"] = time;
     e.measures["distance"] = x;
     e.measures["deviation"] = y;
@@ -598,7 +621,8 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "time_step", "iterations", "sor_w", "contacts", "soft_erp", "soft_cfm", "self_collision",
                    "world_cfm", "world_erp", "hash_min_level", "hash_max_level", "stop_margin", "fall_scaling",
                    "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping",
-                   "support_penalty", "weight_bound", "feedback_bound", "fall_lookback"});
+                   "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness",
+                   "swing_time", "swing_height"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -651,6 +675,9 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.fall_scaling = algorithms::param_or(spec, "fall_scaling", 0.0, 0.0, 1.0) >= 0.5;
         c.fall_lookback = algorithms::param_or(spec, "fall_lookback", 0.0, 0.0, 60.0);
         c.support_penalty = algorithms::param_or(spec, "support_penalty", 0.0, 0.0, 1.0) >= 0.5;
+        c.step_fitness = algorithms::param_or(spec, "step_fitness", 0.0, 0.0, 1.0) >= 0.5;
+        c.swing_time = algorithms::param_or(spec, "swing_time", kDefaultSwingTime, 0.0, 10.0);
+        c.swing_height = algorithms::param_or(spec, "swing_height", kDefaultSwingHeight, 0.0, 1.0);
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
         c.initial_state_noise = algorithms::param_or(spec, "initial_state_noise", 0.0, 0.0, 10.0);
         c.torque_gain = algorithms::param_or(spec, "torque_gain", kDefaultTorqueGain, 0.0, 10.0);

@@ -6,6 +6,7 @@
 #include "algorithms/contracts.hpp"
 #include "sim/problems/detail/real_genome.hpp"
 #include "sim/problems/detail/replay_files.hpp"
+#include "sim/robots/footsteps.hpp"
 #include "sim/text_tokens.hpp"
 
 namespace evo::sim::detail {
@@ -26,22 +27,6 @@ int signum_direction(double x, double kappa) {
   if (x < -kappa) return -1;
   return 0;
 }
-
-// Counts landings after a swing of at least `min_swing` seconds.
-struct FootstepCounter {
-  std::array<bool, 2> on_floor{true, true};
-  std::array<double, 2> lifted_at{0.0, 0.0};
-  std::array<int, 2> steps{0, 0};
-  void update(const BipedData& data, double min_swing) {
-    for (const Side side : {Side::kLeft, Side::kRight}) {
-      const auto s = static_cast<std::size_t>(side);
-      const bool on = data.foot_on_floor(side);
-      if (on_floor[s] && !on) lifted_at[s] = data.time();
-      if (!on_floor[s] && on && data.time() - lifted_at[s] >= min_swing) ++steps[s];
-      on_floor[s] = on;
-    }
-  }
-};
 
 }  // namespace
 
@@ -114,7 +99,7 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   double best_window_progress = 0.0;
 
   double sum_fitness = 0.0;  // Paper III eq. 2
-  FootstepCounter footsteps;
+  Footsteps footsteps(settings_.min_swing_time, 0.0);
   LgpBipedEnd end = LgpBipedEnd::kTime;
   long move_step = 0;
   bool need_move = true;
@@ -175,7 +160,9 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
       break;
     }
     sum_fitness += displacement(Side::kLeft) + displacement(Side::kRight);
-    footsteps.update(data, settings_.min_swing_time);
+    for (const Side side : {Side::kLeft, Side::kRight}) {
+      footsteps.update(side, data.foot_on_floor(side), 0.0, data.foot_position(side)[2], data.time());
+    }
     const double midpoint = 0.5 * (displacement(Side::kLeft) + displacement(Side::kRight));
     double& window_start = midpoint_ring[static_cast<std::size_t>(step % window)];
     best_window_progress = std::max(best_window_progress, midpoint - (step >= window ? window_start : 0.0));
@@ -231,14 +218,14 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   m["max_speed"] = best_window_progress / std::min(kMaxSpeedWindow, std::max(time, dt));
   m["fell"] = data.fallen() ? 1.0 : 0.0;
   m["energy"] = data.total_energy();
-  m["steps_left"] = footsteps.steps[0];
-  m["steps_right"] = footsteps.steps[1];
+  m["steps_left"] = footsteps.steps(Side::kLeft);
+  m["steps_right"] = footsteps.steps(Side::kRight);
   m["head_height"] = data.head_height();
   m["head_height_start"] = data.start_head_height();
   if (closed) {
     double fitness = sum_fitness;
     if (settings_.footstep_penalty) {
-      fitness /= std::sqrt(std::max(1.0, static_cast<double>(footsteps.steps[0] + footsteps.steps[1])));
+      fitness /= std::sqrt(std::max(1.0, static_cast<double>(footsteps.steps())));
     }
     evaluation.fitness = fitness;
   } else {

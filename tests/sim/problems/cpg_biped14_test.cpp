@@ -540,6 +540,55 @@ TEST(CpgBiped14, FallLookbackKeepsTheFitnessOfThatLongBeforeTheFall) {
   EXPECT_EQ(builtin_problems().make(s)->evaluate(g, 1).fitness, 0.0);
 }
 
+// Method 3's phase 1 set-up with PD servos and fall shaping (the PD shuffle's run).
+proto::ProblemSpec method3_phase1_pd() {
+  auto s = spec(40.0);
+  (*s.mutable_options())["support"] = "two";
+  (*s.mutable_options())["support_duration"] = "first";
+  (*s.mutable_options())["locked"] =
+      "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
+  (*s.mutable_options())["servo"] = "pd";
+  (*s.mutable_params())["angle_gain"] = 0.5;
+  (*s.mutable_params())["fall_lookback"] = 1;
+  (*s.mutable_params())["fall_scaling"] = 1;
+  return s;
+}
+
+TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravel) {
+  // examples/genomes/cpg_biped14_pd_shuffle.textproto slides 6.1 m in 40 s without a footstep.
+  const auto g = genome_file("genomes/cpg_biped14_pd_shuffle.textproto");
+  auto s = method3_phase1_pd();
+  const auto plain = builtin_problems().make(s)->evaluate(g, 1);
+  EXPECT_NEAR(plain.fitness, 6.024791750004912, 1e-6);
+  EXPECT_EQ(plain.measures.at("fell"), 0.0);
+  EXPECT_EQ(plain.measures.at("swings"), 0.0);
+  EXPECT_EQ(plain.measures.at("swing_travel"), 0.0);
+  (*s.mutable_params())["step_fitness"] = 1;
+  const auto stepped = builtin_problems().make(s)->evaluate(g, 1);
+  EXPECT_EQ(stepped.measures.at("distance"), plain.measures.at("distance"));
+  EXPECT_NEAR(stepped.fitness, -std::abs(plain.measures.at("deviation")), 1e-12);
+  // examples/genomes/cpg_biped14_pd_hop.textproto hops on 1.8 m in footsteps and falls:
+  // F = min(x, half the swings' travel) - |y|, then fall_lookback and fall_scaling.
+  const auto hop = genome_file("genomes/cpg_biped14_pd_hop.textproto");
+  s = method3_phase1_pd();
+  s.mutable_params()->erase("fall_lookback");
+  s.mutable_params()->erase("fall_scaling");
+  (*s.mutable_params())["step_fitness"] = 1;
+  const auto hopper = builtin_problems().make(s)->evaluate(hop, 1);
+  EXPECT_EQ(hopper.measures.at("fell"), 1.0);
+  EXPECT_GE(hopper.measures.at("swings"), 4.0);
+  EXPECT_GT(hopper.measures.at("swing_travel"), 1.0);
+  EXPECT_NEAR(hopper.fitness,
+              std::min(hopper.measures.at("distance"), 0.5 * hopper.measures.at("swing_travel")) -
+                  std::abs(hopper.measures.at("deviation")),
+              1e-12);
+  EXPECT_LT(hopper.fitness, hopper.measures.at("distance") - std::abs(hopper.measures.at("deviation")));
+  // Lower thresholds count more swings.
+  (*s.mutable_params())["swing_time"] = 0.02;
+  (*s.mutable_params())["swing_height"] = 0.0;
+  EXPECT_GT(builtin_problems().make(s)->evaluate(hop, 1).measures.at("swings"), hopper.measures.at("swings"));
+}
+
 // A genome found by a run of cpg_biped14_angle_pd (with fall_lookback 1 and fall_scaling 1):
 // at 1.16 s it spins the pelvis until a support end 2 m out is driven deep into the floor
 // within a step, and the contact's correction launched the robot at 23 m/s, 27 m up.

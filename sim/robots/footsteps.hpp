@@ -1,0 +1,61 @@
+#pragma once
+// Footsteps: the landings of a biped's feet and how far forward the feet travelled in their
+// swings. A swing is a foot off the floor for at least min_swing_time s that, if min_rise > 0,
+// rose at least min_rise m above its rest height; it counts as a footstep when the foot lands,
+// and its forward displacement from lift-off to touch-down adds to swing_travel(). A foot that
+// slides along the floor takes no footsteps and travels nothing in swings.
+//
+// Use: Footsteps steps(0.1, 0.01, {rest_left, rest_right}); after every physics step
+// steps.update(Side::kLeft, on_floor, forward, height, time) for each foot.
+#include <algorithm>
+#include <array>
+#include <cstddef>
+
+#include "sim/robots/articulated_model.hpp"
+
+namespace evo::sim {
+
+class Footsteps {
+ public:
+  /// Both feet start on the floor at rest heights `rest_height` (left, right), m.
+  Footsteps(double min_swing_time, double min_rise, std::array<double, 2> rest_height = {0.0, 0.0})
+      : min_swing_time_(min_swing_time), min_rise_(min_rise), rest_height_(rest_height) {}
+
+  /// One sample of a foot: its touch sensor, forward coordinate and height (m), the time (s).
+  void update(Side side, bool on_floor, double forward, double height, double time) {
+    const auto s = static_cast<std::size_t>(side);
+    Foot& f = feet_[s];
+    if (!on_floor) {
+      if (f.on_floor) {
+        f.lifted_at = time;
+        f.lift_forward = forward;
+        f.peak = height;
+      }
+      f.peak = std::max(f.peak, height);
+    } else if (!f.on_floor && time - f.lifted_at >= min_swing_time_ &&
+               (min_rise_ <= 0.0 || f.peak - rest_height_[s] >= min_rise_)) {
+      ++steps_[s];
+      travel_ += forward - f.lift_forward;
+    }
+    f.on_floor = on_floor;
+  }
+
+  /// Footsteps of one foot, and of both.
+  int steps(Side side) const { return steps_[static_cast<std::size_t>(side)]; }
+  int steps() const { return steps_[0] + steps_[1]; }
+  /// Both feet's forward displacement over their counted swings, m.
+  double swing_travel() const { return travel_; }
+
+ private:
+  struct Foot {
+    bool on_floor{true};
+    double lifted_at{0.0}, lift_forward{0.0}, peak{0.0};
+  };
+  double min_swing_time_, min_rise_;
+  std::array<double, 2> rest_height_;
+  std::array<Foot, 2> feet_{};
+  std::array<int, 2> steps_{0, 0};
+  double travel_{0.0};
+};
+
+}  // namespace evo::sim
