@@ -28,9 +28,12 @@
 // replay's --duration) overrides duration. write_replay adds <stem>_joints.csv/.svg (joint
 // angles and the left knee's phase portrait) and <stem>_speed.csv/.svg (forward speed over
 // the last second against time, the schedule's events marked).
-// Param step_fitness (ours, 0/1): F = min(x, half the forward travel of the feet in their
-// swings) - |y|, a swing being a foot at least swing_time s (0.1) off the floor that rose
+// Param step_fitness s (ours, 0 to 1, default 0): F = (1 - s) x + s min(x, half the forward
+// travel of the feet in their swings) - |y|, so at 1 only distance made in steps counts, a swing being a foot at least swing_time s (0.1) off the floor that rose
 // swing_height m (0.01) above its start; measures swings and swing_travel are always reported.
+// Measure jitter: the mean |second difference| of the joint angles over the steps (rad per
+// step, every DOF): the solver noise and vibration a gait rides on (README "CPGs"); param
+// jitter_scale j0 (ours, 0 = off) keeps F times j0 / (j0 + jitter).
 // Params weight_bound and feedback_bound (ours; default 2 and 2, Paper VI gives none): the
 // genes' ranges, |connection weight| <= weight_bound, |feedback weight or constant| <=
 // feedback_bound (genomes outside them are invalid input).
@@ -131,10 +134,11 @@ struct Config {
   // Paper VI Method 1's second strategy: F times the share of the run's steps on which no
   // support end touched the ground.
   bool support_penalty{false};
-  // Ours: F = min(x, half the feet's swing travel) - |y| (Footsteps), so distance made
-  // without steps does not count; a swing is at least swing_time s off the floor and
-  // swing_height m up.
-  bool step_fitness{false};
+  // Ours: the weight s of F = (1 - s) x + s min(x, half the feet's swing travel) - |y|
+  // (Footsteps): at 1 distance made without steps does not count; a swing is at least
+  // swing_time s off the floor and swing_height m up.
+  double step_fitness{0.0};
+  double jitter_scale{0.0};  // ours: F times jitter_scale / (jitter_scale + jitter); 0: off
   double swing_time{kDefaultSwingTime};
   double swing_height{kDefaultSwingHeight};
   bool torque_mode{false};
@@ -355,11 +359,17 @@ class CpgBiped14 final : public algorithms::Problem {
       const double dx = p[0] - x0, dy = p[1] - y0;
       x = dx * fwd[0] + dy * fwd[1];
       y = -dx * fwd[1] + dy * fwd[0];
-      return (config_.step_fitness ? std::min(x, 0.5 * swings.swing_travel()) : x) - std::abs(y);
+      const double s = config_.step_fitness;
+      return (s > 0.0 ? (1.0 - s) * x + s * std::min(x, 0.5 * swings.swing_travel()) : x) - std::abs(y);
     };
     double x = 0.0, y = 0.0;
     long steps_run = 0, steps_on_support = 0, steps_single = 0, steps_airborne = 0;
     double foot_lift = 0.0;
+    // Jitter: the mean |second difference| of the joint angles per step (rad), over every DOF.
+    const std::size_t dofs = model_.num_dofs();
+    std::vector<double> last_angle(robot.data().joint_angle().begin(), robot.data().joint_angle().end());
+    std::vector<double> last_change(dofs, 0.0);
+    double jitter_sum = 0.0;
     // fall_lookback: F over the last lookback_steps + 1 steps (a ring), allocated here.
     const long lookback_steps = std::lround(config_.fall_lookback / world.time_step);
     std::vector<double> recent_f(static_cast<std::size_t>(lookback_steps + 1), 0.0);
@@ -424,6 +434,12 @@ class CpgBiped14 final : public algorithms::Problem {
       if (feet_down == 0) ++steps_airborne;
       foot_lift = std::max({foot_lift, robot.data().foot_position(Side::kLeft)[2] - foot_start[0],
                             robot.data().foot_position(Side::kRight)[2] - foot_start[1]});
+      for (std::size_t d = 0; d < dofs; ++d) {
+        const double change = robot.data().joint_angle()[d] - last_angle[d];
+        if (steps_run > 1) jitter_sum += std::abs(change - last_change[d]);
+        last_change[d] = change;
+        last_angle[d] = robot.data().joint_angle()[d];
+      }
       for (const Side side : {Side::kLeft, Side::kRight}) {
         const Vec3& foot = robot.data().foot_position(side);
         swings.update(side, robot.foot_contact(side), forward_of(foot), foot[2], robot.data().time());
@@ -466,6 +482,10 @@ class CpgBiped14 final : public algorithms::Problem {
     // Ours (fall_scaling): a run that ends in a fall keeps only the share of F of the time it
     // lasted, so a lunge that falls at 2 s of 40 earns a twentieth of its distance.
     if (config_.fall_scaling && e.measures["fell"] == 1.0 && e.fitness > 0.0) e.fitness *= time / duration;
+    const double jitter = steps_run > 1 ? jitter_sum / (static_cast<double>(steps_run - 1) * static_cast<double>(dofs)) : 0.0;
+    // Ours (jitter_scale j0): F times j0 / (j0 + jitter), so a gait that vibrates (rides the
+    // solver's noise or a stick-slip cycle) keeps little of its distance.
+    if (config_.jitter_scale > 0.0 && e.fitness > 0.0) e.fitness *= config_.jitter_scale / (config_.jitter_scale + jitter);
     const double on_support = steps_run > 0 ? static_cast<double>(steps_on_support) / static_cast<double>(steps_run) : 0.0;
     if (config_.support_penalty && e.fitness > 0.0) e.fitness *= 1.0 - on_support;
     e.measures["on_support"] = on_support;
@@ -474,6 +494,7 @@ class CpgBiped14 final : public algorithms::Problem {
     e.measures["single_support"] = static_cast<double>(steps_single) / run_steps;
     e.measures["airborne"] = static_cast<double>(steps_airborne) / run_steps;
     e.measures["foot_lift"] = foot_lift;
+    e.measures["jitter"] = jitter;
     e.measures["swings"] = swings.steps();
     e.measures["swing_travel"] = swings.swing_travel();
     e.measures["time"] = time;
@@ -621,7 +642,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "time_step", "iterations", "sor_w", "contacts", "soft_erp", "soft_cfm", "self_collision",
                    "world_cfm", "world_erp", "hash_min_level", "hash_max_level", "stop_margin", "fall_scaling",
                    "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping",
-                   "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness",
+                   "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness", "pd_implicit", "jitter_scale",
                    "swing_time", "swing_height"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
@@ -675,7 +696,8 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.fall_scaling = algorithms::param_or(spec, "fall_scaling", 0.0, 0.0, 1.0) >= 0.5;
         c.fall_lookback = algorithms::param_or(spec, "fall_lookback", 0.0, 0.0, 60.0);
         c.support_penalty = algorithms::param_or(spec, "support_penalty", 0.0, 0.0, 1.0) >= 0.5;
-        c.step_fitness = algorithms::param_or(spec, "step_fitness", 0.0, 0.0, 1.0) >= 0.5;
+        c.step_fitness = algorithms::param_or(spec, "step_fitness", 0.0, 0.0, 1.0);
+        c.jitter_scale = algorithms::param_or(spec, "jitter_scale", 0.0, 0.0, 1.0);
         c.swing_time = algorithms::param_or(spec, "swing_time", kDefaultSwingTime, 0.0, 10.0);
         c.swing_height = algorithms::param_or(spec, "swing_height", kDefaultSwingHeight, 0.0, 1.0);
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
@@ -695,7 +717,8 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         if (servo == "pd" && c.torque_mode) {
           throw InvalidInput("problem.options.servo: pd servos follow target angles; they need mode angle, not torque");
         }
-        if (servo == "velocity" && (spec.params().count("pd_stiffness") > 0 || spec.params().count("pd_damping") > 0)) {
+        if (servo == "velocity" && (spec.params().count("pd_stiffness") > 0 || spec.params().count("pd_damping") > 0 ||
+                                    spec.params().count("pd_implicit") > 0)) {
           throw InvalidInput("problem.params.pd_stiffness: PD gains need problem.options.servo pd");
         }
         if (servo == "pd") {
@@ -704,8 +727,9 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
           // The spring is explicit: over one step it moves a joint by time_step k_p / k_d of its
           // error (the damping limits the speed to the spring's torque over it), so at 2 it
           // overshoots as far as it started; biped14 standing still topples from 1.3 (measured).
+          ph.pd_implicit_spring = algorithms::param_or(spec, "pd_implicit", 0.0, 0.0, 1.0) >= 0.5;
           const double ratio = ph.pd_stiffness * ph.time_step / ph.pd_damping;
-          if (ratio > kMaxPdStepRatio) {
+          if (!ph.pd_implicit_spring && ratio > kMaxPdStepRatio) {
             std::ostringstream why;
             why << "problem.params.pd_stiffness: " << ph.pd_stiffness << " x time_step " << ph.time_step
                 << " / pd_damping " << ph.pd_damping << " = " << ratio << " exceeds " << kMaxPdStepRatio

@@ -565,14 +565,16 @@ void BipedData::set_pd_motor(const ArticulatedModel& model, std::size_t d, bool 
   const double max_torque = model.dof_max_torque[d];
   const double kp = options_.pd_stiffness * max_torque;
   const double kd = options_.pd_damping * max_torque;
+  // Implicit spring: kp (error - step rate') - kd rate' = kp error - (kd + step kp) rate'.
+  const double row_damping = kd + (options_.pd_implicit_spring ? config_.time_step * kp : 0.0);
   const double error = command_[d] - angle_[d];
   const double ahead = warm ? kWarmStartShare * axial_torque_[d] : 0.0;
   double limit = std::max(0.0, max_torque - std::abs(ahead));
   const bool on_stop = angle_[d] <= model.dof_lower_limit[d] || angle_[d] >= model.dof_upper_limit[d];
   if (on_stop) limit = std::min(limit, std::abs(kp * error - kd * rate_[d]));
   motor_limit_[d] = limit;
-  set_motor_cfm(joints_[j], model.joint_type[j], model.dof_axis[d], 1.0 / kd);
-  set_motor(joints_[j], model.joint_type[j], model.dof_axis[d], (kp * error - ahead) / kd, limit);
+  set_motor_cfm(joints_[j], model.joint_type[j], model.dof_axis[d], 1.0 / row_damping);
+  set_motor(joints_[j], model.joint_type[j], model.dof_axis[d], (kp * error - ahead) / row_damping, limit);
 }
 
 StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {

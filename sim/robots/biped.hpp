@@ -136,6 +136,10 @@ struct BipedOptions {
   /// 0: the proportional velocity servo above. The preset speed does not bound a PD joint.
   double pd_stiffness{0.0};
   double pd_damping{0.1};
+  /// The PD's spring solved implicitly too (backward Euler: the torque is the regulator's at
+  /// the end of the step): the motor row's damping becomes T (pd_damping + step x
+  /// pd_stiffness), its speed the spring's torque over that. Stable at any gain and step.
+  bool pd_implicit_spring{false};
   /// Scales every motor's preset speed (the model file's `speed`), in every mode: 0.5 runs
   /// each joint at half its model speed. Dimensionless, > 0.
   double speed_scale{1.0};

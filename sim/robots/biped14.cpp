@@ -22,6 +22,7 @@ BipedOptions biped14_options(const Biped14Physics& physics) {
   options.servo_stop_margin = physics.stop_margin;
   options.pd_stiffness = physics.pd_stiffness;
   options.pd_damping = physics.pd_damping;
+  options.pd_implicit_spring = physics.pd_implicit_spring;
   return options;
 }
 

@@ -82,6 +82,7 @@ struct Biped14Physics {
   /// this stiffness and pd_damping (BipedOptions::pd_stiffness, per unit of max torque).
   double pd_stiffness{0.0};         // 1/rad
   double pd_damping{0.1};           // s/rad
+  bool pd_implicit_spring{false};   // BipedOptions::pd_implicit_spring
   /// The settings of the earlier sessions: 20 iterations, ODE's joint CFM, set points on the
   /// stops.
   static Biped14Physics reference() {

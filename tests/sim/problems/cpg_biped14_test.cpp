@@ -554,7 +554,7 @@ proto::ProblemSpec method3_phase1_pd() {
   return s;
 }
 
-TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravel) {
+TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravelAtWeightOne) {
   // examples/genomes/cpg_biped14_pd_shuffle.textproto slides 6.1 m in 40 s without a footstep.
   const auto g = genome_file("genomes/cpg_biped14_pd_shuffle.textproto");
   auto s = method3_phase1_pd();
@@ -583,10 +583,42 @@ TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravel) 
                   std::abs(hopper.measures.at("deviation")),
               1e-12);
   EXPECT_LT(hopper.fitness, hopper.measures.at("distance") - std::abs(hopper.measures.at("deviation")));
+  // A weight between blends: F = (1 - s) x + s min(x, half the travel) - |y|.
+  (*s.mutable_params())["step_fitness"] = 0.25;
+  const auto blended = builtin_problems().make(s)->evaluate(hop, 1);
+  EXPECT_NEAR(blended.fitness,
+              0.75 * hopper.measures.at("distance") +
+                  0.25 * std::min(hopper.measures.at("distance"), 0.5 * hopper.measures.at("swing_travel")) -
+                  std::abs(hopper.measures.at("deviation")),
+              1e-12);
   // Lower thresholds count more swings.
   (*s.mutable_params())["swing_time"] = 0.02;
   (*s.mutable_params())["swing_height"] = 0.0;
   EXPECT_GT(builtin_problems().make(s)->evaluate(hop, 1).measures.at("swings"), hopper.measures.at("swings"));
+}
+
+TEST(CpgBiped14, TheShuffleVibratesItsJointsAndJitterScaleKeepsLittleOfItsDistance) {
+  const auto g = genome_file("genomes/cpg_biped14_pd_shuffle.textproto");
+  auto s = method3_phase1_pd();
+  const auto shuffle = builtin_problems().make(s)->evaluate(g, 1);
+  // Its hips jitter with a steady command (README "CPGs"): the mean |second difference| of
+  // the joint angles is several times a held pose's.
+  auto held = s;
+  (*held.mutable_options())["joint_gains"] = "hip1=0,hip2=0,hip3=0,knee=0,ankle=0,foot=0,waist1=0,waist2=0";
+  const auto still = builtin_problems().make(held)->evaluate(g, 1);
+  EXPECT_EQ(still.measures.at("fell"), 0.0);
+  EXPECT_GT(shuffle.measures.at("jitter"), 0.02);
+  EXPECT_GT(shuffle.measures.at("jitter"), 5.0 * still.measures.at("jitter"));
+  // A held pose jitters too, from QuickStep's unconverged solution: less with more iterations.
+  (*held.mutable_params())["iterations"] = 64;
+  const auto converged = builtin_problems().make(held)->evaluate(g, 1);
+  EXPECT_EQ(converged.measures.at("fell"), 0.0);
+  EXPECT_LT(converged.measures.at("jitter"), 0.25 * still.measures.at("jitter"));
+  (*s.mutable_params())["jitter_scale"] = 0.003;
+  const auto scaled = builtin_problems().make(s)->evaluate(g, 1);
+  EXPECT_EQ(scaled.measures.at("jitter"), shuffle.measures.at("jitter"));
+  EXPECT_NEAR(scaled.fitness, shuffle.fitness * 0.003 / (0.003 + shuffle.measures.at("jitter")), 1e-12);
+  EXPECT_LT(scaled.fitness, 0.15 * shuffle.fitness);
 }
 
 // A genome found by a run of cpg_biped14_angle_pd (with fall_lookback 1 and fall_scaling 1):
