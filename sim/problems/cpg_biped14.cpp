@@ -33,7 +33,8 @@
 // swing_height m (0.01) above its start; measures swings and swing_travel are always reported.
 // Measure jitter: the mean |second difference| of the joint angles over the steps (rad per
 // step, every DOF): the solver noise and vibration a gait rides on (README "CPGs"); param
-// jitter_scale j0 (ours, 0 = off) keeps F times j0 / (j0 + jitter).
+// jitter_scale j0 (ours, 0 = off) keeps F times j0 / (j0 + jitter). Param alive_bonus b (ours,
+// default 0): F + b times the share of the run the robot stayed up (1 without a fall).
 // Params weight_bound and feedback_bound (ours; default 2 and 2, Paper VI gives none): the
 // genes' ranges, |connection weight| <= weight_bound, |feedback weight or constant| <=
 // feedback_bound (genomes outside them are invalid input).
@@ -139,6 +140,7 @@ struct Config {
   // swing_time s off the floor and swing_height m up.
   double step_fitness{0.0};
   double jitter_scale{0.0};  // ours: F times jitter_scale / (jitter_scale + jitter); 0: off
+  double alive_bonus{0.0};   // ours: added to F times the share of the run the robot stayed up
   double swing_time{kDefaultSwingTime};
   double swing_height{kDefaultSwingHeight};
   bool torque_mode{false};
@@ -482,12 +484,16 @@ class CpgBiped14 final : public algorithms::Problem {
     // Ours (fall_scaling): a run that ends in a fall keeps only the share of F of the time it
     // lasted, so a lunge that falls at 2 s of 40 earns a twentieth of its distance.
     if (config_.fall_scaling && e.measures["fell"] == 1.0 && e.fitness > 0.0) e.fitness *= time / duration;
+    // Ours (alive_bonus b): b times the share of the run the robot stayed up, added last, so a
+    // population that cannot yet step first learns to stand (Paper III's stages).
+    const double alive_share = e.measures["fell"] == 1.0 ? time / duration : 1.0;
     const double jitter = steps_run > 1 ? jitter_sum / (static_cast<double>(steps_run - 1) * static_cast<double>(dofs)) : 0.0;
     // Ours (jitter_scale j0): F times j0 / (j0 + jitter), so a gait that vibrates (rides the
     // solver's noise or a stick-slip cycle) keeps little of its distance.
     if (config_.jitter_scale > 0.0 && e.fitness > 0.0) e.fitness *= config_.jitter_scale / (config_.jitter_scale + jitter);
     const double on_support = steps_run > 0 ? static_cast<double>(steps_on_support) / static_cast<double>(steps_run) : 0.0;
     if (config_.support_penalty && e.fitness > 0.0) e.fitness *= 1.0 - on_support;
+    e.fitness += config_.alive_bonus * alive_share;
     e.measures["on_support"] = on_support;
     // What kind of gait: a shuffle keeps both feet down and lifts them a centimetre or two.
     const double run_steps = std::max<double>(1.0, static_cast<double>(steps_run));
@@ -642,7 +648,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "time_step", "iterations", "sor_w", "contacts", "soft_erp", "soft_cfm", "self_collision",
                    "world_cfm", "world_erp", "hash_min_level", "hash_max_level", "stop_margin", "fall_scaling",
                    "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping",
-                   "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness", "pd_implicit", "jitter_scale",
+                   "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness", "pd_implicit", "jitter_scale", "alive_bonus",
                    "swing_time", "swing_height"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
@@ -698,6 +704,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.support_penalty = algorithms::param_or(spec, "support_penalty", 0.0, 0.0, 1.0) >= 0.5;
         c.step_fitness = algorithms::param_or(spec, "step_fitness", 0.0, 0.0, 1.0);
         c.jitter_scale = algorithms::param_or(spec, "jitter_scale", 0.0, 0.0, 1.0);
+        c.alive_bonus = algorithms::param_or(spec, "alive_bonus", 0.0, 0.0, 100.0);
         c.swing_time = algorithms::param_or(spec, "swing_time", kDefaultSwingTime, 0.0, 10.0);
         c.swing_height = algorithms::param_or(spec, "swing_height", kDefaultSwingHeight, 0.0, 1.0);
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);

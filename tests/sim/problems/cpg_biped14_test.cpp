@@ -621,6 +621,21 @@ TEST(CpgBiped14, TheShuffleVibratesItsJointsAndJitterScaleKeepsLittleOfItsDistan
   EXPECT_LT(scaled.fitness, 0.15 * shuffle.fitness);
 }
 
+TEST(CpgBiped14, AliveBonusAddsItsShareOfTheTimeTheRobotStayedUp) {
+  auto s = method3_phase1_pd();
+  const auto hop = genome_file("genomes/cpg_biped14_pd_hop.textproto");
+  const auto shuffle = genome_file("genomes/cpg_biped14_pd_shuffle.textproto");
+  const auto problem = builtin_problems().make(s);
+  const auto hop_plain = problem->evaluate(hop, 1);
+  const auto shuffle_plain = problem->evaluate(shuffle, 1);
+  (*s.mutable_params())["alive_bonus"] = 0.5;
+  const auto with_bonus = builtin_problems().make(s);
+  ASSERT_EQ(hop_plain.measures.at("fell"), 1.0);
+  EXPECT_NEAR(with_bonus->evaluate(hop, 1).fitness, hop_plain.fitness + 0.5 * hop_plain.measures.at("time") / 40.0, 1e-12);
+  ASSERT_EQ(shuffle_plain.measures.at("fell"), 0.0);
+  EXPECT_NEAR(with_bonus->evaluate(shuffle, 1).fitness, shuffle_plain.fitness + 0.5, 1e-12);
+}
+
 // A genome found by a run of cpg_biped14_angle_pd (with fall_lookback 1 and fall_scaling 1):
 // at 1.16 s it spins the pelvis until a support end 2 m out is driven deep into the floor
 // within a step, and the contact's correction launched the robot at 23 m/s, 27 m up.

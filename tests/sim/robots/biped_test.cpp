@@ -364,13 +364,14 @@ TEST(BipedMotors, ServoTargetIsReachedAtThePresetSpeed) {
   EXPECT_NEAR(data.joint_angle()[0], 0.0, 0.01);
 }
 
-// A 1 kg arm, 0.4 m long, on a hinge at the top of a 40 kg block standing on the floor: the
-// arm's weight loads the hinge with 1 kg x 9.81 x 0.2 m = 1.96 N m while it is horizontal.
-ArticulatedModel arm_on_a_block(double lower_stop_degrees) {
+// A 1 kg arm (or `arm_kg`), 0.4 m long, on a hinge at the top of a 40 kg block standing on
+// the floor: the arm's weight loads the hinge with 1 kg x 9.81 x 0.2 m = 1.96 N m while it is
+// horizontal.
+ArticulatedModel arm_on_a_block(double lower_stop_degrees, double arm_kg = 1.0) {
   std::string text =
       "name arm\nforward 1 0 0\n"
       "link block\nbox block link block size 0.6 0.6 0.4 mass 40 at 0 0 0.2\n"
-      "link arm\nbox arm link arm size 0.4 0.04 0.04 mass 1 at 0.2 0 0.45\n"
+      "link arm\nbox arm link arm size 0.4 0.04 0.04 mass " + std::to_string(arm_kg) + " at 0.2 0 0.45\n"
       "hinge shoulder parent block child arm anchor 0 0 0.45 axis 0 1 0 limits " +
       std::to_string(lower_stop_degrees) + " 90 speed 360 torque 10\n"
       "imu block\nhead block at 0 0 0.4\ntorso block\nfoot left block\nfoot right block\n";
@@ -434,6 +435,33 @@ TEST(BipedMotors, APdServoIsDampedByItsDampingAndNotBoundByThePresetSpeed) {
   // A 1 rad step saturates the motor: with little damping the arm moves faster than the
   // velocity servo's preset speed (360 deg/s) would let it.
   EXPECT_GT(swing(10.0, 0.02, 1.0).second, 2.0 * model.dof_speed[0]);
+}
+
+TEST(BipedMotors, AnImplicitPdSpringSettlesWhereTheExplicitOneOutrunsItsDamping) {
+  // A 10 g arm (5.3e-4 kg m^2 about the hinge): its inertia barely slows the motor row, so
+  // the explicit spring is stable only while step x k_p is below about k_d + I / step.
+  const ArticulatedModel model = arm_on_a_block(-90, 0.01);
+  const WorldConfig config = biped_world_config(0.005);
+  // 400 N m/rad with 0.5 N m s/rad: 0.005 x 400 = 2 against 0.5 + 0.11.
+  auto hold = [&](bool implicit) {
+    BipedOptions options;
+    options.pd_stiffness = 40.0;
+    options.pd_damping = 0.05;
+    options.pd_implicit_spring = implicit;
+    BipedData data(model, config, options);
+    const std::vector<double> targets{0.0};
+    set_servo_targets(model, data, targets);
+    double last_second_rate = 0.0;
+    for (int t = 0; t < steps_for(config, 3.0); ++t) {
+      if (step_biped(model, data) != StepStatus::kOk) return std::pair{data.joint_angle()[0], 1e9};
+      if (t >= steps_for(config, 2.0)) last_second_rate = std::max(last_second_rate, std::abs(data.joint_rate()[0]));
+    }
+    return std::pair{data.joint_angle()[0], last_second_rate};
+  };
+  const auto [angle, rate] = hold(true);
+  EXPECT_NEAR(std::abs(angle), 0.01962 * std::cos(angle) / 400.0, 1e-5);
+  EXPECT_LT(rate, 1e-3);
+  EXPECT_GT(hold(false).second, 1.0);  // the explicit spring keeps the arm swinging (or blows up)
 }
 
 TEST(BipedMotors, APdServoPressedOnAStopRestsThereWithoutChatter) {
