@@ -77,7 +77,7 @@
 #include "sim/problems/detail/real_genome.hpp"
 #include "sim/problems/detail/replay_files.hpp"
 #include "sim/robots/biped14.hpp"
-#include "sim/robots/footsteps.hpp"
+#include "sim/robots/gait_measures.hpp"
 
 namespace evo::sim {
 namespace {
@@ -367,11 +367,7 @@ class CpgBiped14 final : public algorithms::Problem {
     double x = 0.0, y = 0.0;
     long steps_run = 0, steps_on_support = 0, steps_single = 0, steps_airborne = 0;
     double foot_lift = 0.0;
-    // Jitter: the mean |second difference| of the joint angles per step (rad), over every DOF.
-    const std::size_t dofs = model_.num_dofs();
-    std::vector<double> last_angle(robot.data().joint_angle().begin(), robot.data().joint_angle().end());
-    std::vector<double> last_change(dofs, 0.0);
-    double jitter_sum = 0.0;
+    JointJitter jitter_of_run(robot.data().joint_angle());
     // fall_lookback: F over the last lookback_steps + 1 steps (a ring), allocated here.
     const long lookback_steps = std::lround(config_.fall_lookback / world.time_step);
     std::vector<double> recent_f(static_cast<std::size_t>(lookback_steps + 1), 0.0);
@@ -436,12 +432,7 @@ class CpgBiped14 final : public algorithms::Problem {
       if (feet_down == 0) ++steps_airborne;
       foot_lift = std::max({foot_lift, robot.data().foot_position(Side::kLeft)[2] - foot_start[0],
                             robot.data().foot_position(Side::kRight)[2] - foot_start[1]});
-      for (std::size_t d = 0; d < dofs; ++d) {
-        const double change = robot.data().joint_angle()[d] - last_angle[d];
-        if (steps_run > 1) jitter_sum += std::abs(change - last_change[d]);
-        last_change[d] = change;
-        last_angle[d] = robot.data().joint_angle()[d];
-      }
+      jitter_of_run.update(robot.data().joint_angle());
       for (const Side side : {Side::kLeft, Side::kRight}) {
         const Vec3& foot = robot.data().foot_position(side);
         swings.update(side, robot.foot_contact(side), forward_of(foot), foot[2], robot.data().time());
@@ -487,7 +478,7 @@ class CpgBiped14 final : public algorithms::Problem {
     // Ours (alive_bonus b): b times the share of the run the robot stayed up, added last, so a
     // population that cannot yet step first learns to stand (Paper III's stages).
     const double alive_share = e.measures["fell"] == 1.0 ? time / duration : 1.0;
-    const double jitter = steps_run > 1 ? jitter_sum / (static_cast<double>(steps_run - 1) * static_cast<double>(dofs)) : 0.0;
+    const double jitter = jitter_of_run.mean();
     // Ours (jitter_scale j0): F times j0 / (j0 + jitter), so a gait that vibrates (rides the
     // solver's noise or a stick-slip cycle) keeps little of its distance.
     if (config_.jitter_scale > 0.0 && e.fitness > 0.0) e.fitness *= config_.jitter_scale / (config_.jitter_scale + jitter);

@@ -31,7 +31,7 @@ target_link_libraries(uf_robot_test PRIVATE evo_sim)
 evo_test(biped_test
   robots/articulated_model_test.cpp
   robots/biped_test.cpp
-  robots/footsteps_test.cpp)
+  robots/gait_measures_test.cpp)
 target_link_libraries(biped_test PRIVATE evo_sim)
 target_compile_definitions(biped_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

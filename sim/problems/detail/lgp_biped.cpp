@@ -6,7 +6,7 @@
 #include "algorithms/contracts.hpp"
 #include "sim/problems/detail/real_genome.hpp"
 #include "sim/problems/detail/replay_files.hpp"
-#include "sim/robots/footsteps.hpp"
+#include "sim/robots/gait_measures.hpp"
 #include "sim/text_tokens.hpp"
 
 namespace evo::sim::detail {
@@ -100,6 +100,7 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
 
   double sum_fitness = 0.0;  // Paper III eq. 2
   Footsteps footsteps(settings_.min_swing_time, 0.0);
+  JointJitter jitter(data.joint_angle());
   LgpBipedEnd end = LgpBipedEnd::kTime;
   long move_step = 0;
   bool need_move = true;
@@ -160,6 +161,7 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
       break;
     }
     sum_fitness += displacement(Side::kLeft) + displacement(Side::kRight);
+    jitter.update(data.joint_angle());
     for (const Side side : {Side::kLeft, Side::kRight}) {
       footsteps.update(side, data.foot_on_floor(side), 0.0, data.foot_position(side)[2], data.time());
     }
@@ -220,6 +222,7 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   m["energy"] = data.total_energy();
   m["steps_left"] = footsteps.steps(Side::kLeft);
   m["steps_right"] = footsteps.steps(Side::kRight);
+  m["jitter"] = jitter.mean();
   m["head_height"] = data.head_height();
   m["head_height_start"] = data.start_head_height();
   if (closed) {

@@ -1,7 +1,12 @@
-// Footsteps: landings after a long and high enough swing, and the swings' forward travel.
+// Footsteps (landings after a long and high enough swing, the swings' forward travel) and
+// JointJitter (the joint angles' mean |second difference|).
 #include <gtest/gtest.h>
 
-#include "sim/robots/footsteps.hpp"
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "sim/robots/gait_measures.hpp"
 
 namespace evo::sim {
 namespace {
@@ -53,6 +58,25 @@ TEST(Footsteps, WithoutARiseThresholdEveryLongEnoughSwingIsAStep) {
   t = move(steps, Side::kRight, t, 0.04, false, 0.0, 0.0, 0.0);  // 40 ms: not a step
   move(steps, Side::kRight, t, 0.1, true, 0.0, 0.0, 0.0);
   EXPECT_EQ(steps.steps(Side::kRight), 1);
+}
+
+TEST(JointJitter, IsTheMeanAbsoluteSecondDifferenceOverStepsAndJoints) {
+  // Joint 0 moves at a constant rate (no second difference); joint 1 alternates +-a.
+  const double a = 0.01;
+  JointJitter jitter(std::vector<double>{0.0, 0.0});
+  EXPECT_EQ(jitter.mean(), 0.0);
+  for (int t = 1; t <= 101; ++t) jitter.update(std::vector<double>{0.002 * t, t % 2 ? a : -a});
+  // Joint 1's changes: +a, then -2a, +2a, ...: 100 second differences of 4a (the first 3a).
+  EXPECT_NEAR(jitter.mean(), (3 * a + 99 * 4 * a) / (100.0 * 2.0), 1e-12);
+}
+
+TEST(JointJitter, OfASmoothWalkingSwingIsSmall) {
+  // A 1 Hz swing of amplitude 0.25 rad at 5 ms steps: |second difference| <= A w^2 dt^2.
+  JointJitter jitter(std::vector<double>{0.0});
+  const double w = 2 * std::numbers::pi;
+  for (int t = 1; t <= 400; ++t) jitter.update(std::vector<double>{0.25 * std::sin(w * 0.005 * t)});
+  EXPECT_LT(jitter.mean(), 0.25 * w * w * 0.005 * 0.005);
+  EXPECT_GT(jitter.mean(), 0.5 * 0.25 * w * w * 0.005 * 0.005);  // the mean of |sin| is 2/pi
 }
 
 }  // namespace

@@ -1,4 +1,6 @@
 #pragma once
+// What kind of gait a run was, measured step by step: Footsteps and JointJitter.
+//
 // Footsteps: the landings of a biped's feet and how far forward the feet travelled in their
 // swings. A swing is a foot off the floor for at least min_swing_time s that, if min_rise > 0,
 // rose at least min_rise m above its rest height; it counts as a footstep when the foot lands,
@@ -9,7 +11,10 @@
 // steps.update(Side::kLeft, on_floor, forward, height, time) for each foot.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
+#include <span>
+#include <vector>
 
 #include "sim/robots/articulated_model.hpp"
 
@@ -56,6 +61,40 @@ class Footsteps {
   std::array<Foot, 2> feet_{};
   std::array<int, 2> steps_{0, 0};
   double travel_{0.0};
+};
+
+/// The mean |second difference| of the joint angles per step over every DOF (rad): a smooth
+/// 1 Hz swing of 0.5 rad at 5 ms steps gives 5e-4; QuickStep's unconverged solution and
+/// vibrating gaits give many times that (README "CPGs", the solver noise). Allocates at
+/// construction only.
+class JointJitter {
+ public:
+  /// `start`: the joint angles before the first step.
+  explicit JointJitter(std::span<const double> start)
+      : last_angle_(start.begin(), start.end()), last_change_(start.size(), 0.0) {}
+
+  /// The joint angles after a step.
+  void update(std::span<const double> angles) {
+    for (std::size_t d = 0; d < last_angle_.size(); ++d) {
+      const double change = angles[d] - last_angle_[d];
+      if (steps_ > 0) sum_ += std::abs(change - last_change_[d]);
+      last_change_[d] = change;
+      last_angle_[d] = angles[d];
+    }
+    ++steps_;
+  }
+
+  /// rad per step; 0 before two steps.
+  double mean() const {
+    return steps_ > 1 && !last_angle_.empty()
+               ? sum_ / (static_cast<double>(steps_ - 1) * static_cast<double>(last_angle_.size()))
+               : 0.0;
+  }
+
+ private:
+  std::vector<double> last_angle_, last_change_;
+  double sum_{0.0};
+  long steps_{0};
 };
 
 }  // namespace evo::sim
