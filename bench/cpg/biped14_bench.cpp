@@ -5,7 +5,9 @@
 //  - the CPG part of a control step alone (Paper VI's 28-neuron network: feedback + one RK4
 //    step) and its share of a whole control step (CPG + ODE);
 //  - CPU seconds of one 40 s cpg.biped14 evaluation with that support, and evaluations/s,
-//    per physics variant, with the ratio to the reference;
+//    per physics variant, with the ratio to the reference, and the solver's noise in it: the
+//    random genome's jitter and that of the robot holding its start pose ("held"; the mean
+//    |second difference| of the joint angles per step, rad; README "CPGs");
 //  - the evolved walkers (--walker FILE:PRESET, and the Method 1 best of examples/genomes by
 //    default): F and the time walked per physics variant, so a faster physics that stops them
 //    walking shows here.
@@ -305,7 +307,7 @@ int main(int argc, char** argv) {
   for (const double g : genes) random_genome.mutable_real()->add_values(g);
 
   std::printf("\none cpg.biped14 evaluation (random genome, four-point support, %.0f s) and the walkers:\n", seconds);
-  std::printf("%-40s %10s %8s %8s%s", "physics", "CPU s", "ratio", "eval/s",
+  std::printf("%-40s %10s %8s %8s %8s %8s%s", "physics", "CPU s", "ratio", "eval/s", "jitter", "held",
               InstructionCounter().read() >= 0.0 ? "  G instr    ratio" : "");
   for (const Walker& w : walkers) std::printf(" | %s %s: F m, walked s, CPU s, ratio[, G instr, ratio]", w.preset.c_str(), w.file.substr(w.file.rfind('/') + 1).c_str());
   std::printf("\n");
@@ -319,6 +321,7 @@ int main(int argc, char** argv) {
     evo::algorithms::Evaluation e;
     std::vector<double> walker_cpu, walker_instructions;
     std::vector<evo::algorithms::Evaluation> walker_e;
+    double held_jitter{0.0};  // the same robot holding its start pose: the solver's noise
   };
   std::vector<Row> rows;
   for (const Variant& v : variants) {
@@ -326,6 +329,11 @@ int main(int argc, char** argv) {
     apply(v, spec);
     Row row;
     row.problem = builtin_problems().make(spec);
+    {
+      ProblemSpec held = spec;
+      (*held.mutable_options())["joint_gains"] = "hip1=0,hip2=0,hip3=0,knee=0,ankle=0,foot=0,waist1=0,waist2=0";
+      row.held_jitter = builtin_problems().make(held)->evaluate(random_genome, 1).measures.at("jitter");
+    }
     for (const Walker& w : walkers) {
       ProblemSpec ws = preset_spec(w.preset);
       apply(v, ws);
@@ -355,7 +363,8 @@ int main(int argc, char** argv) {
   }
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& row = rows[i];
-    std::printf("%-40s %10.3f %7.2fx %8.2f", variants[i].label.c_str(), row.cpu, rows[0].cpu / row.cpu, 1.0 / row.cpu);
+    std::printf("%-40s %10.3f %7.2fx %8.2f %8.5f %8.5f", variants[i].label.c_str(), row.cpu, rows[0].cpu / row.cpu,
+                1.0 / row.cpu, row.e.measures.at("jitter"), row.held_jitter);
     if (row.instructions > 0.0) {
       std::printf(" %8.3f %7.2fx", 1e-9 * row.instructions, rows[0].instructions / row.instructions);
     }
