@@ -43,7 +43,7 @@
 // DOF's max torque; params pd_stiffness 1/rad, default 5, and pd_damping s/rad, default 0.1).
 // Physics (sim/robots/biped14.hpp Biped14Physics; README "bench"): option physics = fast
 // (default) | reference (the world of the earlier sessions' walkers), and params over it:
-// time_step, iterations, sor_w, contacts, soft_erp, soft_cfm, world_cfm, world_erp,
+// time_step, iterations, exact (0/1: dWorldStep's exact LCP instead of QuickStep), sor_w, contacts, soft_erp, soft_cfm, world_cfm, world_erp,
 // hash_min_level, hash_max_level, self_collision (0/1), stop_margin (rad: servo set points kept
 // this far inside the stops; fast 0.035, reference 0, where knees chatter on their stops). The CPG
 // network is integrated in 5 ms RK4 steps whatever the world's step.
@@ -639,7 +639,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "time_step", "iterations", "sor_w", "contacts", "soft_erp", "soft_cfm", "self_collision",
                    "world_cfm", "world_erp", "hash_min_level", "hash_max_level", "stop_margin", "fall_scaling",
                    "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping",
-                   "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness", "pd_implicit", "jitter_scale", "alive_bonus",
+                   "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness", "pd_implicit", "jitter_scale", "alive_bonus", "exact",
                    "swing_time", "swing_height"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
@@ -678,6 +678,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         Biped14Physics& ph = c.physics;
         ph.time_step = algorithms::param_or(spec, "time_step", ph.time_step, 0.001, 0.02);
         ph.iterations = static_cast<int>(algorithms::param_or(spec, "iterations", ph.iterations, 1, 200));
+        ph.exact = algorithms::param_or(spec, "exact", ph.exact ? 1.0 : 0.0, 0.0, 1.0) >= 0.5;
         ph.sor_w = algorithms::param_or(spec, "sor_w", ph.sor_w, 0.1, 1.9);
         ph.max_contacts = static_cast<int>(algorithms::param_or(spec, "contacts", ph.max_contacts, 1, 8));
         ph.soft_erp = algorithms::param_or(spec, "soft_erp", ph.soft_erp, 0.01, 1.0);

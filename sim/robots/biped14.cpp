@@ -37,7 +37,8 @@ int required_link(const ArticulatedModel& model, const std::string& name) {
 WorldConfig biped14_world_config() { return biped14_world_config(Biped14Physics::reference()); }
 
 WorldConfig biped14_world_config(const Biped14Physics& physics) {
-  WorldConfig config = biped_world_config(physics.time_step, StepMethod::kQuick, physics.iterations);
+  WorldConfig config = biped_world_config(physics.time_step, physics.exact ? StepMethod::kStandard : StepMethod::kQuick,
+                                          physics.iterations);
   config.max_contacts_per_pair = physics.max_contacts;
   config.contact.soft_erp = physics.soft_erp;
   config.contact.soft_cfm = physics.soft_cfm;
