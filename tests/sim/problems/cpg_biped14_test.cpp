@@ -614,6 +614,16 @@ TEST(CpgBiped14, TheShuffleVibratesItsJointsAndJitterScaleKeepsLittleOfItsDistan
   const auto converged = builtin_problems().make(held)->evaluate(g, 1);
   EXPECT_EQ(converged.measures.at("fell"), 0.0);
   EXPECT_LT(converged.measures.at("jitter"), 0.25 * still.measures.at("jitter"));
+  // dWorldStep's exact LCP has none, and there the shuffle falls as its support drops.
+  (*held.mutable_params())["exact"] = 1;
+  const auto exact = builtin_problems().make(held)->evaluate(g, 1);
+  EXPECT_EQ(exact.measures.at("fell"), 0.0);
+  EXPECT_LT(exact.measures.at("jitter"), 1e-5);
+  auto exact_shuffle = s;
+  (*exact_shuffle.mutable_params())["exact"] = 1;
+  const auto fell = builtin_problems().make(exact_shuffle)->evaluate(g, 1);
+  EXPECT_EQ(fell.measures.at("fell"), 1.0);
+  EXPECT_LT(fell.measures.at("time"), 2.0);
   (*s.mutable_params())["jitter_scale"] = 0.003;
   const auto scaled = builtin_problems().make(s)->evaluate(g, 1);
   EXPECT_EQ(scaled.measures.at("jitter"), shuffle.measures.at("jitter"));
