@@ -56,6 +56,19 @@ constexpr std::size_t kRelayedWorkers = 1000;
 constexpr double kJobNameCheckSeconds = 0.3;
 constexpr double kPredecessorWaitSeconds = 30.0;
 
+// --resume accepts a job that differs from the checkpoint's only in a larger, finite
+// budget.evaluations (a finished run extended); everything else must be the same.
+bool raises_only_the_evaluation_budget(const proto::JobSpec& saved, const proto::JobSpec& asked) {
+  const std::uint64_t before = saved.budget().evaluations();
+  const std::uint64_t after = asked.budget().evaluations();
+  if (before == 0 || after <= before) return false;
+  proto::JobSpec a = saved;
+  proto::JobSpec b = asked;
+  a.mutable_budget()->set_evaluations(0);
+  b.mutable_budget()->set_evaluations(0);
+  return google::protobuf::util::MessageDifferencer::Equals(a, b);
+}
+
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -341,10 +354,15 @@ void Coordinator::Impl::start() {
     if (!checkpoint) {
       throw InvalidInput("--resume: no checkpoint.pb in " + options.run_dir.string());
     }
-    if (!google::protobuf::util::MessageDifferencer::Equals(checkpoint->spec(), spec)) {
+    const bool same_job = google::protobuf::util::MessageDifferencer::Equals(checkpoint->spec(), spec);
+    if (!same_job && !raises_only_the_evaluation_budget(checkpoint->spec(), spec)) {
       throw InvalidInput("--resume: the job differs from the one in " +
                          (options.run_dir / "checkpoint.pb").string() +
-                         " (resume with the same job file)");
+                         " (resume with the same job file; only budget.evaluations may be raised)");
+    }
+    if (!same_job) {
+      spdlog::info("job {}: --resume raises the budget from {} to {} evaluations", job,
+                   checkpoint->spec().budget().evaluations(), spec.budget().evaluations());
     }
     if (checkpoint->shard() != shard) {
       throw InvalidInput("--resume: " + (options.run_dir / "checkpoint.pb").string() +
@@ -378,6 +396,7 @@ void Coordinator::Impl::start() {
     if (reuse) reuse->restore(checkpoint->reuse());
     reused = checkpoint->reused();
     folder.emplace(options.run_dir, &*checkpoint);
+    if (!same_job) folder->write_job(spec);
     for (auto& task : model->pending()) {
       // Their results go into the restored cache like any task's.
       if (reuse) reuse_keys.emplace(task.id, ResultCache::key_of(task.genome));

@@ -4,6 +4,7 @@
 
 #include <signal.h>
 
+#include <map>
 #include <regex>
 
 #include "tests/support/harness.hpp"
@@ -132,6 +133,48 @@ TEST(IslandModelEndToEnd, SameSeedAndOneWorkerGiveIdenticalStatsEmbeddedAndDistr
   EXPECT_EQ(read_file(env.dir() / "a" / "stats.jsonl"), read_file(env.dir() / "c" / "stats.jsonl"));
   EXPECT_EQ(read_file(env.dir() / "a" / "migrations.csv"), read_file(env.dir() / "c" / "migrations.csv"));
   EXPECT_EQ(read_file(env.dir() / "a" / "best.textproto"), read_file(env.dir() / "b" / "best.textproto"));
+}
+
+TEST(IslandModelEndToEnd, AFinishedRunResumedWithARaisedBudgetGoesOnToIt) {
+  TestEnv env("extend");
+  const auto job = env.write_file("job.textproto", job_text({.name = "e2e-extend", .budget = 4000}));
+  const auto dir = env.dir() / "run";
+  auto run = [&](const std::string& label, std::vector<std::string> extra) {
+    std::vector<std::string> args{"run", job.string(), "--workers", "1", "--run-dir", dir.string(), "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    Process p(env.dir(), label, args);
+    const auto code = p.wait(milliseconds(60000));
+    return std::pair{code.value_or(-1), p.err()};
+  };
+  ASSERT_EQ(run("first", {}).first, 0);
+  ASSERT_EQ(summary_value(dir, "evaluations"), 4000);
+  const double best_before = summary_value(dir, "best");
+  const auto [code, log] = run("extended", {"--resume", "--set", "budget.evaluations=7000"});
+  ASSERT_EQ(code, 0) << log;
+  EXPECT_THAT(log, HasSubstr("--resume raises the budget from 4000 to 7000 evaluations"));
+  EXPECT_EQ(summary_value(dir, "evaluations"), 7000);
+  EXPECT_EQ(summary_value(dir, "resumes"), 1);
+  EXPECT_EQ(summary_value(dir, "resumed_from"), 4000);
+  EXPECT_GE(summary_value(dir, "best"), best_before);  // steady state: the best is never replaced
+  EXPECT_THAT(read_file(dir / "job.textproto"), HasSubstr("evaluations: 7000"));
+  // The stats read as one run: each deme's evaluation points strictly increase.
+  std::map<std::string, long> last;
+  for (const auto& row : read_csv(dir / "stats.csv")) {
+    const long e = std::stol(row.at("evaluations"));
+    if (last.count(row.at("deme")) > 0) {
+      EXPECT_GT(e, last[row.at("deme")]);
+    }
+    last[row.at("deme")] = e;
+  }
+  EXPECT_EQ(last["0"], 7000);
+  // A lower budget, or any other change, is another job: refused, the folder untouched.
+  const auto lower = run("lower", {"--resume", "--set", "budget.evaluations=5000"});
+  EXPECT_NE(lower.first, 0);
+  EXPECT_THAT(lower.second, HasSubstr("only budget.evaluations may be raised"));
+  const auto other = run("other", {"--resume", "--set", "budget.evaluations=9000", "--set", "seed=8"});
+  EXPECT_NE(other.first, 0);
+  EXPECT_THAT(other.second, HasSubstr("the job differs"));
+  EXPECT_EQ(summary_value(dir, "evaluations"), 7000);
 }
 
 TEST(IslandModelEndToEnd, SynchronousModeWaitsAtBarriersAndAsynchronousDoesNot) {
