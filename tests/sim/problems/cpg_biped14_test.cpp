@@ -646,6 +646,24 @@ TEST(CpgBiped14, AliveBonusAddsItsShareOfTheTimeTheRobotStayedUp) {
   EXPECT_NEAR(with_bonus->evaluate(shuffle, 1).fitness, shuffle_plain.fitness + 0.5, 1e-12);
 }
 
+TEST(CpgBiped14, TheExactWorldsBestStepsWithAlternatingFeetAndLastsWithoutTheSolversNoise) {
+  // examples/cpg_biped14_exact.textproto's problem (Method 3 phase 1, PD, exact solver).
+  auto s = method3_phase1_pd();
+  (*s.mutable_params())["duration"] = 20;
+  (*s.mutable_params())["exact"] = 1;
+  (*s.mutable_params())["pd_damping"] = 0.3;
+  (*s.mutable_params())["step_fitness"] = 1;
+  const auto g = genome_file("genomes/cpg_biped14_exact_best.textproto");
+  const auto e = builtin_problems().make(s)->evaluate(g, 1);
+  EXPECT_NEAR(e.fitness, 2.737785419986444, 1e-6);
+  EXPECT_EQ(e.measures.at("fell"), 0.0);
+  EXPECT_GE(e.measures.at("swings"), 50.0);          // footsteps, not a slide
+  EXPECT_GT(e.measures.at("single_support"), 0.5);   // one foot down more than half the time
+  EXPECT_LT(e.measures.at("airborne"), 0.01);        // a walk, not a run or hops
+  EXPECT_LT(e.measures.at("jitter"), 1e-3);
+  EXPECT_GT(e.measures.at("distance"), 5.0);
+}
+
 // A genome found by a run of cpg_biped14_angle_pd (with fall_lookback 1 and fall_scaling 1):
 // at 1.16 s it spins the pelvis until a support end 2 m out is driven deep into the floor
 // within a step, and the contact's correction launched the robot at 23 m/s, 27 m up.
