@@ -351,6 +351,10 @@ class CpgBiped14 final : public algorithms::Problem {
     e.measures["diverged"] = 0.0;
     e.measures["blown_up"] = 0.0;
     e.measures["fell"] = 0.0;
+    // An evaluation cut short by divergence or a blow-up still reports these (as 0).
+    e.measures["jitter"] = 0.0;
+    e.measures["swings"] = 0.0;
+    e.measures["swing_travel"] = 0.0;
     const Vec3& fwd = model_.forward;
     auto forward_of = [&](const Vec3& p) { return (p[0] - x0) * fwd[0] + (p[1] - y0) * fwd[1]; };
     const std::array<double, 2> foot_start = {robot.data().foot_position(Side::kLeft)[2],

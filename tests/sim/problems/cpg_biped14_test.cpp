@@ -97,6 +97,8 @@ TEST(CpgBiped14, ADivergingNetworkEndsWithFitnessZero) {
   const auto e = problem->evaluate(genome_of(g), 1);
   EXPECT_EQ(e.measures.at("diverged"), 1.0);
   EXPECT_EQ(e.fitness, 0.0);
+  EXPECT_EQ(e.measures.at("jitter"), 0.0);  // the gait measures are there, as 0
+  EXPECT_EQ(e.measures.at("swings"), 0.0);
 }
 
 // The left knee angle's swing over [from, to) s in a replay's _joints.csv: the range from its
