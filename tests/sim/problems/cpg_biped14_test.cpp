@@ -664,6 +664,14 @@ TEST(CpgBiped14, TheExactWorldsBestStepsWithAlternatingFeetAndLastsWithoutTheSol
   EXPECT_LT(e.measures.at("airborne"), 0.01);        // a walk, not a run or hops
   EXPECT_LT(e.measures.at("jitter"), 1e-3);
   EXPECT_GT(e.measures.at("distance"), 5.0);
+  // Its phase 2 (hip2 and the ankles unlocked at a quarter of their CPGs' output) steps too.
+  (*s.mutable_options())["locked"] = "left_hip3,right_hip3";
+  (*s.mutable_options())["joint_gains"] = "hip2=0.25,ankle=0.25,foot=0.25";
+  const auto p2 = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_exact_phase2_best.textproto"), 1);
+  EXPECT_NEAR(p2.fitness, 3.3032278382327878, 1e-6);
+  EXPECT_EQ(p2.measures.at("fell"), 0.0);
+  EXPECT_GE(p2.measures.at("swings"), 55.0);
+  EXPECT_GT(p2.measures.at("single_support"), 0.6);
 }
 
 // A genome found by a run of cpg_biped14_angle_pd (with fall_lookback 1 and fall_scaling 1):
