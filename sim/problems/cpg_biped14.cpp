@@ -29,8 +29,9 @@
 // angles and the left knee's phase portrait) and <stem>_speed.csv/.svg (forward speed over
 // the last second against time, the schedule's events marked).
 // Param step_fitness s (ours, 0 to 1, default 0): F = (1 - s) x + s min(x, half the forward
-// travel of the feet in their swings) - |y|, so at 1 only distance made in steps counts, a swing being a foot at least swing_time s (0.1) off the floor that rose
-// swing_height m (0.01) above its start; measures swings and swing_travel are always reported.
+// travel of the feet in their swings) - |y|, so at 1 only distance made in steps counts; a
+// swing is a foot at least swing_time s (0.1) off the floor that rose swing_height m (0.01)
+// above its start. Measures swings and swing_travel are always reported.
 // Measure jitter: the mean |second difference| of the joint angles over the steps (rad per
 // step, every DOF): the solver noise and vibration a gait rides on (README "CPGs"); param
 // jitter_scale j0 (ours, 0 = off) keeps F times j0 / (j0 + jitter). Param alive_bonus b (ours,
@@ -43,8 +44,8 @@
 // DOF's max torque; params pd_stiffness 1/rad, default 5, and pd_damping s/rad, default 0.1).
 // Physics (sim/robots/biped14.hpp Biped14Physics; README "bench"): option physics = fast
 // (default) | reference (the world of the earlier sessions' walkers), and params over it:
-// time_step, iterations, exact (0/1: dWorldStep's exact LCP instead of QuickStep), sor_w, contacts, soft_erp, soft_cfm, world_cfm, world_erp,
-// hash_min_level, hash_max_level, self_collision (0/1), stop_margin (rad: servo set points kept
+// time_step, iterations, exact (0/1: dWorldStep's exact LCP instead of QuickStep), sor_w,
+// contacts, soft_erp, soft_cfm, world_cfm, world_erp, hash_min_level, hash_max_level, self_collision (0/1), stop_margin (rad: servo set points kept
 // this far inside the stops; fast 0.035, reference 0, where knees chatter on their stops). The CPG
 // network is integrated in 5 ms RK4 steps whatever the world's step.
 // Option joint_gains ("hip2=0.3,ankle=0.5,foot=0.3", ours): factors on a joint CPG's output
@@ -643,8 +644,8 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "time_step", "iterations", "sor_w", "contacts", "soft_erp", "soft_cfm", "self_collision",
                    "world_cfm", "world_erp", "hash_min_level", "hash_max_level", "stop_margin", "fall_scaling",
                    "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping",
-                   "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness", "pd_implicit", "jitter_scale", "alive_bonus", "exact",
-                   "swing_time", "swing_height"});
+                   "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness",
+                   "swing_time", "swing_height", "jitter_scale", "alive_bonus", "pd_implicit", "exact"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
