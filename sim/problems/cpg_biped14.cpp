@@ -45,9 +45,11 @@
 // Physics (sim/robots/biped14.hpp Biped14Physics; README "bench"): option physics = fast
 // (default) | reference (the world of the earlier sessions' walkers), and params over it:
 // time_step, iterations, exact (0/1: dWorldStep's exact LCP instead of QuickStep), sor_w,
-// contacts, soft_erp, soft_cfm, world_cfm, world_erp, hash_min_level, hash_max_level, self_collision (0/1), stop_margin (rad: servo set points kept
-// this far inside the stops; fast 0.035, reference 0, where knees chatter on their stops). The CPG
-// network is integrated in 5 ms RK4 steps whatever the world's step.
+// contacts, soft_erp, soft_cfm, world_cfm, world_erp, hash_min_level, hash_max_level,
+// self_collision (0/1), stop_margin (rad: servo set points kept this far inside the stops; fast
+// 0.035, reference 0, where knees chatter on their stops); pd_implicit (0/1, servo pd: the PD's
+// spring solved implicitly too, BipedOptions::pd_implicit_spring, and then any gain is
+// accepted). The CPG network is integrated in 5 ms RK4 steps whatever the world's step.
 // Option joint_gains ("hip2=0.3,ankle=0.5,foot=0.3", ours): factors on a joint CPG's output
 // (both sides), e.g. for the joints a phase 2 unlocks. Option joint_offsets ("knee=0.3", ours,
 // angle mode): radians added to a joint's target angle (the left side's sense, mirrored on the
