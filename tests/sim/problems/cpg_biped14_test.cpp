@@ -470,6 +470,15 @@ TEST(CpgBiped14, PdServosNeedAngleModeAndTheirGainsNeedThem) {
               ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("outruns its damping")));
   (*s.mutable_params())["pd_damping"] = 0.2;  // 1.0
   EXPECT_NO_THROW(builtin_problems().make(s));
+  // With the spring solved implicitly any ratio is stable and accepted; it needs servo pd.
+  (*s.mutable_params())["pd_damping"] = 0.05;  // 4
+  (*s.mutable_params())["pd_implicit"] = 1;
+  EXPECT_NO_THROW(builtin_problems().make(s));
+  (*s.mutable_options())["servo"] = "velocity";
+  s.mutable_params()->erase("pd_stiffness");
+  s.mutable_params()->erase("pd_damping");
+  EXPECT_THAT([&] { builtin_problems().make(s); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("servo pd")));
 }
 
 TEST(CpgBiped14, SupportPenaltyKeepsTheShareOfFOfTheStepsOffTheSupport) {
