@@ -681,6 +681,15 @@ TEST(CpgBiped14, TheExactWorldsBestStepsWithAlternatingFeetAndLastsWithoutTheSol
   EXPECT_EQ(p2.measures.at("fell"), 0.0);
   EXPECT_GE(p2.measures.at("swings"), 55.0);
   EXPECT_GT(p2.measures.at("single_support"), 0.6);
+  // The same job with seed 2 found a faster one.
+  s.mutable_options()->erase("joint_gains");
+  (*s.mutable_options())["locked"] =
+      "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
+  const auto s2 = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_exact_seed2_best.textproto"), 1);
+  EXPECT_NEAR(s2.fitness, 4.0370622075764091, 1e-6);
+  EXPECT_EQ(s2.measures.at("fell"), 0.0);
+  EXPECT_GE(s2.measures.at("swings"), 60.0);
+  EXPECT_GT(s2.measures.at("distance"), 8.0);
 }
 
 // A genome found by a run of cpg_biped14_angle_pd (with fall_lookback 1 and fall_scaling 1):
