@@ -482,15 +482,15 @@ class CpgBiped14 final : public algorithms::Problem {
     // Ours (fall_scaling): a run that ends in a fall keeps only the share of F of the time it
     // lasted, so a lunge that falls at 2 s of 40 earns a twentieth of its distance.
     if (config_.fall_scaling && e.measures["fell"] == 1.0 && e.fitness > 0.0) e.fitness *= time / duration;
-    // Ours (alive_bonus b): b times the share of the run the robot stayed up, added last, so a
-    // population that cannot yet step first learns to stand (Paper III's stages).
-    const double alive_share = e.measures["fell"] == 1.0 ? time / duration : 1.0;
     const double jitter = jitter_of_run.mean();
     // Ours (jitter_scale j0): F times j0 / (j0 + jitter), so a gait that vibrates (rides the
     // solver's noise or a stick-slip cycle) keeps little of its distance.
     if (config_.jitter_scale > 0.0 && e.fitness > 0.0) e.fitness *= config_.jitter_scale / (config_.jitter_scale + jitter);
     const double on_support = steps_run > 0 ? static_cast<double>(steps_on_support) / static_cast<double>(steps_run) : 0.0;
     if (config_.support_penalty && e.fitness > 0.0) e.fitness *= 1.0 - on_support;
+    // Ours (alive_bonus b): b times the share of the run the robot stayed up, added last, so a
+    // population that cannot yet step first learns to stand (Paper III's stages).
+    const double alive_share = e.measures["fell"] == 1.0 ? time / duration : 1.0;
     e.fitness += config_.alive_bonus * alive_share;
     e.measures["on_support"] = on_support;
     // What kind of gait: a shuffle keeps both feet down and lifts them a centimetre or two.

@@ -66,8 +66,8 @@ struct SupportConfig {
 struct Biped14Physics {
   double time_step{0.005};          // s
   int iterations{16};               // QuickStep SOR iterations per step
-  bool exact{false};                // dWorldStep (ODE's exact LCP) instead of QuickStep: the
-                                    // noise-free check of a gait, about 5x the CPU
+  bool exact{false};                // dWorldStep (ODE's exact LCP) instead of QuickStep: no
+                                    // solver noise, about 2x the CPU (README "CPGs")
   double sor_w{1.3};                // QuickStep over-relaxation (ODE's default 1.3)
   int max_contacts{4};              // contact points per geom pair (a foot sole on the floor)
   double soft_erp{0.2};             // contact ERP
