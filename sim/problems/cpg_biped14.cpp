@@ -23,7 +23,8 @@
 // with one foot and with no foot on the ground) and foot_lift (m, the highest either foot's
 // centre of mass rose above its start); gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
 // bias_scale and time_scale (initial levels), option schedule ("T bias=S; T time=S; T stop;
-// T go; T switch"), option switch_genome (the genome file of the network `switch` changes
+// T go; T switch") or schedules ("S1 | S2 | ...", ours: every evaluation runs each schedule and
+// keeps the mean F, measures schedule_falls and schedule_worst; replays run S1), option switch_genome (the genome file of the network `switch` changes
 // to), ramp, switch_bias, switch_ramp; stop_at / go_at add stop and go events. max_time (the
 // replay's --duration) overrides duration. write_replay adds <stem>_joints.csv/.svg (joint
 // angles and the left knee's phase portrait) and <stem>_speed.csv/.svg (forward speed over
@@ -36,6 +37,9 @@
 // step, every DOF): the solver noise and vibration a gait rides on (README "CPGs"); param
 // jitter_scale j0 (ours, 0 = off) keeps F times j0 / (j0 + jitter). Param alive_bonus b (ours,
 // default 0): F + b times the share of the run the robot stayed up (1 without a fall).
+// Param single_support_target sigma (ours, 0 = off): F times min(1, single_support / sigma), so a
+// gait that hops on both feet (one foot down 3 % of the time) keeps little of its distance while a
+// walk (one foot down 40-80 %) keeps all of it.
 // Params weight_bound and feedback_bound (ours; default 2 and 2, Paper VI gives none): the
 // genes' ranges, |connection weight| <= weight_bound, |feedback weight or constant| <=
 // feedback_bound (genomes outside them are invalid input).
@@ -144,6 +148,8 @@ struct Config {
   double step_fitness{0.0};
   double jitter_scale{0.0};  // ours: F times jitter_scale / (jitter_scale + jitter); 0: off
   double alive_bonus{0.0};   // ours: added to F times the share of the run the robot stayed up
+  // Ours: F times min(1, single_support / single_support_target); 0: off.
+  double single_support_target{0.0};
   double swing_time{kDefaultSwingTime};
   double swing_height{kDefaultSwingHeight};
   bool torque_mode{false};
@@ -153,6 +159,9 @@ struct Config {
   // bias, time-scale, stop, go and switch events (the initial bias level is in it).
   double time_scale{1.0};
   cpg::GaitSchedule schedule;
+  // Ours (option schedules "S1 | S2 | ..."): schedule is S1 and these the rest; an evaluation
+  // runs every one and keeps the mean F (a gait that survives a stop at any phase).
+  std::vector<cpg::GaitSchedule> scenarios;
   std::vector<double> switch_genes;  // the network `switch` changes to (empty: none)
   // The genes' bounds (params weight_bound, feedback_bound; Paper6Network::lower/upper).
   std::vector<double> lower{cpg::Paper6Network::lower()};
@@ -286,14 +295,27 @@ class CpgBiped14 final : public algorithms::Problem {
   }
 
   algorithms::Evaluation evaluate(const proto::Genome& genome, std::uint64_t seed) const override {
-    return run(genome, seed, config_.duration, nullptr);
+    algorithms::Evaluation e = run(genome, seed, config_.duration, config_.schedule, nullptr);
+    if (config_.scenarios.empty()) return e;
+    // Ours (option schedules): F is the mean over the schedules; the measures are the first's.
+    double sum = e.fitness, worst = e.fitness, falls = e.measures.at("fell");
+    for (const cpg::GaitSchedule& scenario : config_.scenarios) {
+      const algorithms::Evaluation other = run(genome, seed, config_.duration, scenario, nullptr);
+      sum += other.fitness;
+      worst = std::min(worst, other.fitness);
+      falls += other.measures.count("fell") != 0 ? other.measures.at("fell") : 0.0;
+    }
+    e.fitness = sum / static_cast<double>(config_.scenarios.size() + 1);
+    e.measures["schedule_falls"] = falls;
+    e.measures["schedule_worst"] = worst;
+    return e;
   }
 
   bool write_replay(const proto::Genome& genome, std::uint64_t seed, const std::filesystem::path& out_dir,
                     const std::string& stem) const override {
     GaitRecording recording(0.5);
     JointTrace joints;
-    const auto e = run(genome, seed, config_.duration, &recording, &joints);
+    const auto e = run(genome, seed, config_.duration, config_.schedule, &recording, &joints);
     detail::write_replay_files(
         out_dir, stem, name(), seed, e, [&](std::ostream& csv) { write_csv(recording, csv); },
         [&](std::ostream& svg) {
@@ -308,7 +330,8 @@ class CpgBiped14 final : public algorithms::Problem {
 
  private:
   algorithms::Evaluation run(const proto::Genome& genome, std::uint64_t seed, double duration,
-                             GaitRecording* recording, JointTrace* joints = nullptr) const {
+                             const cpg::GaitSchedule& schedule, GaitRecording* recording,
+                             JointTrace* joints = nullptr) const {
     const auto& values = detail::real_genes(genome, cpg::kPaper6Genes, name());
     std::vector<double> genes(values.begin(), values.end());
     const auto& lo = config_.lower;
@@ -323,7 +346,7 @@ class CpgBiped14 final : public algorithms::Problem {
     std::vector<std::unique_ptr<const cpg::Paper6Network>> networks;
     networks.push_back(std::make_unique<const cpg::Paper6Network>(genes, config_.feedback, config_.time_scale));
     const cpg::Paper6Network* net = networks.back().get();
-    const auto& events = config_.schedule.events();
+    const auto& events = schedule.events();
     std::size_t next_event = 0;
     double time_scale = config_.time_scale;
     int network_index = 0;
@@ -404,7 +427,7 @@ class CpgBiped14 final : public algorithms::Problem {
         rk4.set_network(net->network());
       }
       net->feedback(s, external.data());
-      const double bias = config_.schedule.bias(now);
+      const double bias = schedule.bias(now);
       if (bias != 1.0) cpg::Paper6Network::add_bias_scale(bias, external.data());
       bool finite = true;
       for (int k = 0; k < cpg_substeps && finite; ++k) finite = rk4.step(external.data());
@@ -488,14 +511,19 @@ class CpgBiped14 final : public algorithms::Problem {
     if (config_.jitter_scale > 0.0 && e.fitness > 0.0) e.fitness *= config_.jitter_scale / (config_.jitter_scale + jitter);
     const double on_support = steps_run > 0 ? static_cast<double>(steps_on_support) / static_cast<double>(steps_run) : 0.0;
     if (config_.support_penalty && e.fitness > 0.0) e.fitness *= 1.0 - on_support;
+    // What kind of gait: a shuffle keeps both feet down and lifts them a centimetre or two.
+    const double run_steps = std::max<double>(1.0, static_cast<double>(steps_run));
+    const double single_support = static_cast<double>(steps_single) / run_steps;
+    // Ours (single_support_target sigma): a hop on both feet keeps single_support / sigma of F.
+    if (config_.single_support_target > 0.0 && e.fitness > 0.0) {
+      e.fitness *= std::min(1.0, single_support / config_.single_support_target);
+    }
     // Ours (alive_bonus b): b times the share of the run the robot stayed up, added last, so a
     // population that cannot yet step first learns to stand (Paper III's stages).
     const double alive_share = e.measures["fell"] == 1.0 ? time / duration : 1.0;
     e.fitness += config_.alive_bonus * alive_share;
     e.measures["on_support"] = on_support;
-    // What kind of gait: a shuffle keeps both feet down and lifts them a centimetre or two.
-    const double run_steps = std::max<double>(1.0, static_cast<double>(steps_run));
-    e.measures["single_support"] = static_cast<double>(steps_single) / run_steps;
+    e.measures["single_support"] = single_support;
     e.measures["airborne"] = static_cast<double>(steps_airborne) / run_steps;
     e.measures["foot_lift"] = foot_lift;
     e.measures["jitter"] = jitter;
@@ -647,7 +675,8 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "world_cfm", "world_erp", "hash_min_level", "hash_max_level", "stop_margin", "fall_scaling",
                    "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping",
                    "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness",
-                   "swing_time", "swing_height", "jitter_scale", "alive_bonus", "pd_implicit", "exact"});
+                   "swing_time", "swing_height", "jitter_scale", "alive_bonus", "pd_implicit", "exact",
+                   "single_support_target", "schedules"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -704,6 +733,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.step_fitness = algorithms::param_or(spec, "step_fitness", 0.0, 0.0, 1.0);
         c.jitter_scale = algorithms::param_or(spec, "jitter_scale", 0.0, 0.0, 1.0);
         c.alive_bonus = algorithms::param_or(spec, "alive_bonus", 0.0, 0.0, 100.0);
+        c.single_support_target = algorithms::param_or(spec, "single_support_target", 0.0, 0.0, 1.0);
         c.swing_time = algorithms::param_or(spec, "swing_time", kDefaultSwingTime, 0.0, 10.0);
         c.swing_height = algorithms::param_or(spec, "swing_height", kDefaultSwingHeight, 0.0, 1.0);
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
@@ -759,7 +789,23 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         if (go_at >= 0.0 && !(stop_at >= 0.0 && go_at > stop_at)) {
           throw InvalidInput("problem.params.go_at: needs stop_at >= 0 before it");
         }
-        const std::string schedule = option_or(spec, "schedule", "");
+        std::string schedule = option_or(spec, "schedule", "");
+        const std::string schedules = option_or(spec, "schedules", "");
+        std::vector<std::string> scenario_texts;
+        if (!schedules.empty()) {
+          if (!schedule.empty()) {
+            throw InvalidInput("problem.options.schedules: give schedule or schedules, not both");
+          }
+          std::size_t from = 0;
+          while (true) {
+            const std::size_t bar = schedules.find('|', from);
+            scenario_texts.push_back(schedules.substr(from, bar == std::string::npos ? std::string::npos : bar - from));
+            if (bar == std::string::npos) break;
+            from = bar + 1;
+          }
+          schedule = scenario_texts.front();
+          scenario_texts.erase(scenario_texts.begin());
+        }
         if (stop_at >= 0.0 || go_at >= 0.0) {
           if (!schedule.empty()) {
             throw InvalidInput("problem.params.stop_at: give stop and go in problem.options.schedule or as "
@@ -769,7 +815,11 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
           if (go_at >= 0.0) events.push_back({go_at, cpg::GaitEvent::Kind::kGo, 0.0});
           c.schedule = cpg::GaitSchedule(modulation, std::move(events));
         } else {
-          c.schedule = cpg::GaitSchedule::parse(schedule, modulation, "problem.options.schedule");
+          c.schedule = cpg::GaitSchedule::parse(schedule, modulation,
+                                                schedules.empty() ? "problem.options.schedule" : "problem.options.schedules");
+        }
+        for (const std::string& text : scenario_texts) {
+          c.scenarios.push_back(cpg::GaitSchedule::parse(text, modulation, "problem.options.schedules"));
         }
         const std::string switch_genome = option_or(spec, "switch_genome", "");
         const double weight_bound = algorithms::param_or(spec, "weight_bound", cpg::kPaper6WeightBound, 0.01, 10.0);
@@ -780,7 +830,10 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         if (!switch_genome.empty()) {
           c.switch_genes = read_switch_genes(switch_genome, "problem.options.switch_genome", c.lower, c.upper);
         }
-        if (c.schedule.has_switch() && c.switch_genes.empty()) {
+        const bool any_switch = c.schedule.has_switch() ||
+                                std::any_of(c.scenarios.begin(), c.scenarios.end(),
+                                            [](const cpg::GaitSchedule& g) { return g.has_switch(); });
+        if (any_switch && c.switch_genes.empty()) {
           throw InvalidInput("problem.options.schedule: 'switch' needs problem.options.switch_genome (the "
                              "genome file of the network to switch to)");
         }

@@ -692,6 +692,35 @@ TEST(CpgBiped14, TheExactWorldsBestStepsWithAlternatingFeetAndLastsWithoutTheSol
   EXPECT_GT(s2.measures.at("distance"), 8.0);
 }
 
+TEST(CpgBiped14, SingleSupportTargetCutsAHopOnBothFeetButNotAWalk) {
+  // Seed 2's phase 2 hops on both feet (one foot down 3 % of the time); seed 2's phase 1 walks.
+  auto s = method3_phase1_pd();
+  (*s.mutable_params())["duration"] = 20;
+  (*s.mutable_params())["exact"] = 1;
+  (*s.mutable_params())["pd_damping"] = 0.3;
+  (*s.mutable_params())["step_fitness"] = 1;
+  const auto walker = genome_file("genomes/cpg_biped14_exact_seed2_best.textproto");
+  const auto walk = builtin_problems().make(s)->evaluate(walker, 1);
+  auto phase2 = s;
+  (*phase2.mutable_options())["locked"] = "left_hip3,right_hip3";
+  (*phase2.mutable_options())["joint_gains"] = "hip2=0.25,ankle=0.25,foot=0.25";
+  const auto hopper = genome_file("genomes/cpg_biped14_exact_phase2_seed2_hop.textproto");
+  const auto hop = builtin_problems().make(phase2)->evaluate(hopper, 1);
+  EXPECT_NEAR(hop.fitness, 6.9129624622965054, 1e-6);
+  EXPECT_EQ(hop.measures.at("fell"), 0.0);
+  EXPECT_LT(hop.measures.at("single_support"), 0.05);
+  EXPECT_GT(hop.measures.at("airborne"), 0.15);
+  ASSERT_GT(walk.measures.at("single_support"), 0.4);
+  (*s.mutable_params())["single_support_target"] = 0.4;
+  (*phase2.mutable_params())["single_support_target"] = 0.4;
+  const auto walk_cut = builtin_problems().make(s)->evaluate(walker, 1);
+  const auto hop_cut = builtin_problems().make(phase2)->evaluate(hopper, 1);
+  EXPECT_EQ(walk_cut.fitness, walk.fitness);
+  EXPECT_NEAR(hop_cut.fitness, hop.fitness * hop.measures.at("single_support") / 0.4, 1e-12);
+  EXPECT_LT(hop_cut.fitness, walk_cut.fitness);
+  EXPECT_EQ(hop_cut.measures.at("distance"), hop.measures.at("distance"));
+}
+
 // A genome found by a run of cpg_biped14_angle_pd (with fall_lookback 1 and fall_scaling 1):
 // at 1.16 s it spins the pelvis until a support end 2 m out is driven deep into the floor
 // within a step, and the contact's correction launched the robot at 23 m/s, 27 m up.
@@ -752,6 +781,66 @@ TEST(CpgBiped14, StoppingBringsTheForwardSpeedToZeroAndGoingResumesIt) {
   EXPECT_GT(walking, 0.15);
   EXPECT_LT(std::abs(mean_speed(rows, 9.0, 12.0)), 0.02);  // stopped (2.5 s after the ramp)
   EXPECT_GT(mean_speed(rows, 14.0, 17.0), 0.6 * walking);  // going again
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
+TEST(CpgBiped14, SchedulesKeepTheMeanFitnessOverEverySchedule) {
+  const auto g = genome_of(kMethod1Walker);
+  auto stop_go = method1(14.0);
+  (*stop_go.mutable_options())["schedule"] = "4 stop; 8 go";
+  auto plain = method1(14.0);
+  (*plain.mutable_options())["schedule"] = "0 bias=1";
+  const auto a = builtin_problems().make(stop_go)->evaluate(g, 1);
+  const auto b = builtin_problems().make(plain)->evaluate(g, 1);
+  ASSERT_LT(a.measures.at("distance"), b.measures.at("distance") - 0.3);  // the stop cost distance
+  auto both = method1(14.0);
+  (*both.mutable_options())["schedules"] = "4 stop; 8 go | 0 bias=1";
+  const auto e = builtin_problems().make(both)->evaluate(g, 1);
+  EXPECT_DOUBLE_EQ(e.fitness, 0.5 * (a.fitness + b.fitness));
+  EXPECT_EQ(e.measures.at("distance"), a.measures.at("distance"));  // the first schedule's measures
+  EXPECT_EQ(e.measures.at("schedule_worst"), std::min(a.fitness, b.fitness));
+  EXPECT_EQ(e.measures.at("schedule_falls"), a.measures.at("fell") + b.measures.at("fell"));
+  EXPECT_EQ(a.measures.count("schedule_worst"), 0u);  // one schedule: no extra measures
+  (*both.mutable_options())["schedule"] = "4 stop";
+  EXPECT_THAT([&] { builtin_problems().make(both); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  ::testing::HasSubstr("problem.options.schedules: give schedule or schedules, not both")));
+  both.mutable_options()->erase("schedule");
+  (*both.mutable_options())["schedules"] = "4 stop | 1 sprint";
+  EXPECT_THAT([&] { builtin_problems().make(both); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
+                  "problem.options.schedules: event 1 ('1 sprint'): unknown action 'sprint'")));
+}
+
+TEST(CpgBiped14, TheStopAndGoWalkerStandsStillAndWalksOnWhereItsSeedFalls) {
+  // examples/genomes/cpg_biped14_exact_stop_go.textproto's job: the exact job, 24 s, a stop.
+  auto s = method3_phase1_pd();
+  (*s.mutable_params())["duration"] = 24;
+  (*s.mutable_params())["exact"] = 1;
+  (*s.mutable_params())["pd_damping"] = 0.3;
+  (*s.mutable_params())["step_fitness"] = 1;
+  (*s.mutable_params())["single_support_target"] = 0.4;
+  (*s.mutable_options())["locked"] =
+      "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
+  (*s.mutable_options())["schedule"] = "8 stop; 12 go";
+  const auto problem = builtin_problems().make(s);
+  const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
+  const auto e = problem->evaluate(walker, 1);
+  EXPECT_NEAR(e.fitness, 3.0606861798514049, 1e-6);
+  EXPECT_EQ(e.measures.at("fell"), 0.0);
+  EXPECT_GT(e.measures.at("single_support"), 0.4);  // a walk
+  EXPECT_GE(e.measures.at("swings"), 55.0);
+  const auto seed = problem->evaluate(genome_file("genomes/cpg_biped14_exact_seed2_best.textproto"), 1);
+  EXPECT_EQ(seed.measures.at("fell"), 1.0);
+  EXPECT_LT(seed.measures.at("time"), 12.0);  // falls in the stop
+  const auto dir = replay_dir("stop_go_walker");
+  ASSERT_TRUE(problem->write_replay(walker, 1, dir, "best"));
+  const auto rows = read_rows(dir / "best_speed.csv");
+  ASSERT_EQ(rows.size(), 4800u);
+  const double walking = mean_speed(rows, 3.0, 8.0);
+  EXPECT_GT(walking, 0.3);
+  EXPECT_LT(std::abs(mean_speed(rows, 9.5, 12.0)), 0.01);  // stands still
+  EXPECT_GT(mean_speed(rows, 14.0, 24.0), 0.9 * walking);  // walks on
   if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
 }
 
