@@ -565,6 +565,17 @@ proto::ProblemSpec method3_phase1_pd() {
   return s;
 }
 
+// examples/cpg_biped14_exact.textproto's problem: Method 3 phase 1, PD k_d 0.3, the exact
+// solver, step fitness.
+proto::ProblemSpec exact_job(double seconds) {
+  auto s = method3_phase1_pd();
+  (*s.mutable_params())["duration"] = seconds;
+  (*s.mutable_params())["exact"] = 1;
+  (*s.mutable_params())["pd_damping"] = 0.3;
+  (*s.mutable_params())["step_fitness"] = 1;
+  return s;
+}
+
 TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravelAtWeightOne) {
   // examples/genomes/cpg_biped14_pd_shuffle.textproto slides 6.1 m in 40 s without a footstep.
   const auto g = genome_file("genomes/cpg_biped14_pd_shuffle.textproto");
@@ -658,12 +669,7 @@ TEST(CpgBiped14, AliveBonusAddsItsShareOfTheTimeTheRobotStayedUp) {
 }
 
 TEST(CpgBiped14, TheExactWorldsBestStepsWithAlternatingFeetAndLastsWithoutTheSolversNoise) {
-  // examples/cpg_biped14_exact.textproto's problem (Method 3 phase 1, PD, exact solver).
-  auto s = method3_phase1_pd();
-  (*s.mutable_params())["duration"] = 20;
-  (*s.mutable_params())["exact"] = 1;
-  (*s.mutable_params())["pd_damping"] = 0.3;
-  (*s.mutable_params())["step_fitness"] = 1;
+  auto s = exact_job(20);
   const auto g = genome_file("genomes/cpg_biped14_exact_best.textproto");
   const auto e = builtin_problems().make(s)->evaluate(g, 1);
   EXPECT_NEAR(e.fitness, 2.737785419986444, 1e-6);
@@ -694,11 +700,7 @@ TEST(CpgBiped14, TheExactWorldsBestStepsWithAlternatingFeetAndLastsWithoutTheSol
 
 TEST(CpgBiped14, SingleSupportTargetCutsAHopOnBothFeetButNotAWalk) {
   // Seed 2's phase 2 hops on both feet (one foot down 3 % of the time); seed 2's phase 1 walks.
-  auto s = method3_phase1_pd();
-  (*s.mutable_params())["duration"] = 20;
-  (*s.mutable_params())["exact"] = 1;
-  (*s.mutable_params())["pd_damping"] = 0.3;
-  (*s.mutable_params())["step_fitness"] = 1;
+  auto s = exact_job(20);
   const auto walker = genome_file("genomes/cpg_biped14_exact_seed2_best.textproto");
   const auto walk = builtin_problems().make(s)->evaluate(walker, 1);
   auto phase2 = s;
@@ -814,14 +816,8 @@ TEST(CpgBiped14, SchedulesKeepTheMeanFitnessOverEverySchedule) {
 
 TEST(CpgBiped14, TheStopAndGoWalkerStandsStillAndWalksOnWhereItsSeedFalls) {
   // examples/genomes/cpg_biped14_exact_stop_go.textproto's job: the exact job, 24 s, a stop.
-  auto s = method3_phase1_pd();
-  (*s.mutable_params())["duration"] = 24;
-  (*s.mutable_params())["exact"] = 1;
-  (*s.mutable_params())["pd_damping"] = 0.3;
-  (*s.mutable_params())["step_fitness"] = 1;
+  auto s = exact_job(24);
   (*s.mutable_params())["single_support_target"] = 0.4;
-  (*s.mutable_options())["locked"] =
-      "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
   (*s.mutable_options())["schedule"] = "8 stop; 12 go";
   const auto problem = builtin_problems().make(s);
   const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
