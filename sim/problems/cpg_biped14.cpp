@@ -37,6 +37,8 @@
 // step, every DOF): the solver noise and vibration a gait rides on (README "CPGs"); param
 // jitter_scale j0 (ours, 0 = off) keeps F times j0 / (j0 + jitter). Param alive_bonus b (ours,
 // default 0): F + b times the share of the run the robot stayed up (1 without a fall).
+// Measure heading: the direction the pelvis faces at the end (rad about the vertical from the
+// start, positive to the left), a running mean over about a second.
 // Param single_support_target sigma (ours, 0 = off): F times min(1, single_support / sigma), so a
 // gait that hops on both feet (one foot down 3 % of the time) keeps little of its distance while a
 // walk (one foot down 40-80 %) keeps all of it.
@@ -369,6 +371,12 @@ class CpgBiped14 final : public algorithms::Problem {
     const int pelvis = model_.find_link("pelvis");
     const dReal* p0 = dBodyGetPosition(robot.data().body(pelvis));
     const double x0 = p0[0], y0 = p0[1];
+    // The pelvis's forward axis in its own frame, for the heading it ends on.
+    const dReal* r0 = dBodyGetRotation(robot.data().body(pelvis));
+    Vec3 pelvis_forward{};
+    for (int i = 0; i < 3; ++i) {
+      pelvis_forward[static_cast<std::size_t>(i)] = r0[i] * model_.forward[0] + r0[4 + i] * model_.forward[1] + r0[8 + i] * model_.forward[2];
+    }
     const auto steps = static_cast<long>(std::lround(duration / world.time_step));
     if (recording != nullptr) recording->reserve(static_cast<std::size_t>(steps), world.time_step, model_.num_joints());
     std::vector<double> external(2 * cpg::kPaper6Joints, 0.0);
@@ -381,6 +389,7 @@ class CpgBiped14 final : public algorithms::Problem {
     e.measures["jitter"] = 0.0;
     e.measures["swings"] = 0.0;
     e.measures["swing_travel"] = 0.0;
+    e.measures["heading"] = 0.0;
     const Vec3& fwd = model_.forward;
     auto forward_of = [&](const Vec3& p) { return (p[0] - x0) * fwd[0] + (p[1] - y0) * fwd[1]; };
     const std::array<double, 2> foot_start = {robot.data().foot_position(Side::kLeft)[2],
@@ -398,6 +407,10 @@ class CpgBiped14 final : public algorithms::Problem {
     long steps_run = 0, steps_on_support = 0, steps_single = 0, steps_airborne = 0;
     double foot_lift = 0.0;
     JointJitter jitter_of_run(robot.data().joint_angle());
+    // The pelvis yaws with every stride (hip3 locked, it spans the staggered feet), so the
+    // heading is a running mean over about a second, of the unit vector of the pelvis's yaw.
+    double heading_cos = 1.0, heading_sin = 0.0;
+    const double heading_weight = world.time_step / 1.0;
     // fall_lookback: F over the last lookback_steps + 1 steps (a ring), allocated here.
     const long lookback_steps = std::lround(config_.fall_lookback / world.time_step);
     std::vector<double> recent_f(static_cast<std::size_t>(lookback_steps + 1), 0.0);
@@ -463,6 +476,9 @@ class CpgBiped14 final : public algorithms::Problem {
       foot_lift = std::max({foot_lift, robot.data().foot_position(Side::kLeft)[2] - foot_start[0],
                             robot.data().foot_position(Side::kRight)[2] - foot_start[1]});
       jitter_of_run.update(robot.data().joint_angle());
+      const double yaw = heading_change(robot.data().body(pelvis), pelvis_forward);
+      heading_cos += heading_weight * (std::cos(yaw) - heading_cos);
+      heading_sin += heading_weight * (std::sin(yaw) - heading_sin);
       for (const Side side : {Side::kLeft, Side::kRight}) {
         const Vec3& foot = robot.data().foot_position(side);
         swings.update(side, robot.foot_contact(side), forward_of(foot), foot[2], robot.data().time());
@@ -529,6 +545,7 @@ class CpgBiped14 final : public algorithms::Problem {
     e.measures["jitter"] = jitter;
     e.measures["swings"] = swings.steps();
     e.measures["swing_travel"] = swings.swing_travel();
+    e.measures["heading"] = std::atan2(heading_sin, heading_cos);
     e.measures["time"] = time;
     e.measures["distance"] = x;
     e.measures["deviation"] = y;
@@ -540,6 +557,17 @@ class CpgBiped14 final : public algorithms::Problem {
   // <stem>_joints.csv (left hip1, knee and ankle angles, knee rate, bias scale over time)
   // and <stem>_joints.svg: the angles against time and the left knee's phase portrait
   // θ̇ against θ (thesis Figures 4.4, 5.7, 5.8).
+  // Radians the body's forward axis (local_forward in its frame) has turned about the vertical
+  // from the model's forward direction, in (-pi, pi]; positive to the left.
+  double heading_change(dBodyID body, const Vec3& local_forward) const {
+    const dReal* r = dBodyGetRotation(body);
+    const auto& f = local_forward;
+    const double wx = r[0] * f[0] + r[1] * f[1] + r[2] * f[2];
+    const double wy = r[4] * f[0] + r[5] * f[1] + r[6] * f[2];
+    const Vec3& fwd = model_.forward;
+    return std::atan2(fwd[0] * wy - fwd[1] * wx, fwd[0] * wx + fwd[1] * wy);
+  }
+
   // Vertical dashed lines with labels at the schedule's events, for a plot of t in [0, t_end]
   // drawn at x = 10 + 580 t / t_end between heights top and bottom.
   static void mark_events(std::ostream& svg, const cpg::GaitSchedule& schedule, double t_end, double top,

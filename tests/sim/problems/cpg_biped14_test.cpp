@@ -840,6 +840,24 @@ TEST(CpgBiped14, TheStopAndGoWalkerStandsStillAndWalksOnWhereItsSeedFalls) {
   if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
 }
 
+TEST(CpgBiped14, HeadingIsTheTurnOfThePelvisAboutTheVertical) {
+  // Without its CPGs' output (bias 0) the walker stands and keeps facing forward.
+  const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
+  auto s = exact_job(4);
+  (*s.mutable_params())["bias_scale"] = 0;
+  const auto held = builtin_problems().make(s)->evaluate(walker, 1);
+  ASSERT_EQ(held.measures.at("fell"), 0.0);
+  EXPECT_LT(std::abs(held.measures.at("distance")), 0.05);
+  EXPECT_LT(std::abs(held.measures.at("heading")), 0.01);
+  // Walking, it wanders: by 140 s it has turned round and walks back (README "CPGs").
+  s = exact_job(140);
+  const auto long_walk = builtin_problems().make(s)->evaluate(walker, 1);
+  EXPECT_GT(std::abs(long_walk.measures.at("heading")), 2.5);
+  EXPECT_EQ(long_walk.measures.at("fell"), 0.0);
+  (*s.mutable_params())["duration"] = 24;
+  EXPECT_LT(std::abs(builtin_problems().make(s)->evaluate(walker, 1).measures.at("heading")), 0.6);
+}
+
 TEST(CpgBiped14, TimeConstantScalingAtRunTimeSlowsTheJointOscillation) {
   auto s = supported(12.0);
   (*s.mutable_options())["schedule"] = "6 time=1.5";
