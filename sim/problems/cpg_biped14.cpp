@@ -38,7 +38,9 @@
 // jitter_scale j0 (ours, 0 = off) keeps F times j0 / (j0 + jitter). Param alive_bonus b (ours,
 // default 0): F + b times the share of the run the robot stayed up (1 without a fall).
 // Measure heading: the direction the pelvis faces at the end (rad about the vertical from the
-// start, positive to the left), a running mean over about a second.
+// start, positive to the left), a running mean over about a second. Param heading_penalty k
+// (ours, 0 = off): F - k times the mean |heading| over the run (measure heading_mean_abs) (a walk that turns is a walk that
+// ends up walking back in a long replay).
 // Param single_support_target sigma (ours, 0 = off): F times min(1, single_support / sigma), so a
 // gait that hops on both feet (one foot down 3 % of the time) keeps little of its distance while a
 // walk (one foot down 40-80 %) keeps all of it.
@@ -152,6 +154,7 @@ struct Config {
   double alive_bonus{0.0};   // ours: added to F times the share of the run the robot stayed up
   // Ours: F times min(1, single_support / single_support_target); 0: off.
   double single_support_target{0.0};
+  double heading_penalty{0.0};  // ours: m off F per rad of mean |heading| over the run; 0: off
   double swing_time{kDefaultSwingTime};
   double swing_height{kDefaultSwingHeight};
   bool torque_mode{false};
@@ -390,27 +393,32 @@ class CpgBiped14 final : public algorithms::Problem {
     e.measures["swings"] = 0.0;
     e.measures["swing_travel"] = 0.0;
     e.measures["heading"] = 0.0;
+    e.measures["heading_mean_abs"] = 0.0;
     const Vec3& fwd = model_.forward;
     auto forward_of = [&](const Vec3& p) { return (p[0] - x0) * fwd[0] + (p[1] - y0) * fwd[1]; };
     const std::array<double, 2> foot_start = {robot.data().foot_position(Side::kLeft)[2],
                                               robot.data().foot_position(Side::kRight)[2]};
     Footsteps swings(config_.swing_time, config_.swing_height, foot_start);
+    long steps_run = 0, steps_on_support = 0, steps_single = 0, steps_airborne = 0;
+    double foot_lift = 0.0;
+    JointJitter jitter_of_run(robot.data().joint_angle());
+    // The pelvis yaws with every stride (hip3 locked, it spans the staggered feet), so the
+    // heading is a running mean over about a second, of the unit vector of the pelvis's yaw.
+    double heading_cos = 1.0, heading_sin = 0.0, heading_sum = 0.0;
+    const double heading_weight = world.time_step / 1.0;
     auto fitness_now = [&](double& x, double& y) {
       const dReal* p = dBodyGetPosition(robot.data().body(pelvis));
       const double dx = p[0] - x0, dy = p[1] - y0;
       x = dx * fwd[0] + dy * fwd[1];
       y = -dx * fwd[1] + dy * fwd[0];
       const double s = config_.step_fitness;
-      return (s > 0.0 ? (1.0 - s) * x + s * std::min(x, 0.5 * swings.swing_travel()) : x) - std::abs(y);
+      // Ours (heading_penalty k): k times the mean |heading| over the run so far.
+      const double turned = config_.heading_penalty > 0.0 && steps_run > 0
+                                ? config_.heading_penalty * heading_sum / static_cast<double>(steps_run)
+                                : 0.0;
+      return (s > 0.0 ? (1.0 - s) * x + s * std::min(x, 0.5 * swings.swing_travel()) : x) - std::abs(y) - turned;
     };
     double x = 0.0, y = 0.0;
-    long steps_run = 0, steps_on_support = 0, steps_single = 0, steps_airborne = 0;
-    double foot_lift = 0.0;
-    JointJitter jitter_of_run(robot.data().joint_angle());
-    // The pelvis yaws with every stride (hip3 locked, it spans the staggered feet), so the
-    // heading is a running mean over about a second, of the unit vector of the pelvis's yaw.
-    double heading_cos = 1.0, heading_sin = 0.0;
-    const double heading_weight = world.time_step / 1.0;
     // fall_lookback: F over the last lookback_steps + 1 steps (a ring), allocated here.
     const long lookback_steps = std::lround(config_.fall_lookback / world.time_step);
     std::vector<double> recent_f(static_cast<std::size_t>(lookback_steps + 1), 0.0);
@@ -479,6 +487,7 @@ class CpgBiped14 final : public algorithms::Problem {
       const double yaw = heading_change(robot.data().body(pelvis), pelvis_forward);
       heading_cos += heading_weight * (std::cos(yaw) - heading_cos);
       heading_sin += heading_weight * (std::sin(yaw) - heading_sin);
+      heading_sum += std::abs(std::atan2(heading_sin, heading_cos));
       for (const Side side : {Side::kLeft, Side::kRight}) {
         const Vec3& foot = robot.data().foot_position(side);
         swings.update(side, robot.foot_contact(side), forward_of(foot), foot[2], robot.data().time());
@@ -546,6 +555,7 @@ class CpgBiped14 final : public algorithms::Problem {
     e.measures["swings"] = swings.steps();
     e.measures["swing_travel"] = swings.swing_travel();
     e.measures["heading"] = std::atan2(heading_sin, heading_cos);
+    e.measures["heading_mean_abs"] = steps_run > 0 ? heading_sum / static_cast<double>(steps_run) : 0.0;
     e.measures["time"] = time;
     e.measures["distance"] = x;
     e.measures["deviation"] = y;
@@ -704,7 +714,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping",
                    "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness",
                    "swing_time", "swing_height", "jitter_scale", "alive_bonus", "pd_implicit", "exact",
-                   "single_support_target", "schedules"});
+                   "single_support_target", "schedules", "heading_penalty"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -762,6 +772,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.jitter_scale = algorithms::param_or(spec, "jitter_scale", 0.0, 0.0, 1.0);
         c.alive_bonus = algorithms::param_or(spec, "alive_bonus", 0.0, 0.0, 100.0);
         c.single_support_target = algorithms::param_or(spec, "single_support_target", 0.0, 0.0, 1.0);
+        c.heading_penalty = algorithms::param_or(spec, "heading_penalty", 0.0, 0.0, 100.0);
         c.swing_time = algorithms::param_or(spec, "swing_time", kDefaultSwingTime, 0.0, 10.0);
         c.swing_height = algorithms::param_or(spec, "swing_height", kDefaultSwingHeight, 0.0, 1.0);
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);

@@ -855,7 +855,14 @@ TEST(CpgBiped14, HeadingIsTheTurnOfThePelvisAboutTheVertical) {
   EXPECT_GT(std::abs(long_walk.measures.at("heading")), 2.5);
   EXPECT_EQ(long_walk.measures.at("fell"), 0.0);
   (*s.mutable_params())["duration"] = 24;
-  EXPECT_LT(std::abs(builtin_problems().make(s)->evaluate(walker, 1).measures.at("heading")), 0.6);
+  const auto walk = builtin_problems().make(s)->evaluate(walker, 1);
+  EXPECT_LT(std::abs(walk.measures.at("heading")), 0.6);
+  EXPECT_GT(walk.measures.at("heading_mean_abs"), 0.05);
+  // heading_penalty k takes k times the mean |heading| off F.
+  (*s.mutable_params())["heading_penalty"] = 2;
+  const auto penalised = builtin_problems().make(s)->evaluate(walker, 1);
+  EXPECT_NEAR(penalised.fitness, walk.fitness - 2 * walk.measures.at("heading_mean_abs"), 1e-9);
+  EXPECT_EQ(penalised.measures.at("distance"), walk.measures.at("distance"));
 }
 
 TEST(CpgBiped14, TimeConstantScalingAtRunTimeSlowsTheJointOscillation) {
