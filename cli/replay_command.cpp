@@ -137,10 +137,13 @@ int replay_command(int argc, char** argv) {
     (void)duration;
     coordinator::set_job_field(job.spec, "problem.params.max_time", std::to_string(seconds));
   }
+  apply_set_options(args, job);
   // Gait modulation at run time (cpg.biped14, thesis §5.5.2): the schedule of bias, time-scale,
-  // stop, go and switch events, and the genome a switch changes to.
+  // stop, go and switch events, and the genome a switch changes to. A replay runs one schedule:
+  // --schedule replaces the job's schedule and schedules.
   if (const auto schedule = args.value("schedule")) {
     (*job.spec.mutable_problem()->mutable_options())["schedule"] = *schedule;
+    job.spec.mutable_problem()->mutable_options()->erase("schedules");
   }
   if (const auto other = args.value("switch-to")) {
     (*job.spec.mutable_problem()->mutable_options())["switch_genome"] = *other;
@@ -152,7 +155,6 @@ int replay_command(int argc, char** argv) {
       throw InvalidInput(std::string(args.value("schedule") ? "--schedule: " : "--switch-to: ") + error.what());
     }
   }
-  apply_set_options(args, job);
   std::optional<double> recorded;
   const proto::Genome genome = read_genome(genome_path, recorded);
   if (recorded) std::printf("recorded fitness %s\n", format_number(*recorded).c_str());
