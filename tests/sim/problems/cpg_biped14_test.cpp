@@ -840,6 +840,37 @@ TEST(CpgBiped14, TheStopAndGoWalkerStandsStillAndWalksOnWhereItsSeedFalls) {
   if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
 }
 
+TEST(CpgBiped14, ASlowWalkerSwitchesToAFastNetworkAndWalksOnWithoutAFall) {
+  // examples/genomes/cpg_biped14_exact_switch_slow.textproto's job: the exact job, 24 s, a switch
+  // at 10 s to the stop-and-go walker with the bias lowered to 0.8 and ramped back over 2 s.
+  auto s = exact_job(24);
+  (*s.mutable_params())["single_support_target"] = 0.4;
+  (*s.mutable_options())["schedule"] = "10 switch";
+  (*s.mutable_options())["switch_genome"] = find_data_file("genomes/cpg_biped14_exact_stop_go.textproto", "genome file");
+  const auto slow = genome_file("genomes/cpg_biped14_exact_switch_slow.textproto");
+  const auto e = builtin_problems().make(s)->evaluate(slow, 1);
+  EXPECT_NEAR(e.fitness, 2.9356130101616071, 1e-6);
+  EXPECT_EQ(e.measures.at("fell"), 0.0);
+  EXPECT_GT(e.measures.at("single_support"), 0.4);
+  // Switched at other times it walks 40 s too, three times as fast after the switch.
+  (*s.mutable_params())["duration"] = 40;
+  for (const double at : {8.0, 15.0}) {
+    (*s.mutable_options())["schedule"] = std::to_string(at) + " switch";
+    const auto dir = replay_dir("switch_walker");
+    ASSERT_TRUE(builtin_problems().make(s)->write_replay(slow, 1, dir, "best"));
+    const auto rows = read_rows(dir / "best_speed.csv");
+    ASSERT_EQ(rows.size(), 8000u);
+    const double before = mean_speed(rows, 3.0, at);
+    const double after = mean_speed(rows, at + 3.0, 40.0);
+    EXPECT_LT(before, 0.15) << at;
+    EXPECT_GT(after, 0.2) << at;
+    EXPECT_GT(after, 1.8 * before) << at;
+    EXPECT_EQ(rows[static_cast<std::size_t>(at / 0.005) + 10][5], 1.0) << at;  // the network column
+    EXPECT_NEAR(rows.back()[0], 40.0, 0.01) << at;                               // no fall
+    if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+  }
+}
+
 TEST(CpgBiped14, HeadingIsTheTurnOfThePelvisAboutTheVertical) {
   // Without its CPGs' output (bias 0) the walker stands and keeps facing forward.
   const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
