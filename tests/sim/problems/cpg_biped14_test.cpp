@@ -840,6 +840,24 @@ TEST(CpgBiped14, TheStopAndGoWalkerStandsStillAndWalksOnWhereItsSeedFalls) {
   if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
 }
 
+TEST(CpgBiped14, TheFastestWalkerWalksTwentyTwoMetresInFortySeconds) {
+  // examples/genomes/cpg_biped14_exact_fast.textproto: the exact job on 40 s, scored on the mean
+  // of a plain walk and one with a stop.
+  auto s = exact_job(40);
+  (*s.mutable_params())["single_support_target"] = 0.4;
+  (*s.mutable_params())["heading_penalty"] = 2;
+  (*s.mutable_options())["schedules"] = "0 bias=1 | 15 stop; 19 go";
+  const auto fast = genome_file("genomes/cpg_biped14_exact_fast.textproto");
+  const auto e = builtin_problems().make(s)->evaluate(fast, 1);
+  EXPECT_NEAR(e.fitness, 6.0115371277069709, 1e-6);
+  EXPECT_EQ(e.measures.at("fell"), 0.0);  // the plain walk's measures
+  EXPECT_GT(e.measures.at("distance"), 22.0);
+  EXPECT_GT(e.measures.at("single_support"), 0.5);
+  EXPECT_LT(e.measures.at("airborne"), 0.05);
+  EXPECT_GE(e.measures.at("swings"), 120.0);
+  EXPECT_EQ(e.measures.at("schedule_falls"), 1.0);  // the stop-and-go run falls
+}
+
 TEST(CpgBiped14, ASlowWalkerSwitchesToAFastNetworkAndWalksOnWithoutAFall) {
   // examples/genomes/cpg_biped14_exact_switch_slow.textproto's job: the exact job, 24 s, a switch
   // at 10 s to the stop-and-go walker with the bias lowered to 0.8 and ramped back over 2 s.
