@@ -40,7 +40,9 @@
 // Measure heading: the direction the pelvis faces at the end (rad about the vertical from the
 // start, positive to the left), a running mean over about a second. Param heading_penalty k
 // (ours, 0 = off): F - k times the mean |heading| over the run (measure heading_mean_abs) (a walk that turns is a walk that
-// ends up walking back in a long replay).
+// ends up walking back in a long replay). Param steer_gain g (ours, 0 = off; angle mode, both
+// hip3 joints unlocked): a steering reflex, both hips' yaw set points moved by g times the
+// heading (g > 0 turns the robot back: tested; joint_gains hip3=0 leaves the hips' yaw to it).
 // Param single_support_target sigma (ours, 0 = off): F times min(1, single_support / sigma), so a
 // gait that hops on both feet (one foot down 3 % of the time) keeps little of its distance while a
 // walk (one foot down 40-80 %) keeps all of it.
@@ -155,6 +157,8 @@ struct Config {
   // Ours: F times min(1, single_support / single_support_target); 0: off.
   double single_support_target{0.0};
   double heading_penalty{0.0};  // ours: m off F per rad of mean |heading| over the run; 0: off
+  // Ours: rad of hip yaw (both hips, in the joints' own sense) per rad of heading; 0: off.
+  double steer_gain{0.0};
   double swing_time{kDefaultSwingTime};
   double swing_height{kDefaultSwingHeight};
   bool torque_mode{false};
@@ -466,6 +470,13 @@ class CpgBiped14 final : public algorithms::Problem {
                            : config_.angle_gain * psi +
                                  kJointDofs[j].mirror * config_.joint_offset[static_cast<std::size_t>(j)];
       }
+      if (config_.steer_gain != 0.0) {
+        // Ours (steer_gain g): both hips' yaw set points (same axis, same sense) g times the
+        // heading; with a foot on the floor that yaws the pelvis back by about as much.
+        const double steer = config_.steer_gain * std::atan2(heading_sin, heading_cos);
+        targets[static_cast<std::size_t>(hip3_[0])] += steer;
+        targets[static_cast<std::size_t>(hip3_[1])] += steer;
+      }
       if (config_.torque_mode) {
         robot.set_torques(targets);
       } else {
@@ -714,7 +725,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping",
                    "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness",
                    "swing_time", "swing_height", "jitter_scale", "alive_bonus", "pd_implicit", "exact",
-                   "single_support_target", "schedules", "heading_penalty"});
+                   "single_support_target", "schedules", "heading_penalty", "steer_gain"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -773,6 +784,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.alive_bonus = algorithms::param_or(spec, "alive_bonus", 0.0, 0.0, 100.0);
         c.single_support_target = algorithms::param_or(spec, "single_support_target", 0.0, 0.0, 1.0);
         c.heading_penalty = algorithms::param_or(spec, "heading_penalty", 0.0, 0.0, 100.0);
+        c.steer_gain = algorithms::param_or(spec, "steer_gain", 0.0, -10.0, 10.0);
         c.swing_time = algorithms::param_or(spec, "swing_time", kDefaultSwingTime, 0.0, 10.0);
         c.swing_height = algorithms::param_or(spec, "swing_height", kDefaultSwingHeight, 0.0, 1.0);
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
@@ -890,6 +902,15 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
           const int dof = model.find_dof(name);
           if (dof < 0) throw InvalidInput("problem.options.locked: no DOF '" + name + "' in " + model.source);
           c.locked.push_back(dof);
+        }
+        if (c.steer_gain != 0.0) {
+          if (c.torque_mode) throw InvalidInput("problem.params.steer_gain: the steering reflex needs mode angle, not torque");
+          for (const char* hip : {"left_hip3", "right_hip3"}) {
+            if (std::find(c.locked.begin(), c.locked.end(), model.find_dof(hip)) != c.locked.end()) {
+              throw InvalidInput(std::string("problem.params.steer_gain: the steering reflex moves ") + hip +
+                                 ", which problem.options.locked locks");
+            }
+          }
         }
         return std::make_unique<CpgBiped14>(std::move(model), std::move(c));
       });

@@ -914,6 +914,40 @@ TEST(CpgBiped14, HeadingIsTheTurnOfThePelvisAboutTheVertical) {
   EXPECT_EQ(penalised.measures.at("distance"), walk.measures.at("distance"));
 }
 
+TEST(CpgBiped14, TheSteeringReflexTurnsTheRobotBackAndNeedsTheHipsYawFree) {
+  const auto walker = genome_file("genomes/cpg_biped14_exact_fast.textproto");
+  auto s = exact_job(12);
+  (*s.mutable_options())["locked"] = "left_hip.2,right_hip.2,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
+  (*s.mutable_options())["joint_gains"] = "hip3=0";
+  auto steered = s;
+  (*steered.mutable_params())["steer_gain"] = 1;
+  // Standing (bias 0) the robot faces forward within 2e-4 rad: the reflex changes next to
+  // nothing, and turns the robot back, not further.
+  auto stand = s, stand_steered = steered;
+  (*stand.mutable_params())["bias_scale"] = 0;
+  (*stand_steered.mutable_params())["bias_scale"] = 0;
+  const auto a = builtin_problems().make(stand)->evaluate(walker, 1);
+  const auto b = builtin_problems().make(stand_steered)->evaluate(walker, 1);
+  ASSERT_LT(std::abs(a.measures.at("heading")), 1e-3);
+  EXPECT_NEAR(b.fitness, a.fitness, 1e-3);
+  EXPECT_LT(std::abs(b.measures.at("heading")), 0.75 * std::abs(a.measures.at("heading")));
+  // Walking, the pelvis's heading wanders and the reflex changes the walk.
+  const auto free_walk = builtin_problems().make(s)->evaluate(walker, 1);
+  const auto steered_walk = builtin_problems().make(steered)->evaluate(walker, 1);
+  ASSERT_GT(free_walk.measures.at("heading_mean_abs"), 0.05);
+  EXPECT_NE(steered_walk.measures.at("distance"), free_walk.measures.at("distance"));
+  // It needs angle mode and both hips' yaw free.
+  (*steered.mutable_options())["locked"] = "left_hip3";
+  EXPECT_THAT([&] { builtin_problems().make(steered); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
+                  "problem.params.steer_gain: the steering reflex moves left_hip3, which problem.options.locked locks")));
+  auto torque = spec(1.0);
+  (*torque.mutable_options())["mode"] = "torque";
+  (*torque.mutable_params())["steer_gain"] = 1;
+  EXPECT_THAT([&] { builtin_problems().make(torque); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("steering reflex needs mode angle")));
+}
+
 TEST(CpgBiped14, TimeConstantScalingAtRunTimeSlowsTheJointOscillation) {
   auto s = supported(12.0);
   (*s.mutable_options())["schedule"] = "6 time=1.5";
