@@ -131,6 +131,33 @@ TEST(ReplayEndToEnd, BenchmarkRunHasNothingToReplay) {
   EXPECT_THAT(replay.out(), HasSubstr("nothing to replay"));
 }
 
+TEST(ReplayEndToEnd, ScheduleFlagsReplaceAJobsSchedulesAndSetComesFirst) {
+  TestEnv env("replay-schedule");
+  const auto genome = source_dir() / "examples/genomes/cpg_biped14_exact_stop_go.textproto";
+  const auto job = source_dir() / "examples/cpg_biped14_exact.textproto";
+  const std::vector<std::string> sets = {"--set", "problem.params.duration=3", "--set",
+                                         "problem.options.schedules=1 stop | 0 bias=1"};
+  std::vector<std::string> plain_args = {"replay", job.string(), genome.string(), "--out", (env.dir() / "a").string()};
+  plain_args.insert(plain_args.end(), sets.begin(), sets.end());
+  Process plain(env.dir(), "plain", plain_args);
+  ASSERT_EQ(plain.wait(milliseconds(60000)), 0) << plain.err();
+  // --schedule replaces the job's schedules; a switch genome given with --set is seen by it.
+  std::vector<std::string> switch_args = {"replay", job.string(), genome.string(), "--out", (env.dir() / "b").string(),
+                                          "--set", "problem.options.switch_genome=" + genome.string(),
+                                          "--schedule", "1 switch"};
+  switch_args.insert(switch_args.end(), sets.begin(), sets.end());
+  Process switched(env.dir(), "switched", switch_args);
+  ASSERT_EQ(switched.wait(milliseconds(60000)), 0) << switched.err();
+  const auto rows = read_csv(env.dir() / "b" / "best_path_speed.csv");
+  ASSERT_GT(rows.size(), 300u);
+  EXPECT_EQ(rows[100].at("network"), "0");
+  EXPECT_EQ(rows[300].at("network"), "1");
+  // Only one of the job's schedules was replayed before: the stop at 1 s.
+  const auto before = read_csv(env.dir() / "a" / "best_path_speed.csv");
+  ASSERT_GT(before.size(), 300u);
+  EXPECT_EQ(before[300].at("bias_scale"), "0");
+}
+
 TEST(ReplayEndToEnd, MissingOrBadFilesAreNamed) {
   TestEnv env("replay-bad");
   const auto empty = env.dir() / "empty";
