@@ -34,6 +34,12 @@ proto::ProblemSpec spec(double duration) {
   return s;
 }
 
+// make(s) refuses the spec with an InvalidInput whose message contains `message`.
+void expect_refused(const proto::ProblemSpec& s, const std::string& message) {
+  EXPECT_THAT([&] { builtin_problems().make(s); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(message)));
+}
+
 proto::Genome genome_of(const std::vector<double>& genes) {
   proto::Genome g;
   for (const double v : genes) g.mutable_real()->add_values(v);
@@ -451,23 +457,18 @@ TEST(CpgBiped14, PdServosNeedAngleModeAndTheirGainsNeedThem) {
   auto s = spec(1.0);
   (*s.mutable_options())["servo"] = "pd";
   (*s.mutable_options())["mode"] = "torque";
-  EXPECT_THAT([&] { builtin_problems().make(s); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("need mode angle")));
+  expect_refused(s, "need mode angle");
   s = spec(1.0);
   (*s.mutable_params())["pd_stiffness"] = 5;
-  EXPECT_THAT([&] { builtin_problems().make(s); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("servo pd")));
+  expect_refused(s, "servo pd");
   (*s.mutable_options())["servo"] = "spring";
-  EXPECT_THAT([&] { builtin_problems().make(s); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("'spring' is not velocity or pd")));
+  expect_refused(s, "'spring' is not velocity or pd");
   (*s.mutable_options())["servo"] = "pd";
   (*s.mutable_params())["pd_stiffness"] = 0;
-  EXPECT_THAT([&] { builtin_problems().make(s); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("pd_stiffness")));
+  expect_refused(s, "pd_stiffness");
   // 40 x 0.005 s / 0.1: the explicit spring would outrun its damping in a step.
   (*s.mutable_params())["pd_stiffness"] = 40;
-  EXPECT_THAT([&] { builtin_problems().make(s); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("outruns its damping")));
+  expect_refused(s, "outruns its damping");
   (*s.mutable_params())["pd_damping"] = 0.2;  // 1.0
   EXPECT_NO_THROW(builtin_problems().make(s));
   // With the spring solved implicitly any ratio is stable and accepted; it needs servo pd.
@@ -477,8 +478,7 @@ TEST(CpgBiped14, PdServosNeedAngleModeAndTheirGainsNeedThem) {
   (*s.mutable_options())["servo"] = "velocity";
   s.mutable_params()->erase("pd_stiffness");
   s.mutable_params()->erase("pd_damping");
-  EXPECT_THAT([&] { builtin_problems().make(s); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("servo pd")));
+  expect_refused(s, "servo pd");
 }
 
 TEST(CpgBiped14, SupportPenaltyKeepsTheShareOfFOfTheStepsOffTheSupport) {
@@ -768,8 +768,7 @@ TEST(CpgBiped14, JointOffsetsNeedAngleMode) {
   auto s = spec(1.0);
   (*s.mutable_options())["mode"] = "torque";
   (*s.mutable_options())["joint_offsets"] = "knee=0.3";
-  EXPECT_THAT([&] { builtin_problems().make(s); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("need mode angle")));
+  expect_refused(s, "need mode angle");
 }
 
 TEST(CpgBiped14, StoppingBringsTheForwardSpeedToZeroAndGoingResumesIt) {
@@ -804,14 +803,10 @@ TEST(CpgBiped14, SchedulesKeepTheMeanFitnessOverEverySchedule) {
   EXPECT_EQ(e.measures.at("schedule_falls"), a.measures.at("fell") + b.measures.at("fell"));
   EXPECT_EQ(a.measures.count("schedule_worst"), 0u);  // one schedule: no extra measures
   (*both.mutable_options())["schedule"] = "4 stop";
-  EXPECT_THAT([&] { builtin_problems().make(both); },
-              ::testing::ThrowsMessage<InvalidInput>(
-                  ::testing::HasSubstr("problem.options.schedules: give schedule or schedules, not both")));
+  expect_refused(both, "problem.options.schedules: give schedule or schedules, not both");
   both.mutable_options()->erase("schedule");
   (*both.mutable_options())["schedules"] = "4 stop | 1 sprint";
-  EXPECT_THAT([&] { builtin_problems().make(both); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
-                  "problem.options.schedules: event 1 ('1 sprint'): unknown action 'sprint'")));
+  expect_refused(both, "problem.options.schedules: event 1 ('1 sprint'): unknown action 'sprint'");
 }
 
 TEST(CpgBiped14, TheStopAndGoWalkerStandsStillAndWalksOnWhereItsSeedFalls) {
@@ -938,14 +933,11 @@ TEST(CpgBiped14, TheSteeringReflexTurnsTheRobotBackAndNeedsTheHipsYawFree) {
   EXPECT_NE(steered_walk.measures.at("distance"), free_walk.measures.at("distance"));
   // It needs angle mode and both hips' yaw free.
   (*steered.mutable_options())["locked"] = "left_hip3";
-  EXPECT_THAT([&] { builtin_problems().make(steered); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
-                  "problem.params.steer_gain: the steering reflex moves left_hip3, which problem.options.locked locks")));
+  expect_refused(steered, "problem.params.steer_gain: the steering reflex moves left_hip3, which problem.options.locked locks");
   auto torque = spec(1.0);
   (*torque.mutable_options())["mode"] = "torque";
   (*torque.mutable_params())["steer_gain"] = 1;
-  EXPECT_THAT([&] { builtin_problems().make(torque); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr("steering reflex needs mode angle")));
+  expect_refused(torque, "steering reflex needs mode angle");
 }
 
 TEST(CpgBiped14, TimeConstantScalingAtRunTimeSlowsTheJointOscillation) {
@@ -1015,18 +1007,12 @@ TEST(CpgBiped14, SwitchingNetworksLowersTheBiasAndRampsItBackWhileTheJointsChang
 TEST(CpgBiped14, ScheduleErrorsNameTheOption) {
   auto s = spec(1.0);
   (*s.mutable_options())["schedule"] = "2 switch";
-  EXPECT_THAT([&] { builtin_problems().make(s); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
-                  "problem.options.schedule: 'switch' needs problem.options.switch_genome")));
+  expect_refused(s, "problem.options.schedule: 'switch' needs problem.options.switch_genome");
   (*s.mutable_options())["switch_genome"] = "/nonexistent/genome.textproto";
-  EXPECT_THAT([&] { builtin_problems().make(s); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
-                  "problem.options.switch_genome: cannot read '/nonexistent/genome.textproto'")));
+  expect_refused(s, "problem.options.switch_genome: cannot read '/nonexistent/genome.textproto'");
   auto t = spec(1.0);
   (*t.mutable_options())["schedule"] = "1 sprint";
-  EXPECT_THAT([&] { builtin_problems().make(t); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
-                  "problem.options.schedule: event 1 ('1 sprint'): unknown action 'sprint'")));
+  expect_refused(t, "problem.options.schedule: event 1 ('1 sprint'): unknown action 'sprint'");
 }
 
 TEST(CpgBiped14, TorqueModeMovesTheJointsOtherwiseThanTheServos) {
