@@ -853,6 +853,36 @@ TEST(CpgBiped14, TheFastestWalkerWalksTwentyTwoMetresInFortySeconds) {
   EXPECT_EQ(e.measures.at("schedule_falls"), 1.0);  // the stop-and-go run falls
 }
 
+TEST(CpgBiped14, TheBiasSetsTheWalkersSpeedAtRunTime) {
+  // examples/genomes/cpg_biped14_exact_bias_speed.textproto: evolved on the mean of four walks.
+  auto s = exact_job(40);
+  (*s.mutable_params())["single_support_target"] = 0.4;
+  (*s.mutable_params())["heading_penalty"] = 2;
+  (*s.mutable_options())["schedules"] = "0 bias=1 | 0 bias=0.9 | 0 bias=1.1 | 0 time=1.1";
+  const auto walker = genome_file("genomes/cpg_biped14_exact_bias_speed.textproto");
+  const auto e = builtin_problems().make(s)->evaluate(walker, 1);
+  EXPECT_NEAR(e.fitness, 5.9509741488053143, 1e-6);
+  EXPECT_EQ(e.measures.at("schedule_falls"), 1.0);  // the time-constant walk falls
+  // Slowed at 15 s and brought back at 30 s, then sped up from 15 s, without a fall.
+  s.mutable_options()->erase("schedules");
+  (*s.mutable_params())["duration"] = 45;
+  const auto dir = replay_dir("bias_speed");
+  (*s.mutable_options())["schedule"] = "15 bias=0.8; 30 bias=1";
+  ASSERT_TRUE(builtin_problems().make(s)->write_replay(walker, 1, dir, "slow"));
+  (*s.mutable_options())["schedule"] = "15 bias=1.1";
+  ASSERT_TRUE(builtin_problems().make(s)->write_replay(walker, 1, dir, "fast"));
+  const auto slow = read_rows(dir / "slow_speed.csv");
+  const auto fast = read_rows(dir / "fast_speed.csv");
+  ASSERT_EQ(slow.size(), 9000u);  // no fall
+  ASSERT_EQ(fast.size(), 9000u);
+  const double normal = mean_speed(slow, 5.0, 15.0);
+  EXPECT_GT(normal, 0.4);
+  EXPECT_LT(mean_speed(slow, 20.0, 30.0), 0.7 * normal);
+  EXPECT_GT(mean_speed(slow, 35.0, 45.0), 0.9 * normal);
+  EXPECT_GT(mean_speed(fast, 20.0, 45.0), 1.3 * normal);
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
 TEST(CpgBiped14, ASlowWalkerSwitchesToAFastNetworkAndWalksOnWithoutAFall) {
   // examples/genomes/cpg_biped14_exact_switch_slow.textproto's job: the exact job, 24 s, a switch
   // at 10 s to the stop-and-go walker with the bias lowered to 0.8 and ramped back over 2 s.
