@@ -23,9 +23,9 @@
 // with one foot and with no foot on the ground) and foot_lift (m, the highest either foot's
 // centre of mass rose above its start); gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
 // bias_scale and time_scale (initial levels), option schedule ("T bias=S; T time=S; T stop;
-// T go; T switch") or schedules ("S1 | S2 | ...", ours: every evaluation runs each schedule and
-// keeps the mean F, measures schedule_falls and schedule_worst; replays run S1), option switch_genome (the genome file of the network `switch` changes
-// to), ramp, switch_bias, switch_ramp; stop_at / go_at add stop and go events. max_time (the
+// T go; T switch") or schedules ("S1 | S2 | ...", ours: every evaluation runs each schedule
+// and keeps the mean F, measures schedule_falls and schedule_worst; replays run S1), option
+// switch_genome (the genome file of the network `switch` changes to), ramp, switch_bias, switch_ramp; stop_at / go_at add stop and go events. max_time (the
 // replay's --duration) overrides duration. write_replay adds <stem>_joints.csv/.svg (joint
 // angles and the left knee's phase portrait) and <stem>_speed.csv/.svg (forward speed over
 // the last second against time, the schedule's events marked).
@@ -39,8 +39,8 @@
 // default 0): F + b times the share of the run the robot stayed up (1 without a fall).
 // Measure heading: the direction the pelvis faces at the end (rad about the vertical from the
 // start, positive to the left), a running mean over about a second. Param heading_penalty k
-// (ours, 0 = off): F - k times the mean |heading| over the run (measure heading_mean_abs) (a walk that turns is a walk that
-// ends up walking back in a long replay). Param steer_gain g (ours, 0 = off; angle mode, both
+// (ours, 0 = off): F - k times the mean |heading| over the run (measure heading_mean_abs): a
+// walk that turns ends up walking back in a long replay. Param steer_gain g (ours, 0 = off; angle mode, both
 // hip3 joints unlocked): a steering reflex, both hips' yaw set points moved by g times the
 // heading (g > 0 turns the robot back: tested; joint_gains hip3=0 leaves the hips' yaw to it).
 // Param single_support_target sigma (ours, 0 = off): F times min(1, single_support / sigma), so a
@@ -379,10 +379,12 @@ class CpgBiped14 final : public algorithms::Problem {
     const dReal* p0 = dBodyGetPosition(robot.data().body(pelvis));
     const double x0 = p0[0], y0 = p0[1];
     // The pelvis's forward axis in its own frame, for the heading it ends on.
+    const Vec3& fwd = model_.forward;
     const dReal* r0 = dBodyGetRotation(robot.data().body(pelvis));
     Vec3 pelvis_forward{};
     for (int i = 0; i < 3; ++i) {
-      pelvis_forward[static_cast<std::size_t>(i)] = r0[i] * model_.forward[0] + r0[4 + i] * model_.forward[1] + r0[8 + i] * model_.forward[2];
+      pelvis_forward[static_cast<std::size_t>(i)] =
+          r0[i] * fwd[0] + r0[4 + i] * fwd[1] + r0[8 + i] * fwd[2];
     }
     const auto steps = static_cast<long>(std::lround(duration / world.time_step));
     if (recording != nullptr) recording->reserve(static_cast<std::size_t>(steps), world.time_step, model_.num_joints());
@@ -398,7 +400,6 @@ class CpgBiped14 final : public algorithms::Problem {
     e.measures["swing_travel"] = 0.0;
     e.measures["heading"] = 0.0;
     e.measures["heading_mean_abs"] = 0.0;
-    const Vec3& fwd = model_.forward;
     auto forward_of = [&](const Vec3& p) { return (p[0] - x0) * fwd[0] + (p[1] - y0) * fwd[1]; };
     const std::array<double, 2> foot_start = {robot.data().foot_position(Side::kLeft)[2],
                                               robot.data().foot_position(Side::kRight)[2]};
@@ -575,9 +576,6 @@ class CpgBiped14 final : public algorithms::Problem {
     return e;
   }
 
-  // <stem>_joints.csv (left hip1, knee and ankle angles, knee rate, bias scale over time)
-  // and <stem>_joints.svg: the angles against time and the left knee's phase portrait
-  // θ̇ against θ (thesis Figures 4.4, 5.7, 5.8).
   // Radians the body's forward axis (local_forward in its frame) has turned about the vertical
   // from the model's forward direction, in (-pi, pi]; positive to the left.
   double heading_change(dBodyID body, const Vec3& local_forward) const {
@@ -589,6 +587,9 @@ class CpgBiped14 final : public algorithms::Problem {
     return std::atan2(fwd[0] * wy - fwd[1] * wx, fwd[0] * wx + fwd[1] * wy);
   }
 
+  // <stem>_joints.csv (left hip1, knee and ankle angles, knee rate, bias scale over time)
+  // and <stem>_joints.svg: the angles against time and the left knee's phase portrait
+  // θ̇ against θ (thesis Figures 4.4, 5.7, 5.8).
   // Vertical dashed lines with labels at the schedule's events, for a plot of t in [0, t_end]
   // drawn at x = 10 + 580 t / t_end between heights top and bottom.
   static void mark_events(std::ostream& svg, const cpg::GaitSchedule& schedule, double t_end, double top,
@@ -850,7 +851,8 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
           std::size_t from = 0;
           while (true) {
             const std::size_t bar = schedules.find('|', from);
-            scenario_texts.push_back(schedules.substr(from, bar == std::string::npos ? std::string::npos : bar - from));
+            const std::size_t length = bar == std::string::npos ? std::string::npos : bar - from;
+            scenario_texts.push_back(schedules.substr(from, length));
             if (bar == std::string::npos) break;
             from = bar + 1;
           }
@@ -866,8 +868,8 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
           if (go_at >= 0.0) events.push_back({go_at, cpg::GaitEvent::Kind::kGo, 0.0});
           c.schedule = cpg::GaitSchedule(modulation, std::move(events));
         } else {
-          c.schedule = cpg::GaitSchedule::parse(schedule, modulation,
-                                                schedules.empty() ? "problem.options.schedule" : "problem.options.schedules");
+          const char* field = schedules.empty() ? "problem.options.schedule" : "problem.options.schedules";
+          c.schedule = cpg::GaitSchedule::parse(schedule, modulation, field);
         }
         for (const std::string& text : scenario_texts) {
           c.scenarios.push_back(cpg::GaitSchedule::parse(text, modulation, "problem.options.schedules"));
@@ -904,7 +906,9 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
           c.locked.push_back(dof);
         }
         if (c.steer_gain != 0.0) {
-          if (c.torque_mode) throw InvalidInput("problem.params.steer_gain: the steering reflex needs mode angle, not torque");
+          if (c.torque_mode) {
+            throw InvalidInput("problem.params.steer_gain: the steering reflex needs mode angle, not torque");
+          }
           for (const char* hip : {"left_hip3", "right_hip3"}) {
             if (std::find(c.locked.begin(), c.locked.end(), model.find_dof(hip)) != c.locked.end()) {
               throw InvalidInput(std::string("problem.params.steer_gain: the steering reflex moves ") + hip +
