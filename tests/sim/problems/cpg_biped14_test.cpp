@@ -835,7 +835,7 @@ TEST(CpgBiped14, TheStopAndGoWalkerStandsStillAndWalksOnWhereItsSeedFalls) {
   if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
 }
 
-TEST(CpgBiped14, TheFastestWalkerWalksTwentyTwoMetresInFortySeconds) {
+TEST(CpgBiped14, TheFastWalkersMakeTwentyTwoMetresInFortyAndThirtyFourInSixtySeconds) {
   // examples/genomes/cpg_biped14_exact_fast.textproto: the exact job on 40 s, scored on the mean
   // of a plain walk and one with a stop.
   auto s = exact_job(40);
@@ -851,6 +851,15 @@ TEST(CpgBiped14, TheFastestWalkerWalksTwentyTwoMetresInFortySeconds) {
   EXPECT_LT(e.measures.at("airborne"), 0.05);
   EXPECT_GE(e.measures.at("swings"), 120.0);
   EXPECT_EQ(e.measures.at("schedule_falls"), 1.0);  // the stop-and-go run falls
+  // Evolved on from it on 60 s: the longest-lasting walk (467 s of a 20-minute replay).
+  auto sixty = exact_job(60);
+  (*sixty.mutable_params())["single_support_target"] = 0.4;
+  (*sixty.mutable_params())["heading_penalty"] = 2;
+  const auto longer = builtin_problems().make(sixty)->evaluate(genome_file("genomes/cpg_biped14_exact_60s.textproto"), 1);
+  EXPECT_NEAR(longer.fitness, 17.378224214322735, 1e-6);
+  EXPECT_EQ(longer.measures.at("fell"), 0.0);
+  EXPECT_GT(longer.measures.at("distance"), 34.0);
+  EXPECT_GT(longer.measures.at("single_support"), 0.6);
 }
 
 TEST(CpgBiped14, TheBiasSetsTheWalkersSpeedAtRunTime) {
