@@ -312,7 +312,7 @@ class CpgBiped14 final : public algorithms::Problem {
       const algorithms::Evaluation other = run(genome, seed, config_.duration, scenario, nullptr);
       sum += other.fitness;
       worst = std::min(worst, other.fitness);
-      falls += other.measures.count("fell") != 0 ? other.measures.at("fell") : 0.0;
+      falls += other.measures.at("fell");  // every run reports it
     }
     e.fitness = sum / static_cast<double>(config_.scenarios.size() + 1);
     e.measures["schedule_falls"] = falls;
