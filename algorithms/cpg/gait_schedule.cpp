@@ -22,6 +22,20 @@ bool parse_number(const std::string& text, double& out) {
   return !in.fail() && in.eof() && std::isfinite(out);
 }
 
+// "A,B[,C]" into numbers; false unless there are 2 or 3 of them, each finite.
+bool parse_numbers(const std::string& text, std::vector<double>& out) {
+  out.clear();
+  std::stringstream list(text);
+  for (std::string item; std::getline(list, item, ',');) {
+    double v = 0.0;
+    if (!parse_number(item, v)) return false;
+    out.push_back(v);
+  }
+  return !text.empty() && text.back() != ',' && (out.size() == 2 || out.size() == 3);
+}
+
+constexpr const char* kActions = " (bias=S, time=S, stop, go, switch, push=FX,FY[,S])";
+
 }  // namespace
 
 GaitSchedule::GaitSchedule(const GaitScheduleSettings& settings, std::vector<GaitEvent> events)
@@ -53,6 +67,7 @@ GaitSchedule::GaitSchedule(const GaitScheduleSettings& settings, std::vector<Gai
         break;
       }
       case GaitEvent::Kind::kTimeScale:
+      case GaitEvent::Kind::kPush:
         break;
     }
   }
@@ -94,6 +109,7 @@ std::string GaitSchedule::label(const GaitEvent& e) {
     case GaitEvent::Kind::kStop: out << "stop"; break;
     case GaitEvent::Kind::kGo: out << "go"; break;
     case GaitEvent::Kind::kSwitch: out << "switch"; break;
+    case GaitEvent::Kind::kPush: out << "push=" << e.value << "," << e.lateral; break;
   }
   return out.str();
 }
@@ -117,11 +133,22 @@ GaitSchedule GaitSchedule::parse(const std::string& text, const GaitScheduleSett
     words >> time_text >> action >> extra;
     GaitEvent e;
     if (!parse_number(time_text, e.time) || e.time < 0.0) fail("'" + time_text + "' is not a time >= 0 s");
-    if (action.empty() || !extra.empty()) fail("expected 'T ACTION' (bias=S, time=S, stop, go, switch)");
+    if (action.empty() || !extra.empty()) fail(std::string("expected 'T ACTION'") + kActions);
     if (!events.empty() && e.time < events.back().time) fail("times must not decrease");
     const auto eq = action.find('=');
     const std::string name = action.substr(0, eq);
-    if (eq != std::string::npos) {
+    if (name == "push" && eq != std::string::npos) {
+      std::vector<double> v;
+      if (!parse_numbers(action.substr(eq + 1), v)) fail("push wants FX,FY or FX,FY,S (N, N, s)");
+      e.kind = GaitEvent::Kind::kPush;
+      e.value = v[0];
+      e.lateral = v[1];
+      e.seconds = v.size() == 3 ? v[2] : kDefaultPushSeconds;
+      if (std::abs(e.value) > kMaxPushForce || std::abs(e.lateral) > kMaxPushForce) {
+        fail("a push's force must be within 1000 N");
+      }
+      if (e.seconds <= 0.0 || e.seconds > kMaxPushSeconds) fail("a push must last (0, 10] s");
+    } else if (eq != std::string::npos) {
       if (!parse_number(action.substr(eq + 1), e.value)) fail("'" + action.substr(eq + 1) + "' is not a number");
       if (name == "bias") {
         e.kind = GaitEvent::Kind::kBias;
@@ -130,7 +157,7 @@ GaitSchedule GaitSchedule::parse(const std::string& text, const GaitScheduleSett
         e.kind = GaitEvent::Kind::kTimeScale;
         if (e.value < kMinTimeScale || e.value > kMaxTimeScale) fail("time must be in [0.25, 4]");
       } else {
-        fail("unknown action '" + name + "' (bias=S, time=S, stop, go, switch)");
+        fail("unknown action '" + name + "'" + kActions);
       }
     } else if (name == "stop") {
       e.kind = GaitEvent::Kind::kStop;
@@ -139,7 +166,7 @@ GaitSchedule GaitSchedule::parse(const std::string& text, const GaitScheduleSett
     } else if (name == "switch") {
       e.kind = GaitEvent::Kind::kSwitch;
     } else {
-      fail("unknown action '" + name + "' (bias=S, time=S, stop, go, switch)");
+      fail("unknown action '" + name + "'" + kActions);
     }
     events.push_back(e);
   }

@@ -12,6 +12,9 @@
 //   T go       ramp the bias back to the level of the last bias= (or the initial level)
 //   T switch   change to the second network; the bias drops to switch_bias times the level
 //              and is ramped back over switch_ramp seconds
+//   T push=FX,FY[,S]  ours (a robustness test, not the thesis's): a horizontal force of FX N
+//              forward and FY N to the left (the robot's start frame) on the torso for S
+//              seconds (default kDefaultPushSeconds); the bias is left alone
 // Ramps are linear over `ramp` seconds from the value at T; an event during a ramp starts
 // from where the ramp had got to.
 // Thread-safety: immutable after construction; bias() is const.
@@ -23,10 +26,12 @@ namespace evo::algorithms::cpg {
 
 /// One event of a GaitSchedule.
 struct GaitEvent {
-  enum class Kind { kBias, kTimeScale, kStop, kGo, kSwitch };
+  enum class Kind { kBias, kTimeScale, kStop, kGo, kSwitch, kPush };
   double time{0.0};
   Kind kind{Kind::kBias};
-  double value{0.0};  // kBias, kTimeScale: the new scale
+  double value{0.0};  // kBias, kTimeScale: the new scale; kPush: the forward force (N)
+  double lateral{0.0};   // kPush: the force to the left (N)
+  double seconds{0.0};   // kPush: how long it lasts
 };
 
 /// Ramp lengths and levels of a schedule.
@@ -60,6 +65,10 @@ class GaitSchedule {
   static constexpr double kMaxBias = 2.0;
   static constexpr double kMinTimeScale = 0.25;
   static constexpr double kMaxTimeScale = 4.0;
+  // A push's default length and the largest force and length a schedule accepts.
+  static constexpr double kDefaultPushSeconds = 0.1;
+  static constexpr double kMaxPushForce = 1000.0;
+  static constexpr double kMaxPushSeconds = 10.0;
 
  private:
   struct Key {

@@ -23,7 +23,7 @@
 // with one foot and with no foot on the ground) and foot_lift (m, the highest either foot's
 // centre of mass rose above its start); gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
 // bias_scale and time_scale (initial levels), option schedule ("T bias=S; T time=S; T stop;
-// T go; T switch") or schedules ("S1 | S2 | ...", ours: every evaluation runs each schedule
+// T go; T switch; T push=FX,FY[,S]") or schedules ("S1 | S2 | ...", ours: every evaluation runs each schedule
 // and keeps the mean F, measures schedule_falls and schedule_worst; replays run S1), option
 // switch_genome (the genome file of the network `switch` changes to), ramp, switch_bias, switch_ramp; stop_at / go_at add stop and go events. max_time (the
 // replay's --duration) overrides duration. write_replay adds <stem>_joints.csv/.svg (joint
@@ -376,6 +376,9 @@ class CpgBiped14 final : public algorithms::Problem {
       rk4.set_state(state);
     }
     const int pelvis = model_.find_link("pelvis");
+    const int torso = model_.find_link("torso");
+    std::array<double, 2> push_force{0.0, 0.0};  // N, world frame (schedule push events)
+    double push_until = -1.0;
     const dReal* p0 = dBodyGetPosition(robot.data().body(pelvis));
     const double x0 = p0[0], y0 = p0[1];
     // The pelvis's forward axis in its own frame, for the heading it ends on.
@@ -440,6 +443,12 @@ class CpgBiped14 final : public algorithms::Problem {
       const double now = static_cast<double>(t) * world.time_step;
       while (next_event < events.size() && events[next_event].time <= now) {
         const cpg::GaitEvent& event = events[next_event++];
+        if (event.kind == cpg::GaitEvent::Kind::kPush) {
+          // Ours: a push in the start frame (forward, left); a later push replaces it.
+          push_force = {event.value * fwd[0] - event.lateral * fwd[1], event.value * fwd[1] + event.lateral * fwd[0]};
+          push_until = event.time + event.seconds;
+          continue;
+        }
         if (event.kind == cpg::GaitEvent::Kind::kTimeScale) {
           time_scale = event.value;
         } else if (event.kind == cpg::GaitEvent::Kind::kSwitch) {
@@ -482,6 +491,9 @@ class CpgBiped14 final : public algorithms::Problem {
         robot.set_torques(targets);
       } else {
         robot.set_targets(targets);
+      }
+      if (now < push_until - 1e-9) {
+        robot.push(torso, {push_force[0] * world.time_step, push_force[1] * world.time_step, 0.0});
       }
       if (robot.step() != StepStatus::kOk) {
         e.measures["blown_up"] = 1.0;

@@ -62,7 +62,7 @@ TEST(GaitSchedule, TimeScaleEventsLeaveTheBiasAlone) {
 TEST(GaitSchedule, BadEventsAreNamed) {
   EXPECT_THAT([] { parse("1 stop; 2 walk"); },
               ThrowsMessage<InvalidInput>("problem.options.schedule: event 2 ('2 walk'): unknown "
-                                          "action 'walk' (bias=S, time=S, stop, go, switch)"));
+                                          "action 'walk' (bias=S, time=S, stop, go, switch, push=FX,FY[,S])"));
   EXPECT_THAT([] { parse("5 stop; 2 go"); },
               ThrowsMessage<InvalidInput>(
                   "problem.options.schedule: event 2 ('2 go'): times must not decrease"));
@@ -72,6 +72,29 @@ TEST(GaitSchedule, BadEventsAreNamed) {
   EXPECT_THAT([] { parse("1 time=9"); },
               ThrowsMessage<InvalidInput>(
                   "problem.options.schedule: event 1 ('1 time=9'): time must be in [0.25, 4]"));
+  EXPECT_THAT([] { parse("1 push=5"); },
+              ThrowsMessage<InvalidInput>(
+                  "problem.options.schedule: event 1 ('1 push=5'): push wants FX,FY or FX,FY,S (N, N, s)"));
+  EXPECT_THAT([] { parse("1 push=5,1,"); }, ThrowsMessage<InvalidInput>(::testing::HasSubstr("push wants")));
+  EXPECT_THAT([] { parse("1 push=5,x"); }, ThrowsMessage<InvalidInput>(::testing::HasSubstr("push wants")));
+  EXPECT_THAT([] { parse("1 push=5,1,0"); },
+              ThrowsMessage<InvalidInput>(::testing::HasSubstr("a push must last (0, 10] s")));
+  EXPECT_THAT([] { parse("1 push=2000,0"); },
+              ThrowsMessage<InvalidInput>(::testing::HasSubstr("within 1000 N")));
+}
+
+TEST(GaitSchedule, PushesCarryForceAndLengthAndLeaveTheBiasAlone) {
+  const GaitSchedule s = parse("2 stop; 3 push=10,-4; 4 push=0,7,0.3");
+  ASSERT_EQ(s.events().size(), 3u);
+  const GaitEvent& a = s.events()[1];
+  EXPECT_EQ(a.kind, GaitEvent::Kind::kPush);
+  EXPECT_DOUBLE_EQ(a.value, 10.0);
+  EXPECT_DOUBLE_EQ(a.lateral, -4.0);
+  EXPECT_DOUBLE_EQ(a.seconds, GaitSchedule::kDefaultPushSeconds);
+  EXPECT_DOUBLE_EQ(s.events()[2].seconds, 0.3);
+  EXPECT_EQ(GaitSchedule::label(a), "push=10,-4");
+  EXPECT_DOUBLE_EQ(s.bias(3.5), 0.0);  // still stopped: a push is not a go
+  EXPECT_DOUBLE_EQ(parse("1 push=5,5").bias(1.05), 1.0);
 }
 
 }  // namespace

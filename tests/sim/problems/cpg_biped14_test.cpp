@@ -948,6 +948,52 @@ TEST(CpgBiped14, HeadingIsTheTurnOfThePelvisAboutTheVertical) {
   EXPECT_EQ(penalised.measures.at("distance"), walk.measures.at("distance"));
 }
 
+TEST(CpgBiped14, ASmallPushSwaysTheStandingRobotAndAHardOneThrowsItOverTheWayItWasPushed) {
+  // The stop-and-go walker without its CPGs' output (bias 0) stands; pushes on the torso.
+  const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
+  auto s = exact_job(4);
+  (*s.mutable_params())["bias_scale"] = 0;
+  auto with = [&](const std::string& schedule) {
+    auto pushed = s;
+    (*pushed.mutable_options())["schedule"] = schedule;
+    return builtin_problems().make(pushed)->evaluate(walker, 1);
+  };
+  const auto still = builtin_problems().make(s)->evaluate(walker, 1);
+  const auto nothing = with("2 push=0,0,0.5");
+  EXPECT_EQ(nothing.fitness, still.fitness);
+  EXPECT_EQ(nothing.measures.at("distance"), still.measures.at("distance"));
+  // 5 N for 0.2 s (1 N s on 7 kg) either way: it sways and comes back to within 1 cm.
+  for (const char* schedule : {"2 push=5,0,0.2", "2 push=-5,0,0.2", "2 push=0,5,0.2", "2 push=0,-5,0.2"}) {
+    const auto e = with(schedule);
+    EXPECT_EQ(e.measures.at("fell"), 0.0) << schedule;
+    EXPECT_NE(e.measures.at("distance"), still.measures.at("distance")) << schedule;
+    EXPECT_LT(std::abs(e.measures.at("distance")) + std::abs(e.measures.at("deviation")), 0.01) << schedule;
+  }
+  // 30 N sideways or 100 N ahead throws it over, the way it was pushed.
+  const auto left = with("2 push=0,30,0.2");
+  const auto right = with("2 push=0,-30,0.2");
+  const auto ahead = with("2 push=100,0,0.3");
+  for (const auto& e : {left, right, ahead}) EXPECT_EQ(e.measures.at("fell"), 1.0);
+  EXPECT_GT(left.measures.at("deviation"), 0.3);
+  EXPECT_LT(right.measures.at("deviation"), -0.3);
+  EXPECT_GT(ahead.measures.at("distance"), 0.3);
+}
+
+TEST(CpgBiped14, TheSixtySecondWalkerFallsFromASmallSidewaysPush) {
+  // README "CPGs": the walkers evolved without pushes are fragile; 5 N for 0.1 s to the
+  // right at 20 s (0.5 N s, 7 cm/s on 7 kg) fells the 60 s walker within 2 s.
+  auto s = exact_job(40);
+  (*s.mutable_params())["single_support_target"] = 0.4;
+  (*s.mutable_params())["heading_penalty"] = 2;
+  const auto walker = genome_file("genomes/cpg_biped14_exact_60s.textproto");
+  const auto undisturbed = builtin_problems().make(s)->evaluate(walker, 1);
+  EXPECT_EQ(undisturbed.measures.at("fell"), 0.0);
+  (*s.mutable_options())["schedule"] = "20 push=0,-5";
+  const auto pushed = builtin_problems().make(s)->evaluate(walker, 1);
+  EXPECT_EQ(pushed.measures.at("fell"), 1.0);
+  EXPECT_LT(pushed.measures.at("time"), 22.0);
+}
+
 TEST(CpgBiped14, TheSteeringReflexTurnsTheRobotBackAndNeedsTheHipsYawFree) {
   const auto walker = genome_file("genomes/cpg_biped14_exact_fast.textproto");
   auto s = exact_job(12);
