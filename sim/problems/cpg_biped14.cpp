@@ -13,7 +13,11 @@
 // left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2).
 // Params: duration (s), feedback (0/1), support_height, support_distance, support_seconds,
 // hip_threshold, angle_gain, torque_gain, initial_state_noise (random initial CPG states
-// drawn from the task seed, thesis §5.5.2's robustness test), fall_scaling (0/1, ours: a run
+// drawn from the task seed, thesis §5.5.2's robustness test), random_pushes n, push_force (N,
+// 10), push_seconds (0.1) (ours: n pushes on the torso per walk at random times from a second
+// after the support's first seconds, in random horizontal directions, from the task seed),
+// trials k (ours: every schedule walked k times with fresh draws, F the mean, measure walks),
+// fall_scaling (0/1, ours: a run
 // that ends in a fall keeps F times the share of the duration it lasted), fall_lookback (s, ours:
 // a run that falls keeps the F it had this long before the fall, 0 if it fell sooner; applied
 // before fall_scaling), support_penalty (0/1,
@@ -73,6 +77,7 @@
 #include <map>
 #include <stdexcept>
 #include <memory>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -87,6 +92,7 @@
 #include "algorithms/rng.hpp"
 #include "sim/gait_recording.hpp"
 #include "sim/problems/builtin.hpp"
+#include "sim/problems/detail/gait_walk.hpp"
 #include "sim/problems/detail/real_genome.hpp"
 #include "sim/problems/detail/replay_files.hpp"
 #include "sim/robots/biped14.hpp"
@@ -143,6 +149,14 @@ struct Config {
   // Ours: radians added to a joint CPG's target angle, from option joint_offsets (angle mode).
   std::array<double, cpg::kPaper6Joints> joint_offset{};
   double initial_state_noise{0.0};  // thesis §5.5.2 robustness test; 0: fixed initial states
+  // Ours (a robustness test): random_pushes pushes of push_force N for push_seconds s on the
+  // torso per walk, each at a random time after the support's first second plus one and in a
+  // random horizontal direction, drawn from the task seed; trials: every schedule walked this
+  // many times, each with its own draws (random pushes, initial_state_noise), F the mean.
+  int random_pushes{0};
+  double push_force{10.0};
+  double push_seconds{cpg::GaitSchedule::kDefaultPushSeconds};
+  int trials{1};
   bool fall_scaling{false};         // ours: a fall keeps F times the share of the run it lasted
   double fall_lookback{0.0};        // ours: a fall keeps the F of this many seconds before it
   // Paper VI Method 1's second strategy: F times the share of the run's steps on which no
@@ -288,8 +302,10 @@ class CpgBiped14 final : public algorithms::Problem {
   }
 
   std::string name() const override { return "cpg.biped14"; }
-  /// The seed only draws random initial CPG states (initial_state_noise > 0).
-  bool seed_independent() const override { return config_.initial_state_noise == 0.0; }
+  /// The seed only draws random initial CPG states and random pushes.
+  bool seed_independent() const override {
+    return config_.initial_state_noise == 0.0 && config_.random_pushes == 0;
+  }
 
   proto::GenomeSchema schema() const override {
     proto::GenomeSchema schema;
@@ -305,18 +321,34 @@ class CpgBiped14 final : public algorithms::Problem {
 
   algorithms::Evaluation evaluate(const proto::Genome& genome, std::uint64_t seed) const override {
     algorithms::Evaluation e = run(genome, seed, config_.duration, config_.schedule, nullptr);
-    if (config_.scenarios.empty()) return e;
-    // Ours (option schedules): F is the mean over the schedules; the measures are the first's.
+    if (config_.scenarios.empty() && config_.trials == 1) return e;
+    // Ours (option schedules, param trials): F is the mean over every schedule's walks, the
+    // measures are the first walk's. Trial k > 0 draws from trial_seed(seed, k); walk i of
+    // a trial draws its pushes from the same seed mixed with i.
     double sum = e.fitness, worst = e.fitness, falls = e.measures.at("fell");
-    for (const cpg::GaitSchedule& scenario : config_.scenarios) {
-      const algorithms::Evaluation other = run(genome, seed, config_.duration, scenario, nullptr);
-      sum += other.fitness;
-      worst = std::min(worst, other.fitness);
-      falls += other.measures.at("fell");  // every run reports it
+    int walks = 1;
+    for (int trial = 0; trial < config_.trials; ++trial) {
+      const std::uint64_t trial_seed = detail::trial_seed(seed, trial);
+      if (trial > 0) {
+        const algorithms::Evaluation first = run(genome, trial_seed, config_.duration, config_.schedule, nullptr);
+        sum += first.fitness;
+        worst = std::min(worst, first.fitness);
+        falls += first.measures.at("fell");  // every run reports it
+        ++walks;
+      }
+      for (std::size_t i = 0; i < config_.scenarios.size(); ++i) {
+        const algorithms::Evaluation other =
+            run(genome, trial_seed, config_.duration, config_.scenarios[i], nullptr, nullptr, i + 1);
+        sum += other.fitness;
+        worst = std::min(worst, other.fitness);
+        falls += other.measures.at("fell");
+        ++walks;
+      }
     }
-    e.fitness = sum / static_cast<double>(config_.scenarios.size() + 1);
+    e.fitness = sum / static_cast<double>(walks);
     e.measures["schedule_falls"] = falls;
     e.measures["schedule_worst"] = worst;
+    e.measures["walks"] = walks;
     return e;
   }
 
@@ -338,9 +370,42 @@ class CpgBiped14 final : public algorithms::Problem {
   }
 
  private:
+  // A horizontal force on the torso (N, world frame) from `time` to `until`.
+  struct Push {
+    double time;
+    double until;
+    std::array<double, 2> force;
+  };
+
+  // The schedule's push events and the random pushes of walk `walk` (sorted by time).
+  std::vector<Push> pushes_of(const cpg::GaitSchedule& schedule, std::uint64_t seed, std::size_t walk,
+                              double duration, const Vec3& fwd) const {
+    std::vector<Push> pushes;
+    auto add = [&](double time, double ahead, double left, double seconds) {
+      // The start frame (forward, left) in the world's.
+      pushes.push_back({time, time + seconds, {ahead * fwd[0] - left * fwd[1], ahead * fwd[1] + left * fwd[0]}});
+    };
+    for (const cpg::GaitEvent& e : schedule.events()) {
+      if (e.kind == cpg::GaitEvent::Kind::kPush) add(e.time, e.value, e.lateral, e.seconds);
+    }
+    if (config_.random_pushes > 0) {
+      algorithms::Rng rng(seed ^ (0x5bd1e995ULL * (walk + 1)));
+      const bool first_seconds = config_.support.kind != SupportKind::kNone &&
+                                 config_.support.duration == SupportDuration::kFirstSeconds;
+      const double start = (first_seconds ? config_.support.seconds : 0.0) + 1.0;
+      for (int k = 0; k < config_.random_pushes; ++k) {
+        const double time = rng.uniform(start, std::max(start, duration));
+        const double angle = rng.uniform(0.0, 2.0 * std::numbers::pi);
+        add(time, config_.push_force * std::cos(angle), config_.push_force * std::sin(angle), config_.push_seconds);
+      }
+    }
+    std::stable_sort(pushes.begin(), pushes.end(), [](const Push& a, const Push& b) { return a.time < b.time; });
+    return pushes;
+  }
+
   algorithms::Evaluation run(const proto::Genome& genome, std::uint64_t seed, double duration,
                              const cpg::GaitSchedule& schedule, GaitRecording* recording,
-                             JointTrace* joints = nullptr) const {
+                             JointTrace* joints = nullptr, std::size_t walk = 0) const {
     const auto& values = detail::real_genes(genome, cpg::kPaper6Genes, name());
     std::vector<double> genes(values.begin(), values.end());
     const auto& lo = config_.lower;
@@ -377,12 +442,13 @@ class CpgBiped14 final : public algorithms::Problem {
     }
     const int pelvis = model_.find_link("pelvis");
     const int torso = model_.find_link("torso");
-    std::array<double, 2> push_force{0.0, 0.0};  // N, world frame (schedule push events)
-    double push_until = -1.0;
     const dReal* p0 = dBodyGetPosition(robot.data().body(pelvis));
     const double x0 = p0[0], y0 = p0[1];
     // The pelvis's forward axis in its own frame, for the heading it ends on.
     const Vec3& fwd = model_.forward;
+    const std::vector<Push> pushes = pushes_of(schedule, seed, walk, duration, fwd);
+    std::size_t next_push = 0;
+    const Push* push = nullptr;  // the push under way (a later one replaces it)
     const dReal* r0 = dBodyGetRotation(robot.data().body(pelvis));
     Vec3 pelvis_forward{};
     for (int i = 0; i < 3; ++i) {
@@ -443,12 +509,6 @@ class CpgBiped14 final : public algorithms::Problem {
       const double now = static_cast<double>(t) * world.time_step;
       while (next_event < events.size() && events[next_event].time <= now) {
         const cpg::GaitEvent& event = events[next_event++];
-        if (event.kind == cpg::GaitEvent::Kind::kPush) {
-          // Ours: a push in the start frame (forward, left); a later push replaces it.
-          push_force = {event.value * fwd[0] - event.lateral * fwd[1], event.value * fwd[1] + event.lateral * fwd[0]};
-          push_until = event.time + event.seconds;
-          continue;
-        }
         if (event.kind == cpg::GaitEvent::Kind::kTimeScale) {
           time_scale = event.value;
         } else if (event.kind == cpg::GaitEvent::Kind::kSwitch) {
@@ -492,8 +552,9 @@ class CpgBiped14 final : public algorithms::Problem {
       } else {
         robot.set_targets(targets);
       }
-      if (now < push_until - 1e-9) {
-        robot.push(torso, {push_force[0] * world.time_step, push_force[1] * world.time_step, 0.0});
+      while (next_push < pushes.size() && pushes[next_push].time <= now) push = &pushes[next_push++];
+      if (push != nullptr && now < push->until - 1e-9) {
+        robot.push(torso, {push->force[0] * world.time_step, push->force[1] * world.time_step, 0.0});
       }
       if (robot.step() != StepStatus::kOk) {
         e.measures["blown_up"] = 1.0;
@@ -738,7 +799,8 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping",
                    "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness",
                    "swing_time", "swing_height", "jitter_scale", "alive_bonus", "pd_implicit", "exact",
-                   "single_support_target", "schedules", "heading_penalty", "steer_gain"});
+                   "single_support_target", "schedules", "heading_penalty", "steer_gain", "random_pushes",
+                   "push_force", "push_seconds", "trials"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -802,6 +864,11 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.swing_height = algorithms::param_or(spec, "swing_height", kDefaultSwingHeight, 0.0, 1.0);
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
         c.initial_state_noise = algorithms::param_or(spec, "initial_state_noise", 0.0, 0.0, 10.0);
+        c.random_pushes = detail::int_param_or(spec, "random_pushes", 0, 0, 100);
+        c.push_force = algorithms::param_or(spec, "push_force", 10.0, 0.0, cpg::GaitSchedule::kMaxPushForce);
+        c.push_seconds = algorithms::param_or(spec, "push_seconds", cpg::GaitSchedule::kDefaultPushSeconds, 1e-3,
+                                              cpg::GaitSchedule::kMaxPushSeconds);
+        c.trials = detail::int_param_or(spec, "trials", 1, 1, 100);
         c.torque_gain = algorithms::param_or(spec, "torque_gain", kDefaultTorqueGain, 0.0, 10.0);
         const std::string mode = option_or(spec, "mode", "angle");
         if (mode != "angle" && mode != "torque") {

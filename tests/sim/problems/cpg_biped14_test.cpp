@@ -21,6 +21,7 @@
 #include "proto/evo.pb.h"
 #include "sim/data_files.hpp"
 #include "sim/problems/builtin.hpp"
+#include "sim/problems/detail/gait_walk.hpp"
 
 namespace evo::sim {
 namespace {
@@ -977,6 +978,63 @@ TEST(CpgBiped14, ASmallPushSwaysTheStandingRobotAndAHardOneThrowsItOverTheWayItW
   EXPECT_GT(left.measures.at("deviation"), 0.3);
   EXPECT_LT(right.measures.at("deviation"), -0.3);
   EXPECT_GT(ahead.measures.at("distance"), 0.3);
+}
+
+TEST(CpgBiped14, RandomPushesFollowTheTaskSeedAndComeAfterTheSupport) {
+  // The stand of the test above, 8 s, three 30 N pushes of 0.2 s (each enough to throw it).
+  const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
+  auto s = exact_job(8);
+  (*s.mutable_params())["bias_scale"] = 0;
+  (*s.mutable_params())["random_pushes"] = 3;
+  (*s.mutable_params())["push_force"] = 30;
+  (*s.mutable_params())["push_seconds"] = 0.2;
+  const auto problem = builtin_problems().make(s);
+  EXPECT_FALSE(problem->seed_independent());
+  std::vector<double> fall_times;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const auto e = problem->evaluate(walker, seed);
+    EXPECT_EQ(e.measures.at("fell"), 1.0) << seed;
+    // Not before 2 s (the support's first second and one more) and a push's fall takes time.
+    EXPECT_GT(e.measures.at("time"), 2.2) << seed;
+    EXPECT_EQ(problem->evaluate(walker, seed).fitness, e.fitness);
+    fall_times.push_back(e.measures.at("time"));
+  }
+  std::sort(fall_times.begin(), fall_times.end());
+  EXPECT_GT(fall_times.back() - fall_times.front(), 0.5);  // the pushes came at other times
+  // Pushes of 0 N change nothing.
+  (*s.mutable_params())["push_force"] = 0;
+  s.mutable_params()->erase("bias_scale");
+  auto plain = s;
+  plain.mutable_params()->erase("random_pushes");
+  EXPECT_EQ(builtin_problems().make(s)->evaluate(walker, 3).fitness,
+            builtin_problems().make(plain)->evaluate(walker, 3).fitness);
+}
+
+TEST(CpgBiped14, TrialsKeepTheMeanOfWalksWithTheirOwnSeeds) {
+  // The 60 s walker on 25 s with two random 5 N pushes: F of trials 3 is the mean of the three
+  // walks of seeds trial_seed(seed, k).
+  auto s = exact_job(25);
+  (*s.mutable_params())["random_pushes"] = 2;
+  (*s.mutable_params())["push_force"] = 5;
+  const auto walker = genome_file("genomes/cpg_biped14_exact_60s.textproto");
+  const auto single = builtin_problems().make(s);
+  double sum = 0.0, lo = 1e9, hi = -1e9;
+  for (int k = 0; k < 3; ++k) {
+    const double f = single->evaluate(walker, detail::trial_seed(11, k)).fitness;
+    sum += f;
+    lo = std::min(lo, f);
+    hi = std::max(hi, f);
+  }
+  EXPECT_GT(hi - lo, 1e-6);  // the walks differ
+  (*s.mutable_params())["trials"] = 3;
+  const auto e = builtin_problems().make(s)->evaluate(walker, 11);
+  EXPECT_NEAR(e.fitness, sum / 3, 1e-12);
+  EXPECT_EQ(e.measures.at("walks"), 3.0);
+  EXPECT_NEAR(e.measures.at("schedule_worst"), lo, 1e-12);
+  // With two schedules each trial walks both: 4 walks.
+  (*s.mutable_params())["trials"] = 2;
+  (*s.mutable_options())["schedules"] = "0 bias=1 | 10 push=0,3";
+  EXPECT_EQ(builtin_problems().make(s)->evaluate(walker, 11).measures.at("walks"), 4.0);
 }
 
 TEST(CpgBiped14, TheSixtySecondWalkerFallsFromASmallSidewaysPush) {
