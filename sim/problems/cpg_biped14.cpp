@@ -15,7 +15,8 @@
 // hip_threshold, angle_gain, torque_gain, initial_state_noise (random initial CPG states
 // drawn from the task seed, thesis §5.5.2's robustness test), random_pushes n, push_force (N,
 // 10), push_seconds (0.1) (ours: n pushes on the torso per walk at random times from a second
-// after the support's first seconds, in random horizontal directions, from the task seed),
+// after the support's first seconds, in random horizontal directions, from the task seed or,
+// push_seed >= 0, from that seed for every genome alike),
 // trials k (ours: every schedule walked k times with fresh draws, F the mean, measure walks),
 // fall_scaling (0/1, ours: a run
 // that ends in a fall keeps F times the share of the duration it lasted), fall_lookback (s, ours:
@@ -154,6 +155,9 @@ struct Config {
   // random horizontal direction, drawn from the task seed; trials: every schedule walked this
   // many times, each with its own draws (random pushes, initial_state_noise), F the mean.
   int random_pushes{0};
+  // push_seed >= 0: the random pushes drawn from it instead of the task seed, the same for
+  // every genome (common random numbers: a deterministic, comparable F); -1: the task seed.
+  std::int64_t push_seed{-1};
   double push_force{10.0};
   double push_seconds{cpg::GaitSchedule::kDefaultPushSeconds};
   int trials{1};
@@ -304,7 +308,7 @@ class CpgBiped14 final : public algorithms::Problem {
   std::string name() const override { return "cpg.biped14"; }
   /// The seed only draws random initial CPG states and random pushes.
   bool seed_independent() const override {
-    return config_.initial_state_noise == 0.0 && config_.random_pushes == 0;
+    return config_.initial_state_noise == 0.0 && (config_.random_pushes == 0 || config_.push_seed >= 0);
   }
 
   proto::GenomeSchema schema() const override {
@@ -324,13 +328,14 @@ class CpgBiped14 final : public algorithms::Problem {
     if (config_.scenarios.empty() && config_.trials == 1) return e;
     // Ours (option schedules, param trials): F is the mean over every schedule's walks, the
     // measures are the first walk's. Trial k > 0 draws from trial_seed(seed, k); walk i of
-    // a trial draws its pushes from the same seed mixed with i.
+    // a trial draws its pushes from the same seed (or trial_seed(push_seed, k)) mixed with i.
     double sum = e.fitness, worst = e.fitness, falls = e.measures.at("fell");
     int walks = 1;
     for (int trial = 0; trial < config_.trials; ++trial) {
       const std::uint64_t trial_seed = detail::trial_seed(seed, trial);
       if (trial > 0) {
-        const algorithms::Evaluation first = run(genome, trial_seed, config_.duration, config_.schedule, nullptr);
+        const algorithms::Evaluation first =
+            run(genome, trial_seed, config_.duration, config_.schedule, nullptr, nullptr, 0, trial);
         sum += first.fitness;
         worst = std::min(worst, first.fitness);
         falls += first.measures.at("fell");  // every run reports it
@@ -338,7 +343,7 @@ class CpgBiped14 final : public algorithms::Problem {
       }
       for (std::size_t i = 0; i < config_.scenarios.size(); ++i) {
         const algorithms::Evaluation other =
-            run(genome, trial_seed, config_.duration, config_.scenarios[i], nullptr, nullptr, i + 1);
+            run(genome, trial_seed, config_.duration, config_.scenarios[i], nullptr, nullptr, i + 1, trial);
         sum += other.fitness;
         worst = std::min(worst, other.fitness);
         falls += other.measures.at("fell");
@@ -377,8 +382,9 @@ class CpgBiped14 final : public algorithms::Problem {
     std::array<double, 2> force;
   };
 
-  // The schedule's push events and the random pushes of walk `walk` (sorted by time).
-  std::vector<Push> pushes_of(const cpg::GaitSchedule& schedule, std::uint64_t seed, std::size_t walk,
+  // The schedule's push events and the random pushes of walk `walk` of trial `trial` (sorted
+  // by time).
+  std::vector<Push> pushes_of(const cpg::GaitSchedule& schedule, std::uint64_t seed, std::size_t walk, int trial,
                               double duration, const Vec3& fwd) const {
     std::vector<Push> pushes;
     auto add = [&](double time, double ahead, double left, double seconds) {
@@ -389,7 +395,9 @@ class CpgBiped14 final : public algorithms::Problem {
       if (e.kind == cpg::GaitEvent::Kind::kPush) add(e.time, e.value, e.lateral, e.seconds);
     }
     if (config_.random_pushes > 0) {
-      algorithms::Rng rng(seed ^ (0x5bd1e995ULL * (walk + 1)));
+      const std::uint64_t base =
+          config_.push_seed >= 0 ? detail::trial_seed(static_cast<std::uint64_t>(config_.push_seed), trial) : seed;
+      algorithms::Rng rng(base ^ (0x5bd1e995ULL * (walk + 1)));
       const bool first_seconds = config_.support.kind != SupportKind::kNone &&
                                  config_.support.duration == SupportDuration::kFirstSeconds;
       const double start = (first_seconds ? config_.support.seconds : 0.0) + 1.0;
@@ -405,7 +413,7 @@ class CpgBiped14 final : public algorithms::Problem {
 
   algorithms::Evaluation run(const proto::Genome& genome, std::uint64_t seed, double duration,
                              const cpg::GaitSchedule& schedule, GaitRecording* recording,
-                             JointTrace* joints = nullptr, std::size_t walk = 0) const {
+                             JointTrace* joints = nullptr, std::size_t walk = 0, int trial = 0) const {
     const auto& values = detail::real_genes(genome, cpg::kPaper6Genes, name());
     std::vector<double> genes(values.begin(), values.end());
     const auto& lo = config_.lower;
@@ -446,7 +454,7 @@ class CpgBiped14 final : public algorithms::Problem {
     const double x0 = p0[0], y0 = p0[1];
     // The pelvis's forward axis in its own frame, for the heading it ends on.
     const Vec3& fwd = model_.forward;
-    const std::vector<Push> pushes = pushes_of(schedule, seed, walk, duration, fwd);
+    const std::vector<Push> pushes = pushes_of(schedule, seed, walk, trial, duration, fwd);
     std::size_t next_push = 0;
     const Push* push = nullptr;  // the push under way (a later one replaces it)
     const dReal* r0 = dBodyGetRotation(robot.data().body(pelvis));
@@ -800,7 +808,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness",
                    "swing_time", "swing_height", "jitter_scale", "alive_bonus", "pd_implicit", "exact",
                    "single_support_target", "schedules", "heading_penalty", "steer_gain", "random_pushes",
-                   "push_force", "push_seconds", "trials"});
+                   "push_force", "push_seconds", "push_seed", "trials"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -865,6 +873,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
         c.initial_state_noise = algorithms::param_or(spec, "initial_state_noise", 0.0, 0.0, 10.0);
         c.random_pushes = detail::int_param_or(spec, "random_pushes", 0, 0, 100);
+        c.push_seed = detail::int_param_or(spec, "push_seed", -1, -1, 1 << 30);
         c.push_force = algorithms::param_or(spec, "push_force", 10.0, 0.0, cpg::GaitSchedule::kMaxPushForce);
         c.push_seconds = algorithms::param_or(spec, "push_seconds", cpg::GaitSchedule::kDefaultPushSeconds, 1e-3,
                                               cpg::GaitSchedule::kMaxPushSeconds);

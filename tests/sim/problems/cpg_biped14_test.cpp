@@ -1031,6 +1031,19 @@ TEST(CpgBiped14, TrialsKeepTheMeanOfWalksWithTheirOwnSeeds) {
   EXPECT_NEAR(e.fitness, sum / 3, 1e-12);
   EXPECT_EQ(e.measures.at("walks"), 3.0);
   EXPECT_NEAR(e.measures.at("schedule_worst"), lo, 1e-12);
+  // push_seed: every genome and task seed meets the same pushes (trial k's drawn from
+  // trial_seed(push_seed, k)), and the problem is seed-independent again.
+  (*s.mutable_params())["push_seed"] = 5;
+  const auto common = builtin_problems().make(s);
+  EXPECT_TRUE(common->seed_independent());
+  const auto c1 = common->evaluate(walker, 1);
+  EXPECT_EQ(common->evaluate(walker, 2).fitness, c1.fitness);
+  (*s.mutable_params())["trials"] = 1;
+  const auto first_trial = builtin_problems().make(s)->evaluate(walker, 9);
+  EXPECT_EQ(first_trial.measures.at("distance"), c1.measures.at("distance"));  // trial 0's walk
+  EXPECT_NE(first_trial.fitness, c1.fitness);  // the other trials met other pushes
+  (*s.mutable_params())["trials"] = 3;
+  s.mutable_params()->erase("push_seed");
   // With two schedules each trial walks both: 4 walks.
   (*s.mutable_params())["trials"] = 2;
   (*s.mutable_options())["schedules"] = "0 bias=1 | 10 push=0,3";
