@@ -863,6 +863,23 @@ TEST(CpgBiped14, TheFastWalkersMakeTwentyTwoMetresInFortyAndThirtyFourInSixtySec
   EXPECT_GT(longer.measures.at("single_support"), 0.6);
 }
 
+TEST(CpgBiped14, TheEnduranceWalkerWalksTwentyMinutesWithoutAFall) {
+  // examples/genomes/cpg_biped14_exact_20min.textproto, from
+  // examples/cpg_biped14_exact_endurance.textproto (every evaluation 1 200 s): where its seed,
+  // the 60 s walker, falls at 467 s, it walks the 20 minutes (about 12 s of CPU).
+  auto s = exact_job(1200);
+  (*s.mutable_params())["single_support_target"] = 0.4;
+  (*s.mutable_params())["heading_penalty"] = 2;
+  const auto e = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_exact_20min.textproto"), 1);
+  EXPECT_NEAR(e.fitness, 359.23011882674632, 1e-6);
+  EXPECT_EQ(e.measures.at("fell"), 0.0);
+  EXPECT_NEAR(e.measures.at("time"), 1200.0, 1e-6);
+  EXPECT_GT(e.measures.at("distance"), 700.0);
+  EXPECT_LT(std::abs(e.measures.at("deviation")), 10.0);
+  EXPECT_LT(e.measures.at("heading_mean_abs"), 0.1);
+  EXPECT_GT(e.measures.at("swings"), 4000.0);
+}
+
 TEST(CpgBiped14, TheBiasSetsTheWalkersSpeedAtRunTime) {
   // examples/genomes/cpg_biped14_exact_bias_speed.textproto: evolved on the mean of four walks.
   auto s = exact_job(40);
