@@ -209,7 +209,7 @@ WorldConfig biped_world_config(double time_step, StepMethod method, int quick_st
   config.contact.soft_erp = 0.2;
   config.contact.soft_cfm = 1e-5;
   config.max_contacts_per_pair = 4;
-  config.position_bound = 1000.0;
+  config.position_bound = kBipedPositionBound;
   // No link of a walking or falling biped comes near 20 m/s (a 0.75 m robot falling over
   // reaches about 4 m/s); faster is the solver injecting energy, e.g. biped14's 2 m support
   // ends driven deep into the floor in one step, which launched a robot 27 m up at 23 m/s.

@@ -80,10 +80,14 @@ inline constexpr double kPaper2TimeStep = 0.008;
 
 /// A biped body faster than this blew up (WorldConfig::speed_bound), m/s.
 inline constexpr double kBipedSpeedBound = 20.0;
+/// A biped body this far from the origin blew up (WorldConfig::position_bound), m: far beyond
+/// any walk (1 000 km: a day at 10 m/s) since the speed bound catches the solver's blow-ups;
+/// the world's default 1 000 m ended a 0.59 m/s walker at 28 minutes.
+inline constexpr double kBipedPositionBound = 1.0e6;
 
 /// The world settings the bipeds are tuned and tested with: friction 1, soft contacts
 /// (ERP 0.2, CFM 1e-5), up to 4 contacts per geom pair, the given stepper, bodies bounded at
-/// kBipedSpeedBound.
+/// kBipedSpeedBound and kBipedPositionBound.
 WorldConfig biped_world_config(double time_step, StepMethod method = StepMethod::kQuick,
                                int quick_step_iterations = 20);
 

@@ -50,6 +50,20 @@ int count_joints(const ArticulatedModel& model, JointType type) {
   return static_cast<int>(std::count(model.joint_type.begin(), model.joint_type.end(), type));
 }
 
+TEST(BipedWorld, AWalkerFarBeyondAKilometreIsNotABlowUpButARunawayBodyIs) {
+  // The 20-minute biped14 walker (0.59 m/s) passes 1 000 m at 28 minutes: the bipeds' world
+  // bounds bodies at kBipedPositionBound, not at the world's default 1 000 m.
+  const WorldConfig config = biped_world_config(0.005, StepMethod::kStandard);
+  EXPECT_GE(config.position_bound, 1.0e5);
+  World world(config);
+  const dBodyID body = world.add_body();
+  dBodySetPosition(body, 1500.0, -40.0, 0.5);
+  dBodySetLinearVel(body, 0.6, 0.0, 0.0);
+  EXPECT_EQ(step_world(config, world), StepStatus::kOk);
+  dBodySetLinearVel(body, 0.0, 0.0, kBipedSpeedBound + 1.0);
+  EXPECT_EQ(step_world(config, world), StepStatus::kBlownUp);
+}
+
 TEST(BipedModels, Biped26HasThePaperIIIStructure) {
   for (const char* file : {"biped26_adult.model", "biped26_child.model"}) {
     SCOPED_TRACE(file);
