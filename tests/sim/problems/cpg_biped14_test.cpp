@@ -577,6 +577,15 @@ proto::ProblemSpec exact_job(double seconds) {
   return s;
 }
 
+// The runs that evolved the walkers on from seed 2's: exact_job with single_support_target 0.4
+// and heading_penalty 2 (examples/cpg_biped14_exact_endurance.textproto's fitness).
+proto::ProblemSpec walker_job(double seconds) {
+  auto s = exact_job(seconds);
+  (*s.mutable_params())["single_support_target"] = 0.4;
+  (*s.mutable_params())["heading_penalty"] = 2;
+  return s;
+}
+
 TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravelAtWeightOne) {
   // examples/genomes/cpg_biped14_pd_shuffle.textproto slides 6.1 m in 40 s without a footstep.
   const auto g = genome_file("genomes/cpg_biped14_pd_shuffle.textproto");
@@ -839,9 +848,7 @@ TEST(CpgBiped14, TheStopAndGoWalkerStandsStillAndWalksOnWhereItsSeedFalls) {
 TEST(CpgBiped14, TheFastWalkersMakeTwentyTwoMetresInFortyAndThirtyFourInSixtySeconds) {
   // examples/genomes/cpg_biped14_exact_fast.textproto: the exact job on 40 s, scored on the mean
   // of a plain walk and one with a stop.
-  auto s = exact_job(40);
-  (*s.mutable_params())["single_support_target"] = 0.4;
-  (*s.mutable_params())["heading_penalty"] = 2;
+  auto s = walker_job(40);
   (*s.mutable_options())["schedules"] = "0 bias=1 | 15 stop; 19 go";
   const auto fast = genome_file("genomes/cpg_biped14_exact_fast.textproto");
   const auto e = builtin_problems().make(s)->evaluate(fast, 1);
@@ -853,9 +860,7 @@ TEST(CpgBiped14, TheFastWalkersMakeTwentyTwoMetresInFortyAndThirtyFourInSixtySec
   EXPECT_GE(e.measures.at("swings"), 120.0);
   EXPECT_EQ(e.measures.at("schedule_falls"), 1.0);  // the stop-and-go run falls
   // Evolved on from it on 60 s: the longest-lasting walk (467 s of a 20-minute replay).
-  auto sixty = exact_job(60);
-  (*sixty.mutable_params())["single_support_target"] = 0.4;
-  (*sixty.mutable_params())["heading_penalty"] = 2;
+  auto sixty = walker_job(60);
   const auto longer = builtin_problems().make(sixty)->evaluate(genome_file("genomes/cpg_biped14_exact_60s.textproto"), 1);
   EXPECT_NEAR(longer.fitness, 17.378224214322735, 1e-6);
   EXPECT_EQ(longer.measures.at("fell"), 0.0);
@@ -867,9 +872,7 @@ TEST(CpgBiped14, TheEnduranceWalkerWalksTwentyMinutesWithoutAFall) {
   // examples/genomes/cpg_biped14_exact_20min.textproto, from
   // examples/cpg_biped14_exact_endurance.textproto (every evaluation 1 200 s): where its seed,
   // the 60 s walker, falls at 467 s, it walks the 20 minutes (about 12 s of CPU).
-  auto s = exact_job(1200);
-  (*s.mutable_params())["single_support_target"] = 0.4;
-  (*s.mutable_params())["heading_penalty"] = 2;
+  auto s = walker_job(1200);
   const auto e = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_exact_20min.textproto"), 1);
   EXPECT_NEAR(e.fitness, 359.23011882674632, 1e-6);
   EXPECT_EQ(e.measures.at("fell"), 0.0);
@@ -882,9 +885,7 @@ TEST(CpgBiped14, TheEnduranceWalkerWalksTwentyMinutesWithoutAFall) {
 
 TEST(CpgBiped14, TheBiasSetsTheWalkersSpeedAtRunTime) {
   // examples/genomes/cpg_biped14_exact_bias_speed.textproto: evolved on the mean of four walks.
-  auto s = exact_job(40);
-  (*s.mutable_params())["single_support_target"] = 0.4;
-  (*s.mutable_params())["heading_penalty"] = 2;
+  auto s = walker_job(40);
   (*s.mutable_options())["schedules"] = "0 bias=1 | 0 bias=0.9 | 0 bias=1.1 | 0 time=1.1";
   const auto walker = genome_file("genomes/cpg_biped14_exact_bias_speed.textproto");
   const auto e = builtin_problems().make(s)->evaluate(walker, 1);
@@ -1070,9 +1071,7 @@ TEST(CpgBiped14, TrialsKeepTheMeanOfWalksWithTheirOwnSeeds) {
 TEST(CpgBiped14, TheSixtySecondWalkerFallsFromASmallSidewaysPush) {
   // README "CPGs": the walkers evolved without pushes are fragile; 5 N for 0.1 s to the
   // right at 20 s (0.5 N s, 7 cm/s on 7 kg) fells the 60 s walker within 2 s.
-  auto s = exact_job(40);
-  (*s.mutable_params())["single_support_target"] = 0.4;
-  (*s.mutable_params())["heading_penalty"] = 2;
+  auto s = walker_job(40);
   const auto walker = genome_file("genomes/cpg_biped14_exact_60s.textproto");
   const auto undisturbed = builtin_problems().make(s)->evaluate(walker, 1);
   EXPECT_EQ(undisturbed.measures.at("fell"), 0.0);
