@@ -440,7 +440,24 @@ LoadedJob load_job(const std::string& path, const algorithms::ProblemRegistry& r
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InvalidInput(path + ": cannot read the job file");
-  return load_job_from_text(text.str(), path, registry, edit);
+  // A seed path that does not exist as given (relative to the working directory) but does
+  // next to the job file is taken from there, so a job runs from outside its folder too.
+  const std::filesystem::path job_dir = std::filesystem::path(path).parent_path();
+  const JobEdit anchored = [&](proto::JobSpec& spec) {
+    if (edit) edit(spec);
+    if (!spec.has_initial_population() || spec.initial_population().has_genome()) return;
+    proto::InitialPopulationSpec& initial = *spec.mutable_initial_population();
+    auto anchor = [&](const std::string& given, auto set) {
+      if (given.empty() || job_dir.empty()) return;
+      const std::filesystem::path as_given(given);
+      std::error_code error;
+      if (as_given.is_absolute() || std::filesystem::exists(as_given, error)) return;
+      if (std::filesystem::exists(job_dir / as_given, error)) set((job_dir / as_given).string());
+    };
+    anchor(initial.genome_file(), [&](const std::string& p) { initial.set_genome_file(p); });
+    anchor(initial.from_run(), [&](const std::string& p) { initial.set_from_run(p); });
+  };
+  return load_job_from_text(text.str(), path, registry, anchored);
 }
 
 std::string default_job_text() {

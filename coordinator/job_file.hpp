@@ -58,7 +58,8 @@ proto::GenomeSchema validate_job(const proto::JobSpec& spec,
 /// `from_run`/best.textproto, into `genome` (unless `genome` is already set), and adds the
 /// genes named in `randomise` (indices, "a-b" ranges, the problem's gene groups) to
 /// `randomise_genes`. load_job_from_text calls it; call it again after changing those fields.
-/// Paths are relative to the working directory. @throws InvalidInput
+/// Paths are relative to the working directory (load_job also tries the job file's folder
+/// for a path that does not exist there). @throws InvalidInput
 /// "initial_population.FIELD: ..." naming the file or the entry.
 void resolve_initial_population(proto::JobSpec& spec, const algorithms::ProblemRegistry& registry);
 

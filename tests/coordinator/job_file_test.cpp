@@ -10,6 +10,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include "algorithms/contracts.hpp"
 #include "sim/problems/builtin.hpp"
 
@@ -288,6 +290,34 @@ TEST(JobFile, InitialPopulationFromRunTakesItsBestGenome) {
       load(seeded_job("initial_population { from_run: \"" + dir.string() + "\" }"));
   EXPECT_THAT(job.spec.initial_population().genome().real().values(),
               ::testing::ElementsAre(1.0, 2.0, 3.0));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(JobFile, ASeedGenomeNextToTheJobFileIsFoundFromAnyWorkingDirectory) {
+  // examples/cpg_biped14_exact_endurance.textproto names "genomes/...": relative to itself.
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("evo_job_dir_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "genomes");
+  {
+    std::ofstream out(dir / "genomes" / "seed.textproto");
+    out << "real { values: [0.25, 1, -2] }\n";
+  }
+  {
+    std::ofstream out(dir / "job.textproto");
+    out << seeded_job("initial_population { genome_file: \"genomes/seed.textproto\" }");
+  }
+  ASSERT_FALSE(std::filesystem::exists("genomes/seed.textproto"));  // not from the working directory
+  const auto job = load_job((dir / "job.textproto").string(), sim::builtin_problems());
+  EXPECT_EQ(job.spec.initial_population().genome_file(), (dir / "genomes" / "seed.textproto").string());
+  EXPECT_THAT(job.spec.initial_population().genome().real().values(), ::testing::ElementsAre(0.25, 1.0, -2.0));
+  // A path found nowhere is named as it was given.
+  {
+    std::ofstream out(dir / "job.textproto");
+    out << seeded_job("initial_population { genome_file: \"genomes/none.textproto\" }");
+  }
+  EXPECT_THAT([&] { load_job((dir / "job.textproto").string(), sim::builtin_problems()); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  ::testing::HasSubstr("initial_population.genome_file: genomes/none.textproto does not exist")));
   std::filesystem::remove_all(dir);
 }
 
