@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -41,7 +42,24 @@ TestEnv::TestEnv(const std::string& test_name) {
   const std::uint64_t hash = algorithms::fnv1a(test_name);
   // Even ids only: a domain uses 250 ports and up to 120 participant indices (2 ports each)
   // overrun into the next id's range, so neighbouring tests keep one id apart.
-  domain_ = 2 + 2 * static_cast<int>((hash ^ static_cast<std::uint64_t>(::getpid())) % 100);
+  // The id is claimed with an exclusive lock file held while the TestEnv lives (released by
+  // the kernel if the test dies), so concurrent tests never share one; a taken id moves on.
+  const int first = static_cast<int>((hash ^ static_cast<std::uint64_t>(::getpid())) % 100);
+  const fs::path locks = fs::temp_directory_path() / "evo-test-domains";
+  std::error_code ec;
+  fs::create_directories(locks, ec);
+  for (int k = 0; k < 100 && domain_lock_ < 0; ++k) {
+    const int id = 2 + 2 * ((first + k) % 100);
+    const int fd = ::open((locks / (std::to_string(id) + ".lock")).c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      domain_lock_ = fd;
+      domain_ = id;
+    } else {
+      ::close(fd);
+    }
+  }
+  if (domain_lock_ < 0) domain_ = 2 + 2 * first;  // no lock to be had: the hashed id, as before
   ::setenv("EVO_DDS_DOMAIN", std::to_string(domain_).c_str(), 1);
   const fs::path config = source_dir() / "deploy" / "cyclonedds-loopback.xml";
   if (!fs::exists(config)) throw std::runtime_error("missing " + config.string());
@@ -49,6 +67,7 @@ TestEnv::TestEnv(const std::string& test_name) {
 }
 
 TestEnv::~TestEnv() {
+  if (domain_lock_ >= 0) ::close(domain_lock_);
   if (std::getenv("EVO_KEEP_TEST_DIRS") == nullptr) {
     std::error_code ec;
     fs::remove_all(dir_, ec);

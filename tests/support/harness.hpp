@@ -31,6 +31,7 @@ class TestEnv {
  private:
   std::filesystem::path dir_;
   int domain_{0};
+  int domain_lock_{-1};  // the lock file claiming domain_ (-1: none)
 };
 
 /// One child process running the evo binary, its output captured to files.
