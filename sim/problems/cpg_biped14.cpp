@@ -331,23 +331,17 @@ class CpgBiped14 final : public algorithms::Problem {
     // a trial draws its pushes from the same seed (or trial_seed(push_seed, k)) mixed with i.
     double sum = e.fitness, worst = e.fitness, falls = e.measures.at("fell");
     int walks = 1;
+    auto tally = [&](const algorithms::Evaluation& walk) {
+      sum += walk.fitness;
+      worst = std::min(worst, walk.fitness);
+      falls += walk.measures.at("fell");  // every run reports it
+      ++walks;
+    };
     for (int trial = 0; trial < config_.trials; ++trial) {
       const std::uint64_t trial_seed = detail::trial_seed(seed, trial);
-      if (trial > 0) {
-        const algorithms::Evaluation first =
-            run(genome, trial_seed, config_.duration, config_.schedule, nullptr, nullptr, 0, trial);
-        sum += first.fitness;
-        worst = std::min(worst, first.fitness);
-        falls += first.measures.at("fell");  // every run reports it
-        ++walks;
-      }
+      if (trial > 0) tally(run(genome, trial_seed, config_.duration, config_.schedule, nullptr, nullptr, 0, trial));
       for (std::size_t i = 0; i < config_.scenarios.size(); ++i) {
-        const algorithms::Evaluation other =
-            run(genome, trial_seed, config_.duration, config_.scenarios[i], nullptr, nullptr, i + 1, trial);
-        sum += other.fitness;
-        worst = std::min(worst, other.fitness);
-        falls += other.measures.at("fell");
-        ++walks;
+        tally(run(genome, trial_seed, config_.duration, config_.scenarios[i], nullptr, nullptr, i + 1, trial));
       }
     }
     e.fitness = sum / static_cast<double>(walks);
