@@ -9,17 +9,17 @@
 namespace evo::sim {
 namespace {
 
-Vec3 body_position(dBodyID body) {
-  const dReal* p = dBodyGetPosition(body);
-  return {p[0], p[1], p[2]};
-}
-
 Vec3 joint_anchor(const ArticulatedModel& model, const BipedData& data, int joint) {
+  const dJointID ode = data.joint(joint);
+  if (ode == nullptr) {  // welded: the anchor moves with the parent link
+    const auto j = static_cast<std::size_t>(joint);
+    return data.link_point(model.joint_parent[j], model.joint_anchor[j]);
+  }
   dVector3 a;
-  if (model.joint_type[static_cast<std::size_t>(joint)] == JointType::kHinge) {
-    dJointGetHingeAnchor(data.joint(joint), a);
+  if (dJointGetType(ode) == dJointTypeHinge) {
+    dJointGetHingeAnchor(ode, a);
   } else {
-    dJointGetUniversalAnchor(data.joint(joint), a);
+    dJointGetUniversalAnchor(ode, a);
   }
   return {a[0], a[1], a[2]};
 }
@@ -55,7 +55,7 @@ void GaitRecording::add(const ArticulatedModel& model, const BipedData& data,
   head_height_.push_back(data.head_height());
   foot_[0].push_back(data.foot_position(Side::kLeft));
   foot_[1].push_back(data.foot_position(Side::kRight));
-  torso_forward_.push_back(forward_coordinate(model, body_position(data.body(model.torso_link))));
+  torso_forward_.push_back(forward_coordinate(model, data.link_position(model.torso_link)));
   energy_.push_back(data.total_energy());
   fitness_.push_back(fitness_so_far);
   if (data.time() + 1e-9 < next_frame_) return;
@@ -65,7 +65,7 @@ void GaitRecording::add(const ArticulatedModel& model, const BipedData& data,
   for (std::size_t j = 0; j < model.num_joints(); ++j) {
     const Vec3 anchor = joint_anchor(model, data, static_cast<int>(j));
     for (const int link : {model.joint_parent[j], model.joint_child[j]}) {
-      const Vec3 centre = body_position(data.body(link));
+      const Vec3 centre = data.link_position(link);
       bones.push_back(forward_coordinate(model, centre));
       bones.push_back(centre[2]);
       bones.push_back(forward_coordinate(model, anchor));

@@ -82,6 +82,7 @@ World& World::operator=(World&& other) noexcept {
     abandoned_step_ = std::exchange(other.abandoned_step_, false);
     bodies_ = std::move(other.bodies_);
     detect_only_ = std::move(other.detect_only_);
+    jointed_pairs_ = std::move(other.jointed_pairs_);
     contact_scratch_ = std::move(other.contact_scratch_);
     geom_order_ = std::move(other.geom_order_);
     touches_ = other.touches_;
@@ -129,6 +130,8 @@ void World::reset(std::uint64_t seed) {
 
 void World::set_detect_only(dGeomID geom) { detect_only_.push_back(geom); }
 
+void World::collide_despite_joint(dGeomID a, dGeomID b) { jointed_pairs_.emplace_back(a, b); }
+
 void World::near_callback(void* data, dGeomID first, dGeomID second) {
   World& self = *static_cast<World*>(data);
   if (dGeomIsSpace(first) || dGeomIsSpace(second)) {
@@ -140,7 +143,10 @@ void World::near_callback(void* data, dGeomID first, dGeomID second) {
   const dBodyID second_body = dGeomGetBody(second);
   if (first_body == nullptr && second_body == nullptr) return;
   if (first_body != nullptr && second_body != nullptr &&
-      dAreConnectedExcluding(first_body, second_body, dJointTypeContact)) {
+      dAreConnectedExcluding(first_body, second_body, dJointTypeContact) &&
+      std::none_of(self.jointed_pairs_.begin(), self.jointed_pairs_.end(), [&](const auto& pair) {
+        return (pair.first == first && pair.second == second) || (pair.first == second && pair.second == first);
+      })) {
     return;
   }
   const WorldConfig& config = *self.stepping_config_;

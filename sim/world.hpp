@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace evo::sim {
@@ -101,6 +102,9 @@ class World {
 
   /// Marks `geom` as detect-only: its touches are counted in touches(), no contact joint.
   void set_detect_only(dGeomID geom);
+  /// Lets geoms `a` and `b` collide although their bodies are joined by a joint (pairs of
+  /// jointed bodies are skipped otherwise): for bodies that stand for several links.
+  void collide_despite_joint(dGeomID a, dGeomID b);
   /// Touches of detect-only geoms found by the last step.
   int touches() const { return touches_; }
 
@@ -124,6 +128,7 @@ class World {
   bool abandoned_step_{false};        // an ODE internal error interrupted a step (see release())
   std::vector<dBodyID> bodies_;       // (num_bodies) registered for the blow-up check
   std::vector<dGeomID> detect_only_;  // (num_detect_only) few: searched linearly
+  std::vector<std::pair<dGeomID, dGeomID>> jointed_pairs_;  // collide_despite_joint; few
   std::vector<dContact> contact_scratch_;        // (max_contacts_per_pair), reused every step
   std::vector<dGeomID> geom_order_;              // canonicalise_space: their fixed order
   const WorldConfig* stepping_config_{nullptr};  // set only during step_world

@@ -20,7 +20,7 @@
 //   --try: one more physics variant: cpg.biped14 params over the fast physics (time_step,
 //          iterations, sor_w, contacts, soft_erp, soft_cfm, world_cfm, world_erp, hash_min_level,
 //          hash_max_level, self_collision, pd_stiffness, pd_damping), physics=reference to start
-//          from the reference, or the options servo, joint_gains and locked ('/' for the list's
+//          from the reference, or the options servo, joint_gains, locked and welded ('/' for the list's
 //          ','), or model=PATH (a model file), e.g. --try servo=pd or
 //          --try "joint_gains=hip2=0.2/ankle=0.2/foot=0.2";
 //   PRESET: held (four-point 0.02 m / 2 m, 10 s, no feedback, nothing locked), m1 (four-point 0.1 m / 1 m, 7 s, Method 1's locks, no feedback), m3p1 (Method 3
@@ -123,7 +123,7 @@ void apply(const Variant& v, ProblemSpec& spec) {
   for (const auto& [key, value] : v.settings) {
     if (key == "model") {  // a model file's path, e.g. a variant of examples/models/biped14.model
       (*spec.mutable_options())[key] = value;
-    } else if (key == "physics" || key == "joint_gains" || key == "locked" || key == "servo") {
+    } else if (key == "physics" || key == "joint_gains" || key == "locked" || key == "servo" || key == "welded") {
       // Options; '/' stands for the ',' of a list (the --try list splits on ',').
       std::string text = value;
       std::replace(text.begin(), text.end(), '/', ',');

@@ -64,7 +64,9 @@
 // self_collision (0/1), stop_margin (rad: servo set points kept this far inside the stops; fast
 // 0.035, reference 0, where knees chatter on their stops); pd_implicit (0/1, servo pd: the PD's
 // spring solved implicitly too, BipedOptions::pd_implicit_spring, and then any gain is
-// accepted). The CPG network is integrated in 5 ms RK4 steps whatever the world's step.
+// accepted). Option welded (ours): DOFs of `locked`, comma-separated, or "locked" for all,
+// welded rigidly instead of servoed to 0 (Biped14Physics::welded_dofs: no ODE joint axes, fewer
+// bodies and solver rows, so less CPU). The CPG network is integrated in 5 ms RK4 steps whatever the world's step.
 // Option joint_gains ("hip2=0.3,ankle=0.5,foot=0.3", ours): factors on a joint CPG's output
 // (both sides), e.g. for the joints a phase 2 unlocks. Option joint_offsets ("knee=0.3", ours,
 // angle mode): radians added to a joint's target angle (the left side's sense, mirrored on the
@@ -444,14 +446,14 @@ class CpgBiped14 final : public algorithms::Problem {
     }
     const int pelvis = model_.find_link("pelvis");
     const int torso = model_.find_link("torso");
-    const dReal* p0 = dBodyGetPosition(robot.data().body(pelvis));
+    const Vec3 p0 = robot.data().link_position(pelvis);
     const double x0 = p0[0], y0 = p0[1];
     // The pelvis's forward axis in its own frame, for the heading it ends on.
     const Vec3& fwd = model_.forward;
     const std::vector<Push> pushes = pushes_of(schedule, seed, walk, trial, duration, fwd);
     std::size_t next_push = 0;
     const Push* push = nullptr;  // the push under way (a later one replaces it)
-    const dReal* r0 = dBodyGetRotation(robot.data().body(pelvis));
+    const dReal* r0 = robot.data().link_rotation(pelvis);
     Vec3 pelvis_forward{};
     for (int i = 0; i < 3; ++i) {
       pelvis_forward[static_cast<std::size_t>(i)] =
@@ -483,7 +485,7 @@ class CpgBiped14 final : public algorithms::Problem {
     double heading_cos = 1.0, heading_sin = 0.0, heading_sum = 0.0;
     const double heading_weight = world.time_step / 1.0;
     auto fitness_now = [&](double& x, double& y) {
-      const dReal* p = dBodyGetPosition(robot.data().body(pelvis));
+      const Vec3 p = robot.data().link_position(pelvis);
       const double dx = p[0] - x0, dy = p[1] - y0;
       x = dx * fwd[0] + dy * fwd[1];
       y = -dx * fwd[1] + dy * fwd[0];
@@ -802,7 +804,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                    "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness",
                    "swing_time", "swing_height", "jitter_scale", "alive_bonus", "pd_implicit", "exact",
                    "single_support_target", "schedules", "heading_penalty", "steer_gain", "random_pushes",
-                   "push_force", "push_seconds", "push_seed", "trials"});
+                   "push_force", "push_seconds", "push_seed", "trials", "welded"});
         ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
         Config c;
         const std::string support = option_or(spec, "support", "none");
@@ -986,6 +988,16 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
           const int dof = model.find_dof(name);
           if (dof < 0) throw InvalidInput("problem.options.locked: no DOF '" + name + "' in " + model.source);
           c.locked.push_back(dof);
+        }
+        const std::string welded = option_or(spec, "welded", "");
+        std::stringstream welds(welded == "locked" ? locked : welded);
+        for (std::string name; std::getline(welds, name, ',');) {
+          if (name.empty()) continue;
+          const int dof = model.find_dof(name);
+          if (dof < 0 || std::find(c.locked.begin(), c.locked.end(), dof) == c.locked.end()) {
+            throw InvalidInput("problem.options.welded: '" + name + "' is not a DOF that problem.options.locked locks");
+          }
+          ph.welded_dofs.push_back(dof);
         }
         if (c.steer_gain != 0.0) {
           if (c.torque_mode) {

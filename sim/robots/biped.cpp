@@ -125,15 +125,13 @@ void set_motor(dJointID joint, JointType type, int axis, double speed, double to
   }
 }
 
-// The actuation torques of joint j about its axes (1 for a hinge, 2 for a universal joint)
-// from its solved force `feedback`: the torque on the parent minus the moment of the
-// constraint force about the parent's centre of mass. Returns the number of axes.
-std::size_t actuation_torques(const ArticulatedModel& model, std::size_t j, dJointID joint,
-                              const std::vector<dBodyID>& bodies, const dJointFeedback& feedback,
-                              double torques[2]) {
+// The actuation torques of an ODE joint about its axes (1 for a hinge, 2 for a universal
+// joint) from its solved force `feedback`: the torque on the parent body minus the moment of
+// the constraint force about the parent's centre of mass. Returns the number of axes.
+std::size_t actuation_torques(bool hinge, dJointID joint, dBodyID parent,
+                              const dJointFeedback& feedback, double torques[2]) {
   dVector3 anchor;
   dVector3 axes[2];
-  const bool hinge = model.joint_type[j] == JointType::kHinge;
   if (hinge) {
     dJointGetHingeAnchor(joint, anchor);
     dJointGetHingeAxis(joint, axes[0]);
@@ -142,7 +140,6 @@ std::size_t actuation_torques(const ArticulatedModel& model, std::size_t j, dJoi
     dJointGetUniversalAxis1(joint, axes[0]);
     dJointGetUniversalAxis2(joint, axes[1]);
   }
-  const dBodyID parent = bodies[static_cast<std::size_t>(model.joint_parent[j])];
   const Vec3 lever = minus(to_vec3(anchor), to_vec3(dBodyGetPosition(parent)));
   const Vec3 torque = minus(to_vec3(feedback.t1), cross(lever, to_vec3(feedback.f1)));
   const std::size_t count = hinge ? 1 : 2;
@@ -233,12 +230,81 @@ BipedData::BipedData(const ArticulatedModel& model, const WorldConfig& config,
   EVO_DEMAND(model.num_links() > 0 && model.num_joints() + 1 == model.num_links());
   // The floor.
   dCreatePlane(world_.static_space(), 0.0, 0.0, 1.0, 0.0);
-  bodies_.reserve(model.num_links());
+  // Welds: links joined by joints whose DOFs are all welded share a body (union-find).
+  dof_ode_axis_.assign(model.num_dofs(), 0);
+  for (const int d : options.welded_dofs) {
+    EVO_DEMAND(d >= 0 && static_cast<std::size_t>(d) < model.num_dofs());
+    dof_ode_axis_[static_cast<std::size_t>(d)] = -1;
+  }
+  std::vector<std::size_t> group(model.num_links());
+  for (std::size_t l = 0; l < group.size(); ++l) group[l] = l;
+  auto root = [&](std::size_t l) {
+    while (group[l] != l) l = group[l] = group[group[l]];
+    return l;
+  };
+  joint_hinge_.assign(model.num_joints(), 0);
+  joint_axis_dof_.assign(model.num_joints(), {-1, -1});
+  for (std::size_t j = 0; j < model.num_joints(); ++j) {
+    const int first = model.joint_first_dof[j];
+    const int count = model.joint_type[j] == JointType::kHinge ? 1 : 2;
+    int axis = 0;
+    for (int d = first; d < first + count; ++d) {
+      if (dof_ode_axis_[static_cast<std::size_t>(d)] < 0) continue;
+      dof_ode_axis_[static_cast<std::size_t>(d)] = axis;
+      joint_axis_dof_[j][static_cast<std::size_t>(axis++)] = d;
+    }
+    joint_hinge_[j] = axis == 1 ? 1 : 0;
+    if (axis == 0) {
+      group[root(static_cast<std::size_t>(model.joint_parent[j]))] =
+          root(static_cast<std::size_t>(model.joint_child[j]));
+    }
+  }
+  // One body per group, in the order of the groups' first links.
+  link_body_.assign(model.num_links(), 0);
+  link_offset_.assign(model.num_links(), Vec3{});
+  link_alone_.assign(model.num_links(), 1);
+  std::vector<int> group_body(model.num_links(), -1);
   for (std::size_t l = 0; l < model.num_links(); ++l) {
-    const dBodyID body = world_.add_body();
-    const dMass mass = link_mass(model, l);
-    dBodySetMass(body, &mass);
-    bodies_.push_back(body);
+    const std::size_t r = root(l);
+    if (group_body[r] < 0) {
+      group_body[r] = static_cast<int>(bodies_.size());
+      bodies_.push_back(world_.add_body());
+    }
+    link_body_[l] = static_cast<std::size_t>(group_body[r]);
+  }
+  body_start_.assign(bodies_.size(), Vec3{});
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    std::vector<std::size_t> links;
+    for (std::size_t l = 0; l < model.num_links(); ++l) {
+      if (link_body_[l] == b) links.push_back(l);
+    }
+    if (links.size() == 1) {
+      const dMass mass = link_mass(model, links[0]);
+      dBodySetMass(bodies_[b], &mass);
+      body_start_[b] = model.link_center[links[0]];
+      continue;
+    }
+    // The links' masses about their common centre of mass.
+    double total_mass = 0.0;
+    Vec3 center{};
+    for (const std::size_t l : links) {
+      const double m = link_mass(model, l).mass;
+      total_mass += m;
+      for (int k = 0; k < 3; ++k) center[k] += m * model.link_center[l][k];
+    }
+    for (int k = 0; k < 3; ++k) center[k] /= total_mass;
+    dMass sum;
+    dMassSetZero(&sum);
+    for (const std::size_t l : links) {
+      dMass mass = link_mass(model, l);
+      link_offset_[l] = minus(model.link_center[l], center);
+      link_alone_[l] = 0;
+      dMassTranslate(&mass, link_offset_[l][0], link_offset_[l][1], link_offset_[l][2]);
+      dMassAdd(&sum, &mass);
+    }
+    dMassTranslate(&sum, -sum.c[0], -sum.c[1], -sum.c[2]);
+    dBodySetMass(bodies_[b], &sum);
+    body_start_[b] = center;
   }
   part_geoms_.reserve(model.num_parts());
   for (std::size_t p = 0; p < model.num_parts(); ++p) {
@@ -246,9 +312,9 @@ BipedData::BipedData(const ArticulatedModel& model, const WorldConfig& config,
     const dGeomID geom = model.part_shape[p] == PartShape::kBox
                              ? dCreateBox(world_.space(), size[0], size[1], size[2])
                              : dCreateCapsule(world_.space(), size[0], size[1]);
-    const auto link = static_cast<std::size_t>(model.part_link[p]);
-    dGeomSetBody(geom, bodies_[link]);
-    const Vec3 offset = minus(model.part_center[p], model.link_center[link]);
+    const std::size_t b = link_body_[static_cast<std::size_t>(model.part_link[p])];
+    dGeomSetBody(geom, bodies_[b]);
+    const Vec3 offset = minus(model.part_center[p], body_start_[b]);
     dGeomSetOffsetPosition(geom, offset[0], offset[1], offset[2]);
     if (model.part_shape[p] == PartShape::kCapsule && model.part_axis[p] != 2) {
       // Turn the capsule's local z onto the world x (about y) or y (about x).
@@ -264,28 +330,36 @@ BipedData::BipedData(const ArticulatedModel& model, const WorldConfig& config,
   }
   // Bodies must be in the start pose before the joints are attached: ODE takes the pose at
   // attach time as angle 0.
-  for (std::size_t l = 0; l < model.num_links(); ++l) {
-    const Vec3& center = model.link_center[l];
-    dBodySetPosition(bodies_[l], center[0], center[1], center[2]);
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const Vec3& center = body_start_[b];
+    dBodySetPosition(bodies_[b], center[0], center[1], center[2]);
   }
   joints_.reserve(model.num_joints());
   feedback_.resize(model.num_joints());
   joint_force_.resize(model.num_joints());
   for (std::size_t j = 0; j < model.num_joints(); ++j) {
-    const bool hinge = model.joint_type[j] == JointType::kHinge;
+    const int free_dof = joint_axis_dof_[j][0];
+    if (free_dof < 0) {  // welded away
+      joints_.push_back(nullptr);
+      continue;
+    }
+    const bool hinge = joint_hinge_[j] != 0;
     const dJointID joint = hinge ? dJointCreateHinge(world_.world(), nullptr)
                                  : dJointCreateUniversal(world_.world(), nullptr);
-    dJointAttach(joint, bodies_[static_cast<std::size_t>(model.joint_parent[j])],
-                 bodies_[static_cast<std::size_t>(model.joint_child[j])]);
+    dJointAttach(joint, bodies_[link_body_[static_cast<std::size_t>(model.joint_parent[j])]],
+                 bodies_[link_body_[static_cast<std::size_t>(model.joint_child[j])]]);
     const Vec3& anchor = model.joint_anchor[j];
-    const Vec3& axis1 = model.joint_axis1[j];
     const auto first = static_cast<std::size_t>(model.joint_first_dof[j]);
     if (hinge) {
+      // A hinge, or a universal joint's free axis when the other is welded.
+      const auto d = static_cast<std::size_t>(free_dof);
+      const Vec3& axis = d == first ? model.joint_axis1[j] : model.joint_axis2[j];
       dJointSetHingeAnchor(joint, anchor[0], anchor[1], anchor[2]);
-      dJointSetHingeAxis(joint, axis1[0], axis1[1], axis1[2]);
-      dJointSetHingeParam(joint, dParamLoStop, model.dof_lower_limit[first]);
-      dJointSetHingeParam(joint, dParamHiStop, model.dof_upper_limit[first]);
+      dJointSetHingeAxis(joint, axis[0], axis[1], axis[2]);
+      dJointSetHingeParam(joint, dParamLoStop, model.dof_lower_limit[d]);
+      dJointSetHingeParam(joint, dParamHiStop, model.dof_upper_limit[d]);
     } else {
+      const Vec3& axis1 = model.joint_axis1[j];
       const Vec3& axis2 = model.joint_axis2[j];
       dJointSetUniversalAnchor(joint, anchor[0], anchor[1], anchor[2]);
       set_universal_axes(joint, axis1, axis2);
@@ -297,10 +371,38 @@ BipedData::BipedData(const ArticulatedModel& model, const WorldConfig& config,
     dJointSetFeedback(joint, &feedback_[j]);
     joints_.push_back(joint);
   }
+  // ODE skips pairs of jointed bodies; a body standing for welded links keeps the model's
+  // pairs: parts of links that no model joint joins collide, as without welds.
+  auto joined = [&](int a, int b) {
+    for (std::size_t j = 0; j < model.num_joints(); ++j) {
+      const int p = model.joint_parent[j], c = model.joint_child[j];
+      if ((p == a && c == b) || (p == b && c == a)) return true;
+    }
+    return false;
+  };
+  auto jointed = [&](std::size_t a, std::size_t b) {
+    for (std::size_t j = 0; j < model.num_joints(); ++j) {
+      if (joints_[j] == nullptr) continue;
+      const std::size_t p = link_body_[static_cast<std::size_t>(model.joint_parent[j])];
+      const std::size_t c = link_body_[static_cast<std::size_t>(model.joint_child[j])];
+      if ((p == a && c == b) || (p == b && c == a)) return true;
+    }
+    return false;
+  };
+  if (bodies_.size() < model.num_links()) {
+    for (std::size_t p = 0; p < model.num_parts(); ++p) {
+      for (std::size_t q = p + 1; q < model.num_parts(); ++q) {
+        const int lp = model.part_link[p], lq = model.part_link[q];
+        const std::size_t bp = link_body_[static_cast<std::size_t>(lp)];
+        const std::size_t bq = link_body_[static_cast<std::size_t>(lq)];
+        if (bp != bq && jointed(bp, bq) && !joined(lp, lq)) world_.collide_despite_joint(part_geoms_[p], part_geoms_[q]);
+      }
+    }
+  }
   const auto imu = static_cast<std::size_t>(model.imu_link);
   const auto head = static_cast<std::size_t>(model.head_link);
-  imu_offset_ = minus(model.imu_position, model.link_center[imu]);
-  head_offset_ = minus(model.head_position, model.link_center[head]);
+  imu_offset_ = minus(model.imu_position, body_start_[link_body_[imu]]);
+  head_offset_ = minus(model.head_position, body_start_[link_body_[head]]);
   start_head_height_ = model.head_position[2];
   torso_start_height_ = model.link_center[static_cast<std::size_t>(model.torso_link)][2];
   if (options.obstacle_height_fraction > 0.0) {
@@ -356,20 +458,20 @@ void BipedData::read_sensors(const ArticulatedModel& model, bool first) {
   const double dt = config_.time_step;
   step_energy_ = 0.0;
   for (std::size_t d = 0; d < model.num_dofs(); ++d) {
-    const auto j = static_cast<std::size_t>(model.dof_joint[d]);
     previous_angle_[d] = angle_[d];
-    angle_[d] = dof_angle(joints_[j], model.joint_type[j], model.dof_axis[d]);
-    rate_[d] = dof_rate(joints_[j], model.joint_type[j], model.dof_axis[d]);
+    if (dof_axis(d) < 0) continue;  // welded: 0
+    angle_[d] = dof_angle(dof_joint(model, d), dof_type(model, d), dof_axis(d));
+    rate_[d] = dof_rate(dof_joint(model, d), dof_type(model, d), dof_axis(d));
   }
   if (!first) {
     for (std::size_t j = 0; j < model.num_joints(); ++j) {
+      if (joints_[j] == nullptr) continue;
       double torques[2];
-      const std::size_t axes =
-          actuation_torques(model, j, joints_[j], bodies_, joint_force_[j], torques);
-      const auto first_dof = static_cast<std::size_t>(model.joint_first_dof[j]);
+      const std::size_t axes = actuation_torques(joint_hinge_[j] != 0, joints_[j],
+                                                 body(model.joint_parent[j]), joint_force_[j], torques);
       for (std::size_t a = 0; a < axes; ++a) {
         // The angle change counts once it reaches the encoder resolution (see the header).
-        const std::size_t d = first_dof + a;
+        const auto d = static_cast<std::size_t>(joint_axis_dof_[j][a]);
         axial_torque_[d] = torques[a];
         const double change =
             std::abs(std::remainder(angle_[d] - counted_angle_[d], 2.0 * std::numbers::pi));
@@ -382,7 +484,7 @@ void BipedData::read_sensors(const ArticulatedModel& model, bool first) {
   total_energy_ += step_energy_;
 
   const double sensed_gravity = options_.accelerometer_gravity ? config_.gravity : 0.0;
-  const dBodyID imu = bodies_[static_cast<std::size_t>(model.imu_link)];
+  const dBodyID imu = body(model.imu_link);
   const Vec3 head_velocity = point_velocity(imu, imu_offset_);
   if (first) previous_head_velocity_ = head_velocity;
   head_acceleration_ =
@@ -393,19 +495,19 @@ void BipedData::read_sensors(const ArticulatedModel& model, bool first) {
   dBodyVectorFromWorld(imu, spin[0], spin[1], spin[2], local_spin);
   head_angular_rate_ = to_vec3(local_spin);
 
-  const dBodyID head = bodies_[static_cast<std::size_t>(model.head_link)];
+  const dBodyID head = body(model.head_link);
   dVector3 head_point;
   dBodyGetRelPointPos(head, head_offset_[0], head_offset_[1], head_offset_[2], head_point);
   head_position_ = to_vec3(head_point);
 
   for (std::size_t side = 0; side < 2; ++side) {
-    const dBodyID foot = bodies_[static_cast<std::size_t>(model.foot_link[side])];
-    const Vec3 velocity = to_vec3(dBodyGetLinearVel(foot));
+    const int link = model.foot_link[side];
+    const Vec3 velocity = link_velocity(link);
     if (first) previous_foot_velocity_[side] = velocity;
     foot_acceleration_[side] =
-        accelerometer(foot, velocity, previous_foot_velocity_[side], dt, sensed_gravity);
+        accelerometer(body(link), velocity, previous_foot_velocity_[side], dt, sensed_gravity);
     previous_foot_velocity_[side] = velocity;
-    foot_position_[side] = to_vec3(dBodyGetPosition(foot));
+    foot_position_[side] = link_position(link);
     foot_on_floor_[side] = false;
   }
 
@@ -426,9 +528,9 @@ void reset_biped(const ArticulatedModel& model, BipedData& data, std::uint64_t s
   data.check(model);
   data.world_.reset(seed);
   const dMatrix3 identity = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
-  for (std::size_t l = 0; l < model.num_links(); ++l) {
-    const dBodyID body = data.bodies_[l];
-    const Vec3& center = model.link_center[l];
+  for (std::size_t b = 0; b < data.bodies_.size(); ++b) {
+    const dBodyID body = data.bodies_[b];
+    const Vec3& center = data.body_start_[b];
     dBodySetPosition(body, center[0], center[1], center[2]);
     dBodySetRotation(body, identity);
     dBodySetLinearVel(body, 0.0, 0.0, 0.0);
@@ -526,24 +628,24 @@ StepStatus BipedData::step_with_lazy_bounds(const ArticulatedModel& model) {
     const StepStatus status = step_world(config_, world_);
     bool retake = false;
     for (std::size_t j = 0; j < model.num_joints(); ++j) {
-      const auto first = static_cast<std::size_t>(model.joint_first_dof[j]);
-      const std::size_t count = model.joint_type[j] == JointType::kHinge ? 1 : 2;
-      if (!motor_free_[first] && (count == 1 || !motor_free_[first + 1])) continue;
+      const auto& dofs = joint_axis_dof_[j];
+      auto is_free = [&](int d) { return d >= 0 && motor_free_[static_cast<std::size_t>(d)] != 0; };
+      if (!is_free(dofs[0]) && !is_free(dofs[1])) continue;
       double torques[2] = {0.0, 0.0};
       // A blown-up step may have been the free motors' doing: bound them all and retake it.
       if (status == StepStatus::kOk) {
-        actuation_torques(model, j, joints_[j], bodies_, feedback_[j], torques);
+        actuation_torques(joint_hinge_[j] != 0, joints_[j], body(model.joint_parent[j]),
+                          feedback_[j], torques);
       }
-      for (std::size_t a = 0; a < count; ++a) {
-        const std::size_t d = first + a;
-        if (!motor_free_[d]) continue;
+      for (std::size_t a = 0; a < 2; ++a) {
+        if (!is_free(dofs[a])) continue;
+        const auto d = static_cast<std::size_t>(dofs[a]);
         if (status == StepStatus::kOk &&
             std::abs(torques[a]) <= motor_limit_[d] * (1.0 + kLimitTolerance)) {
           continue;
         }
         motor_free_[d] = 0;
-        set_motor_limit(joints_[j], model.joint_type[j], model.dof_axis[d],
-                        motor_limit_[d]);
+        set_motor_limit(joints_[j], dof_type(model, d), dof_axis(d), motor_limit_[d]);
         retake = true;
       }
     }
@@ -561,7 +663,6 @@ StepStatus BipedData::step_with_lazy_bounds(const ArticulatedModel& model) {
 // (BipedOptions::servo_stop_margin); the limit is then the PD's explicit torque, so the joint
 // is pushed off the stop with the regulator's torque, not with T.
 void BipedData::set_pd_motor(const ArticulatedModel& model, std::size_t d, bool warm) {
-  const auto j = static_cast<std::size_t>(model.dof_joint[d]);
   const double max_torque = model.dof_max_torque[d];
   const double kp = options_.pd_stiffness * max_torque;
   const double kd = options_.pd_damping * max_torque;
@@ -573,8 +674,8 @@ void BipedData::set_pd_motor(const ArticulatedModel& model, std::size_t d, bool 
   const bool on_stop = angle_[d] <= model.dof_lower_limit[d] || angle_[d] >= model.dof_upper_limit[d];
   if (on_stop) limit = std::min(limit, std::abs(kp * error - kd * rate_[d]));
   motor_limit_[d] = limit;
-  set_motor_cfm(joints_[j], model.joint_type[j], model.dof_axis[d], 1.0 / row_damping);
-  set_motor(joints_[j], model.joint_type[j], model.dof_axis[d], (kp * error - ahead) / row_damping, limit);
+  set_motor_cfm(dof_joint(model, d), dof_type(model, d), dof_axis(d), 1.0 / row_damping);
+  set_motor(dof_joint(model, d), dof_type(model, d), dof_axis(d), (kp * error - ahead) / row_damping, limit);
 }
 
 StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
@@ -586,15 +687,18 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
   const double world_cfm = pd ? dWorldGetCFM(data.world_.world()) : 0.0;
   // commands, angles => motor speeds
   for (std::size_t d = 0; d < model.num_dofs(); ++d) {
-    const auto j = static_cast<std::size_t>(model.dof_joint[d]);
     data.motor_free_[d] = 0;
+    if (data.dof_axis(d) < 0) continue;  // welded
+    const dJointID joint = data.dof_joint(model, d);
+    const JointType type = data.dof_type(model, d);
+    const int axis = data.dof_axis(d);
     const double preset = model.dof_speed[d] * data.options_.speed_scale;
     double speed = 0.0;
     if (pd && data.mode_ == MotorMode::kServoTarget && !std::isnan(data.command_[d])) {
       data.set_pd_motor(model, d, warm);
       continue;
     }
-    if (pd) set_motor_cfm(data.joints_[j], model.joint_type[j], model.dof_axis[d], world_cfm);
+    if (pd) set_motor_cfm(joint, type, axis, world_cfm);
     if (data.mode_ == MotorMode::kDirection) {
       if (data.command_[d] != 0.0) {
         speed = data.command_[d] * preset;
@@ -614,13 +718,13 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
     } else if (data.mode_ == MotorMode::kTorque) {
       if (!std::isnan(data.command_[d])) {
         // The motor is off (no force); the torque acts between parent and child.
-        set_motor(data.joints_[j], model.joint_type[j], model.dof_axis[d], 0.0, 0.0);
-        if (model.joint_type[j] == JointType::kHinge) {
-          dJointAddHingeTorque(data.joints_[j], data.command_[d]);
-        } else if (model.dof_axis[d] == 0) {
-          dJointAddUniversalTorques(data.joints_[j], data.command_[d], 0.0);
+        set_motor(joint, type, axis, 0.0, 0.0);
+        if (type == JointType::kHinge) {
+          dJointAddHingeTorque(joint, data.command_[d]);
+        } else if (axis == 0) {
+          dJointAddUniversalTorques(joint, data.command_[d], 0.0);
         } else {
-          dJointAddUniversalTorques(data.joints_[j], 0.0, data.command_[d]);
+          dJointAddUniversalTorques(joint, 0.0, data.command_[d]);
         }
         continue;
       }
@@ -639,27 +743,24 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
                       data.angle_[d] > model.dof_lower_limit[d] + kStopMargin &&
                       data.angle_[d] < model.dof_upper_limit[d] - kStopMargin;
     data.motor_free_[d] = free ? 1 : 0;
-    set_motor(data.joints_[j], model.joint_type[j], model.dof_axis[d], speed,
-              free ? dInfinity : limit);
+    set_motor(joint, type, axis, speed, free ? dInfinity : limit);
   }
   if (data.options_.lift_spring_constant > 0.0) {
-    const dBodyID torso = data.bodies_[static_cast<std::size_t>(model.torso_link)];
-    const double drop = data.torso_start_height_ - dBodyGetPosition(torso)[2];
-    dBodyAddForce(torso, 0.0, 0.0, data.options_.lift_spring_constant * drop);
+    const double drop = data.torso_start_height_ - data.link_position(model.torso_link)[2];
+    data.add_link_force(model.torso_link, {0.0, 0.0, data.options_.lift_spring_constant * drop});
   }
   if (data.pushed_link_ >= 0) {
-    const Vec3& force = data.push_force_;
-    dBodyAddForce(data.bodies_[static_cast<std::size_t>(data.pushed_link_)], force[0], force[1],
-                  force[2]);
+    data.add_link_force(data.pushed_link_, data.push_force_);
     data.pushed_link_ = -1;
   }
   if (warm) {
     // Last step's joint forces as external forces: the solver only finds the change.
     for (std::size_t j = 0; j < model.num_joints(); ++j) {
+      if (data.joints_[j] == nullptr) continue;
       const dJointFeedback& last = data.joint_force_[j];
       const double a = kWarmStartShare;
-      const dBodyID parent = data.bodies_[static_cast<std::size_t>(model.joint_parent[j])];
-      const dBodyID child = data.bodies_[static_cast<std::size_t>(model.joint_child[j])];
+      const dBodyID parent = data.body(model.joint_parent[j]);
+      const dBodyID child = data.body(model.joint_child[j]);
       dBodyAddForce(parent, a * last.f1[0], a * last.f1[1], a * last.f1[2]);
       dBodyAddTorque(parent, a * last.t1[0], a * last.t1[1], a * last.t1[2]);
       dBodyAddForce(child, a * last.f2[0], a * last.f2[1], a * last.f2[2]);
@@ -696,6 +797,37 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data) {
     }
   }
   return StepStatus::kOk;
+}
+
+Vec3 BipedData::link_position(int link) const {
+  const auto l = static_cast<std::size_t>(link);
+  if (link_alone_[l] != 0) return to_vec3(dBodyGetPosition(body(link)));
+  dVector3 position;
+  dBodyGetRelPointPos(body(link), link_offset_[l][0], link_offset_[l][1], link_offset_[l][2], position);
+  return to_vec3(position);
+}
+
+Vec3 BipedData::link_point(int link, const Vec3& start_point) const {
+  const Vec3 offset = minus(start_point, body_start_[link_body_[static_cast<std::size_t>(link)]]);
+  dVector3 position;
+  dBodyGetRelPointPos(body(link), offset[0], offset[1], offset[2], position);
+  return to_vec3(position);
+}
+
+Vec3 BipedData::link_velocity(int link) const {
+  const auto l = static_cast<std::size_t>(link);
+  if (link_alone_[l] != 0) return to_vec3(dBodyGetLinearVel(body(link)));
+  return point_velocity(body(link), link_offset_[l]);
+}
+
+void BipedData::add_link_force(int link, const Vec3& force) {
+  const auto l = static_cast<std::size_t>(link);
+  if (link_alone_[l] != 0) {
+    dBodyAddForce(body(link), force[0], force[1], force[2]);
+    return;
+  }
+  dBodyAddForceAtRelPos(body(link), force[0], force[1], force[2], link_offset_[l][0], link_offset_[l][1],
+                        link_offset_[l][2]);
 }
 
 double forward_coordinate(const ArticulatedModel& model, const Vec3& point) {

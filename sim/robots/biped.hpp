@@ -168,6 +168,13 @@ struct BipedOptions {
   /// accepted solution satisfies every limit, so it is the bounded problem's solution (up
   /// to rounding): the same physics, fewer LCP pivots (bench/gait measures the gain).
   bool lazy_motor_bounds{false};
+  /// DOFs welded rigidly at angle 0 (ideal locks, ours: issue 5's CPU): a joint whose DOFs
+  /// are all welded is no ODE joint at all, its two links one ODE body (their masses
+  /// combined about the common centre of mass, each link's geoms and sites at their offsets
+  /// in it); a universal joint with one welded DOF is an ODE hinge about the other axis. So
+  /// the solver has fewer bodies and rows than with the DOF servoed to 0. A welded DOF reads
+  /// angle, rate and torque 0 and ignores commands. Empty: every DOF is an ODE joint axis.
+  std::vector<int> welded_dofs;
 };
 
 /// What a BipedData holds besides its ODE objects and changes as it steps: commands, motor
@@ -224,8 +231,25 @@ class BipedData : private BipedState {
   const World& world() const { return world_; }
   std::size_t num_joints() const { return joints_.size(); }
   std::size_t num_geoms() const { return part_geoms_.size(); }
-  dBodyID body(int link) const { return bodies_[static_cast<std::size_t>(link)]; }
+  /// ODE bodies: one per link, less one per joint welded away (BipedOptions::welded_dofs).
+  std::size_t num_bodies() const { return bodies_.size(); }
+  /// The ODE body that carries `link` (shared by links welded together; its position is
+  /// then their common centre of mass: use link_position for the link's own).
+  dBodyID body(int link) const { return bodies_[link_body_[static_cast<std::size_t>(link)]]; }
+  /// The ODE geom of model part `part`, on its link's body.
+  dGeomID geom(int part) const { return part_geoms_[static_cast<std::size_t>(part)]; }
+  /// World position of `link`'s centre of mass.
+  Vec3 link_position(int link) const;
+  /// World position now of the point of `link` that was at `start_point` in the start pose.
+  Vec3 link_point(int link, const Vec3& start_point) const;
+  /// World velocity of `link`'s centre of mass.
+  Vec3 link_velocity(int link) const;
+  /// `link`'s rotation (ODE row-major 3x4): its body's, as every link starts world-aligned.
+  const dReal* link_rotation(int link) const { return dBodyGetRotation(body(link)); }
+  /// The ODE joint of model joint `joint`, or nullptr when all its DOFs are welded.
   dJointID joint(int joint) const { return joints_[static_cast<std::size_t>(joint)]; }
+  /// DOF `dof` is welded at 0 (BipedOptions::welded_dofs).
+  bool welded(int dof) const { return dof_ode_axis_[static_cast<std::size_t>(dof)] < 0; }
 
   MotorMode motor_mode() const { return mode_; }
   /// (num_dofs) rad, after the last step (0 in the start pose).
@@ -276,11 +300,30 @@ class BipedData : private BipedState {
   // BipedOptions::pd_stiffness: sets DOF d's motor for this step (biped.cpp).
   void set_pd_motor(const ArticulatedModel& model, std::size_t d, bool warm);
 
+  // DOF d's ODE motor: joint, joint type, axis. @pre !welded(d).
+  dJointID dof_joint(const ArticulatedModel& model, std::size_t d) const {
+    return joints_[static_cast<std::size_t>(model.dof_joint[d])];
+  }
+  JointType dof_type(const ArticulatedModel& model, std::size_t d) const {
+    return joint_hinge_[static_cast<std::size_t>(model.dof_joint[d])] != 0 ? JointType::kHinge
+                                                                            : JointType::kUniversal;
+  }
+  int dof_axis(std::size_t d) const { return dof_ode_axis_[d]; }
+  // Adds `force` (world frame) at `link`'s centre of mass for the next step.
+  void add_link_force(int link, const Vec3& force);
+
   const ArticulatedModel* model_{nullptr};  // for the same-model check only
   WorldConfig config_;
   BipedOptions options_;
   World world_;
-  std::vector<dBodyID> bodies_;              // (num_links) owned by the World
+  std::vector<dBodyID> bodies_;              // (num_bodies) owned by the World
+  std::vector<Vec3> body_start_;             // (num_bodies) start-pose centre of mass
+  std::vector<std::size_t> link_body_;       // (num_links) index into bodies_
+  std::vector<Vec3> link_offset_;            // (num_links) its centre of mass in its body's frame
+  std::vector<char> link_alone_;             // (num_links) the only link of its body
+  std::vector<char> joint_hinge_;            // (num_joints) its ODE joint is a hinge
+  std::vector<std::array<int, 2>> joint_axis_dof_;  // (num_joints) DOF on each ODE axis, -1: none
+  std::vector<int> dof_ode_axis_;            // (num_dofs) axis in its ODE joint; -1: welded
   std::vector<dGeomID> part_geoms_;          // (num_parts) in the World's space
   std::vector<dJointID> joints_;             // (num_joints) owned by the World
   std::vector<dJointFeedback> feedback_;     // (num_joints) addresses handed to ODE: never resized

@@ -23,6 +23,7 @@ BipedOptions biped14_options(const Biped14Physics& physics) {
   options.pd_stiffness = physics.pd_stiffness;
   options.pd_damping = physics.pd_damping;
   options.pd_implicit_spring = physics.pd_implicit_spring;
+  options.welded_dofs = physics.welded_dofs;
   return options;
 }
 
@@ -72,9 +73,13 @@ Biped14::Biped14(const ArticulatedModel& model, const WorldConfig& config,
     robot_space_ = dSimpleSpaceCreate(data_.world().space());
     dSpaceSetCleanup(robot_space_, 1);
   }
+  for (const int dof : physics.welded_dofs) locked_[static_cast<std::size_t>(dof)] = 1;
+  std::vector<dBodyID> seen;  // a body shared by welded links is visited once
   for (std::size_t link = 0; link < model.num_links(); ++link) {
-    for (dGeomID g = dBodyGetFirstGeom(data_.body(static_cast<int>(link))); g != nullptr;
-         g = dBodyGetNextGeom(g)) {
+    const dBodyID body = data_.body(static_cast<int>(link));
+    if (std::find(seen.begin(), seen.end(), body) != seen.end()) continue;
+    seen.push_back(body);
+    for (dGeomID g = dBodyGetFirstGeom(body); g != nullptr; g = dBodyGetNextGeom(g)) {
       dGeomSetCategoryBits(g, kPartCategory);
       dGeomSetCollideBits(g, ~kSupportCategory);
       if (robot_space_ != nullptr) {
@@ -106,6 +111,7 @@ Biped14::Biped14(const ArticulatedModel& model, const WorldConfig& config,
 
 void Biped14::set_locked(int dof, bool locked) {
   EVO_DEMAND(dof >= 0 && static_cast<std::size_t>(dof) < locked_.size());
+  EVO_DEMAND(locked || !data_.welded(dof));  // a weld is for the whole run
   locked_[static_cast<std::size_t>(dof)] = locked ? 1 : 0;
   if (locked) {
     targets_[static_cast<std::size_t>(dof)] = 0.0;
@@ -150,10 +156,10 @@ bool Biped14::support_touching() const {
   return std::any_of(ends_.begin(), ends_.end(), [&](dGeomID g) { return dGeomGetPosition(g)[2] < reach; });
 }
 
-double Biped14::hip_height() const { return dBodyGetPosition(data_.body(pelvis_))[2]; }
+double Biped14::hip_height() const { return data_.link_position(pelvis_)[2]; }
 
 double Biped14::link_pitch(int link) const {
-  const dReal* r = dBodyGetRotation(data_.body(link));
+  const dReal* r = data_.link_rotation(link);
   // The link's z axis in world coordinates is the third column of R (row-major 3x4).
   const Vec3 up{r[2], r[6], r[10]};
   const Vec3& f = model_->forward;

@@ -14,7 +14,8 @@
 // pelvis falls below `hip_threshold` m once (Method 2); a dropped support is disabled for the
 // rest of the run. Their contacts use the world's friction (Paper VI does not say; ours).
 //
-// Joint locking: a locked DOF is servoed to 0 (the start pose) whatever the controller asks.
+// Joint locking: a locked DOF is servoed to 0 (the start pose) whatever the controller asks,
+// or, welded (Biped14Physics::welded_dofs), is no joint axis at all.
 // Angle mode only: the controller gives target angles and each joint's servo (BipedData's
 // servo-target mode: a proportional velocity servo, or a PD regulator with
 // Biped14Physics::pd_stiffness > 0) follows them.
@@ -85,6 +86,10 @@ struct Biped14Physics {
   double pd_stiffness{0.0};         // 1/rad
   double pd_damping{0.1};           // s/rad
   bool pd_implicit_spring{false};   // BipedOptions::pd_implicit_spring
+  /// DOFs welded at 0 for the whole run (BipedOptions::welded_dofs): ideal locks with fewer
+  /// bodies and solver rows than locks servoed to 0 (Biped14::set_locked). Locked from the
+  /// start; they cannot be unlocked.
+  std::vector<int> welded_dofs;
   /// The settings of the earlier sessions: 20 iterations, ODE's joint CFM, set points on the
   /// stops.
   static Biped14Physics reference() {

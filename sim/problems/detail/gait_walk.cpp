@@ -110,10 +110,7 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
   const int torso = model.torso_link;
   const Vec3 forward = model.forward;
   const Vec3 side{-forward[1], forward[0], 0.0};
-  auto torso_position = [&] {
-    const dReal* p = dBodyGetPosition(data.body(torso));
-    return Vec3{p[0], p[1], p[2]};
-  };
+  auto torso_position = [&] { return data.link_position(torso); };
   const Vec3 start = torso_position();
   const double end_time = playback.end_time() / clock_rate + settings.settle_time;
   // Gear play per servo, in set-value units; `held` is where the horn's play leaves it.
@@ -203,7 +200,7 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
   }
   if (caching) cache->count(skipped_steps > 0, data.steps(), skipped_steps);
   // The torso's forward axis (body-fixed: every link starts with the world's orientation).
-  const dReal* r = dBodyGetRotation(data.body(torso));
+  const dReal* r = data.link_rotation(torso);
   const Vec3 axis{r[0] * forward[0] + r[1] * forward[1] + r[2] * forward[2],
                   r[4] * forward[0] + r[5] * forward[1] + r[6] * forward[2], 0.0};
   result.heading = std::atan2(axis[0] * side[0] + axis[1] * side[1],

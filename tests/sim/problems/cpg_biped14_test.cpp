@@ -586,6 +586,29 @@ proto::ProblemSpec walker_job(double seconds) {
   return s;
 }
 
+// examples/cpg_biped14_welded.textproto's problem: the exact job with its locked DOFs welded.
+proto::ProblemSpec welded_job(double seconds) {
+  auto s = exact_job(seconds);
+  (*s.mutable_options())["welded"] = "locked";
+  return s;
+}
+
+TEST(CpgBiped14, WeldsMustBeLockedDofsAndTheWeldedWorldIsAnotherDeterministicWorld) {
+  auto s = exact_job(1.0);
+  (*s.mutable_options())["welded"] = "left_knee";
+  expect_refused(s, "problem.options.welded: 'left_knee' is not a DOF that problem.options.locked locks");
+  (*s.mutable_options())["welded"] = "left_hip.2,left_elbow";
+  expect_refused(s, "'left_elbow'");
+  const auto welded = builtin_problems().make(welded_job(10.0));
+  const auto servoed = builtin_problems().make(exact_job(10.0));
+  const auto g = genome_of(random_genes(4));
+  const auto a = welded->evaluate(g, 1);
+  EXPECT_EQ(a.fitness, welded->evaluate(g, 1).fitness);
+  EXPECT_TRUE(std::isfinite(a.fitness));
+  // Rigid locks are not the servos' (which give a little under load): another trajectory.
+  EXPECT_NE(a.measures.at("distance"), servoed->evaluate(g, 1).measures.at("distance"));
+}
+
 TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravelAtWeightOne) {
   // examples/genomes/cpg_biped14_pd_shuffle.textproto slides 6.1 m in 40 s without a footstep.
   const auto g = genome_file("genomes/cpg_biped14_pd_shuffle.textproto");

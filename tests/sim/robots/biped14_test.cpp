@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -131,6 +132,121 @@ TEST(Biped14Joints, ALockedJointStaysAtZeroWhatEverItIsAsked) {
   ASSERT_TRUE(run(robot, 1.0));
   EXPECT_NEAR(robot.data().joint_angle()[static_cast<std::size_t>(knee)], 0.0, 0.03);
   EXPECT_NEAR(robot.data().joint_angle()[static_cast<std::size_t>(other)], 0.5, 0.05);
+}
+
+// Method 3's phase-1 locks: hip roll, hip yaw and both ankle axes of each leg.
+std::vector<int> phase1_locks() {
+  std::vector<int> dofs;
+  for (const char* name : {"left_hip.2", "right_hip.2", "left_hip3", "right_hip3", "left_ankle.1",
+                           "left_ankle.2", "right_ankle.1", "right_ankle.2"}) {
+    dofs.push_back(model().find_dof(name));
+  }
+  return dofs;
+}
+
+TEST(Biped14Welds, WeldingPhaseOnesLocksLeavesSixBodiesOfTheSameMass) {
+  Biped14Physics physics = Biped14Physics::reference();
+  physics.welded_dofs = phase1_locks();
+  Biped14 robot(model(), biped14_world_config(physics), {}, 0, physics);
+  // feet with shanks, thighs with hip blocks, pelvis, torso.
+  EXPECT_EQ(robot.data().num_bodies(), 6u);
+  double mass = 0.0;
+  std::vector<dBodyID> seen;
+  for (std::size_t l = 0; l < model().num_links(); ++l) {
+    const dBodyID body = robot.data().body(static_cast<int>(l));
+    if (std::find(seen.begin(), seen.end(), body) != seen.end()) continue;
+    seen.push_back(body);
+    dMass m;
+    dBodyGetMass(body, &m);
+    mass += m.mass;
+  }
+  EXPECT_NEAR(mass, 7.0, 1e-9);
+  // Each link's own centre of mass is where the model puts it.
+  for (std::size_t l = 0; l < model().num_links(); ++l) {
+    const Vec3 p = robot.data().link_position(static_cast<int>(l));
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(p[k], model().link_center[l][k], 1e-12) << l;
+  }
+  for (const int dof : phase1_locks()) {
+    EXPECT_TRUE(robot.data().welded(dof));
+    EXPECT_TRUE(robot.locked(dof));
+  }
+  EXPECT_FALSE(robot.data().welded(model().find_dof("left_hip.1")));
+}
+
+// The welded robot and the robot with the same DOFs servoed to 0 take the same pose: the
+// hips flexed (their pitch left as hinges of universal joints), the knees bent, the upper body
+// bent forward and sideways, without gravity so that no load is on the servos.
+TEST(Biped14Welds, AWeldedRobotTakesThePoseOfTheServoLockedOne) {
+  const SupportConfig support{};
+  std::vector<double> targets(model().num_dofs(), 0.0);
+  targets[static_cast<std::size_t>(model().find_dof("left_hip.1"))] = -0.15;
+  targets[static_cast<std::size_t>(model().find_dof("right_hip.1"))] = -0.15;
+  targets[static_cast<std::size_t>(model().find_dof("left_knee"))] = 0.5;
+  targets[static_cast<std::size_t>(model().find_dof("right_knee"))] = 0.5;
+  targets[static_cast<std::size_t>(model().find_dof("waist.1"))] = 0.2;
+  targets[static_cast<std::size_t>(model().find_dof("waist.2"))] = 0.1;
+  targets[static_cast<std::size_t>(model().find_dof("left_ankle.1"))] = 0.3;  // locked: ignored
+  Biped14Physics servoed = Biped14Physics::reference();
+  servoed.exact = true;
+  Biped14Physics welded = servoed;
+  welded.welded_dofs = phase1_locks();
+  WorldConfig weightless = biped14_world_config(servoed);
+  weightless.gravity = 0.0;
+  Biped14 a(model(), weightless, support, 0, servoed);
+  Biped14 b(model(), weightless, support, 0, welded);
+  for (const int dof : phase1_locks()) a.set_locked(dof, true);
+  a.set_targets(targets);
+  b.set_targets(targets);
+  ASSERT_TRUE(run(a, 2.0));
+  ASSERT_TRUE(run(b, 2.0));
+  for (const char* name : {"left_hip.1", "right_hip.1", "left_knee", "right_knee", "waist.1", "waist.2"}) {
+    const auto d = static_cast<std::size_t>(model().find_dof(name));
+    EXPECT_NEAR(b.data().joint_angle()[d], targets[d], 0.02) << name;
+    EXPECT_NEAR(b.data().joint_angle()[d], a.data().joint_angle()[d], 0.02) << name;
+  }
+  for (const int dof : phase1_locks()) {
+    EXPECT_EQ(b.data().joint_angle()[static_cast<std::size_t>(dof)], 0.0);
+    EXPECT_NEAR(a.data().joint_angle()[static_cast<std::size_t>(dof)], 0.0, 0.01);
+  }
+  // The robots float off (the floor's contacts push them up at the start): every link's
+  // place in the pelvis's frame.
+  const int pelvis = model().find_link("pelvis");
+  auto in_pelvis_frame = [&](const Biped14& robot, std::size_t link) {
+    const Vec3 p = robot.data().link_position(static_cast<int>(link));
+    const Vec3 o = robot.data().link_position(pelvis);
+    dVector3 local;
+    dBodyVectorFromWorld(robot.data().body(pelvis), p[0] - o[0], p[1] - o[1], p[2] - o[2], local);
+    return Vec3{local[0], local[1], local[2]};
+  };
+  for (std::size_t l = 0; l < model().num_links(); ++l) {
+    const Vec3 pa = in_pelvis_frame(a, l);
+    const Vec3 pb = in_pelvis_frame(b, l);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(pb[k], pa[k], 0.005) << model().link_name[l] << " " << k;
+  }
+}
+
+// Welding the hip block into the thigh leaves the thigh jointed to the pelvis in ODE, which
+// skips jointed pairs; the model's pair (thigh, pelvis) must still collide: the thigh capsule
+// stops a deep hip flexion at the pelvis as it does without welds.
+TEST(Biped14Welds, AWeldedThighStillMeetsThePelvis) {
+  std::vector<double> targets(model().num_dofs(), 0.0);
+  const auto hip = static_cast<std::size_t>(model().find_dof("left_hip.1"));
+  targets[hip] = -0.6;
+  Biped14Physics servoed = Biped14Physics::reference();
+  servoed.exact = true;
+  Biped14Physics welded = servoed;
+  welded.welded_dofs = phase1_locks();
+  WorldConfig weightless = biped14_world_config(servoed);
+  weightless.gravity = 0.0;
+  Biped14 a(model(), weightless, {}, 0, servoed);
+  Biped14 b(model(), weightless, {}, 0, welded);
+  for (const int dof : phase1_locks()) a.set_locked(dof, true);
+  a.set_targets(targets);
+  b.set_targets(targets);
+  ASSERT_TRUE(run(a, 1.0));
+  ASSERT_TRUE(run(b, 1.0));
+  EXPECT_GT(a.data().joint_angle()[hip], -0.3);
+  EXPECT_NEAR(b.data().joint_angle()[hip], a.data().joint_angle()[hip], 0.03);
 }
 
 TEST(Biped14Sensors, LinkPitchFollowsALeaningTorso) {
