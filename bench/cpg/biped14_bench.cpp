@@ -5,7 +5,8 @@
 //  - the CPG part of a control step alone (Paper VI's 28-neuron network: feedback + one RK4
 //    step) and its share of a whole control step (CPG + ODE);
 //  - CPU seconds of one 40 s cpg.biped14 evaluation with that support, and evaluations/s,
-//    per physics variant, with the ratio to the reference, and the solver's noise in it: the
+//    per physics variant (reference, fast, and the exact world with Method 3's phase-1 locks
+//    servoed or welded), with the ratio to the reference, and the solver's noise in it: the
 //    random genome's jitter and that of the robot holding its start pose ("held"; the mean
 //    |second difference| of the joint angles per step, rad; README "CPGs");
 //  - the evolved walkers (--walker FILE:PRESET, and the Method 1 best of examples/genomes by
@@ -194,7 +195,18 @@ int main(int argc, char** argv) {
   bool quick = false;
   int perturb = 0;
   int repeat = 1;  // --repeat R: CPU figures are the least of R runs (the machine is shared)  // --perturb K: K more runs per walker from CPG states moved by 1e-3
-  std::vector<Variant> variants = {{"reference", {{"physics", "reference"}}}, {"fast (default)", {}}};
+  // The exact world of the walkers (examples/cpg_biped14_exact.textproto: PD k_d 0.3, dWorldStep,
+  // Method 3's phase-1 locks servoed to 0) and the same with those locks welded
+  // (cpg_biped14_welded.textproto).
+  const std::string locks = "left_hip.2/right_hip.2/left_hip3/right_hip3/left_ankle.1/left_ankle.2/right_ankle.1/right_ankle.2";
+  const std::vector<std::pair<std::string, std::string>> exact = {
+      {"exact", "1"}, {"servo", "pd"}, {"pd_damping", "0.3"}, {"locked", locks}};
+  auto welded = exact;
+  welded.emplace_back("welded", "locked");
+  std::vector<Variant> variants = {{"reference", {{"physics", "reference"}}},
+                                   {"fast (default)", {}},
+                                   {"exact, phase-1 locks servoed", exact},
+                                   {"exact, phase-1 locks welded", welded}};
   std::vector<Walker> walkers;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];

@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace evo::sim {
@@ -173,11 +175,30 @@ TEST(Biped14Welds, WeldingPhaseOnesLocksLeavesSixBodiesOfTheSameMass) {
   EXPECT_FALSE(robot.data().welded(model().find_dof("left_hip.1")));
 }
 
+// Two robots in the exact world without gravity (no load on the servos) that followed
+// `targets` for `seconds`: Method 3's phase-1 locks servoed to 0 (first), and welded (second).
+std::pair<std::unique_ptr<Biped14>, std::unique_ptr<Biped14>> servoed_and_welded(const std::vector<double>& targets,
+                                                                                double seconds) {
+  Biped14Physics servoed = Biped14Physics::reference();
+  servoed.exact = true;
+  Biped14Physics welded = servoed;
+  welded.welded_dofs = phase1_locks();
+  WorldConfig weightless = biped14_world_config(servoed);
+  weightless.gravity = 0.0;
+  auto a = std::make_unique<Biped14>(model(), weightless, SupportConfig{}, 0, servoed);
+  auto b = std::make_unique<Biped14>(model(), weightless, SupportConfig{}, 0, welded);
+  for (const int dof : phase1_locks()) a->set_locked(dof, true);
+  a->set_targets(targets);
+  b->set_targets(targets);
+  EXPECT_TRUE(run(*a, seconds));
+  EXPECT_TRUE(run(*b, seconds));
+  return {std::move(a), std::move(b)};
+}
+
 // The welded robot and the robot with the same DOFs servoed to 0 take the same pose: the
 // hips flexed (their pitch left as hinges of universal joints), the knees bent, the upper body
 // bent forward and sideways, without gravity so that no load is on the servos.
 TEST(Biped14Welds, AWeldedRobotTakesThePoseOfTheServoLockedOne) {
-  const SupportConfig support{};
   std::vector<double> targets(model().num_dofs(), 0.0);
   targets[static_cast<std::size_t>(model().find_dof("left_hip.1"))] = -0.15;
   targets[static_cast<std::size_t>(model().find_dof("right_hip.1"))] = -0.15;
@@ -186,19 +207,9 @@ TEST(Biped14Welds, AWeldedRobotTakesThePoseOfTheServoLockedOne) {
   targets[static_cast<std::size_t>(model().find_dof("waist.1"))] = 0.2;
   targets[static_cast<std::size_t>(model().find_dof("waist.2"))] = 0.1;
   targets[static_cast<std::size_t>(model().find_dof("left_ankle.1"))] = 0.3;  // locked: ignored
-  Biped14Physics servoed = Biped14Physics::reference();
-  servoed.exact = true;
-  Biped14Physics welded = servoed;
-  welded.welded_dofs = phase1_locks();
-  WorldConfig weightless = biped14_world_config(servoed);
-  weightless.gravity = 0.0;
-  Biped14 a(model(), weightless, support, 0, servoed);
-  Biped14 b(model(), weightless, support, 0, welded);
-  for (const int dof : phase1_locks()) a.set_locked(dof, true);
-  a.set_targets(targets);
-  b.set_targets(targets);
-  ASSERT_TRUE(run(a, 2.0));
-  ASSERT_TRUE(run(b, 2.0));
+  const auto [servoed, welded] = servoed_and_welded(targets, 2.0);
+  const Biped14& a = *servoed;
+  const Biped14& b = *welded;
   for (const char* name : {"left_hip.1", "right_hip.1", "left_knee", "right_knee", "waist.1", "waist.2"}) {
     const auto d = static_cast<std::size_t>(model().find_dof(name));
     EXPECT_NEAR(b.data().joint_angle()[d], targets[d], 0.02) << name;
@@ -232,19 +243,9 @@ TEST(Biped14Welds, AWeldedThighStillMeetsThePelvis) {
   std::vector<double> targets(model().num_dofs(), 0.0);
   const auto hip = static_cast<std::size_t>(model().find_dof("left_hip.1"));
   targets[hip] = -0.6;
-  Biped14Physics servoed = Biped14Physics::reference();
-  servoed.exact = true;
-  Biped14Physics welded = servoed;
-  welded.welded_dofs = phase1_locks();
-  WorldConfig weightless = biped14_world_config(servoed);
-  weightless.gravity = 0.0;
-  Biped14 a(model(), weightless, {}, 0, servoed);
-  Biped14 b(model(), weightless, {}, 0, welded);
-  for (const int dof : phase1_locks()) a.set_locked(dof, true);
-  a.set_targets(targets);
-  b.set_targets(targets);
-  ASSERT_TRUE(run(a, 1.0));
-  ASSERT_TRUE(run(b, 1.0));
+  const auto [servoed, welded] = servoed_and_welded(targets, 1.0);
+  const Biped14& a = *servoed;
+  const Biped14& b = *welded;
   EXPECT_GT(a.data().joint_angle()[hip], -0.3);
   EXPECT_NEAR(b.data().joint_angle()[hip], a.data().joint_angle()[hip], 0.03);
 }
