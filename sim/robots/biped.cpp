@@ -222,17 +222,12 @@ WorldConfig paper2_world_config() {
   return biped_world_config(kPaper2TimeStep, StepMethod::kStandard);
 }
 
-BipedData::~BipedData() = default;
-
-BipedData::BipedData(const ArticulatedModel& model, const WorldConfig& config,
-                     const BipedOptions& options, std::uint64_t seed)
-    : model_(&model), config_(config), options_(options), world_(config, seed) {
-  EVO_DEMAND(model.num_links() > 0 && model.num_joints() + 1 == model.num_links());
-  // The floor.
-  dCreatePlane(world_.static_space(), 0.0, 0.0, 1.0, 0.0);
+// The ODE bodies: one per group of links that welded joints join (union-find), its mass the
+// links' about their common centre of mass; the joints' ODE types and axes (BipedOptions::welded_dofs).
+void BipedData::build_bodies(const ArticulatedModel& model, const std::vector<int>& welded_dofs) {
   // Welds: links joined by joints whose DOFs are all welded share a body (union-find).
   dof_ode_axis_.assign(model.num_dofs(), 0);
-  for (const int d : options.welded_dofs) {
+  for (const int d : welded_dofs) {
     EVO_DEMAND(d >= 0 && static_cast<std::size_t>(d) < model.num_dofs());
     dof_ode_axis_[static_cast<std::size_t>(d)] = -1;
   }
@@ -306,6 +301,46 @@ BipedData::BipedData(const ArticulatedModel& model, const WorldConfig& config,
     dBodySetMass(bodies_[b], &sum);
     body_start_[b] = center;
   }
+}
+
+// ODE skips pairs of jointed bodies; a body standing for welded links keeps the model's
+// pairs: parts of links that no model joint joins collide, as without welds.
+void BipedData::keep_model_collision_pairs(const ArticulatedModel& model) {
+  auto joined = [&](int a, int b) {
+    for (std::size_t j = 0; j < model.num_joints(); ++j) {
+      const int p = model.joint_parent[j], c = model.joint_child[j];
+      if ((p == a && c == b) || (p == b && c == a)) return true;
+    }
+    return false;
+  };
+  auto jointed = [&](std::size_t a, std::size_t b) {
+    for (std::size_t j = 0; j < model.num_joints(); ++j) {
+      if (joints_[j] == nullptr) continue;
+      const std::size_t p = link_body_[static_cast<std::size_t>(model.joint_parent[j])];
+      const std::size_t c = link_body_[static_cast<std::size_t>(model.joint_child[j])];
+      if ((p == a && c == b) || (p == b && c == a)) return true;
+    }
+    return false;
+  };
+  for (std::size_t p = 0; p < model.num_parts(); ++p) {
+    for (std::size_t q = p + 1; q < model.num_parts(); ++q) {
+      const int lp = model.part_link[p], lq = model.part_link[q];
+      const std::size_t bp = link_body_[static_cast<std::size_t>(lp)];
+      const std::size_t bq = link_body_[static_cast<std::size_t>(lq)];
+      if (bp != bq && jointed(bp, bq) && !joined(lp, lq)) world_.collide_despite_joint(part_geoms_[p], part_geoms_[q]);
+    }
+  }
+}
+
+BipedData::~BipedData() = default;
+
+BipedData::BipedData(const ArticulatedModel& model, const WorldConfig& config,
+                     const BipedOptions& options, std::uint64_t seed)
+    : model_(&model), config_(config), options_(options), world_(config, seed) {
+  EVO_DEMAND(model.num_links() > 0 && model.num_joints() + 1 == model.num_links());
+  // The floor.
+  dCreatePlane(world_.static_space(), 0.0, 0.0, 1.0, 0.0);
+  build_bodies(model, options.welded_dofs);
   part_geoms_.reserve(model.num_parts());
   for (std::size_t p = 0; p < model.num_parts(); ++p) {
     const Vec3& size = model.part_size[p];
@@ -371,34 +406,7 @@ BipedData::BipedData(const ArticulatedModel& model, const WorldConfig& config,
     dJointSetFeedback(joint, &feedback_[j]);
     joints_.push_back(joint);
   }
-  // ODE skips pairs of jointed bodies; a body standing for welded links keeps the model's
-  // pairs: parts of links that no model joint joins collide, as without welds.
-  auto joined = [&](int a, int b) {
-    for (std::size_t j = 0; j < model.num_joints(); ++j) {
-      const int p = model.joint_parent[j], c = model.joint_child[j];
-      if ((p == a && c == b) || (p == b && c == a)) return true;
-    }
-    return false;
-  };
-  auto jointed = [&](std::size_t a, std::size_t b) {
-    for (std::size_t j = 0; j < model.num_joints(); ++j) {
-      if (joints_[j] == nullptr) continue;
-      const std::size_t p = link_body_[static_cast<std::size_t>(model.joint_parent[j])];
-      const std::size_t c = link_body_[static_cast<std::size_t>(model.joint_child[j])];
-      if ((p == a && c == b) || (p == b && c == a)) return true;
-    }
-    return false;
-  };
-  if (bodies_.size() < model.num_links()) {
-    for (std::size_t p = 0; p < model.num_parts(); ++p) {
-      for (std::size_t q = p + 1; q < model.num_parts(); ++q) {
-        const int lp = model.part_link[p], lq = model.part_link[q];
-        const std::size_t bp = link_body_[static_cast<std::size_t>(lp)];
-        const std::size_t bq = link_body_[static_cast<std::size_t>(lq)];
-        if (bp != bq && jointed(bp, bq) && !joined(lp, lq)) world_.collide_despite_joint(part_geoms_[p], part_geoms_[q]);
-      }
-    }
-  }
+  if (bodies_.size() < model.num_links()) keep_model_collision_pairs(model);
   const auto imu = static_cast<std::size_t>(model.imu_link);
   const auto head = static_cast<std::size_t>(model.head_link);
   imu_offset_ = minus(model.imu_position, body_start_[link_body_[imu]]);

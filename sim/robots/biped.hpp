@@ -309,6 +309,9 @@ class BipedData : private BipedState {
                                                                             : JointType::kUniversal;
   }
   int dof_axis(std::size_t d) const { return dof_ode_axis_[d]; }
+  // Constructor parts for BipedOptions::welded_dofs (biped.cpp).
+  void build_bodies(const ArticulatedModel& model, const std::vector<int>& welded_dofs);
+  void keep_model_collision_pairs(const ArticulatedModel& model);
   // Adds `force` (world frame) at `link`'s centre of mass for the next step.
   void add_link_force(int link, const Vec3& force);
 

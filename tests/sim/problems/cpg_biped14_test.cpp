@@ -906,6 +906,25 @@ TEST(CpgBiped14, TheEnduranceWalkerWalksTwentyMinutesWithoutAFall) {
   EXPECT_GT(e.measures.at("swings"), 4000.0);
 }
 
+TEST(CpgBiped14, TheWeldedWorldsWalkerWalksTwentyMinutesWithoutAFall) {
+  // examples/genomes/cpg_biped14_welded_20min.textproto: evolved afresh with the locks welded
+  // (examples/cpg_biped14_welded.textproto, 20 s; then 40 s and 1 200 s evaluations with a
+  // Gaussian creep, cpg_biped14_welded_endurance.textproto), where the exact world's
+  // 20-minute walker falls at 7.9 s.
+  auto s = walker_job(1200);
+  (*s.mutable_options())["welded"] = "locked";
+  const auto e = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_welded_20min.textproto"), 1);
+  EXPECT_NEAR(e.fitness, 171.21467272090285, 1e-6);
+  EXPECT_EQ(e.measures.at("fell"), 0.0);
+  EXPECT_NEAR(e.measures.at("time"), 1200.0, 1e-6);
+  EXPECT_GT(e.measures.at("distance"), 400.0);
+  EXPECT_LT(std::abs(e.measures.at("deviation")), 12.0);
+  EXPECT_GT(e.measures.at("single_support"), 0.5);
+  const auto old = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_exact_20min.textproto"), 1);
+  EXPECT_EQ(old.measures.at("fell"), 1.0);
+  EXPECT_LT(old.measures.at("time"), 10.0);
+}
+
 TEST(CpgBiped14, TheBiasSetsTheWalkersSpeedAtRunTime) {
   // examples/genomes/cpg_biped14_exact_bias_speed.textproto: evolved on the mean of four walks.
   auto s = walker_job(40);

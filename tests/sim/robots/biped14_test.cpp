@@ -173,6 +173,12 @@ TEST(Biped14Welds, WeldingPhaseOnesLocksLeavesSixBodiesOfTheSameMass) {
     EXPECT_TRUE(robot.locked(dof));
   }
   EXPECT_FALSE(robot.data().welded(model().find_dof("left_hip.1")));
+  // Torque mode: the free DOFs move, the welded ones read 0.
+  std::vector<double> torques(model().num_dofs(), 5.0);
+  robot.set_torques(torques);
+  ASSERT_TRUE(run(robot, 0.3));
+  EXPECT_GT(std::abs(robot.data().joint_angle()[static_cast<std::size_t>(model().find_dof("left_knee"))]), 0.05);
+  for (const int dof : phase1_locks()) EXPECT_EQ(robot.data().joint_angle()[static_cast<std::size_t>(dof)], 0.0);
 }
 
 // Two robots in the exact world without gravity (no load on the servos) that followed
