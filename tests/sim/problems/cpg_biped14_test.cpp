@@ -925,6 +925,33 @@ TEST(CpgBiped14, TheWeldedWorldsWalkerWalksTwentyMinutesWithoutAFall) {
   EXPECT_LT(old.measures.at("time"), 10.0);
 }
 
+TEST(CpgBiped14, TheWeldedWorldsStopAndGoWalkerStandsStillAndWalksOn) {
+  // examples/genomes/cpg_biped14_welded_stop_go.textproto: the welded 20-minute walker evolved
+  // on with the stop in every evaluation (cpg_biped14_welded_endurance.textproto, 24 s,
+  // schedule "8 stop; 12 go"), where its seed falls 2.5 s after the go.
+  auto s = walker_job(24);
+  (*s.mutable_options())["welded"] = "locked";
+  (*s.mutable_options())["schedule"] = "8 stop; 12 go";
+  const auto problem = builtin_problems().make(s);
+  const auto walker = genome_file("genomes/cpg_biped14_welded_stop_go.textproto");
+  const auto e = problem->evaluate(walker, 1);
+  EXPECT_NEAR(e.fitness, 2.4279331951462733, 1e-6);
+  EXPECT_EQ(e.measures.at("fell"), 0.0);
+  EXPECT_GT(e.measures.at("single_support"), 0.4);  // a walk
+  const auto seed = problem->evaluate(genome_file("genomes/cpg_biped14_welded_20min.textproto"), 1);
+  EXPECT_EQ(seed.measures.at("fell"), 1.0);
+  EXPECT_LT(seed.measures.at("time"), 16.0);
+  const auto dir = replay_dir("welded_stop_go_walker");
+  ASSERT_TRUE(problem->write_replay(walker, 1, dir, "best"));
+  const auto rows = read_rows(dir / "best_speed.csv");
+  ASSERT_EQ(rows.size(), 4800u);
+  const double walking = mean_speed(rows, 3.0, 8.0);
+  EXPECT_GT(walking, 0.3);
+  EXPECT_LT(std::abs(mean_speed(rows, 9.5, 12.0)), 0.01);  // stands still
+  EXPECT_GT(mean_speed(rows, 14.0, 24.0), 0.9 * walking);  // walks on
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
 TEST(CpgBiped14, TheBiasSetsTheWalkersSpeedAtRunTime) {
   // examples/genomes/cpg_biped14_exact_bias_speed.textproto: evolved on the mean of four walks.
   auto s = walker_job(40);
