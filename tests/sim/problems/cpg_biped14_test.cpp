@@ -952,6 +952,31 @@ TEST(CpgBiped14, TheWeldedWorldsStopAndGoWalkerStandsStillAndWalksOn) {
   if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
 }
 
+TEST(CpgBiped14, TheWeldedWorldsSlowWalkerSwitchesToTheTwentyMinuteWalker) {
+  // examples/genomes/cpg_biped14_welded_switch_slow.textproto: seed 3's welded 20-minute walker
+  // (0.09 m/s) evolved on with a switch at 10 s to seed 2's (the bias lowered to 0.8 and
+  // ramped back over 2 s) in every evaluation (cpg_biped14_welded_endurance.textproto, 24 s).
+  auto s = walker_job(24);
+  (*s.mutable_options())["welded"] = "locked";
+  (*s.mutable_options())["schedule"] = "10 switch";
+  (*s.mutable_options())["switch_genome"] = find_data_file("genomes/cpg_biped14_welded_20min.textproto", "genome file");
+  (*s.mutable_params())["switch_bias"] = 0.8;
+  const auto slow = genome_file("genomes/cpg_biped14_welded_switch_slow.textproto");
+  EXPECT_NEAR(builtin_problems().make(s)->evaluate(slow, 1).fitness, 2.7355842411181466, 1e-6);
+  (*s.mutable_params())["duration"] = 40;
+  const auto dir = replay_dir("welded_switch_walker");
+  ASSERT_TRUE(builtin_problems().make(s)->write_replay(slow, 1, dir, "best"));
+  const auto rows = read_rows(dir / "best_speed.csv");
+  ASSERT_EQ(rows.size(), 8000u);
+  const double before = mean_speed(rows, 3.0, 10.0);
+  const double after = mean_speed(rows, 13.0, 40.0);
+  EXPECT_LT(before, 0.15);
+  EXPECT_GT(after, 0.3);
+  EXPECT_EQ(rows[2010][5], 1.0);           // the network column, just after 10 s
+  EXPECT_NEAR(rows.back()[0], 40.0, 0.01);  // no fall
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
 TEST(CpgBiped14, TheBiasSetsTheWalkersSpeedAtRunTime) {
   // examples/genomes/cpg_biped14_exact_bias_speed.textproto: evolved on the mean of four walks.
   auto s = walker_job(40);
