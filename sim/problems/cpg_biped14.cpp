@@ -65,8 +65,9 @@
 // 0.035, reference 0, where knees chatter on their stops); pd_implicit (0/1, servo pd: the PD's
 // spring solved implicitly too, BipedOptions::pd_implicit_spring, and then any gain is
 // accepted). Option welded (ours): DOFs of `locked`, comma-separated, or "locked" for all,
-// welded rigidly instead of servoed to 0 (Biped14Physics::welded_dofs: no ODE joint axes, fewer
-// bodies and solver rows, so less CPU). The CPG network is integrated in 5 ms RK4 steps whatever the world's step.
+// welded rigidly instead of servoed to 0 (Biped14Physics::welded_dofs: no ODE joint axes,
+// fewer bodies and solver rows, so less CPU). The CPG network is integrated in 5 ms RK4 steps
+// whatever the world's step.
 // Option joint_gains ("hip2=0.3,ankle=0.5,foot=0.3", ours): factors on a joint CPG's output
 // (both sides), e.g. for the joints a phase 2 unlocks. Option joint_offsets ("knee=0.3", ours,
 // angle mode): radians added to a joint's target angle (the left side's sense, mirrored on the

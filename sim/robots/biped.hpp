@@ -236,8 +236,6 @@ class BipedData : private BipedState {
   /// The ODE body that carries `link` (shared by links welded together; its position is
   /// then their common centre of mass: use link_position for the link's own).
   dBodyID body(int link) const { return bodies_[link_body_[static_cast<std::size_t>(link)]]; }
-  /// The ODE geom of model part `part`, on its link's body.
-  dGeomID geom(int part) const { return part_geoms_[static_cast<std::size_t>(part)]; }
   /// World position of `link`'s centre of mass.
   Vec3 link_position(int link) const;
   /// World position now of the point of `link` that was at `start_point` in the start pose.
