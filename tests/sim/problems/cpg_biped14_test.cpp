@@ -842,6 +842,20 @@ TEST(CpgBiped14, SchedulesKeepTheMeanFitnessOverEverySchedule) {
   expect_refused(both, "problem.options.schedules: event 1 ('1 sprint'): unknown action 'sprint'");
 }
 
+// The replay of `walker` in the 24 s schedule "8 stop; 12 go": walking over 3-8 s at more
+// than 0.3 m/s, standing still over 9.5-12 s, walking on from 14 s at 90 % of that speed.
+void expect_stop_and_go(const algorithms::Problem& problem, const proto::Genome& walker, const std::string& name) {
+  const auto dir = replay_dir(name);
+  ASSERT_TRUE(problem.write_replay(walker, 1, dir, "best"));
+  const auto rows = read_rows(dir / "best_speed.csv");
+  ASSERT_EQ(rows.size(), 4800u);
+  const double walking = mean_speed(rows, 3.0, 8.0);
+  EXPECT_GT(walking, 0.3);
+  EXPECT_LT(std::abs(mean_speed(rows, 9.5, 12.0)), 0.01);  // stands still
+  EXPECT_GT(mean_speed(rows, 14.0, 24.0), 0.9 * walking);  // walks on
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+}
+
 TEST(CpgBiped14, TheStopAndGoWalkerStandsStillAndWalksOnWhereItsSeedFalls) {
   // examples/genomes/cpg_biped14_exact_stop_go.textproto's job: the exact job, 24 s, a stop.
   auto s = exact_job(24);
@@ -857,15 +871,7 @@ TEST(CpgBiped14, TheStopAndGoWalkerStandsStillAndWalksOnWhereItsSeedFalls) {
   const auto seed = problem->evaluate(genome_file("genomes/cpg_biped14_exact_seed2_best.textproto"), 1);
   EXPECT_EQ(seed.measures.at("fell"), 1.0);
   EXPECT_LT(seed.measures.at("time"), 12.0);  // falls in the stop
-  const auto dir = replay_dir("stop_go_walker");
-  ASSERT_TRUE(problem->write_replay(walker, 1, dir, "best"));
-  const auto rows = read_rows(dir / "best_speed.csv");
-  ASSERT_EQ(rows.size(), 4800u);
-  const double walking = mean_speed(rows, 3.0, 8.0);
-  EXPECT_GT(walking, 0.3);
-  EXPECT_LT(std::abs(mean_speed(rows, 9.5, 12.0)), 0.01);  // stands still
-  EXPECT_GT(mean_speed(rows, 14.0, 24.0), 0.9 * walking);  // walks on
-  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+  expect_stop_and_go(*problem, walker, "stop_go_walker");
 }
 
 TEST(CpgBiped14, TheFastWalkersMakeTwentyTwoMetresInFortyAndThirtyFourInSixtySeconds) {
@@ -941,15 +947,7 @@ TEST(CpgBiped14, TheWeldedWorldsStopAndGoWalkerStandsStillAndWalksOn) {
   const auto seed = problem->evaluate(genome_file("genomes/cpg_biped14_welded_20min.textproto"), 1);
   EXPECT_EQ(seed.measures.at("fell"), 1.0);
   EXPECT_LT(seed.measures.at("time"), 16.0);
-  const auto dir = replay_dir("welded_stop_go_walker");
-  ASSERT_TRUE(problem->write_replay(walker, 1, dir, "best"));
-  const auto rows = read_rows(dir / "best_speed.csv");
-  ASSERT_EQ(rows.size(), 4800u);
-  const double walking = mean_speed(rows, 3.0, 8.0);
-  EXPECT_GT(walking, 0.3);
-  EXPECT_LT(std::abs(mean_speed(rows, 9.5, 12.0)), 0.01);  // stands still
-  EXPECT_GT(mean_speed(rows, 14.0, 24.0), 0.9 * walking);  // walks on
-  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+  expect_stop_and_go(*problem, walker, "welded_stop_go_walker");
 }
 
 TEST(CpgBiped14, TheWeldedWorldsSlowWalkerSwitchesToTheTwentyMinuteWalker) {
