@@ -135,13 +135,15 @@ void apply(const Variant& v, ProblemSpec& spec) {
   }
 }
 
+// Method 3's phase 1 (and Method 1): hip roll, hip yaw and both ankle axes locked.
+constexpr const char* kPhase1Locks =
+    "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
+
 ProblemSpec preset_spec(const std::string& preset) {
   ProblemSpec spec;
   spec.set_name("cpg.biped14");
   auto& o = *spec.mutable_options();
   auto& p = *spec.mutable_params();
-  const std::string all_locked =
-      "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
   if (preset == "held") {
     o["support"] = "four";
     p["support_height"] = 0.02;
@@ -150,7 +152,7 @@ ProblemSpec preset_spec(const std::string& preset) {
   } else if (preset == "m1") {
     o["support"] = "four";
     o["support_duration"] = "whole";
-    o["locked"] = all_locked;
+    o["locked"] = kPhase1Locks;
     p["support_height"] = 0.1;
     p["support_distance"] = 1.0;
     p["feedback"] = 0;
@@ -158,7 +160,7 @@ ProblemSpec preset_spec(const std::string& preset) {
   } else {
     o["support"] = "two";
     o["support_duration"] = "first";
-    o["locked"] = preset == "m3p1" ? all_locked : "left_hip3,right_hip3";
+    o["locked"] = preset == "m3p1" ? kPhase1Locks : "left_hip3,right_hip3";
     p["support_height"] = 0.25;
     p["support_distance"] = 2.0;
     p["support_seconds"] = 1.0;
@@ -198,9 +200,8 @@ int main(int argc, char** argv) {
   // The exact world of the walkers (examples/cpg_biped14_exact.textproto: PD k_d 0.3, dWorldStep,
   // Method 3's phase-1 locks servoed to 0) and the same with those locks welded
   // (cpg_biped14_welded.textproto).
-  const std::string locks = "left_hip.2/right_hip.2/left_hip3/right_hip3/left_ankle.1/left_ankle.2/right_ankle.1/right_ankle.2";
   const std::vector<std::pair<std::string, std::string>> exact = {
-      {"exact", "1"}, {"servo", "pd"}, {"pd_damping", "0.3"}, {"locked", locks}};
+      {"exact", "1"}, {"servo", "pd"}, {"pd_damping", "0.3"}, {"locked", kPhase1Locks}};
   auto welded = exact;
   welded.emplace_back("welded", "locked");
   std::vector<Variant> variants = {{"reference", {{"physics", "reference"}}},

@@ -259,6 +259,20 @@ std::string option_or(const proto::ProblemSpec& spec, const std::string& key, co
   return it == spec.options().end() ? fallback : it->second;
 }
 
+// Options locked and welded: comma-separated DOF names of `model`. @throws InvalidInput naming
+// the option and an unknown DOF.
+std::vector<int> parse_dofs(const std::string& text, const std::string& field, const ArticulatedModel& model) {
+  std::vector<int> dofs;
+  std::stringstream list(text);
+  for (std::string name; std::getline(list, name, ',');) {
+    if (name.empty()) continue;
+    const int dof = model.find_dof(name);
+    if (dof < 0) throw InvalidInput("problem.options." + field + ": no DOF '" + name + "' in " + model.source);
+    dofs.push_back(dof);
+  }
+  return dofs;
+}
+
 // Options joint_gains and joint_offsets: "NAME=VALUE,..." with NAME a joint CPG of both sides
 // (hip1, hip2, hip3, knee, ankle, foot) or waist1, waist2, and VALUE in [lo, hi]; joints not
 // named get `fallback`.
@@ -982,23 +996,14 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
                                          [](double v) { return v != 0.0; })) {
           throw InvalidInput("problem.options.joint_offsets: target-angle offsets need mode angle, not torque");
         }
-        const std::string locked = option_or(spec, "locked", "");
-        std::stringstream list(locked);
-        for (std::string name; std::getline(list, name, ',');) {
-          if (name.empty()) continue;
-          const int dof = model.find_dof(name);
-          if (dof < 0) throw InvalidInput("problem.options.locked: no DOF '" + name + "' in " + model.source);
-          c.locked.push_back(dof);
-        }
+        c.locked = parse_dofs(option_or(spec, "locked", ""), "locked", model);
         const std::string welded = option_or(spec, "welded", "");
-        std::stringstream welds(welded == "locked" ? locked : welded);
-        for (std::string name; std::getline(welds, name, ',');) {
-          if (name.empty()) continue;
-          const int dof = model.find_dof(name);
-          if (dof < 0 || std::find(c.locked.begin(), c.locked.end(), dof) == c.locked.end()) {
-            throw InvalidInput("problem.options.welded: '" + name + "' is not a DOF that problem.options.locked locks");
+        ph.welded_dofs = welded == "locked" ? c.locked : parse_dofs(welded, "welded", model);
+        for (const int dof : ph.welded_dofs) {
+          if (std::find(c.locked.begin(), c.locked.end(), dof) == c.locked.end()) {
+            throw InvalidInput("problem.options.welded: '" + model.dof_name[static_cast<std::size_t>(dof)] +
+                               "' is not a DOF that problem.options.locked locks");
           }
-          ph.welded_dofs.push_back(dof);
         }
         if (c.steer_gain != 0.0) {
           if (c.torque_mode) {

@@ -280,18 +280,20 @@ void BipedData::build_bodies(const ArticulatedModel& model, const std::vector<in
       continue;
     }
     // The links' masses about their common centre of mass.
+    std::vector<dMass> masses;
     double total_mass = 0.0;
     Vec3 center{};
     for (const std::size_t l : links) {
-      const double m = link_mass(model, l).mass;
-      total_mass += m;
-      for (int k = 0; k < 3; ++k) center[k] += m * model.link_center[l][k];
+      masses.push_back(link_mass(model, l));
+      total_mass += masses.back().mass;
+      for (int k = 0; k < 3; ++k) center[k] += masses.back().mass * model.link_center[l][k];
     }
     for (int k = 0; k < 3; ++k) center[k] /= total_mass;
     dMass sum;
     dMassSetZero(&sum);
-    for (const std::size_t l : links) {
-      dMass mass = link_mass(model, l);
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      const std::size_t l = links[i];
+      dMass& mass = masses[i];
       link_offset_[l] = minus(model.link_center[l], center);
       link_alone_[l] = 0;
       dMassTranslate(&mass, link_offset_[l][0], link_offset_[l][1], link_offset_[l][2]);

@@ -233,6 +233,8 @@ class BipedData : private BipedState {
   std::size_t num_geoms() const { return part_geoms_.size(); }
   /// ODE bodies: one per link, less one per joint welded away (BipedOptions::welded_dofs).
   std::size_t num_bodies() const { return bodies_.size(); }
+  /// ODE body `b` (< num_bodies), in the order of the links they carry first.
+  dBodyID body_at(std::size_t b) const { return bodies_[b]; }
   /// The ODE body that carries `link` (shared by links welded together; its position is
   /// then their common centre of mass: use link_position for the link's own).
   dBodyID body(int link) const { return bodies_[link_body_[static_cast<std::size_t>(link)]]; }

@@ -74,12 +74,8 @@ Biped14::Biped14(const ArticulatedModel& model, const WorldConfig& config,
     dSpaceSetCleanup(robot_space_, 1);
   }
   for (const int dof : physics.welded_dofs) locked_[static_cast<std::size_t>(dof)] = 1;
-  std::vector<dBodyID> seen;  // a body shared by welded links is visited once
-  for (std::size_t link = 0; link < model.num_links(); ++link) {
-    const dBodyID body = data_.body(static_cast<int>(link));
-    if (std::find(seen.begin(), seen.end(), body) != seen.end()) continue;
-    seen.push_back(body);
-    for (dGeomID g = dBodyGetFirstGeom(body); g != nullptr; g = dBodyGetNextGeom(g)) {
+  for (std::size_t b = 0; b < data_.num_bodies(); ++b) {
+    for (dGeomID g = dBodyGetFirstGeom(data_.body_at(b)); g != nullptr; g = dBodyGetNextGeom(g)) {
       dGeomSetCategoryBits(g, kPartCategory);
       dGeomSetCollideBits(g, ~kSupportCategory);
       if (robot_space_ != nullptr) {

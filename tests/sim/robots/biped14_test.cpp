@@ -153,13 +153,9 @@ TEST(Biped14Welds, WeldingPhaseOnesLocksLeavesSixBodiesOfTheSameMass) {
   // feet with shanks, thighs with hip blocks, pelvis, torso.
   EXPECT_EQ(robot.data().num_bodies(), 6u);
   double mass = 0.0;
-  std::vector<dBodyID> seen;
-  for (std::size_t l = 0; l < model().num_links(); ++l) {
-    const dBodyID body = robot.data().body(static_cast<int>(l));
-    if (std::find(seen.begin(), seen.end(), body) != seen.end()) continue;
-    seen.push_back(body);
+  for (std::size_t b = 0; b < robot.data().num_bodies(); ++b) {
     dMass m;
-    dBodyGetMass(body, &m);
+    dBodyGetMass(robot.data().body_at(b), &m);
     mass += m.mass;
   }
   EXPECT_NEAR(mass, 7.0, 1e-9);
