@@ -322,6 +322,22 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
       for (std::size_t d = first; d < first + count; ++d) settings.active_dofs[d] = 1;
     }
   }
+  // Ours: the solver and the held DOFs. exact = dWorldStep (ODE's exact LCP) instead of
+  // QuickStep, whose iteration noise lets held feet slide (README "LGP bipeds"); weld_held
+  // welds every DOF active_joints leaves out (they hold their start angle 0 anyway), so the
+  // solver has fewer bodies and rows.
+  const bool exact = int_param_or(spec, "exact", settings.world.method == StepMethod::kStandard ? 1 : 0, 0, 1) == 1;
+  settings.world.method = exact ? StepMethod::kStandard : StepMethod::kQuick;
+  if (int_param_or(spec, "weld_held", 0, 0, 1) == 1) {
+    if (settings.active_dofs.empty()) {
+      throw InvalidInput("problem.params.weld_held: needs options.active_joints (the DOFs it leaves "
+                         "out are welded)");
+    }
+    settings.options.welded_dofs.clear();
+    for (std::size_t d = 0; d < settings.active_dofs.size(); ++d) {
+      if (settings.active_dofs[d] == 0) settings.options.welded_dofs.push_back(static_cast<int>(d));
+    }
+  }
   auto& schema = settings.schema;
   schema.set_initial_length_mean(
       algorithms::param_or(spec, "initial_length_mean", schema.initial_length_mean(), 1, 1 << 16));

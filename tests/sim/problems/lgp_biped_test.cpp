@@ -139,6 +139,39 @@ TEST(LgpBiped26, OnlyTheActiveJointsMoveSoDrivingEveryMotorWithTheNeckAloneStand
   }
 }
 
+TEST(LgpBiped26, WeldHeldWeldsEveryDofActiveJointsLeavesOutAndExactStandsWithoutCreep) {
+  proto::ProblemSpec spec;
+  spec.set_name("lgp.biped26");
+  (*spec.mutable_params())["slow_progress"] = 0;
+  (*spec.mutable_params())["energy_budget"] = 0;
+  (*spec.mutable_params())["exact"] = 1;
+  (*spec.mutable_params())["weld_held"] = 1;
+  (*spec.mutable_options())["active_joints"] = "left_hip,right_hip";
+  const auto problem = builtin_problems().make(spec);
+  const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
+  EXPECT_EQ(settings.world.method, StepMethod::kStandard);
+  ASSERT_EQ(settings.options.welded_dofs.size(), 22u);  // 26 DOFs less the hips' 4
+  for (const int d : settings.options.welded_dofs) EXPECT_TRUE(d < 4 || (d > 5 && d < 10) || d > 11) << d;
+  Code hold;
+  hold.op(kIo, kIo, kAdd, kCalc);
+  const Evaluation held = problem->evaluate(hold.genome, 1);
+  EXPECT_EQ(measure(held, "end"), 1.0);  // the whole 36 s
+  EXPECT_EQ(measure(held, "fell"), 0.0);
+  EXPECT_LT(std::abs(measure(held, "distance")), 1e-3);  // QuickStep's feet creep about 1 cm
+  // Every motor driven: only the hips move, as in the servo-held world, and it stays finite.
+  const Evaluation driven = problem->evaluate(all_motors(kC1).genome, 1);
+  EXPECT_GT(measure(driven, "energy"), 0.0);
+  EXPECT_TRUE(std::isfinite(driven.fitness));
+  EXPECT_EQ(measure(driven, "blown_up"), 0.0);
+  spec.mutable_options()->erase("active_joints");
+  try {
+    builtin_problems().make(spec);
+    ADD_FAILURE() << "weld_held without active_joints was accepted";
+  } catch (const InvalidInput& error) {
+    EXPECT_NE(std::string(error.what()).find("weld_held"), std::string::npos) << error.what();
+  }
+}
+
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
   const Evaluation full = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
                               ->evaluate(all_motors(kC1).genome, 1);
