@@ -38,6 +38,8 @@
 //   model file's preset joint speeds), friction 1 (the floor's Coulomb mu, ours).
 // Option model: a model file (default models/biped12.model). Option active_joints: the
 // joints the program moves (comma-separated), the others keep their start state; unset: all.
+// Params exact (1, the default here: dWorldStep; 0: QuickStep) and weld_held (ours, 0; 1
+// needs active_joints: every DOF it leaves out is welded by a fixed joint, not servo-held).
 #include <memory>
 #include <numbers>
 

@@ -27,6 +27,10 @@
 // (ours): a comma-separated list of the model's joints that the program drives; every other
 // DOF holds its start angle (e.g. "left_hip,right_hip": Paper III's walkers "activated the
 // hip joints primarily"). Unset: every joint.
+// Params exact (ours, 0: QuickStep, the default; 1: dWorldStep, ODE's exact LCP, in which a
+// held foot does not slide on solver noise) and weld_held (ours, 0; 1 needs active_joints:
+// every DOF it leaves out is welded by a fixed joint instead of held by a motor, a stiffer
+// robot with fewer rows for the solver, so exact costs no more than QuickStep).
 #include <memory>
 
 #include "algorithms/lgp/paper_defaults.hpp"
