@@ -30,7 +30,9 @@
 // Params exact (ours, 0: QuickStep, the default; 1: dWorldStep, ODE's exact LCP, in which a
 // held foot does not slide on solver noise) and weld_held (ours, 0; 1 needs active_joints:
 // every DOF it leaves out is welded by a fixed joint instead of held by a motor, a stiffer
-// robot with fewer rows for the solver, so exact costs no more than QuickStep).
+// robot with fewer rows for the solver, so exact costs no more than QuickStep). Param
+// step_share s (ours, 0): eq. 2 times 1 - s + s q, q the share of the feet's forward travel
+// made in swings (measure swing_share; a foot dragged along the floor makes none).
 #include <memory>
 
 #include "algorithms/lgp/paper_defaults.hpp"
@@ -65,7 +67,7 @@ void register_lgp_biped26(algorithms::ProblemRegistry& registry) {
                    "initial_length_mean", "initial_length_min", "initial_length_max",
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "calculation_angles", "imu_gravity",
-                   "quick_step_iterations", "friction", "active_joints", "stop_margin", "exact", "weld_held"});
+                   "quick_step_iterations", "friction", "active_joints", "stop_margin", "exact", "weld_held", "step_share", "coast_stop"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kClosedLoopSignum;
         settings.world = paper3_world_config();

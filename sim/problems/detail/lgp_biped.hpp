@@ -94,6 +94,15 @@ struct LgpBipedSettings {
   double servo_rad_per_unit{0.0};     // rad per set-value unit
   // Footsteps: a foot that leaves the floor for at least this long and lands again.
   double min_swing_time{0.05};  // s
+  /// Ours, in [0, 1]: the distance part of the fitness (eq. 2's sum, eq. 1's d_left +
+  /// d_right) times 1 - s + s q, q the share of the feet's forward travel made in swings
+  /// (measure swing_share), so at 1 a foot sliding along the floor earns nothing.
+  double step_share{0.0};
+  /// Ours: end the evaluation (end 6) when the feet travel more than kCoastStopPath in a
+  /// window of kCoastWindow in which the joints hardly turned (measure coast_travel): a
+  /// rigid robot cannot travel on its own; such motion is the contact solution's artefact
+  /// (README "LGP bipeds").
+  bool coast_stop{false};
   /// (num_dofs) 1: the program drives this DOF; 0: it holds its start angle (option
   /// active_joints, ours: a stage of Paper III's walkers "activated the hip joints
   /// primarily"). Empty: every DOF is driven.
@@ -101,7 +110,7 @@ struct LgpBipedSettings {
 };
 
 /// Why an evaluation ended (the `end` measure).
-enum class LgpBipedEnd { kTime = 1, kFall = 2, kEnergy = 3, kSlowProgress = 4, kBlowUp = 5 };
+enum class LgpBipedEnd { kTime = 1, kFall = 2, kEnergy = 3, kSlowProgress = 4, kBlowUp = 5, kCoast = 6 };
 
 /// An LGP biped problem; immutable once built, evaluate() is thread-safe.
 class LgpBipedProblem final : public algorithms::Problem {

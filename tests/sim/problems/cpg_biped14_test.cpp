@@ -22,6 +22,7 @@
 #include "sim/data_files.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/gait_walk.hpp"
+#include "tests/sim/problems/genome_files.hpp"
 
 namespace evo::sim {
 namespace {
@@ -374,15 +375,6 @@ proto::ProblemSpec method3_phase2() {
   (*s.mutable_options())["joint_gains"] = "hip2=0.25,ankle=0.25,foot=0.25";
   (*s.mutable_params())["angle_gain"] = 0.5;
   return s;
-}
-
-proto::Genome genome_file(const std::string& name) {
-  std::ifstream in(find_data_file(name, "genome file"));
-  std::stringstream text;
-  text << in.rdbuf();
-  proto::BestIndividual best;
-  EXPECT_TRUE(google::protobuf::TextFormat::ParseFromString(text.str(), &best)) << name;
-  return best.genome();
 }
 
 TEST(CpgBiped14, TheMethod3Phase2WalkerWalksTheFortySecondsAtAQuarterOfItsFrontalOutput) {

@@ -12,6 +12,7 @@
 #include "algorithms/representation.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/lgp_biped.hpp"
+#include "tests/sim/problems/genome_files.hpp"
 
 namespace evo::sim {
 namespace {
@@ -170,6 +171,62 @@ TEST(LgpBiped26, WeldHeldWeldsEveryDofActiveJointsLeavesOutAndExactStandsWithout
   } catch (const InvalidInput& error) {
     EXPECT_NE(std::string(error.what()).find("weld_held"), std::string::npos) << error.what();
   }
+}
+
+proto::ProblemSpec hips_welded(std::map<std::string, double> params = {}) {
+  // examples/lgp_biped26_hips_welded.textproto's problem.
+  proto::ProblemSpec spec;
+  spec.set_name("lgp.biped26");
+  (*spec.mutable_options())["active_joints"] = "left_hip,right_hip";
+  (*spec.mutable_params())["energy_budget"] = 256;
+  (*spec.mutable_params())["exact"] = 1;
+  (*spec.mutable_params())["weld_held"] = 1;
+  for (const auto& [k, v] : params) (*spec.mutable_params())[k] = v;
+  return spec;
+}
+
+TEST(LgpBiped26, StepShareKeepsOnlyTheTravelMadeInSwingsSoASlideScoresNothing) {
+  // examples/genomes/lgp_biped26_hips_welded_slide.textproto drags its feet 0.93 m forward
+  // without lifting either of them, then stands.
+  const proto::Genome slide = genome_file("genomes/lgp_biped26_hips_welded_slide.textproto");
+  const Evaluation e = builtin_problems().make(hips_welded())->evaluate(slide, 1);
+  EXPECT_NEAR(e.fitness, 5295.667290723477, 1e-6);
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_EQ(measure(e, "end"), 1.0);
+  EXPECT_NEAR(measure(e, "distance"), 0.930, 0.001);
+  EXPECT_EQ(measure(e, "steps_left") + measure(e, "steps_right"), 0.0);
+  EXPECT_EQ(measure(e, "swing_travel"), 0.0);
+  EXPECT_EQ(measure(e, "swing_share"), 0.0);
+  EXPECT_EQ(builtin_problems().make(hips_welded({{"step_share", 1}}))->evaluate(slide, 1).fitness, 0.0);
+  EXPECT_DOUBLE_EQ(builtin_problems().make(hips_welded({{"step_share", 0.5}}))->evaluate(slide, 1).fitness,
+                   0.5 * e.fitness);
+}
+
+TEST(LgpBiped26, ARigidRobotTravellingIsMeasuredAsCoastAndCoastStopEndsTheRun) {
+  // examples/genomes/lgp_biped26_hips_welded_spin.textproto stalls both hips from 8 s on and
+  // spins on its feet: the contact solution's artefact, 1.6 m of coast_travel.
+  const proto::Genome spin = genome_file("genomes/lgp_biped26_hips_welded_spin.textproto");
+  const Evaluation e = builtin_problems().make(hips_welded({{"step_share", 1}}))->evaluate(spin, 1);
+  EXPECT_NEAR(e.fitness, 2491.0240103038591, 1e-6);
+  EXPECT_EQ(measure(e, "end"), 1.0);
+  EXPECT_GT(measure(e, "coast_travel"), 1.5);
+  const Evaluation stopped =
+      builtin_problems().make(hips_welded({{"step_share", 1}, {"coast_stop", 1}}))->evaluate(spin, 1);
+  EXPECT_EQ(measure(stopped, "end"), 6.0);
+  EXPECT_NEAR(measure(stopped, "time"), 7.56, 1e-6);
+  EXPECT_LT(stopped.fitness, 0.15 * e.fitness);
+  EXPECT_LT(measure(stopped, "coast_travel"), 0.05);
+  // The slide moves its hips all along (coast_travel under 2 mm), so coast_stop leaves it be.
+  const proto::Genome slide = genome_file("genomes/lgp_biped26_hips_welded_slide.textproto");
+  const Evaluation s = builtin_problems().make(hips_welded({{"coast_stop", 1}}))->evaluate(slide, 1);
+  EXPECT_NEAR(s.fitness, 5295.667290723477, 1e-6);
+  EXPECT_LT(measure(s, "coast_travel"), 0.002);
+  // A robot that stands does not coast either.
+  Code hold;
+  hold.op(kIo, kIo, kAdd, kCalc);
+  const Evaluation held = builtin_problems().make(hips_welded({{"coast_stop", 1}}))->evaluate(hold.genome, 1);
+  EXPECT_EQ(measure(held, "end"), 4.0);  // eq. 5 stops a robot standing still
+  EXPECT_LT(measure(held, "coast_travel"), 1e-3);
 }
 
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
