@@ -229,6 +229,24 @@ TEST(LgpBiped26, ARigidRobotTravellingIsMeasuredAsCoastAndCoastStopEndsTheRun) {
   EXPECT_LT(measure(held, "coast_travel"), 1e-3);
 }
 
+TEST(LgpBiped26, TheHipsWeldedBestTakesNineFootstepsUprightAndStands) {
+  // examples/genomes/lgp_biped26_hips_welded_steps.textproto under its job's rules.
+  const proto::Genome steps = genome_file("genomes/lgp_biped26_hips_welded_steps.textproto");
+  const auto problem = builtin_problems().make(hips_welded({{"step_share", 1}, {"coast_stop", 1}}));
+  const Evaluation e = problem->evaluate(steps, 1);
+  EXPECT_NEAR(e.fitness, 1941.4400531684309, 1e-6);
+  EXPECT_EQ(measure(e, "end"), 1.0);  // the whole 36 s, no fall
+  EXPECT_EQ(measure(e, "steps_left"), 7.0);
+  EXPECT_EQ(measure(e, "steps_right"), 2.0);
+  EXPECT_NEAR(measure(e, "distance"), 0.4166, 1e-3);
+  EXPECT_GT(measure(e, "swing_share"), 0.6);
+  EXPECT_LT(measure(e, "coast_travel"), 0.01);
+  EXPECT_GT(measure(e, "head_height"), 0.99 * measure(e, "head_height_start"));
+  // Without step_share the same run pays all of eq. 2: F / q.
+  const Evaluation all = builtin_problems().make(hips_welded({{"coast_stop", 1}}))->evaluate(steps, 1);
+  EXPECT_NEAR(all.fitness * measure(e, "swing_share"), e.fitness, 1e-9 * e.fitness);
+}
+
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
   const Evaluation full = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
                               ->evaluate(all_motors(kC1).genome, 1);
