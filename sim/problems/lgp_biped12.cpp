@@ -79,7 +79,7 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
                    "initial_length_mean", "initial_length_min", "initial_length_max",
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "quick_step_iterations", "servo_units",
-                   "friction", "active_joints", "stop_margin", "exact", "weld_held", "step_share", "coast_stop"});
+                   "friction", "active_joints", "stop_margin", "exact", "weld_held", "step_share", "coast_stop", "stall_progress"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kOpenLoopStates;
         settings.world = paper2_world_config();

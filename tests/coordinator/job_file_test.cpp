@@ -387,13 +387,20 @@ TEST(JobFile, EveryExampleLoads) {
         proto::JobSpec spec = parse_job_text(text.str(), entry.path().string());
         if (spec.has_initial_population() && !spec.initial_population().has_genome()) {
           // Phase 2 of a two-phase run seeds from a phase 1 run folder that a test does not
-          // have: seed from a genome of the right shape (the lower bounds) instead.
+          // have: seed from a genome of the right shape (the lower bounds, or a one-instruction
+          // program) instead.
           const proto::GenomeSchema schema =
               sim::builtin_problems().make(spec.problem())->schema();
           auto* initial = spec.mutable_initial_population();
           initial->clear_from_run();
           initial->clear_genome_file();
-          for (const double lower : schema.lower()) initial->mutable_genome()->mutable_real()->add_values(lower);
+          if (schema.kind() == proto::GenomeSchema::LGP) {
+            // One instruction: the first calculation register = r0 + r0.
+            auto* program = initial->mutable_genome()->mutable_lgp()->add_programs();
+            for (const std::uint32_t x : {0u, 0u, 1u, schema.lgp().io_registers()}) program->add_code(x);
+          } else {
+            for (const double lower : schema.lower()) initial->mutable_genome()->mutable_real()->add_values(lower);
+          }
           resolve_initial_population(spec, sim::builtin_problems());
           validate_job(spec, sim::builtin_problems());
         } else {

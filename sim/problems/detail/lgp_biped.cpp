@@ -199,8 +199,11 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
     }
     const double midpoint = 0.5 * (displacement(Side::kLeft) + displacement(Side::kRight));
     double& window_start = midpoint_ring[static_cast<std::size_t>(step % window)];
-    best_window_progress = std::max(best_window_progress, midpoint - (step >= window ? window_start : 0.0));
+    const double window_progress = midpoint - (step >= window ? window_start : 0.0);
+    best_window_progress = std::max(best_window_progress, window_progress);
     window_start = midpoint;
+    const bool stalled = settings_.stall_progress > 0.0 && step + 1 >= window &&
+                         window_progress < settings_.stall_progress;
     if (!closed) {
       ++move_step;
       bool reached = true;
@@ -230,6 +233,11 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
     }
     if (coasting) {
       end = LgpBipedEnd::kCoast;
+      ++step;
+      break;
+    }
+    if (stalled) {
+      end = LgpBipedEnd::kStall;
       ++step;
       break;
     }
@@ -352,6 +360,7 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
   settings.min_swing_time = algorithms::param_or(spec, "min_swing_time", settings.min_swing_time, 0.0, 10.0);
   settings.step_share = algorithms::param_or(spec, "step_share", 0.0, 0.0, 1.0);
   settings.coast_stop = int_param_or(spec, "coast_stop", 0, 0, 1) == 1;
+  settings.stall_progress = algorithms::param_or(spec, "stall_progress", 0.0, 0.0, 10.0);
   const auto joints = spec.options().find("active_joints");
   if (joints != spec.options().end()) {
     const ArticulatedModel& m = settings.model;

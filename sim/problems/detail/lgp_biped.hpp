@@ -103,6 +103,10 @@ struct LgpBipedSettings {
   /// rigid robot cannot travel on its own; such motion is the contact solution's artefact
   /// (README "LGP bipeds").
   bool coast_stop{false};
+  /// Ours, m (0 = off): end the evaluation (end 7) when the feet midpoint advanced less than
+  /// this over the last 5 s (the max_speed window), so a gait that stops walking stops
+  /// earning; eq. 5 lets a robot stand with its feet ahead to the end.
+  double stall_progress{0.0};
   /// (num_dofs) 1: the program drives this DOF; 0: it holds its start angle (option
   /// active_joints, ours: a stage of Paper III's walkers "activated the hip joints
   /// primarily"). Empty: every DOF is driven.
@@ -110,7 +114,7 @@ struct LgpBipedSettings {
 };
 
 /// Why an evaluation ended (the `end` measure).
-enum class LgpBipedEnd { kTime = 1, kFall = 2, kEnergy = 3, kSlowProgress = 4, kBlowUp = 5, kCoast = 6 };
+enum class LgpBipedEnd { kTime = 1, kFall = 2, kEnergy = 3, kSlowProgress = 4, kBlowUp = 5, kCoast = 6, kStall = 7 };
 
 /// An LGP biped problem; immutable once built, evaluate() is thread-safe.
 class LgpBipedProblem final : public algorithms::Problem {

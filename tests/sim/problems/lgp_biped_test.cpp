@@ -245,6 +245,15 @@ TEST(LgpBiped26, TheHipsWeldedBestTakesNineFootstepsUprightAndStands) {
   // Without step_share the same run pays all of eq. 2: F / q.
   const Evaluation all = builtin_problems().make(hips_welded({{"coast_stop", 1}}))->evaluate(steps, 1);
   EXPECT_NEAR(all.fitness * measure(e, "swing_share"), e.fitness, 1e-9 * e.fitness);
+  // stall_progress: it slows from 5 s and stops at 8 s; at 10.3 s its feet have advanced
+  // less than 5 cm in the last 5 s and the run ends (end 7), before the standing pays.
+  const Evaluation stalled = builtin_problems()
+                                 .make(hips_welded({{"step_share", 1}, {"coast_stop", 1}, {"stall_progress", 0.05}}))
+                                 ->evaluate(steps, 1);
+  EXPECT_EQ(measure(stalled, "end"), 7.0);
+  EXPECT_NEAR(measure(stalled, "time"), 10.314, 1e-6);
+  EXPECT_NEAR(measure(stalled, "distance"), measure(e, "distance"), 1e-3);
+  EXPECT_LT(stalled.fitness, 0.25 * e.fitness);
 }
 
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
