@@ -39,9 +39,10 @@
 // Option model: a model file (default models/biped12.model). Option active_joints: the
 // joints the program moves (comma-separated), the others keep their start state; unset: all.
 // Params exact (1, the default here: dWorldStep; 0: QuickStep) and weld_held (ours, 0; 1
-// needs active_joints: every DOF it leaves out is welded by a fixed joint, not servo-held).
-// Param step_share s (ours, 0): d_left + d_right times 1 - s + s q, q the share of that
-// travel made in swings (measure swing_share).
+// needs active_joints: every DOF it leaves out is welded, its links merged into one rigid
+// body, not servo-held). step_share, coast_stop and stall_progress as in lgp.biped26 (ours,
+// off): step_share scales d_left + d_right by 1 - s + s q, q the share of that travel made
+// in swings (measure swing_share).
 #include <memory>
 #include <numbers>
 
@@ -79,7 +80,8 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
                    "initial_length_mean", "initial_length_min", "initial_length_max",
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "quick_step_iterations", "servo_units",
-                   "friction", "active_joints", "stop_margin", "exact", "weld_held", "step_share", "coast_stop", "stall_progress"});
+                   "friction", "active_joints", "stop_margin", "exact", "weld_held", "step_share",
+                   "coast_stop", "stall_progress"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kOpenLoopStates;
         settings.world = paper2_world_config();

@@ -29,10 +29,15 @@
 // hip joints primarily"). Unset: every joint.
 // Params exact (ours, 0: QuickStep, the default; 1: dWorldStep, ODE's exact LCP, in which a
 // held foot does not slide on solver noise) and weld_held (ours, 0; 1 needs active_joints:
-// every DOF it leaves out is welded by a fixed joint instead of held by a motor, a stiffer
-// robot with fewer rows for the solver, so exact costs no more than QuickStep). Param
-// step_share s (ours, 0): eq. 2 times 1 - s + s q, q the share of the feet's forward travel
-// made in swings (measure swing_share; a foot dragged along the floor makes none).
+// every DOF it leaves out is welded, its links merged into one rigid body, instead of held
+// by a motor: a stiffer robot with fewer bodies for the solver, so exact costs no more than
+// QuickStep). Rules of ours against what that world lets a gait cheat with (README "LGP
+// bipeds"), all off by default: step_share s, eq. 2 times 1 - s + s q, q the share of the
+// feet's forward travel made in swings (measure swing_share; a foot dragged along the floor
+// makes none); coast_stop 1, end 6 when the feet move over 1 cm in a 0.5 s window in which
+// the joints turned under 1 mrad in all (measure coast_travel: a rigid robot travelling is
+// the solver's artefact); stall_progress p (m), end 7 when the feet midpoint advanced less
+// than p over the last 5 s (eq. 2 pays a robot for standing with its feet ahead).
 #include <memory>
 
 #include "algorithms/lgp/paper_defaults.hpp"
@@ -67,7 +72,8 @@ void register_lgp_biped26(algorithms::ProblemRegistry& registry) {
                    "initial_length_mean", "initial_length_min", "initial_length_max",
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "calculation_angles", "imu_gravity",
-                   "quick_step_iterations", "friction", "active_joints", "stop_margin", "exact", "weld_held", "step_share", "coast_stop", "stall_progress"});
+                   "quick_step_iterations", "friction", "active_joints", "stop_margin", "exact",
+                   "weld_held", "step_share", "coast_stop", "stall_progress"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kClosedLoopSignum;
         settings.world = paper3_world_config();
