@@ -256,6 +256,27 @@ TEST(LgpBiped26, TheHipsWeldedBestTakesNineFootstepsUprightAndStands) {
   EXPECT_LT(stalled.fitness, 0.25 * e.fitness);
 }
 
+TEST(LgpBiped26, ThePhaseTwoBestWalksThirtyThreeFootstepsBeforeItSinks) {
+  // examples/genomes/lgp_biped26_hips_welded_phase2_walk.textproto under its job's rules.
+  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_phase2_walk.textproto");
+  const auto rules = hips_welded({{"step_share", 1}, {"coast_stop", 1}, {"stall_progress", 0.05}});
+  const Evaluation e = builtin_problems().make(rules)->evaluate(walk, 1);
+  EXPECT_NEAR(e.fitness, 2105.6582973314016, 1e-6);
+  EXPECT_EQ(measure(e, "end"), 7.0);
+  EXPECT_NEAR(measure(e, "time"), 26.154, 1e-6);
+  EXPECT_EQ(measure(e, "steps_left"), 24.0);
+  EXPECT_EQ(measure(e, "steps_right"), 9.0);
+  EXPECT_NEAR(measure(e, "distance"), 1.027, 1e-3);
+  EXPECT_GT(measure(e, "swing_share"), 0.5);
+  EXPECT_LT(measure(e, "coast_travel"), 0.01);
+  // Without the stall rule the same walk ends 9 ms later by a fall.
+  auto no_stall = rules;
+  (*no_stall.mutable_params())["stall_progress"] = 0;
+  const Evaluation fell = builtin_problems().make(no_stall)->evaluate(walk, 1);
+  EXPECT_EQ(measure(fell, "end"), 2.0);
+  EXPECT_NEAR(measure(fell, "time"), 26.163, 1e-6);
+}
+
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
   const Evaluation full = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
                               ->evaluate(all_motors(kC1).genome, 1);
