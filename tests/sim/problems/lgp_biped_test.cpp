@@ -140,14 +140,21 @@ TEST(LgpBiped26, OnlyTheActiveJointsMoveSoDrivingEveryMotorWithTheNeckAloneStand
   }
 }
 
-TEST(LgpBiped26, WeldHeldWeldsEveryDofActiveJointsLeavesOutAndExactStandsWithoutCreep) {
+proto::ProblemSpec hips_welded(std::map<std::string, double> params = {}) {
+  // examples/lgp_biped26_hips_welded.textproto's problem without its rules (step_share,
+  // coast_stop), which the tests add where they need them.
   proto::ProblemSpec spec;
   spec.set_name("lgp.biped26");
-  (*spec.mutable_params())["slow_progress"] = 0;
-  (*spec.mutable_params())["energy_budget"] = 0;
+  (*spec.mutable_options())["active_joints"] = "left_hip,right_hip";
+  (*spec.mutable_params())["energy_budget"] = 256;
   (*spec.mutable_params())["exact"] = 1;
   (*spec.mutable_params())["weld_held"] = 1;
-  (*spec.mutable_options())["active_joints"] = "left_hip,right_hip";
+  for (const auto& [k, v] : params) (*spec.mutable_params())[k] = v;
+  return spec;
+}
+
+TEST(LgpBiped26, WeldHeldWeldsEveryDofActiveJointsLeavesOutAndExactStandsWithoutCreep) {
+  proto::ProblemSpec spec = hips_welded({{"slow_progress", 0}, {"energy_budget", 0}});
   const auto problem = builtin_problems().make(spec);
   const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
   EXPECT_EQ(settings.world.method, StepMethod::kStandard);
@@ -171,18 +178,6 @@ TEST(LgpBiped26, WeldHeldWeldsEveryDofActiveJointsLeavesOutAndExactStandsWithout
   } catch (const InvalidInput& error) {
     EXPECT_NE(std::string(error.what()).find("weld_held"), std::string::npos) << error.what();
   }
-}
-
-proto::ProblemSpec hips_welded(std::map<std::string, double> params = {}) {
-  // examples/lgp_biped26_hips_welded.textproto's problem.
-  proto::ProblemSpec spec;
-  spec.set_name("lgp.biped26");
-  (*spec.mutable_options())["active_joints"] = "left_hip,right_hip";
-  (*spec.mutable_params())["energy_budget"] = 256;
-  (*spec.mutable_params())["exact"] = 1;
-  (*spec.mutable_params())["weld_held"] = 1;
-  for (const auto& [k, v] : params) (*spec.mutable_params())[k] = v;
-  return spec;
 }
 
 TEST(LgpBiped26, StepShareKeepsOnlyTheTravelMadeInSwingsSoASlideScoresNothing) {
