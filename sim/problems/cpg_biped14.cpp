@@ -40,7 +40,9 @@
 // above its start. Measures swings and swing_travel are always reported.
 // Measure jitter: the mean |second difference| of the joint angles over the steps (rad per
 // step, every DOF): the solver noise and vibration a gait rides on (README "CPGs"); param
-// jitter_scale j0 (ours, 0 = off) keeps F times j0 / (j0 + jitter). Param alive_bonus b (ours,
+// jitter_scale j0 (ours, 0 = off) keeps F times j0 / (j0 + jitter). Measure coast_travel (as
+// on the LGP bipeds, CoastMeter): the feet's path over 0.5 s windows in which the joints turned
+// under 1 mrad in all, a rigid robot carried by the solver (0 for a walk). Param alive_bonus b (ours,
 // default 0): F + b times the share of the run the robot stayed up (1 without a fall).
 // Measure heading: the direction the pelvis faces at the end (rad about the vertical from the
 // start, positive to the left), a running mean over about a second. Param heading_penalty k
@@ -484,6 +486,7 @@ class CpgBiped14 final : public algorithms::Problem {
     e.measures["fell"] = 0.0;
     // An evaluation cut short by divergence or a blow-up still reports these (as 0).
     e.measures["jitter"] = 0.0;
+    e.measures["coast_travel"] = 0.0;
     e.measures["swings"] = 0.0;
     e.measures["swing_travel"] = 0.0;
     e.measures["heading"] = 0.0;
@@ -495,6 +498,8 @@ class CpgBiped14 final : public algorithms::Problem {
     long steps_run = 0, steps_on_support = 0, steps_single = 0, steps_airborne = 0;
     double foot_lift = 0.0;
     JointJitter jitter_of_run(robot.data().joint_angle());
+    CoastMeter coast(std::lround(kCoastWindow / world.time_step), kCoastJointMotion, robot.data().joint_angle(),
+                     robot.data().feet_midpoint());
     // The pelvis yaws with every stride (hip3 locked, it spans the staggered feet), so the
     // heading is a running mean over about a second, of the unit vector of the pelvis's yaw.
     double heading_cos = 1.0, heading_sin = 0.0, heading_sum = 0.0;
@@ -588,6 +593,7 @@ class CpgBiped14 final : public algorithms::Problem {
       foot_lift = std::max({foot_lift, robot.data().foot_position(Side::kLeft)[2] - foot_start[0],
                             robot.data().foot_position(Side::kRight)[2] - foot_start[1]});
       jitter_of_run.update(robot.data().joint_angle());
+      coast.update(robot.data().joint_angle(), robot.data().feet_midpoint());
       const double yaw = heading_change(robot.data().body(pelvis), pelvis_forward);
       heading_cos += heading_weight * (std::cos(yaw) - heading_cos);
       heading_sin += heading_weight * (std::sin(yaw) - heading_sin);
@@ -656,6 +662,7 @@ class CpgBiped14 final : public algorithms::Problem {
     e.measures["airborne"] = static_cast<double>(steps_airborne) / run_steps;
     e.measures["foot_lift"] = foot_lift;
     e.measures["jitter"] = jitter;
+    e.measures["coast_travel"] = coast.travel();
     e.measures["swings"] = swings.steps();
     e.measures["swing_travel"] = swings.swing_travel();
     e.measures["heading"] = std::atan2(heading_sin, heading_cos);

@@ -264,6 +264,11 @@ class BipedData : private BipedState {
   const Vec3& foot_acceleration(Side side) const { return foot_acceleration_[index(side)]; }
   /// World position of the foot link's centre of mass.
   const Vec3& foot_position(Side side) const { return foot_position_[index(side)]; }
+  /// The midpoint of the two feet's positions.
+  Vec3 feet_midpoint() const {
+    return {0.5 * (foot_position_[0][0] + foot_position_[1][0]), 0.5 * (foot_position_[0][1] + foot_position_[1][1]),
+            0.5 * (foot_position_[0][2] + foot_position_[1][2])};
+  }
   /// A part of the foot link is within fall_contact_height of the floor.
   bool foot_on_floor(Side side) const { return foot_on_floor_[index(side)]; }
   const Vec3& head_position() const { return head_position_; }

@@ -1,5 +1,5 @@
 #pragma once
-// What kind of gait a run was, measured step by step: Footsteps and JointJitter.
+// What kind of gait a run was, measured step by step: Footsteps, JointJitter and CoastMeter.
 //
 // Footsteps: the landings of a biped's feet and how far forward the feet travelled in their
 // swings. A swing is a foot off the floor for at least min_swing_time s that, if min_rise > 0,
@@ -94,6 +94,57 @@ class JointJitter {
  private:
   std::vector<double> last_angle_, last_change_;
   double sum_{0.0};
+  long steps_{0};
+};
+
+/// CoastMeter's defaults for the bipeds: 0.5 s windows, rigid below 1 mrad of joint motion.
+inline constexpr double kCoastWindow = 0.5;        // s
+inline constexpr double kCoastJointMotion = 1e-3;  // rad, summed over the DOFs in a window
+
+/// The path the feet travel while the robot is rigid: over consecutive windows of
+/// `window_steps` steps, the feet midpoint's path (in the floor plane) in every window in
+/// which the joints turned by less than `still_motion` rad in all (summed |change| over the
+/// DOFs and steps). A gait that walks coasts 0; a rigid robot that spins or slides on its
+/// feet (stalled motors, ODE's contact and joint error corrections putting energy in: README
+/// "LGP bipeds", the spin artefact) coasts the distance it travels. Allocates at
+/// construction only.
+class CoastMeter {
+ public:
+  /// `angles`, `feet`: the joint angles and the feet midpoint (x, y, z) before the first step.
+  CoastMeter(long window_steps, double still_motion, std::span<const double> angles, const Vec3& feet)
+      : window_steps_(std::max<long>(1, window_steps)),
+        still_motion_(still_motion),
+        last_angle_(angles.begin(), angles.end()),
+        last_feet_(feet) {}
+
+  /// The joint angles and feet midpoint after a step. Returns the path of the window this
+  /// step closed if the robot was rigid in it (it adds to travel()), else 0.
+  double update(std::span<const double> angles, const Vec3& feet) {
+    path_ += std::hypot(feet[0] - last_feet_[0], feet[1] - last_feet_[1]);
+    last_feet_ = feet;
+    for (std::size_t d = 0; d < last_angle_.size(); ++d) {
+      motion_ += std::abs(angles[d] - last_angle_[d]);
+      last_angle_[d] = angles[d];
+    }
+    double coasted = 0.0;
+    if (++steps_ % window_steps_ == 0) {
+      if (motion_ < still_motion_) coasted = path_;
+      travel_ += coasted;
+      path_ = 0.0;
+      motion_ = 0.0;
+    }
+    return coasted;
+  }
+
+  /// The feet midpoint's path over the rigid windows so far, m.
+  double travel() const { return travel_; }
+
+ private:
+  long window_steps_;
+  double still_motion_;
+  std::vector<double> last_angle_;
+  Vec3 last_feet_;
+  double path_{0.0}, motion_{0.0}, travel_{0.0};
   long steps_{0};
 };
 

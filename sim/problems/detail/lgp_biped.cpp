@@ -18,17 +18,9 @@ constexpr double kLgpStopMargin = 0.035;  // rad
 namespace lgp = algorithms::lgp;
 
 constexpr double kMaxSpeedWindow = 5.0;  // s, for the max_speed measure
-constexpr double kCoastWindow = 0.5;         // s, for the coast_travel measure
-constexpr double kCoastJointMotion = 1e-3;   // rad, summed over the DOFs in a window
 constexpr double kCoastStopPath = 0.01;      // m in a coasting window ends a run (coast_stop)
 constexpr std::size_t kImuSensors = 12;  // head acc 3, head rate 3, left foot 3, right foot 3
 constexpr std::uint64_t kSimulationSeed = 0;  // every evaluation, every replay
-
-Vec3 midpoint_of_feet(const BipedData& data) {
-  const Vec3& l = data.foot_position(Side::kLeft);
-  const Vec3& r = data.foot_position(Side::kRight);
-  return {0.5 * (l[0] + r[0]), 0.5 * (l[1] + r[1]), 0.5 * (l[2] + r[2])};
-}
 
 int signum_direction(double x, double kappa) {
   if (!std::isfinite(x)) return 0;  // no command from a non-finite register
@@ -110,10 +102,7 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   double sum_fitness = 0.0;  // Paper III eq. 2
   // coast_travel: the feet midpoint's path over the windows of kCoastWindow in which the
   // joints turned by less than kCoastJointMotion in all (a rigid robot).
-  const auto coast_window = std::max<long>(1, std::lround(kCoastWindow / dt));
-  Vec3 last_midpoint = midpoint_of_feet(data);
-  std::vector<double> last_angle(data.joint_angle().begin(), data.joint_angle().end());
-  double window_path = 0.0, window_motion = 0.0, coast_travel = 0.0;
+  CoastMeter coast(std::lround(kCoastWindow / dt), kCoastJointMotion, data.joint_angle(), data.feet_midpoint());
   Footsteps footsteps(settings_.min_swing_time, 0.0);
   JointJitter jitter(data.joint_angle());
   LgpBipedEnd end = LgpBipedEnd::kTime;
@@ -177,22 +166,8 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
     }
     sum_fitness += displacement(Side::kLeft) + displacement(Side::kRight);
     jitter.update(data.joint_angle());
-    const Vec3 feet = midpoint_of_feet(data);
-    window_path += std::hypot(feet[0] - last_midpoint[0], feet[1] - last_midpoint[1]);
-    last_midpoint = feet;
-    for (std::size_t j = 0; j < dofs; ++j) {
-      window_motion += std::abs(data.joint_angle()[j] - last_angle[j]);
-      last_angle[j] = data.joint_angle()[j];
-    }
-    bool coasting = false;
-    if ((step + 1) % coast_window == 0) {
-      if (window_motion < kCoastJointMotion) {
-        coast_travel += window_path;
-        coasting = settings_.coast_stop && window_path > kCoastStopPath;
-      }
-      window_path = 0.0;
-      window_motion = 0.0;
-    }
+    const bool coasting =
+        coast.update(data.joint_angle(), data.feet_midpoint()) > kCoastStopPath && settings_.coast_stop;
     for (const Side side : {Side::kLeft, Side::kRight}) {
       footsteps.update(side, data.foot_on_floor(side), forward_coordinate(model, data.foot_position(side)),
                        data.foot_position(side)[2], data.time());
@@ -274,7 +249,7 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   const double share = travel > 0.0 ? std::clamp(footsteps.swing_travel() / travel, 0.0, 1.0) : 1.0;
   const double share_factor = 1.0 - settings_.step_share + settings_.step_share * share;
   m["swing_travel"] = footsteps.swing_travel();
-  m["coast_travel"] = coast_travel;
+  m["coast_travel"] = coast.travel();
   m["swing_share"] = share;
   m["head_height"] = data.head_height();
   m["head_height_start"] = data.start_head_height();

@@ -902,6 +902,8 @@ TEST(CpgBiped14, TheEnduranceWalkerWalksTwentyMinutesWithoutAFall) {
   EXPECT_LT(std::abs(e.measures.at("deviation")), 10.0);
   EXPECT_LT(e.measures.at("heading_mean_abs"), 0.1);
   EXPECT_GT(e.measures.at("swings"), 4000.0);
+  // It walks: in no 0.5 s window are its joints still while its feet travel.
+  EXPECT_EQ(e.measures.at("coast_travel"), 0.0);
 }
 
 TEST(CpgBiped14, TheWeldedWorldsWalkerWalksTwentyMinutesWithoutAFall) {

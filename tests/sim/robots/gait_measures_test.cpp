@@ -1,5 +1,6 @@
 // Footsteps (landings after a long and high enough swing, the swings' forward travel) and
-// JointJitter (the joint angles' mean |second difference|).
+// JointJitter (the joint angles' mean |second difference|) and CoastMeter (the feet's path while
+// the joints are still).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -77,6 +78,45 @@ TEST(JointJitter, OfASmoothWalkingSwingIsSmall) {
   for (int t = 1; t <= 400; ++t) jitter.update(std::vector<double>{0.25 * std::sin(w * 0.005 * t)});
   EXPECT_LT(jitter.mean(), 0.25 * w * w * 0.005 * 0.005);
   EXPECT_GT(jitter.mean(), 0.5 * 0.25 * w * w * 0.005 * 0.005);  // the mean of |sin| is 2/pi
+}
+
+TEST(CoastMeter, CountsThePathOfTheWindowsInWhichTheJointsHardlyTurned) {
+  // Windows of 10 steps; rigid below 1 mrad of joint motion in a window.
+  CoastMeter coast(10, 1e-3, std::vector<double>{0.0, 0.0}, Vec3{0.0, 0.0, 0.1});
+  double x = 0.0, last = 0.0;
+  // Window 1: the feet move 1 mm a step, joints still: a 1 cm coast, reported at its close.
+  for (int t = 1; t <= 10; ++t) {
+    x += 0.001;
+    last = coast.update(std::vector<double>{0.0, 0.0}, Vec3{x, 0.0, 0.1});
+    if (t < 10) {
+      EXPECT_EQ(last, 0.0);
+    }
+  }
+  EXPECT_NEAR(last, 0.01, 1e-12);
+  // Window 2: a joint turns 0.2 mrad a step (2 mrad in the window): walking, not coasting.
+  double y = 0.0, a = 0.0;
+  for (int t = 1; t <= 10; ++t) {
+    x += 0.003;
+    y += 0.004;
+    a += 2e-4;
+    EXPECT_EQ(coast.update(std::vector<double>{a, 0.0}, Vec3{x, y, 0.1}), 0.0);
+  }
+  // Window 3: the joints still again (0.8 mrad in all, over two DOFs); a 3-4-5 path of 5 cm
+  // in the floor plane while the feet rise 10 cm (height is not path).
+  for (int t = 1; t <= 10; ++t) {
+    x += 0.003;
+    y += 0.004;
+    const double kick = t == 5 ? 2e-4 : 0.0;
+    last = coast.update(std::vector<double>{a + kick, kick}, Vec3{x, y, 0.1 + 0.01 * t});
+  }
+  EXPECT_NEAR(last, 0.05, 1e-12);
+  EXPECT_NEAR(coast.travel(), 0.06, 1e-12);
+}
+
+TEST(CoastMeter, AStillRobotCoastsNothing) {
+  CoastMeter coast(5, 1e-3, std::vector<double>{0.1}, Vec3{0.3, -0.2, 0.05});
+  for (int t = 0; t < 100; ++t) EXPECT_EQ(coast.update(std::vector<double>{0.1}, Vec3{0.3, -0.2, 0.05}), 0.0);
+  EXPECT_EQ(coast.travel(), 0.0);
 }
 
 }  // namespace
