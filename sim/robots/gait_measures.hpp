@@ -110,6 +110,8 @@ inline constexpr double kCoastJointMotion = 1e-3;  // rad, summed over the DOFs 
 /// construction only.
 class CoastMeter {
  public:
+  /// A meter to assign to (a placeholder in a saved state).
+  CoastMeter() = default;
   /// `angles`, `feet`: the joint angles and the feet midpoint (x, y, z) before the first step.
   CoastMeter(long window_steps, double still_motion, std::span<const double> angles, const Vec3& feet)
       : window_steps_(std::max<long>(1, window_steps)),
@@ -140,10 +142,10 @@ class CoastMeter {
   double travel() const { return travel_; }
 
  private:
-  long window_steps_;
-  double still_motion_;
+  long window_steps_{1};
+  double still_motion_{0.0};
   std::vector<double> last_angle_;
-  Vec3 last_feet_;
+  Vec3 last_feet_{};
   double path_{0.0}, motion_{0.0}, travel_{0.0};
   long steps_{0};
 };

@@ -101,6 +101,7 @@ algorithms::Evaluation EsGaitProblem::score(const GaitWalkResult& walk) const {
   m["heading"] = walk.heading * kDegrees;
   m["fell"] = walk.fell ? 1.0 : 0.0;
   m["blown_up"] = walk.blown_up ? 1.0 : 0.0;
+  m["coast_travel"] = walk.coast_travel;
   return evaluation;
 }
 

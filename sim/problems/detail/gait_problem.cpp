@@ -76,6 +76,7 @@ algorithms::Evaluation GaitKondo17Problem::score(const proto::Genome& genome,
   m["crossed"] = walk.crossed ? 1.0 : 0.0;
   m["in_gate"] = walk.in_gate ? 1.0 : 0.0;
   m["blown_up"] = walk.blown_up ? 1.0 : 0.0;
+  m["coast_travel"] = walk.coast_travel;
   m["states"] = genome.gait().states_size();
   m["executed_states"] = walk.executed_states;
   m["t_sg"] = t_sg_;

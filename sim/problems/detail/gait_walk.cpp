@@ -104,6 +104,8 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
     if (settings.jitter > 0.0) clock_rate = 1.0 + settings.jitter * rng.uniform(-1.0, 1.0);
   }
   BipedData data(model, world, settings.options, seed);
+  CoastMeter coast(std::lround(kCoastWindow / world.time_step), kCoastJointMotion, data.joint_angle(),
+                   data.feet_midpoint());
   std::vector<double> set_values(mapping.servos());
   std::vector<double> shifted(mapping.servos());
   std::vector<double> targets(model.num_dofs());
@@ -151,6 +153,7 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
       result.lateral = checkpoint.lateral;
       result.max_lateral = checkpoint.max_lateral;
       held = checkpoint.held;
+      coast = checkpoint.coast;
       key = *k;
       skipped_steps = data.steps();
       break;
@@ -172,6 +175,7 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
       break;
     }
     if (observer) observer(data, set_values);
+    coast.update(data.joint_angle(), data.feet_midpoint());
     const Vec3 p = torso_position();
     const Vec3 d{p[0] - start[0], p[1] - start[1], p[2] - start[2]};
     result.forward = d[0] * forward[0] + d[1] * forward[1];
@@ -194,6 +198,7 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
         checkpoint.lateral = result.lateral;
         checkpoint.max_lateral = result.max_lateral;
         checkpoint.held = held;
+        checkpoint.coast = coast;
         cache->insert(key, checkpoint);
       }
     }
@@ -206,6 +211,7 @@ GaitWalkResult walk_playback(const ArticulatedModel& model, const ServoMapping& 
   result.heading = std::atan2(axis[0] * side[0] + axis[1] * side[1],
                               axis[0] * forward[0] + axis[1] * forward[1]);
   result.time = data.time();
+  result.coast_travel = coast.travel();
   result.executed_states = playback.executed_states();
   result.steps = data.steps();
   result.retaken_steps = data.retaken_steps();

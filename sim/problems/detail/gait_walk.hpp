@@ -42,6 +42,7 @@
 #include "proto/evo.pb.h"
 #include "sim/robots/articulated_model.hpp"
 #include "sim/robots/biped.hpp"
+#include "sim/robots/gait_measures.hpp"
 #include "sim/robots/servo_gait.hpp"
 
 namespace evo::sim::detail {
@@ -82,6 +83,7 @@ struct GaitWalkResult {
   double lateral{0.0};      // m, torso sideways position at the end (+ left)
   double max_lateral{0.0};  // m, largest |sideways position| during the walk
   double heading{0.0};  // rad, the torso's forward axis against the course's at the end (+ left)
+  double coast_travel{0.0};  // m, the feet's path while the robot was rigid (CoastMeter)
   int executed_states{0};
   std::uint64_t steps{0};
   std::uint64_t retaken_steps{0};  // BipedOptions::lazy_motor_bounds: steps taken twice
@@ -119,6 +121,7 @@ class GaitWalkCache {
     double lateral{0.0};
     double max_lateral{0.0};
     std::vector<double> held;  // the gear play's horn positions (walk_playback)
+    CoastMeter coast;
   };
   /// Copies the checkpoint for `key` into `out` (and marks it used); false if there is none.
   bool find(const Key& key, Checkpoint& out);

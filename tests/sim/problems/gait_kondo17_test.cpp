@@ -42,6 +42,7 @@ TEST(GaitKondo17, StandardGaitScoresOneAndTSgIsMeasured) {
   EXPECT_EQ(sg.measures.at("fell"), 0.0);
   EXPECT_EQ(sg.measures.at("states"), 6.0);
   EXPECT_DOUBLE_EQ(sg.measures.at("t_sg"), gait.t_sg());
+  EXPECT_LT(sg.measures.at("coast_travel"), 0.01 * sg.measures.at("distance"));  // it walks
 }
 
 TEST(GaitKondo17, SchemaSeedsTheStandardGaitWithPaper7FrozenServos) {
@@ -71,6 +72,7 @@ TEST(GaitKondo17, FallScoresZeroAndStandingStillScoresTheMissedGateValue) {
   EXPECT_EQ(stood.measures.at("fell"), 0.0);
   EXPECT_EQ(stood.measures.at("crossed"), 0.0);
   EXPECT_EQ(stood.measures.at("executed_states"), 100.0);
+  EXPECT_LT(stood.measures.at("coast_travel"), 1e-4);  // rigid, and nowhere to go
 }
 
 TEST(GaitKondo17, LoweringTheStandardGaitsRampsDoesNotMakeItFaster) {
