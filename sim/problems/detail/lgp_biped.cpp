@@ -1,9 +1,11 @@
 #include "sim/problems/detail/lgp_biped.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/hash.hpp"
 #include "sim/problems/detail/real_genome.hpp"
 #include "sim/problems/detail/replay_files.hpp"
 #include "sim/robots/gait_measures.hpp"
@@ -87,6 +89,17 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   };
   const double dt = settings_.world.time_step;
   const auto steps = static_cast<long>(std::llround(settings_.max_time / dt));
+  // Paper II: the hashes of the states visited, the start state first (measure state_period).
+  std::vector<std::uint64_t> visited;
+  const auto state_hash = [&] {
+    std::uint64_t h = algorithms::kFnv1aOffsetBasis;
+    for (const double x : state) h = algorithms::fnv1a_step(h, std::bit_cast<std::uint64_t>(x + 0.0));
+    return h;
+  };
+  if (!closed) {
+    visited.reserve(static_cast<std::size_t>(steps) + 1);
+    visited.push_back(state_hash());
+  }
   if (recording != nullptr) recording->reserve(static_cast<std::size_t>(steps) + 1, dt, model.num_joints());
 
   const std::array<double, 2> foot_start = {forward_coordinate(model, data.foot_position(Side::kLeft)),
@@ -156,6 +169,7 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
         targets[j] = next.target;
       }
       set_servo_targets(model, data, targets);
+      visited.push_back(state_hash());
       need_move = false;
       move_step = 0;
     }
@@ -224,6 +238,18 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   m["effective_length"] = program_runs > 0 ? effective_instructions / static_cast<double>(program_runs) : 0.0;
   m["length"] = programs.empty() ? 0.0 : static_cast<double>(programs[0].size());
   m["program_runs"] = static_cast<double>(program_runs);
+  if (!closed) {
+    // The period of the state sequence at its end: 1 for a fixed point (a held pose once the
+    // move is done), k for a cycle of k states, 0 if the last state had not occurred before.
+    double period = 0.0;
+    for (std::size_t i = visited.size() - 1; i-- > 0;) {
+      if (visited[i] == visited.back()) {
+        period = static_cast<double>(visited.size() - 1 - i);
+        break;
+      }
+    }
+    m["state_period"] = period;
+  }
   if (end == LgpBipedEnd::kBlowUp) {
     // The sensors are unspecified after a blow-up: a flagged result, nothing measured.
     m["blown_up"] = 1.0;

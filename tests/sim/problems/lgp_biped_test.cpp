@@ -522,5 +522,25 @@ TEST(LgpBiped12, InServoUnitsTheStartStateIsTheCentreSoAHoldingProgramStandsStil
   EXPECT_GT(std::abs(moved.fitness - held.fitness) + measure(moved, "fell"), 0.01);
 }
 
+TEST(LgpBiped12, StatePeriodIsOneForAHeldPoseAndTwoForAnAlternatingKnee) {
+  const auto problem = make("lgp.biped12");
+  Code hold;
+  hold.op(0, 0, kAdd, 12).op(12, 0, kSub, 12);
+  EXPECT_EQ(measure(problem->evaluate(hold.genome, 1), "state_period"), 1.0);
+  // r22 = r10 + r10: the left shoulder goes to 255 and stays; r14 = r10 - r2: the left knee
+  // becomes the shoulder's state minus its own: 128, then 0 (clamped to 121, -5 degrees),
+  // 255 - 121 = 134, 121, 134, ...: a cycle of two states.
+  Code swing;
+  swing.op(10, 10, kAdd, 22).op(10, 2, kSub, 14);
+  const Evaluation e = problem->evaluate(swing.genome, 1);
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_EQ(measure(e, "state_period"), 2.0);
+  EXPECT_GT(measure(e, "program_runs"), 10.0);
+  // The closed-loop controller has no state sequence.
+  Code closed;
+  closed.op(kIo, kIo, kMul, kCalc);
+  EXPECT_EQ(make("lgp.biped26")->evaluate(closed.genome, 1).measures.count("state_period"), 0u);
+}
+
 }  // namespace
 }  // namespace evo::sim
