@@ -6,7 +6,8 @@
 // can build populations without knowing the problem), evaluate().
 // Optional: write_replay() (default: nothing to replay), used by `evo replay` and after a run;
 // seed_independent() (default false): true lets a job reuse a result for an identical genome
-// (dispatch.reuse_identical).
+// (dispatch.reuse_identical); canonical() (default: none) widens "identical" to genomes that
+// must evaluate alike (LGP: the same effective programs).
 // Thread-safety: evaluate() is const and must be safe to call from several threads at once;
 // all mutable state of one evaluation lives inside that call.
 // Determinism: evaluate(genome, seed) gives the same Evaluation on one build.
@@ -63,6 +64,12 @@ class Problem {
   /// build; measured timings aside), so a result may stand for every later evaluation of an
   /// identical genome. Problems with evaluation noise drawn from the seed return false.
   virtual bool seed_independent() const { return false; }
+  /// Writes into `out` a genome that every genome evaluating as `genome` does maps to, with
+  /// what cannot change the evaluation left out (LGP: each program's effective instructions),
+  /// and returns true; the default writes nothing and returns false (the genome is its own).
+  /// dispatch.reuse_identical keys results by it. It need not be a valid genome itself.
+  /// @throws InvalidInput as evaluate() for a genome that does not fit schema().
+  virtual bool canonical(const proto::Genome& /*genome*/, proto::Genome& /*out*/) const { return false; }
 };
 
 /// Name -> factory for every problem a process knows. Factories validate the ProblemSpec and

@@ -148,6 +148,7 @@ struct Coordinator::Impl {
   void after_tell(double now);
   void refill(double now);
   bool answer_from_cache(const algorithms::Task& task, double now);
+  ResultCache::Key reuse_key(const proto::Genome& genome) const;
   void send(const Dispatcher::Entry& entry);
   void lose_worker(const std::string& name, const char* why);
   void write_worker_rows(double now);
@@ -894,7 +895,7 @@ void Coordinator::Impl::refill(double now) {
 // once (true); otherwise its key is kept until its result comes back (false).
 bool Coordinator::Impl::answer_from_cache(const algorithms::Task& task, double now) {
   if (!reuse) return false;
-  const ResultCache::Key key = ResultCache::key_of(task.genome);
+  const ResultCache::Key key = reuse_key(task.genome);
   const std::optional<double> fitness = reuse->find(key);
   if (!fitness) {
     reuse_keys.emplace(task.id, key);
@@ -906,6 +907,19 @@ bool Coordinator::Impl::answer_from_cache(const algorithms::Task& task, double n
     after_tell(now);
   }
   return true;
+}
+
+// The genome's key for dispatch.reuse_identical: of its canonical form when the problem has
+// one (LGP: the effective programs, so a child that differs from an evaluated genome only in
+// introns is answered too), else of the genome itself.
+ResultCache::Key Coordinator::Impl::reuse_key(const proto::Genome& genome) const {
+  proto::Genome canonical;
+  try {
+    if (problem->canonical(genome, canonical)) return ResultCache::key_of(canonical);
+  } catch (const InvalidInput&) {
+    // Not a genome of the problem: a worker evaluates it, rejects it and says why.
+  }
+  return ResultCache::key_of(genome);
 }
 
 void Coordinator::Impl::send(const Dispatcher::Entry& entry) {

@@ -3,7 +3,9 @@
 // dispatch.reuse_identical on a problem whose evaluations ignore the seed
 // (Problem::seed_independent). A mutated child that came out identical to its parent (Paper
 // VII's creep mutation leaves about one gait in ten unchanged; LGP children without crossover
-// or mutation; elites copied by generational engines) then costs no simulation.
+// or mutation; elites copied by generational engines) then costs no simulation. The
+// coordinator keys a genome by its Problem::canonical form when the problem has one, so LGP
+// children whose crossover or mutation changed only introns are answered too.
 //
 // Key: two independent 64-bit hashes of the genome's deterministic serialisation (a false
 // match needs a 128-bit collision). Bounded: beyond `capacity` distinct genomes the oldest

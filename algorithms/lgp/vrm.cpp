@@ -202,6 +202,23 @@ Program remove_introns(const Program& program, std::span<const std::uint32_t> ou
   return make_program(std::move(kept));
 }
 
+proto::Genome effective_genome(std::span<const Program> programs, std::span<const std::uint32_t> outputs) {
+  proto::Genome genome;
+  proto::LgpGenome& lgp = *genome.mutable_lgp();
+  for (const Program& program : programs) {
+    proto::LgpProgram& code = *lgp.add_programs();
+    const Program effective = remove_introns(program, outputs);
+    code.mutable_code()->Reserve(static_cast<int>(4 * effective.size()));
+    for (const Instruction& in : effective.instructions) {
+      code.add_code(in.src1);
+      code.add_code(in.op == Op::kSin ? 0 : in.src2);
+      code.add_code(static_cast<std::uint32_t>(in.op));
+      code.add_code(in.dst);
+    }
+  }
+  return genome;
+}
+
 void run(const Program& program, double* registers) {
   const Instruction* const code = program.instructions.data();
   const std::size_t n = program.instructions.size();

@@ -137,6 +137,13 @@ std::vector<bool> effective_instructions(const Program& program,
 /// them as outputs).
 Program remove_introns(const Program& program, std::span<const std::uint32_t> outputs);
 
+/// The effective parts of `programs` (remove_introns for `outputs`) as a genome, one
+/// LgpProgram each, in genome encoding (src1, src2, op, dst; a sine's ignored src2 as 0):
+/// genomes whose programs have the same effective parts give equal ones, so it keys results
+/// of problems whose registers are all loaded before each run (Problem::canonical). Not for
+/// evolution: an empty effective part gives an empty program.
+proto::Genome effective_genome(std::span<const Program> programs, std::span<const std::uint32_t> outputs);
+
 /// Executes `program` once on `registers`; no allocation, no exceptions, no UB on NaN/inf.
 /// @pre `registers` holds at least as many doubles as the register file the program was
 /// decoded for.

@@ -105,6 +105,46 @@ TEST(ReuseEndToEnd, IdenticalGenomesAreAnsweredWithoutAWorkerAndTheRunIsUnchange
   EXPECT_EQ(summary_value(off, "best"), summary_value(on, "best"));
 }
 
+TEST(ReuseEndToEnd, LgpChildrenThatDifferOnlyInIntronsAreAnsweredAndTheRunIsUnchanged) {
+  // Every child is mutated (one instruction changed) and none is an elite, so few children are
+  // byte-identical to an evaluated genome; those whose mutation hit an intron have the same
+  // effective programs as their parent (Problem::canonical) and are answered from it.
+  TestEnv env("reuse-lgp");
+  std::map<bool, long> done;
+  for (const bool reuse : {false, true}) {
+    const std::string name = reuse ? "e2e-reuse-lgp-on" : "e2e-reuse-lgp-off";
+    std::ostringstream t;
+    t << "name: \"" << name << "\"\n"
+      << "problem { name: \"lgp.biped12\" params { key: \"max_time\" value: 0.4 } }\n"
+      << "demes {\n  count: 1\n  size: 20\n"
+      << "  engine { generational { tournament_size: 2 p_best: 1 crossover_probability: 0 "
+      << "mutation_probability: 1 elitism: 0 } }\n"
+      << "  variation { lgp { } }\n"
+      << "}\n"
+      << "budget { evaluations: 600 }\n"
+      << "seed: 5\n"
+      << (reuse ? "dispatch { reuse_identical: true }\n" : "");
+    const auto job = env.write_file(name + ".textproto", t.str());
+    Process coordinator(env.dir(), "coordinator-" + name,
+                        {"coordinator", job.string(), "--run-dir", (env.dir() / name).string(), "--quiet"});
+    Process worker(env.dir(), "worker-" + name, {"worker", "--jobs", name, "--exit-when-done"});
+    ASSERT_EQ(coordinator.wait(milliseconds(120000)), 0) << coordinator.err();
+    ASSERT_EQ(worker.wait(milliseconds(10000)), 0) << worker.err();
+    done[reuse] = tasks_done(worker.err());
+  }
+  const auto off = env.dir() / "e2e-reuse-lgp-off";
+  const auto on = env.dir() / "e2e-reuse-lgp-on";
+  EXPECT_EQ(done[false], 600);
+  const double reused = summary_value(on, "reused");
+  // 184 of the 600 here; keyed by the genomes' own bytes, 1.
+  EXPECT_GT(reused, 100);
+  EXPECT_EQ(static_cast<double>(done[true]) + reused, 600);
+  const std::string stats = read_file(off / "stats.csv");
+  ASSERT_GT(stats.size(), 200u);
+  EXPECT_EQ(stats, read_file(on / "stats.csv"));
+  EXPECT_EQ(summary_value(off, "best"), summary_value(on, "best"));
+}
+
 TEST(ReuseEndToEnd, ReuseWithEvaluationNoiseIsRefusedNamingTheField) {
   TestEnv env("reuse-noise");
   const auto job = env.write_file(

@@ -63,6 +63,11 @@ algorithms::Evaluation LgpBipedProblem::evaluate(const proto::Genome& genome,
   return run(genome, seed, nullptr);
 }
 
+bool LgpBipedProblem::canonical(const proto::Genome& genome, proto::Genome& out) const {
+  out = lgp::effective_genome(vrm_.decode(genome), outputs_);
+  return true;
+}
+
 algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::uint64_t seed,
                                             GaitRecording* recording) const {
   // Decoding is the validation: a genome that decodes is safe to run.

@@ -125,6 +125,9 @@ class LgpBipedProblem final : public algorithms::Problem {
   std::string name() const override { return name_; }
   /// Paper III: every individual is evaluated under identical conditions.
   bool seed_independent() const override { return true; }
+  /// The genome's effective programs (lgp::effective_genome): every register is loaded
+  /// before each program run, so genomes with the same effective programs evaluate alike.
+  bool canonical(const proto::Genome& genome, proto::Genome& out) const override;
   proto::GenomeSchema schema() const override;
   algorithms::Evaluation evaluate(const proto::Genome& genome, std::uint64_t seed) const override;
   /// Writes <stem>.csv (per-step samples), <stem>.svg (stick figures and feet heights) and

@@ -466,5 +466,28 @@ TEST(IntronRemoval, NeverChangesTheOutputsOfRandomPaperTwoPrograms) {
   expect_outputs_unchanged(paper2_schema(), InitialLength{20.0, 5.0, 1, 256}, 3);
 }
 
+TEST(EffectiveGenome, IsTheEffectiveInstructionsSoIntronVariantsGiveTheSameOne) {
+  const Vrm vrm = Vrm::from_schema(small_schema());
+  const std::vector<std::uint32_t> outputs = {2};
+  const auto genome_of = [&](const std::vector<Code>& code) {
+    return effective_genome(std::vector<Program>{vrm.decode(program_of(code), "p")}, outputs);
+  };
+  const proto::Genome hand = genome_of(kHandWritten);
+  // The effective instructions of the hand-written program, in genome encoding, the sine's
+  // src2 as 0.
+  EXPECT_THAT(hand.lgp().programs(0).code(),
+              ElementsAre(0, 1, 1, 4, 5, 1, 2, 3, 3, 0, 1, 2, 0, 7, 6, 2, 4, 0, 5, 2));
+  // An intron changed (instruction 1 writes r3 before r3 is rewritten; 6..10 reach no
+  // output) and the sine's ignored src2 changed: the same effective genome.
+  std::vector<Code> variant = kHandWritten;
+  variant[1] = {1, 1, 2, 3};
+  variant[8] = {2, 0, 7, 4};
+  variant[5] = {4, 1, 5, 2};
+  EXPECT_EQ(genome_of(variant).SerializeAsString(), hand.SerializeAsString());
+  // An effective instruction changed: another.
+  variant[2] = {5, 0, 2, 3};
+  EXPECT_NE(genome_of(variant).SerializeAsString(), hand.SerializeAsString());
+}
+
 }  // namespace
 }  // namespace evo::algorithms::lgp

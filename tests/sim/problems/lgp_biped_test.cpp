@@ -394,6 +394,33 @@ TEST(LgpBiped26, ProgramsThatMakeInfAndNanDriveNoMotor) {
   EXPECT_TRUE(std::isfinite(e.fitness));
 }
 
+TEST(LgpBiped26, GenomesWithTheSameEffectiveProgramsHaveOneCanonicalFormAndEvaluateAlike) {
+  const auto problem = make("lgp.biped26");
+  // r26 = r0 * r0 (the left ankle's angle squared drives it), and the same after an intron:
+  // r26 = r1 + r1, overwritten before it is read.
+  Code plain, padded, other;
+  plain.op(kIo, kIo, kMul, kCalc);
+  padded.op(kIo + 1, kIo + 1, kAdd, kCalc).op(kIo, kIo, kMul, kCalc);
+  other.op(kIo + 1, kIo + 1, kAdd, kCalc);
+  proto::Genome a, b, c;
+  ASSERT_TRUE(problem->canonical(plain.genome, a));
+  ASSERT_TRUE(problem->canonical(padded.genome, b));
+  ASSERT_TRUE(problem->canonical(other.genome, c));
+  EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
+  EXPECT_NE(a.SerializeAsString(), c.SerializeAsString());
+  Evaluation x = problem->evaluate(plain.genome, 1), y = problem->evaluate(padded.genome, 7);
+  EXPECT_EQ(x.fitness, y.fitness);
+  EXPECT_EQ(measure(x, "length"), 1.0);
+  EXPECT_EQ(measure(y, "length"), 2.0);
+  x.measures.erase("length");
+  y.measures.erase("length");
+  EXPECT_EQ(x.measures, y.measures);
+  // A genome that does not decode is rejected as evaluate() rejects it.
+  Code bad;
+  bad.op(kIo, kIo, kMul, kIo);
+  EXPECT_THROW(problem->canonical(bad.genome, a), InvalidInput);
+}
+
 TEST(LgpBiped26, GenomesWithOutOfRangeRegistersOrOpsAreRejectedNotRun) {
   const auto problem = make("lgp.biped26");
   Code bad_register;
