@@ -549,6 +549,27 @@ TEST(LgpBiped12, InServoUnitsTheStartStateIsTheCentreSoAHoldingProgramStandsStil
   EXPECT_GT(std::abs(moved.fitness - held.fitness) + measure(moved, "fell"), 0.01);
 }
 
+TEST(LgpBiped12, TheWOnePointFiveBestCreepsForwardInATwoStateCycleWithoutAFall) {
+  // examples/genomes/lgp_biped12_w15_creep.textproto, from examples/lgp_biped12_w15.textproto:
+  // 7 effective instructions of 41.
+  const auto problem = make("lgp.biped12", {{"w", 1.5}});
+  const Evaluation e = problem->evaluate(genome_file("genomes/lgp_biped12_w15_creep.textproto"), 1);
+  EXPECT_NEAR(e.fitness, 0.98533287574244377, 1e-9);
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_NEAR(measure(e, "time"), 20.0, 1e-6);
+  EXPECT_EQ(measure(e, "state_period"), 2.0);
+  EXPECT_EQ(measure(e, "effective_length"), 7.0);
+  EXPECT_GT(measure(e, "distance"), 0.54);
+  EXPECT_NEAR(e.fitness,
+              1.5 * (1.0 - measure(e, "head_height_start") / measure(e, "head_height")) + 2.0 * measure(e, "distance"),
+              1e-9);
+  // Paper II's W = 10 ranks it lower for the 7 % it crouches: 0.36.
+  const Evaluation w10 = make("lgp.biped12")->evaluate(genome_file("genomes/lgp_biped12_w15_creep.textproto"), 1);
+  EXPECT_NEAR(w10.fitness,
+              10.0 * (1.0 - measure(e, "head_height_start") / measure(e, "head_height")) + 2.0 * measure(e, "distance"),
+              1e-9);
+}
+
 TEST(LgpBiped12, StatePeriodIsOneForAHeldPoseAndTwoForAnAlternatingKnee) {
   const auto problem = make("lgp.biped12");
   Code hold;
