@@ -110,7 +110,7 @@ inline constexpr double kCoastJointMotion = 1e-3;  // rad, summed over the DOFs 
 /// construction only.
 class CoastMeter {
  public:
-  /// A meter to assign to (a placeholder in a saved state).
+  /// An empty meter (no travel, one-step windows), for a saved walk state to be assigned to.
   CoastMeter() = default;
   /// `angles`, `feet`: the joint angles and the feet midpoint (x, y, z) before the first step.
   CoastMeter(long window_steps, double still_motion, std::span<const double> angles, const Vec3& feet)
