@@ -36,6 +36,14 @@
 //   min_swing_time 0.05 s, quick_step_iterations 40, servo_units 1 (paper: integer
 //   servo set values; 0 = target angles in rad), motor_speed_scale 1 (multiplies the
 //   model file's preset joint speeds), friction 1 (the floor's Coulomb mu, ours).
+// Option start_pose (ours, both LGP bipeds): "dof=degrees,..." a pose the servos take over
+// settle_time (2 s, the first half moving there evenly) before the evaluation starts, and
+// from which it is measured (h_start, the feet's start, the fall rule, the energy); the
+// state registers start at its set values. Param synchronised_moves (ours, 0): the joints of
+// a move arrive together, the farthest at its preset speed (a keyframe servo controller),
+// instead of each servo at its full speed. Crouched (examples/lgp_biped12_crouch.textproto:
+// knees 90 degrees, head at 0.85) with synchronised moves, standing up scores 1.51 at W = 10,
+// Paper II's "around 1.5 indicate a standstill"; each servo at full speed it falls over.
 // Option model: a model file (default models/biped12.model). Option active_joints: the
 // joints the program moves (comma-separated), the others keep their start state; unset: all.
 // Params exact (1, the default here: dWorldStep; 0: QuickStep) and weld_held (ours, 0; 1
@@ -84,7 +92,7 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "quick_step_iterations", "servo_units",
                    "friction", "active_joints", "stop_margin", "exact", "weld_held", "step_share",
-                   "coast_stop", "stall_progress"});
+                   "coast_stop", "stall_progress", "start_pose", "settle_time", "synchronised_moves"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kOpenLoopStates;
         settings.world = paper2_world_config();
@@ -98,6 +106,7 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
             algorithms::param_or(spec, "move_tolerance", kDefaultMoveTolerance, 1e-6, 10.0);
         settings.move_max_steps =
             detail::int_param_or(spec, "move_max_steps", kDefaultMoveMaxSteps, 1, 100000);
+        settings.synchronised_moves = detail::int_param_or(spec, "synchronised_moves", 0, 0, 1) == 1;
         settings.servo_units = algorithms::param_or(spec, "servo_units", kDefaultServoUnits, 0.0, 1.0) >= 0.5;
         settings.servo_zero = kServoZero;
         settings.servo_max_value = kPaperServoMaxValue;

@@ -73,7 +73,7 @@ void register_lgp_biped26(algorithms::ProblemRegistry& registry) {
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "calculation_angles", "imu_gravity",
                    "quick_step_iterations", "friction", "active_joints", "stop_margin", "exact",
-                   "weld_held", "step_share", "coast_stop", "stall_progress"});
+                   "weld_held", "step_share", "coast_stop", "stall_progress", "start_pose", "settle_time"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kClosedLoopSignum;
         settings.world = paper3_world_config();

@@ -560,10 +560,20 @@ void reset_biped(const ArticulatedModel& model, BipedData& data, std::uint64_t s
   std::fill(data.motor_saturated_.begin(), data.motor_saturated_.end(), 0);
   data.retaken_steps_ = 0;
   data.pushed_link_ = -1;
+  data.start_head_height_ = model.head_position[2];
+  data.torso_start_height_ = model.link_center[static_cast<std::size_t>(model.torso_link)][2];
   data.total_energy_ = 0.0;
   data.fallen_ = false;
   data.blown_up_ = false;
   data.read_sensors(model, true);
+  data.step_energy_ = 0.0;
+  data.total_energy_ = 0.0;
+}
+
+void rebase_biped_start(const ArticulatedModel& model, BipedData& data) {
+  data.check(model);
+  data.start_head_height_ = data.head_position_[2];
+  data.torso_start_height_ = data.link_position(model.torso_link)[2];
   data.step_energy_ = 0.0;
   data.total_energy_ = 0.0;
 }

@@ -287,6 +287,7 @@ class BipedData : private BipedState {
 
  private:
   friend void reset_biped(const ArticulatedModel& model, BipedData& data, std::uint64_t seed);
+  friend void rebase_biped_start(const ArticulatedModel& model, BipedData& data);
   friend void set_direction_commands(const ArticulatedModel& model, BipedData& data,
                                      std::span<const int> directions);
   friend void set_servo_targets(const ArticulatedModel& model, BipedData& data,
@@ -363,6 +364,12 @@ void restore_biped(BipedData& data, const BipedSnapshot& snapshot);
 /// Puts the robot back into the start pose at rest, clears commands (all hold), sensors,
 /// energy and flags, and reseeds dRand (kQuick). @pre `data` was made from `model`.
 void reset_biped(const ArticulatedModel& model, BipedData& data, std::uint64_t seed = 0);
+
+/// Makes the robot's current pose its start for what is measured from the start: the head
+/// height of the fall rule (start_head_height) and the torso height of the lift spring; the
+/// energy count starts again at 0. For a start pose the servos reach after the robot is built
+/// in the model's pose (all angles 0). @pre `data` was made from `model`.
+void rebase_biped_start(const ArticulatedModel& model, BipedData& data);
 
 /// Direction mode: `directions` (num_dofs) of -1, 0 or +1. @pre size and values as said.
 void set_direction_commands(const ArticulatedModel& model, BipedData& data,

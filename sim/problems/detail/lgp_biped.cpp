@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <numbers>
+#include <string>
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/hash.hpp"
@@ -23,6 +25,7 @@ constexpr double kMaxSpeedWindow = 5.0;  // s, for the max_speed measure
 constexpr double kCoastStopPath = 0.01;      // m in a coasting window ends a run (coast_stop)
 constexpr std::size_t kImuSensors = 12;  // head acc 3, head rate 3, left foot 3, right foot 3
 constexpr std::uint64_t kSimulationSeed = 0;  // every evaluation, every replay
+constexpr double kStartPoseHoldCheck = 1.0;   // s a start pose must be held after settling
 
 int signum_direction(double x, double kappa) {
   if (!std::isfinite(x)) return 0;  // no command from a non-finite register
@@ -49,6 +52,51 @@ LgpBipedProblem::LgpBipedProblem(std::string name, LgpBipedSettings settings)
       registers.sensor_count() != 0 && registers.sensor_count() != kImuSensors) {
     throw InvalidInput("problem: the closed-loop VRM takes 0 or 12 sensor registers");
   }
+  if (!settings_.start_angles.empty()) {
+    // The same for every genome: checked once here, so a pose the robot cannot hold is a
+    // job-file error, not a fitness.
+    BipedData data(settings_.model, settings_.world, settings_.options, kSimulationSeed);
+    std::vector<double> state(dofs, 0.0), targets(dofs, 0.0);
+    // It must also hold the pose for a second afterwards: a settle_time too short for the
+    // robot to come to rest shows as a fall there.
+    bool holds = take_start_pose(data, state, targets);
+    const auto hold_steps = std::lround(kStartPoseHoldCheck / settings_.world.time_step);
+    for (long i = 0; holds && i < hold_steps; ++i) {
+      holds = step_biped(settings_.model, data) != StepStatus::kBlownUp && !data.fallen();
+    }
+    if (!holds) {
+      throw InvalidInput("problem.options[\"start_pose\"]: the robot falls while it takes this pose "
+                         "(settle_time " + std::to_string(settings_.settle_time) + " s)");
+    }
+  }
+}
+
+bool LgpBipedProblem::take_start_pose(BipedData& data, std::vector<double>& state,
+                                      std::vector<double>& targets) const {
+  const ArticulatedModel& model = settings_.model;
+  for (std::size_t d = 0; d < model.num_dofs(); ++d) {
+    const double angle = settings_.start_angles[d];
+    // In servo units the pose is the nearest set value's angle, as every later state.
+    const double x = settings_.servo_units ? settings_.servo_zero + angle / settings_.servo_rad_per_unit : angle;
+    const OpenLoopState start = next_open_loop_state(settings_, d, x, 0.0, 0.0);
+    state[d] = start.state;
+    targets[d] = start.target;
+  }
+  // The servos' full speed throws the robot over on the way down: the targets move there
+  // evenly over the first half of settle_time, and the second half lets it come to rest.
+  const auto steps = std::max<long>(2, std::lround(settings_.settle_time / settings_.world.time_step));
+  const long ramp = steps / 2;
+  std::vector<double> on_the_way(targets.size());
+  for (long i = 0; i < steps; ++i) {
+    if (i <= ramp) {
+      const double share = static_cast<double>(i + 1) / static_cast<double>(ramp + 1);
+      for (std::size_t d = 0; d < targets.size(); ++d) on_the_way[d] = share * targets[d];
+      set_servo_targets(model, data, on_the_way);
+    }
+    if (step_biped(model, data) == StepStatus::kBlownUp || data.fallen()) return false;
+  }
+  rebase_biped_start(model, data);
+  return true;
 }
 
 proto::GenomeSchema LgpBipedProblem::schema() const {
@@ -89,6 +137,11 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   std::vector<double> targets(dofs, 0.0);
   // Paper II: the state the program maps to the next one, in register units.
   std::vector<double> state(dofs, settings_.servo_units ? settings_.servo_zero : 0.0);
+  if (!settings_.start_angles.empty()) {
+    // Deterministic, and checked by the constructor: it cannot fail here.
+    EVO_DEMAND(take_start_pose(data, state, targets));
+  }
+  const double start_time = data.time();  // the evaluation's clock starts in the start pose
   const auto active = [&](std::size_t d) {
     return settings_.active_dofs.empty() || settings_.active_dofs[d] != 0;
   };
@@ -126,6 +179,9 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   LgpBipedEnd end = LgpBipedEnd::kTime;
   long move_step = 0;
   bool need_move = true;
+  // synchronised_moves: the move's start and end targets and its length in steps.
+  std::vector<double> move_from(dofs, 0.0), move_to(dofs, 0.0), move_targets(dofs, 0.0);
+  long move_steps = 1;
   double effective_instructions = 0.0;
   long program_runs = 0;
   long step = 0;
@@ -133,7 +189,7 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
     if (closed) {
       if (step % settings_.control_interval == 0) {
         const std::size_t part =
-            effective.size() > 1 && data.time() >= settings_.dual_switch_time ? 1 : 0;
+            effective.size() > 1 && data.time() - start_time >= settings_.dual_switch_time ? 1 : 0;
         const auto& angle = data.joint_angle();
         for (std::size_t j = 0; j < dofs; ++j) {
           registers[file.io_begin() + j] = angle[j];
@@ -166,19 +222,29 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
       lgp::run(effective[0], registers.data());
       effective_instructions += static_cast<double>(effective[0].size());
       ++program_runs;
+      move_from = targets;
+      double move_seconds = 0.0;
       for (std::size_t j = 0; j < dofs; ++j) {
         if (!active(j)) continue;  // keeps its start state
         const OpenLoopState next =
             next_open_loop_state(settings_, j, registers[file.calculation_begin() + j], state[j], targets[j]);
         state[j] = next.state;
         targets[j] = next.target;
+        move_seconds = std::max(move_seconds, std::abs(targets[j] - move_from[j]) /
+                                                  (model.dof_speed[j] * settings_.options.speed_scale));
       }
-      set_servo_targets(model, data, targets);
+      move_steps = std::max<long>(1, std::lround(std::ceil(move_seconds / dt)));
+      if (!settings_.synchronised_moves) set_servo_targets(model, data, targets);
       visited.push_back(state_hash());
       need_move = false;
       move_step = 0;
     }
 
+    if (!closed && settings_.synchronised_moves) {
+      const double share = std::min(1.0, static_cast<double>(move_step + 1) / static_cast<double>(move_steps));
+      for (std::size_t j = 0; j < dofs; ++j) move_targets[j] = move_from[j] + share * (targets[j] - move_from[j]);
+      set_servo_targets(model, data, move_targets);
+    }
     if (step_biped(model, data) == StepStatus::kBlownUp) {
       end = LgpBipedEnd::kBlowUp;
       break;
@@ -258,11 +324,11 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   if (end == LgpBipedEnd::kBlowUp) {
     // The sensors are unspecified after a blow-up: a flagged result, nothing measured.
     m["blown_up"] = 1.0;
-    m["time"] = data.time();
+    m["time"] = data.time() - start_time;
     evaluation.fitness = 0.0;
     return evaluation;
   }
-  const double time = data.time();
+  const double time = data.time() - start_time;
   const double distance = 0.5 * (displacement(Side::kLeft) + displacement(Side::kRight));
   m["blown_up"] = 0.0;
   m["time"] = time;
@@ -383,6 +449,39 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
       for (std::size_t d = first; d < first + count; ++d) settings.active_dofs[d] = 1;
     }
   }
+  // Ours: a start pose the servos take before the evaluation starts, "dof=degrees,..." with
+  // the model's DOF names (a universal joint's are name.1 and name.2); unnamed DOFs stay at 0.
+  const auto pose = spec.options().find("start_pose");
+  if (pose != spec.options().end()) {
+    const ArticulatedModel& m = settings.model;
+    const std::string where = "problem.options[\"start_pose\"]: ";
+    settings.start_angles.assign(m.num_dofs(), 0.0);
+    for (const std::string& entry : split_on(pose->second, ',')) {
+      const std::size_t equals = entry.find('=');
+      const std::string name = entry.substr(0, equals);
+      const auto dof = std::find(m.dof_name.begin(), m.dof_name.end(), name);
+      if (equals == std::string::npos || dof == m.dof_name.end()) {
+        throw InvalidInput(where + "\"" + entry + "\" is not DOF=DEGREES with a DOF of " + model);
+      }
+      const std::string number = entry.substr(equals + 1);
+      std::size_t used = 0;
+      double degrees = 0.0;
+      try {
+        degrees = std::stod(number, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      const auto d = static_cast<std::size_t>(dof - m.dof_name.begin());
+      const double angle = degrees * std::numbers::pi / 180.0;
+      if (used == 0 || used != number.size() || !std::isfinite(degrees) ||
+          angle < m.dof_lower_limit[d] || angle > m.dof_upper_limit[d]) {
+        throw InvalidInput(where + name + ": \"" + number + "\" is not an angle in degrees within the "
+                           "joint's limits");
+      }
+      settings.start_angles[d] = angle;
+    }
+  }
+  settings.settle_time = algorithms::param_or(spec, "settle_time", settings.settle_time, 0.0, 60.0);
   // Ours: the solver and the held DOFs. exact = dWorldStep (ODE's exact LCP) instead of
   // QuickStep, whose iteration noise lets held feet slide (README "LGP bipeds"); weld_held
   // welds every DOF active_joints leaves out (they hold their start angle 0 anyway), so the
@@ -396,7 +495,12 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
     }
     settings.options.welded_dofs.clear();
     for (std::size_t d = 0; d < settings.active_dofs.size(); ++d) {
-      if (settings.active_dofs[d] == 0) settings.options.welded_dofs.push_back(static_cast<int>(d));
+      if (settings.active_dofs[d] != 0) continue;
+      if (!settings.start_angles.empty() && settings.start_angles[d] != 0.0) {
+        throw InvalidInput("problem.params.weld_held: welds " + settings.model.dof_name[d] +
+                           " at 0, and options.start_pose sets it to another angle");
+      }
+      settings.options.welded_dofs.push_back(static_cast<int>(d));
     }
   }
   auto& schema = settings.schema;

@@ -86,6 +86,11 @@ struct LgpBipedSettings {
   double weight_w{10.0};
   double move_tolerance{0.02};  // rad
   int move_max_steps{63};
+  /// Ours (param synchronised_moves): a move's targets travel from the last state to the
+  /// next together, each joint at the speed that makes them all arrive when the joint with
+  /// the farthest way at its preset speed does (a keyframe servo controller's move), instead
+  /// of every servo running at its own full speed to its target.
+  bool synchronised_moves{false};
   /// Paper II's state registers: false = target angles in rad (the start pose all 0); true
   /// = servo set values (integers, the start pose at servo_zero; see the file comment).
   bool servo_units{false};
@@ -111,6 +116,11 @@ struct LgpBipedSettings {
   /// active_joints, ours: a stage of Paper III's walkers "activated the hip joints
   /// primarily"). Empty: every DOF is driven.
   std::vector<char> active_dofs;
+  /// (num_dofs) rad (option start_pose, ours): the pose the servos take, over settle_time,
+  /// before the evaluation starts from it; the fall rule, the energy, the distances and eq. 1's
+  /// h_start are measured from that pose. Empty: the model's pose (every angle 0).
+  std::vector<double> start_angles;
+  double settle_time{2.0};  // s: the pose is reached evenly over its first half
 };
 
 /// Why an evaluation ended (the `end` measure).
@@ -145,6 +155,10 @@ class LgpBipedProblem final : public algorithms::Problem {
   LgpBipedSettings settings_;
   algorithms::lgp::Vrm vrm_;
   std::vector<std::uint32_t> outputs_;  // the calculation registers
+  // start_angles: sets Paper II's `state` and the servo `targets` (num_dofs each) to the
+  // start pose and steps `data` until the servos have held it for settle_time, then rebases
+  // the start there. False if the robot fell or blew up on the way.
+  bool take_start_pose(BipedData& data, std::vector<double>& state, std::vector<double>& targets) const;
 };
 
 /// Paper II: a DOF's next state (register units) and target angle (rad) from the program's

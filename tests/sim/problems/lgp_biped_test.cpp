@@ -570,6 +570,95 @@ TEST(LgpBiped12, TheWOnePointFiveBestCreepsForwardInATwoStateCycleWithoutAFall) 
               1e-9);
 }
 
+// examples/lgp_biped12_crouch.textproto's problem: knees 90 degrees, hips and ankles -45.
+proto::ProblemSpec crouched(std::map<std::string, double> params = {}) {
+  proto::ProblemSpec spec;
+  spec.set_name("lgp.biped12");
+  (*spec.mutable_options())["start_pose"] =
+      "left_knee=90,right_knee=90,left_hip_pitch=-45,right_hip_pitch=-45,left_ankle_pitch=-45,"
+      "right_ankle_pitch=-45";
+  for (const auto& [k, v] : params) (*spec.mutable_params())[k] = v;
+  return spec;
+}
+
+// r(12 + d) = r10 + r10 - r10 = 128 (the left shoulder's start state) for the legs' pitch
+// DOFs: the next state is the straight pose, and it stays there.
+Code stand_up() {
+  Code code;
+  for (const std::uint32_t d : {1u, 2u, 3u, 6u, 7u, 8u}) code.op(10, 10, kAdd, 12 + d).op(12 + d, 10, kSub, 12 + d);
+  return code;
+}
+
+TEST(LgpBiped12, TheEvaluationStartsFromTheStartPoseAndMeasuresFromIt) {
+  const auto problem = builtin_problems().make(crouched());
+  Code hold;
+  hold.op(0, 0, kAdd, 12).op(12, 0, kSub, 12);  // r12 = the left ankle roll's own state
+  const Evaluation e = problem->evaluate(hold.genome, 1);
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_NEAR(measure(e, "time"), 20.0, 1e-6);  // the 2 s of settling are not counted
+  // The head starts at 0.85 of the straight pose's 0.300 m and stays there: eq. 1 gives 0.
+  EXPECT_NEAR(measure(e, "head_height_start"), 0.2548, 0.001);
+  EXPECT_NEAR(measure(e, "head_height"), measure(e, "head_height_start"), 1e-4);
+  EXPECT_NEAR(e.fitness, 0.0, 1e-3);
+  EXPECT_LT(measure(e, "energy"), 0.05);  // the settling's work is not counted
+  // The state registers start at the pose's set values: the program that holds the straight
+  // pose (every state 128) stands the robot up.
+  const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
+  EXPECT_NEAR(settings.start_angles[2], 0.5 * std::numbers::pi, 1e-12);
+  EXPECT_EQ(settings.start_angles[0], 0.0);
+}
+
+TEST(LgpBiped12, StandingUpFromTheCrouchScoresPaperTwosStandstillWhenMovesAreSynchronised) {
+  // Paper II: "a value around 1.5 indicate a standstill". All joints arriving together keep
+  // the torso upright on the way up: W (1 - 0.2548 / 0.300) = 1.51.
+  const Evaluation synchronised =
+      builtin_problems().make(crouched({{"synchronised_moves", 1}}))->evaluate(stand_up().genome, 1);
+  EXPECT_EQ(measure(synchronised, "fell"), 0.0);
+  EXPECT_NEAR(measure(synchronised, "head_height"), 0.300, 0.001);
+  EXPECT_NEAR(synchronised.fitness, 1.51, 0.01);
+  EXPECT_LT(std::abs(measure(synchronised, "distance")), 0.005);
+  // Each servo at its own full speed: the hips and ankles are straight while the knees are
+  // still half bent, and the robot falls over backwards.
+  const Evaluation own_speed = builtin_problems().make(crouched())->evaluate(stand_up().genome, 1);
+  EXPECT_EQ(measure(own_speed, "fell"), 1.0);
+  EXPECT_LT(own_speed.fitness, -5.0);
+  // Straight start: the same program holds the start pose, 0.
+  const Evaluation straight = make("lgp.biped12", {{"synchronised_moves", 1}})->evaluate(stand_up().genome, 1);
+  EXPECT_NEAR(straight.fitness, 0.0, 1e-3);
+}
+
+TEST(LgpBiped12, BadStartPosesAreRejectedNamingTheField) {
+  const auto rejects = [](proto::ProblemSpec spec, const std::string& pose, const std::string& wanted) {
+    if (!pose.empty()) (*spec.mutable_options())["start_pose"] = pose;
+    try {
+      builtin_problems().make(spec);
+      ADD_FAILURE() << "accepted: " << pose;
+    } catch (const InvalidInput& error) {
+      const std::string what = error.what();
+      EXPECT_NE(what.find("start_pose"), std::string::npos) << what;
+      EXPECT_NE(what.find(wanted), std::string::npos) << what;
+    }
+  };
+  const proto::ProblemSpec plain = crouched();
+  rejects(plain, "left_knee=40,tail=3", "\"tail=3\"");
+  rejects(plain, "left_knee", "\"left_knee\"");
+  rejects(plain, "left_knee=forty", "\"forty\"");
+  rejects(plain, "left_knee=40x", "\"40x\"");
+  rejects(plain, "left_knee=150", "limits");  // the knee bends -5..130 degrees
+  rejects(plain, "left_knee=nan", "\"nan\"");
+  // A pose reached too fast to hold: the robot falls while it settles.
+  rejects(crouched({{"settle_time", 0.02}}), "", "falls");
+  // weld_held welds at 0, so it cannot hold a DOF of the pose elsewhere.
+  proto::ProblemSpec welded = crouched({{"weld_held", 1}});
+  (*welded.mutable_options())["active_joints"] = "left_hip_pitch,right_hip_pitch";
+  try {
+    builtin_problems().make(welded);
+    ADD_FAILURE() << "weld_held with a start pose on a welded DOF was accepted";
+  } catch (const InvalidInput& error) {
+    EXPECT_NE(std::string(error.what()).find("start_pose"), std::string::npos) << error.what();
+  }
+}
+
 TEST(LgpBiped12, StatePeriodIsOneForAHeldPoseAndTwoForAnAlternatingKnee) {
   const auto problem = make("lgp.biped12");
   Code hold;
