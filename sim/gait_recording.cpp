@@ -51,14 +51,15 @@ void GaitRecording::reserve(std::size_t steps, double time_step, std::size_t joi
 
 void GaitRecording::add(const ArticulatedModel& model, const BipedData& data,
                         double fitness_so_far) {
-  time_.push_back(data.time());
+  const double time = data.time() - clock_start_;
+  time_.push_back(time);
   head_height_.push_back(data.head_height());
   foot_[0].push_back(data.foot_position(Side::kLeft));
   foot_[1].push_back(data.foot_position(Side::kRight));
   torso_forward_.push_back(forward_coordinate(model, data.link_position(model.torso_link)));
   energy_.push_back(data.total_energy());
   fitness_.push_back(fitness_so_far);
-  if (data.time() + 1e-9 < next_frame_) return;
+  if (time + 1e-9 < next_frame_) return;
   next_frame_ += frame_interval_;
   std::vector<double> bones;
   bones.reserve(8 * model.num_joints());
@@ -72,7 +73,7 @@ void GaitRecording::add(const ArticulatedModel& model, const BipedData& data,
       bones.push_back(anchor[2]);
     }
   }
-  frame_time_.push_back(data.time());
+  frame_time_.push_back(time);
   frame_bones_.push_back(std::move(bones));
 }
 

@@ -28,6 +28,9 @@ class GaitRecording {
 
   /// Makes room for `steps` samples and the frames of `steps * time_step` seconds.
   void reserve(std::size_t steps, double time_step, std::size_t joints);
+  /// The simulated time the recording's clock starts at (0 unless set: a run that first
+  /// takes a start pose counts from the end of it). Set before the first add.
+  void set_clock_start(double seconds) { clock_start_ = seconds; }
   /// Appends the state after a step; takes a frame when its time has come.
   void add(const ArticulatedModel& model, const BipedData& data, double fitness_so_far);
 
@@ -47,6 +50,7 @@ class GaitRecording {
  private:
   double frame_interval_;
   double next_frame_{0.0};
+  double clock_start_{0.0};
   std::vector<double> time_;                     // (samples)
   std::vector<double> head_height_;              // (samples)
   std::array<std::vector<Vec3>, 2> foot_;        // (2 x samples) by Side

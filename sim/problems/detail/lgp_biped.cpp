@@ -142,6 +142,7 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
     EVO_DEMAND(take_start_pose(data, state, targets));
   }
   const double start_time = data.time();  // the evaluation's clock starts in the start pose
+  if (recording != nullptr) recording->set_clock_start(start_time);
   const auto active = [&](std::size_t d) {
     return settings_.active_dofs.empty() || settings_.active_dofs[d] != 0;
   };

@@ -10,6 +10,7 @@
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/representation.hpp"
+#include "sim/gait_recording.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/lgp_biped.hpp"
 #include "tests/sim/problems/genome_files.hpp"
@@ -601,6 +602,13 @@ TEST(LgpBiped12, TheEvaluationStartsFromTheStartPoseAndMeasuresFromIt) {
   EXPECT_NEAR(measure(e, "head_height"), measure(e, "head_height_start"), 1e-4);
   EXPECT_NEAR(e.fitness, 0.0, 1e-3);
   EXPECT_LT(measure(e, "energy"), 0.05);  // the settling's work is not counted
+  // A replay's clock starts there too.
+  GaitRecording recording(0.25);
+  dynamic_cast<const detail::LgpBipedProblem&>(*problem).run(hold.genome, 1, &recording);
+  ASSERT_GT(recording.size(), 2000u);
+  EXPECT_NEAR(recording.time(0), 0.008, 1e-9);
+  EXPECT_NEAR(recording.time(recording.size() - 1), 20.0, 1e-6);
+  EXPECT_NEAR(recording.frame_time(0), 0.008, 1e-9);
   // The state registers start at the pose's set values: the program that holds the straight
   // pose (every state 128) stands the robot up.
   const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
