@@ -44,6 +44,8 @@
 // instead of each servo at its full speed. Crouched (examples/lgp_biped12_crouch.textproto:
 // knees 90 degrees, head at 0.85) with synchronised moves, standing up scores 1.51 at W = 10,
 // Paper II's "around 1.5 indicate a standstill"; each servo at full speed it falls over.
+// Param rest_stop (ours, 0): end an evaluation (end 8) at a fixed point of the state map
+// once the robot has been at rest for 0.5 s; eq. 1 is then what the full run would give.
 // Option model: a model file (default models/biped12.model). Option active_joints: the
 // joints the program moves (comma-separated), the others keep their start state; unset: all.
 // Params exact (1, the default here: dWorldStep; 0: QuickStep) and weld_held (ours, 0; 1
@@ -92,7 +94,7 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "quick_step_iterations", "servo_units",
                    "friction", "active_joints", "stop_margin", "exact", "weld_held", "step_share",
-                   "coast_stop", "stall_progress", "start_pose", "settle_time", "synchronised_moves"});
+                   "coast_stop", "stall_progress", "start_pose", "settle_time", "synchronised_moves", "rest_stop"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kOpenLoopStates;
         settings.world = paper2_world_config();
@@ -107,6 +109,7 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
         settings.move_max_steps =
             detail::int_param_or(spec, "move_max_steps", kDefaultMoveMaxSteps, 1, 100000);
         settings.synchronised_moves = detail::int_param_or(spec, "synchronised_moves", 0, 0, 1) == 1;
+        settings.rest_stop = detail::int_param_or(spec, "rest_stop", 0, 0, 1) == 1;
         settings.servo_units = algorithms::param_or(spec, "servo_units", kDefaultServoUnits, 0.0, 1.0) >= 0.5;
         settings.servo_zero = kServoZero;
         settings.servo_max_value = kPaperServoMaxValue;

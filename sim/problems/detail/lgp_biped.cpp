@@ -26,6 +26,9 @@ constexpr double kCoastStopPath = 0.01;      // m in a coasting window ends a ru
 constexpr std::size_t kImuSensors = 12;  // head acc 3, head rate 3, left foot 3, right foot 3
 constexpr std::uint64_t kSimulationSeed = 0;  // every evaluation, every replay
 constexpr double kStartPoseHoldCheck = 1.0;   // s a start pose must be held after settling
+constexpr double kRestWindow = 0.5;           // s at rest that end a run (rest_stop)
+constexpr double kRestLinkSpeed = 1e-3;       // m/s
+constexpr double kRestJointRate = 1e-2;       // rad/s
 
 int signum_direction(double x, double kappa) {
   if (!std::isfinite(x)) return 0;  // no command from a non-finite register
@@ -183,6 +186,9 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   // synchronised_moves: the move's start and end targets and its length in steps.
   std::vector<double> move_from(dofs, 0.0), move_to(dofs, 0.0), move_targets(dofs, 0.0);
   long move_steps = 1;
+  // rest_stop: steps in a row at rest at a fixed point of the state map.
+  const long rest_window = std::max<long>(1, std::lround(kRestWindow / dt));
+  long rest_steps = 0;
   double effective_instructions = 0.0;
   long program_runs = 0;
   long step = 0;
@@ -301,6 +307,20 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
       end = LgpBipedEnd::kStall;
       ++step;
       break;
+    }
+    if (!closed && settings_.rest_stop) {
+      bool rest = visited.size() >= 2 && visited.back() == visited[visited.size() - 2];
+      for (std::size_t d = 0; d < dofs && rest; ++d) rest = std::abs(data.joint_rate()[d]) < kRestJointRate;
+      for (std::size_t l = 0; l < model.num_links() && rest; ++l) {
+        const Vec3 v = data.link_velocity(static_cast<int>(l));
+        rest = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) < kRestLinkSpeed;
+      }
+      rest_steps = rest ? rest_steps + 1 : 0;
+      if (rest_steps >= rest_window) {
+        end = LgpBipedEnd::kRest;
+        ++step;
+        break;
+      }
     }
   }
 

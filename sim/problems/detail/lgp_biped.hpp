@@ -91,6 +91,11 @@ struct LgpBipedSettings {
   /// the farthest way at its preset speed does (a keyframe servo controller's move), instead
   /// of every servo running at its own full speed to its target.
   bool synchronised_moves{false};
+  /// Ours (param rest_stop, Paper II only): end the evaluation (end 8) once the program's
+  /// state map has reached a fixed point and the robot has been at rest for kRestWindow (every
+  /// link slower than 1 mm/s, every joint than 0.01 rad/s): nothing moves after that, so eq. 1
+  /// is what it would be at the end, to within the solver's drift, for a fraction of the steps.
+  bool rest_stop{false};
   /// Paper II's state registers: false = target angles in rad (the start pose all 0); true
   /// = servo set values (integers, the start pose at servo_zero; see the file comment).
   bool servo_units{false};
@@ -124,7 +129,7 @@ struct LgpBipedSettings {
 };
 
 /// Why an evaluation ended (the `end` measure).
-enum class LgpBipedEnd { kTime = 1, kFall = 2, kEnergy = 3, kSlowProgress = 4, kBlowUp = 5, kCoast = 6, kStall = 7 };
+enum class LgpBipedEnd { kTime = 1, kFall = 2, kEnergy = 3, kSlowProgress = 4, kBlowUp = 5, kCoast = 6, kStall = 7, kRest = 8 };
 
 /// An LGP biped problem; immutable once built, evaluate() is thread-safe.
 class LgpBipedProblem final : public algorithms::Problem {

@@ -635,6 +635,28 @@ TEST(LgpBiped12, StandingUpFromTheCrouchScoresPaperTwosStandstillWhenMovesAreSyn
   EXPECT_NEAR(straight.fitness, 0.0, 1e-3);
 }
 
+TEST(LgpBiped12, RestStopEndsAHeldPoseEarlyWithTheFitnessOfTheFullRun) {
+  // Radian states: r(12 + d) = r0 - r0 = 0, the straight pose, for the legs' pitch DOFs; the
+  // state map's fixed point from the first move on.
+  Code stand;
+  for (const std::uint32_t d : {1u, 2u, 3u, 6u, 7u, 8u}) stand.op(0, 0, kSub, 12 + d);
+  const std::map<std::string, double> radians = {{"servo_units", 0}, {"synchronised_moves", 1}};
+  const Evaluation full = builtin_problems().make(crouched(radians))->evaluate(stand.genome, 1);
+  auto with_stop = radians;
+  with_stop["rest_stop"] = 1;
+  const Evaluation stopped = builtin_problems().make(crouched(with_stop))->evaluate(stand.genome, 1);
+  EXPECT_EQ(measure(full, "end"), 1.0);
+  EXPECT_NEAR(full.fitness, 1.51, 0.01);
+  EXPECT_EQ(measure(stopped, "end"), 8.0);
+  EXPECT_LT(measure(stopped, "time"), 2.0);  // up within 0.6 s, then 0.5 s at rest
+  EXPECT_NEAR(stopped.fitness, full.fitness, 1e-6);
+  // A cycle of two states never rests: the creep runs its 20 s with the same fitness.
+  const Evaluation creep = make("lgp.biped12", {{"w", 1.5}, {"rest_stop", 1}})
+                               ->evaluate(genome_file("genomes/lgp_biped12_w15_creep.textproto"), 1);
+  EXPECT_EQ(measure(creep, "end"), 1.0);
+  EXPECT_NEAR(creep.fitness, 0.98533287574244377, 1e-9);
+}
+
 TEST(LgpBiped12, BadStartPosesAreRejectedNamingTheField) {
   const auto rejects = [](proto::ProblemSpec spec, const std::string& pose, const std::string& wanted) {
     if (!pose.empty()) (*spec.mutable_options())["start_pose"] = pose;
