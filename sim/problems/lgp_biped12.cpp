@@ -56,6 +56,7 @@
 // sequence at the end (1: a fixed point, the robot holds a pose once its move is done; k: a
 // cycle of k states; 0: the last state had not come before). The sequence depends on the
 // program alone (the registers hold targets, not measured angles), so a walk needs k >= 2.
+#include <cmath>
 #include <memory>
 #include <numbers>
 
@@ -94,7 +95,7 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "quick_step_iterations", "servo_units",
                    "friction", "active_joints", "stop_margin", "exact", "weld_held", "step_share",
-                   "coast_stop", "stall_progress", "start_pose", "settle_time", "synchronised_moves", "rest_stop"});
+                   "coast_stop", "stall_progress", "start_pose", "settle_time", "synchronised_moves", "rest_stop", "servo_zero"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kOpenLoopStates;
         settings.world = paper2_world_config();
@@ -111,8 +112,11 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
         settings.synchronised_moves = detail::int_param_or(spec, "synchronised_moves", 0, 0, 1) == 1;
         settings.rest_stop = detail::int_param_or(spec, "rest_stop", 0, 0, 1) == 1;
         settings.servo_units = algorithms::param_or(spec, "servo_units", kDefaultServoUnits, 0.0, 1.0) >= 0.5;
-        settings.servo_zero = kServoZero;
-        settings.servo_max_value = kPaperServoMaxValue;
+        // servo_zero (ours): the set value of angle 0, the 256 set values around it; 0 makes
+        // them signed, [-128, 127], so that x - x is the straight pose as in radians.
+        settings.servo_zero = std::round(algorithms::param_or(spec, "servo_zero", kServoZero, 0.0, kServoZero));
+        settings.servo_min_value = settings.servo_zero - kServoZero;
+        settings.servo_max_value = settings.servo_zero - kServoZero + kPaperServoMaxValue;
         settings.servo_rad_per_unit = kServoRadPerUnit;
         settings.energy_budget = 0.0;
         settings.slow_progress = false;

@@ -423,7 +423,7 @@ OpenLoopState next_open_loop_state(const LgpBipedSettings& settings, std::size_t
   }
   const double zero = settings.servo_zero, unit = settings.servo_rad_per_unit;
   // The integer set values whose angles lie within the joint's limits.
-  const double lo = std::clamp(std::ceil(zero + lower / unit), 0.0, settings.servo_max_value);
+  const double lo = std::clamp(std::ceil(zero + lower / unit), settings.servo_min_value, settings.servo_max_value);
   const double hi = std::clamp(std::floor(zero + upper / unit), lo, settings.servo_max_value);
   const double value = std::round(std::clamp(x, lo, hi));
   return {value, std::clamp((value - zero) * unit, lower, upper)};

@@ -100,7 +100,8 @@ struct LgpBipedSettings {
   /// = servo set values (integers, the start pose at servo_zero; see the file comment).
   bool servo_units{false};
   double servo_zero{128.0};           // set value of angle 0
-  double servo_max_value{255.0};      // set values are integers in [0, servo_max_value]
+  double servo_min_value{0.0};        // set values are integers in [servo_min_value,
+  double servo_max_value{255.0};      // servo_max_value]
   double servo_rad_per_unit{0.0};     // rad per set-value unit
   // Footsteps: a foot that leaves the floor for at least this long and lands again.
   double min_swing_time{0.05};  // s

@@ -519,6 +519,25 @@ TEST(LgpBiped12, ServoUnitStatesAreRoundedIntegersClampedToTheJointLimits) {
   EXPECT_EQ(next.target, 0.2);
 }
 
+TEST(LgpBiped12, SignedSetValuesPutTheStraightPoseAtZero) {
+  const auto problem = make("lgp.biped12", {{"servo_zero", 0}});
+  const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
+  EXPECT_EQ(settings.servo_zero, 0.0);
+  const double unit = std::numbers::pi / 255.0;
+  // The left ankle roll's +-42.5 units: -42 .. 42; x - x = 0 is angle 0.
+  EXPECT_EQ(detail::next_open_loop_state(settings, 0, 0.0, 0.0, 0.0).target, 0.0);
+  EXPECT_EQ(detail::next_open_loop_state(settings, 0, 22.4, 0.0, 0.0).state, 22.0);
+  EXPECT_NEAR(detail::next_open_loop_state(settings, 0, 22.4, 0.0, 0.0).target, 22.0 * unit, 1e-12);
+  EXPECT_EQ(detail::next_open_loop_state(settings, 0, -1e8, 0.0, 0.0).state, -42.0);
+  // The left shoulder's -90 .. 150 degrees within the servo's [-128, 127].
+  EXPECT_EQ(detail::next_open_loop_state(settings, 10, 1e8, 0.0, 0.0).state, 127.0);
+  EXPECT_EQ(detail::next_open_loop_state(settings, 10, -1e8, 0.0, 0.0).state, -127.0);
+  // The straight start state is all 0, which r0 - r0 keeps: the robot stands still.
+  Code hold;
+  hold.op(0, 0, kSub, 12);
+  EXPECT_NEAR(problem->evaluate(hold.genome, 1).fitness, 0.0, 1e-3);
+}
+
 TEST(LgpBiped12, RadianStatesAreClampedToTheLimitsNotRounded) {
   const auto problem = make("lgp.biped12", {{"servo_units", 0.0}});
   const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
