@@ -676,6 +676,32 @@ TEST(LgpBiped12, RestStopEndsAHeldPoseEarlyWithTheFitnessOfTheFullRun) {
   EXPECT_NEAR(creep.fitness, 0.98533287574244377, 1e-9);
 }
 
+TEST(LgpBiped12, TheCrouchedWorldsBestStandsUpAndWalksPastSuccessfulLocomotion) {
+  // examples/genomes/lgp_biped12_crouch_walk.textproto, from
+  // examples/lgp_biped12_crouch.textproto (seed 2, 20 980 evaluations).
+  const proto::Genome walk = genome_file("genomes/lgp_biped12_crouch_walk.textproto");
+  const auto problem =
+      builtin_problems().make(crouched({{"synchronised_moves", 1}, {"servo_zero", 0}, {"rest_stop", 1}}));
+  const Evaluation e = problem->evaluate(walk, 1);
+  EXPECT_NEAR(e.fitness, 3.8370555285487082, 1e-9);
+  EXPECT_GT(e.fitness, 2.5);  // Paper II: "> 2.5 was successful locomotion behavior"
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_NEAR(measure(e, "time"), 20.0, 1e-6);
+  EXPECT_EQ(measure(e, "state_period"), 2.0);
+  // It walks: both feet step, most of their travel is made in swings, and it is upright.
+  EXPECT_GE(measure(e, "steps_left"), 15.0);
+  EXPECT_GE(measure(e, "steps_right"), 15.0);
+  EXPECT_GT(measure(e, "swing_share"), 0.6);
+  EXPECT_GT(measure(e, "distance"), 1.0);
+  EXPECT_GT(measure(e, "head_height"), 0.30);
+  EXPECT_EQ(measure(e, "coast_travel"), 0.0);
+  // With each servo at its own full speed the same program falls within a second.
+  const Evaluation own_speed =
+      builtin_problems().make(crouched({{"servo_zero", 0}, {"rest_stop", 1}}))->evaluate(walk, 1);
+  EXPECT_EQ(measure(own_speed, "fell"), 1.0);
+  EXPECT_LT(measure(own_speed, "time"), 1.0);
+}
+
 TEST(LgpBiped12, BadStartPosesAreRejectedNamingTheField) {
   const auto rejects = [](proto::ProblemSpec spec, const std::string& pose, const std::string& wanted) {
     if (!pose.empty()) (*spec.mutable_options())["start_pose"] = pose;
