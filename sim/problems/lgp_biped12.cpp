@@ -46,6 +46,8 @@
 // Paper II's "around 1.5 indicate a standstill"; each servo at full speed it falls over.
 // Param rest_stop (ours, 0): end an evaluation (end 8) at a fixed point of the state map
 // once the robot has been at rest for 0.5 s; eq. 1 is then what the full run would give.
+// Param servo_zero (ours, 128): the set value of angle 0; 0 gives signed set values in
+// [-128, 127], where x - x is the straight pose (the crouched job file uses it).
 // Option model: a model file (default models/biped12.model). Option active_joints: the
 // joints the program moves (comma-separated), the others keep their start state; unset: all.
 // Params exact (1, the default here: dWorldStep; 0: QuickStep) and weld_held (ours, 0; 1

@@ -183,8 +183,8 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   LgpBipedEnd end = LgpBipedEnd::kTime;
   long move_step = 0;
   bool need_move = true;
-  // synchronised_moves: the move's start and end targets and its length in steps.
-  std::vector<double> move_from(dofs, 0.0), move_to(dofs, 0.0), move_targets(dofs, 0.0);
+  // synchronised_moves: the targets a move starts from, this step's, and its length in steps.
+  std::vector<double> move_from(dofs, 0.0), move_targets(dofs, 0.0);
   long move_steps = 1;
   // rest_stop: steps in a row at rest at a fixed point of the state map.
   const long rest_window = std::max<long>(1, std::lround(kRestWindow / dt));
