@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "algorithms/contracts.hpp"
+#include "sim/text_tokens.hpp"
 
 namespace evo::cli {
 
@@ -69,9 +70,9 @@ long Args::integer_or(const std::string& name, long fallback, long lo, long hi) 
 double Args::number_or(const std::string& name, double fallback, double lo, double hi) const {
   const auto text = value(name);
   if (!text) return fallback;
-  char* end = nullptr;
-  const double v = std::strtod(text->c_str(), &end);
-  if (text->empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) {
+  const std::optional<double> number = sim::parse_number(*text);
+  const double v = number.value_or(0.0);
+  if (!number || v < lo || v > hi) {
     throw InvalidInput("--" + name + ": '" + *text + "' is not a number in [" +
                        std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }

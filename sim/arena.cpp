@@ -32,13 +32,9 @@ struct Line {
 
   double number_at(std::size_t index, const char* field) const {
     const std::string& token = tokens[index];
-    double value = 0.0;
-    const char* end = token.data() + token.size();
-    const auto [ptr, error] = std::from_chars(token.data(), end, value);
-    if (error != std::errc() || ptr != end || !std::isfinite(value)) {
-      fail(std::string(field) + " '" + token + "' is not a number");
-    }
-    return value;
+    const std::optional<double> value = parse_number(token);
+    if (!value) fail(std::string(field) + " '" + token + "' is not a number");
+    return *value;
   }
 
   double positive_at(std::size_t index, const char* field) const {

@@ -1,12 +1,27 @@
 #pragma once
-// Whitespace tokens of one line of a text data file (arenas, robot models).
+// Whitespace tokens of one line of a text data file (arenas, robot models), and the one
+// number parser that every text field of a job, model or data file goes through.
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace evo::sim {
+
+/// `text` read whole as a finite decimal number ("1.5", "-2e3"), or nothing: empty text,
+/// anything left over ("1.5abc", "1 "), a leading '+' or space, inf and nan all give nothing,
+/// so that a typo in a field is an error and never a silently shortened number.
+inline std::optional<double> parse_number(std::string_view text) {
+  double value = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, error] = std::from_chars(text.data(), end, value);
+  if (text.empty() || error != std::errc() || ptr != end || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
 
 /// The words of `line`, split on spaces, tabs and carriage returns.
 inline std::vector<std::string> split_words(std::string_view line) {

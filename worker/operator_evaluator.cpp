@@ -12,6 +12,7 @@
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/representation.hpp"
+#include "sim/text_tokens.hpp"
 
 namespace evo::worker {
 namespace {
@@ -46,18 +47,13 @@ std::optional<OperatorOutcome> parse_operator_outcome(std::string_view line, std
     error = "empty input: type a time in seconds, 'fell' or 'missed'";
     return std::nullopt;
   }
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || used == 0) {
+  const std::optional<double> number = sim::parse_number(text);
+  if (!number) {
     error = "'" + text + "' is not a time in seconds, 'fell' or 'missed'";
     return std::nullopt;
   }
-  if (!std::isfinite(value) || value <= 0.0 || value >= kMaxTime) {
+  const double value = *number;
+  if (value <= 0.0 || value >= kMaxTime) {
     error = "time '" + text + "' must be a number of seconds in (0, 10000)";
     return std::nullopt;
   }

@@ -103,6 +103,7 @@
 #include "sim/problems/detail/replay_files.hpp"
 #include "sim/robots/biped14.hpp"
 #include "sim/robots/gait_measures.hpp"
+#include "sim/text_tokens.hpp"
 
 namespace evo::sim {
 namespace {
@@ -292,14 +293,8 @@ std::array<double, cpg::kPaper6Joints> parse_joint_values(const std::string& tex
     if (item.empty()) continue;
     const auto eq = item.find('=');
     const auto it = names.find(item.substr(0, eq));
-    double value = std::nan("");
-    if (eq != std::string::npos) {
-      try {
-        value = std::stod(item.substr(eq + 1));
-      } catch (const std::exception&) {
-        value = std::nan("");
-      }
-    }
+    const double value =
+        eq == std::string::npos ? std::nan("") : sim::parse_number(item.substr(eq + 1)).value_or(std::nan(""));
     if (it == names.end() || !(value >= lo && value <= hi)) {
       std::ostringstream why;
       why << "problem.options." << field << ": '" << item

@@ -114,12 +114,9 @@ class Line {
 
   double parse_number(std::size_t index, const std::string& field) const {
     const std::string& text = tokens_[index];
-    double result = 0.0;
-    const char* end = text.data() + text.size();
-    const auto [ptr, error] = std::from_chars(text.data(), end, result);
-    if (error != std::errc() || ptr != end || !std::isfinite(result)) {
-      fail(field + " '" + text + "' is not a number");
-    }
+    const std::optional<double> number = sim::parse_number(text);
+    if (!number) fail(field + " '" + text + "' is not a number");
+    const double result = *number;
     // Metres, kilograms, degrees, degrees per second and newton metres of a robot: anything
     // beyond 1e5 is a typo, and ODE does not survive such values.
     if (std::abs(result) > kMaxMagnitude) {

@@ -171,6 +171,14 @@ TEST(ReplayEndToEnd, MissingOrBadFilesAreNamed) {
   Process bad(env.dir(), "bad", {"replay", job.string(), genome.string()});
   ASSERT_EQ(bad.wait(milliseconds(30000)), 2);
   EXPECT_THAT(bad.err(), HasSubstr("genome.textproto"));
+
+  // A flag's number is read whole: "60s" is an error naming the flag, not 60.
+  Process typo(env.dir(), "typo",
+               {"replay", (source_dir() / "examples/lgp_biped26_hips_welded.textproto").string(),
+                (source_dir() / "examples/genomes/lgp_biped26_hips_welded_steps.textproto").string(), "--out",
+                (env.dir() / "typo").string(), "--duration", "60s"});
+  ASSERT_EQ(typo.wait(milliseconds(30000)), 2);
+  EXPECT_THAT(typo.err(), HasSubstr("--duration: '60s' is not a number"));
 }
 
 }  // namespace

@@ -15,6 +15,7 @@ evo_test(sim_core_test
   world_test.cpp
   arena_test.cpp
   trajectory_test.cpp
+  text_tokens_test.cpp
   robots/wheeled_test.cpp)
 target_link_libraries(sim_core_test PRIVATE evo_sim)
 target_compile_definitions(sim_core_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

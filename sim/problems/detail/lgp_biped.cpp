@@ -485,17 +485,10 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
         throw InvalidInput(where + "\"" + entry + "\" is not DOF=DEGREES with a DOF of " + model);
       }
       const std::string number = entry.substr(equals + 1);
-      std::size_t used = 0;
-      double degrees = 0.0;
-      try {
-        degrees = std::stod(number, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
+      const std::optional<double> degrees = parse_number(number);
       const auto d = static_cast<std::size_t>(dof - m.dof_name.begin());
-      const double angle = degrees * std::numbers::pi / 180.0;
-      if (used == 0 || used != number.size() || !std::isfinite(degrees) ||
-          angle < m.dof_lower_limit[d] || angle > m.dof_upper_limit[d]) {
+      const double angle = degrees.value_or(0.0) * std::numbers::pi / 180.0;
+      if (!degrees || angle < m.dof_lower_limit[d] || angle > m.dof_upper_limit[d]) {
         throw InvalidInput(where + name + ": \"" + number + "\" is not an angle in degrees within the "
                            "joint's limits");
       }

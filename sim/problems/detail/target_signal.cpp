@@ -13,14 +13,9 @@ namespace evo::sim::detail {
 namespace {
 
 double number(const std::string& word, const std::string& where) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(word, &used);
-    if (used != word.size() || !std::isfinite(v)) throw std::invalid_argument(word);
-    return v;
-  } catch (const std::exception&) {
-    throw InvalidInput(where + ": '" + word + "' is not a number");
-  }
+  const std::optional<double> v = parse_number(word);
+  if (!v) throw InvalidInput(where + ": '" + word + "' is not a number");
+  return *v;
 }
 
 }  // namespace

@@ -354,6 +354,7 @@ TEST(CpgBiped14, PhysicsAndJointGainOptionsOutsideTheirRangesAreInvalidInput) {
   bad("joint_gains", "elbow=1", true);
   bad("joint_gains", "hip2=-1", true);
   bad("joint_gains", "hip2", true);
+  bad("joint_gains", "hip2=0.5x", true);  // a typo is not read as 0.5
   bad("joint_offsets", "knee=2", true);
   bad("joint_offsets", "knee", true);
   bad("time_step", "0.5", false);
