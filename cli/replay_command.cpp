@@ -130,7 +130,10 @@ int replay_command(int argc, char** argv) {
   if (!fs::exists(job_path)) throw InvalidInput(job_path.string() + ": job file not found");
   if (!fs::exists(genome_path)) throw InvalidInput(genome_path.string() + ": genome file not found");
   out_dir = args.value_or("out", out_dir.string());
-  coordinator::LoadedJob job = coordinator::load_job(job_path.string(), sim::builtin_problems());
+  // A replay evaluates one genome: the population the job would start from (e.g. a phase 2's
+  // from_run, perhaps not on this machine) is not needed.
+  coordinator::LoadedJob job = coordinator::load_job(job_path.string(), sim::builtin_problems(),
+                                                     [](proto::JobSpec& spec) { spec.clear_initial_population(); });
   if (const auto duration = args.value("duration")) {
     // The simulated time of the replay, for the problems with a max_time (robots).
     const double seconds = args.number_or("duration", 0.0, 1e-3, 1e7);

@@ -73,6 +73,21 @@ TEST(LgpBipedEndToEnd, DistributedRunImprovesAndItsBestGaitReplaysExactly) {
   EXPECT_THAT(replay.out(), HasSubstr("distance"));
 }
 
+TEST(LgpBipedEndToEnd, APhaseTwoJobsPinnedWalkReplaysWithoutTheRunItStartedFrom) {
+  // The phase-2 job seeds its population from runs/lgp-biped26-hips-welded, which a fresh
+  // clone does not have: replaying a genome under its rules must not need it.
+  TestEnv env("lgp-phase2-replay");
+  const auto out = env.dir() / "walk";
+  Process replay(env.dir(), "replay",
+                 {"replay", (source_dir() / "examples/lgp_biped26_hips_welded_phase2.textproto").string(),
+                  (source_dir() / "examples/genomes/lgp_biped26_hips_welded_phase2_walk.textproto").string(),
+                  "--out", out.string()});
+  ASSERT_EQ(replay.wait(milliseconds(120000)), 0) << replay.err();
+  const std::string measures = read_file(out / "best_path.json");
+  EXPECT_NEAR(json_number(measures, "fitness").value_or(0.0), 2105.6582973314016, 1e-6);
+  EXPECT_NEAR(json_number(measures, "time").value_or(0.0), 26.154, 1e-6);
+}
+
 TEST(LgpBipedEndToEnd, AJobWithAnUnknownModelFileIsRefusedNamingIt) {
   TestEnv env("lgp-bad-model");
   std::string text = biped_job("lgp-bad", 100);
