@@ -38,6 +38,10 @@
 // the joints turned under 1 mrad in all (measure coast_travel: a rigid robot travelling is
 // the solver's artefact); stall_progress p (m), end 7 when the feet midpoint advanced less
 // than p over the last 5 s (eq. 2 pays a robot for standing with its feet ahead).
+// Params push_trials K and push_impulse J (ours, 0: off): the fitness is the mean of the plain
+// run and K runs with one horizontal push of J N s at the torso (trial k at max_time k/(K+1);
+// left, right, front, back in turn): gaits that recover from a push win (measures
+// plain_fitness, push_worst, push_falls).
 #include <memory>
 
 #include "algorithms/lgp/paper_defaults.hpp"
@@ -73,7 +77,8 @@ void register_lgp_biped26(algorithms::ProblemRegistry& registry) {
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "calculation_angles", "imu_gravity",
                    "quick_step_iterations", "friction", "active_joints", "stop_margin", "exact",
-                   "weld_held", "step_share", "coast_stop", "stall_progress", "start_pose", "settle_time"});
+                   "weld_held", "step_share", "coast_stop", "stall_progress", "start_pose", "settle_time",
+                   "push_trials", "push_impulse"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kClosedLoopSignum;
         settings.world = paper3_world_config();

@@ -126,14 +126,33 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   std::vector<lgp::Program> effective;
   effective.reserve(programs.size());
   for (const lgp::Program& program : programs) effective.push_back(lgp::remove_introns(program, outputs_));
+  // Paper III: "all individuals evaluated under identical conditions": the task seed is not
+  // used, dRand (QuickStep's constraint order) always starts from the same state.
+  (void)seed;
+  algorithms::Evaluation evaluation = run_trial(programs, effective, 0, recording);
+  if (settings_.push_trials == 0) return evaluation;
+  const double plain = evaluation.fitness;
+  double sum = plain, worst = plain, falls = 0.0;
+  for (int k = 1; k <= settings_.push_trials; ++k) {
+    const algorithms::Evaluation pushed = run_trial(programs, effective, k, nullptr);
+    sum += pushed.fitness;
+    worst = std::min(worst, pushed.fitness);
+    falls += pushed.measures.at("fell");
+  }
+  evaluation.fitness = sum / static_cast<double>(settings_.push_trials + 1);
+  evaluation.measures["plain_fitness"] = plain;
+  evaluation.measures["push_worst"] = worst;
+  evaluation.measures["push_falls"] = falls;
+  return evaluation;
+}
 
+algorithms::Evaluation LgpBipedProblem::run_trial(const std::vector<lgp::Program>& programs,
+                                                  const std::vector<lgp::Program>& effective, int push,
+                                                  GaitRecording* recording) const {
   const ArticulatedModel& model = settings_.model;
   const lgp::RegisterFile& file = vrm_.registers();
   const std::size_t dofs = model.num_dofs();
   const bool closed = settings_.controller == LgpController::kClosedLoopSignum;
-  // Paper III: "all individuals evaluated under identical conditions": the task seed is not
-  // used, dRand (QuickStep's constraint order) always starts from the same state.
-  (void)seed;
   BipedData data(model, settings_.world, settings_.options, kSimulationSeed);
   std::vector<double> registers = file.make_registers();
   std::vector<int> directions(dofs, 0);
@@ -151,6 +170,18 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   };
   const double dt = settings_.world.time_step;
   const auto steps = static_cast<long>(std::llround(settings_.max_time / dt));
+  // Push trial k: one horizontal push of the torso at max_time k / (K + 1), to the left,
+  // right, front and back of the forward axis in turn (-1: the plain run, no push).
+  long push_step = -1;
+  Vec3 push_impulse{};
+  if (push > 0) {
+    push_step = steps * push / (settings_.push_trials + 1);
+    const Vec3& f = model.forward;
+    const Vec3 left = {-f[1], f[0], 0.0};
+    const double sign = ((push - 1) % 2 == 0) ? 1.0 : -1.0;
+    const Vec3& axis = ((push - 1) % 4 < 2) ? left : f;
+    for (std::size_t i = 0; i < 3; ++i) push_impulse[i] = sign * settings_.push_impulse * axis[i];
+  }
   // Paper II: the hashes of the states visited, the start state first (measure state_period).
   std::vector<std::uint64_t> visited;
   const auto state_hash = [&] {
@@ -252,6 +283,7 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
       for (std::size_t j = 0; j < dofs; ++j) move_targets[j] = move_from[j] + share * (targets[j] - move_from[j]);
       set_servo_targets(model, data, move_targets);
     }
+    if (step == push_step) push_link(model, data, model.torso_link, push_impulse);
     if (step_biped(model, data) == StepStatus::kBlownUp) {
       end = LgpBipedEnd::kBlowUp;
       break;
@@ -454,6 +486,8 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
   settings.step_share = algorithms::param_or(spec, "step_share", 0.0, 0.0, 1.0);
   settings.coast_stop = int_param_or(spec, "coast_stop", 0, 0, 1) == 1;
   settings.stall_progress = algorithms::param_or(spec, "stall_progress", 0.0, 0.0, 10.0);
+  settings.push_trials = int_param_or(spec, "push_trials", 0, 0, 16);
+  settings.push_impulse = algorithms::param_or(spec, "push_impulse", 0.0, 0.0, 1e4);
   const auto joints = spec.options().find("active_joints");
   if (joints != spec.options().end()) {
     const ArticulatedModel& m = settings.model;

@@ -127,6 +127,14 @@ struct LgpBipedSettings {
   /// h_start are measured from that pose. Empty: the model's pose (every angle 0).
   std::vector<double> start_angles;
   double settle_time{2.0};  // s: the pose is reached evenly over its first half
+  /// Ours (params push_trials K and push_impulse J, N s; 0 = off): the fitness is the mean
+  /// of the plain run and K more in which the torso link gets one horizontal push of J, trial
+  /// k (1..K) at max_time k / (K + 1) into the evaluation, to the robot's left, right, front
+  /// and back in turn, so selection favours gaits that recover from a push. Deterministic
+  /// like every evaluation. The measures are the plain run's, plus push_worst (the lowest
+  /// trial fitness), push_falls (pushed trials that fell) and plain_fitness.
+  int push_trials{0};
+  double push_impulse{0.0};
 };
 
 /// Why an evaluation ended (the `end` measure).
@@ -151,7 +159,8 @@ class LgpBipedProblem final : public algorithms::Problem {
   bool write_replay(const proto::Genome& genome, std::uint64_t seed,
                     const std::filesystem::path& out_dir, const std::string& stem) const override;
 
-  /// Runs `genome`, recording into `recording` when it is not null.
+  /// Runs `genome` (and its push trials), recording the plain run into `recording` when it
+  /// is not null.
   algorithms::Evaluation run(const proto::Genome& genome, std::uint64_t seed,
                              GaitRecording* recording) const;
   const LgpBipedSettings& settings() const { return settings_; }
@@ -165,6 +174,11 @@ class LgpBipedProblem final : public algorithms::Problem {
   // start pose and steps `data` until the servos have held it for settle_time, then rebases
   // the start there. False if the robot fell or blew up on the way.
   bool take_start_pose(BipedData& data, std::vector<double>& state, std::vector<double>& targets) const;
+  // One simulation of the decoded `programs` (effective: introns removed); `push` 0 is the
+  // plain run, k > 0 push trial k (LgpBipedSettings::push_trials).
+  algorithms::Evaluation run_trial(const std::vector<algorithms::lgp::Program>& programs,
+                                   const std::vector<algorithms::lgp::Program>& effective, int push,
+                                   GaitRecording* recording) const;
 };
 
 /// Paper II: a DOF's next state (register units) and target angle (rad) from the program's

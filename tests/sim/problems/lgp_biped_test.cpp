@@ -273,6 +273,39 @@ TEST(LgpBiped26, ThePhaseTwoBestWalksThirtyThreeFootstepsBeforeItSinks) {
   EXPECT_NEAR(measure(fell, "time"), 26.163, 1e-6);
 }
 
+TEST(LgpBiped26, PushTrialsAverageThePlainRunWithPushedOnesThatCostTheFragileWalk) {
+  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_phase2_walk.textproto");
+  const std::map<std::string, double> rules = {{"step_share", 1}, {"coast_stop", 1}, {"stall_progress", 0.05}};
+  const auto with = [&](std::map<std::string, double> extra) {
+    extra.insert(rules.begin(), rules.end());
+    return builtin_problems().make(hips_welded(extra))->evaluate(walk, 1);
+  };
+  const Evaluation plain = with({});
+  // A push of 0 N s changes nothing: every trial is the plain run.
+  const Evaluation soft = with({{"push_trials", 2}, {"push_impulse", 0}});
+  EXPECT_DOUBLE_EQ(soft.fitness, plain.fitness);
+  EXPECT_DOUBLE_EQ(measure(soft, "plain_fitness"), plain.fitness);
+  EXPECT_DOUBLE_EQ(measure(soft, "push_worst"), plain.fitness);
+  EXPECT_EQ(measure(soft, "push_falls"), 0.0);
+  // 10 N s (0.14 m/s for the 71 kg robot) at 7.2, 14.4, 21.6 and 28.8 s: the walk's own
+  // measures stay the plain run's, the fitness is the mean of the five runs.
+  const Evaluation pushed = with({{"push_trials", 4}, {"push_impulse", 10}});
+  EXPECT_DOUBLE_EQ(measure(pushed, "plain_fitness"), plain.fitness);
+  EXPECT_DOUBLE_EQ(measure(pushed, "time"), measure(plain, "time"));
+  EXPECT_NEAR(pushed.fitness, 1486.9612769589796, 1e-6);
+  EXPECT_LT(measure(pushed, "push_worst"), 0.25 * plain.fitness);
+  EXPECT_EQ(measure(pushed, "push_falls"), 3.0);
+  for (const auto& [key, value] : std::vector<std::pair<std::string, double>>{
+           {"push_trials", 17}, {"push_trials", -1}, {"push_trials", 1.5}, {"push_impulse", -1}}) {
+    try {
+      builtin_problems().make(hips_welded({{key, value}}));
+      ADD_FAILURE() << key << " = " << value << " was accepted";
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
   const Evaluation full = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
                               ->evaluate(all_motors(kC1).genome, 1);
