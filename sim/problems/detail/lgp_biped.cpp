@@ -137,7 +137,9 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
     const algorithms::Evaluation pushed = run_trial(programs, effective, k, nullptr);
     sum += pushed.fitness;
     worst = std::min(worst, pushed.fitness);
-    falls += pushed.measures.at("fell");
+    // A blown-up trial (fitness 0, nothing measured) counts as a fall.
+    const auto fell = pushed.measures.find("fell");
+    falls += fell == pushed.measures.end() ? 1.0 : fell->second;
   }
   evaluation.fitness = sum / static_cast<double>(settings_.push_trials + 1);
   evaluation.measures["plain_fitness"] = plain;
@@ -171,7 +173,7 @@ algorithms::Evaluation LgpBipedProblem::run_trial(const std::vector<lgp::Program
   const double dt = settings_.world.time_step;
   const auto steps = static_cast<long>(std::llround(settings_.max_time / dt));
   // Push trial k: one horizontal push of the torso at max_time k / (K + 1), to the left,
-  // right, front and back of the forward axis in turn (-1: the plain run, no push).
+  // right, front and back of the forward axis in turn (push_step -1: the plain run).
   long push_step = -1;
   Vec3 push_impulse{};
   if (push > 0) {
