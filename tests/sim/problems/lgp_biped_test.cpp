@@ -295,6 +295,10 @@ TEST(LgpBiped26, PushTrialsAverageThePlainRunWithPushedOnesThatCostTheFragileWal
   EXPECT_NEAR(pushed.fitness, 1486.9612769589796, 1e-6);
   EXPECT_LT(measure(pushed, "push_worst"), 0.25 * plain.fitness);
   EXPECT_EQ(measure(pushed, "push_falls"), 3.0);
+  // An absurd push (140 m/s) breaks nothing: every trial ends with a finite fitness.
+  const Evaluation thrown = with({{"push_trials", 4}, {"push_impulse", 1e4}});
+  EXPECT_TRUE(std::isfinite(thrown.fitness));
+  EXPECT_GE(measure(thrown, "push_falls"), 3.0);
   for (const auto& [key, value] : std::vector<std::pair<std::string, double>>{
            {"push_trials", 17}, {"push_trials", -1}, {"push_trials", 1.5}, {"push_impulse", -1}}) {
     try {
