@@ -1,7 +1,6 @@
 #include "sim/arena.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <numbers>

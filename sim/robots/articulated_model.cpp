@@ -1,7 +1,6 @@
 #include "sim/robots/articulated_model.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
