@@ -52,9 +52,9 @@
 // joints the program moves (comma-separated), the others keep their start state; unset: all.
 // Params exact (1, the default here: dWorldStep; 0: QuickStep) and weld_held (ours, 0; 1
 // needs active_joints: every DOF it leaves out is welded, its links merged into one rigid
-// body, not servo-held). step_share, coast_stop, stall_progress, push_trials and push_impulse
-// as in lgp.biped26 (ours, off): step_share scales d_left + d_right by 1 - s + s q, q the share of that travel made
-// in swings (measure swing_share). Measure state_period: the period of the target-state
+// body, not servo-held). step_share, coast_stop, stall_progress, push_trials and
+// push_impulse as in lgp.biped26 (ours, off): step_share scales d_left + d_right by
+// 1 - s + s q, q the share of that travel made in swings (measure swing_share). Measure state_period: the period of the target-state
 // sequence at the end (1: a fixed point, the robot holds a pose once its move is done; k: a
 // cycle of k states; 0: the last state had not come before). The sequence depends on the
 // program alone (the registers hold targets, not measured angles), so a walk needs k >= 2.

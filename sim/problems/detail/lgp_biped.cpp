@@ -132,20 +132,35 @@ algorithms::Evaluation LgpBipedProblem::run(const proto::Genome& genome, std::ui
   algorithms::Evaluation evaluation = run_trial(programs, effective, 0, recording);
   if (settings_.push_trials == 0) return evaluation;
   const double plain = evaluation.fitness;
+  // A blown-up run (fitness 0, nothing measured) counts as a fall.
+  const auto fell = [](const algorithms::Evaluation& e) {
+    const auto it = e.measures.find("fell");
+    return it == e.measures.end() ? 1.0 : it->second;
+  };
+  const long plain_steps = std::lround(evaluation.measures.at("time") / settings_.world.time_step);
   double sum = plain, worst = plain, falls = 0.0;
   for (int k = 1; k <= settings_.push_trials; ++k) {
+    // A plain run that ended before the push's step is what the pushed run would repeat.
+    if (plain_steps <= push_step(k)) {
+      sum += plain;
+      falls += fell(evaluation);
+      continue;
+    }
     const algorithms::Evaluation pushed = run_trial(programs, effective, k, nullptr);
     sum += pushed.fitness;
     worst = std::min(worst, pushed.fitness);
-    // A blown-up trial (fitness 0, nothing measured) counts as a fall.
-    const auto fell = pushed.measures.find("fell");
-    falls += fell == pushed.measures.end() ? 1.0 : fell->second;
+    falls += fell(pushed);
   }
   evaluation.fitness = sum / static_cast<double>(settings_.push_trials + 1);
   evaluation.measures["plain_fitness"] = plain;
   evaluation.measures["push_worst"] = worst;
   evaluation.measures["push_falls"] = falls;
   return evaluation;
+}
+
+long LgpBipedProblem::push_step(int push) const {
+  const auto steps = static_cast<long>(std::llround(settings_.max_time / settings_.world.time_step));
+  return steps * push / (settings_.push_trials + 1);
 }
 
 algorithms::Evaluation LgpBipedProblem::run_trial(const std::vector<lgp::Program>& programs,
@@ -173,11 +188,11 @@ algorithms::Evaluation LgpBipedProblem::run_trial(const std::vector<lgp::Program
   const double dt = settings_.world.time_step;
   const auto steps = static_cast<long>(std::llround(settings_.max_time / dt));
   // Push trial k: one horizontal push of the torso at max_time k / (K + 1), to the left,
-  // right, front and back of the forward axis in turn (push_step -1: the plain run).
-  long push_step = -1;
+  // right, front and back of the forward axis in turn (push_at -1: the plain run).
+  long push_at = -1;
   Vec3 push_impulse{};
   if (push > 0) {
-    push_step = steps * push / (settings_.push_trials + 1);
+    push_at = push_step(push);
     const Vec3& f = model.forward;
     const Vec3 left = {-f[1], f[0], 0.0};
     const double sign = ((push - 1) % 2 == 0) ? 1.0 : -1.0;
@@ -285,7 +300,7 @@ algorithms::Evaluation LgpBipedProblem::run_trial(const std::vector<lgp::Program
       for (std::size_t j = 0; j < dofs; ++j) move_targets[j] = move_from[j] + share * (targets[j] - move_from[j]);
       set_servo_targets(model, data, move_targets);
     }
-    if (step == push_step) push_link(model, data, model.torso_link, push_impulse);
+    if (step == push_at) push_link(model, data, model.torso_link, push_impulse);
     if (step_biped(model, data) == StepStatus::kBlownUp) {
       end = LgpBipedEnd::kBlowUp;
       break;

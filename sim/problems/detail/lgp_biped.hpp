@@ -174,6 +174,8 @@ class LgpBipedProblem final : public algorithms::Problem {
   // start pose and steps `data` until the servos have held it for settle_time, then rebases
   // the start there. False if the robot fell or blew up on the way.
   bool take_start_pose(BipedData& data, std::vector<double>& state, std::vector<double>& targets) const;
+  // The step before which push trial k (1..push_trials) pushes the torso.
+  long push_step(int push) const;
   // One simulation of the decoded `programs` (effective: introns removed); `push` 0 is the
   // plain run, k > 0 push trial k (LgpBipedSettings::push_trials).
   algorithms::Evaluation run_trial(const std::vector<algorithms::lgp::Program>& programs,
