@@ -121,12 +121,18 @@ IslandModel::Impl::Impl(const proto::JobSpec& spec, const proto::GenomeSchema& s
   selection = {migration.selection(), tournament};
   replacement = {migration.replacement(), tournament};
 
-  representation = seed_representation(make_representation(schema, deme_spec.variation()), spec);
+  const auto operators = make_representation(schema, deme_spec.variation());
+  representation = seed_representation(operators, spec);
   topology = make_topology(migration, count);
   demes.resize(count);
   for (std::uint32_t index = 0; index < count; ++index) {
     const std::uint64_t stream = rng.split();  // for every deme: owned ones get their unsharded seeds
-    if (owns(index)) demes[index].engine = make_engine(deme_spec, representation, stream);
+    if (!owns(index)) continue;
+    // A seed population gives every deme its own members; otherwise one representation serves all.
+    demes[index].engine =
+        make_engine(deme_spec,
+                    seeds_per_deme(spec) ? seed_representation(operators, spec, index) : representation,
+                    stream);
   }
 }
 

@@ -12,6 +12,7 @@
 // A virtual interface (not a pagmo value wrapper): representations are built once per job and
 // shared read-only by the engines, never copied.
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <utility>
@@ -35,6 +36,13 @@ class Representation {
   virtual std::string name() const = 0;
   /// A genome drawn uniformly from the search space.
   virtual proto::Genome random_genome(Rng& rng) const = 0;
+  /// Member `member` (0, 1, ...) of a deme's initial population; the engines build their
+  /// first members with this. Default: random_genome(). A seeded representation hands out
+  /// its seed population here (algorithms/representations/seeded.hpp).
+  virtual proto::Genome initial_genome(std::size_t member, Rng& rng) const {
+    static_cast<void>(member);
+    return random_genome(rng);
+  }
   /// Two children of `first` and `second` by the configured crossover.
   virtual std::pair<proto::Genome, proto::Genome> crossover(const proto::Genome& first,
                                                             const proto::Genome& second,

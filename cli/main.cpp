@@ -15,11 +15,14 @@ namespace {
 
 const char* const kUsage = R"(usage: evo COMMAND [options]
 
-  run [JOB] [--workers N] [--run-dir DIR] [--resume] [--window W] [--quiet] [--seed-from RUN]
+  run [JOB] [--workers N] [--run-dir DIR] [--resume] [--window W] [--quiet]
+      [--seed-from RUN [--whole-population]]
         run a job with a coordinator and N local worker processes (default 2) over DDS;
         without JOB, the embedded default (bench.rastrigin, 4 demes in a ring);
-        --seed-from RUN seeds every deme from RUN's best genome (initial_population.from_run)
-  coordinator JOB [--run-dir DIR] [--resume | --restartable] [--shard K] [--quiet] [--seed-from RUN]
+        --seed-from RUN seeds every deme from RUN's best genome (initial_population.from_run),
+        with --whole-population from RUN's final population, deme by deme
+  coordinator JOB [--run-dir DIR] [--resume | --restartable] [--shard K] [--quiet]
+      [--seed-from RUN [--whole-population]]
         run only the coordinator of a job; workers attach from anywhere on the domain;
         --restartable resumes if the run folder has a checkpoint, else starts (supervisors);
         --shard K runs shard K of a job with sharding.shards (run folder runs/NAME.sK);

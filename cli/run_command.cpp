@@ -72,15 +72,20 @@ const char* const kLoopbackConfig =
     "</Domain></CycloneDDS>";
 
 // --seed-from RUN_DIR: phase 2 of a two-phase run (Paper VI Methods 2 and 3) seeds every deme
-// from the best genome of the phase 1 run in RUN_DIR (initial_population.from_run).
+// from the best genome of the phase 1 run in RUN_DIR (initial_population.from_run); with
+// --whole-population from its whole final population (initial_population.whole_population).
 coordinator::JobEdit seed_from_edit(const Args& args) {
   const auto seed_from = args.value("seed-from");
+  const bool whole = args.flag("whole-population");
+  if (whole && !seed_from) throw InvalidInput("--whole-population: give --seed-from RUN with it");
   if (!seed_from) return {};
-  return [run = *seed_from](proto::JobSpec& spec) {
+  return [run = *seed_from, whole](proto::JobSpec& spec) {
     auto* initial = spec.mutable_initial_population();
     initial->clear_genome();
     initial->clear_genome_file();
+    initial->clear_population();
     initial->set_from_run(run);
+    if (whole) initial->set_whole_population(true);
   };
 }
 
@@ -338,7 +343,7 @@ proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesys
 int run_command(int argc, char** argv) {
   SignalWatcher signals;
   const Args args(argc, argv, 2, {"workers", "run-dir", "window", "set", "seed-from"},
-                  {"resume", "quiet"});
+                  {"resume", "quiet", "whole-population"});
   LocalRunOptions local;
   local.workers = args.integer_or("workers", 2, 0, 512);
   local.window = args.integer_or("window", 8, 1, 4096);
@@ -351,7 +356,7 @@ int run_command(int argc, char** argv) {
 int coordinator_command(int argc, char** argv) {
   SignalWatcher signals;
   const Args args(argc, argv, 2, {"run-dir", "set", "shard", "seed-from"},
-                  {"resume", "restartable", "quiet"});
+                  {"resume", "restartable", "quiet", "whole-population"});
   const coordinator::LoadedJob job = load(args, false);
   coordinator::Coordinator coordinator(coordinator_options(args, job));
   signals.on_signal([&](int) { coordinator.stop(); });

@@ -423,6 +423,11 @@ void Coordinator::Impl::start() {
 
   proto::JobAnnouncement announcement;
   *announcement.mutable_spec() = spec;
+  // A seed population (initial_population.whole_population) can be megabytes; the workers
+  // never read it, so it stays in the run folder.
+  if (spec.has_initial_population()) {
+    announcement.mutable_spec()->mutable_initial_population()->clear_population();
+  }
   announcement.set_coordinator(participant.guid());
   announcement.set_incarnation(incarnation);
   if (shards > 1) {

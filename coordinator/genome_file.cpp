@@ -3,9 +3,14 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+
+#include "proto/checkpoint.pb.h"
 
 #include "algorithms/contracts.hpp"
 
@@ -34,6 +39,16 @@ bool parse_text(const std::string& text, Message& message, std::string& error) {
   return false;
 }
 
+// Appends the evaluated members with a finite fitness.
+void take_evaluated(const google::protobuf::RepeatedPtrField<proto::IndividualState>& members,
+                    std::vector<std::pair<double, const proto::Genome*>>& out) {
+  for (const proto::IndividualState& member : members) {
+    if (member.evaluated() && std::isfinite(member.fitness())) {
+      out.emplace_back(member.fitness(), &member.genome());
+    }
+  }
+}
+
 }  // namespace
 
 proto::Genome read_genome_file(const std::filesystem::path& path, std::optional<double>& fitness) {
@@ -56,6 +71,41 @@ proto::Genome read_genome_file(const std::filesystem::path& path, std::optional<
   }
   throw InvalidInput(path.string() + ": neither a BestIndividual nor a Genome in text format (" +
                      (best_error.empty() ? "no genome" : best_error) + ")");
+}
+
+std::vector<proto::SeedDeme> read_run_population(const std::filesystem::path& run_dir,
+                                                 const std::string& problem) {
+  const std::filesystem::path file = run_dir / "checkpoint.pb";
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    throw InvalidInput(file.string() + " does not exist (a whole population is read from the "
+                       "run's checkpoint)");
+  }
+  proto::Checkpoint checkpoint;
+  if (!checkpoint.ParseFromIstream(&in) || !checkpoint.has_spec()) {
+    throw InvalidInput(file.string() + ": not a valid checkpoint");
+  }
+  if (checkpoint.spec().problem().name() != problem) {
+    throw InvalidInput(file.string() + ": a run of " + checkpoint.spec().problem().name() +
+                       ", not of this job's " + problem);
+  }
+  std::vector<proto::SeedDeme> population;
+  for (const proto::DemeState& deme : checkpoint.model().demes()) {
+    std::vector<std::pair<double, const proto::Genome*>> members;
+    const proto::EngineSnapshot& engine = deme.engine();
+    if (engine.has_steady_state()) take_evaluated(engine.steady_state().members(), members);
+    if (engine.has_generational()) {
+      take_evaluated(engine.generational().parents(), members);
+      if (members.empty()) take_evaluated(engine.generational().offspring(), members);
+    }
+    if (members.empty()) continue;  // another shard's deme, or none evaluated yet
+    std::stable_sort(members.begin(), members.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    proto::SeedDeme& seeds = population.emplace_back();
+    for (const auto& member : members) *seeds.add_members() = *member.second;
+  }
+  if (population.empty()) throw InvalidInput(file.string() + ": no deme has an evaluated member");
+  return population;
 }
 
 }  // namespace evo::coordinator

@@ -292,6 +292,10 @@ void resolve_initial_population(proto::JobSpec& spec, const algorithms::ProblemR
   if (!initial.genome_file().empty() && !initial.from_run().empty()) {
     throw InvalidInput("initial_population.from_run: give genome_file or from_run, not both");
   }
+  if (initial.whole_population() && initial.from_run().empty() && initial.population_size() == 0) {
+    throw InvalidInput("initial_population.whole_population: needs from_run (the run folder "
+                       "whose final population seeds the demes)");
+  }
   if (!initial.has_genome()) {
     std::filesystem::path path;
     std::string field;
@@ -325,6 +329,21 @@ void resolve_initial_population(proto::JobSpec& spec, const algorithms::ProblemR
     }
     spdlog::info("initial population seeded from {}{}", path.string(),
                  fitness ? " (fitness " + std::to_string(*fitness) + ")" : std::string());
+  }
+  if (initial.whole_population() && initial.population_size() == 0) {
+    std::vector<proto::SeedDeme> population;
+    try {
+      population = read_run_population(initial.from_run(), spec.problem().name());
+    } catch (const InvalidInput& error) {
+      throw InvalidInput("initial_population.from_run: " + std::string(error.what()));
+    }
+    std::size_t members = 0;
+    for (proto::SeedDeme& deme : population) {
+      members += static_cast<std::size_t>(deme.members_size());
+      *initial.add_population() = std::move(deme);
+    }
+    spdlog::info("initial population: the {} members of {} demes of {}", members,
+                 population.size(), initial.from_run());
   }
   if (initial.randomise_size() == 0) return;
   const auto groups = registry.make(spec.problem())->gene_groups();

@@ -7,8 +7,8 @@
 //   problem.options.arena = arenas/guard.arena   (strings need no quotes)
 // The value is written in protobuf text format for the field's type, so whatever a job file
 // accepts for that field is accepted here. A repeated field is replaced, e.g. "[1, 2]".
-// Setting initial_population.from_run or .genome_file clears initial_population.genome, so
-// resolve_initial_population (job_file.hpp) reads the new seed.
+// Setting initial_population.from_run or .genome_file clears initial_population.genome and
+// .population, so resolve_initial_population (job_file.hpp) reads the new seed.
 
 #include <string>
 

@@ -82,11 +82,22 @@ std::FILE* RunFolder::open_append(const char* name, const std::uint64_t* truncat
   return f;
 }
 
-void RunFolder::write_job(const proto::JobSpec& spec) {
+namespace {
+
+// Text format with repeated numbers on one line ("code: [1, 2, 3]"): an LGP genome printed
+// a number per line fills 4 096 lines, and a seed population (initial_population.population)
+// megabytes.
+std::string compact_text(const google::protobuf::Message& message) {
+  google::protobuf::TextFormat::Printer printer;
+  printer.SetUseShortRepeatedPrimitives(true);
   std::string text;
-  google::protobuf::TextFormat::PrintToString(spec, &text);
-  write_atomically("job.textproto", text);
+  printer.PrintToString(message, &text);
+  return text;
 }
+
+}  // namespace
+
+void RunFolder::write_job(const proto::JobSpec& spec) { write_atomically("job.textproto", compact_text(spec)); }
 
 void RunFolder::append_stats(std::uint64_t evaluations,
                              const std::vector<proto::DemeStats>& demes) {
@@ -149,9 +160,7 @@ void RunFolder::append_worker(double seconds, const proto::WorkerStatus& status,
 }
 
 void RunFolder::write_best(const proto::BestIndividual& best) {
-  std::string text;
-  google::protobuf::TextFormat::PrintToString(best, &text);
-  write_atomically("best.textproto", text);
+  write_atomically("best.textproto", compact_text(best));
 }
 
 void RunFolder::write_summary(const std::string& json) { write_atomically("summary.json", json); }

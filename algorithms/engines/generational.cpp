@@ -118,7 +118,8 @@ std::size_t GenerationalEngine::select_parent() {
 
 void GenerationalEngine::breed() {
   if (generation_ == 0) {
-    offspring_[created_++].genome = representation_->random_genome(rng_);
+    offspring_[created_].genome = representation_->initial_genome(created_, rng_);
+    ++created_;
     return;
   }
   const std::size_t first = select_parent();

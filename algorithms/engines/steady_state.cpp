@@ -49,7 +49,9 @@ SteadyStateEngine::SteadyStateEngine(const proto::DemeSpec& spec,
   heritage_ = detail::checked_heritage(spec.heritage());
 
   members_.resize(spec.size());
-  for (Individual& member : members_) member.genome = representation_->random_genome(rng_);
+  for (std::size_t i = 0; i < members_.size(); ++i) {
+    members_[i].genome = representation_->initial_genome(i, rng_);
+  }
   evaluated_.assign(members_.size(), 0);
   locked_.assign(members_.size(), 0);
   next_id_ = members_.size() + 1;  // ids 1..size are the initial members

@@ -1,6 +1,7 @@
 #include "algorithms/representations/seeded.hpp"
 
 #include <algorithm>
+#include <string>
 
 #include "algorithms/contracts.hpp"
 
@@ -16,10 +17,39 @@ int gene_count(const proto::Genome& genome) {
 }  // namespace
 
 SeededRepresentation::SeededRepresentation(std::shared_ptr<const Representation> inner,
-                                           const proto::InitialPopulationSpec& spec)
+                                           const proto::InitialPopulationSpec& spec,
+                                           std::uint32_t deme)
     : inner_(std::move(inner)), seed_(spec.genome()),
       evolve_only_randomised_(spec.evolve_only_randomised()) {
   EVO_DEMAND(inner_ != nullptr);
+  if (spec.whole_population() || spec.population_size() > 0) {
+    if (!spec.randomise().empty() || spec.randomise_genes_size() > 0 ||
+        spec.evolve_only_randomised()) {
+      throw InvalidInput("initial_population.whole_population: a run's whole population is "
+                         "taken as it is (no randomise or evolve_only_randomised with it)");
+    }
+    if (spec.population_size() == 0) {
+      throw InvalidInput("initial_population.whole_population: no members (set from_run to a "
+                         "run folder with a checkpoint.pb; the loader reads them)");
+    }
+    const int source = static_cast<int>(deme % static_cast<std::uint32_t>(spec.population_size()));
+    const proto::SeedDeme& seeds = spec.population(source);
+    if (seeds.members_size() == 0) {
+      throw InvalidInput("initial_population.population[" + std::to_string(source) +
+                         "]: a deme without members");
+    }
+    for (int i = 0; i < seeds.members_size(); ++i) {
+      try {
+        inner_->validate(seeds.members(i));
+      } catch (const InvalidInput& error) {
+        throw InvalidInput("initial_population.population[" + std::to_string(source) +
+                           "].members[" + std::to_string(i) +
+                           "]: does not fit the problem's genomes (" + error.what() + ")");
+      }
+    }
+    members_.assign(seeds.members().begin(), seeds.members().end());
+    if (seed_.kind_case() == proto::Genome::KIND_NOT_SET) seed_ = members_.front();
+  }
   if (seed_.kind_case() == proto::Genome::KIND_NOT_SET) {
     throw InvalidInput(
         "initial_population.genome: no seed genome (give initial_population.genome_file or "
@@ -79,6 +109,11 @@ proto::Genome SeededRepresentation::random_genome(Rng& rng) const {
   return genome;
 }
 
+proto::Genome SeededRepresentation::initial_genome(std::size_t member, Rng& rng) const {
+  if (members_.empty()) return random_genome(rng);
+  return members_[member % members_.size()];
+}
+
 std::pair<proto::Genome, proto::Genome> SeededRepresentation::crossover(
     const proto::Genome& first, const proto::Genome& second, Rng& rng) const {
   auto children = inner_->crossover(first, second, rng);
@@ -95,10 +130,16 @@ void SeededRepresentation::mutate(proto::Genome& genome, Rng& rng) const {
 }
 
 std::shared_ptr<const Representation> seed_representation(
-    std::shared_ptr<const Representation> inner, const proto::JobSpec& spec) {
+    std::shared_ptr<const Representation> inner, const proto::JobSpec& spec,
+    std::uint32_t deme) {
   if (!spec.has_initial_population()) return inner;
   return std::make_shared<const SeededRepresentation>(std::move(inner),
-                                                      spec.initial_population());
+                                                      spec.initial_population(), deme);
+}
+
+bool seeds_per_deme(const proto::JobSpec& spec) {
+  return spec.has_initial_population() && (spec.initial_population().whole_population() ||
+                                           spec.initial_population().population_size() > 0);
 }
 
 }  // namespace evo::algorithms

@@ -9,8 +9,12 @@
 // crossover() and mutate() reset every other gene to the seed's value afterwards: only the
 // randomised genes evolve. validate() and diversity() are the wrapped representation's.
 // Gene masks apply to REAL_VECTOR and INT_VECTOR genomes; other kinds can only be cloned.
+// With `whole_population` (a run's final population, resolved into `population`), each deme
+// gets its own instance: initial_genome(i) is member i mod n of that deme's seed members.
 // Thread-safety and determinism: as the wrapped representation (all members const).
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -27,11 +31,15 @@ class SeededRepresentation final : public Representation {
   /// @throws InvalidInput naming the field ("initial_population.genome: ...",
   /// "initial_population.randomise_genes: ...") if the seed does not fit `inner` or an index
   /// is outside the genome.
+  /// `deme` picks the seed population's deme (deme mod its size) when `spec` has one.
+  /// @throws InvalidInput also for a whole_population without resolved members, with
+  /// `randomise`, or with a member that does not fit `inner`.
   SeededRepresentation(std::shared_ptr<const Representation> inner,
-                       const proto::InitialPopulationSpec& spec);
+                       const proto::InitialPopulationSpec& spec, std::uint32_t deme = 0);
 
   std::string name() const override { return "seeded " + inner_->name(); }
   proto::Genome random_genome(Rng& rng) const override;
+  proto::Genome initial_genome(std::size_t member, Rng& rng) const override;
   std::pair<proto::Genome, proto::Genome> crossover(const proto::Genome& first,
                                                     const proto::Genome& second,
                                                     Rng& rng) const override;
@@ -53,12 +61,18 @@ class SeededRepresentation final : public Representation {
   proto::Genome seed_;
   std::vector<int> randomise_;
   std::vector<char> fixed_;  // (genes) 1: not randomised, taken from the seed
+  std::vector<proto::Genome> members_;  // whole_population: this deme's seeds, best first
   bool evolve_only_randomised_{false};
 };
 
-/// Wraps `inner` when `spec` has an initial population; returns `inner` otherwise.
+/// Wraps `inner` when `spec` has an initial population (for deme `deme`); returns `inner`
+/// otherwise.
 /// @throws InvalidInput as SeededRepresentation's constructor.
 std::shared_ptr<const Representation> seed_representation(
-    std::shared_ptr<const Representation> inner, const proto::JobSpec& spec);
+    std::shared_ptr<const Representation> inner, const proto::JobSpec& spec,
+    std::uint32_t deme = 0);
+
+/// Whether the demes of `spec` need one seed_representation() each (a seed population).
+bool seeds_per_deme(const proto::JobSpec& spec);
 
 }  // namespace evo::algorithms

@@ -1,5 +1,6 @@
 #include "coordinator/job_file.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -9,10 +10,13 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <google/protobuf/text_format.h>
 
 #include <unistd.h>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/island_model.hpp"
+#include "proto/checkpoint.pb.h"
 #include "sim/problems/builtin.hpp"
 
 namespace evo::coordinator {
@@ -291,6 +295,96 @@ TEST(JobFile, InitialPopulationFromRunTakesItsBestGenome) {
   EXPECT_THAT(job.spec.initial_population().genome().real().values(),
               ::testing::ElementsAre(1.0, 2.0, 3.0));
   std::filesystem::remove_all(dir);
+}
+
+proto::Genome three_genes(double a) {
+  proto::Genome genome;
+  for (const double v : {a, 0.5, -0.5}) genome.mutable_real()->add_values(v);
+  return genome;
+}
+
+void add_member(google::protobuf::RepeatedPtrField<proto::IndividualState>& members, double gene,
+                double fitness, bool evaluated = true) {
+  proto::IndividualState& member = *members.Add();
+  *member.mutable_genome() = three_genes(gene);
+  member.set_fitness(fitness);
+  member.set_evaluated(evaluated);
+}
+
+// A phase-1 run folder: best.textproto and a checkpoint.pb of `problem` with a steady-state
+// deme (members 1 .. 4: fitness 1, 3, NaN, not evaluated) and a generational deme (parent 2).
+std::filesystem::path population_run(const std::string& name, const std::string& problem) {
+  const auto dir = std::filesystem::temp_directory_path() / (name + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "best.textproto") << "job: \"p1\" fitness: 3 genome { real { values: [2, 2.5, 3] } }\n";
+  proto::Checkpoint checkpoint;
+  checkpoint.mutable_spec()->mutable_problem()->set_name(problem);
+  auto& steady = *checkpoint.mutable_model()->add_demes()->mutable_engine()->mutable_steady_state();
+  add_member(*steady.mutable_members(), 1, 1.0);
+  add_member(*steady.mutable_members(), 2, 3.0);
+  add_member(*steady.mutable_members(), 3, std::nan(""));
+  add_member(*steady.mutable_members(), 4, 9.0, false);
+  auto& generational = *checkpoint.mutable_model()->add_demes()->mutable_engine()->mutable_generational();
+  add_member(*generational.mutable_parents(), 5, 2.0);
+  std::ofstream(dir / "checkpoint.pb", std::ios::binary) << checkpoint.SerializeAsString();
+  return dir;
+}
+
+std::vector<double> first_genes(const proto::SeedDeme& deme) {
+  std::vector<double> out;
+  for (const proto::Genome& genome : deme.members()) out.push_back(genome.real().values(0));
+  return out;
+}
+
+TEST(JobFile, WholePopulationTakesEachDemesEvaluatedMembersBestFirst) {
+  const auto dir = population_run("evo_population_run", "bench.rastrigin");
+  const auto job = load(seeded_job("initial_population { from_run: \"" + dir.string() +
+                                   "\" whole_population: true }"));
+  const auto& initial = job.spec.initial_population();
+  EXPECT_EQ(initial.genome().real().values(0), 2.0);  // the run's best, as without it
+  ASSERT_EQ(initial.population_size(), 2);
+  // NaN and unevaluated members are left out; the rest best first.
+  EXPECT_THAT(first_genes(initial.population(0)), ::testing::ElementsAre(2.0, 1.0));
+  EXPECT_THAT(first_genes(initial.population(1)), ::testing::ElementsAre(5.0));
+  // The demes start from them (deme d from the run's deme d mod 2, best first, repeated).
+  algorithms::IslandModel model(job.spec, job.schema);
+  std::vector<std::vector<double>> asked(2);
+  for (int i = 0; i < 20; ++i) {
+    auto task = model.ask_one();
+    ASSERT_TRUE(task.has_value());
+    asked.at(task->deme).push_back(task->genome.real().values(0));
+  }
+  EXPECT_THAT(asked[0], ::testing::ElementsAre(2, 1, 2, 1, 2, 1, 2, 1, 2, 1));
+  EXPECT_THAT(asked[1], ::testing::Each(5.0));
+  // A job whose population is resolved (a run folder's job.textproto) does not read the run again.
+  std::filesystem::remove_all(dir);
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(job.spec, &text);
+  const auto again = load(text);
+  EXPECT_EQ(again.spec.initial_population().population_size(), 2);
+}
+
+TEST(JobFile, WholePopulationErrorsNameTheFieldAndTheFile) {
+  EXPECT_EQ(load_error(seeded_job("initial_population {\n  whole_population: true\n}")),
+            "job.textproto:18: initial_population.whole_population: needs from_run (the run "
+            "folder whose final population seeds the demes)");
+  const auto dir = population_run("evo_population_other", "bench.sphere");
+  EXPECT_EQ(load_error(seeded_job("initial_population {\n  from_run: \"" + dir.string() +
+                                  "\"\n  whole_population: true\n}")),
+            "job.textproto:18: initial_population.from_run: " + (dir / "checkpoint.pb").string() +
+                ": a run of bench.sphere, not of this job's bench.rastrigin");
+  std::filesystem::remove(dir / "checkpoint.pb");
+  EXPECT_EQ(load_error(seeded_job("initial_population {\n  from_run: \"" + dir.string() +
+                                  "\"\n  whole_population: true\n}")),
+            "job.textproto:18: initial_population.from_run: " + (dir / "checkpoint.pb").string() +
+                " does not exist (a whole population is read from the run's checkpoint)");
+  std::filesystem::remove_all(dir);
+  const auto run = population_run("evo_population_randomise", "bench.rastrigin");
+  EXPECT_THAT(load_error(seeded_job("initial_population { from_run: \"" + run.string() +
+                                    "\" whole_population: true randomise: \"1\" }")),
+              HasSubstr("initial_population.whole_population: a run's whole population is taken "
+                        "as it is"));
+  std::filesystem::remove_all(run);
 }
 
 TEST(JobFile, ASeedGenomeNextToTheJobFileIsFoundFromAnyWorkingDirectory) {

@@ -1,6 +1,6 @@
 # End-to-end tests: real evo processes over real Cyclone DDS on loopback.
 evo_test(island_model_e2e_test island_model_e2e_test.cpp)
-target_link_libraries(island_model_e2e_test PRIVATE evo_test_harness)
+target_link_libraries(island_model_e2e_test PRIVATE evo_test_harness evo_proto)
 add_dependencies(island_model_e2e_test evo)
 
 evo_test(replay_e2e_test replay_e2e_test.cpp)

@@ -1,12 +1,14 @@
 // End-to-end: a coordinator and real worker processes over real Cyclone DDS on loopback.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <google/protobuf/text_format.h>
 
 #include <signal.h>
 
 #include <map>
 #include <regex>
 
+#include "proto/evo.pb.h"
 #include "tests/support/harness.hpp"
 
 namespace evo::testing {
@@ -218,8 +220,14 @@ TEST(IslandModelEndToEnd, TwoJobsOnOneDomainNeverMix) {
     EXPECT_EQ(summary_value(dir, "duplicates_dropped"), 0) << run;
   }
   // Each job's best genome has its own problem's shape: 10 genes vs 2.
-  EXPECT_EQ(count_of(read_file(env.dir() / "a" / "best.textproto"), "values:"), 10u);
-  EXPECT_EQ(count_of(read_file(env.dir() / "b" / "best.textproto"), "values:"), 2u);
+  auto genes_of_best = [&](const char* run) {
+    proto::BestIndividual best;
+    EXPECT_TRUE(google::protobuf::TextFormat::ParseFromString(
+        read_file(env.dir() / run / "best.textproto"), &best)) << run;
+    return best.genome().real().values_size();
+  };
+  EXPECT_EQ(genes_of_best("a"), 10);
+  EXPECT_EQ(genes_of_best("b"), 2);
   // sinc's maximum is 1: the best of job b is a sinc value, not a Rastrigin one.
   EXPECT_GT(summary_value(env.dir() / "b", "best"), 0.9);
   EXPECT_LE(summary_value(env.dir() / "b", "best"), 1.0);

@@ -10,6 +10,7 @@
 #include <google/protobuf/text_format.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -200,6 +201,83 @@ TEST(SeededRunEndToEnd, KilledSeededCoordinatorResumesWithTheSeedItStartedFrom) 
     }
     last[deme] = e;
   }
+}
+
+std::string bench_job(const std::string& name, int demes, int size, std::uint64_t budget) {
+  std::ostringstream t;
+  t << "name: \"" << name << "\"\n"
+    << "problem { name: \"bench.rastrigin\" params { key: \"dim\" value: 4 } }\n"
+    << "demes { count: " << demes << " size: " << size << "\n"
+    << "  engine { steady_state { crossover_probability: 0.9 mutation_probability: 1 } }\n"
+    << "  variation { vector { crossover: UNIFORM mutation: GAUSSIAN } } }\n"
+    << "migration { topology: NO_TOPOLOGY }\n"
+    << "budget { evaluations: " << budget << " }\n"
+    << "seed: 4\n";
+  return t.str();
+}
+
+struct Member {
+  std::vector<double> genes;
+  double fitness;
+};
+
+// The evaluated members of each steady-state deme of a checkpoint, in member order.
+std::vector<std::vector<Member>> steady_members(const proto::Checkpoint& checkpoint) {
+  std::vector<std::vector<Member>> out;
+  for (const auto& deme : checkpoint.model().demes()) {
+    auto& members = out.emplace_back();
+    for (const auto& m : deme.engine().steady_state().members()) {
+      if (m.evaluated()) members.push_back({genes_of(m.genome()), m.fitness()});
+    }
+  }
+  return out;
+}
+
+TEST(SeededRunEndToEnd, AWholePopulationPhaseTwoStartsEveryDemeFromPhaseOnesFinalMembers) {
+  TestEnv env("whole-population");
+  const auto phase1 = env.dir() / "phase1";
+  Process first(env.dir(), "first",
+                {"run", env.write_file("p1.textproto", bench_job("e2e-p1", 2, 12, 600)).string(),
+                 "--workers", "1", "--run-dir", phase1.string(), "--quiet"});
+  ASSERT_EQ(first.wait(milliseconds(60000)), 0) << first.err();
+  // Phase 2: three demes of 8, and a budget of just their initial members.
+  const auto phase2 = env.dir() / "phase2";
+  Process second(env.dir(), "second",
+                 {"run", env.write_file("p2.textproto", bench_job("e2e-p2", 3, 8, 24)).string(),
+                  "--workers", "1", "--run-dir", phase2.string(), "--seed-from", phase1.string(),
+                  "--whole-population"});
+  ASSERT_EQ(second.wait(milliseconds(60000)), 0) << second.err();
+  EXPECT_THAT(second.err(), HasSubstr("initial population: the 24 members of 2 demes of"));
+
+  auto before = steady_members(read_checkpoint(phase1 / "checkpoint.pb"));
+  ASSERT_EQ(before.size(), 2u);
+  for (auto& deme : before) {
+    ASSERT_EQ(deme.size(), 12u);
+    std::stable_sort(deme.begin(), deme.end(),
+                     [](const Member& a, const Member& b) { return a.fitness > b.fitness; });
+  }
+  const proto::Checkpoint done = read_checkpoint(phase2 / "checkpoint.pb");
+  EXPECT_EQ(done.evaluations(), 24u);
+  const auto after = steady_members(done);
+  ASSERT_EQ(after.size(), 3u);
+  for (std::size_t d = 0; d < 3; ++d) {
+    ASSERT_EQ(after[d].size(), 8u) << "deme " << d;
+    for (std::size_t i = 0; i < 8; ++i) {
+      const Member& source = before[d % 2][i];  // the run's deme d mod 2, best first
+      EXPECT_EQ(after[d][i].genes, source.genes) << "deme " << d << " member " << i;
+      // Evaluated afresh by the worker: the same deterministic fitness.
+      EXPECT_EQ(after[d][i].fitness, source.fitness) << "deme " << d << " member " << i;
+    }
+  }
+  // The population is in the run folder's job, so the run can be resumed or replayed without
+  // phase 1's folder; the announcement to the workers leaves it out.
+  proto::JobSpec written;
+  ASSERT_TRUE(google::protobuf::TextFormat::ParseFromString(read_file(phase2 / "job.textproto"), &written));
+  EXPECT_EQ(written.initial_population().population_size(), 2);
+  EXPECT_EQ(written.initial_population().population(0).members_size(), 12);
+  EXPECT_DOUBLE_EQ(summary_value(phase2, "best"), before[0][0].fitness > before[1][0].fitness
+                                                      ? before[0][0].fitness
+                                                      : before[1][0].fitness);
 }
 
 }  // namespace

@@ -120,6 +120,49 @@ TEST(SeededRepresentation, EvolvingOnlyNoGenesIsRejected) {
                   HasSubstr("initial_population.evolve_only_randomised: no gene would evolve")));
 }
 
+// A seed population of two demes: {kSeed scaled by 1, 2, 3} and {kSeed scaled by -1}.
+proto::InitialPopulationSpec population() {
+  proto::InitialPopulationSpec spec;
+  spec.set_whole_population(true);
+  auto scaled = [](double factor) {
+    std::vector<double> g = kSeed;
+    for (double& v : g) v *= factor;
+    return real_genome(g);
+  };
+  proto::SeedDeme& first = *spec.add_population();
+  for (const double f : {1.0, 2.0, 0.5}) *first.add_members() = scaled(f);
+  *spec.add_population()->add_members() = scaled(-1.0);
+  return spec;
+}
+
+TEST(SeededRepresentation, AWholePopulationHandsOutTheDemesMembersInOrderAndRepeats) {
+  Rng rng(3);
+  const SeededRepresentation deme0(gaussian(6), population(), 0);
+  const SeededRepresentation deme1(gaussian(6), population(), 1);
+  const SeededRepresentation deme2(gaussian(6), population(), 2);  // the run's deme 0 again
+  const double expected0[] = {1.0, 2.0, 0.5, 1.0, 2.0};
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(genes(deme0.initial_genome(i, rng))[0], kSeed[0] * expected0[i]) << i;
+    EXPECT_EQ(genes(deme2.initial_genome(i, rng)), genes(deme0.initial_genome(i, rng))) << i;
+    EXPECT_EQ(genes(deme1.initial_genome(i, rng))[1], -kSeed[1]) << i;
+  }
+  // Without a genome the best member stands for the seed.
+  EXPECT_EQ(genes(deme0.seed()), kSeed);
+}
+
+TEST(SeededRepresentation, AWholePopulationMemberOfTheWrongShapeIsRejectedNamingIt) {
+  proto::InitialPopulationSpec spec = population();
+  *spec.mutable_population(1)->add_members() = real_genome({1.0, 2.0});
+  EXPECT_THAT([&] { SeededRepresentation(gaussian(6), spec, 1); },
+              ::testing::ThrowsMessage<InvalidInput>(HasSubstr(
+                  "initial_population.population[1].members[1]: does not fit the problem's genomes")));
+  proto::InitialPopulationSpec unresolved;
+  unresolved.set_whole_population(true);
+  EXPECT_THAT([&] { SeededRepresentation(gaussian(6), unresolved); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  HasSubstr("initial_population.whole_population: no members")));
+}
+
 proto::JobSpec seeded_job(const proto::DemeSpec& deme) {
   proto::JobSpec spec;
   spec.set_name("seeded");
