@@ -37,7 +37,9 @@
 // makes none); coast_stop 1, end 6 when the feet move over 1 cm in a 0.5 s window in which
 // the joints turned under 1 mrad in all (measure coast_travel: a rigid robot travelling is
 // the solver's artefact); stall_progress p (m), end 7 when the feet midpoint advanced less
-// than p over the last 5 s (eq. 2 pays a robot for standing with its feet ahead).
+// than p over the last 5 s (eq. 2 pays a robot for standing with its feet ahead);
+// heading_stop a (degrees), end 9 once the torso has turned more than a from its start
+// heading (measures heading, degrees to the left, and lateral, m: a walk in a curve).
 // Params push_trials K and push_impulse J (ours, 0: off): the fitness is the mean of the plain
 // run and K runs with one horizontal push of J N s at the torso (trial k at max_time k/(K+1);
 // left, right, front, back in turn): gaits that recover from a push win (measures
@@ -77,7 +79,7 @@ void register_lgp_biped26(algorithms::ProblemRegistry& registry) {
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "calculation_angles", "imu_gravity",
                    "quick_step_iterations", "friction", "active_joints", "stop_margin", "exact",
-                   "weld_held", "step_share", "coast_stop", "stall_progress", "start_pose", "settle_time",
+                   "weld_held", "step_share", "coast_stop", "stall_progress", "heading_stop", "start_pose", "settle_time",
                    "push_trials", "push_impulse"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kClosedLoopSignum;

@@ -854,4 +854,13 @@ double forward_coordinate(const ArticulatedModel& model, const Vec3& point) {
   return dot(model.forward, point);
 }
 
+double link_heading(const ArticulatedModel& model, const BipedData& data, int link) {
+  const dReal* r = data.link_rotation(link);  // 3x4, row-major
+  const Vec3& f = model.forward;
+  const Vec3 facing = {r[0] * f[0] + r[1] * f[1] + r[2] * f[2], r[4] * f[0] + r[5] * f[1] + r[6] * f[2],
+                       r[8] * f[0] + r[9] * f[1] + r[10] * f[2]};
+  const Vec3 left = {-f[1], f[0], 0.0};  // up (z) x forward
+  return std::atan2(dot(left, facing), dot(f, facing));
+}
+
 }  // namespace evo::sim

@@ -397,4 +397,9 @@ StepStatus step_biped(const ArticulatedModel& model, BipedData& data);
 /// The position `point` projected on the model's forward axis, m.
 double forward_coordinate(const ArticulatedModel& model, const Vec3& point);
 
+/// Where `link` faces in the floor plane: the angle from the model's forward axis to the
+/// link's own forward axis (its body frame's image of `forward`) projected on the floor,
+/// positive to the left, rad in (-pi, pi]. The torso's is the robot's heading.
+double link_heading(const ArticulatedModel& model, const BipedData& data, int link);
+
 }  // namespace evo::sim

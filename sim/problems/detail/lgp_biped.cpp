@@ -212,6 +212,9 @@ algorithms::Evaluation LgpBipedProblem::run_trial(const std::vector<lgp::Program
   }
   if (recording != nullptr) recording->reserve(static_cast<std::size_t>(steps) + 1, dt, model.num_joints());
 
+  const double heading_start = link_heading(model, data, model.torso_link);
+  const double heading_limit = settings_.heading_stop * std::numbers::pi / 180.0;
+  const Vec3 midpoint_start = data.feet_midpoint();
   const std::array<double, 2> foot_start = {forward_coordinate(model, data.foot_position(Side::kLeft)),
                                             forward_coordinate(model, data.foot_position(Side::kRight))};
   const auto displacement = [&](Side side) {
@@ -357,6 +360,13 @@ algorithms::Evaluation LgpBipedProblem::run_trial(const std::vector<lgp::Program
       ++step;
       break;
     }
+    if (heading_limit > 0.0 &&
+        std::abs(std::remainder(link_heading(model, data, model.torso_link) - heading_start,
+                                2.0 * std::numbers::pi)) > heading_limit) {
+      end = LgpBipedEnd::kHeading;
+      ++step;
+      break;
+    }
     if (!closed && settings_.rest_stop) {
       bool rest = visited.size() >= 2 && visited.back() == visited[visited.size() - 2];
       for (std::size_t d = 0; d < dofs && rest; ++d) rest = std::abs(data.joint_rate()[d]) < kRestJointRate;
@@ -420,6 +430,12 @@ algorithms::Evaluation LgpBipedProblem::run_trial(const std::vector<lgp::Program
   m["swing_share"] = share;
   m["head_height"] = data.head_height();
   m["head_height_start"] = data.start_head_height();
+  // heading: how far the robot turned (the torso, degrees, positive to the left); lateral:
+  // the feet midpoint's travel to the left of the forward axis, m.
+  const double turn = std::remainder(link_heading(model, data, model.torso_link) - heading_start, 2.0 * std::numbers::pi);
+  m["heading"] = turn * 180.0 / std::numbers::pi;
+  const Vec3 mid = data.feet_midpoint();
+  m["lateral"] = -model.forward[1] * (mid[0] - midpoint_start[0]) + model.forward[0] * (mid[1] - midpoint_start[1]);
   if (closed) {
     double fitness = sum_fitness * share_factor;
     if (settings_.footstep_penalty) {
@@ -503,6 +519,7 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
   settings.step_share = algorithms::param_or(spec, "step_share", 0.0, 0.0, 1.0);
   settings.coast_stop = int_param_or(spec, "coast_stop", 0, 0, 1) == 1;
   settings.stall_progress = algorithms::param_or(spec, "stall_progress", 0.0, 0.0, 10.0);
+  settings.heading_stop = algorithms::param_or(spec, "heading_stop", 0.0, 0.0, 180.0);
   settings.push_trials = int_param_or(spec, "push_trials", 0, 0, 16);
   settings.push_impulse = algorithms::param_or(spec, "push_impulse", 0.0, 0.0, 1e4);
   const auto joints = spec.options().find("active_joints");

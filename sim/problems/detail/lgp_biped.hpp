@@ -118,6 +118,11 @@ struct LgpBipedSettings {
   /// this over the last 5 s (the max_speed window), so a gait that stops walking stops
   /// earning; eq. 5 lets a robot stand with its feet ahead to the end.
   double stall_progress{0.0};
+  /// Ours, degrees (0 = off): end the evaluation (end 9) once the torso has turned more than
+  /// this from its start heading (measure heading), so a gait that walks in a curve stops
+  /// earning before it faces sideways; eq. 2 only counts the forward axis, and a turning
+  /// walk's legs end up crossing.
+  double heading_stop{0.0};
   /// (num_dofs) 1: the program drives this DOF; 0: it holds its start angle (option
   /// active_joints, ours: a stage of Paper III's walkers "activated the hip joints
   /// primarily"). Empty: every DOF is driven.
@@ -138,7 +143,7 @@ struct LgpBipedSettings {
 };
 
 /// Why an evaluation ended (the `end` measure).
-enum class LgpBipedEnd { kTime = 1, kFall = 2, kEnergy = 3, kSlowProgress = 4, kBlowUp = 5, kCoast = 6, kStall = 7, kRest = 8 };
+enum class LgpBipedEnd { kTime = 1, kFall = 2, kEnergy = 3, kSlowProgress = 4, kBlowUp = 5, kCoast = 6, kStall = 7, kRest = 8, kHeading = 9 };
 
 /// An LGP biped problem; immutable once built, evaluate() is thread-safe.
 class LgpBipedProblem final : public algorithms::Problem {

@@ -310,6 +310,33 @@ TEST(LgpBiped26, PushTrialsAverageThePlainRunWithPushedOnesThatCostTheFragileWal
   }
 }
 
+TEST(LgpBiped26, TheWalkCurvesToTheRightAndHeadingStopEndsItOnceItHasTurnedTooFar) {
+  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_phase2_walk.textproto");
+  const std::map<std::string, double> rules = {{"step_share", 1}, {"coast_stop", 1}, {"stall_progress", 0.05}};
+  const auto with = [&](std::map<std::string, double> extra) {
+    extra.insert(rules.begin(), rules.end());
+    return builtin_problems().make(hips_welded(extra))->evaluate(walk, 1);
+  };
+  // The 26 s walk turns right: at its end the torso faces 81 degrees off the forward axis.
+  const Evaluation plain = with({});
+  EXPECT_NEAR(measure(plain, "heading"), -81.297700601162873, 1e-6);
+  EXPECT_NEAR(measure(plain, "lateral"), -0.19104126319611456, 1e-6);
+  // heading_stop 60 ends it (end 9) at 15.0 s, as it turns past 60 degrees into a crab walk
+  // (its torso swings between +21 and -48 degrees with the steps of the first 15 s).
+  const Evaluation stopped = with({{"heading_stop", 60}});
+  EXPECT_EQ(measure(stopped, "end"), 9.0);
+  EXPECT_NEAR(measure(stopped, "time"), 15.039, 1e-6);
+  EXPECT_LT(measure(stopped, "heading"), -60.0);
+  EXPECT_GT(measure(stopped, "heading"), -61.0);
+  EXPECT_NEAR(stopped.fitness, 769.7565657762085, 1e-6);
+  // Off (0) or at 180 degrees (a turn is at most that) it changes nothing.
+  EXPECT_DOUBLE_EQ(with({{"heading_stop", 0}}).fitness, plain.fitness);
+  EXPECT_DOUBLE_EQ(with({{"heading_stop", 180}}).fitness, plain.fitness);
+  for (const double bad : {-1.0, 181.0}) {
+    EXPECT_THROW(builtin_problems().make(hips_welded({{"heading_stop", bad}})), InvalidInput) << bad;
+  }
+}
+
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
   const Evaluation full = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
                               ->evaluate(all_motors(kC1).genome, 1);
