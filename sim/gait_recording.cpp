@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "algorithms/contracts.hpp"
 
@@ -41,6 +42,7 @@ void GaitRecording::reserve(std::size_t steps, double time_step, std::size_t joi
   head_height_.reserve(steps);
   for (auto& f : foot_) f.reserve(steps);
   torso_forward_.reserve(steps);
+  torso_heading_.reserve(steps);
   energy_.reserve(steps);
   fitness_.reserve(steps);
   const auto frames = static_cast<std::size_t>(static_cast<double>(steps) * time_step / frame_interval_) + 2;
@@ -57,6 +59,7 @@ void GaitRecording::add(const ArticulatedModel& model, const BipedData& data,
   foot_[0].push_back(data.foot_position(Side::kLeft));
   foot_[1].push_back(data.foot_position(Side::kRight));
   torso_forward_.push_back(forward_coordinate(model, data.link_position(model.torso_link)));
+  torso_heading_.push_back(link_heading(model, data, model.torso_link));
   energy_.push_back(data.total_energy());
   fitness_.push_back(fitness_so_far);
   if (time + 1e-9 < next_frame_) return;
@@ -77,16 +80,21 @@ void GaitRecording::add(const ArticulatedModel& model, const BipedData& data,
   frame_bones_.push_back(std::move(bones));
 }
 
+double GaitRecording::torso_heading(std::size_t i) const {
+  return std::remainder(torso_heading_[i] - torso_heading_.front(), 2.0 * std::numbers::pi) * 180.0 /
+         std::numbers::pi;
+}
+
 void write_csv(const GaitRecording& r, std::ostream& out) {
   out << "time,head_height,left_x,left_y,left_z,right_x,right_y,right_z,torso_forward,energy,"
-         "fitness\n";
+         "fitness,torso_heading\n";
   char line[400];
   for (std::size_t i = 0; i < r.size(); ++i) {
     const Vec3& l = r.foot_[0][i];
     const Vec3& rt = r.foot_[1][i];
-    std::snprintf(line, sizeof line, "%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.8g\n",
+    std::snprintf(line, sizeof line, "%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.8g,%.4g\n",
                   r.time_[i], r.head_height_[i], l[0], l[1], l[2], rt[0], rt[1], rt[2],
-                  r.torso_forward_[i], r.energy_[i], r.fitness_[i]);
+                  r.torso_forward_[i], r.energy_[i], r.fitness_[i], r.torso_heading(i));
     out << line;
   }
 }

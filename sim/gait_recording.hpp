@@ -42,6 +42,8 @@ class GaitRecording {
     return foot_[static_cast<std::size_t>(side)][i];
   }
   double torso_forward(std::size_t i) const { return torso_forward_[i]; }
+  /// Degrees the torso has turned since the first sample, positive to the left.
+  double torso_heading(std::size_t i) const;
   double energy(std::size_t i) const { return energy_[i]; }
   /// Frame f's bones as (forward, z) pairs: 4 numbers per bone.
   const std::vector<double>& frame_bones(std::size_t f) const { return frame_bones_[f]; }
@@ -55,6 +57,7 @@ class GaitRecording {
   std::vector<double> head_height_;              // (samples)
   std::array<std::vector<Vec3>, 2> foot_;        // (2 x samples) by Side
   std::vector<double> torso_forward_;            // (samples)
+  std::vector<double> torso_heading_;            // (samples) rad, link_heading of the torso
   std::vector<double> energy_;                   // (samples)
   std::vector<double> fitness_;                  // (samples)
   std::vector<double> frame_time_;               // (frames)
@@ -64,7 +67,7 @@ class GaitRecording {
 };
 
 /// CSV: time,head_height,left_x,left_y,left_z,right_x,right_y,right_z,torso_forward,
-/// energy,fitness.
+/// energy,fitness,torso_heading (degrees turned since the start, positive to the left).
 void write_csv(const GaitRecording& recording, std::ostream& out);
 
 /// The side-view strip of stick figures (at most `max_frames`, evenly chosen) above a plot

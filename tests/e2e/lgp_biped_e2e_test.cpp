@@ -86,6 +86,14 @@ TEST(LgpBipedEndToEnd, APhaseTwoJobsPinnedWalkReplaysWithoutTheRunItStartedFrom)
   const std::string measures = read_file(out / "best_path.json");
   EXPECT_NEAR(json_number(measures, "fitness").value_or(0.0), 2105.6582973314016, 1e-6);
   EXPECT_NEAR(json_number(measures, "time").value_or(0.0), 26.154, 1e-6);
+  // The trajectory shows the turn the heading measure reports at the end (best_path.csv's
+  // torso_heading, degrees since the start): the walk curves to the right.
+  const auto samples = read_csv(out / "best_path.csv");
+  ASSERT_GT(samples.size(), 2000u);
+  EXPECT_EQ(std::stod(samples.front().at("torso_heading")), 0.0);
+  EXPECT_NEAR(std::stod(samples.back().at("torso_heading")),
+              json_number(measures, "heading").value_or(0.0), 0.01);
+  EXPECT_LT(json_number(measures, "heading").value_or(0.0), -80.0);
 }
 
 TEST(LgpBipedEndToEnd, AJobWithAnUnknownModelFileIsRefusedNamingIt) {
