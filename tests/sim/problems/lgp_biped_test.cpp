@@ -273,13 +273,16 @@ TEST(LgpBiped26, ThePhaseTwoBestWalksThirtyThreeFootstepsBeforeItSinks) {
   EXPECT_NEAR(measure(fell, "time"), 26.163, 1e-6);
 }
 
+// The 26 s walk (examples/genomes/lgp_biped26_hips_welded_phase2_walk.textproto) evaluated
+// under its phase-2 rules plus `extra`.
+Evaluation walk_with(std::map<std::string, double> extra) {
+  static const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_phase2_walk.textproto");
+  extra.insert({{"step_share", 1}, {"coast_stop", 1}, {"stall_progress", 0.05}});
+  return builtin_problems().make(hips_welded(extra))->evaluate(walk, 1);
+}
+
 TEST(LgpBiped26, PushTrialsAverageThePlainRunWithPushedOnesThatCostTheFragileWalk) {
-  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_phase2_walk.textproto");
-  const std::map<std::string, double> rules = {{"step_share", 1}, {"coast_stop", 1}, {"stall_progress", 0.05}};
-  const auto with = [&](std::map<std::string, double> extra) {
-    extra.insert(rules.begin(), rules.end());
-    return builtin_problems().make(hips_welded(extra))->evaluate(walk, 1);
-  };
+  const auto with = walk_with;
   const Evaluation plain = with({});
   // A push of 0 N s changes nothing: every trial is the plain run.
   const Evaluation soft = with({{"push_trials", 2}, {"push_impulse", 0}});
@@ -311,12 +314,7 @@ TEST(LgpBiped26, PushTrialsAverageThePlainRunWithPushedOnesThatCostTheFragileWal
 }
 
 TEST(LgpBiped26, TheWalkCurvesToTheRightAndHeadingStopEndsItOnceItHasTurnedTooFar) {
-  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_phase2_walk.textproto");
-  const std::map<std::string, double> rules = {{"step_share", 1}, {"coast_stop", 1}, {"stall_progress", 0.05}};
-  const auto with = [&](std::map<std::string, double> extra) {
-    extra.insert(rules.begin(), rules.end());
-    return builtin_problems().make(hips_welded(extra))->evaluate(walk, 1);
-  };
+  const auto with = walk_with;
   // The 26 s walk turns right: at its end the torso faces 81 degrees off the forward axis.
   const Evaluation plain = with({});
   EXPECT_NEAR(measure(plain, "heading"), -81.297700601162873, 1e-6);
