@@ -416,7 +416,7 @@ TEST(LgpBiped26, FitnessIsTheSumOfFeetProgressAndThePenaltyDividesBySqrtSteps) {
     std::vector<double> v;
     std::stringstream cells(line);
     for (std::string cell; std::getline(cells, cell, ',');) v.push_back(std::stod(cell));
-    ASSERT_EQ(v.size(), 11u);
+    ASSERT_EQ(v.size(), 12u);  // ..., fitness, torso_heading
     sum += v[2] + v[5] - start;  // forward is +x in the model
     ++rows;
   }
