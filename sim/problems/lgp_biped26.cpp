@@ -40,6 +40,8 @@
 // than p over the last 5 s (eq. 2 pays a robot for standing with its feet ahead);
 // heading_stop a (degrees), end 9 once the torso has turned more than a from its start
 // heading (measures heading, degrees to the left, and lateral, m: a walk in a curve).
+// Param mirror (ours, 0): 1 runs the program a second time on the mirror image of the inputs
+// and drives the right DOFs from it, a left-right symmetric controller (LgpBipedSettings).
 // Params push_trials K and push_impulse J (ours, 0: off): the fitness is the mean of the plain
 // run and K runs with one horizontal push of J N s at the torso (trial k at max_time k/(K+1);
 // left, right, front, back in turn): gaits that recover from a push win (measures
@@ -80,7 +82,7 @@ void register_lgp_biped26(algorithms::ProblemRegistry& registry) {
                    "min_swing_time", "motor_speed_scale", "calculation_angles", "imu_gravity",
                    "quick_step_iterations", "friction", "active_joints", "stop_margin", "exact",
                    "weld_held", "step_share", "coast_stop", "stall_progress", "heading_stop", "start_pose", "settle_time",
-                   "push_trials", "push_impulse"});
+                   "push_trials", "push_impulse", "mirror"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kClosedLoopSignum;
         settings.world = paper3_world_config();
@@ -111,6 +113,7 @@ void register_lgp_biped26(algorithms::ProblemRegistry& registry) {
         settings.slow_fc = kPaperSlowFc;
         settings.slow_ic = kPaperSlowIc;
         settings.footstep_penalty = detail::int_param_or(spec, "footstep_penalty", 0, 0, 1) == 1;
+        settings.mirror = detail::int_param_or(spec, "mirror", 0, 0, 1) == 1;
         settings.dual_switch_time =
             algorithms::param_or(spec, "dual_switch_time", kPaperSwitchTime, 0.0, 1e6);
         return std::make_unique<detail::LgpBipedProblem>("lgp.biped26", std::move(settings));

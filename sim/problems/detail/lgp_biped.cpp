@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <string>
 
@@ -55,6 +56,7 @@ LgpBipedProblem::LgpBipedProblem(std::string name, LgpBipedSettings settings)
       registers.sensor_count() != 0 && registers.sensor_count() != kImuSensors) {
     throw InvalidInput("problem: the closed-loop VRM takes 0 or 12 sensor registers");
   }
+  if (settings_.mirror) build_mirror();
   if (!settings_.start_angles.empty()) {
     // The same for every genome: checked once here, so a pose the robot cannot hold is a
     // job-file error, not a fitness.
@@ -71,6 +73,51 @@ LgpBipedProblem::LgpBipedProblem(std::string name, LgpBipedSettings settings)
       throw InvalidInput("problem.options[\"start_pose\"]: the robot falls while it takes this pose "
                          "(settle_time " + std::to_string(settings_.settle_time) + " s)");
     }
+  }
+}
+
+void LgpBipedProblem::build_mirror() {
+  const ArticulatedModel& model = settings_.model;
+  if (settings_.controller != LgpController::kClosedLoopSignum) {
+    throw InvalidInput("problem.params[\"mirror\"]: only for the closed-loop controller (lgp.biped26)");
+  }
+  if (std::abs(model.forward[0] - 1.0) > 1e-9) {
+    throw InvalidInput("problem.params[\"mirror\"]: needs a model whose forward axis is +x (" +
+                       model.source + ")");
+  }
+  const std::size_t dofs = model.num_dofs();
+  const auto axis_of = [&](std::size_t d) {
+    const auto joint = static_cast<std::size_t>(model.dof_joint[d]);
+    return model.dof_axis[d] == 0 ? model.joint_axis1[joint] : model.joint_axis2[joint];
+  };
+  const auto swapped = [](std::string name) {
+    for (const auto& [from, to] : {std::pair{"left", "right"}, std::pair{"right", "left"}}) {
+      if (name.rfind(from, 0) == 0) return std::string(to) + name.substr(std::strlen(from));
+    }
+    return name;
+  };
+  mirror_dof_.assign(dofs, 0);
+  mirror_sign_.assign(dofs, 1.0);
+  mirror_right_.assign(dofs, 0);
+  for (std::size_t d = 0; d < dofs; ++d) {
+    const std::string partner = swapped(model.dof_name[d]);
+    const auto it = std::find(model.dof_name.begin(), model.dof_name.end(), partner);
+    if (it == model.dof_name.end()) {
+      throw InvalidInput("problem.params[\"mirror\"]: DOF " + model.dof_name[d] + " of " + model.source +
+                         " has no mirror partner " + partner);
+    }
+    const auto p = static_cast<std::size_t>(it - model.dof_name.begin());
+    // An axis is an axial vector: its mirror image across the x-z plane is (-x, y, -z).
+    const Vec3 a = axis_of(p);
+    const Vec3 b = axis_of(d);
+    const double sign = -a[0] * b[0] + a[1] * b[1] - a[2] * b[2];
+    if (std::abs(std::abs(sign) - 1.0) > 1e-6) {
+      throw InvalidInput("problem.params[\"mirror\"]: the axis of " + model.dof_name[d] +
+                         " is not the mirror image of " + partner + "'s");
+    }
+    mirror_dof_[d] = p;
+    mirror_sign_[d] = sign > 0.0 ? 1.0 : -1.0;
+    mirror_right_[d] = model.dof_name[d].rfind("right", 0) == 0 ? 1 : 0;
   }
 }
 
@@ -173,6 +220,7 @@ algorithms::Evaluation LgpBipedProblem::run_trial(const std::vector<lgp::Program
   BipedData data(model, settings_.world, settings_.options, kSimulationSeed);
   std::vector<double> registers = file.make_registers();
   std::vector<int> directions(dofs, 0);
+  std::vector<double> mirrored = registers;  // mirror: the second run's registers
   std::vector<double> targets(dofs, 0.0);
   // Paper II: the state the program maps to the next one, in register units.
   std::vector<double> state(dofs, settings_.servo_units ? settings_.servo_zero : 0.0);
@@ -261,6 +309,7 @@ algorithms::Evaluation LgpBipedProblem::run_trial(const std::vector<lgp::Program
             for (const double x : *v) *s++ = x;
           }
         }
+        if (settings_.mirror) mirrored = registers;  // the inputs, before the run
         lgp::run(effective[part], registers.data());
         effective_instructions += static_cast<double>(effective[part].size());
         ++program_runs;
@@ -268,6 +317,34 @@ algorithms::Evaluation LgpBipedProblem::run_trial(const std::vector<lgp::Program
           directions[j] = active(j) ? signum_direction(registers[file.calculation_begin() + j],
                                                        settings_.kappa)
                                     : 0;
+        }
+        if (settings_.mirror) {
+          // The same program on the mirror image of the inputs drives the right DOFs.
+          for (std::size_t j = 0; j < dofs; ++j) {
+            const double image = mirror_sign_[j] * angle[mirror_dof_[j]];
+            mirrored[file.io_begin() + j] = image;
+            mirrored[file.calculation_begin() + j] = settings_.calculation_angles ? image : 0.0;
+          }
+          if (file.sensor_count() == kImuSensors) {
+            double* m = mirrored.data() + file.sensor_begin();
+            const Vec3& acc = data.head_acceleration();
+            const Vec3& spin = data.head_angular_rate();
+            const Vec3& left = data.foot_acceleration(Side::kLeft);
+            const Vec3& right = data.foot_acceleration(Side::kRight);
+            // Vectors mirror to (x, -y, z), axial vectors (rates) to (-x, y, -z).
+            for (const double x : {acc[0], -acc[1], acc[2], -spin[0], spin[1], -spin[2], right[0], -right[1],
+                                   right[2], left[0], -left[1], left[2]}) {
+              *m++ = x;
+            }
+          }
+          lgp::run(effective[part], mirrored.data());
+          effective_instructions += static_cast<double>(effective[part].size());
+          ++program_runs;
+          for (std::size_t j = 0; j < dofs; ++j) {
+            if (!mirror_right_[j] || !active(j)) continue;
+            directions[j] = static_cast<int>(mirror_sign_[j]) *
+                            signum_direction(mirrored[file.calculation_begin() + mirror_dof_[j]], settings_.kappa);
+          }
         }
         set_direction_commands(model, data, directions);
       }

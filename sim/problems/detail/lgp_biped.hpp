@@ -123,6 +123,13 @@ struct LgpBipedSettings {
   /// earning before it faces sideways; eq. 2 only counts the forward axis, and a turning
   /// walk's legs end up crossing.
   double heading_stop{0.0};
+  /// Ours (param mirror, Paper III's closed loop only): a controller symmetric by
+  /// construction. The program runs twice per control step, on the inputs as they are and on
+  /// their mirror image across the robot's sagittal plane (left and right DOFs and foot
+  /// sensors swapped, roll and yaw angles and the lateral components negated); the left DOFs
+  /// and the unpaired ones take the first run's outputs, each right DOF the second run's
+  /// output for its left partner (sign-corrected). Needs forward +x and DOFs named left_/right_.
+  bool mirror{false};
   /// (num_dofs) 1: the program drives this DOF; 0: it holds its start angle (option
   /// active_joints, ours: a stage of Paper III's walkers "activated the hip joints
   /// primarily"). Empty: every DOF is driven.
@@ -175,10 +182,18 @@ class LgpBipedProblem final : public algorithms::Problem {
   LgpBipedSettings settings_;
   algorithms::lgp::Vrm vrm_;
   std::vector<std::uint32_t> outputs_;  // the calculation registers
+  // mirror: each DOF's partner across the sagittal plane (itself if unpaired), the sign that
+  // maps an angle of the partner onto it, and whether it is a right DOF (takes the mirrored run).
+  std::vector<std::size_t> mirror_dof_;
+  std::vector<double> mirror_sign_;
+  std::vector<char> mirror_right_;
   // start_angles: sets Paper II's `state` and the servo `targets` (num_dofs each) to the
   // start pose and steps `data` until the servos have held it for settle_time, then rebases
   // the start there. False if the robot fell or blew up on the way.
   bool take_start_pose(BipedData& data, std::vector<double>& state, std::vector<double>& targets) const;
+  // mirror: fills mirror_dof_, mirror_sign_ and mirror_right_ from the model.
+  // @throws InvalidInput naming the param if the model has no mirror symmetry.
+  void build_mirror();
   // The step before which push trial k (1..push_trials) pushes the torso.
   long push_step(int push) const;
   // One simulation of the decoded `programs` (effective: introns removed); `push` 0 is the

@@ -2,6 +2,7 @@
 // term and termination rule; bad and numerically wild genomes are handled at the boundary.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -333,6 +334,54 @@ TEST(LgpBiped26, TheWalkCurvesToTheRightAndHeadingStopEndsItOnceItHasTurnedTooFa
   for (const double bad : {-1.0, 181.0}) {
     EXPECT_THROW(builtin_problems().make(hips_welded({{"heading_stop", bad}})), InvalidInput) << bad;
   }
+}
+
+TEST(LgpBiped26, AMirroredControllerMovesTheLegsAsMirrorImagesOfEachOther) {
+  // A program that drives the left hip alone: pitch (DOF 4) and roll (DOF 5) at +1 (0.1 + 0.1
+  // is above kappa); the right hip's registers keep its angles (0), so it holds.
+  Code code;
+  code.op(kC1, kC1, kAdd, kCalc + 4).op(kC1, kC1, kAdd, kCalc + 5);
+  const auto recorded = [&](double mirror) {
+    const auto problem =
+        builtin_problems().make(hips_welded({{"mirror", mirror}, {"max_time", 1}, {"slow_progress", 0}}));
+    GaitRecording recording(0.25);
+    const Evaluation e = dynamic_cast<const detail::LgpBipedProblem&>(*problem).run(code.genome, 1, &recording);
+    return std::pair{e, std::move(recording)};
+  };
+  // The largest gap between the left foot and the mirror image of the right one, and the
+  // largest lateral travel of the left foot.
+  const auto asymmetry = [](const GaitRecording& r) {
+    double worst = 0.0;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const Vec3& l = r.foot(Side::kLeft, i);
+      const Vec3& rt = r.foot(Side::kRight, i);
+      worst = std::max({worst, std::abs(l[0] - rt[0]), std::abs(l[1] + rt[1]), std::abs(l[2] - rt[2])});
+    }
+    return worst;
+  };
+  const auto travel = [](const GaitRecording& r) {
+    return std::abs(r.foot(Side::kLeft, r.size() - 1)[1] - r.foot(Side::kLeft, 0)[1]);
+  };
+  const auto [plain, plain_path] = recorded(0);
+  const auto [mirrored, mirrored_path] = recorded(1);
+  // As it is only the left leg moves; mirrored the right hip does the same, reflected.
+  EXPECT_GT(travel(plain_path), 0.01);
+  EXPECT_GT(asymmetry(plain_path), 0.01);
+  EXPECT_GT(travel(mirrored_path), 0.01);
+  EXPECT_LT(asymmetry(mirrored_path), 1e-6);
+  EXPECT_NEAR(measure(mirrored, "heading"), 0.0, 1e-4);  // a symmetric motion does not turn
+  // Two program runs per control step (eta 5 steps of 9 ms) instead of one.
+  const auto control_steps = [](const Evaluation& e) { return std::ceil(std::round(measure(e, "time") / 0.009) / 5.0); };
+  EXPECT_EQ(measure(plain, "program_runs"), control_steps(plain));
+  EXPECT_EQ(measure(mirrored, "program_runs"), 2.0 * control_steps(mirrored));
+  // Paper II's open-loop controller has no mirrored form.
+  EXPECT_THROW(builtin_problems().make([] {
+                 proto::ProblemSpec spec;
+                 spec.set_name("lgp.biped12");
+                 (*spec.mutable_params())["mirror"] = 1;
+                 return spec;
+               }()),
+               InvalidInput);
 }
 
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
