@@ -384,6 +384,30 @@ TEST(LgpBiped26, AMirroredControllerMovesTheLegsAsMirrorImagesOfEachOther) {
                InvalidInput);
 }
 
+TEST(LgpBiped26, TheMirroredBestWalksTheThirtySixSecondsButCurvesBack) {
+  // examples/genomes/lgp_biped26_hips_welded_mirror_walk.textproto under its job's rules
+  // (examples/lgp_biped26_hips_welded_mirror.textproto).
+  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_mirror_walk.textproto");
+  const Evaluation e =
+      builtin_problems().make(hips_welded({{"step_share", 1}, {"coast_stop", 1}, {"mirror", 1}}))->evaluate(walk, 1);
+  EXPECT_NEAR(e.fitness, 7457.0356223905255, 1e-6);
+  EXPECT_EQ(measure(e, "end"), 1.0);  // the time limit: no fall, budget left
+  EXPECT_NEAR(measure(e, "time"), 36.0, 1e-6);
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_EQ(measure(e, "steps_left"), 25.0);
+  EXPECT_EQ(measure(e, "steps_right"), 24.0);
+  EXPECT_EQ(measure(e, "swing_share"), 1.0);
+  EXPECT_GT(measure(e, "head_height"), 0.9 * measure(e, "head_height_start"));
+  EXPECT_NEAR(measure(e, "max_speed"), 0.1153, 1e-3);  // Paper III's best: 5.37 cm/s
+  // It has turned about and walked back: 0.22 m ahead at the end.
+  EXPECT_GT(std::abs(measure(e, "heading")), 170.0);
+  EXPECT_NEAR(measure(e, "distance"), 0.2173, 1e-3);
+  // Without the mirror the same program is another, falling gait.
+  const Evaluation plain =
+      builtin_problems().make(hips_welded({{"step_share", 1}, {"coast_stop", 1}}))->evaluate(walk, 1);
+  EXPECT_LT(plain.fitness, 0.5 * e.fitness);
+}
+
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
   const Evaluation full = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
                               ->evaluate(all_motors(kC1).genome, 1);
