@@ -495,6 +495,8 @@ TEST(JobFile, EveryExampleLoads) {
           } else {
             for (const double lower : schema.lower()) initial->mutable_genome()->mutable_real()->add_values(lower);
           }
+          // A whole population: that genome as a one-member population.
+          if (initial->whole_population()) *initial->add_population()->add_members() = initial->genome();
           resolve_initial_population(spec, sim::builtin_problems());
           validate_job(spec, sim::builtin_problems());
         } else {

@@ -408,6 +408,30 @@ TEST(LgpBiped26, TheMirroredBestWalksTheThirtySixSecondsButCurvesBack) {
   EXPECT_LT(plain.fitness, 0.5 * e.fitness);
 }
 
+TEST(LgpBiped26, TheMirroredPhaseTwoBestWalksThreePointFourMetresNearTheLine) {
+  // examples/genomes/lgp_biped26_hips_welded_mirror_phase2_walk.textproto under its job's
+  // rules (examples/lgp_biped26_hips_welded_mirror_phase2.textproto).
+  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_mirror_phase2_walk.textproto");
+  std::map<std::string, double> rules = {{"step_share", 1}, {"coast_stop", 1}, {"mirror", 1},
+                                         {"stall_progress", 0.05}, {"heading_stop", 60}};
+  const Evaluation e = builtin_problems().make(hips_welded(rules))->evaluate(walk, 1);
+  EXPECT_NEAR(e.fitness, 4755.0715990131994, 1e-6);
+  EXPECT_EQ(measure(e, "end"), 9.0);  // it has turned 60 degrees
+  EXPECT_NEAR(measure(e, "time"), 33.723, 1e-6);
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_NEAR(measure(e, "distance"), 3.385, 1e-3);  // Paper III's best: 1.93 m in 36 s
+  EXPECT_LT(std::abs(measure(e, "lateral")), 0.35);
+  EXPECT_EQ(measure(e, "steps_left"), 32.0);
+  EXPECT_EQ(measure(e, "steps_right"), 24.0);
+  EXPECT_NEAR(measure(e, "max_speed"), 0.1512, 1e-3);
+  // Without heading_stop it walks on to 3.58 m and falls at 35.4 s.
+  rules["heading_stop"] = 0;
+  const Evaluation on = builtin_problems().make(hips_welded(rules))->evaluate(walk, 1);
+  EXPECT_EQ(measure(on, "fell"), 1.0);
+  EXPECT_NEAR(measure(on, "time"), 35.424, 1e-6);
+  EXPECT_NEAR(measure(on, "distance"), 3.581, 1e-3);
+}
+
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
   const Evaluation full = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
                               ->evaluate(all_motors(kC1).genome, 1);
