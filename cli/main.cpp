@@ -44,7 +44,7 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
   problems
         list the built-in problems
   replay RUN_DIR [--out DIR] [--seed S] [--duration SECONDS] [--schedule EVENTS] [--switch-to GENOME]
-  replay JOB_FILE GENOME_FILE [--out DIR] [--seed S] [...]
+  replay JOB_FILE|RUN_DIR GENOME_FILE [--out DIR] [--seed S] [...]
         re-simulate a run's best genome (or a BestIndividual/Genome text proto) with
         recording: prints fitness and measures, writes best_path.{svg,csv,json} to DIR
         (default RUN_DIR, or the genome file's folder); problems without a simulation

@@ -101,7 +101,7 @@ int replay_command(int argc, char** argv) {
   if (positional.empty() || positional.size() > 2) {
     throw InvalidInput("usage: evo replay RUN_DIR [--out DIR] [--seed S] [--duration SECONDS] "
                        "[--schedule EVENTS] [--switch-to GENOME_FILE] [--set FIELD.PATH=VALUE]..., "
-                       "or evo replay JOB_FILE GENOME_FILE [...]");
+                       "or evo replay JOB_FILE|RUN_DIR GENOME_FILE [...]");
   }
   std::uint64_t seed = kReplaySeed;
   if (const auto text = args.value("seed")) {
@@ -123,7 +123,9 @@ int replay_command(int argc, char** argv) {
     genome_path = run_dir / "best.textproto";
     out_dir = run_dir;
   } else {
-    job_path = positional[0];
+    // Another genome of a run (e.g. a pinned one) under the run's own job: RUN_DIR stands
+    // for RUN_DIR/job.textproto.
+    job_path = fs::is_directory(positional[0]) ? fs::path(positional[0]) / "job.textproto" : fs::path(positional[0]);
     genome_path = positional[1];
     out_dir = genome_path.parent_path().empty() ? fs::path(".") : genome_path.parent_path();
   }

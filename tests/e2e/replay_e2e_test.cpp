@@ -73,6 +73,14 @@ TEST(ReplayEndToEnd, DistributedApartmentRunLeavesAPictureAndReplayReproducesThe
                                          (run_dir / "best.textproto").string(), "--out", out2.string()});
   ASSERT_EQ(replay2.wait(milliseconds(60000)), 0) << replay2.err();
   EXPECT_EQ(json_number(read_file(out2 / "best_path.json"), "fitness"), best);
+
+  // The run folder in place of its job file, with a genome file from elsewhere.
+  const auto out3 = env.dir() / "replayed3";
+  std::filesystem::copy_file(run_dir / "best.textproto", env.dir() / "pinned.textproto");
+  Process replay3(env.dir(), "replay3",
+                  {"replay", run_dir.string(), (env.dir() / "pinned.textproto").string(), "--out", out3.string()});
+  ASSERT_EQ(replay3.wait(milliseconds(60000)), 0) << replay3.err();
+  EXPECT_EQ(json_number(read_file(out3 / "best_path.json"), "fitness"), best);
 }
 
 // Paper IV over DDS: uf.guard (p = 1, 18 coefficients) with a coordinator and 2 workers;
