@@ -81,8 +81,7 @@ void GaitRecording::add(const ArticulatedModel& model, const BipedData& data,
 }
 
 double GaitRecording::torso_heading(std::size_t i) const {
-  return std::remainder(torso_heading_[i] - torso_heading_.front(), 2.0 * std::numbers::pi) * 180.0 /
-         std::numbers::pi;
+  return heading_turn(torso_heading_.front(), torso_heading_[i]) * 180.0 / std::numbers::pi;
 }
 
 void write_csv(const GaitRecording& r, std::ostream& out) {

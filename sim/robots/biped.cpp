@@ -854,6 +854,8 @@ double forward_coordinate(const ArticulatedModel& model, const Vec3& point) {
   return dot(model.forward, point);
 }
 
+double heading_turn(double from, double to) { return std::remainder(to - from, 2.0 * std::numbers::pi); }
+
 double link_heading(const ArticulatedModel& model, const BipedData& data, int link) {
   const dReal* r = data.link_rotation(link);  // 3x4, row-major
   const Vec3& f = model.forward;

@@ -402,4 +402,8 @@ double forward_coordinate(const ArticulatedModel& model, const Vec3& point);
 /// positive to the left, rad in (-pi, pi]. The torso's is the robot's heading.
 double link_heading(const ArticulatedModel& model, const BipedData& data, int link);
 
+/// The turn from heading `from` to heading `to` (both rad, e.g. link_heading's), wrapped into
+/// [-pi, pi]: positive to the left.
+double heading_turn(double from, double to);
+
 }  // namespace evo::sim

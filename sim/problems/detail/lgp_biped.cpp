@@ -438,8 +438,7 @@ algorithms::Evaluation LgpBipedProblem::run_trial(const std::vector<lgp::Program
       break;
     }
     if (heading_limit > 0.0 &&
-        std::abs(std::remainder(link_heading(model, data, model.torso_link) - heading_start,
-                                2.0 * std::numbers::pi)) > heading_limit) {
+        std::abs(heading_turn(heading_start, link_heading(model, data, model.torso_link))) > heading_limit) {
       end = LgpBipedEnd::kHeading;
       ++step;
       break;
@@ -509,7 +508,7 @@ algorithms::Evaluation LgpBipedProblem::run_trial(const std::vector<lgp::Program
   m["head_height_start"] = data.start_head_height();
   // heading: how far the robot turned (the torso, degrees, positive to the left); lateral:
   // the feet midpoint's travel to the left of the forward axis, m.
-  const double turn = std::remainder(link_heading(model, data, model.torso_link) - heading_start, 2.0 * std::numbers::pi);
+  const double turn = heading_turn(heading_start, link_heading(model, data, model.torso_link));
   m["heading"] = turn * 180.0 / std::numbers::pi;
   const Vec3 mid = data.feet_midpoint();
   m["lateral"] = -model.forward[1] * (mid[0] - midpoint_start[0]) + model.forward[0] * (mid[1] - midpoint_start[1]);

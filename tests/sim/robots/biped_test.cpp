@@ -671,5 +671,14 @@ TEST(BipedProjection, ForwardCoordinateProjectsOnTheForwardAxis) {
   EXPECT_NEAR(forward_coordinate(model, data.foot_position(Side::kLeft)), 0.0, 1e-12);
 }
 
+TEST(BipedProjection, HeadingTurnIsTheShortWayRoundPositiveToTheLeft) {
+  constexpr double kPi = std::numbers::pi;
+  EXPECT_NEAR(heading_turn(0.1, 0.4), 0.3, 1e-12);
+  EXPECT_NEAR(heading_turn(0.4, 0.1), -0.3, 1e-12);
+  // Across the +-pi seam: from facing 170 degrees left to 170 right is a 20 degree left turn.
+  EXPECT_NEAR(heading_turn(170.0 / 180.0 * kPi, -170.0 / 180.0 * kPi), 20.0 / 180.0 * kPi, 1e-12);
+  EXPECT_NEAR(heading_turn(-170.0 / 180.0 * kPi, 170.0 / 180.0 * kPi), -20.0 / 180.0 * kPi, 1e-12);
+}
+
 }  // namespace
 }  // namespace evo::sim
