@@ -7,7 +7,8 @@
 // (every joint held): CPU microseconds per step and steps/s, for dWorldStep (kStandard) and
 // dWorldStep with BipedOptions::lazy_motor_bounds (a motor's torque limit left out of the LCP
 // while it is not needed), dWorldQuickStep (kQuick, the paper configs' iterations, with and
-// without the warm start),
+// without the warm start), and for biped26 dWorldStep with the upper body welded and with
+// every joint but the hips welded (lgp.biped26's weld_joints and weld_held),
 // plus the share of a step spent in collision detection, timed by a second, separate
 // dSpaceCollide pass over the same geoms after each step (contacts generated into a scratch
 // buffer, no joints made).
@@ -156,10 +157,29 @@ int main(int argc, char** argv) {
     };
     BipedOptions lazy;
     lazy.lazy_motor_bounds = true;
-    const Variant variants[] = {{"dWorldStep", standard, warm},
-                                {"dWorldStep, lazy motor bounds", standard, lazy},
-                                {quick_label + ", warm start", robot.quick, warm},
-                                {quick_label + ", cold", robot.quick, cold}};
+    std::vector<Variant> variants = {{"dWorldStep", standard, warm},
+                                     {"dWorldStep, lazy motor bounds", standard, lazy},
+                                     {quick_label + ", warm start", robot.quick, warm},
+                                     {quick_label + ", cold", robot.quick, cold}};
+    if (model.find_joint("waist") >= 0) {
+      // biped26: the welds of lgp.biped26's weld_joints (the upper body) and weld_held (all
+      // but the hips), dWorldStep.
+      BipedOptions upper;
+      BipedOptions legs;
+      for (std::size_t j = 0; j < model.num_joints(); ++j) {
+        const std::string& name = model.joint_name[j];
+        const bool leg = name.find("hip") != std::string::npos || name.find("knee") != std::string::npos ||
+                         name.find("ankle") != std::string::npos || name.find("toe") != std::string::npos;
+        const bool hip = name.find("hip") != std::string::npos;
+        const int count = model.joint_type[j] == evo::sim::JointType::kHinge ? 1 : 2;
+        for (int d = model.joint_first_dof[j]; d < model.joint_first_dof[j] + count; ++d) {
+          if (!leg) upper.welded_dofs.push_back(d);
+          if (!hip) legs.welded_dofs.push_back(d);
+        }
+      }
+      variants.push_back({"dWorldStep, upper body welded", standard, upper});
+      variants.push_back({"dWorldStep, all but hips welded", standard, legs});
+    }
     for (const Variant& variant : variants) {
       for (const bool random_commands : {true, false}) {
         const Row row =

@@ -52,7 +52,7 @@
 // joints the program moves (comma-separated), the others keep their start state; unset: all.
 // Params exact (1, the default here: dWorldStep; 0: QuickStep) and weld_held (ours, 0; 1
 // needs active_joints: every DOF it leaves out is welded, its links merged into one rigid
-// body, not servo-held). step_share, coast_stop, stall_progress, heading_stop, push_trials
+// body, not servo-held), option weld_joints as in lgp.biped26. step_share, coast_stop, stall_progress, heading_stop, push_trials
 // and push_impulse as in lgp.biped26 (ours, off): step_share scales d_left + d_right by
 // 1 - s + s q, q the share of that travel made in swings (measure swing_share). Measure state_period: the period of the target-state
 // sequence at the end (1: a fixed point, the robot holds a pose once its move is done; k: a
@@ -96,7 +96,7 @@ void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
                    "initial_length_mean", "initial_length_min", "initial_length_max",
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "quick_step_iterations", "servo_units",
-                   "friction", "active_joints", "stop_margin", "exact", "weld_held", "step_share",
+                   "friction", "active_joints", "stop_margin", "exact", "weld_held", "weld_joints", "step_share",
                    "coast_stop", "stall_progress", "heading_stop", "start_pose", "settle_time", "synchronised_moves", "rest_stop", "servo_zero",
                    "push_trials", "push_impulse"});
         detail::LgpBipedSettings settings;

@@ -31,7 +31,8 @@
 // held foot does not slide on solver noise) and weld_held (ours, 0; 1 needs active_joints:
 // every DOF it leaves out is welded, its links merged into one rigid body, instead of held
 // by a motor: a stiffer robot with fewer bodies for the solver, so exact costs no more than
-// QuickStep). Rules of ours against what that world lets a gait cheat with (README "LGP
+// QuickStep); option weld_joints (ours): a comma-separated list of joints not driven that are
+// welded all the same, the other held DOFs staying servo-held (e.g. the upper body). Rules of ours against what that world lets a gait cheat with (README "LGP
 // bipeds"), all off by default: step_share s, eq. 2 times 1 - s + s q, q the share of the
 // feet's forward travel made in swings (measure swing_share; a foot dragged along the floor
 // makes none); coast_stop 1, end 6 when the feet move over 1 cm in a 0.5 s window in which
@@ -81,7 +82,7 @@ void register_lgp_biped26(algorithms::ProblemRegistry& registry) {
                    "max_length", "obstacle_height_fraction", "lift_spring_constant",
                    "min_swing_time", "motor_speed_scale", "calculation_angles", "imu_gravity",
                    "quick_step_iterations", "friction", "active_joints", "stop_margin", "exact",
-                   "weld_held", "step_share", "coast_stop", "stall_progress", "heading_stop", "start_pose", "settle_time",
+                   "weld_held", "weld_joints", "step_share", "coast_stop", "stall_progress", "heading_stop", "start_pose", "settle_time",
                    "push_trials", "push_impulse", "mirror"});
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kClosedLoopSignum;

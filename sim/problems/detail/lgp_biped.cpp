@@ -661,6 +661,32 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
       settings.options.welded_dofs.push_back(static_cast<int>(d));
     }
   }
+  // Ours: weld_joints "name,..." welds the named joints (all their DOFs) and holds the rest
+  // by their servos, e.g. the upper body of a robot whose servo-held legs matter: fewer
+  // bodies for the exact solver.
+  const auto weld = spec.options().find("weld_joints");
+  if (weld != spec.options().end()) {
+    const ArticulatedModel& m = settings.model;
+    const std::string where = "problem.options[\"weld_joints\"]: ";
+    for (const std::string& name : split_on(weld->second, ',')) {
+      const int joint = m.find_joint(name);
+      if (joint < 0) throw InvalidInput(where + "the model has no joint \"" + name + "\" (joints are named in " + model + ")");
+      const auto first = m.joint_first_dof[static_cast<std::size_t>(joint)];
+      const int count = m.joint_type[static_cast<std::size_t>(joint)] == JointType::kHinge ? 1 : 2;
+      for (int d = first; d < first + count; ++d) {
+        const auto u = static_cast<std::size_t>(d);
+        if (settings.active_dofs.empty() || settings.active_dofs[u] != 0) {
+          throw InvalidInput(where + name + " is driven by the program (options.active_joints)");
+        }
+        if (!settings.start_angles.empty() && settings.start_angles[u] != 0.0) {
+          throw InvalidInput(where + "welds " + m.dof_name[u] + " at 0, and options.start_pose sets it to another angle");
+        }
+        auto& welded = settings.options.welded_dofs;
+        if (std::find(welded.begin(), welded.end(), d) == welded.end()) welded.push_back(d);
+      }
+    }
+    std::sort(settings.options.welded_dofs.begin(), settings.options.welded_dofs.end());
+  }
   auto& schema = settings.schema;
   schema.set_initial_length_mean(
       algorithms::param_or(spec, "initial_length_mean", schema.initial_length_mean(), 1, 1 << 16));

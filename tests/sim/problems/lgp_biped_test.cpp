@@ -142,6 +142,10 @@ TEST(LgpBiped26, OnlyTheActiveJointsMoveSoDrivingEveryMotorWithTheNeckAloneStand
   }
 }
 
+// The upper body of biped26_adult.model: every joint above the hips.
+constexpr const char* kUpperBody =
+    "waist_yaw,waist,left_shoulder,left_elbow,left_wrist,right_shoulder,right_elbow,right_wrist,neck_yaw,neck";
+
 proto::ProblemSpec hips_welded(std::map<std::string, double> params = {}) {
   // examples/lgp_biped26_hips_welded.textproto's problem without its rules (step_share,
   // coast_stop), which the tests add where they need them.
@@ -179,6 +183,46 @@ TEST(LgpBiped26, WeldHeldWeldsEveryDofActiveJointsLeavesOutAndExactStandsWithout
     ADD_FAILURE() << "weld_held without active_joints was accepted";
   } catch (const InvalidInput& error) {
     EXPECT_NE(std::string(error.what()).find("weld_held"), std::string::npos) << error.what();
+  }
+}
+
+TEST(LgpBiped26, WeldJointsWeldsTheUpperBodyAndLeavesTheLegsServoHeld) {
+  proto::ProblemSpec spec = hips_welded({{"slow_progress", 0}, {"energy_budget", 0}});
+  spec.mutable_params()->erase("weld_held");
+  (*spec.mutable_options())["weld_joints"] = kUpperBody;
+  const auto problem = builtin_problems().make(spec);
+  const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
+  const ArticulatedModel& model = settings.model;
+  // waist_yaw, waist (2), shoulders (2 x 2), elbows, wrists, neck_yaw, neck (2): 14 DOFs.
+  ASSERT_EQ(settings.options.welded_dofs.size(), 14u);
+  for (const int d : settings.options.welded_dofs) {
+    const std::string& name = model.dof_name[static_cast<std::size_t>(d)];
+    EXPECT_TRUE(name.find("waist") == 0 || name.find("neck") == 0 || name.find("shoulder") != std::string::npos ||
+                name.find("elbow") != std::string::npos || name.find("wrist") != std::string::npos)
+        << name;
+  }
+  // 19 links (the paper's 22 bodies are their capsules and boxes): the 10 welded joints put
+  // the abdomen, chest, arms, neck and head into the pelvis's body, 9 bodies in all (feet,
+  // toes, shanks, thighs and the pelvis with the upper body).
+  const BipedData data(model, settings.world, settings.options, 1);
+  EXPECT_EQ(model.num_links(), 19u);
+  EXPECT_EQ(data.num_bodies(), 9u);
+  // Without commands the servo-held legs and the welded upper body stand the 36 s.
+  Code hold;
+  hold.op(kIo, kIo, kAdd, kCalc);
+  const Evaluation held = problem->evaluate(hold.genome, 1);
+  EXPECT_EQ(measure(held, "end"), 1.0);
+  EXPECT_EQ(measure(held, "fell"), 0.0);
+  EXPECT_LT(std::abs(measure(held, "distance")), 1e-3);
+  for (const auto& [joints, error] : std::vector<std::pair<std::string, std::string>>{
+           {"left_hip", "left_hip is driven by the program"}, {"left_tail", "the model has no joint \"left_tail\""}}) {
+    (*spec.mutable_options())["weld_joints"] = joints;
+    try {
+      builtin_problems().make(spec);
+      ADD_FAILURE() << "weld_joints " << joints << " was accepted";
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("problem.options[\"weld_joints\"]: " + error), std::string::npos) << e.what();
+    }
   }
 }
 
