@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
         const bool leg = name.find("hip") != std::string::npos || name.find("knee") != std::string::npos ||
                          name.find("ankle") != std::string::npos || name.find("toe") != std::string::npos;
         const bool hip = name.find("hip") != std::string::npos;
-        const int count = model.joint_type[j] == evo::sim::JointType::kHinge ? 1 : 2;
+        const int count = model.joint_dof_count(j);
         for (int d = model.joint_first_dof[j]; d < model.joint_first_dof[j] + count; ++d) {
           if (!leg) upper.welded_dofs.push_back(d);
           if (!hip) legs.welded_dofs.push_back(d);

@@ -132,6 +132,8 @@ struct ArticulatedModel {
   std::size_t num_point_masses() const { return point_mass_name.size(); }
   std::size_t num_joints() const { return joint_name.size(); }
   std::size_t num_dofs() const { return dof_name.size(); }
+  /// The DOFs of joint `j`: 1 for a hinge, 2 for a universal joint (joint_first_dof[j] on).
+  int joint_dof_count(std::size_t j) const { return joint_type[j] == JointType::kHinge ? 1 : 2; }
   double total_mass() const;
   /// Height of the highest point of any part in the start pose (the robot's height).
   double height() const;

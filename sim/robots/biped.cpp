@@ -241,7 +241,7 @@ void BipedData::build_bodies(const ArticulatedModel& model, const std::vector<in
   joint_axis_dof_.assign(model.num_joints(), {-1, -1});
   for (std::size_t j = 0; j < model.num_joints(); ++j) {
     const int first = model.joint_first_dof[j];
-    const int count = model.joint_type[j] == JointType::kHinge ? 1 : 2;
+    const int count = model.joint_dof_count(j);
     int axis = 0;
     for (int d = first; d < first + count; ++d) {
       if (dof_ode_axis_[static_cast<std::size_t>(d)] < 0) continue;

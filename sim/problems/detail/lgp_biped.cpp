@@ -610,7 +610,7 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
       }
       const auto first = static_cast<std::size_t>(m.joint_first_dof[static_cast<std::size_t>(joint)]);
       const std::size_t count =
-          m.joint_type[static_cast<std::size_t>(joint)] == JointType::kHinge ? 1 : 2;
+          static_cast<std::size_t>(m.joint_dof_count(static_cast<std::size_t>(joint)));
       for (std::size_t d = first; d < first + count; ++d) settings.active_dofs[d] = 1;
     }
   }
@@ -672,7 +672,7 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
       const int joint = m.find_joint(name);
       if (joint < 0) throw InvalidInput(where + "the model has no joint \"" + name + "\" (joints are named in " + model + ")");
       const auto first = m.joint_first_dof[static_cast<std::size_t>(joint)];
-      const int count = m.joint_type[static_cast<std::size_t>(joint)] == JointType::kHinge ? 1 : 2;
+      const int count = m.joint_dof_count(static_cast<std::size_t>(joint));
       for (int d = first; d < first + count; ++d) {
         const auto u = static_cast<std::size_t>(d);
         if (settings.active_dofs.empty() || settings.active_dofs[u] != 0) {
