@@ -476,6 +476,29 @@ TEST(LgpBiped26, TheMirroredPhaseTwoBestWalksThreePointFourMetresNearTheLine) {
   EXPECT_NEAR(measure(on, "distance"), 3.581, 1e-3);
 }
 
+TEST(LgpBiped26, TheMirroredHeading45BestWalksTheThirtySixSecondsNearTheLine) {
+  // examples/genomes/lgp_biped26_hips_welded_mirror_phase2_heading45_walk.textproto under its
+  // job's rules (examples/lgp_biped26_hips_welded_mirror_phase2_heading45.textproto).
+  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_mirror_phase2_heading45_walk.textproto");
+  std::map<std::string, double> rules = {{"step_share", 1}, {"coast_stop", 1}, {"mirror", 1},
+                                         {"stall_progress", 0.05}, {"heading_stop", 45}};
+  const Evaluation e = builtin_problems().make(hips_welded(rules))->evaluate(walk, 1);
+  EXPECT_NEAR(e.fitness, 4862.5287903567978, 1e-6);
+  EXPECT_EQ(measure(e, "end"), 1.0);  // the whole 36 s
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_NEAR(measure(e, "distance"), 3.783, 1e-3);  // Paper III's best: 1.93 m in 36 s
+  EXPECT_LT(std::abs(measure(e, "lateral")), 0.45);
+  EXPECT_LT(std::abs(measure(e, "heading")), 45.0);
+  EXPECT_EQ(measure(e, "steps_left"), 28.0);
+  EXPECT_EQ(measure(e, "steps_right"), 28.0);
+  EXPECT_NEAR(measure(e, "max_speed"), 0.1343, 1e-3);  // Paper III's: 5.37 cm/s
+  // Run on without budget, eq. 5 or stops, it falls at 38.3 s.
+  rules = {{"step_share", 1}, {"mirror", 1}, {"energy_budget", 0}, {"slow_progress", 0}, {"max_time", 1200}};
+  const Evaluation on = builtin_problems().make(hips_welded(rules))->evaluate(walk, 1);
+  EXPECT_EQ(measure(on, "fell"), 1.0);
+  EXPECT_NEAR(measure(on, "time"), 38.322, 1e-6);
+}
+
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
   const Evaluation full = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
                               ->evaluate(all_motors(kC1).genome, 1);
