@@ -499,6 +499,42 @@ TEST(LgpBiped26, TheMirroredHeading45BestWalksTheThirtySixSecondsNearTheLine) {
   EXPECT_NEAR(measure(on, "time"), 38.322, 1e-6);
 }
 
+TEST(LgpBiped26, TheServoHeldLegsBestWalksTheThirtySixSecondsUpright) {
+  // examples/genomes/lgp_biped26_legs_mirror_phase3_walk.textproto under its job's rules
+  // (examples/lgp_biped26_legs_mirror_phase3.textproto): knees, ankles and toes servo-held.
+  const proto::Genome walk = genome_file("genomes/lgp_biped26_legs_mirror_phase3_walk.textproto");
+  std::map<std::string, double> rules = {{"step_share", 1}, {"coast_stop", 1}, {"mirror", 1},
+                                         {"stall_progress", 0.05}, {"heading_stop", 45}};
+  proto::ProblemSpec spec = hips_welded(rules);
+  spec.mutable_params()->erase("weld_held");
+  (*spec.mutable_options())["weld_joints"] = kUpperBody;
+  const Evaluation e = builtin_problems().make(spec)->evaluate(walk, 1);
+  EXPECT_NEAR(e.fitness, 3143.9586726895177, 1e-6);
+  EXPECT_EQ(measure(e, "end"), 1.0);  // the whole 36 s
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_GT(measure(e, "head_height"), 1.7);  // of 1.75 m: upright
+  EXPECT_NEAR(measure(e, "distance"), 2.173, 1e-3);  // Paper III's best: 1.93 m in 36 s
+  EXPECT_EQ(measure(e, "steps_left"), 21.0);
+  EXPECT_EQ(measure(e, "steps_right"), 14.0);
+  EXPECT_NEAR(measure(e, "max_speed"), 0.0922, 1e-3);  // Paper III's: 5.37 cm/s
+  // On the welded legs it came from the same program is another walk: it turns past 45
+  // degrees at 26.8 s (F 729).
+  const Evaluation welded = builtin_problems().make(hips_welded(rules))->evaluate(walk, 1);
+  EXPECT_EQ(measure(welded, "end"), 9.0);
+  EXPECT_NEAR(measure(welded, "time"), 26.793, 1e-6);
+  EXPECT_LT(welded.fitness, 0.3 * e.fitness);
+  // Run on without budget, eq. 5 or stops, it falls at 53.1 s.
+  (*spec.mutable_params()) = {};
+  for (const auto& [k, v] : std::map<std::string, double>{{"energy_budget", 0}, {"exact", 1}, {"step_share", 1},
+                                                           {"mirror", 1}, {"slow_progress", 0}, {"max_time", 1200}}) {
+    (*spec.mutable_params())[k] = v;
+  }
+  const Evaluation on = builtin_problems().make(spec)->evaluate(walk, 1);
+  EXPECT_EQ(measure(on, "fell"), 1.0);
+  EXPECT_NEAR(measure(on, "time"), 53.064, 1e-6);
+  EXPECT_NEAR(measure(on, "distance"), 3.499, 1e-3);
+}
+
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
   const Evaluation full = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
                               ->evaluate(all_motors(kC1).genome, 1);
