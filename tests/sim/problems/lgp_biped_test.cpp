@@ -535,6 +535,37 @@ TEST(LgpBiped26, TheServoHeldLegsBestWalksTheThirtySixSecondsUpright) {
   EXPECT_NEAR(measure(on, "distance"), 3.499, 1e-3);
 }
 
+TEST(LgpBiped26, ThePaperIIIRobotsMirroredBestWalksTheThirtySixSecondsUpright) {
+  // examples/genomes/lgp_biped26_hips_mirror_phase4_walk.textproto under its job's rules
+  // (examples/lgp_biped26_hips_mirror_phase4.textproto): every joint but the hips servo-held.
+  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_mirror_phase4_walk.textproto");
+  std::map<std::string, double> rules = {{"step_share", 1}, {"coast_stop", 1}, {"mirror", 1},
+                                         {"stall_progress", 0.05}, {"heading_stop", 45}};
+  proto::ProblemSpec spec = hips_welded(rules);
+  spec.mutable_params()->erase("weld_held");
+  const auto problem = builtin_problems().make(spec);
+  const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
+  EXPECT_TRUE(settings.options.welded_dofs.empty());
+  const Evaluation e = problem->evaluate(walk, 1);
+  EXPECT_NEAR(e.fitness, 1700.0241505783113, 1e-6);
+  EXPECT_EQ(measure(e, "end"), 1.0);  // the whole 36 s
+  EXPECT_EQ(measure(e, "fell"), 0.0);
+  EXPECT_GT(measure(e, "head_height"), 1.7);  // of 1.75 m: upright
+  EXPECT_NEAR(measure(e, "distance"), 1.706, 1e-3);  // Paper III's best: 1.93 m in 36 s
+  EXPECT_EQ(measure(e, "steps_left"), 27.0);
+  EXPECT_EQ(measure(e, "steps_right"), 29.0);
+  EXPECT_NEAR(measure(e, "max_speed"), 0.0692, 1e-3);  // Paper III's: 5.37 cm/s
+  // Run on without budget, eq. 5 or stops, it falls at 36.7 s.
+  (*spec.mutable_params()) = {};
+  for (const auto& [k, v] : std::map<std::string, double>{{"energy_budget", 0}, {"exact", 1}, {"step_share", 1},
+                                                           {"mirror", 1}, {"slow_progress", 0}, {"max_time", 1200}}) {
+    (*spec.mutable_params())[k] = v;
+  }
+  const Evaluation on = builtin_problems().make(spec)->evaluate(walk, 1);
+  EXPECT_EQ(measure(on, "fell"), 1.0);
+  EXPECT_NEAR(measure(on, "time"), 36.738, 1e-6);
+}
+
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
   const Evaluation full = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
                               ->evaluate(all_motors(kC1).genome, 1);
