@@ -476,13 +476,38 @@ TEST(LgpBiped26, TheMirroredPhaseTwoBestWalksThreePointFourMetresNearTheLine) {
   EXPECT_NEAR(measure(on, "distance"), 3.581, 1e-3);
 }
 
+// The mirrored jobs' problem (examples/lgp_biped26_*mirror*.textproto): the hips alone driven,
+// exact, mirror, step_share, coast_stop, stall_progress 0.05 and heading_stop `heading`; the
+// other DOFs welded (kLegs, weld_held), the upper body welded and the legs servo-held
+// (kUpper, weld_joints kUpperBody) or every one servo-held (kNone).
+enum class Welds { kLegs, kUpper, kNone };
+proto::ProblemSpec mirrored(Welds welds, double heading) {
+  proto::ProblemSpec spec = hips_welded({{"step_share", 1}, {"coast_stop", 1}, {"mirror", 1},
+                                         {"stall_progress", 0.05}, {"heading_stop", heading}});
+  if (welds != Welds::kLegs) spec.mutable_params()->erase("weld_held");
+  if (welds == Welds::kUpper) (*spec.mutable_options())["weld_joints"] = kUpperBody;
+  return spec;
+}
+
+// `spec` run on for 20 minutes: no energy budget, eq. 5 or stops (the robot, welds and
+// mirror kept).
+proto::ProblemSpec run_on(proto::ProblemSpec spec) {
+  const auto weld = spec.params().find("weld_held");
+  const bool welded = weld != spec.params().end() && weld->second == 1;
+  spec.mutable_params()->clear();
+  for (const auto& [k, v] : std::map<std::string, double>{{"energy_budget", 0}, {"exact", 1}, {"step_share", 1},
+                                                           {"mirror", 1}, {"slow_progress", 0}, {"max_time", 1200}}) {
+    (*spec.mutable_params())[k] = v;
+  }
+  if (welded) (*spec.mutable_params())["weld_held"] = 1;
+  return spec;
+}
+
 TEST(LgpBiped26, TheMirroredHeading45BestWalksTheThirtySixSecondsNearTheLine) {
   // examples/genomes/lgp_biped26_hips_welded_mirror_phase2_heading45_walk.textproto under its
   // job's rules (examples/lgp_biped26_hips_welded_mirror_phase2_heading45.textproto).
   const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_mirror_phase2_heading45_walk.textproto");
-  std::map<std::string, double> rules = {{"step_share", 1}, {"coast_stop", 1}, {"mirror", 1},
-                                         {"stall_progress", 0.05}, {"heading_stop", 45}};
-  const Evaluation e = builtin_problems().make(hips_welded(rules))->evaluate(walk, 1);
+  const Evaluation e = builtin_problems().make(mirrored(Welds::kLegs, 45))->evaluate(walk, 1);
   EXPECT_NEAR(e.fitness, 4862.5287903567978, 1e-6);
   EXPECT_EQ(measure(e, "end"), 1.0);  // the whole 36 s
   EXPECT_EQ(measure(e, "fell"), 0.0);
@@ -493,8 +518,7 @@ TEST(LgpBiped26, TheMirroredHeading45BestWalksTheThirtySixSecondsNearTheLine) {
   EXPECT_EQ(measure(e, "steps_right"), 28.0);
   EXPECT_NEAR(measure(e, "max_speed"), 0.1343, 1e-3);  // Paper III's: 5.37 cm/s
   // Run on without budget, eq. 5 or stops, it falls at 38.3 s.
-  rules = {{"step_share", 1}, {"mirror", 1}, {"energy_budget", 0}, {"slow_progress", 0}, {"max_time", 1200}};
-  const Evaluation on = builtin_problems().make(hips_welded(rules))->evaluate(walk, 1);
+  const Evaluation on = builtin_problems().make(run_on(mirrored(Welds::kLegs, 45)))->evaluate(walk, 1);
   EXPECT_EQ(measure(on, "fell"), 1.0);
   EXPECT_NEAR(measure(on, "time"), 38.322, 1e-6);
 }
@@ -503,11 +527,7 @@ TEST(LgpBiped26, TheServoHeldLegsBestWalksTheThirtySixSecondsUpright) {
   // examples/genomes/lgp_biped26_legs_mirror_phase3_walk.textproto under its job's rules
   // (examples/lgp_biped26_legs_mirror_phase3.textproto): knees, ankles and toes servo-held.
   const proto::Genome walk = genome_file("genomes/lgp_biped26_legs_mirror_phase3_walk.textproto");
-  std::map<std::string, double> rules = {{"step_share", 1}, {"coast_stop", 1}, {"mirror", 1},
-                                         {"stall_progress", 0.05}, {"heading_stop", 45}};
-  proto::ProblemSpec spec = hips_welded(rules);
-  spec.mutable_params()->erase("weld_held");
-  (*spec.mutable_options())["weld_joints"] = kUpperBody;
+  const proto::ProblemSpec spec = mirrored(Welds::kUpper, 45);
   const Evaluation e = builtin_problems().make(spec)->evaluate(walk, 1);
   EXPECT_NEAR(e.fitness, 3143.9586726895177, 1e-6);
   EXPECT_EQ(measure(e, "end"), 1.0);  // the whole 36 s
@@ -519,17 +539,12 @@ TEST(LgpBiped26, TheServoHeldLegsBestWalksTheThirtySixSecondsUpright) {
   EXPECT_NEAR(measure(e, "max_speed"), 0.0922, 1e-3);  // Paper III's: 5.37 cm/s
   // On the welded legs it came from the same program is another walk: it turns past 45
   // degrees at 26.8 s (F 729).
-  const Evaluation welded = builtin_problems().make(hips_welded(rules))->evaluate(walk, 1);
+  const Evaluation welded = builtin_problems().make(mirrored(Welds::kLegs, 45))->evaluate(walk, 1);
   EXPECT_EQ(measure(welded, "end"), 9.0);
   EXPECT_NEAR(measure(welded, "time"), 26.793, 1e-6);
   EXPECT_LT(welded.fitness, 0.3 * e.fitness);
   // Run on without budget, eq. 5 or stops, it falls at 53.1 s.
-  (*spec.mutable_params()) = {};
-  for (const auto& [k, v] : std::map<std::string, double>{{"energy_budget", 0}, {"exact", 1}, {"step_share", 1},
-                                                           {"mirror", 1}, {"slow_progress", 0}, {"max_time", 1200}}) {
-    (*spec.mutable_params())[k] = v;
-  }
-  const Evaluation on = builtin_problems().make(spec)->evaluate(walk, 1);
+  const Evaluation on = builtin_problems().make(run_on(spec))->evaluate(walk, 1);
   EXPECT_EQ(measure(on, "fell"), 1.0);
   EXPECT_NEAR(measure(on, "time"), 53.064, 1e-6);
   EXPECT_NEAR(measure(on, "distance"), 3.499, 1e-3);
@@ -539,10 +554,7 @@ TEST(LgpBiped26, ThePaperIIIRobotsMirroredBestWalksTheThirtySixSecondsUpright) {
   // examples/genomes/lgp_biped26_hips_mirror_phase4_walk.textproto under its job's rules
   // (examples/lgp_biped26_hips_mirror_phase4.textproto): every joint but the hips servo-held.
   const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_mirror_phase4_walk.textproto");
-  std::map<std::string, double> rules = {{"step_share", 1}, {"coast_stop", 1}, {"mirror", 1},
-                                         {"stall_progress", 0.05}, {"heading_stop", 45}};
-  proto::ProblemSpec spec = hips_welded(rules);
-  spec.mutable_params()->erase("weld_held");
+  const proto::ProblemSpec spec = mirrored(Welds::kNone, 45);
   const auto problem = builtin_problems().make(spec);
   const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
   EXPECT_TRUE(settings.options.welded_dofs.empty());
@@ -556,12 +568,7 @@ TEST(LgpBiped26, ThePaperIIIRobotsMirroredBestWalksTheThirtySixSecondsUpright) {
   EXPECT_EQ(measure(e, "steps_right"), 29.0);
   EXPECT_NEAR(measure(e, "max_speed"), 0.0692, 1e-3);  // Paper III's: 5.37 cm/s
   // Run on without budget, eq. 5 or stops, it falls at 36.7 s.
-  (*spec.mutable_params()) = {};
-  for (const auto& [k, v] : std::map<std::string, double>{{"energy_budget", 0}, {"exact", 1}, {"step_share", 1},
-                                                           {"mirror", 1}, {"slow_progress", 0}, {"max_time", 1200}}) {
-    (*spec.mutable_params())[k] = v;
-  }
-  const Evaluation on = builtin_problems().make(spec)->evaluate(walk, 1);
+  const Evaluation on = builtin_problems().make(run_on(spec))->evaluate(walk, 1);
   EXPECT_EQ(measure(on, "fell"), 1.0);
   EXPECT_NEAR(measure(on, "time"), 36.738, 1e-6);
 }
