@@ -38,6 +38,23 @@ int signum_direction(double x, double kappa) {
   return 0;
 }
 
+// The DOFs of the comma-separated joint names `list` (options.active_joints, weld_joints),
+// in the order given; `option` names the option in errors, `model_file` the model.
+std::vector<int> joint_list_dofs(const ArticulatedModel& m, const std::string& list, const std::string& option,
+                                 const std::string& model_file) {
+  std::vector<int> dofs;
+  for (const std::string& name : split_on(list, ',')) {
+    const int joint = m.find_joint(name);
+    if (joint < 0) {
+      throw InvalidInput("problem.options[\"" + option + "\"]: the model has no joint \"" + name +
+                         "\" (joints are named in " + model_file + ")");
+    }
+    const int first = m.joint_first_dof[static_cast<std::size_t>(joint)];
+    for (int d = first; d < first + m.joint_dof_count(static_cast<std::size_t>(joint)); ++d) dofs.push_back(d);
+  }
+  return dofs;
+}
+
 }  // namespace
 
 LgpBipedProblem::LgpBipedProblem(std::string name, LgpBipedSettings settings)
@@ -600,18 +617,9 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
   settings.push_impulse = algorithms::param_or(spec, "push_impulse", 0.0, 0.0, 1e4);
   const auto joints = spec.options().find("active_joints");
   if (joints != spec.options().end()) {
-    const ArticulatedModel& m = settings.model;
-    settings.active_dofs.assign(m.num_dofs(), 0);
-    for (const std::string& name : split_on(joints->second, ',')) {
-      const int joint = m.find_joint(name);
-      if (joint < 0) {
-        throw InvalidInput("problem.options[\"active_joints\"]: the model has no joint \"" +
-                           name + "\" (joints are named in " + model + ")");
-      }
-      const auto first = static_cast<std::size_t>(m.joint_first_dof[static_cast<std::size_t>(joint)]);
-      const std::size_t count =
-          static_cast<std::size_t>(m.joint_dof_count(static_cast<std::size_t>(joint)));
-      for (std::size_t d = first; d < first + count; ++d) settings.active_dofs[d] = 1;
+    settings.active_dofs.assign(settings.model.num_dofs(), 0);
+    for (const int d : joint_list_dofs(settings.model, joints->second, "active_joints", model)) {
+      settings.active_dofs[static_cast<std::size_t>(d)] = 1;
     }
   }
   // Ours: a start pose the servos take before the evaluation starts, "dof=degrees,..." with
@@ -668,22 +676,17 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
   if (weld != spec.options().end()) {
     const ArticulatedModel& m = settings.model;
     const std::string where = "problem.options[\"weld_joints\"]: ";
-    for (const std::string& name : split_on(weld->second, ',')) {
-      const int joint = m.find_joint(name);
-      if (joint < 0) throw InvalidInput(where + "the model has no joint \"" + name + "\" (joints are named in " + model + ")");
-      const auto first = m.joint_first_dof[static_cast<std::size_t>(joint)];
-      const int count = m.joint_dof_count(static_cast<std::size_t>(joint));
-      for (int d = first; d < first + count; ++d) {
-        const auto u = static_cast<std::size_t>(d);
-        if (settings.active_dofs.empty() || settings.active_dofs[u] != 0) {
-          throw InvalidInput(where + name + " is driven by the program (options.active_joints)");
-        }
-        if (!settings.start_angles.empty() && settings.start_angles[u] != 0.0) {
-          throw InvalidInput(where + "welds " + m.dof_name[u] + " at 0, and options.start_pose sets it to another angle");
-        }
-        auto& welded = settings.options.welded_dofs;
-        if (std::find(welded.begin(), welded.end(), d) == welded.end()) welded.push_back(d);
+    for (const int d : joint_list_dofs(m, weld->second, "weld_joints", model)) {
+      const auto u = static_cast<std::size_t>(d);
+      const std::string& joint = m.joint_name[static_cast<std::size_t>(m.dof_joint[u])];
+      if (settings.active_dofs.empty() || settings.active_dofs[u] != 0) {
+        throw InvalidInput(where + joint + " is driven by the program (options.active_joints)");
       }
+      if (!settings.start_angles.empty() && settings.start_angles[u] != 0.0) {
+        throw InvalidInput(where + "welds " + m.dof_name[u] + " at 0, and options.start_pose sets it to another angle");
+      }
+      auto& welded = settings.options.welded_dofs;
+      if (std::find(welded.begin(), welded.end(), d) == welded.end()) welded.push_back(d);
     }
     std::sort(settings.options.welded_dofs.begin(), settings.options.welded_dofs.end());
   }
