@@ -8,9 +8,49 @@
 
 namespace evo::algorithms {
 
-void ProblemRegistry::add(const std::string& name, std::string summary, Factory factory) {
-  EVO_DEMAND(!contains(name));
-  entries_.emplace(name, Entry{std::move(summary), std::move(factory)});
+std::vector<BatchOutcome> Problem::evaluate_batch(std::span<const BatchItem> items) const {
+  std::vector<BatchOutcome> out(items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    try {
+      out[i].evaluation = evaluate(*items[i].genome, items[i].seed);
+    } catch (const std::exception& error) {
+      out[i].error = error.what();
+    }
+  }
+  return out;
+}
+
+void ProblemRegistry::add(const std::string& name, std::string summary, Factory factory,
+                          std::string help) {
+  if (name.empty()) throw InvalidInput("a problem needs a name");
+  if (!factory) throw InvalidInput("problem " + name + ": no factory");
+  if (contains(name)) throw InvalidInput("problem " + name + " is registered twice");
+  entries_.emplace(name, Entry{std::move(summary), std::move(factory), std::move(help), {}});
+}
+
+std::string ProblemRegistry::help(const std::string& name) const {
+  const auto it = entries_.find(name);
+  return it == entries_.end() ? std::string() : it->second.help;
+}
+
+std::string ProblemRegistry::origin(const std::string& name) const {
+  const auto it = entries_.find(name);
+  return it == entries_.end() ? std::string() : it->second.origin;
+}
+
+void ProblemRegistry::merge(const ProblemRegistry& other, const std::string& origin) {
+  for (const auto& [name, entry] : other.entries_) {
+    const auto it = entries_.find(name);
+    if (it == entries_.end()) continue;
+    const std::string mine = it->second.origin.empty() ? "built in" : it->second.origin;
+    throw InvalidInput("problem " + name + " of " + origin + " is already registered (" + mine +
+                       ")");
+  }
+  for (const auto& [name, entry] : other.entries_) {
+    Entry copy = entry;
+    copy.origin = origin;
+    entries_.emplace(name, std::move(copy));
+  }
 }
 
 std::unique_ptr<const Problem> ProblemRegistry::make(const proto::ProblemSpec& spec) const {

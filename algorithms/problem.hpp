@@ -20,6 +20,8 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,19 @@ namespace evo::algorithms {
 struct Evaluation {
   double fitness{0.0};
   std::map<std::string, double> measures;  // distance, speed, falls, energy, steps, ...
+};
+
+/// One genome of a batch (Problem::evaluate_batch).
+struct BatchItem {
+  const proto::Genome* genome{nullptr};
+  std::uint64_t seed{0};
+};
+
+/// The outcome of one genome of a batch: its Evaluation, or the text of why it failed.
+struct BatchOutcome {
+  std::optional<Evaluation> evaluation;
+  std::string error;       // set when evaluation is empty
+  double seconds{-1.0};    // the evaluation's own cost when the problem measured it; < 0: not
 };
 
 /// A fitness function over genomes. See the file comment for the contract.
@@ -70,6 +85,13 @@ class Problem {
   /// dispatch.reuse_identical keys results by it. It need not be a valid genome itself.
   /// @throws InvalidInput as evaluate() for a genome that does not fit schema().
   virtual bool canonical(const proto::Genome& /*genome*/, proto::Genome& /*out*/) const { return false; }
+  /// How many genomes this problem would rather evaluate at once (evaluate_batch); 1, the
+  /// default, means one at a time. Problems that pipeline work to another process say more.
+  virtual std::size_t preferred_batch() const { return 1; }
+  /// Evaluates `items` (at most preferred_batch() of them), one outcome each, in order. The
+  /// default calls evaluate() for each and turns an exception into that item's error; it
+  /// never throws. Overrides must not throw either: a failure is an item's error.
+  virtual std::vector<BatchOutcome> evaluate_batch(std::span<const BatchItem> items) const;
 };
 
 /// Name -> factory for every problem a process knows. Factories validate the ProblemSpec and
@@ -78,18 +100,30 @@ class ProblemRegistry {
  public:
   using Factory = std::function<std::unique_ptr<const Problem>(const proto::ProblemSpec&)>;
 
-  /// Registers `factory` under `name`. @pre the name is not registered yet.
-  void add(const std::string& name, std::string summary, Factory factory);
+  /// Registers `factory` under `name` with a one-line `summary` and an optional `help`: what
+  /// a job file must say for this problem (its genome, parameters, defaults and bounds), as
+  /// `evo problems NAME` prints it. @throws InvalidInput if the name is empty or taken.
+  void add(const std::string& name, std::string summary, Factory factory, std::string help = {});
   /// Builds the problem `spec.name()`. @throws InvalidInput for an unknown name or bad params.
   std::unique_ptr<const Problem> make(const proto::ProblemSpec& spec) const;
   bool contains(const std::string& name) const { return entries_.count(name) > 0; }
   /// Registered names with their one-line summaries, sorted by name.
   std::vector<std::pair<std::string, std::string>> list() const;
+  /// The help text of `name` (empty if none or unknown).
+  std::string help(const std::string& name) const;
+  /// Where `name` comes from: the plugin that registered it ("libmine.so (my_plugin, evo
+  /// 0.1.0)"), empty for a built-in or unknown problem.
+  std::string origin(const std::string& name) const;
+  /// Adds every problem of `other`, recording `origin` for each. All or nothing.
+  /// @throws InvalidInput naming the problem and both origins if a name is already taken.
+  void merge(const ProblemRegistry& other, const std::string& origin);
 
  private:
   struct Entry {
     std::string summary;
     Factory factory;
+    std::string help;
+    std::string origin;
   };
   std::map<std::string, Entry> entries_;
 };

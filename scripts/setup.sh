@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 PACKAGES=(build-essential cmake pkg-config
           cyclonedds-dev cyclonedds-tools libprotobuf-dev protobuf-compiler
           libode-dev libeigen3-dev libspdlog-dev libgtest-dev libgmock-dev
-          iproute2 procps openssl python3 python3-yaml
+          iproute2 procps openssl python3 python3-yaml python3-numpy nlohmann-json3-dev
           chromium-headless-shell)  # iproute2 .. chromium: the multi-host, secure-mode, deploy and report tests
 
 if [[ "${1:-}" != "--no-install" ]]; then
