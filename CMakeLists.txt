@@ -34,6 +34,30 @@ find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 find_package(Threads REQUIRED)
+include(GNUInstallDirs)
+
+# The SDK libraries (evo_proto, evo_algorithms, evo_sim) are shared, so that problem plugins
+# (docs/plugins.md) and the evo executable share one copy of the protobuf descriptors and of
+# every registry; the fuzzing build links them statically. -fno-semantic-interposition keeps
+# calls inside each library as direct (and inlinable) as in a static build.
+if(EVO_FUZZ)
+  set(EVO_SDK_LIBRARY_TYPE STATIC)
+else()
+  set(EVO_SDK_LIBRARY_TYPE SHARED)
+endif()
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# evo_sdk_library(target): the common settings of a library of the SDK.
+function(evo_sdk_library target)
+  if(EVO_SDK_LIBRARY_TYPE STREQUAL "SHARED")
+    target_compile_options(${target} PRIVATE -fno-semantic-interposition)
+  endif()
+endfunction()
+# The plugin ABI: raised whenever a public header changes in a way that breaks plugins built
+# before; a plugin must match both it and the evo version (sim/plugins.hpp).
+set(EVO_PLUGIN_ABI 1)
+configure_file(${CMAKE_SOURCE_DIR}/include/evo/version.hpp.in
+               ${CMAKE_BINARY_DIR}/include/evo/version.hpp @ONLY)
 
 # Project code gets the warnings; generated code (protobuf, idlc) does not.
 function(evo_warnings target)
@@ -54,4 +78,6 @@ else()
   add_subdirectory(cli)
   add_subdirectory(bench)
   add_subdirectory(tests)
+  add_subdirectory(examples/plugins)
+  include(cmake/install.cmake)
 endif()

@@ -22,7 +22,7 @@
 #include "coordinator/job_file.hpp"
 #include "coordinator/job_override.hpp"
 #include "coordinator/run_folder.hpp"
-#include "sim/problems/builtin.hpp"
+#include "sim/plugins.hpp"
 #include "sim/text_tokens.hpp"
 
 namespace evo::cli {
@@ -452,13 +452,13 @@ int experiment_command(int argc, char** argv) {
   for (const Method& m : set.methods) {
     const std::string where = set_path.string() + ":" + std::to_string(m.line);
     if (!fs::exists(m.job_path)) throw InvalidInput(where + ": job file " + m.job_path + " not found");
-    coordinator::LoadedJob job = coordinator::load_job(m.job_path, sim::builtin_problems());
+    coordinator::LoadedJob job = coordinator::load_job(m.job_path, sim::process_problems());
     try {
       for (const auto& [field, value] : set.common) coordinator::set_job_field(job.spec, field, value);
       for (const auto& [field, value] : m.overrides) coordinator::set_job_field(job.spec, field, value);
       if (set.budget > 0) job.spec.mutable_budget()->set_evaluations(set.budget);
-      coordinator::resolve_initial_population(job.spec, sim::builtin_problems());
-      job.schema = coordinator::validate_job(job.spec, sim::builtin_problems());
+      coordinator::resolve_initial_population(job.spec, sim::process_problems());
+      job.schema = coordinator::validate_job(job.spec, sim::process_problems());
     } catch (const InvalidInput& error) {
       throw InvalidInput(where + ": " + m.label + ": " + error.what());
     }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <utility>
 
@@ -41,8 +42,8 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
         one-shot status of the jobs on the domain
   validate JOB...
         check job files; errors name the file, line and field
-  problems
-        list the built-in problems
+  problems [NAME...]
+        list the problems (built in and from plugins); with NAME, what its job file says
   replay RUN_DIR [--out DIR] [--seed S] [--duration SECONDS] [--schedule EVENTS] [--switch-to GENOME]
   replay JOB_FILE|RUN_DIR GENOME_FILE [--out DIR] [--seed S] [...]
         re-simulate a run's best genome (or a BestIndividual/Genome text proto) with
@@ -67,9 +68,14 @@ deploy/security/make-identities.sh; NAME is coordinator, workerN or monitorN, an
 decides which topics the process may publish and read (`evo run` uses the identity
 coordinator for itself and worker1, worker2, ... for its local workers).
 
+Plugins (any command): --plugin PATH (repeatable) loads a problem plugin, a shared library
+built against this evo (docs/plugins.md); EVO_PLUGIN_PATH (colon-separated files or folders
+of *.so) loads more. --plugin paths are added to EVO_PLUGIN_PATH, so the workers `evo run`
+starts load them too.
+
 Environment: CYCLONEDDS_URI (DDS configuration; see deploy/), EVO_DDS_DOMAIN (domain id),
-EVO_DDS_SECURITY / EVO_DDS_IDENTITY (secure mode, as the flags), EVO_LOG_LEVEL (trace,
-debug, info, warn, error).
+EVO_DDS_SECURITY / EVO_DDS_IDENTITY (secure mode, as the flags), EVO_PLUGIN_PATH (plugins),
+EVO_DATA_DIR (arenas, models), EVO_LOG_LEVEL (trace, debug, info, warn, error).
 )";
 
 // Takes the global secure-mode flags (--security DIR, --identity NAME, also as --x=value) out
@@ -102,6 +108,38 @@ bool take_security_flags(int& argc, char** argv) {
   return true;
 }
 
+// Takes every --plugin PATH (also --plugin=PATH) out of argv and appends PATH, made absolute,
+// to EVO_PLUGIN_PATH, where sim::process_problems() and child processes find it. Returns false
+// if a flag lacks its value.
+bool take_plugin_flags(int& argc, char** argv) {
+  std::string plugin_path;
+  if (const char* existing = std::getenv("EVO_PLUGIN_PATH")) plugin_path = existing;
+  int out = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    std::string value;
+    if (arg == "--plugin") {
+      if (i + 1 >= argc) {
+        spdlog::error("--plugin needs a value: the path of a plugin (a .so)");
+        return false;
+      }
+      value = argv[++i];
+    } else if (arg.rfind("--plugin=", 0) == 0) {
+      value = arg.substr(9);
+    } else {
+      argv[out++] = argv[i];
+      continue;
+    }
+    std::error_code error;
+    const auto absolute = std::filesystem::absolute(value, error);
+    plugin_path += (plugin_path.empty() ? "" : ":") + (error ? value : absolute.string());
+  }
+  argc = out;
+  argv[argc] = nullptr;
+  if (!plugin_path.empty()) ::setenv("EVO_PLUGIN_PATH", plugin_path.c_str(), 1);
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -111,7 +149,9 @@ int main(int argc, char** argv) {
     spdlog::set_level(spdlog::level::from_str(level));
   }
   spdlog::set_pattern("%H:%M:%S.%e %^%l%$ [%P] %v");
-  if (!take_security_flags(argc, argv)) return evo::cli::kExitBadInput;
+  if (!take_security_flags(argc, argv) || !take_plugin_flags(argc, argv)) {
+    return evo::cli::kExitBadInput;
+  }
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "help") == 0) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? evo::cli::kExitBadInput : evo::cli::kExitOk;

@@ -19,7 +19,7 @@
 #include "cli/commands.hpp"
 #include "cli/signals.hpp"
 #include "coordinator/job_file.hpp"
-#include "sim/problems/builtin.hpp"
+#include "sim/plugins.hpp"
 #include "transport/reader.hpp"
 
 namespace evo::cli {
@@ -256,7 +256,7 @@ int validate_command(int argc, char** argv) {
   int failures = 0;
   for (const auto& path : args.positional()) {
     try {
-      const auto job = coordinator::load_job(path, sim::builtin_problems());
+      const auto job = coordinator::load_job(path, sim::process_problems());
       std::printf("%s: ok: job %s, problem %s, %u demes of %u, budget %llu evaluations\n",
                   path.c_str(), job.spec.name().c_str(), job.spec.problem().name().c_str(),
                   std::max(1u, job.spec.demes().count()), job.spec.demes().size(),
@@ -269,11 +269,35 @@ int validate_command(int argc, char** argv) {
   return failures == 0 ? kExitOk : kExitBadInput;
 }
 
-int problems_command(int, char**) {
-  for (const auto& [name, summary] : sim::builtin_problems().list()) {
-    std::printf("%-20s %s\n", name.c_str(), summary.c_str());
+int problems_command(int argc, char** argv) {
+  const Args args(argc, argv, 2, {}, {});
+  const auto& registry = sim::process_problems();
+  if (args.positional().empty()) {
+    for (const auto& [name, summary] : registry.list()) {
+      const std::string origin = registry.origin(name);
+      std::printf("%-20s %s%s\n", name.c_str(), summary.c_str(),
+                  origin.empty() ? "" : ("  [plugin " + origin + "]").c_str());
+    }
+    return kExitOk;
   }
-  return kExitOk;
+  int unknown = 0;
+  for (const auto& name : args.positional()) {
+    if (!registry.contains(name)) {
+      std::fprintf(stderr, "evo problems: unknown problem '%s' (evo problems lists them)\n",
+                   name.c_str());
+      ++unknown;
+      continue;
+    }
+    for (const auto& [listed, summary] : registry.list()) {
+      if (listed != name) continue;
+      std::printf("%s: %s\n", name.c_str(), summary.c_str());
+    }
+    const std::string origin = registry.origin(name);
+    std::printf("from: %s\n", origin.empty() ? "built in" : ("plugin " + origin).c_str());
+    const std::string help = registry.help(name);
+    if (!help.empty()) std::printf("\n%s%s", help.c_str(), help.back() == '\n' ? "" : "\n");
+  }
+  return unknown == 0 ? kExitOk : kExitBadInput;
 }
 
 }  // namespace evo::cli

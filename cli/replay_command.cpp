@@ -20,7 +20,7 @@
 #include "coordinator/job_file.hpp"
 #include "coordinator/job_override.hpp"
 #include "coordinator/report.hpp"
-#include "sim/problems/builtin.hpp"
+#include "sim/plugins.hpp"
 
 namespace evo::cli {
 namespace {
@@ -41,7 +41,7 @@ std::string format_number(double value) {
 
 bool replay_genome(const proto::JobSpec& spec, const proto::Genome& genome, std::uint64_t seed,
                    const fs::path& out_dir, const std::string& stem, bool print) {
-  const auto problem = sim::builtin_problems().make(spec.problem());
+  const auto problem = sim::process_problems().make(spec.problem());
   if (print) {
     const algorithms::Evaluation evaluation = problem->evaluate(genome, seed);
     std::printf("problem %s, seed %llu\nfitness %s\n", problem->name().c_str(),
@@ -134,7 +134,7 @@ int replay_command(int argc, char** argv) {
   out_dir = args.value_or("out", out_dir.string());
   // A replay evaluates one genome: the population the job would start from (e.g. a phase 2's
   // from_run, perhaps not on this machine) is not needed.
-  coordinator::LoadedJob job = coordinator::load_job(job_path.string(), sim::builtin_problems(),
+  coordinator::LoadedJob job = coordinator::load_job(job_path.string(), sim::process_problems(),
                                                      [](proto::JobSpec& spec) { spec.clear_initial_population(); });
   if (const auto duration = args.value("duration")) {
     // The simulated time of the replay, for the problems with a max_time (robots).
@@ -155,7 +155,7 @@ int replay_command(int argc, char** argv) {
   }
   if (args.value("schedule") || args.value("switch-to")) {
     try {
-      sim::builtin_problems().make(job.spec.problem());
+      sim::process_problems().make(job.spec.problem());
     } catch (const InvalidInput& error) {
       throw InvalidInput(std::string(args.value("schedule") ? "--schedule: " : "--switch-to: ") + error.what());
     }

@@ -27,8 +27,9 @@
 #include "coordinator/dispatcher.hpp"
 #include "coordinator/job_file.hpp"
 #include "coordinator/job_override.hpp"
+#include "coordinator/objective.hpp"
 #include "coordinator/run_folder.hpp"
-#include "sim/problems/builtin.hpp"
+#include "sim/plugins.hpp"
 #include "worker/operator_evaluator.hpp"
 #include "worker/worker.hpp"
 
@@ -51,8 +52,8 @@ void apply_set_options(const Args& args, coordinator::LoadedJob& job) {
     }
   }
   try {
-    coordinator::resolve_initial_population(job.spec, sim::builtin_problems());
-    job.schema = coordinator::validate_job(job.spec, sim::builtin_problems());
+    coordinator::resolve_initial_population(job.spec, sim::process_problems());
+    job.schema = coordinator::validate_job(job.spec, sim::process_problems());
   } catch (const InvalidInput& error) {
     throw InvalidInput("--set: " + std::string(error.what()));
   }
@@ -90,7 +91,7 @@ coordinator::JobEdit seed_from_edit(const Args& args) {
 }
 
 coordinator::LoadedJob load(const Args& args, bool default_allowed) {
-  const auto& registry = sim::builtin_problems();
+  const auto& registry = sim::process_problems();
   if (args.positional().empty()) {
     if (!default_allowed) throw InvalidInput("a job file is required (see examples/)");
     coordinator::LoadedJob job = coordinator::load_job_from_text(
@@ -124,7 +125,7 @@ coordinator::CoordinatorOptions coordinator_options(const Args& args,
   if (options.resume && args.flag("restartable")) {
     spdlog::info("--restartable: resuming from {}", (options.run_dir / "checkpoint.pb").string());
   }
-  options.registry = &sim::builtin_problems();
+  options.registry = &sim::process_problems();
   options.progress_log = !args.flag("quiet");
   // --shard K: run shard K of a sharded job (sharding.shards); checked by the Coordinator.
   options.shard = static_cast<std::uint32_t>(args.integer_or("shard", 0, 0, 65535));
@@ -204,10 +205,12 @@ void reap(std::vector<pid_t>& children, std::chrono::milliseconds grace) {
 
 
 // The shard with the best result.
-std::uint32_t best_shard(const std::vector<proto::JobStatus>& statuses) {
+std::uint32_t best_shard(const proto::JobSpec& spec,
+                        const std::vector<proto::JobStatus>& statuses) {
+  const coordinator::Objective objective(spec);
   std::uint32_t best = 0;
   for (std::uint32_t k = 1; k < statuses.size(); ++k) {
-    if (statuses[k].best() > statuses[best].best()) best = k;
+    if (objective.better(statuses[k].best(), statuses[best].best())) best = k;
   }
   return best;
 }
@@ -215,10 +218,11 @@ std::uint32_t best_shard(const std::vector<proto::JobStatus>& statuses) {
 // One status for a sharded job: DONE when every shard is, evaluations summed, best of all.
 proto::JobStatus combine_shards(const proto::JobSpec& spec,
                                 const std::vector<proto::JobStatus>& statuses) {
-  proto::JobStatus all = statuses[best_shard(statuses)];
+  proto::JobStatus all = statuses[best_shard(spec, statuses)];
   all.set_job(spec.name());
   all.set_budget(spec.budget().evaluations());
-  std::uint64_t evaluations = 0, reissued = 0, duplicates = 0, late = 0, invalid = 0, reused = 0;
+  std::uint64_t evaluations = 0, reissued = 0, duplicates = 0, late = 0, invalid = 0, reused = 0,
+                failed_attempts = 0, failed_evaluations = 0;
   std::uint32_t workers = 0;
   for (const auto& s : statuses) {
     evaluations += s.evaluations();
@@ -227,6 +231,8 @@ proto::JobStatus combine_shards(const proto::JobSpec& spec,
     late += s.late_results();
     invalid += s.invalid_fitness();
     reused += s.reused();
+    failed_attempts += s.failed_attempts();
+    failed_evaluations += s.failed_evaluations();
     workers = std::max(workers, s.workers());
     if (s.state() != proto::JobStatus::DONE && all.state() == proto::JobStatus::DONE) {
       all.set_state(s.state());
@@ -239,6 +245,8 @@ proto::JobStatus combine_shards(const proto::JobSpec& spec,
   all.set_late_results(late);
   all.set_invalid_fitness(invalid);
   all.set_reused(reused);
+  all.set_failed_attempts(failed_attempts);
+  all.set_failed_evaluations(failed_evaluations);
   all.set_workers(workers);
   all.clear_migrant_batches_sent();
   return all;
@@ -253,7 +261,7 @@ void write_shards_summary(const std::filesystem::path& run_dir, const proto::Job
       << "\",\n  \"state\": \"" << proto::JobStatus::State_Name(all.state())
       << "\",\n  \"evaluations\": " << all.evaluations() << ",\n  \"budget\": " << all.budget()
       << ",\n  \"best\": " << coordinator::format_double(all.best(), true)
-      << ",\n  \"best_shard\": " << best_shard(statuses) << ",\n  \"shards\": [";
+      << ",\n  \"best_shard\": " << best_shard(spec, statuses) << ",\n  \"shards\": [";
   for (std::size_t k = 0; k < statuses.size(); ++k) {
     out << (k ? ", " : "") << "{\"shard\": " << k << ", \"run_dir\": \"s" << k
         << "\", \"state\": \"" << proto::JobStatus::State_Name(statuses[k].state())
@@ -282,7 +290,7 @@ proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesys
     options.spec = job.spec;
     options.run_dir = shards > 1 ? run_dir / ("s" + std::to_string(k)) : run_dir;
     options.resume = local.resume;
-    options.registry = &sim::builtin_problems();
+    options.registry = &sim::process_problems();
     options.progress_log = !local.quiet;
     options.shard = k;
     coordinators.push_back(std::make_unique<coordinator::Coordinator>(std::move(options)));
@@ -333,7 +341,7 @@ proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesys
   std::filesystem::path best_dir = run_dir;
   if (shards > 1) {
     status = combine_shards(job.spec, statuses);
-    best_dir = run_dir / ("s" + std::to_string(best_shard(statuses)));
+    best_dir = run_dir / ("s" + std::to_string(best_shard(job.spec, statuses)));
     write_shards_summary(run_dir, job.spec, statuses, status);
   }
   if (status.state() == proto::JobStatus::DONE) replay_run_best(job.spec, best_dir);
@@ -379,7 +387,7 @@ int worker_command(int argc, char** argv) {
   options.idle_exit_seconds = args.number_or("idle-exit", 0.0, 0.0, 1e9);
   options.lost_job_grace_seconds = args.number_or("lost-grace", 120.0, 0.0, 1e9);
   options.heartbeat_seconds = args.number_or("heartbeat", 0.5, 0.1, 30.0);
-  options.registry = &sim::builtin_problems();
+  options.registry = &sim::process_problems();
   // --operator: a person evaluates on the physical robot (worker/operator_evaluator.hpp):
   // one task at a time, the genome shown on stdout (and written to --gait-out), the outcome
   // read from stdin.
@@ -391,7 +399,7 @@ int worker_command(int argc, char** argv) {
     io.gait_out = args.value_or("gait-out", "");
     io.t_sg = args.number_or("t-sg", worker::kPaper7StandardGaitTime, 1e-3, 1e6);
     operator_problems = std::make_unique<algorithms::ProblemRegistry>(
-        worker::operator_registry(sim::builtin_problems(), io));
+        worker::operator_registry(sim::process_problems(), io));
     options.registry = operator_problems.get();
     options.window = 1;
     options.lease_seconds = worker::kOperatorLeaseSeconds;

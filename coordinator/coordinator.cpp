@@ -25,6 +25,7 @@
 #include "algorithms/island_model.hpp"
 #include "coordinator/dispatcher.hpp"
 #include "coordinator/job_file.hpp"
+#include "coordinator/objective.hpp"
 #include "coordinator/plot.hpp"
 #include "coordinator/report.hpp"
 #include "coordinator/result_cache.hpp"
@@ -163,6 +164,7 @@ struct Coordinator::Impl {
 
   CoordinatorOptions options;
   const proto::JobSpec& spec;
+  const Objective objective;       // the job's sense: what users see vs what engines maximise
   const std::string job;           // the DDS job id (a shard's: "<name>.s<k>")
   const std::uint32_t shards;      // 1 = unsharded
   const std::uint32_t shard;
@@ -204,6 +206,8 @@ struct Coordinator::Impl {
   std::string stop_reason;
   Rejections rejections;
   std::uint64_t invalid_fitness{0};
+  std::uint64_t failed_attempts{0};     // results reported as failed (JobStatus.failed_attempts)
+  std::uint64_t failed_evaluations{0};  // tasks failed in every attempt: fitness -inf
   // The evaluations' mean CPU cost as the workers report it, for the holding cap.
   double mean_eval_seconds{0.0};
   std::uint64_t eval_cost_samples{0};
@@ -265,6 +269,7 @@ struct Coordinator::Impl {
 Coordinator::Impl::Impl(CoordinatorOptions opts)
     : options(std::move(opts)),
       spec(options.spec),
+      objective(options.spec),
       job(dds_job_id(options)),
       shards(std::max<std::uint32_t>(1, spec.sharding().shards())),
       shard(options.shard),
@@ -392,6 +397,8 @@ void Coordinator::Impl::start() {
     next_stats_at = checkpoint->next_stats_at();
     rejections.duplicates = checkpoint->duplicates_dropped();
     rejections.late = checkpoint->late_results();
+    failed_attempts = checkpoint->failed_attempts();
+    failed_evaluations = checkpoint->failed_evaluations();
     rejections.garbage = checkpoint->rejected_samples();
     reissued_before = checkpoint->reissued();
     if (reuse) reuse->restore(checkpoint->reuse());
@@ -416,7 +423,7 @@ void Coordinator::Impl::start() {
     folder.emplace(options.run_dir, nullptr);
     next_stats_at = stats_every;
     folder->write_job(spec);
-    folder->append_stats(0, model->stats());
+    folder->append_stats(0, objective.user(model->stats()));
   }
   const std::uint64_t every = spec.checkpoint().every_evaluations();
   next_checkpoint_at = every > 0 ? (model->evaluations() / every + 1) * every : 0;
@@ -430,6 +437,7 @@ void Coordinator::Impl::start() {
   }
   announcement.set_coordinator(participant.guid());
   announcement.set_incarnation(incarnation);
+  announcement.set_problem_plugin(options.registry->origin(spec.problem().name()));
   if (shards > 1) {
     announcement.mutable_spec()->set_name(job);
     announcement.set_shard_of(spec.name());
@@ -486,7 +494,7 @@ proto::JobStatus Coordinator::Impl::run() {
   }
   const double now = seconds_since(started);
   if (final_state == proto::JobStatus::DONE && last_stats_row != model->evaluations()) {
-    folder->append_stats(model->evaluations(), model->stats());
+    folder->append_stats(model->evaluations(), objective.user(model->stats()));
   }
   checkpoint(now);
   write_worker_rows(now);
@@ -640,8 +648,9 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
                       " is not outstanding (a duplicate or stale result)");
     return;
   }
-  double fitness = result.fitness();
+  double fitness = objective.internal(result.fitness());
   if (result.failed()) {
+    ++failed_attempts;
     spdlog::warn("task {} failed on {}: {}", result.task_id(), result.worker(),
                  result.error().substr(0, 300));
     const std::uint32_t max_attempts =
@@ -650,6 +659,7 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
       dispatcher.retry(std::move(*entry));
       return;
     }
+    ++failed_evaluations;
     fitness = -std::numeric_limits<double>::infinity();
   }
   if (!std::isfinite(fitness)) ++invalid_fitness;
@@ -807,10 +817,12 @@ void Coordinator::Impl::publish_migrations() {
     event.set_from_deme(record.from_deme);
     event.set_to_deme(record.to_deme);
     event.set_count(record.count);
-    event.set_best_fitness(record.best_fitness);
+    event.set_best_fitness(objective.user(record.best_fitness));
     event.set_evaluations(record.evaluations);
     event.set_sequence(migration_sequence);
-    folder->append_migration(migration_sequence, record);
+    auto shown = record;
+    shown.best_fitness = objective.user(record.best_fitness);
+    folder->append_migration(migration_sequence, shown);
     ++migration_sequence;
     migrations_writer.write(job, 0, event);
   }
@@ -836,7 +848,7 @@ void Coordinator::Impl::after_tell(double now) {
   publish_migrations();
   const std::uint64_t evaluations = model->evaluations();
   if (next_stats_at > 0 && evaluations >= next_stats_at) {
-    folder->append_stats(evaluations, model->stats());
+    folder->append_stats(evaluations, objective.user(model->stats()));
     last_stats_row = evaluations;
     const std::uint64_t every =
         spec.stats_every() > 0 ? spec.stats_every() : std::max<std::uint64_t>(1, spec.demes().size());
@@ -847,7 +859,8 @@ void Coordinator::Impl::after_tell(double now) {
     best_dirty = true;
     best_seen = best->second.fitness;
     best_found_at = evaluations;  // deterministic, unlike the time it is published
-    if (spec.budget().has_target() && best->second.fitness >= spec.budget().target_fitness() &&
+    if (spec.budget().has_target() &&
+        best->second.fitness >= objective.internal(spec.budget().target_fitness()) &&
         !stopping) {
       stopping = true;
       stop_at = now;
@@ -957,6 +970,7 @@ void Coordinator::Impl::timers(double now) {
     spdlog::warn("task {} gave no result in {} attempts: fitness -inf", failed.task.id,
                  failed.attempt + 1);
     ++invalid_fitness;
+    ++failed_evaluations;
     reuse_keys.erase(failed.task.id);
     if (model->tell(failed.task.id, -std::numeric_limits<double>::infinity()) ==
         algorithms::TellOutcome::kApplied) {
@@ -1025,7 +1039,7 @@ void Coordinator::Impl::publish_stats(double now) {
   sample.set_wall_seconds(wall_seconds(now));
   sample.set_evals_per_second(rate);
   sample.set_eta_seconds(eta);
-  for (auto& deme : model->stats()) *sample.add_demes() = std::move(deme);
+  for (auto& deme : objective.user(model->stats())) *sample.add_demes() = std::move(deme);
   for (const auto& [name, status] : worker_status) {
     if (sample.workers_size() >= static_cast<int>(kRelayedWorkers)) break;
     *sample.add_workers() = status;
@@ -1039,7 +1053,7 @@ void Coordinator::Impl::publish_stats(double now) {
        << ",\"workers\":" << dispatcher.workers().size()
        << ",\"outstanding\":" << dispatcher.outstanding() << ",\"best\":";
   const auto best = model->best();
-  line << format_double(best ? best->second.fitness : std::nan(""), true) << "}";
+  line << format_double(best ? objective.user(best->second.fitness) : std::nan(""), true) << "}";
   folder->append_progress(line.str());
 
   if (options.progress_log) {
@@ -1069,7 +1083,7 @@ void Coordinator::Impl::publish_best() {
   proto::BestIndividual message;
   message.set_job(job);
   message.set_deme(best->first);
-  message.set_fitness(best->second.fitness);
+  message.set_fitness(objective.user(best->second.fitness));
   *message.mutable_genome() = best->second.genome;
   message.set_evaluations(best_found_at);
   best_writer.write(job, 0, message);
@@ -1085,7 +1099,9 @@ proto::JobStatus Coordinator::Impl::make_status(proto::JobStatus::State state) c
   status.set_evaluations(model->evaluations());
   status.set_budget(spec.budget().evaluations());
   const auto best = model->best();
-  status.set_best(best ? best->second.fitness : -std::numeric_limits<double>::infinity());
+  status.set_best(best ? objective.user(best->second.fitness) : objective.worst());
+  status.set_failed_attempts(failed_attempts);
+  status.set_failed_evaluations(failed_evaluations);
   status.set_workers(static_cast<std::uint32_t>(dispatcher.workers().size()));
   status.set_duplicates_dropped(rejections.duplicates);
   status.set_late_results(rejections.late);
@@ -1120,6 +1136,8 @@ void Coordinator::Impl::checkpoint(double now) {
   checkpoint.set_wall_seconds(wall_seconds(now));
   checkpoint.set_duplicates_dropped(rejections.duplicates);
   checkpoint.set_late_results(rejections.late);
+  checkpoint.set_failed_attempts(failed_attempts);
+  checkpoint.set_failed_evaluations(failed_evaluations);
   checkpoint.set_rejected_samples(rejections.garbage);
   checkpoint.set_reissued(reissued_before + dispatcher.reissued());
   checkpoint.set_redone_total(redone_total);
@@ -1164,6 +1182,9 @@ std::string Coordinator::Impl::summary_json(const proto::JobStatus& status) cons
       << ",\n  \"rejected_stale\": " << rejections.stale
       << ",\n  \"rejected_bad_worker\": " << rejections.bad_worker
       << ",\n  \"invalid_fitness\": " << invalid_fitness
+      << ",\n  \"failed_attempts\": " << failed_attempts
+      << ",\n  \"failed_evaluations\": " << failed_evaluations
+      << ",\n  \"minimize\": " << (objective.minimize() ? "true" : "false")
       << ",\n  \"reused\": " << reused
       << ",\n  \"resumes\": " << resumes << ",\n  \"resumed_from\": " << resumed_from
       << ",\n  \"redone\": " << redone << ",\n  \"redone_total\": " << redone_total
@@ -1186,7 +1207,7 @@ std::string Coordinator::Impl::summary_json(const proto::JobStatus& status) cons
     first_worker = false;
   }
   out << "},\n  \"demes\": [";
-  const auto stats = model->stats();
+  const auto stats = objective.user(model->stats());
   for (std::size_t i = 0; i < stats.size(); ++i) {
     out << (i ? ", " : "") << "{\"deme\": " << stats[i].deme()
         << ", \"evaluations\": " << stats[i].evaluations()

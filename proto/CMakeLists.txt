@@ -15,8 +15,14 @@ foreach(name ${EVO_PROTOS})
   list(APPEND EVO_PROTO_SOURCES ${out})
 endforeach()
 add_custom_target(evo_proto_generated DEPENDS ${EVO_PROTO_SOURCES})
-add_library(evo_proto STATIC ${EVO_PROTO_SOURCES})
-target_include_directories(evo_proto PUBLIC ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+add_library(evo_proto ${EVO_SDK_LIBRARY_TYPE} ${EVO_PROTO_SOURCES})
+# In the build tree headers are found from the source and binary roots ("proto/evo.pb.h",
+# "algorithms/problem.hpp", <evo/plugin.hpp>); installed, from include/evo and include.
+target_include_directories(evo_proto PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/evo> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(evo_proto PUBLIC protobuf::libprotobuf)
 
 idlc_generate(TARGET evo_envelope FILES envelope.idl)
+evo_sdk_library(evo_proto)

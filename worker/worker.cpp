@@ -274,8 +274,16 @@ void Worker::Impl::start_serving(double now) {
       problem = options.registry->make(announcement.spec().problem());
     } catch (const std::exception& error) {
       // A job this build cannot evaluate (unknown problem, bad parameters): never serve it.
-      spdlog::error("job {}: cannot serve it: {}", job, error.what());
-      unusable[job] = error.what();
+      std::string why = error.what();
+      const std::string& problem_name = announcement.spec().problem().name();
+      if (!options.registry->contains(problem_name) && !announcement.problem_plugin().empty()) {
+        why = "its problem " + problem_name + " comes from the plugin " +
+              announcement.problem_plugin() +
+              ", which this worker has not loaded: start it with --plugin PATH or put the "
+              "plugin into EVO_PLUGIN_PATH";
+      }
+      spdlog::error("job {}: cannot serve it: {}", job, why);
+      unusable[job] = why;
       continue;
     }
     serving = std::make_unique<Serving>(participant, announcement, std::move(problem),

@@ -46,3 +46,10 @@ add_dependencies(seeded_resume_e2e_test evo)
 evo_test(reuse_e2e_test reuse_e2e_test.cpp)
 target_link_libraries(reuse_e2e_test PRIVATE evo_test_harness evo_proto)
 add_dependencies(reuse_e2e_test evo)
+
+# Problem plugins over DDS, and the installed SDK building the example plugin out of tree.
+evo_test(plugin_e2e_test plugin_e2e_test.cpp)
+target_link_libraries(plugin_e2e_test PRIVATE evo_test_harness)
+add_dependencies(plugin_e2e_test evo rosenbrock)
+target_compile_definitions(plugin_e2e_test PRIVATE
+  EVO_TEST_ROSENBROCK="$<TARGET_FILE:rosenbrock>" EVO_TEST_BUILD_DIR="${CMAKE_BINARY_DIR}")

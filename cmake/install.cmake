@@ -1,0 +1,45 @@
+# `cmake --install build --prefix P` installs the evo SDK: bin/evo, the shared libraries,
+# the public headers under include/evo, the CMake package (lib/cmake/evo), the data files
+# problems look up (share/evo: arenas, models, signals), the Python evaluator module
+# (share/evo/python) and the example plugin's sources (share/evo/examples/plugins).
+include(CMakePackageConfigHelpers)
+
+foreach(part proto algorithms sim)
+  set_target_properties(evo_${part} PROPERTIES EXPORT_NAME ${part})
+endforeach()
+install(TARGETS evo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS evo_proto evo_algorithms evo_sim EXPORT evoTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+set(EVO_INCLUDE_DEST ${CMAKE_INSTALL_INCLUDEDIR}/evo)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/algorithms ${CMAKE_SOURCE_DIR}/sim
+        DESTINATION ${EVO_INCLUDE_DEST} FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${CMAKE_BINARY_DIR}/proto/evo.pb.h ${CMAKE_BINARY_DIR}/proto/algorithms.pb.h
+              ${CMAKE_BINARY_DIR}/proto/checkpoint.pb.h
+              ${CMAKE_SOURCE_DIR}/proto/evo.proto ${CMAKE_SOURCE_DIR}/proto/algorithms.proto
+              ${CMAKE_SOURCE_DIR}/proto/checkpoint.proto
+        DESTINATION ${EVO_INCLUDE_DEST}/proto)
+install(FILES ${CMAKE_SOURCE_DIR}/include/evo/plugin.hpp ${CMAKE_BINARY_DIR}/include/evo/version.hpp
+        DESTINATION ${EVO_INCLUDE_DEST})
+
+set(EVO_CMAKE_DEST ${CMAKE_INSTALL_LIBDIR}/cmake/evo)
+install(EXPORT evoTargets NAMESPACE evo:: DESTINATION ${EVO_CMAKE_DEST})
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/evoConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/cmake/evoConfig.cmake
+                              INSTALL_DESTINATION ${EVO_CMAKE_DEST}
+                              PATH_VARS CMAKE_INSTALL_BINDIR)
+# A plugin runs only in the evo it was built against (the loader checks): exact versions.
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/cmake/evoConfigVersion.cmake
+                                 COMPATIBILITY ExactVersion)
+install(FILES ${CMAKE_BINARY_DIR}/cmake/evoConfig.cmake
+              ${CMAKE_BINARY_DIR}/cmake/evoConfigVersion.cmake
+              ${CMAKE_SOURCE_DIR}/cmake/evoPlugin.cmake
+        DESTINATION ${EVO_CMAKE_DEST})
+
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/examples/arenas ${CMAKE_SOURCE_DIR}/examples/models
+                  ${CMAKE_SOURCE_DIR}/examples/signals
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/evo)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/examples/plugins/
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/evo/examples/plugins
+        REGEX "plugins/CMakeLists\\.txt$" EXCLUDE)

@@ -1,0 +1,132 @@
+// End-to-end: a problem from a plugin runs over DDS with real worker processes, a worker
+// without the plugin says what it lacks, and the SDK sequence of docs/plugins.md (install
+// evo to a prefix, build the example plugin out of tree against it, run a job with it) works.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "tests/support/harness.hpp"
+
+namespace evo::testing {
+namespace {
+
+using std::chrono::milliseconds;
+using ::testing::HasSubstr;
+
+// The example plugin's job file (examples/plugins/rosenbrock/rosenbrock.textproto).
+std::filesystem::path rosenbrock_job() {
+  return source_dir() / "examples/plugins/rosenbrock/rosenbrock.textproto";
+}
+
+// A minimised run's bests fall: stats.csv's first row (the random population) is worse than
+// the summary's best, and every value is the problem's own (positive for Rosenbrock).
+void expect_minimised_progress(const std::filesystem::path& run_dir, double budget) {
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), budget);
+  EXPECT_THAT(read_file(run_dir / "summary.json"), HasSubstr("\"minimize\": true"));
+  const double best = summary_value(run_dir, "best");
+  const auto stats = read_csv(run_dir / "stats.csv");
+  // The first rows (0 evaluations) have no best yet: +inf, the worst a minimisation has.
+  ASSERT_GE(stats.size(), 2u);
+  EXPECT_EQ(stats[0].at("best"), "inf");
+  const auto first_row = std::find_if(stats.begin(), stats.end(),
+                                      [](const auto& row) { return row.at("evaluations") != "0"; });
+  ASSERT_NE(first_row, stats.end());
+  const double first = std::stod(first_row->at("best"));
+  EXPECT_TRUE(std::isfinite(first));
+  EXPECT_GE(best, 0.0);
+  EXPECT_LT(best, first / 10.0) << "first row's best " << first;
+  for (const auto& row : stats) {
+    if (row.at("evaluations") != "0") {
+      EXPECT_GE(std::stod(row.at("mean")), 0.0);
+    }
+  }
+  const auto best_file = json_number(read_file(run_dir / "summary.json"), "best");
+  EXPECT_THAT(read_file(run_dir / "best.textproto"), HasSubstr("fitness: "));
+  EXPECT_TRUE(best_file.has_value());
+}
+
+TEST(PluginEndToEnd, APluginProblemRunsOverDdsWithTwoWorkersToTheExactBudgetMinimised) {
+  TestEnv env("plugin-run");
+  const auto run_dir = env.dir() / "run";
+  Process run(env.dir(), "run",
+              {"run", rosenbrock_job().string(), "--plugin", EVO_TEST_ROSENBROCK, "--workers",
+               "2", "--run-dir", run_dir.string(), "--quiet", "--set", "budget.evaluations=6000"});
+  ASSERT_EQ(run.wait(milliseconds(120000)), 0) << run.err();
+  expect_minimised_progress(run_dir, 6000);
+  // Both worker processes loaded the plugin (from EVO_PLUGIN_PATH) and applied results.
+  const std::string summary = read_file(run_dir / "summary.json");
+  EXPECT_THAT(summary, HasSubstr("-w0\": "));
+  EXPECT_THAT(summary, HasSubstr("-w1\": "));
+}
+
+TEST(PluginEndToEnd, AWorkerWithoutThePluginRefusesTheJobNamingThePlugin) {
+  TestEnv env("plugin-missing");
+  const auto run_dir = env.dir() / "run";
+  Process coordinator(env.dir(), "coordinator",
+                      {"coordinator", rosenbrock_job().string(), "--plugin", EVO_TEST_ROSENBROCK,
+                       "--run-dir", run_dir.string(), "--quiet"});
+  Process worker(env.dir(), "worker", {"worker", "--jobs", "rosenbrock", "--idle-exit", "3"});
+  EXPECT_TRUE(eventually([&] { return worker.err().find("cannot serve it") != std::string::npos; },
+                         milliseconds(30000)));
+  EXPECT_THAT(worker.err(),
+              HasSubstr("its problem example.rosenbrock comes from the plugin librosenbrock.so "
+                        "(rosenbrock, evo "));
+  EXPECT_THAT(worker.err(), HasSubstr("which this worker has not loaded: start it with "
+                                      "--plugin PATH or put the plugin into EVO_PLUGIN_PATH"));
+  EXPECT_EQ(worker.wait(milliseconds(30000)), 0) << worker.err();
+  EXPECT_EQ(recorded_evaluations(run_dir), 0u);
+  coordinator.kill(SIGTERM);
+  coordinator.wait(milliseconds(10000));
+}
+
+TEST(PluginEndToEnd, BadPluginFlagsAreInputErrorsNamingThePlugin) {
+  TestEnv env("plugin-bad");
+  Process problems(env.dir(), "problems", {"problems", "--plugin", "/nonexistent/libx.so"});
+  EXPECT_EQ(problems.wait(milliseconds(10000)), 2);
+  EXPECT_THAT(problems.err(), HasSubstr("plugin /nonexistent/libx.so: no such file or folder"));
+  Process listed(env.dir(), "listed", {"problems", "--plugin", EVO_TEST_ROSENBROCK});
+  EXPECT_EQ(listed.wait(milliseconds(10000)), 0);
+  EXPECT_THAT(listed.out(), HasSubstr("example.rosenbrock"));
+  EXPECT_THAT(listed.out(), HasSubstr("[plugin librosenbrock.so (rosenbrock, evo "));
+  Process validate(env.dir(), "validate", {"validate", rosenbrock_job().string()});
+  EXPECT_EQ(validate.wait(milliseconds(10000)), 2);
+  EXPECT_THAT(validate.err(), HasSubstr("unknown problem 'example.rosenbrock'"));
+}
+
+// Runs `command` through the shell with its output in `log`; the exit status.
+int shell(const std::string& command, const std::filesystem::path& log) {
+  const std::string line = command + " > '" + log.string() + "' 2>&1";
+  return std::system(line.c_str());
+}
+
+TEST(PluginEndToEnd, TheInstalledSdkBuildsTheExamplePluginOutOfTreeAndRunsItsJob) {
+  TestEnv env("plugin-sdk");
+  const auto prefix = env.dir() / "prefix";
+  const auto plugin_build = env.dir() / "plugin-build";
+  const auto log = env.dir() / "sdk.log";
+  ASSERT_EQ(shell("cmake --install '" + std::string(EVO_TEST_BUILD_DIR) + "' --prefix '" +
+                      prefix.string() + "'", log), 0) << read_file(log);
+  ASSERT_TRUE(std::filesystem::exists(prefix / "include/evo/plugin.hpp"));
+  ASSERT_TRUE(std::filesystem::exists(prefix / "lib/cmake/evo/evoConfig.cmake"));
+  // The example as a user would copy it: its folder only, built against the prefix.
+  const auto project = env.dir() / "rosenbrock";
+  std::filesystem::copy(source_dir() / "examples/plugins/rosenbrock", project);
+  ASSERT_EQ(shell("cmake -S '" + project.string() + "' -B '" + plugin_build.string() +
+                      "' -DCMAKE_PREFIX_PATH='" + prefix.string() + "' && cmake --build '" +
+                      plugin_build.string() + "'", log), 0) << read_file(log);
+  const auto plugin = plugin_build / "librosenbrock.so";
+  ASSERT_TRUE(std::filesystem::exists(plugin));
+  const auto run_dir = env.dir() / "run";
+  ASSERT_EQ(shell("'" + (prefix / "bin/evo").string() + "' run '" +
+                      (project / "rosenbrock.textproto").string() + "' --plugin '" +
+                      plugin.string() + "' --workers 2 --quiet --run-dir '" + run_dir.string() +
+                      "' --set budget.evaluations=4000", log), 0) << read_file(log);
+  expect_minimised_progress(run_dir, 4000);
+}
+
+}  // namespace
+}  // namespace evo::testing

@@ -1,0 +1,132 @@
+// Problem plugins: loading the example plugin, and refusing every plugin that cannot work in
+// this evo with a message naming the file (sim/plugins.hpp).
+#include "sim/plugins.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "algorithms/contracts.hpp"
+#include "evo/version.hpp"
+#include "sim/problems/builtin.hpp"
+
+namespace evo::sim {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string load_error(const std::string& path, algorithms::ProblemRegistry& registry) {
+  try {
+    load_plugin(path, registry);
+  } catch (const InvalidInput& error) {
+    return error.what();
+  }
+  return "";
+}
+
+proto::Genome real_genome(std::initializer_list<double> genes) {
+  proto::Genome genome;
+  for (const double g : genes) genome.mutable_real()->add_values(g);
+  return genome;
+}
+
+TEST(Plugins, TheExamplePluginAddsItsProblemWhichEvaluatesRosenbrock) {
+  algorithms::ProblemRegistry registry;
+  register_builtin_problems(registry);
+  const std::size_t builtin = registry.list().size();
+  load_plugin(EVO_TEST_ROSENBROCK, registry);
+  EXPECT_EQ(registry.list().size(), builtin + 1);
+  ASSERT_TRUE(registry.contains("example.rosenbrock"));
+  EXPECT_EQ(registry.origin("example.rosenbrock"),
+            std::string("librosenbrock.so (rosenbrock, evo ") + EVO_VERSION + ")");
+  EXPECT_EQ(registry.origin("bench.rastrigin"), "");
+
+  proto::ProblemSpec spec;
+  spec.set_name("example.rosenbrock");
+  (*spec.mutable_params())["dim"] = 3;
+  const auto problem = registry.make(spec);
+  EXPECT_EQ(problem->schema().lower_size(), 3);
+  EXPECT_EQ(problem->evaluate(real_genome({1, 1, 1}), 0).fitness, 0.0);
+  // 100 (x1 - x0^2)^2 + (1 - x0)^2 summed: (0,0,0) -> 1 + 1; (2,1,1) -> 100*9 + 1 + 0 + 0.
+  EXPECT_EQ(problem->evaluate(real_genome({0, 0, 0}), 0).fitness, 2.0);
+  EXPECT_EQ(problem->evaluate(real_genome({2, 1, 1}), 0).fitness, 901.0);
+  // Its errors are evo's: a bad genome or parameter is an InvalidInput naming the field.
+  EXPECT_THROW(problem->evaluate(real_genome({1, 1}), 0), InvalidInput);
+  (*spec.mutable_params())["dim"] = 1;
+  EXPECT_THAT([&] { registry.make(spec); },
+              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"dim\"]")));
+}
+
+TEST(Plugins, TheSameFileLoadedTwiceAddsItsProblemsOnce) {
+  algorithms::ProblemRegistry registry;
+  load_plugin(EVO_TEST_ROSENBROCK, registry);
+  load_plugin(EVO_TEST_ROSENBROCK, registry);
+  EXPECT_EQ(registry.list().size(), 1u);
+}
+
+TEST(Plugins, APluginBuiltAgainstAnotherEvoIsRefusedNamingBothVersions) {
+  algorithms::ProblemRegistry registry;
+  const std::string error = load_error(EVO_TEST_OTHER_VERSION, registry);
+  EXPECT_THAT(error, HasSubstr("libtest_plugin_other_version.so (other_version) was built "
+                               "against evo 0.0.1 (plugin ABI 999"));
+  EXPECT_THAT(error, HasSubstr(std::string("this is evo ") + EVO_VERSION + " (plugin ABI " +
+                               std::to_string(EVO_PLUGIN_ABI)));
+  EXPECT_THAT(error, HasSubstr("rebuild the plugin against this evo"));
+  EXPECT_TRUE(registry.list().empty());
+}
+
+TEST(Plugins, ALibraryWithoutTheEntryPointIsNotAnEvoPlugin) {
+  algorithms::ProblemRegistry registry;
+  EXPECT_THAT(load_error(EVO_TEST_NOT_A_PLUGIN, registry),
+              HasSubstr("not an evo plugin (it exports no evo_plugin_info/evo_plugin_register"));
+}
+
+TEST(Plugins, AFileThatIsNotALibraryOrDoesNotExistIsRefused) {
+  algorithms::ProblemRegistry registry;
+  EXPECT_THAT(load_error("/nonexistent/libmine.so", registry),
+              HasSubstr("plugin /nonexistent/libmine.so: no such file"));
+  const auto text = std::filesystem::temp_directory_path() / "evo_plugins_test_not_elf.so";
+  std::ofstream(text) << "not a shared library\n";
+  EXPECT_THAT(load_error(text.string(), registry), HasSubstr(": cannot load it: "));
+  std::filesystem::remove(text);
+}
+
+TEST(Plugins, ARegistrationThatThrowsTakesATakenNameOrAddsNothingIsRefused) {
+  const std::string base = EVO_TEST_MISBEHAVING;
+  algorithms::ProblemRegistry registry;
+  register_builtin_problems(registry);
+  const std::size_t builtin = registry.list().size();
+  EXPECT_THAT(load_error(base + "1.so", registry),
+              HasSubstr("its registration failed: cannot find my robot's model file"));
+  EXPECT_THAT(load_error(base + "2.so", registry),
+              HasSubstr("problem bench.rastrigin of libtest_plugin_misbehaving2.so "
+                        "(test_plugin_misbehaving2, evo "));
+  EXPECT_THAT(load_error(base + "2.so", registry), HasSubstr("is already registered (built in)"));
+  EXPECT_THAT(load_error(base + "3.so", registry), HasSubstr("it registers no problem"));
+  EXPECT_EQ(registry.list().size(), builtin);
+}
+
+TEST(Plugins, ThePluginPathNamesFilesAndFoldersOfSharedLibraries) {
+  const auto dir = std::filesystem::temp_directory_path() / "evo_plugins_test_path";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "b.so") << "";
+  std::ofstream(dir / "a.so") << "";
+  std::ofstream(dir / "notes.txt") << "";
+  const auto entries = plugin_path_entries(":" + dir.string() + "::" + EVO_TEST_ROSENBROCK);
+  ASSERT_EQ(entries.size(), 3u);
+  EXPECT_EQ(entries[0], (dir / "a.so").string());
+  EXPECT_EQ(entries[1], (dir / "b.so").string());
+  EXPECT_EQ(entries[2], EVO_TEST_ROSENBROCK);
+  EXPECT_THAT([&] { plugin_path_entries(dir.string() + "/missing.so"); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  HasSubstr("missing.so: no such file or folder (EVO_PLUGIN_PATH or --plugin)")));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace evo::sim
