@@ -19,7 +19,7 @@ evo_warnings(uf_apartment_bench)
 # Benchmarks of one paper's system each live in their own folder (lgp: the VRM interpreter;
 # biped: the ODE bipeds; cpg: the CPG models and biped14; gait: kondo17; load: the
 # coordinator under load).
-foreach(dir lgp biped cpg gait load)
+foreach(dir lgp biped cpg gait load sdk)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

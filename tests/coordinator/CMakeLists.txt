@@ -18,3 +18,6 @@ target_link_libraries(job_override_test PRIVATE evo_jobfile)
 
 evo_test(result_cache_test result_cache_test.cpp)
 target_link_libraries(result_cache_test PRIVATE evo_coordinator)
+
+evo_test(objective_test objective_test.cpp)
+target_link_libraries(objective_test PRIVATE evo_proto)

@@ -63,6 +63,20 @@ TEST(PluginEndToEnd, APluginProblemRunsOverDdsWithTwoWorkersToTheExactBudgetMini
   EXPECT_THAT(summary, HasSubstr("-w1\": "));
 }
 
+TEST(PluginEndToEnd, AMinimisedJobStopsAtOrBelowItsTargetFitness) {
+  TestEnv env("plugin-target");
+  const auto run_dir = env.dir() / "run";
+  Process run(env.dir(), "run",
+              {"run", rosenbrock_job().string(), "--plugin", EVO_TEST_ROSENBROCK, "--workers",
+               "1", "--run-dir", run_dir.string(), "--quiet", "--set", "budget.has_target=true",
+               "--set", "budget.target_fitness=100"});
+  ASSERT_EQ(run.wait(milliseconds(120000)), 0) << run.err();
+  const std::string summary = read_file(run_dir / "summary.json");
+  EXPECT_THAT(summary, HasSubstr("\"stop_reason\": \"target\""));
+  EXPECT_LE(summary_value(run_dir, "best"), 100.0);
+  EXPECT_LT(summary_value(run_dir, "evaluations"), 20000.0);
+}
+
 TEST(PluginEndToEnd, AWorkerWithoutThePluginRefusesTheJobNamingThePlugin) {
   TestEnv env("plugin-missing");
   const auto run_dir = env.dir() / "run";

@@ -1,0 +1,3 @@
+# The manual (docs/): its code snippets are the example files the other tests run.
+evo_test(docs_snippets_test snippets_test.cpp)
+target_compile_definitions(docs_snippets_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
