@@ -15,6 +15,7 @@ void register_builtin_problems(algorithms::ProblemRegistry& registry) {
   register_cpg_biped14(registry);
   register_gait_kondo17(registry);
   register_es_gait(registry);
+  register_external(registry);
 }
 
 const algorithms::ProblemRegistry& builtin_problems() {

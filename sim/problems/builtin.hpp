@@ -33,5 +33,8 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry);
 /// Paper VII: gait.kondo17 (sim/problems/gait_kondo17.cpp).
 void register_gait_kondo17(algorithms::ProblemRegistry& registry);
 void register_es_gait(algorithms::ProblemRegistry& registry);
+/// Registers `external`: the user's evaluator program over a JSON line protocol
+/// (sim/problems/external.cpp, docs/external-evaluators.md).
+void register_external(algorithms::ProblemRegistry& registry);
 
 }  // namespace evo::sim
