@@ -118,6 +118,7 @@ struct Worker::Impl {
   void stop_serving(const char* why);
   void take_tasks();
   void evaluate(const proto::EvalTask& task);
+  void evaluate_batch(std::size_t count);
   void send_request(double now, bool leaving);
   void heartbeat(double now, bool leaving, bool busy = false);
   double seconds_now() const {
@@ -424,6 +425,68 @@ void Worker::Impl::evaluate(const proto::EvalTask& task) {
   serving->results.write(task.job(), 0, result);
 }
 
+// The first `count` queued tasks through Problem::evaluate_batch, each result published as
+// evaluate() does; eval_seconds is the problem's own measure, else a share of the CPU time.
+void Worker::Impl::evaluate_batch(std::size_t count) {
+  std::vector<proto::EvalTask> tasks;
+  for (std::size_t i = 0; i < count && !serving->queue.empty(); ++i) {
+    tasks.push_back(std::move(serving->queue.front()));
+    serving->queue.pop_front();
+  }
+  std::vector<algorithms::BatchItem> items;
+  for (const auto& task : tasks) items.push_back({&task.genome(), task.seed()});
+  const double cpu_start = thread_cpu_seconds();
+  std::vector<algorithms::BatchOutcome> outcomes;
+  {
+    std::unique_lock<std::mutex> lock(pulse_mutex);
+    evaluating = true;  // the pulse thread heartbeats meanwhile
+    lock.unlock();
+    try {
+      outcomes = serving->problem->evaluate_batch(items);
+    } catch (const std::exception& error) {
+      outcomes.assign(tasks.size(), {});
+      for (auto& o : outcomes) o.error = error.what();
+    } catch (...) {
+      outcomes.assign(tasks.size(), {});
+      for (auto& o : outcomes) o.error = "the problem's evaluate_batch threw";
+    }
+    lock.lock();
+    evaluating = false;
+  }
+  if (outcomes.size() != tasks.size()) {
+    outcomes.resize(tasks.size());
+    for (auto& o : outcomes) {
+      if (!o.evaluation && o.error.empty()) o.error = "the problem gave no outcome for this task";
+    }
+  }
+  const double cpu_share = (thread_cpu_seconds() - cpu_start) / static_cast<double>(tasks.size());
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const proto::EvalTask& task = tasks[i];
+    const algorithms::BatchOutcome& outcome = outcomes[i];
+    proto::EvalResult result;
+    result.set_job(task.job());
+    result.set_task_id(task.task_id());
+    result.set_worker(options.name);
+    result.set_incarnation(task.incarnation());
+    if (outcome.evaluation) {
+      result.set_fitness(outcome.evaluation->fitness);
+      for (const auto& [key, value] : outcome.evaluation->measures) {
+        (*result.mutable_measures())[key] = value;
+      }
+      ++report.tasks_done;
+    } else {
+      result.set_failed(true);
+      result.set_error(outcome.error);
+      ++report.tasks_failed;
+    }
+    const double seconds = outcome.seconds >= 0 ? outcome.seconds : cpu_share;
+    result.set_eval_seconds(seconds);
+    busy_seconds += seconds;
+    busy_since_heartbeat += seconds;
+    serving->results.write(task.job(), 0, result);
+  }
+}
+
 WorkerReport Worker::Impl::run() {
   spdlog::info("worker {} up (window {}{})", options.name, options.window,
                options.jobs.empty() ? "" : ", jobs filtered");
@@ -489,8 +552,13 @@ WorkerReport Worker::Impl::run() {
       // Evaluate everything queued, one at a time, checking for a stop between tasks.
       auto last_flush = std::chrono::steady_clock::now();
       while (!serving->queue.empty() && !stop_requested.load()) {
-        evaluate(serving->queue.front());
-        serving->queue.pop_front();
+        if (serving->problem->preferred_batch() > 1) {
+          // Problems that pipeline (an external evaluator) take several tasks at once.
+          evaluate_batch(std::min(serving->problem->preferred_batch(), serving->queue.size()));
+        } else {
+          evaluate(serving->queue.front());
+          serving->queue.pop_front();
+        }
         take_tasks();
         // A worker kept busy by a full window still heartbeats: the coordinator gives up on
         // workers it has not heard from for a while.
