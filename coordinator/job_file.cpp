@@ -284,6 +284,23 @@ std::vector<std::uint32_t> genes_of(const std::string& entry,
                      (names.empty() ? " (it has none)" : " (groups: " + names + ")"));
 }
 
+// problem.external.working_directory, relative or empty, is taken from `base` (the job
+// file's folder; empty: the current directory) and made absolute, so the job's record and
+// remote workers on a shared file system see one path.
+void anchor_external_working_directory(proto::JobSpec& spec, const std::filesystem::path& base) {
+  if (!spec.has_problem() || !spec.problem().has_external()) return;
+  proto::ExternalSpec& external = *spec.mutable_problem()->mutable_external();
+  const std::filesystem::path given(external.working_directory());
+  if (given.is_absolute()) return;
+  std::error_code error;
+  const std::filesystem::path folder = std::filesystem::absolute(base.empty() ? "." : base, error);
+  if (error) return;  // the factory names a folder it cannot use
+  external.set_working_directory((folder / given).lexically_normal().string());
+  // "dir/." normalises to "dir/": no trailing separator.
+  std::string& wd = *external.mutable_working_directory();
+  while (wd.size() > 1 && wd.back() == '/') wd.pop_back();
+}
+
 }  // namespace
 
 void resolve_initial_population(proto::JobSpec& spec, const algorithms::ProblemRegistry& registry) {
@@ -439,6 +456,7 @@ LoadedJob load_job_from_text(const std::string& text, const std::string& source_
   }
   try {
     if (edit) edit(job.spec);
+    anchor_external_working_directory(job.spec, {});  // no-op after load_job's anchoring
     resolve_initial_population(job.spec, registry);
     job.schema = validate_job(job.spec, registry);
   } catch (const InvalidInput& error) {
@@ -464,6 +482,7 @@ LoadedJob load_job(const std::string& path, const algorithms::ProblemRegistry& r
   const std::filesystem::path job_dir = std::filesystem::path(path).parent_path();
   const JobEdit anchored = [&](proto::JobSpec& spec) {
     if (edit) edit(spec);
+    anchor_external_working_directory(spec, job_dir);
     if (!spec.has_initial_population() || spec.initial_population().has_genome()) return;
     proto::InitialPopulationSpec& initial = *spec.mutable_initial_population();
     auto anchor = [&](const std::string& given, auto set) {
