@@ -55,3 +55,7 @@ else()
   add_subdirectory(bench)
   add_subdirectory(tests)
 endif()
+
+# The Python module of the external problem's evaluators (share/evo/python; the problem puts
+# this folder on its programs' PYTHONPATH, sim/problems/external.cpp).
+install(FILES python/evo_evaluator.py DESTINATION share/evo/python)

@@ -9,7 +9,7 @@ function(evo_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
 endfunction()
 
-foreach(dir support algorithms sim transport coordinator worker e2e fault multihost deploy)
+foreach(dir support algorithms sim transport coordinator worker e2e fault multihost deploy python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
