@@ -46,3 +46,8 @@ add_dependencies(seeded_resume_e2e_test evo)
 evo_test(reuse_e2e_test reuse_e2e_test.cpp)
 target_link_libraries(reuse_e2e_test PRIVATE evo_test_harness evo_proto)
 add_dependencies(reuse_e2e_test evo)
+
+# The external problem: Python evaluators (the examples and faulty ones) under `evo run`.
+evo_test(external_e2e_test external_e2e_test.cpp)
+target_link_libraries(external_e2e_test PRIVATE evo_test_harness)
+add_dependencies(external_e2e_test evo)

@@ -65,3 +65,7 @@ evo_test(es_gait_test
   robots/elvina12_test.cpp
   problems/es_gait_test.cpp)
 target_link_libraries(es_gait_test PRIVATE evo_sim)
+
+# The external problem with real child processes: Python evaluators written by the tests.
+evo_test(external_problem_test problems/external_test.cpp)
+target_link_libraries(external_problem_test PRIVATE evo_sim)
