@@ -165,7 +165,7 @@ INSTANTIATE_TEST_SUITE_P(
                         "        sys.__stdout__.write('{\"id\": 0, \"pad\": \"' + 'x' * (2 << 20) + '\"}\\n')\n"),
               400, false, "max_line_bytes: 1048576"},
         Fault{"exits_at_start", "import sys\nsys.exit(2)\n", 200, true, ""}),
-    [](const ::testing::TestParamInfo<Fault>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<Fault>& param) { return std::string(param.param.name); });
 
 }  // namespace
 }  // namespace evo::testing

@@ -279,7 +279,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadReply{"not_object", "json.dumps([i, 1.0])", "not an object", ""},
         BadReply{"huge_line", "json.dumps({'id': i, 'fitness': 1.0, 'pad': 'x' * (2 << 20)})",
                  "max_line_bytes", "max_line_bytes: 1048576"}),
-    [](const ::testing::TestParamInfo<BadReply>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<BadReply>& param) { return std::string(param.param.name); });
 
 TEST_F(ExternalTest, AnErrorReplyFailsOnlyItsEvaluationAndKeepsTheProgram) {
   const auto problem = make(spec_for(script("errors.py",
