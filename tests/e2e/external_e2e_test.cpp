@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <string>
 
@@ -18,11 +19,13 @@ namespace {
 using std::chrono::milliseconds;
 using ::testing::HasSubstr;
 
-// The rows of stats.csv at its first and at its last evaluation count.
+// The rows of stats.csv at its first evaluation count after 0 (the demes' initial
+// populations evaluated) and at its last.
 std::pair<std::vector<std::map<std::string, std::string>>,
           std::vector<std::map<std::string, std::string>>>
 first_and_last_rows(const std::filesystem::path& run_dir) {
-  const auto rows = read_csv(run_dir / "stats.csv");
+  auto rows = read_csv(run_dir / "stats.csv");
+  std::erase_if(rows, [](const auto& row) { return row.at("evaluations") == "0"; });
   std::vector<std::map<std::string, std::string>> first, last;
   if (rows.empty()) return {first, last};
   for (const auto& row : rows) {
@@ -43,14 +46,17 @@ double min_of(const std::vector<std::map<std::string, std::string>>& rows, const
   return best;
 }
 
-// Runs `evo run JOB --workers 2` to its end; returns the run folder.
+// Runs `evo run JOB --workers 2` to its end; returns the run folder, and its log (stderr)
+// in `log` if given.
 std::filesystem::path run(const TestEnv& env, const std::filesystem::path& job,
-                          const std::string& label, int timeout_ms = 60000) {
+                          const std::string& label, std::string* log = nullptr,
+                          int timeout_ms = 60000) {
   const auto run_dir = env.dir() / label;
   Process evo(env.dir(), label,
               {"run", job.string(), "--workers", "2", "--run-dir", run_dir.string(), "--quiet"});
   const auto code = evo.wait(milliseconds(timeout_ms));
   EXPECT_EQ(code, 0) << evo.err().substr(0, 4000);
+  if (log != nullptr) *log = evo.err();
   const std::string summary = read_file(run_dir / "summary.json");
   EXPECT_THAT(summary, HasSubstr("\"state\": \"DONE\"")) << summary;
   return run_dir;
@@ -68,7 +74,7 @@ TEST(ExternalEndToEnd, TheSphereExampleSpendsTheExactBudgetAndImproves) {
   // TODO(merge): ProblemSpec.minimize is not honoured on this branch yet (the engines still
   // maximise sphere.py's value); once it is, the best falls:
   //   EXPECT_LT(min_of(last, "best"), min_of(first, "best"));
-  EXPECT_NE(min_of(last, "best"), min_of(first, "best"));
+  EXPECT_GT(std::fabs(min_of(last, "best") - min_of(first, "best")), 1.0);
 }
 
 TEST(ExternalEndToEnd, TheCartPoleExampleLearnsToBalance) {
@@ -125,8 +131,11 @@ struct Fault {
   std::string script;   // the evaluator's source
   long budget;
   bool always_fails;    // every attempt fails: every task ends with -inf
+  const char* error;    // in the failed attempts' error text
   std::string extra;    // problem.external fields
 };
+
+void PrintTo(const Fault& fault, std::ostream* out) { *out << fault.name; }
 
 class ExternalFaultEndToEnd : public ::testing::TestWithParam<Fault> {};
 
@@ -137,8 +146,12 @@ TEST_P(ExternalFaultEndToEnd, TheJobCompletesWithTheExactBudget) {
   const std::string job_name = std::string("e2e-external-") + fault.name;
   const auto job = env.write_file(
       "job.textproto", fault_job(job_name, std::string(fault.name) + ".py", fault.budget, fault.extra));
-  const auto run_dir = run(env, job, "run");
+  std::string log;
+  const auto run_dir = run(env, job, "run", &log);
   EXPECT_EQ(summary_value(run_dir, "evaluations"), fault.budget);
+  // The fault happened: the coordinator logs each failed attempt with the worker's error.
+  EXPECT_THAT(log, HasSubstr("failed on"));
+  EXPECT_THAT(log, HasSubstr(fault.error)) << log.substr(0, 4000);
   EXPECT_EQ(read_csv(run_dir / "stats.csv").back().at("evaluations"), std::to_string(fault.budget));
   // TODO(merge): assert failed_attempts > 0 (and failed_evaluations == budget when
   // always_fails, else small) once summary.json carries JobStatus.failed_attempts.
@@ -153,18 +166,19 @@ INSTANTIATE_TEST_SUITE_P(
     Faults, ExternalFaultEndToEnd,
     ::testing::Values(
         Fault{"crash_every_7", evaluator("    if calls % 7 == 0:\n        os._exit(1)\n"), 600,
-              false, ""},
+              false, "exited with status 1 before answering request", ""},
         Fault{"hang_on_some", evaluator("    if g[0] > 4.6:\n        time.sleep(100)\n"), 400,
-              false, ""},
+              false, "within 0.5 s (timeout_seconds); killed", ""},
         Fault{"garbage_sometimes",
               evaluator("    if random.random() < 0.05:\n"
                         "        sys.__stdout__.write('garbage, not json\\n')\n"),
-              600, false, ""},
+              600, false, "with a line that is not JSON: 'garbage", ""},
         Fault{"huge_lines_sometimes",
               evaluator("    if random.random() < 0.03:\n"
                         "        sys.__stdout__.write('{\"id\": 0, \"pad\": \"' + 'x' * (2 << 20) + '\"}\\n')\n"),
-              400, false, "max_line_bytes: 1048576"},
-        Fault{"exits_at_start", "import sys\nsys.exit(2)\n", 200, true, ""}),
+              400, false, "max_line_bytes", "max_line_bytes: 1048576"},
+        Fault{"exits_at_start", "import sys\nsys.exit(2)\n", 100, true,
+              "exited with status 2 before answering request", ""}),
     [](const ::testing::TestParamInfo<Fault>& param) { return std::string(param.param.name); });
 
 }  // namespace

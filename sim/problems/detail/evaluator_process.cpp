@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -221,6 +222,7 @@ Exchange EvaluatorProcess::exchange(const std::vector<std::string>& requests,
   std::size_t written = 0;
   std::size_t stamped = 0;  // requests written completely
   bool stdin_open = true;
+  Clock::time_point last_reply_at = start;
   const auto timeout = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(timeout_seconds));
   const auto fail = [&](const std::string& why) {
@@ -244,8 +246,12 @@ Exchange EvaluatorProcess::exchange(const std::vector<std::string>& requests,
              ") in reply to request " + request_id(i) + "; killed");
         return result;
       }
+      // Its own cost: since its write or the previous reply, whichever came later (the
+      // program answers in order, so the seconds of a batch add up to its wall time).
+      const auto now = Clock::now();
       result.replies.push_back(std::move(line));
-      result.seconds.push_back(seconds_between(written_at[i], Clock::now()));
+      result.seconds.push_back(seconds_between(std::max(written_at[i], last_reply_at), now));
+      last_reply_at = now;
     }
     if (result.replies.size() >= n) break;
     const std::size_t i = result.replies.size();

@@ -45,8 +45,9 @@ struct EvaluatorCommand {
 };
 
 /// The outcome of one exchange: the replies read (in order, without '\n'), each one's wall
-/// seconds since its request was written, and, if fewer replies than requests were read,
-/// why the next one did not come (the child has been killed then).
+/// seconds (from its request's write or the previous reply, whichever came later), and, if
+/// fewer replies than requests were read, why the next one did not come (the child has been
+/// killed then).
 struct Exchange {
   std::vector<std::string> replies;
   std::vector<double> seconds;

@@ -240,6 +240,8 @@ struct BadReply {
   const char* extra;   // problem.external fields
 };
 
+void PrintTo(const BadReply& bad, std::ostream* out) { *out << bad.name; }
+
 class ExternalBadReplyTest : public ExternalTest,
                              public ::testing::WithParamInterface<BadReply> {};
 
