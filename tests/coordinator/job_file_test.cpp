@@ -511,5 +511,40 @@ TEST(JobFile, EveryExampleLoads) {
   EXPECT_GE(loaded, 5);
 }
 
+// problem.external.working_directory: relative or empty means the job file's folder, made
+// absolute; a job given as text without a file resolves against the current directory.
+TEST(JobFile, ExternalWorkingDirectoryIsAnchoredAtTheJobFilesFolder) {
+  char pattern[] = "/tmp/evo-jobfile-external-XXXXXX";
+  ASSERT_NE(::mkdtemp(pattern), nullptr);
+  const std::filesystem::path dir = pattern;
+  std::filesystem::create_directory(dir / "eval");
+  const auto job_with = [](const std::string& working_directory) {
+    std::vector<std::string> lines = base_lines();
+    lines[2] = "  name: \"external\"";
+    lines[3] = "  external { command: \"/bin/sh\" " + working_directory +
+               " genome { dimension: 3 lower: -1 upper: 1 } }";
+    return join(lines);
+  };
+  for (const auto& [field, expected] :
+       std::vector<std::pair<std::string, std::filesystem::path>>{
+           {"", dir}, {"working_directory: \"eval\"", dir / "eval"},
+           {"working_directory: \"./eval/\"", dir / "eval"},
+           {"working_directory: \"" + (dir / "eval").string() + "\"", dir / "eval"}}) {
+    std::ofstream(dir / "job.textproto") << job_with(field);
+    const auto job = load_job((dir / "job.textproto").string(), sim::builtin_problems());
+    EXPECT_EQ(job.spec.problem().external().working_directory(), expected.string()) << field;
+  }
+  const auto text = load_job_from_text(job_with(""), "<text>", sim::builtin_problems());
+  EXPECT_EQ(text.spec.problem().external().working_directory(),
+            std::filesystem::current_path().string());
+  // A folder that does not exist is named.
+  std::ofstream(dir / "job.textproto") << job_with("working_directory: \"missing\"");
+  EXPECT_THAT([&] { load_job((dir / "job.textproto").string(), sim::builtin_problems()); },
+              ::testing::ThrowsMessage<InvalidInput>(HasSubstr(
+                  "problem.external.working_directory: " + (dir / "missing").string() +
+                  " is not a folder")));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace evo::coordinator
