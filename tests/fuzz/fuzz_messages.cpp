@@ -29,6 +29,7 @@ struct Problems {
   std::vector<const Problem*> cheap;                   // evaluated when a genome fits
   Problems() {
     for (const auto& [name, summary] : evo::sim::builtin_problems().list()) {
+      if (name == "external") continue;  // needs a program of the user's (problem.external)
       evo::proto::ProblemSpec spec;
       spec.set_name(name);
       all.push_back(evo::sim::builtin_problems().make(spec));

@@ -22,10 +22,23 @@ inline proto::Genome filled_genome(int n, double value) {
   return genome;
 }
 
-/// A ProblemSpec named `name` with no parameters.
+/// A ProblemSpec named `name` with no parameters. `external` cannot do without a program:
+/// it gets a seed-independent negated sphere in Python over 3 genes in [-2, 2].
 inline proto::ProblemSpec spec_named(const std::string& name) {
   proto::ProblemSpec spec;
   spec.set_name(name);
+  if (name == "external") {
+    proto::ExternalSpec& external = *spec.mutable_external();
+    for (const char* arg : {"/usr/bin/python3", "-c",
+                            "from evo_evaluator import serve\n"
+                            "serve(lambda g, s: -sum(x * x for x in g))\n"}) {
+      external.add_command(arg);
+    }
+    external.mutable_genome()->set_dimension(3);
+    external.mutable_genome()->add_lower(-2);
+    external.mutable_genome()->add_upper(2);
+    external.set_seed_independent(true);
+  }
   return spec;
 }
 
