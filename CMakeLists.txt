@@ -81,3 +81,4 @@ else()
   add_subdirectory(examples/plugins)
   include(cmake/install.cmake)
 endif()
+

@@ -43,3 +43,6 @@ install(DIRECTORY ${CMAKE_SOURCE_DIR}/examples/arenas ${CMAKE_SOURCE_DIR}/exampl
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/examples/plugins/
         DESTINATION ${CMAKE_INSTALL_DATADIR}/evo/examples/plugins
         REGEX "plugins/CMakeLists\\.txt$" EXCLUDE)
+# The Python module of the external problem's evaluators (the problem puts this folder on its
+# programs' PYTHONPATH, sim/problems/external.cpp).
+install(FILES ${CMAKE_SOURCE_DIR}/python/evo_evaluator.py DESTINATION ${CMAKE_INSTALL_DATADIR}/evo/python)

@@ -53,3 +53,8 @@ target_link_libraries(plugin_e2e_test PRIVATE evo_test_harness)
 add_dependencies(plugin_e2e_test evo rosenbrock)
 target_compile_definitions(plugin_e2e_test PRIVATE
   EVO_TEST_ROSENBROCK="$<TARGET_FILE:rosenbrock>" EVO_TEST_BUILD_DIR="${CMAKE_BINARY_DIR}")
+
+# The external problem: Python evaluators (the examples and faulty ones) under `evo run`.
+evo_test(external_e2e_test external_e2e_test.cpp)
+target_link_libraries(external_e2e_test PRIVATE evo_test_harness)
+add_dependencies(external_e2e_test evo)

@@ -83,3 +83,7 @@ target_compile_definitions(plugins_test PRIVATE
   EVO_TEST_OTHER_VERSION="$<TARGET_FILE:test_plugin_other_version>"
   EVO_TEST_NOT_A_PLUGIN="$<TARGET_FILE:test_not_a_plugin>"
   EVO_TEST_MISBEHAVING="$<TARGET_FILE_DIR:test_plugin_misbehaving1>/libtest_plugin_misbehaving")
+
+# The external problem with real child processes: Python evaluators written by the tests.
+evo_test(external_problem_test problems/external_test.cpp)
+target_link_libraries(external_problem_test PRIVATE evo_sim)
