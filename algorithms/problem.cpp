@@ -15,6 +15,8 @@ std::vector<BatchOutcome> Problem::evaluate_batch(std::span<const BatchItem> ite
       out[i].evaluation = evaluate(*items[i].genome, items[i].seed);
     } catch (const std::exception& error) {
       out[i].error = error.what();
+    } catch (...) {
+      out[i].error = "the problem threw something that is not a std::exception";
     }
   }
   return out;

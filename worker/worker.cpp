@@ -119,6 +119,23 @@ struct Worker::Impl {
   void take_tasks();
   void evaluate(const proto::EvalTask& task);
   void evaluate_batch(std::size_t count);
+  // Publishes the result of `task`; `seconds` is what the evaluation cost.
+  void publish(const proto::EvalTask& task, const algorithms::BatchOutcome& outcome,
+               double seconds);
+  // While an evaluation runs, only the pulse thread touches the heartbeat state.
+  struct Evaluating {
+    Impl& impl;
+    explicit Evaluating(Impl& i) : impl(i) {
+      std::lock_guard<std::mutex> lock(impl.pulse_mutex);
+      impl.evaluating = true;
+    }
+    ~Evaluating() {
+      std::lock_guard<std::mutex> lock(impl.pulse_mutex);
+      impl.evaluating = false;
+    }
+    Evaluating(const Evaluating&) = delete;
+    Evaluating& operator=(const Evaluating&) = delete;
+  };
   void send_request(double now, bool leaving);
   void heartbeat(double now, bool leaving, bool busy = false);
   double seconds_now() const {
@@ -388,48 +405,42 @@ void Worker::Impl::take_tasks() {
 }
 
 void Worker::Impl::evaluate(const proto::EvalTask& task) {
+  const double cpu_start = thread_cpu_seconds();
+  algorithms::BatchOutcome outcome;
+  {
+    const Evaluating pulse_on(*this);
+    try {
+      outcome.evaluation = serving->problem->evaluate(task.genome(), task.seed());
+    } catch (const std::exception& error) {
+      outcome.error = error.what();  // bad genomes come from the network: report, never crash
+    } catch (...) {
+      outcome.error = "the problem threw something that is not a std::exception";  // a plugin's
+    }
+  }
+  publish(task, outcome, thread_cpu_seconds() - cpu_start);
+}
+
+void Worker::Impl::publish(const proto::EvalTask& task, const algorithms::BatchOutcome& outcome,
+                           double seconds) {
   proto::EvalResult result;
   result.set_job(task.job());
   result.set_task_id(task.task_id());
   result.set_worker(options.name);
   result.set_incarnation(task.incarnation());
-  const double cpu_start = thread_cpu_seconds();
-  std::optional<algorithms::Evaluation> evaluation;
-  std::string error_text;
-  {
-    // While the problem runs, only the pulse thread touches the heartbeat state.
-    struct Pulse {
-      Impl& impl;
-      explicit Pulse(Impl& i) : impl(i) {
-        std::lock_guard<std::mutex> lock(impl.pulse_mutex);
-        impl.evaluating = true;
-      }
-      ~Pulse() {
-        std::lock_guard<std::mutex> lock(impl.pulse_mutex);
-        impl.evaluating = false;
-      }
-      Pulse(const Pulse&) = delete;
-      Pulse& operator=(const Pulse&) = delete;
-    } pulse_on(*this);
-    try {
-      evaluation = serving->problem->evaluate(task.genome(), task.seed());
-    } catch (const std::exception& error) {
-      error_text = error.what();  // bad genomes come from the network: report, never crash
+  if (outcome.evaluation) {
+    result.set_fitness(outcome.evaluation->fitness);
+    for (const auto& [key, value] : outcome.evaluation->measures) {
+      (*result.mutable_measures())[key] = value;
     }
-  }
-  if (evaluation) {
-    result.set_fitness(evaluation->fitness);
-    for (const auto& [key, value] : evaluation->measures) (*result.mutable_measures())[key] = value;
     ++report.tasks_done;
   } else {
     result.set_failed(true);
-    result.set_error(error_text);
+    result.set_error(outcome.error);
     ++report.tasks_failed;
   }
-  const double cpu = thread_cpu_seconds() - cpu_start;
-  result.set_eval_seconds(cpu);
-  busy_seconds += cpu;
-  busy_since_heartbeat += cpu;
+  result.set_eval_seconds(seconds);
+  busy_seconds += seconds;
+  busy_since_heartbeat += seconds;
   serving->results.write(task.job(), 0, result);
 }
 
@@ -446,9 +457,7 @@ void Worker::Impl::evaluate_batch(std::size_t count) {
   const double cpu_start = thread_cpu_seconds();
   std::vector<algorithms::BatchOutcome> outcomes;
   {
-    std::unique_lock<std::mutex> lock(pulse_mutex);
-    evaluating = true;  // the pulse thread heartbeats meanwhile
-    lock.unlock();
+    const Evaluating pulse_on(*this);
     try {
       outcomes = serving->problem->evaluate_batch(items);
     } catch (const std::exception& error) {
@@ -458,8 +467,6 @@ void Worker::Impl::evaluate_batch(std::size_t count) {
       outcomes.assign(tasks.size(), {});
       for (auto& o : outcomes) o.error = "the problem's evaluate_batch threw";
     }
-    lock.lock();
-    evaluating = false;
   }
   if (outcomes.size() != tasks.size()) {
     outcomes.resize(tasks.size());
@@ -469,29 +476,7 @@ void Worker::Impl::evaluate_batch(std::size_t count) {
   }
   const double cpu_share = (thread_cpu_seconds() - cpu_start) / static_cast<double>(tasks.size());
   for (std::size_t i = 0; i < tasks.size(); ++i) {
-    const proto::EvalTask& task = tasks[i];
-    const algorithms::BatchOutcome& outcome = outcomes[i];
-    proto::EvalResult result;
-    result.set_job(task.job());
-    result.set_task_id(task.task_id());
-    result.set_worker(options.name);
-    result.set_incarnation(task.incarnation());
-    if (outcome.evaluation) {
-      result.set_fitness(outcome.evaluation->fitness);
-      for (const auto& [key, value] : outcome.evaluation->measures) {
-        (*result.mutable_measures())[key] = value;
-      }
-      ++report.tasks_done;
-    } else {
-      result.set_failed(true);
-      result.set_error(outcome.error);
-      ++report.tasks_failed;
-    }
-    const double seconds = outcome.seconds >= 0 ? outcome.seconds : cpu_share;
-    result.set_eval_seconds(seconds);
-    busy_seconds += seconds;
-    busy_since_heartbeat += seconds;
-    serving->results.write(task.job(), 0, result);
+    publish(tasks[i], outcomes[i], outcomes[i].seconds >= 0 ? outcomes[i].seconds : cpu_share);
   }
 }
 

@@ -50,9 +50,10 @@ add_dependencies(reuse_e2e_test evo)
 # Problem plugins over DDS, and the installed SDK building the example plugin out of tree.
 evo_test(plugin_e2e_test plugin_e2e_test.cpp)
 target_link_libraries(plugin_e2e_test PRIVATE evo_test_harness)
-add_dependencies(plugin_e2e_test evo rosenbrock)
+add_dependencies(plugin_e2e_test evo rosenbrock test_plugin_misbehaving4)
 target_compile_definitions(plugin_e2e_test PRIVATE
-  EVO_TEST_ROSENBROCK="$<TARGET_FILE:rosenbrock>" EVO_TEST_BUILD_DIR="${CMAKE_BINARY_DIR}")
+  EVO_TEST_ROSENBROCK="$<TARGET_FILE:rosenbrock>" EVO_TEST_BUILD_DIR="${CMAKE_BINARY_DIR}"
+  EVO_TEST_MISBEHAVING4="$<TARGET_FILE:test_plugin_misbehaving4>")
 
 # The external problem: Python evaluators (the examples and faulty ones) under `evo run`.
 evo_test(external_e2e_test external_e2e_test.cpp)

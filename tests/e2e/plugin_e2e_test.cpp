@@ -77,6 +77,25 @@ TEST(PluginEndToEnd, AMinimisedJobStopsAtOrBelowItsTargetFitness) {
   EXPECT_LT(summary_value(run_dir, "evaluations"), 20000.0);
 }
 
+TEST(PluginEndToEnd, APluginWhoseEvaluationsThrowFailsThemAndTheJobCompletes) {
+  TestEnv env("plugin-throws");
+  const auto job = env.write_file(
+      "job.textproto",
+      "name: \"plugin-throws\"\nproblem { name: \"test.throws_int\" }\n"
+      "demes { count: 1 size: 10 engine { generational { tournament_size: 2 elitism: 1\n"
+      "  crossover_probability: 0.5 mutation_probability: 1 } } }\n"
+      "budget { evaluations: 40 }\ndispatch { max_attempts: 2 }\nseed: 3\n");
+  const auto run_dir = env.dir() / "run";
+  Process run(env.dir(), "run",
+              {"run", job.string(), "--plugin", EVO_TEST_MISBEHAVING4, "--workers", "2",
+               "--run-dir", run_dir.string(), "--quiet"});
+  ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.err();
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 40);
+  EXPECT_EQ(summary_value(run_dir, "failed_evaluations"), 40);
+  EXPECT_EQ(summary_value(run_dir, "failed_attempts"), 80);
+  EXPECT_THAT(run.err(), HasSubstr("the problem threw something that is not a std::exception"));
+}
+
 TEST(PluginEndToEnd, AWorkerWithoutThePluginRefusesTheJobNamingThePlugin) {
   TestEnv env("plugin-missing");
   const auto run_dir = env.dir() / "run";

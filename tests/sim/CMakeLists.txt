@@ -70,14 +70,15 @@ target_link_libraries(es_gait_test PRIVATE evo_sim)
 include(${CMAKE_SOURCE_DIR}/cmake/evoPlugin.cmake)
 evo_add_problem_plugin(test_plugin_other_version plugins/other_version.cpp)
 add_library(test_not_a_plugin MODULE plugins/not_a_plugin.cpp)
-foreach(mode 1 2 3)
+foreach(mode 1 2 3 4)
   evo_add_problem_plugin(test_plugin_misbehaving${mode} plugins/misbehaving.cpp)
   target_compile_definitions(test_plugin_misbehaving${mode} PRIVATE EVO_TEST_MODE=${mode})
 endforeach()
 evo_test(plugins_test plugins_test.cpp)
 target_link_libraries(plugins_test PRIVATE evo_sim)
 add_dependencies(plugins_test rosenbrock test_plugin_other_version test_not_a_plugin
-                 test_plugin_misbehaving1 test_plugin_misbehaving2 test_plugin_misbehaving3)
+                 test_plugin_misbehaving1 test_plugin_misbehaving2 test_plugin_misbehaving3
+                 test_plugin_misbehaving4)
 target_compile_definitions(plugins_test PRIVATE
   EVO_TEST_ROSENBROCK="$<TARGET_FILE:rosenbrock>"
   EVO_TEST_OTHER_VERSION="$<TARGET_FILE:test_plugin_other_version>"

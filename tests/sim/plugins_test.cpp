@@ -110,6 +110,22 @@ TEST(Plugins, ARegistrationThatThrowsTakesATakenNameOrAddsNothingIsRefused) {
   EXPECT_EQ(registry.list().size(), builtin);
 }
 
+TEST(Plugins, AProblemThatThrowsSomethingElseFailsEachItemOfABatch) {
+  algorithms::ProblemRegistry registry;
+  load_plugin(std::string(EVO_TEST_MISBEHAVING) + "4.so", registry);
+  proto::ProblemSpec spec;
+  spec.set_name("test.throws_int");
+  const auto problem = registry.make(spec);
+  const proto::Genome genome = real_genome({0.5, 0.5});
+  const std::vector<algorithms::BatchItem> items = {{&genome, 1}, {&genome, 2}};
+  const auto outcomes = problem->evaluate_batch(items);
+  ASSERT_EQ(outcomes.size(), 2u);
+  for (const auto& outcome : outcomes) {
+    EXPECT_FALSE(outcome.evaluation.has_value());
+    EXPECT_EQ(outcome.error, "the problem threw something that is not a std::exception");
+  }
+}
+
 TEST(Plugins, ThePluginPathNamesFilesAndFoldersOfSharedLibraries) {
   const auto dir = std::filesystem::temp_directory_path() / "evo_plugins_test_path";
   std::filesystem::remove_all(dir);
