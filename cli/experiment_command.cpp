@@ -219,8 +219,9 @@ double summary_best(const fs::path& run_dir) {
   return std::strtod(json.c_str() + at + 7, nullptr);
 }
 
-// evaluations -> best over demes, from stats.csv (columns by header name).
-std::map<std::uint64_t, double> best_per_evaluations(const fs::path& run_dir) {
+// evaluations -> best over demes (the least when `minimize`), from stats.csv (columns by
+// header name).
+std::map<std::uint64_t, double> best_per_evaluations(const fs::path& run_dir, bool minimize) {
   std::ifstream in(run_dir / "stats.csv");
   std::string line;
   std::map<std::uint64_t, double> points;
@@ -239,7 +240,7 @@ std::map<std::uint64_t, double> best_per_evaluations(const fs::path& run_dir) {
     const std::uint64_t e = std::stoull(cells[ev]);
     const double b = std::strtod(cells[best].c_str(), nullptr);
     const auto [it, inserted] = points.emplace(e, b);
-    if (!inserted) it->second = std::max(it->second, b);
+    if (!inserted) it->second = minimize ? std::min(it->second, b) : std::max(it->second, b);
   }
   return points;
 }
@@ -329,7 +330,7 @@ double mean_of(const std::vector<double>& values) {
 // mean best over all runs at each level of each axis, and a two-way table of the first two
 // axes; factors.csv with the one-way rows.
 void write_factor_tables(const std::vector<MethodResult>& results,
-                         const std::vector<std::string>& axes, const fs::path& out) {
+                         const std::vector<std::string>& axes, const fs::path& out, bool minimize) {
   const auto levels_of = [&results](const std::string& wanted) {
     std::vector<std::string> known;
     for (const MethodResult& r : results) {
@@ -342,13 +343,16 @@ void write_factor_tables(const std::vector<MethodResult>& results,
     return known;
   };
   std::ostringstream md, csv;
-  csv << "axis,level,runs,mean_best,max_best\n";
+  const char* const extreme = minimize ? "min" : "max";
+  csv << "axis,level,runs,mean_best," << extreme << "_best\n";
   md << "Mean best fitness over all runs at each level of each grid axis.\n\n";
   for (const std::string& axis : axes) {
-    md << "| " << axis << " | runs | mean best | max best |\n|---|---:|---:|---:|\n";
+    md << "| " << axis << " | runs | mean best | " << extreme << " best |\n|---|---:|---:|---:|\n";
     for (const std::string& level : levels_of(axis)) {
       const auto bests = bests_at(results, {{axis, level}});
-      const double max = bests.empty() ? std::nan("") : *std::max_element(bests.begin(), bests.end());
+      const double max = bests.empty()  ? std::nan("")
+                         : minimize ? *std::min_element(bests.begin(), bests.end())
+                                    : *std::max_element(bests.begin(), bests.end());
       char line[200];
       std::snprintf(line, sizeof line, "| %s | %zu | %.4g | %.4g |\n", level.c_str(), bests.size(),
                     mean_of(bests), max);
@@ -462,8 +466,15 @@ int experiment_command(int argc, char** argv) {
     } catch (const InvalidInput& error) {
       throw InvalidInput(where + ": " + m.label + ": " + error.what());
     }
+    if (!jobs.empty() && job.spec.problem().minimize() != jobs.front().spec.problem().minimize()) {
+      throw InvalidInput(where + ": " + m.label + ": problem.minimize differs from " +
+                         set.methods.front().label + "'s: one table ranks one way");
+    }
     jobs.push_back(std::move(job));
   }
+  // A set of minimised jobs tabulates the least bests ("min best"), else the greatest.
+  const bool minimize = !jobs.empty() && jobs.front().spec.problem().minimize();
+  const char* const extreme = minimize ? "min" : "max";
   if (args.flag("dry-run")) {
     // The set is valid: list what it would run.
     for (std::size_t i = 0; i < set.methods.size(); ++i) {
@@ -503,7 +514,7 @@ int experiment_command(int argc, char** argv) {
         }
       }
       result.bests.push_back(summary_best(run_dir));
-      curves.push_back(best_per_evaluations(run_dir));
+      curves.push_back(best_per_evaluations(run_dir, minimize));
     }
     result.mean_curve = mean_curve(curves);
     results.push_back(std::move(result));
@@ -511,14 +522,16 @@ int experiment_command(int argc, char** argv) {
 
   fs::create_directories(out);
   std::ostringstream csv, md;
-  csv << "method,runs,mean_best,max_best,ci95_half_width\n";
-  md << "| method | runs | mean best | max best | 95% CI half-width |\n|---|---:|---:|---:|---:|\n";
+  csv << "method,runs,mean_best," << extreme << "_best,ci95_half_width\n";
+  md << "| method | runs | mean best | " << extreme
+     << " best | 95% CI half-width |\n|---|---:|---:|---:|---:|\n";
   for (const MethodResult& r : results) {
     const auto n = static_cast<long>(r.bests.size());
     double sum = 0;
     for (const double b : r.bests) sum += b;
     const double mean = sum / static_cast<double>(n);
-    const double max = *std::max_element(r.bests.begin(), r.bests.end());
+    const double max = minimize ? *std::min_element(r.bests.begin(), r.bests.end())
+                                : *std::max_element(r.bests.begin(), r.bests.end());
     double ci = std::nan("");
     if (n > 1) {
       double squares = 0;
@@ -536,7 +549,7 @@ int experiment_command(int argc, char** argv) {
   write_text(out / "table.md", md.str());
   write_text(out / "best_vs_evaluations.svg", curves_svg(results, set_path.stem().string()));
   if (!set.axis_names.empty()) {
-    write_factor_tables(results, set.axis_names, out);
+    write_factor_tables(results, set.axis_names, out, minimize);
   }
   spdlog::info("evo experiment: wrote {}, {} and {}", (out / "table.md").string(),
                (out / "table.csv").string(), (out / "best_vs_evaluations.svg").string());

@@ -96,6 +96,29 @@ TEST(PluginEndToEnd, APluginWhoseEvaluationsThrowFailsThemAndTheJobCompletes) {
   EXPECT_THAT(run.err(), HasSubstr("the problem threw something that is not a std::exception"));
 }
 
+TEST(PluginEndToEnd, AnExperimentOfMinimisedJobsTabulatesTheLeastBests) {
+  TestEnv env("plugin-experiment");
+  const auto set = env.write_file(
+      "min.set", "runs 2\nbudget 1500\nmethod R " + rosenbrock_job().string() + "\n" +
+                     "method R5 " + rosenbrock_job().string() + " problem.params.dim=5\n");
+  const auto out = env.dir() / "out";
+  Process experiment(env.dir(), "experiment",
+                     {"experiment", set.string(), "--plugin", EVO_TEST_ROSENBROCK, "--workers",
+                      "2", "--out", out.string(), "--quiet"});
+  ASSERT_EQ(experiment.wait(milliseconds(120000)), 0) << experiment.err();
+  const auto table = read_csv(out / "table.csv");
+  ASSERT_EQ(table.size(), 2u);
+  for (const auto& row : table) {
+    std::vector<double> bests;
+    for (int seed = 1; seed <= 2; ++seed) {
+      bests.push_back(summary_value(out / row.at("method") / ("seed" + std::to_string(seed)), "best"));
+    }
+    EXPECT_EQ(std::stod(row.at("min_best")), std::min(bests[0], bests[1])) << row.at("method");
+    EXPECT_EQ(row.count("max_best"), 0u);
+  }
+  EXPECT_THAT(read_file(out / "table.md"), HasSubstr("| mean best | min best |"));
+}
+
 TEST(PluginEndToEnd, AWorkerWithoutThePluginRefusesTheJobNamingThePlugin) {
   TestEnv env("plugin-missing");
   const auto run_dir = env.dir() / "run";
@@ -136,29 +159,50 @@ int shell(const std::string& command, const std::filesystem::path& log) {
   return std::system(line.c_str());
 }
 
-TEST(PluginEndToEnd, TheInstalledSdkBuildsTheExamplePluginOutOfTreeAndRunsItsJob) {
+// Copies examples/plugins/NAME to `dir`/NAME and builds it against the SDK at `prefix`, as a
+// user would; the plugin's path.
+std::filesystem::path build_example(const std::string& name, const std::filesystem::path& dir,
+                                    const std::filesystem::path& prefix) {
+  const auto project = dir / name;
+  const auto build = dir / (name + "-build");
+  std::filesystem::copy(source_dir() / "examples/plugins" / name, project);
+  const auto log = dir / (name + "-build.log");
+  EXPECT_EQ(shell("cmake -S '" + project.string() + "' -B '" + build.string() +
+                      "' -DCMAKE_PREFIX_PATH='" + prefix.string() + "' && cmake --build '" +
+                      build.string() + "'", log), 0) << read_file(log);
+  return build / ("lib" + name + ".so");
+}
+
+TEST(PluginEndToEnd, TheInstalledSdkBuildsTheExamplePluginsOutOfTreeAndRunsTheirJobs) {
   TestEnv env("plugin-sdk");
   const auto prefix = env.dir() / "prefix";
-  const auto plugin_build = env.dir() / "plugin-build";
   const auto log = env.dir() / "sdk.log";
   ASSERT_EQ(shell("cmake --install '" + std::string(EVO_TEST_BUILD_DIR) + "' --prefix '" +
                       prefix.string() + "'", log), 0) << read_file(log);
   ASSERT_TRUE(std::filesystem::exists(prefix / "include/evo/plugin.hpp"));
   ASSERT_TRUE(std::filesystem::exists(prefix / "lib/cmake/evo/evoConfig.cmake"));
-  // The example as a user would copy it: its folder only, built against the prefix.
-  const auto project = env.dir() / "rosenbrock";
-  std::filesystem::copy(source_dir() / "examples/plugins/rosenbrock", project);
-  ASSERT_EQ(shell("cmake -S '" + project.string() + "' -B '" + plugin_build.string() +
-                      "' -DCMAKE_PREFIX_PATH='" + prefix.string() + "' && cmake --build '" +
-                      plugin_build.string() + "'", log), 0) << read_file(log);
-  const auto plugin = plugin_build / "librosenbrock.so";
-  ASSERT_TRUE(std::filesystem::exists(plugin));
+  ASSERT_TRUE(std::filesystem::exists(prefix / "share/evo/python/evo_evaluator.py"));
+  const std::string evo = (prefix / "bin/evo").string();
+
+  const auto rosenbrock = build_example("rosenbrock", env.dir(), prefix);
+  ASSERT_TRUE(std::filesystem::exists(rosenbrock));
   const auto run_dir = env.dir() / "run";
-  ASSERT_EQ(shell("'" + (prefix / "bin/evo").string() + "' run '" +
-                      (project / "rosenbrock.textproto").string() + "' --plugin '" +
-                      plugin.string() + "' --workers 2 --quiet --run-dir '" + run_dir.string() +
-                      "' --set budget.evaluations=4000", log), 0) << read_file(log);
+  ASSERT_EQ(shell("'" + evo + "' run '" + (env.dir() / "rosenbrock/rosenbrock.textproto").string() +
+                      "' --plugin '" + rosenbrock.string() + "' --workers 2 --quiet --run-dir '" +
+                      run_dir.string() + "' --set budget.evaluations=4000", log), 0)
+      << read_file(log);
   expect_minimised_progress(run_dir, 4000);
+
+  // The robot of one's own in ODE, through the installed sim headers.
+  const auto pendulum = build_example("pendulum", env.dir(), prefix);
+  ASSERT_TRUE(std::filesystem::exists(pendulum));
+  const auto pendulum_run = env.dir() / "pendulum-run";
+  ASSERT_EQ(shell("'" + evo + "' run '" + (env.dir() / "pendulum/pendulum.textproto").string() +
+                      "' --plugin '" + pendulum.string() + "' --workers 2 --quiet --run-dir '" +
+                      pendulum_run.string() + "' --set budget.evaluations=600", log), 0)
+      << read_file(log);
+  EXPECT_EQ(summary_value(pendulum_run, "evaluations"), 600);
+  EXPECT_GT(summary_value(pendulum_run, "best"), -0.99);  // better than hanging still
 }
 
 }  // namespace

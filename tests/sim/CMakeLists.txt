@@ -76,11 +76,12 @@ foreach(mode 1 2 3 4)
 endforeach()
 evo_test(plugins_test plugins_test.cpp)
 target_link_libraries(plugins_test PRIVATE evo_sim)
-add_dependencies(plugins_test rosenbrock test_plugin_other_version test_not_a_plugin
+add_dependencies(plugins_test rosenbrock pendulum test_plugin_other_version test_not_a_plugin
                  test_plugin_misbehaving1 test_plugin_misbehaving2 test_plugin_misbehaving3
                  test_plugin_misbehaving4)
 target_compile_definitions(plugins_test PRIVATE
   EVO_TEST_ROSENBROCK="$<TARGET_FILE:rosenbrock>"
+  EVO_TEST_PENDULUM="$<TARGET_FILE:pendulum>"
   EVO_TEST_OTHER_VERSION="$<TARGET_FILE:test_plugin_other_version>"
   EVO_TEST_NOT_A_PLUGIN="$<TARGET_FILE:test_not_a_plugin>"
   EVO_TEST_MISBEHAVING="$<TARGET_FILE_DIR:test_plugin_misbehaving1>/libtest_plugin_misbehaving")

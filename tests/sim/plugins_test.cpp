@@ -61,6 +61,26 @@ TEST(Plugins, TheExamplePluginAddsItsProblemWhichEvaluatesRosenbrock) {
               ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"dim\"]")));
 }
 
+TEST(Plugins, ThePendulumPluginSimulatesItsOwnRobotInOde) {
+  algorithms::ProblemRegistry registry;
+  load_plugin(EVO_TEST_PENDULUM, registry);
+  proto::ProblemSpec spec;
+  spec.set_name("example.pendulum");
+  const auto problem = registry.make(spec);
+  // No torque: it swings 0.1 rad about the bottom for 10 s, its mass near -1 (in lengths).
+  const auto still = problem->evaluate(real_genome({0, 0, 0, 0}), 0);
+  EXPECT_GT(still.fitness, -1.0);
+  EXPECT_LT(still.fitness, -0.99);
+  EXPECT_LT(still.measures.at("best_height"), -0.99);
+  // Pumping (torque along the swing) lifts it over the top; deterministic, bit for bit.
+  const auto pumped = problem->evaluate(real_genome({0, 0, 10, 0}), 0);
+  EXPECT_GT(pumped.measures.at("best_height"), 0.99);
+  EXPECT_GT(pumped.fitness, still.fitness);
+  EXPECT_EQ(problem->evaluate(real_genome({0, 0, 10, 0}), 7).fitness, pumped.fitness);
+  (*spec.mutable_params())["max_torque"] = -1;
+  EXPECT_THROW(registry.make(spec), InvalidInput);
+}
+
 TEST(Plugins, TheSameFileLoadedTwiceAddsItsProblemsOnce) {
   algorithms::ProblemRegistry registry;
   load_plugin(EVO_TEST_ROSENBROCK, registry);
