@@ -100,6 +100,28 @@ class ProblemRegistry {
  public:
   using Factory = std::function<std::unique_ptr<const Problem>(const proto::ProblemSpec&)>;
 
+  /// The factory of a problem with typed parameters: the job's parameter message, every
+  /// default filled in and every bound checked (algorithms/params.hpp), and the whole spec.
+  using TypedFactory = std::function<std::unique_ptr<const Problem>(
+      const google::protobuf::Message& params, const proto::ProblemSpec& spec)>;
+
+  /// Registers a problem whose parameters are the message `Params`, named, summarised and
+  /// documented by its options (proto/options.proto: problem_params, and param on each
+  /// field). Built-in problems' messages are fields of ProblemSpec; a plugin's travels in
+  /// ProblemSpec.config (an Any). `evo problems NAME` prints the parameters from it.
+  /// @throws InvalidInput if the message declares no problem name or the name is taken.
+  template <class Params>
+  void add(std::function<std::unique_ptr<const Problem>(const Params&, const proto::ProblemSpec&)>
+               factory) {
+    add_typed(*Params::descriptor(),
+              [factory](const google::protobuf::Message& params, const proto::ProblemSpec& spec) {
+                return factory(static_cast<const Params&>(params), spec);
+              });
+  }
+  void add_typed(const google::protobuf::Descriptor& params, TypedFactory factory);
+  /// The parameter message of `name`, or nullptr for a problem without typed parameters.
+  const google::protobuf::Descriptor* params_descriptor(const std::string& name) const;
+
   /// Registers `factory` under `name` with a one-line `summary` and an optional `help`: what
   /// a job file must say for this problem (its genome, parameters, defaults and bounds), as
   /// `evo problems NAME` prints it. @throws InvalidInput if the name is empty or taken.
@@ -124,9 +146,18 @@ class ProblemRegistry {
     Factory factory;
     std::string help;
     std::string origin;
+    const google::protobuf::Descriptor* params{nullptr};  // typed problems only
   };
   std::map<std::string, Entry> entries_;
 };
+
+/// The typed parameters of `spec` for a problem whose parameter message is `params`: a copy
+/// of the ProblemSpec field of that type (built-in problems) or of `config` (plugins), or an
+/// empty message, with every default filled in and every bound checked. A legacy
+/// params/options entry, or another problem's parameter message, is an error naming the field
+/// to write instead. @throws InvalidInput.
+std::unique_ptr<google::protobuf::Message> typed_params(const proto::ProblemSpec& spec,
+                                                        const google::protobuf::Descriptor& params);
 
 /// Reads a numeric parameter with a default; throws InvalidInput naming the parameter when the
 /// value lies outside [lo, hi].

@@ -149,15 +149,14 @@ std::string job_text(const JobShape& shape) {
   return out.str();
 }
 
-const char* const kSinc = "name: \"bench.sinc\" params { key: \"d\" value: 20 }";
+const char* const kSinc = "name: \"bench.sinc\" bench_sinc { half_width: 20 }";
 const char* const kApartment =
     "name: \"uf.apartment\" options { key: \"arena\" value: \"arenas/apartment.arena\" }";
 const char* const kCost =
-    "name: \"bench.cost\" params { key: \"millis\" value: 5 } params { key: \"dim\" value: 4 }";
+    "name: \"bench.cost\" bench_cost { millis: 5 dimension: 4 }";
 // 40 to 200 ms per evaluation, the same for the same genome: walks that fall early or last.
 const char* const kSpreadCost =
-    "name: \"bench.cost\" params { key: \"millis\" value: 40 } "
-    "params { key: \"millis_spread\" value: 4 } params { key: \"dim\" value: 4 }";
+    "name: \"bench.cost\" bench_cost { millis: 40 millis_spread: 4 dimension: 4 }";
 
 // ---- in-process baseline -------------------------------------------------------------------
 

@@ -42,8 +42,10 @@ const char* const kUsage = R"(usage: evo COMMAND [options]
         one-shot status of the jobs on the domain
   validate JOB...
         check job files; errors name the file, line and field
-  problems [NAME...]
+  problems [NAME...] [--markdown]
         list the problems (built in and from plugins); with NAME, what its job file says
+        (genome, every parameter's type, default, range, unit and meaning); --markdown
+        prints the whole catalogue (docs/problems.md)
   replay RUN_DIR [--out DIR] [--seed S] [--duration SECONDS] [--schedule EVENTS] [--switch-to GENOME]
   replay JOB_FILE|RUN_DIR GENOME_FILE [--out DIR] [--seed S] [...]
         re-simulate a run's best genome (or a BestIndividual/Genome text proto) with

@@ -20,6 +20,7 @@
 #include "cli/signals.hpp"
 #include "coordinator/job_file.hpp"
 #include "sim/plugins.hpp"
+#include "sim/problems/catalogue.hpp"
 #include "transport/reader.hpp"
 
 namespace evo::cli {
@@ -270,8 +271,12 @@ int validate_command(int argc, char** argv) {
 }
 
 int problems_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, {}, {});
+  const Args args(argc, argv, 2, {}, {"markdown"});
   const auto& registry = sim::process_problems();
+  if (args.flag("markdown")) {
+    std::fputs(sim::problems_markdown(registry).c_str(), stdout);
+    return kExitOk;
+  }
   if (args.positional().empty()) {
     for (const auto& [name, summary] : registry.list()) {
       const std::string origin = registry.origin(name);

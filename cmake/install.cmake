@@ -15,11 +15,13 @@ install(TARGETS evo_proto evo_algorithms evo_sim EXPORT evoTargets
 set(EVO_INCLUDE_DEST ${CMAKE_INSTALL_INCLUDEDIR}/evo)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/algorithms ${CMAKE_SOURCE_DIR}/sim
         DESTINATION ${EVO_INCLUDE_DEST} FILES_MATCHING PATTERN "*.hpp")
-install(FILES ${CMAKE_BINARY_DIR}/proto/evo.pb.h ${CMAKE_BINARY_DIR}/proto/algorithms.pb.h
-              ${CMAKE_BINARY_DIR}/proto/checkpoint.pb.h
-              ${CMAKE_SOURCE_DIR}/proto/evo.proto ${CMAKE_SOURCE_DIR}/proto/algorithms.proto
-              ${CMAKE_SOURCE_DIR}/proto/checkpoint.proto
-        DESTINATION ${EVO_INCLUDE_DEST}/proto)
+# The wire's messages: each .proto with its generated header, under the path protoc gave it
+# (so a plugin's own .proto can import "proto/options.proto").
+foreach(name proto/options proto/evo proto/algorithms proto/checkpoint sim/problems/params/bench)
+  get_filename_component(folder ${name} DIRECTORY)
+  install(FILES ${CMAKE_BINARY_DIR}/${name}.pb.h ${CMAKE_SOURCE_DIR}/${name}.proto
+          DESTINATION ${EVO_INCLUDE_DEST}/${folder})
+endforeach()
 install(FILES ${CMAKE_SOURCE_DIR}/include/evo/plugin.hpp ${CMAKE_BINARY_DIR}/include/evo/version.hpp
         DESTINATION ${EVO_INCLUDE_DEST})
 

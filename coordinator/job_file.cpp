@@ -503,7 +503,7 @@ std::string default_job_text() {
 name: "default"
 problem {
   name: "bench.rastrigin"
-  params { key: "dim" value: 10 }
+  bench_rastrigin { dimension: 10 }
 }
 demes {
   count: 4

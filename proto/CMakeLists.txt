@@ -1,16 +1,18 @@
 # The wire: protobuf messages and the one DDS envelope type.
 # protoc runs from the source root so that every file is known as "proto/x.proto", the name
 # the imports use; generated headers are included as "proto/x.pb.h".
-set(EVO_PROTOS evo algorithms checkpoint)
+# Paths from the source root: the wire's own files, the custom options that document typed
+# parameters, and each problem's parameter messages (beside the problems, in sim/problems/params).
+set(EVO_PROTOS proto/options proto/evo proto/algorithms proto/checkpoint sim/problems/params/bench)
 set(EVO_PROTO_SOURCES)
 foreach(name ${EVO_PROTOS})
-  set(out ${CMAKE_BINARY_DIR}/proto/${name}.pb.cc ${CMAKE_BINARY_DIR}/proto/${name}.pb.h)
+  set(out ${CMAKE_BINARY_DIR}/${name}.pb.cc ${CMAKE_BINARY_DIR}/${name}.pb.h)
   add_custom_command(
     OUTPUT ${out}
     COMMAND protobuf::protoc --cpp_out=${CMAKE_BINARY_DIR} -I ${CMAKE_SOURCE_DIR}
-            ${CMAKE_SOURCE_DIR}/proto/${name}.proto
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.proto protobuf::protoc
-    COMMENT "protoc proto/${name}.proto"
+            ${CMAKE_SOURCE_DIR}/${name}.proto
+    DEPENDS ${CMAKE_SOURCE_DIR}/${name}.proto protobuf::protoc
+    COMMENT "protoc ${name}.proto"
     VERBATIM)
   list(APPEND EVO_PROTO_SOURCES ${out})
 endforeach()

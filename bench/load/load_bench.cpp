@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
   {
     std::ofstream job(dir / "job.textproto");
     job << "name: \"load\"\n"
-        << "problem { name: \"bench.cost\" params { key: \"millis\" value: " << millis << " } }\n"
+        << "problem { name: \"bench.cost\" bench_cost { millis: " << millis << " } }\n"
         << "demes { count: 8 size: 64 engine { generational { tournament_size: 4 p_best: 0.75 "
            "crossover_probability: 0.8 mutation_probability: 0.5 elitism: 1 } }\n"
         << "        variation { vector { crossover: UNIFORM mutation: GAUSSIAN } } }\n"

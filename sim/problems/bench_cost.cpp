@@ -18,17 +18,13 @@
 #include "algorithms/hash.hpp"
 #include "algorithms/problem.hpp"
 #include "sim/problems/builtin.hpp"
+#include "sim/problems/params/bench.pb.h"
 #include "sim/problems/detail/real_genome.hpp"
 
 namespace evo::sim {
 namespace {
 
-constexpr double kDefaultMillis = 5.0;
-constexpr double kMaxMillis = 60000.0;
-constexpr int kDefaultDim = 4;
-constexpr int kMaxDim = 100000;
 constexpr double kBound = 5.0;
-constexpr double kNeverFails = kBound + 1.0;  // fail_above's default: no gene is above it
 
 // CPU time of the calling thread, in ms: other threads and time spent descheduled don't count.
 double thread_cpu_ms() {
@@ -82,10 +78,10 @@ class BenchCost final : public algorithms::Problem {
   }
 
  private:
-  double millis_{kDefaultMillis};
-  int dim_{kDefaultDim};
-  double fail_above_{kNeverFails};
-  double spread_{0.0};
+  double millis_;
+  int dim_;
+  double fail_above_;  // its default (bench.proto) lies above kBound: nothing fails
+  double spread_;
 
   // A number in [0, 1) that depends only on the genes' bits (FNV-1a over them, then the top
   // 53 bits of a 64-bit finaliser).
@@ -107,19 +103,12 @@ class BenchCost final : public algorithms::Problem {
 }  // namespace
 
 void register_bench_cost(algorithms::ProblemRegistry& registry) {
-  registry.add("bench.cost", "negated sphere that burns `millis` ms of CPU per evaluation",
-               [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
-                 algorithms::reject_unknown_params(spec,
-                                                   {"millis", "dim", "fail_above", "millis_spread"});
-                 const double millis =
-                     algorithms::param_or(spec, "millis", kDefaultMillis, 0.0, kMaxMillis);
-                 const int dim = detail::int_param_or(spec, "dim", kDefaultDim, 1, kMaxDim);
-                 const double fail_above = algorithms::param_or(spec, "fail_above", kNeverFails,
-                                                                -kBound, kNeverFails);
-                 const double spread =
-                     algorithms::param_or(spec, "millis_spread", 0.0, 0.0, 1000.0);
-                 return std::make_unique<BenchCost>(millis, dim, fail_above, spread);
-               });
+  registry.add<proto::BenchCostParams>(
+      [](const proto::BenchCostParams& params,
+         const proto::ProblemSpec&) -> std::unique_ptr<const algorithms::Problem> {
+        return std::make_unique<BenchCost>(params.millis(), params.dimension(),
+                                           params.fail_above(), params.millis_spread());
+      });
 }
 
 }  // namespace evo::sim

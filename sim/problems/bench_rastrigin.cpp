@@ -10,6 +10,7 @@
 #include "algorithms/problem.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/real_genome.hpp"
+#include "sim/problems/params/bench.pb.h"
 
 namespace evo::sim {
 namespace {
@@ -17,8 +18,6 @@ namespace {
 // The customary Rastrigin constants: A = 10 and the bounds +-5.12.
 constexpr double kA = 10.0;
 constexpr double kBound = 5.12;
-constexpr int kDefaultDim = 10;
-constexpr int kMaxDim = 100000;
 
 class BenchRastrigin final : public algorithms::Problem {
  public:
@@ -47,18 +46,17 @@ class BenchRastrigin final : public algorithms::Problem {
   }
 
  private:
-  int dim_{kDefaultDim};
+  int dim_;
 };
 
 }  // namespace
 
 void register_bench_rastrigin(algorithms::ProblemRegistry& registry) {
-  registry.add("bench.rastrigin", "negated n-D Rastrigin on [-5.12, 5.12]^dim, maximum 0 at 0",
-               [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
-                 algorithms::reject_unknown_params(spec, {"dim"});
-                 const int dim = detail::int_param_or(spec, "dim", kDefaultDim, 1, kMaxDim);
-                 return std::make_unique<BenchRastrigin>(dim);
-               });
+  registry.add<proto::BenchRastriginParams>(
+      [](const proto::BenchRastriginParams& params,
+         const proto::ProblemSpec&) -> std::unique_ptr<const algorithms::Problem> {
+        return std::make_unique<BenchRastrigin>(params.dimension());
+      });
 }
 
 }  // namespace evo::sim

@@ -1,5 +1,5 @@
 // bench.sinc: the thesis's numerical example (§3.3, eq. 3.2),
-//   maximise f(x, y) = sin x sin y / (x y)  on  x, y in [-d, d],
+//   maximise f(x, y) = sin x sin y / (x y)  on  x, y in [-half_width, half_width],
 // whose global maximum is f(0, 0) = 1 (the limit) among many local maxima and minima.
 
 #include <cmath>
@@ -8,16 +8,14 @@
 
 #include "algorithms/problem.hpp"
 #include "sim/problems/builtin.hpp"
+#include "sim/problems/params/bench.pb.h"
 #include "sim/problems/detail/real_genome.hpp"
 
 namespace evo::sim {
 namespace {
 
-// The thesis leaves d "an arbitrary, positive real number" and draws f on x, y in [-20, 20]
-// (Figure 3.6); that drawn domain is the default.
-constexpr double kFigure36HalfWidth = 20.0;
-constexpr double kMaxHalfWidth = 1e6;
-constexpr double kMinHalfWidth = 1e-6;
+// The thesis leaves the half width d "an arbitrary, positive real number" and draws f on
+// x, y in [-20, 20] (Figure 3.6); that drawn domain is half_width's default (bench.proto).
 
 // sin(t)/t with its limit 1 at t = 0. Below 1e-4 the Taylor series 1 - t^2/6 + t^4/120 is
 // exact to double precision (the next term is below 2e-28), and avoids 0/0.
@@ -53,19 +51,17 @@ class BenchSinc final : public algorithms::Problem {
   }
 
  private:
-  double half_width_{kFigure36HalfWidth};
+  double half_width_;
 };
 
 }  // namespace
 
 void register_bench_sinc(algorithms::ProblemRegistry& registry) {
-  registry.add("bench.sinc", "maximise sin x sin y / (x y) on [-d, d]^2 (thesis eq. 3.2)",
-               [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
-                 algorithms::reject_unknown_params(spec, {"d"});
-                 const double d = algorithms::param_or(spec, "d", kFigure36HalfWidth,
-                                                       kMinHalfWidth, kMaxHalfWidth);
-                 return std::make_unique<BenchSinc>(d);
-               });
+  registry.add<proto::BenchSincParams>(
+      [](const proto::BenchSincParams& params,
+         const proto::ProblemSpec&) -> std::unique_ptr<const algorithms::Problem> {
+        return std::make_unique<BenchSinc>(params.half_width());
+      });
 }
 
 }  // namespace evo::sim

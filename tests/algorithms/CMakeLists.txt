@@ -30,3 +30,15 @@ foreach(entry ${EVO_ALGORITHM_TESTS})
   evo_test(${name} ${source})
   target_link_libraries(${name} PRIVATE evo_algorithms)
 endforeach()
+
+# Typed parameters (algorithms/params.hpp) on a test message that uses every option.
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/tests/algorithms/params/params_test.pb.cc
+         ${CMAKE_BINARY_DIR}/tests/algorithms/params/params_test.pb.h
+  COMMAND protobuf::protoc --cpp_out=${CMAKE_BINARY_DIR} -I ${CMAKE_SOURCE_DIR}
+          ${CMAKE_SOURCE_DIR}/tests/algorithms/params/params_test.proto
+  DEPENDS ${CMAKE_SOURCE_DIR}/tests/algorithms/params/params_test.proto protobuf::protoc
+  VERBATIM)
+evo_test(params_test params/params_test.cpp
+         ${CMAKE_BINARY_DIR}/tests/algorithms/params/params_test.pb.cc)
+target_link_libraries(params_test PRIVATE evo_algorithms)

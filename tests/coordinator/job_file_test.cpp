@@ -31,7 +31,7 @@ std::vector<std::string> base_lines() {
       "name: \"t\"",                                      // 1
       "problem {",                                        // 2
       "  name: \"bench.rastrigin\"",                      // 3
-      "  params { key: \"dim\" value: 3 }",               // 4
+      "  bench_rastrigin { dimension: 3 }",               // 4
       "}",                                                // 5
       "demes {",                                          // 6
       "  count: 2",                                       // 7
@@ -128,23 +128,43 @@ TEST(JobFile, DefaultedDemeSizeNamesTheEnclosingMessage) {
   EXPECT_THAT(error, StartsWith("job.textproto:6: demes.size: ")) << error;
 }
 
-TEST(JobFile, BadProblemParamNamesItsLine) {
-  const std::string error = load_error(with_line(4, "  params { key: \"dim\" value: 2.5 }"));
-  EXPECT_THAT(error, StartsWith("job.textproto:4: problem.params[\"dim\"]: ")) << error;
+TEST(JobFile, ATypedParameterOutOfItsBoundsNamesItsLineAndTheRange) {
+  const std::string error = load_error(with_line(4, "  bench_rastrigin { dimension: 0 }"));
+  EXPECT_THAT(error, StartsWith("job.textproto:4: problem.bench_rastrigin.dimension: 0 is "
+                                "outside [1, 100000]")) << error;
+  const std::string fraction = load_error(with_line(4, "  bench_rastrigin { dimension: 2.5 }"));
+  EXPECT_THAT(fraction, StartsWith("job.textproto:4:")) << fraction;
+  EXPECT_THAT(fraction, HasSubstr("integer")) << fraction;
+  const std::string misspelt = load_error(with_line(4, "  bench_rastrigin { dimensions: 3 }"));
+  EXPECT_THAT(misspelt, StartsWith("job.textproto:4:")) << misspelt;
+  EXPECT_THAT(misspelt, HasSubstr("dimensions")) << misspelt;
+}
+
+TEST(JobFile, AnOldFormParameterOfATypedProblemNamesTheNewField) {
+  const std::string error = load_error(with_line(4, "  params { key: \"dim\" value: 3 }"));
+  EXPECT_THAT(error, StartsWith("job.textproto:4: problem.params[\"dim\"]: problem "
+                                "bench.rastrigin takes typed parameters: write them in "
+                                "problem.bench_rastrigin { ... }")) << error;
+  const std::string other = load_error(with_line(4, "  bench_sinc { half_width: 3 }"));
+  EXPECT_THAT(other, StartsWith("job.textproto:4: problem.bench_sinc: not a parameter of "
+                                "problem bench.rastrigin (its parameters go in "
+                                "problem.bench_rastrigin)")) << other;
 }
 
 TEST(JobFile, BadParamInAMultiLineEntryNamesTheValueLine) {
+  // An untyped problem's params map (uf.toy's "dimension").
   auto lines = base_lines();
+  lines[2] = "  name: \"uf.toy\"";
   lines[3] = "  params { key: \"other\" value: 1 }";
-  lines.insert(lines.begin() + 4, {"  params {", "    key: \"dim\"", "    value: 0", "  }"});
-  // The "dim" entry spans lines 5-8 with its value on line 7; "other" (line 4) is rejected
+  lines.insert(lines.begin() + 4, {"  params {", "    key: \"dimension\"", "    value: 0", "  }"});
+  // The "dimension" entry spans lines 5-8 with its value on line 7; "other" (line 4) is rejected
   // first, as an unknown parameter.
   const std::string error = load_error(join(lines));
   EXPECT_THAT(error, StartsWith("job.textproto:4: problem.params[\"other\"]: unknown"))
       << error;
   lines[3] = "";
   const std::string dim_error = load_error(join(lines));
-  EXPECT_THAT(dim_error, StartsWith("job.textproto:7: problem.params[\"dim\"]: ")) << dim_error;
+  EXPECT_THAT(dim_error, StartsWith("job.textproto:7: problem.params[\"dimension\"]: ")) << dim_error;
 }
 
 TEST(JobFile, UnknownProblemNamesTheNameLine) {
@@ -203,7 +223,7 @@ TEST(JobFile, HoldSecondsMayBeNegativeButMustBeFinite) {
 TEST(JobFile, JsonIsAccepted) {
   const std::string json = R"({
     "name": "j",
-    "problem": {"name": "bench.sinc", "params": {"d": 5}},
+    "problem": {"name": "bench.sinc", "benchSinc": {"halfWidth": 5}},
     "demes": {"count": 2, "size": 8, "engine": {"steadyState": {"crossoverProbability": 0.9,
               "mutationProbability": 1}}},
     "migration": {"topology": "RING", "interval": "40", "count": 1},
@@ -211,7 +231,7 @@ TEST(JobFile, JsonIsAccepted) {
   })";
   const auto job = load_job_from_text(json, "job.json", sim::builtin_problems());
   EXPECT_EQ(job.spec.problem().name(), "bench.sinc");
-  EXPECT_DOUBLE_EQ(job.spec.problem().params().at("d"), 5.0);
+  EXPECT_DOUBLE_EQ(job.spec.problem().bench_sinc().half_width(), 5.0);
   EXPECT_EQ(job.spec.budget().evaluations(), 100u);
   EXPECT_DOUBLE_EQ(job.schema.upper(0), 5.0);
 }

@@ -71,7 +71,7 @@ TEST(ExperimentEndToEnd, TinySetTabulatesTheBestsOfItsRuns) {
 
 std::string sinc_job() {
   return "name: \"grid\"\n"
-         "problem { name: \"bench.sinc\" params { key: \"d\" value: 20 } }\n"
+         "problem { name: \"bench.sinc\" bench_sinc { half_width: 20 } }\n"
          "demes { count: 1 size: 20\n"
          "  engine { generational { tournament_size: 2 p_best: 1 crossover_probability: 0.5\n"
          "    mutation_probability: 0.5 elitism: 1 } }\n"

@@ -21,7 +21,7 @@ using ::testing::HasSubstr;
 struct JobOptions {
   std::string name = "e2e";
   std::string problem = "bench.rastrigin";
-  std::string params = "params { key: \"dim\" value: 10 }";
+  std::string params = "bench_rastrigin { dimension: 10 }";
   std::uint64_t budget = 20000;
   bool synchronous = false;
   std::uint64_t seed = 7;
@@ -93,7 +93,7 @@ TEST(IslandModelEndToEnd, WorkerStartedDuringTheJobGetsTasksWithinTwoSeconds) {
   TestEnv env("late");
   const auto job = env.write_file(
       "job.textproto", job_text({.name = "e2e-late", .problem = "bench.cost",
-                                 .params = "params { key: \"millis\" value: 2 }",
+                                 .params = "bench_cost { millis: 2 }",
                                  .budget = 2500}));
   Process coordinator(env.dir(), "coordinator",
                       {"coordinator", job.string(), "--run-dir", (env.dir() / "run").string()});
@@ -237,7 +237,7 @@ TEST(IslandModelEndToEnd, SecondCoordinatorForARunningJobNameIsRefused) {
   TestEnv env("dupname");
   const auto job = env.write_file(
       "job.textproto", job_text({.name = "dup", .problem = "bench.cost",
-                                 .params = "params { key: \"millis\" value: 2 }", .budget = 100000}));
+                                 .params = "bench_cost { millis: 2 }", .budget = 100000}));
   Process first(env.dir(), "first", {"coordinator", job.string(), "--run-dir", (env.dir() / "1").string()});
   ASSERT_TRUE(eventually([&] { return first.err().find("run folder") != std::string::npos; },
                          milliseconds(10000)));
@@ -271,7 +271,7 @@ TEST(IslandModelEndToEnd, TargetFitnessAndWallTimeEndTheJob) {
   const auto wall = env.write_file(
       "wall.textproto",
       job_text({.name = "stop-wall", .problem = "bench.cost",
-                .params = "params { key: \"millis\" value: 2 }", .budget = 1000000,
+                .params = "bench_cost { millis: 2 }", .budget = 1000000,
                 .budget_extra = "wall_seconds: 2"}));
   Process b(env.dir(), "b", {"run", wall.string(), "--workers", "1", "--run-dir", (env.dir() / "b").string(), "--quiet"});
   ASSERT_EQ(b.wait(milliseconds(60000)), 0) << b.err();
@@ -284,7 +284,7 @@ TEST(IslandModelEndToEnd, WorkerProcsStartsOneEvaluatingProcessPerSlot) {
   TestEnv env("procs");
   const auto job = env.write_file(
       "job.textproto", job_text({.name = "procs", .problem = "bench.cost",
-                                 .params = "params { key: \"millis\" value: 1 }", .budget = 1500}));
+                                 .params = "bench_cost { millis: 1 }", .budget = 1500}));
   Process coordinator(env.dir(), "coordinator",
                       {"coordinator", job.string(), "--run-dir", (env.dir() / "run").string()});
   Process workers(env.dir(), "workers",

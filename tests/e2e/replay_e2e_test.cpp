@@ -126,7 +126,7 @@ TEST(ReplayEndToEnd, BenchmarkRunHasNothingToReplay) {
   TestEnv env("replay-bench");
   const auto job = env.write_file(
       "job.textproto",
-      "name: \"replay-bench\"\nproblem { name: \"bench.rastrigin\" params { key: \"dim\" value: 4 } }\n"
+      "name: \"replay-bench\"\nproblem { name: \"bench.rastrigin\" bench_rastrigin { dimension: 4 } }\n"
       "demes { count: 1 size: 20 engine { steady_state { in_flight: 4 crossover_probability: 0.9 "
       "mutation_probability: 1 } }\n variation { vector { crossover: TWO_POINT mutation: GAUSSIAN "
       "gaussian_sigma: 0.05 } } }\nmigration { topology: NO_TOPOLOGY }\nbudget { evaluations: 400 }\nseed: 3\n");

@@ -41,7 +41,7 @@ TEST(Report, HeadlessChromiumRendersEverySectionOfARealRun) {
   TestEnv env("report");
   const auto job = env.write_file("job.textproto",
                                   "name: \"report-job\"\n"
-                                  "problem { name: \"bench.cost\" params { key: \"millis\" value: 2 } }\n"
+                                  "problem { name: \"bench.cost\" bench_cost { millis: 2 } }\n"
                                   "demes { count: 3 size: 20 engine { steady_state { in_flight: 4 } } }\n"
                                   "migration { topology: RING interval: 300 count: 2 }\n"
                                   "budget { evaluations: 3000 }\nseed: 4\n");

@@ -22,7 +22,7 @@ using std::chrono::milliseconds;
 std::string reuse_job(const std::string& name, bool reuse) {
   std::ostringstream t;
   t << "name: \"" << name << "\"\n"
-    << "problem { name: \"bench.rastrigin\" params { key: \"dim\" value: 6 } }\n"
+    << "problem { name: \"bench.rastrigin\" bench_rastrigin { dimension: 6 } }\n"
     << "demes {\n  count: 1\n  size: 40\n"
     << "  engine { generational { tournament_size: 4 p_best: 0.8 crossover_probability: 0 "
     << "mutation_probability: 0.5 elitism: 2 } }\n"
@@ -166,8 +166,8 @@ TEST(ReuseEndToEnd, AKilledCoordinatorResumesWithTheResultsItHadCheckpointed) {
   // bench.cost burns 3 ms an evaluation so that the run is still going when it is killed.
   std::string text = reuse_job("e2e-reuse-resume", true);
   text = std::regex_replace(text, std::regex("problem \\{[^\n]*\\}"),
-                            "problem { name: \"bench.cost\" params { key: \"millis\" value: 3 } "
-                            "params { key: \"dim\" value: 6 } }");
+                            "problem { name: \"bench.cost\" bench_cost { millis: 3 dimension: 6 } "
+                            "}");
   text += "checkpoint { every_evaluations: 400 }\n";
   ASSERT_NE(text.find("bench.cost"), std::string::npos);
   const auto job = env.write_file("job.textproto", text);

@@ -25,7 +25,7 @@ constexpr std::uint64_t kBudget = 1500;
 
 std::string secure_job(const std::string& name) {
   return "name: \"" + name + "\"\n"
-         "problem { name: \"bench.cost\" params { key: \"millis\" value: 4 } }\n"
+         "problem { name: \"bench.cost\" bench_cost { millis: 4 } }\n"
          "demes { count: 1 size: 20 engine { steady_state { in_flight: 4 } } }\n"
          "budget { evaluations: " + std::to_string(kBudget) + " }\nseed: 9\n";
 }

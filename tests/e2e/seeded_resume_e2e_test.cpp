@@ -206,7 +206,7 @@ TEST(SeededRunEndToEnd, KilledSeededCoordinatorResumesWithTheSeedItStartedFrom) 
 std::string bench_job(const std::string& name, int demes, int size, std::uint64_t budget) {
   std::ostringstream t;
   t << "name: \"" << name << "\"\n"
-    << "problem { name: \"bench.rastrigin\" params { key: \"dim\" value: 4 } }\n"
+    << "problem { name: \"bench.rastrigin\" bench_rastrigin { dimension: 4 } }\n"
     << "demes { count: " << demes << " size: " << size << "\n"
     << "  engine { steady_state { crossover_probability: 0.9 mutation_probability: 1 } }\n"
     << "  variation { vector { crossover: UNIFORM mutation: GAUSSIAN } } }\n"

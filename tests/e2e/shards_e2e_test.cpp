@@ -79,7 +79,7 @@ TEST(ShardsEndToEnd, TwoShardsSpendTheExactBudgetAndApplyEveryMigrantBatchOnce) 
   TestEnv env("shards");
   const auto job = env.write_file(
       "job.textproto", sharded_job("e2e-shards", "bench.cost",
-                                   "params { key: \"millis\" value: 0.5 }", 16000, 2000));
+                                   "bench_cost { millis: 0.5 }", 16000, 2000));
   const auto s0 = env.dir() / "s0";
   const auto s1 = env.dir() / "s1";
   Process monitor(env.dir(), "monitor", {"monitor", "--jsonl", "--job", "e2e-shards", "--until-done"});
@@ -155,7 +155,7 @@ TEST(ShardsEndToEnd, EvoRunRunsEveryShardAndSumsTheJob) {
   TestEnv env("shardrun");
   const auto job = env.write_file(
       "job.textproto", sharded_job("e2e-shardrun", "bench.rastrigin",
-                                   "params { key: \"dim\" value: 10 }", 8000, 2000));
+                                   "bench_rastrigin { dimension: 10 }", 8000, 2000));
   const auto run_dir = env.dir() / "run";
   Process run(env.dir(), "run", {"run", job.string(), "--workers", "2", "--run-dir", run_dir.string(), "--quiet"});
   ASSERT_EQ(run.wait(milliseconds(90000)), 0) << run.err();
@@ -175,7 +175,7 @@ TEST(ShardsEndToEnd, AShardKilledAndResumedFromItsCheckpointLosesNoEvaluationOrB
   TestEnv env("shardkill");
   const auto job = env.write_file(
       "job.textproto", sharded_job("e2e-shardkill", "bench.cost",
-                                   "params { key: \"millis\" value: 1 }", 8000, 500));
+                                   "bench_cost { millis: 1 }", 8000, 500));
   const auto s0 = env.dir() / "s0";
   const auto s1 = env.dir() / "s1";
   Process shard0(env.dir(), "shard0", shard_args(job, 0, s0));

@@ -29,7 +29,7 @@ std::string cost_job(const std::string& name, std::uint64_t budget, std::uint64_
                      double millis) {
   std::ostringstream t;
   t << "name: \"" << name << "\"\n"
-    << "problem { name: \"bench.cost\" params { key: \"millis\" value: " << millis << " } }\n"
+    << "problem { name: \"bench.cost\" bench_cost { millis: " << millis << " } }\n"
     << "demes { count: 2 size: 40 engine { steady_state { in_flight: 8 crossover_probability: 0.9 "
        "mutation_probability: 1 } } variation { vector { crossover: TWO_POINT mutation: GAUSSIAN } } }\n"
     << "migration { topology: RING interval: 200 count: 2 }\n"
@@ -103,7 +103,7 @@ TEST(WorkerFaults, AnEvaluationThatAlwaysFailsIsTriedMaxAttemptsTimesThenStoredA
   // every time (about a tenth of the random initial genomes).
   TestEnv env("alwaysfails");
   std::string text = cost_job("f-fails", 1000, 500, 0.5);
-  text.replace(text.find("} }"), 3, "} params { key: \"fail_above\" value: 4 } }");
+  text.replace(text.find("} }"), 3, "fail_above: 4 } }");
   text.replace(text.find("lease_seconds: 30"), 17, "lease_seconds: 30 max_attempts: 3");
   const auto job = env.write_file("job.textproto", text);
   const auto run_dir = env.dir() / "run";

@@ -70,7 +70,7 @@ on() {
 
 cat >"$WORK/job.textproto" <<EOF
 name: "netns-cluster"
-problem { name: "bench.cost" params { key: "millis" value: 3 } }
+problem { name: "bench.cost" bench_cost { millis: 3 } }
 demes { count: 2 size: 40 engine { steady_state { in_flight: 8 crossover_probability: 0.9 mutation_probability: 1 } }
         variation { vector { crossover: TWO_POINT mutation: GAUSSIAN } } }
 migration { topology: RING interval: 400 count: 2 }

@@ -23,10 +23,10 @@ double thread_cpu_ms() {
   return static_cast<double>(now.tv_sec) * 1e3 + static_cast<double>(now.tv_nsec) * 1e-6;
 }
 
-std::unique_ptr<const algorithms::Problem> cost(double millis, double dim) {
+std::unique_ptr<const algorithms::Problem> cost(double millis, int dimension) {
   auto spec = spec_named("bench.cost");
-  (*spec.mutable_params())["millis"] = millis;
-  (*spec.mutable_params())["dim"] = dim;
+  spec.mutable_bench_cost()->set_millis(millis);
+  spec.mutable_bench_cost()->set_dimension(dimension);
   return builtin_problems().make(spec);
 }
 
@@ -50,9 +50,9 @@ TEST(BenchCost, FitnessIsTheNegatedSphereAndDeterministic) {
 
 TEST(BenchCost, MillisSpreadGivesEachGenomeItsOwnCostTheSameEveryTime) {
   auto spec = spec_named("bench.cost");
-  (*spec.mutable_params())["millis"] = 2.0;
-  (*spec.mutable_params())["dim"] = 2;
-  (*spec.mutable_params())["millis_spread"] = 4.0;  // 2 to 10 ms
+  spec.mutable_bench_cost()->set_millis(2.0);
+  spec.mutable_bench_cost()->set_dimension(2);
+  spec.mutable_bench_cost()->set_millis_spread(4.0);  // 2 to 10 ms
   const auto problem = builtin_problems().make(spec);
   double lowest = 1e9;
   double highest = 0.0;
@@ -78,19 +78,22 @@ TEST(BenchCost, DefaultsToFourGenes) {
 
 TEST(BenchCost, RejectsNegativeMillis) {
   EXPECT_THAT([] { cost(-1.0, 4); },
-              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"millis\"]")));
+              ::testing::ThrowsMessage<InvalidInput>(
+                  HasSubstr("problem.bench_cost.millis: -1 is outside [0, 60000]")));
 }
 
-TEST(BenchCost, RejectsFractionalDim) {
-  EXPECT_THAT([] { cost(1.0, 1.5); },
-              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"dim\"]")));
+TEST(BenchCost, RejectsZeroGenes) {
+  EXPECT_THAT([] { cost(1.0, 0); }, ::testing::ThrowsMessage<InvalidInput>(HasSubstr(
+                                        "problem.bench_cost.dimension: 0 is outside [1, 100000]")));
 }
 
-TEST(BenchCost, RejectsUnknownParameter) {
+TEST(BenchCost, AnOldFormParameterNamesTheTypedField) {
   auto spec = spec_named("bench.cost");
-  (*spec.mutable_params())["milis"] = 5.0;
+  (*spec.mutable_params())["millis"] = 5.0;
   EXPECT_THAT([&] { builtin_problems().make(spec); },
-              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"milis\"]")));
+              ::testing::ThrowsMessage<InvalidInput>(HasSubstr(
+                  "problem.params[\"millis\"]: problem bench.cost takes typed parameters: "
+                  "write them in problem.bench_cost { ... }")));
 }
 
 TEST(BenchCost, RejectsWrongGenomeLength) {
@@ -100,18 +103,19 @@ TEST(BenchCost, RejectsWrongGenomeLength) {
 
 TEST(BenchCost, FailAboveMakesEvaluationsOfGenomesAboveItThrowEveryTime) {
   auto spec = spec_named("bench.cost");
-  (*spec.mutable_params())["millis"] = 0.0;
-  (*spec.mutable_params())["dim"] = 2;
-  (*spec.mutable_params())["fail_above"] = 4.0;
+  spec.mutable_bench_cost()->set_millis(0.0);
+  spec.mutable_bench_cost()->set_dimension(2);
+  spec.mutable_bench_cost()->set_fail_above(4.0);
   const auto problem = builtin_problems().make(spec);
   EXPECT_DOUBLE_EQ(problem->evaluate(real_genome({4.0, 3.0}), 0).fitness, -25.0);
   for (int i = 0; i < 2; ++i) {
     EXPECT_THAT([&] { problem->evaluate(real_genome({4.5, 0.0}), 0); },
                 ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("above fail_above")));
   }
-  (*spec.mutable_params())["fail_above"] = 7.0;
+  spec.mutable_bench_cost()->set_fail_above(7.0);
   EXPECT_THAT([&] { builtin_problems().make(spec); },
-              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"fail_above\"]")));
+              ::testing::ThrowsMessage<InvalidInput>(
+                  HasSubstr("problem.bench_cost.fail_above: 7 is outside [-5, 6]")));
 }
 
 }  // namespace

@@ -15,9 +15,9 @@ using test::filled_genome;
 using test::real_genome;
 using test::spec_named;
 
-std::unique_ptr<const algorithms::Problem> rastrigin(double dim) {
+std::unique_ptr<const algorithms::Problem> rastrigin(int dimension) {
   auto spec = spec_named("bench.rastrigin");
-  (*spec.mutable_params())["dim"] = dim;
+  spec.mutable_bench_rastrigin()->set_dimension(dimension);
   return builtin_problems().make(spec);
 }
 
@@ -52,22 +52,22 @@ TEST(BenchRastrigin, OriginIsTheMaximumAmongNeighbours) {
   }
 }
 
-TEST(BenchRastrigin, RejectsFractionalDim) {
-  EXPECT_THAT([] { rastrigin(2.5); },
-              ::testing::ThrowsMessage<InvalidInput>(
-                  HasSubstr("problem.params[\"dim\"]: 2.5 is not a whole number")));
-}
-
-TEST(BenchRastrigin, RejectsZeroDim) {
+TEST(BenchRastrigin, RejectsZeroDimensions) {
   EXPECT_THAT([] { rastrigin(0); },
-              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"dim\"]: 0")));
+              ::testing::ThrowsMessage<InvalidInput>(
+                  HasSubstr("problem.bench_rastrigin.dimension: 0 is outside [1, 100000]")));
 }
 
-TEST(BenchRastrigin, RejectsUnknownOption) {
+TEST(BenchRastrigin, RejectsOptionsAndAnotherProblemsParameters) {
   auto spec = spec_named("bench.rastrigin");
   spec.mutable_options()->insert({"dimension", "3"});
   EXPECT_THAT([&] { builtin_problems().make(spec); },
               ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.options[\"dimension\"]")));
+  spec.clear_options();
+  spec.mutable_bench_sinc()->set_half_width(3);
+  EXPECT_THAT([&] { builtin_problems().make(spec); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  HasSubstr("problem.bench_sinc: not a parameter of problem bench.rastrigin")));
 }
 
 TEST(BenchRastrigin, RejectsWrongGenomeLength) {

@@ -66,26 +66,29 @@ TEST_F(BenchSincTest, SchemaIsTwoRealGenesOnTheDomain) {
   EXPECT_DOUBLE_EQ(schema.upper(1), 20.0);
 }
 
-TEST(BenchSinc, ParameterDSetsTheDomain) {
+TEST(BenchSinc, HalfWidthSetsTheDomain) {
   auto spec = spec_named("bench.sinc");
-  (*spec.mutable_params())["d"] = 10.0;
+  spec.mutable_bench_sinc()->set_half_width(10.0);
   const auto schema = builtin_problems().make(spec)->schema();
   EXPECT_DOUBLE_EQ(schema.lower(0), -10.0);
   EXPECT_DOUBLE_EQ(schema.upper(0), 10.0);
 }
 
-TEST(BenchSinc, RejectsNonPositiveD) {
+TEST(BenchSinc, RejectsANonPositiveHalfWidth) {
   auto spec = spec_named("bench.sinc");
-  (*spec.mutable_params())["d"] = -1.0;
+  spec.mutable_bench_sinc()->set_half_width(-1.0);
   EXPECT_THAT([&] { builtin_problems().make(spec); },
-              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"d\"]")));
+              ::testing::ThrowsMessage<InvalidInput>(
+                  HasSubstr("problem.bench_sinc.half_width: -1 is outside [1e-06, 1000000]")));
 }
 
-TEST(BenchSinc, RejectsUnknownParameter) {
+TEST(BenchSinc, AnOldFormParameterNamesTheTypedField) {
   auto spec = spec_named("bench.sinc");
-  (*spec.mutable_params())["dim"] = 3.0;
+  (*spec.mutable_params())["d"] = 3.0;
   EXPECT_THAT([&] { builtin_problems().make(spec); },
-              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"dim\"]")));
+              ::testing::ThrowsMessage<InvalidInput>(HasSubstr(
+                  "problem.params[\"d\"]: problem bench.sinc takes typed parameters: write "
+                  "them in problem.bench_sinc { ... }")));
 }
 
 TEST_F(BenchSincTest, RejectsWrongGenomeLength) {

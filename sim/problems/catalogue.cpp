@@ -1,0 +1,39 @@
+#include "sim/problems/catalogue.hpp"
+
+#include <sstream>
+
+#include "algorithms/params.hpp"
+
+namespace evo::sim {
+
+std::string problems_markdown(const algorithms::ProblemRegistry& registry) {
+  std::ostringstream out;
+  out << "# Problems\n\n"
+      << "Every problem evo has built in, with what its job file says. This page is generated: "
+         "`evo problems --markdown > docs/problems.md` (a test fails when it is stale); "
+         "`evo problems NAME` prints one entry, plugins' problems included.\n\n"
+      << "Problems with typed parameters take them as one message in the job's `problem` "
+         "block (a misspelt name is an error naming the file and line); the others still "
+         "read the `params` (numbers) and `options` (text) maps, documented in the README.\n\n";
+  for (const auto& [name, summary] : registry.list()) {
+    out << "## " << name << "\n\n" << summary << ".\n\n";
+    if (const auto* params = registry.params_descriptor(name)) {
+      const auto* spec = proto::ProblemSpec::descriptor();
+      std::string field = "config";
+      for (int i = 0; i < spec->field_count(); ++i) {
+        if (spec->field(i)->message_type() == params) field = spec->field(i)->name();
+      }
+      out << "Genome: " << algorithms::params_genome(*params) << ".\n\n"
+          << "```protobuf\nproblem {\n  name: \"" << name << "\"\n  " << field
+          << " { ... }\n}\n```\n\n"
+          << algorithms::describe_params(*params, true) << "\n";
+    } else if (const std::string help = registry.help(name); !help.empty()) {
+      out << "```\n" << help << (help.back() == '\n' ? "" : "\n") << "```\n\n";
+    } else {
+      out << "Parameters: the `params` and `options` maps (not typed yet; README).\n\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace evo::sim
