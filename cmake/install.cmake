@@ -30,7 +30,7 @@ install(EXPORT evoTargets NAMESPACE evo:: DESTINATION ${EVO_CMAKE_DEST})
 configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/evoConfig.cmake.in
                               ${CMAKE_BINARY_DIR}/cmake/evoConfig.cmake
                               INSTALL_DESTINATION ${EVO_CMAKE_DEST}
-                              PATH_VARS CMAKE_INSTALL_BINDIR)
+                              PATH_VARS CMAKE_INSTALL_BINDIR EVO_INCLUDE_DEST)
 # A plugin runs only in the evo it was built against (the loader checks): exact versions.
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/cmake/evoConfigVersion.cmake
                                  COMPATIBILITY ExactVersion)

@@ -859,7 +859,7 @@ void Coordinator::Impl::after_tell(double now) {
     best_dirty = true;
     best_seen = best->second.fitness;
     best_found_at = evaluations;  // deterministic, unlike the time it is published
-    if (spec.budget().has_target() &&
+    if (spec.budget().has_target_fitness() &&
         best->second.fitness >= objective.internal(spec.budget().target_fitness()) &&
         !stopping) {
       stopping = true;

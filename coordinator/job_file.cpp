@@ -41,7 +41,12 @@ class CollectErrors final : public google::protobuf::io::ErrorCollector {
 
   void AddError(int line, google::protobuf::io::ColumnNumber column,
                 const std::string& message) override {
-    errors_.push_back(format(line, column, message));
+    // A plugin problem's parameter message is known only once its plugin is loaded.
+    const bool plugin_type = message.find("stored in google.protobuf.Any") != std::string::npos;
+    errors_.push_back(format(line, column, message) +
+                      (plugin_type ? " (a plugin's parameters: load the plugin with --plugin "
+                                     "PATH or EVO_PLUGIN_PATH)"
+                                   : ""));
   }
   void AddWarning(int line, google::protobuf::io::ColumnNumber column,
                   const std::string& message) override {
@@ -399,14 +404,17 @@ proto::GenomeSchema validate_job(const proto::JobSpec& spec,
 
   const auto& budget = spec.budget();
   require_non_negative(budget.wall_seconds(), "budget.wall_seconds");
-  if (budget.has_target() && !std::isfinite(budget.target_fitness())) {
+  if (budget.has_target()) {
+    throw InvalidInput("budget.has_target: not used any more: budget.target_fitness alone sets "
+                       "the target (remove has_target)");
+  }
+  if (budget.has_target_fitness() && !std::isfinite(budget.target_fitness())) {
     throw InvalidInput("budget.target_fitness: " + std::to_string(budget.target_fitness()) +
                        " is not finite");
   }
-  if (budget.evaluations() == 0 && budget.wall_seconds() <= 0.0 && !budget.has_target()) {
+  if (budget.evaluations() == 0 && budget.wall_seconds() <= 0.0 && !budget.has_target_fitness()) {
     throw InvalidInput(
-        "budget: the job would never stop: set evaluations, wall_seconds, or has_target with "
-        "target_fitness");
+        "budget: the job would never stop: set evaluations, wall_seconds or target_fitness");
   }
   require_non_negative(spec.checkpoint().every_seconds(), "checkpoint.every_seconds");
   require_non_negative(spec.dispatch().lease_seconds(), "dispatch.lease_seconds");

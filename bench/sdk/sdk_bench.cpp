@@ -34,16 +34,41 @@
 #include "algorithms/problem.hpp"
 #include "sim/plugins.hpp"
 #include "sim/problems/builtin.hpp"
+#include "sim/problems/detail/real_genome.hpp"
+
+#include <google/protobuf/text_format.h>
 
 extern char** environ;
-// The example plugin's entry point, compiled into this executable too (CMakeLists.txt).
-extern "C" void evo_plugin_register(evo::algorithms::ProblemRegistry& registry);
 
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 constexpr int kDim = 10;
+
+// The example plugin's problem (examples/plugins/rosenbrock/rosenbrock.cpp) compiled into this
+// executable: the same evaluate(), without its parameter message (a process may hold one
+// definition of example.RosenbrockParams, and the plugin brings it).
+class CompiledInRosenbrock final : public evo::algorithms::Problem {
+ public:
+  explicit CompiledInRosenbrock(int dimension) : n_(dimension) {}
+  std::string name() const override { return "compiled.rosenbrock"; }
+  evo::proto::GenomeSchema schema() const override {
+    return evo::sim::detail::real_schema(n_, -5.0, 10.0);
+  }
+  evo::algorithms::Evaluation evaluate(const evo::proto::Genome& genome,
+                                       std::uint64_t /*seed*/) const override {
+    const auto& x = evo::sim::detail::real_genes(genome, n_, name());
+    double sum = 0.0;
+    for (int i = 0; i + 1 < n_; ++i) {
+      sum += 100.0 * (x[i + 1] - x[i] * x[i]) * (x[i + 1] - x[i] * x[i]) + (1 - x[i]) * (1 - x[i]);
+    }
+    return {.fitness = sum, .measures = {{"x0", x[0]}}};
+  }
+
+ private:
+  int n_;  // a run-time value, as the plugin's: neither loop is unrolled for a known size
+};
 
 std::vector<evo::proto::Genome> random_genomes(std::size_t count) {
   std::mt19937_64 rng(7);
@@ -85,10 +110,14 @@ double median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
+// The plugin's job spec: its parameter message comes from the plugin, so it is written as
+// text and parsed once the plugin is loaded.
 evo::proto::ProblemSpec rosenbrock_spec() {
   evo::proto::ProblemSpec spec;
-  spec.set_name("example.rosenbrock");
-  (*spec.mutable_params())["dim"] = kDim;
+  const bool parsed = google::protobuf::TextFormat::ParseFromString(
+      "name: \"example.rosenbrock\" config { [type.googleapis.com/example.RosenbrockParams] "
+      "{ dimension: " + std::to_string(kDim) + " } }", &spec);
+  if (!parsed) std::abort();
   return spec;
 }
 
@@ -203,12 +232,11 @@ int main(int argc, char** argv) {
   const auto genomes = random_genomes(quick ? 20000 : 200000);
   double checksum = 0.0;
 
-  evo::algorithms::ProblemRegistry linked;
-  evo_plugin_register(linked);
   evo::algorithms::ProblemRegistry loaded;
   evo::sim::load_plugin(EVO_BENCH_ROSENBROCK, loaded);
-  const auto built_in = linked.make(rosenbrock_spec());
   const auto plugin = loaded.make(rosenbrock_spec());
+  const CompiledInRosenbrock compiled_in(plugin->schema().lower_size());
+  const evo::algorithms::Problem* built_in = &compiled_in;
   std::vector<double> built_in_rates, plugin_rates;
   for (int round = 0; round < 7; ++round) {
     built_in_rates.push_back(rate(*built_in, genomes, &checksum));
@@ -238,8 +266,8 @@ int main(int argc, char** argv) {
   const double plugin_worker = through_one_worker(
       dir, "plugin",
       job_text("sdk-bench-plugin",
-               "problem { name: \"example.rosenbrock\" minimize: true params { key: \"dim\" "
-               "value: 10 } }\n", budget),
+               "problem { name: \"example.rosenbrock\" minimize: true config { "
+               "[type.googleapis.com/example.RosenbrockParams] { dimension: 10 } } }\n", budget),
       {"--plugin", EVO_BENCH_ROSENBROCK});
   fs::remove_all(dir);
 

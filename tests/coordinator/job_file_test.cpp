@@ -201,7 +201,13 @@ TEST(JobFile, UnboundedBudgetIsRejected) {
 
 TEST(JobFile, WallTimeOrTargetIsABudget) {
   EXPECT_EQ(load_error(with_line(14, "  wall_seconds: 2")), "");
-  EXPECT_EQ(load_error(with_line(14, "  has_target: true target_fitness: -1")), "");
+  EXPECT_EQ(load_error(with_line(14, "  target_fitness: -1")), "");
+}
+
+TEST(JobFile, TheOldHasTargetFlagIsRefusedNamingTargetFitness) {
+  EXPECT_THAT(load_error(with_line(14, "  has_target: true target_fitness: -1")),
+              StartsWith("job.textproto:14: budget.has_target: not used any more: "
+                         "budget.target_fitness alone sets the target"));
 }
 
 TEST(JobFile, NegativeTimesAreRejected) {

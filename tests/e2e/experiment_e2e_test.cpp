@@ -91,7 +91,7 @@ TEST(ExperimentEndToEnd, GridExpandsEveryCombinationTabulatesFactorsAndResumes) 
       "runs 2\nbudget 200\nset checkpoint.every_seconds 5\n"
       "grid G sinc.textproto demes.engine.generational.crossover_probability=0.9\n"
       "axis pop demes.size,demes.engine.generational.tournament_size 10,2 20,4\n"
-      "axis d problem.params.d 5 20\n");
+      "axis d problem.bench_sinc.half_width 5 20\n");
   const auto out = env.dir() / "out";
   const std::vector<std::string> args = {"experiment", set.string(), "--workers", "1",
                                          "--out", out.string(), "--quiet"};
@@ -109,7 +109,7 @@ TEST(ExperimentEndToEnd, GridExpandsEveryCombinationTabulatesFactorsAndResumes) 
       const std::string job = read_file(run / "job.textproto");
       EXPECT_THAT(job, HasSubstr(m < 2 ? "size: 10" : "size: 20")) << run;
       EXPECT_THAT(job, HasSubstr(m < 2 ? "tournament_size: 2" : "tournament_size: 4")) << run;
-      EXPECT_THAT(job, HasSubstr(m % 2 == 0 ? "value: 5" : "value: 20")) << run;
+      EXPECT_THAT(job, HasSubstr(m % 2 == 0 ? "half_width: 5" : "half_width: 20")) << run;
       EXPECT_THAT(job, HasSubstr("crossover_probability: 0.9")) << run;
       EXPECT_THAT(job, HasSubstr("every_seconds: 5")) << run;
       const double best = json_number(read_file(run / "summary.json"), "best").value_or(-1);

@@ -261,7 +261,7 @@ TEST(IslandModelEndToEnd, TargetFitnessAndWallTimeEndTheJob) {
   const auto target = env.write_file(
       "target.textproto",
       job_text({.name = "stop-target", .problem = "bench.sinc", .params = "", .budget = 1000000,
-                .budget_extra = "has_target: true target_fitness: 0.99"}));
+                .budget_extra = "target_fitness: 0.99"}));
   Process a(env.dir(), "a", {"run", target.string(), "--workers", "1", "--run-dir", (env.dir() / "a").string(), "--quiet"});
   ASSERT_EQ(a.wait(milliseconds(60000)), 0) << a.err();
   EXPECT_THAT(read_file(env.dir() / "a" / "summary.json"), HasSubstr("\"stop_reason\": \"target\""));

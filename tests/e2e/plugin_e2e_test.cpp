@@ -68,8 +68,7 @@ TEST(PluginEndToEnd, AMinimisedJobStopsAtOrBelowItsTargetFitness) {
   const auto run_dir = env.dir() / "run";
   Process run(env.dir(), "run",
               {"run", rosenbrock_job().string(), "--plugin", EVO_TEST_ROSENBROCK, "--workers",
-               "1", "--run-dir", run_dir.string(), "--quiet", "--set", "budget.has_target=true",
-               "--set", "budget.target_fitness=100"});
+               "1", "--run-dir", run_dir.string(), "--quiet", "--set", "budget.target_fitness=100"});
   ASSERT_EQ(run.wait(milliseconds(120000)), 0) << run.err();
   const std::string summary = read_file(run_dir / "summary.json");
   EXPECT_THAT(summary, HasSubstr("\"stop_reason\": \"target\""));
@@ -100,7 +99,7 @@ TEST(PluginEndToEnd, AnExperimentOfMinimisedJobsTabulatesTheLeastBests) {
   TestEnv env("plugin-experiment");
   const auto set = env.write_file(
       "min.set", "runs 2\nbudget 1500\nmethod R " + rosenbrock_job().string() + "\n" +
-                     "method R5 " + rosenbrock_job().string() + " problem.params.dim=5\n");
+                     "method R30 " + rosenbrock_job().string() + " demes.size=30\n");
   const auto out = env.dir() / "out";
   Process experiment(env.dir(), "experiment",
                      {"experiment", set.string(), "--plugin", EVO_TEST_ROSENBROCK, "--workers",
@@ -150,7 +149,10 @@ TEST(PluginEndToEnd, BadPluginFlagsAreInputErrorsNamingThePlugin) {
   EXPECT_THAT(listed.out(), HasSubstr("[plugin librosenbrock.so (rosenbrock, evo "));
   Process validate(env.dir(), "validate", {"validate", rosenbrock_job().string()});
   EXPECT_EQ(validate.wait(milliseconds(10000)), 2);
-  EXPECT_THAT(validate.err(), HasSubstr("unknown problem 'example.rosenbrock'"));
+  EXPECT_THAT(validate.err(), HasSubstr("rosenbrock.textproto:7:"));
+  EXPECT_THAT(validate.err(), HasSubstr("Could not find type \"type.googleapis.com/"
+                                        "example.RosenbrockParams\" stored in google.protobuf.Any."
+                                        " (a plugin's parameters: load the plugin with --plugin"));
 }
 
 // Runs `command` through the shell with its output in `log`; the exit status.

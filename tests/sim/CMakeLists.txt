@@ -67,6 +67,7 @@ evo_test(es_gait_test
 target_link_libraries(es_gait_test PRIVATE evo_sim)
 
 # Problem plugins (sim/plugins.hpp): the example plugin and plugins that must be refused.
+set(EVO_PROTO_IMPORT_DIR ${CMAKE_SOURCE_DIR})
 include(${CMAKE_SOURCE_DIR}/cmake/evoPlugin.cmake)
 evo_add_problem_plugin(test_plugin_other_version plugins/other_version.cpp)
 add_library(test_not_a_plugin MODULE plugins/not_a_plugin.cpp)

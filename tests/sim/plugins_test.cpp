@@ -10,6 +10,8 @@
 #include <fstream>
 #include <string>
 
+#include <google/protobuf/text_format.h>
+
 #include "algorithms/contracts.hpp"
 #include "evo/version.hpp"
 #include "sim/problems/builtin.hpp"
@@ -45,10 +47,15 @@ TEST(Plugins, TheExamplePluginAddsItsProblemWhichEvaluatesRosenbrock) {
             std::string("librosenbrock.so (rosenbrock, evo ") + EVO_VERSION + ")");
   EXPECT_EQ(registry.origin("bench.rastrigin"), "");
 
-  proto::ProblemSpec spec;
-  spec.set_name("example.rosenbrock");
-  (*spec.mutable_params())["dim"] = 3;
-  const auto problem = registry.make(spec);
+  // Its parameter message comes with the plugin: written as a job file writes it.
+  const auto spec = [](const std::string& dimension) {
+    proto::ProblemSpec out;
+    EXPECT_TRUE(google::protobuf::TextFormat::ParseFromString(
+        "name: \"example.rosenbrock\" config { [type.googleapis.com/example.RosenbrockParams] "
+        "{ dimension: " + dimension + " } }", &out));
+    return out;
+  };
+  const auto problem = registry.make(spec("3"));
   EXPECT_EQ(problem->schema().lower_size(), 3);
   EXPECT_EQ(problem->evaluate(real_genome({1, 1, 1}), 0).fitness, 0.0);
   // 100 (x1 - x0^2)^2 + (1 - x0)^2 summed: (0,0,0) -> 1 + 1; (2,1,1) -> 100*9 + 1 + 0 + 0.
@@ -56,9 +63,22 @@ TEST(Plugins, TheExamplePluginAddsItsProblemWhichEvaluatesRosenbrock) {
   EXPECT_EQ(problem->evaluate(real_genome({2, 1, 1}), 0).fitness, 901.0);
   // Its errors are evo's: a bad genome or parameter is an InvalidInput naming the field.
   EXPECT_THROW(problem->evaluate(real_genome({1, 1}), 0), InvalidInput);
-  (*spec.mutable_params())["dim"] = 1;
-  EXPECT_THAT([&] { registry.make(spec); },
-              ::testing::ThrowsMessage<InvalidInput>(HasSubstr("problem.params[\"dim\"]")));
+  EXPECT_THAT([&] { registry.make(spec("1")); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  HasSubstr("problem.config.dimension: 1 is outside [2, 1000]")));
+  // Its defaults are its declaration's, and the help comes from it.
+  proto::ProblemSpec plain;
+  plain.set_name("example.rosenbrock");
+  EXPECT_EQ(registry.make(plain)->schema().lower_size(), 10);
+  EXPECT_THAT(registry.help("example.rosenbrock"),
+              HasSubstr("config { [type.googleapis.com/example.RosenbrockParams] { ... } }"));
+  EXPECT_THAT(registry.help("example.rosenbrock"),
+              HasSubstr("dimension (int32, default 10, [2, 1000])"));
+  (*plain.mutable_params())["dim"] = 3;
+  EXPECT_THAT([&] { registry.make(plain); },
+              ::testing::ThrowsMessage<InvalidInput>(HasSubstr(
+                  "problem.params[\"dim\"]: problem example.rosenbrock takes typed parameters: "
+                  "write them in problem.config { ... }")));
 }
 
 TEST(Plugins, ThePendulumPluginSimulatesItsOwnRobotInOde) {
@@ -77,8 +97,13 @@ TEST(Plugins, ThePendulumPluginSimulatesItsOwnRobotInOde) {
   EXPECT_GT(pumped.measures.at("best_height"), 0.99);
   EXPECT_GT(pumped.fitness, still.fitness);
   EXPECT_EQ(problem->evaluate(real_genome({0, 0, 10, 0}), 7).fitness, pumped.fitness);
-  (*spec.mutable_params())["max_torque"] = -1;
-  EXPECT_THROW(registry.make(spec), InvalidInput);
+  proto::ProblemSpec weak;
+  ASSERT_TRUE(google::protobuf::TextFormat::ParseFromString(
+      "name: \"example.pendulum\" config { [type.googleapis.com/example.PendulumParams] "
+      "{ max_torque: -1 } }", &weak));
+  EXPECT_THAT([&] { registry.make(weak); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  HasSubstr("problem.config.max_torque: -1 is outside [0, 100]")));
 }
 
 TEST(Plugins, TheSameFileLoadedTwiceAddsItsProblemsOnce) {

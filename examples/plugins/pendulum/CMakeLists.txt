@@ -3,4 +3,4 @@
 cmake_minimum_required(VERSION 3.22)
 project(pendulum_plugin LANGUAGES CXX)
 find_package(evo CONFIG REQUIRED)
-evo_add_problem_plugin(pendulum pendulum.cpp)
+evo_add_problem_plugin(pendulum pendulum.cpp PROTOS pendulum.proto)

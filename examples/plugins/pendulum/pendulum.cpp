@@ -12,6 +12,7 @@
 
 #include <evo/plugin.hpp>
 
+#include "pendulum.pb.h"  // PendulumParams, from pendulum.proto
 #include "sim/world.hpp"
 
 namespace {
@@ -65,10 +66,8 @@ class Pendulum final : public evo::Problem {
 }  // namespace
 
 EVO_PROBLEM_PLUGIN(registry) {
-  registry.add("example.pendulum", "swing a torque-limited ODE pendulum up and hold it (maximise)",
-               [](const evo::ProblemSpec& spec) -> std::unique_ptr<const evo::Problem> {
-                 evo::reject_unknown_params(spec, {"seconds", "max_torque"});
-                 return std::make_unique<Pendulum>(evo::param_or(spec, "seconds", 10.0, 0.1, 600.0),
-                                                   evo::param_or(spec, "max_torque", 2.0, 0.0, 100.0));
-               });
+  registry.add<example::PendulumParams>(
+      [](const example::PendulumParams& params, const evo::ProblemSpec&) {
+        return std::make_unique<const Pendulum>(params.seconds(), params.max_torque());
+      });
 }
