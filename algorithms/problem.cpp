@@ -57,11 +57,7 @@ std::string ProblemRegistry::help(const std::string& name) const {
   if (it == entries_.end()) return {};
   if (!it->second.help.empty() || it->second.params == nullptr) return it->second.help;
   const google::protobuf::Descriptor& params = *it->second.params;
-  const google::protobuf::FieldDescriptor* field = nullptr;
-  const auto* problem_spec = proto::ProblemSpec::descriptor();
-  for (int i = 0; i < problem_spec->field_count(); ++i) {
-    if (problem_spec->field(i)->message_type() == &params) field = problem_spec->field(i);
-  }
+  const google::protobuf::FieldDescriptor* field = problem_spec_field(params);
   std::ostringstream out;
   out << "genome: " << params_genome(params) << "\n\njob file:\n  problem {\n    name: \"" << name
       << "\"\n";
@@ -128,6 +124,15 @@ std::vector<std::pair<std::string, std::string>> ProblemRegistry::list() const {
   return out;
 }
 
+const google::protobuf::FieldDescriptor* problem_spec_field(
+    const google::protobuf::Descriptor& params) {
+  const auto* descriptor = proto::ProblemSpec::descriptor();
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    if (descriptor->field(i)->message_type() == &params) return descriptor->field(i);
+  }
+  return nullptr;
+}
+
 std::unique_ptr<google::protobuf::Message> typed_params(const proto::ProblemSpec& spec,
                                                         const google::protobuf::Descriptor& params) {
   const google::protobuf::Message* prototype =
@@ -136,10 +141,7 @@ std::unique_ptr<google::protobuf::Message> typed_params(const proto::ProblemSpec
   std::unique_ptr<google::protobuf::Message> out(prototype->New());
   const auto* descriptor = proto::ProblemSpec::descriptor();
   const auto* reflection = spec.GetReflection();
-  const google::protobuf::FieldDescriptor* own = nullptr;
-  for (int i = 0; i < descriptor->field_count(); ++i) {
-    if (descriptor->field(i)->message_type() == &params) own = descriptor->field(i);
-  }
+  const google::protobuf::FieldDescriptor* own = problem_spec_field(params);
   const std::string path = "problem." + (own != nullptr ? own->name() : std::string("config"));
   if (!spec.params().empty() || !spec.options().empty()) {
     const std::string key =

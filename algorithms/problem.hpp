@@ -151,6 +151,11 @@ class ProblemRegistry {
   std::map<std::string, Entry> entries_;
 };
 
+/// The ProblemSpec field that holds a built-in problem's parameter message `params`
+/// (e.g. bench_rastrigin for BenchRastriginParams), or nullptr: a plugin's, held in `config`.
+const google::protobuf::FieldDescriptor* problem_spec_field(
+    const google::protobuf::Descriptor& params);
+
 /// The typed parameters of `spec` for a problem whose parameter message is `params`: a copy
 /// of the ProblemSpec field of that type (built-in problems) or of `config` (plugins), or an
 /// empty message, with every default filled in and every bound checked. A legacy

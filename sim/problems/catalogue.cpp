@@ -18,11 +18,8 @@ std::string problems_markdown(const algorithms::ProblemRegistry& registry) {
   for (const auto& [name, summary] : registry.list()) {
     out << "## " << name << "\n\n" << summary << ".\n\n";
     if (const auto* params = registry.params_descriptor(name)) {
-      const auto* spec = proto::ProblemSpec::descriptor();
-      std::string field = "config";
-      for (int i = 0; i < spec->field_count(); ++i) {
-        if (spec->field(i)->message_type() == params) field = spec->field(i)->name();
-      }
+      const auto* own = algorithms::problem_spec_field(*params);
+      const std::string field = own != nullptr ? own->name() : "config";
       out << "Genome: " << algorithms::params_genome(*params) << ".\n\n"
           << "```protobuf\nproblem {\n  name: \"" << name << "\"\n  " << field
           << " { ... }\n}\n```\n\n"
