@@ -7,46 +7,29 @@
 // 160 for p = 1..4. Fitness: time in B1, each stay counted beyond its first second; a
 // collision or an empty battery ends the run; at most 100 s; no noise.
 //
-// Parameters: p (degree, 1..4, default 2), max_time 100 s (paper), initial_energy 0.5 (ours,
-// as Paper V: Paper IV does not say), time_step 0.05 s (ours), coefficient_range 1 (ours).
-// Option arena: an arena file (default arenas/guard.arena, see uf_problem.hpp).
+// Parameters (UfGuardParams, sim/problems/params/uf.proto): degree p (1..4, default 2),
+// max_time 100 s (paper), initial_energy 0.5 (ours, as Paper V: Paper IV does not say),
+// time_step 0.05 s (ours), coefficient_range 1 (ours), arena (default arenas/guard.arena).
 
 #include <memory>
 
 #include "algorithms/problem.hpp"
 #include "sim/arena.hpp"
 #include "sim/problems/builtin.hpp"
-#include "sim/problems/detail/real_genome.hpp"
 #include "sim/problems/detail/uf_problem.hpp"
+#include "sim/problems/params/uf.pb.h"
 
 namespace evo::sim {
-namespace {
-
-constexpr int kDefaultDegree = 2;
-constexpr int kMaxPaperDegree = 4;  // Paper IV studied p = 1..4
-constexpr double kDefaultInitialEnergy = 0.5;
-constexpr double kDefaultCoefficientRange = 1.0;
-
-}  // namespace
 
 void register_uf_guard(algorithms::ProblemRegistry& registry) {
-  registry.add(
-      "uf.guard",
-      "Paper IV: UF behaviour selection (B1, B2, B3 > B3.1, B3.2) for a guard robot with chargers",
-      [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
-        algorithms::reject_unknown_params(spec, {"p", "time_step", "max_time", "initial_energy",
-                                                 "coefficient_range", "arena"});
-        detail::UfEpisodeModel model;
-        model.task = UfTask::kGuard;
-        model.charge_anywhere = false;
-        model.initial_energy = kDefaultInitialEnergy;
-        const std::string arena = detail::read_common_uf_params(spec, model, "arenas/guard.arena");
-        model.arena = load_arena(detail::find_arena_file(arena));
-        const int degree = detail::int_param_or(spec, "p", kDefaultDegree, 1, kMaxPaperDegree);
-        const double range = algorithms::param_or(spec, "coefficient_range",
-                                                  kDefaultCoefficientRange, 1e-6, 1e6);
+  registry.add<proto::UfGuardParams>(
+      [](const proto::UfGuardParams& params,
+         const proto::ProblemSpec&) -> std::unique_ptr<const algorithms::Problem> {
         return std::make_unique<detail::UfRobotProblem>(
-            "uf.guard", std::move(model), static_cast<std::uint32_t>(degree), range);
+            "uf.guard",
+            detail::uf_episode_model(UfTask::kGuard, false, params.time_step(), params.max_time(),
+                                     params.initial_energy(), params.arena(), "problem.uf_guard"),
+            static_cast<std::uint32_t>(params.degree()), params.coefficient_range());
       });
 }
 

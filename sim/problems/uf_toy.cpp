@@ -24,16 +24,16 @@
 #include "algorithms/rng.hpp"
 #include "algorithms/uf/utility_set.hpp"
 #include "sim/problems/builtin.hpp"
+#include "sim/problems/params/uf.pb.h"
 #include "sim/problems/detail/real_genome.hpp"
 
 namespace evo::sim {
 namespace {
 
-constexpr int kDefaultDimension = 4;  // d = 3, the degree of Paper V's runs
-// Table II goes up to D = 214; the degree D - 1 is bounded by the largest exponent a term
-// may carry.
-constexpr int kMaxDimension = static_cast<int>(algorithms::uf::kMaxExponent) + 1;
-constexpr double kDefaultRange = 1.0;
+// UfToyParams (sim/problems/params/uf.proto): dimension defaults to 4 (d = 3, the degree of
+// Paper V's runs); Table II goes up to D = 214, and the degree D - 1 is bounded by the largest
+// exponent a term may carry.
+static_assert(algorithms::uf::kMaxExponent + 1 == 257, "uf.proto: UfToyParams.dimension's max");
 
 class UfToy final : public algorithms::Problem {
  public:
@@ -85,8 +85,8 @@ class UfToy final : public algorithms::Problem {
   }
 
  private:
-  std::uint32_t dimension_{kDefaultDimension};
-  double range_{kDefaultRange};
+  std::uint32_t dimension_;
+  double range_;
 };
 
 }  // namespace
@@ -113,16 +113,11 @@ ToyEstimate estimate_toy_fraction(std::uint32_t dimension, std::uint64_t samples
 }
 
 void register_uf_toy(algorithms::ProblemRegistry& registry) {
-  registry.add(
-      "uf.toy",
-      "Paper V's toy problem: U2 = a0 + ... + a_{D-1} s^D-1 against U1 = 0, fitness = correct "
-      "decisions (2 = correct)",
-      [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
-        algorithms::reject_unknown_params(spec, {"dimension", "range"});
-        const int dimension =
-            detail::int_param_or(spec, "dimension", kDefaultDimension, 1, kMaxDimension);
-        const double range = algorithms::param_or(spec, "range", kDefaultRange, 1e-9, 1e9);
-        return std::make_unique<UfToy>(static_cast<std::uint32_t>(dimension), range);
+  registry.add<proto::UfToyParams>(
+      [](const proto::UfToyParams& params,
+         const proto::ProblemSpec&) -> std::unique_ptr<const algorithms::Problem> {
+        return std::make_unique<UfToy>(static_cast<std::uint32_t>(params.dimension()),
+                                       params.coefficient_range());
       });
 }
 

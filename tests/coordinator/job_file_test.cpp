@@ -152,19 +152,19 @@ TEST(JobFile, AnOldFormParameterOfATypedProblemNamesTheNewField) {
 }
 
 TEST(JobFile, BadParamInAMultiLineEntryNamesTheValueLine) {
-  // An untyped problem's params map (uf.toy's "dimension").
+  // An untyped problem's params map (cpg.oscillation's "duration").
   auto lines = base_lines();
-  lines[2] = "  name: \"uf.toy\"";
+  lines[2] = "  name: \"cpg.oscillation\"";
   lines[3] = "  params { key: \"other\" value: 1 }";
-  lines.insert(lines.begin() + 4, {"  params {", "    key: \"dimension\"", "    value: 0", "  }"});
-  // The "dimension" entry spans lines 5-8 with its value on line 7; "other" (line 4) is rejected
+  lines.insert(lines.begin() + 4, {"  params {", "    key: \"duration\"", "    value: 0", "  }"});
+  // The "duration" entry spans lines 5-8 with its value on line 7; "other" (line 4) is rejected
   // first, as an unknown parameter.
   const std::string error = load_error(join(lines));
   EXPECT_THAT(error, StartsWith("job.textproto:4: problem.params[\"other\"]: unknown"))
       << error;
   lines[3] = "";
   const std::string dim_error = load_error(join(lines));
-  EXPECT_THAT(dim_error, StartsWith("job.textproto:7: problem.params[\"dimension\"]: ")) << dim_error;
+  EXPECT_THAT(dim_error, StartsWith("job.textproto:7: problem.params[\"duration\"]: ")) << dim_error;
 }
 
 TEST(JobFile, UnknownProblemNamesTheNameLine) {

@@ -20,7 +20,7 @@ using ::testing::HasSubstr;
 std::string apartment_job(const std::string& name, const std::string& method) {
   std::ostringstream t;
   t << "name: \"" << name << "\"\n"
-    << "problem { name: \"uf.apartment\" options { key: \"arena\" value: \"arenas/apartment.arena\" } }\n"
+    << "problem { name: \"uf.apartment\" uf_apartment { arena: \"arenas/apartment.arena\" } }\n"
     << "demes { count: 1 size: 30\n"
     << "  engine { generational { tournament_size: 5 p_best: 0.7 crossover_probability: 0.5\n"
     << "    mutation_probability: 1.0 elitism: 1 } }\n"

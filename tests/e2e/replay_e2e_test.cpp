@@ -17,8 +17,8 @@ using ::testing::HasSubstr;
 std::string apartment_job(const std::string& name) {
   std::ostringstream t;
   t << "name: \"" << name << "\"\n"
-    << "problem { name: \"uf.apartment\" params { key: \"degree\" value: 3 }\n"
-    << "  options { key: \"arena\" value: \"arenas/apartment.arena\" } }\n"
+    << "problem { name: \"uf.apartment\"\n"
+    << "  uf_apartment { degree: 3 arena: \"arenas/apartment.arena\" } }\n"
     << "demes { count: 1 size: 30\n"
     << "  engine { generational { tournament_size: 5 p_best: 0.7 crossover_probability: 0.5\n"
     << "    mutation_probability: 1.0 elitism: 1 } }\n"
@@ -90,8 +90,8 @@ TEST(ReplayEndToEnd, DistributedGuardRunReplaysItsBestPatrol) {
   const auto job = env.write_file(
       "job.textproto",
       "name: \"replay-guard\"\n"
-      "problem { name: \"uf.guard\" params { key: \"p\" value: 1 }\n"
-      "  options { key: \"arena\" value: \"arenas/guard.arena\" } }\n"
+      "problem { name: \"uf.guard\"\n"
+      "  uf_guard { degree: 1 arena: \"arenas/guard.arena\" } }\n"
       "demes { count: 1 size: 20\n"
       "  engine { generational { tournament_size: 2 p_best: 0.7 crossover_probability: 0.8\n"
       "    mutation_probability: 1.0 elitism: 1 } }\n"

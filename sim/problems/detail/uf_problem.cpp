@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -18,30 +19,31 @@
 #include "sim/problems/detail/replay_files.hpp"
 #include "sim/trajectory.hpp"
 
+// The default time step (sim/problems/params/uf.proto) trades accuracy for speed: 0.05 s keeps
+// a 100 s evaluation near 2 000 steps (the <= 20 ms target) while the fastest dynamics (the
+// speed-up, tau = 0.25 s; a turn, tau = 0.13 s) stay stable and the robot moves under 2 cm a step.
 namespace evo::sim::detail {
-namespace {
-
-// The time step trades accuracy for speed: 0.05 s keeps a 100 s evaluation near 2 000 steps
-// (the ≤ 20 ms target) while the fastest dynamics (the speed-up, tau = 0.25 s; a turn,
-// tau = 0.13 s) stay stable and the robot moves under 2 cm per step.
-constexpr double kDefaultTimeStep = 0.05;
-constexpr double kPaperMaxTime = 100.0;  // s, Papers IV and V
-
-}  // namespace
 
 std::string find_arena_file(const std::string& name) {
   return find_data_file(name, "arena file");
 }
 
-std::string read_common_uf_params(const proto::ProblemSpec& spec, UfEpisodeModel& model,
-                                  const std::string& default_arena) {
-  const double time_step = algorithms::param_or(spec, "time_step", kDefaultTimeStep, 1e-4, 0.1);
+UfEpisodeModel uf_episode_model(UfTask task, bool charge_anywhere, double time_step,
+                                double max_time, double initial_energy, const std::string& arena,
+                                const std::string& path) {
+  if (max_time < time_step) {
+    std::ostringstream msg;
+    msg << path << ".max_time: " << max_time << " is below time_step " << time_step;
+    throw InvalidInput(msg.str());
+  }
+  UfEpisodeModel model;
+  model.task = task;
+  model.charge_anywhere = charge_anywhere;
   model.world = make_uf_world_config(time_step);
-  model.max_time = algorithms::param_or(spec, "max_time", kPaperMaxTime, time_step, 1e5);
-  model.initial_energy =
-      algorithms::param_or(spec, "initial_energy", model.initial_energy, 1e-6, 1.0);
-  const auto arena = spec.options().find("arena");
-  return arena == spec.options().end() ? default_arena : arena->second;
+  model.max_time = max_time;
+  model.initial_energy = initial_energy;
+  model.arena = load_arena(find_arena_file(arena));
+  return model;
 }
 
 UfRobotProblem::UfRobotProblem(std::string name, UfEpisodeModel model, std::uint32_t degree,

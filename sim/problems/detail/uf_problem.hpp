@@ -56,9 +56,11 @@ class UfRobotProblem final : public algorithms::Problem {
 /// Finds an arena file (see the file comment). @throws InvalidInput listing where it looked.
 std::string find_arena_file(const std::string& name);
 
-/// Reads the parameters every UF problem shares into `model` (time_step, max_time,
-/// initial_energy) and returns the arena path from the `arena` option or `default_arena`.
-std::string read_common_uf_params(const proto::ProblemSpec& spec, UfEpisodeModel& model,
-                                  const std::string& default_arena);
+/// The episode model of a UF robot problem from the parameters every one has (`path` names
+/// its parameter message in errors: "problem.uf_guard"); the arena file is loaded here.
+/// @throws InvalidInput if max_time is below time_step or the arena cannot be read.
+UfEpisodeModel uf_episode_model(UfTask task, bool charge_anywhere, double time_step,
+                                double max_time, double initial_energy, const std::string& arena,
+                                const std::string& path);
 
 }  // namespace evo::sim::detail

@@ -158,10 +158,17 @@ TEST_F(UfProblemsTest, SchemasAreUtilityWithThePapersCounts) {
   EXPECT_THAT(guard.utility().variables(), ::testing::ElementsAre(4u, 3u, 3u, 2u, 1u));
   EXPECT_EQ(guard.utility().degree(), 2u);
   proto::ProblemSpec spec = test::spec_named("uf.guard");
-  (*spec.mutable_params())["p"] = 4;
+  spec.mutable_uf_guard()->set_degree(4);
   EXPECT_EQ(builtin_problems().make(spec)->schema().utility().degree(), 4u);
-  (*spec.mutable_params())["p"] = 5;
-  EXPECT_THROW(builtin_problems().make(spec), InvalidInput);
+  spec.mutable_uf_guard()->set_degree(5);
+  EXPECT_THAT([&] { builtin_problems().make(spec); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  HasSubstr("problem.uf_guard.degree: 5 is outside [1, 4]")));
+  spec.mutable_uf_guard()->set_degree(2);
+  spec.mutable_uf_guard()->set_max_time(0.01);
+  EXPECT_THAT([&] { builtin_problems().make(spec); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  HasSubstr("problem.uf_guard.max_time: 0.01 is below time_step 0.05")));
 }
 
 TEST_F(UfProblemsTest, NanCoefficientScoresZeroWithoutACrash) {
@@ -213,11 +220,11 @@ TEST_F(UfProblemsTest, ABrokenArenaFileNamesItsLine) {
     file << "# fine\nstart 1 1 0\nwall 0 0 1 0 0.1 0.5\npillar 1 1 -1 0.5\n";
   }
   proto::ProblemSpec spec = test::spec_named("uf.guard");
-  (*spec.mutable_options())["arena"] = path;
+  spec.mutable_uf_guard()->set_arena(path);
   EXPECT_THAT([&] { builtin_problems().make(spec); },
               ::testing::ThrowsMessage<InvalidInput>(
                   HasSubstr(path + ":4: pillar: radius -1 must be positive")));
-  (*spec.mutable_options())["arena"] = "no/such.arena";
+  spec.mutable_uf_guard()->set_arena("no/such.arena");
   EXPECT_THAT([&] { builtin_problems().make(spec); },
               ::testing::ThrowsMessage<InvalidInput>(HasSubstr("arena file 'no/such.arena'")));
   std::remove(path.c_str());

@@ -28,7 +28,7 @@ double table_bound(double p, double samples) {
 
 std::unique_ptr<const algorithms::Problem> toy(int dimension) {
   proto::ProblemSpec spec = test::spec_named("uf.toy");
-  (*spec.mutable_params())["dimension"] = dimension;
+  spec.mutable_uf_toy()->set_dimension(dimension);
   return builtin_problems().make(spec);
 }
 
@@ -115,11 +115,15 @@ TEST(UfToy, RejectsGenomesThatDoNotFit) {
   two.mutable_utility()->add_polynomials();
   EXPECT_THAT(message(two), HasSubstr("has 2 polynomials, expected 1"));
   proto::ProblemSpec spec = test::spec_named("uf.toy");
-  (*spec.mutable_params())["dimension"] = 0;
-  EXPECT_THROW(builtin_problems().make(spec), InvalidInput);
-  (*spec.mutable_params())["dimension"] = 3;
-  (*spec.mutable_params())["degree"] = 3;
-  EXPECT_THROW(builtin_problems().make(spec), InvalidInput);
+  spec.mutable_uf_toy()->set_dimension(0);
+  EXPECT_THAT([&] { builtin_problems().make(spec); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  HasSubstr("problem.uf_toy.dimension: 0 is outside [1, 257]")));
+  spec.mutable_uf_toy()->set_dimension(3);
+  (*spec.mutable_params())["degree"] = 3;  // the old form
+  EXPECT_THAT([&] { builtin_problems().make(spec); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  HasSubstr("problem.params[\"degree\"]: problem uf.toy takes typed parameters")));
 }
 
 // The genome path: random SUF genomes of uf.toy's own schema, scored by uf.toy, are correct
