@@ -1,6 +1,6 @@
 // evo experiment: runs each method's job `runs` times (seeds 1..runs) as `evo run` does and
 // tabulates the bests (table.md, table.csv) and the mean best against evaluations
-// (best_vs_evaluations.svg). The set file format is in cli/main.cpp's usage and README.md.
+// (best_vs_evaluations.svg). The set file format is in cli/main.cpp's usage and docs/commands.md.
 #include <google/protobuf/util/message_differencer.h>
 #include <spdlog/spdlog.h>
 
@@ -129,7 +129,7 @@ void expand(const Grid& grid, ExperimentSet& set) {
   }
 }
 
-// Lines (see README "Experiments"); '#' starts a comment:
+// Lines (see docs/commands.md); '#' starts a comment:
 //   runs N | budget EVALUATIONS | set FIELD.PATH VALUE
 //   method LABEL JOB_FILE [FIELD.PATH=VALUE ...]
 //   grid PREFIX JOB_FILE [FIELD.PATH=VALUE ...]

@@ -8,8 +8,6 @@
 #include <mutex>
 #include <optional>
 
-#include <google/protobuf/stubs/common.h>
-
 #include "algorithms/contracts.hpp"
 #include "evo/plugin.hpp"
 #include "sim/problems/builtin.hpp"

@@ -53,7 +53,7 @@ inline constexpr double kModifiedMutationScale = 1.0;
 /// The exponent (term redraw) mutation of M5 and M6 runs at 1 / (5 n_c) (Paper V §V).
 inline constexpr double kRedrawRateDivisor = 5.0;
 /// The Gaussian coefficient step as a fraction of the range. The papers do not give the
-/// step; 0.3 brings our Table I closest to Paper V's (README "Utility functions"): at 0.1,
+/// step; 0.3 brings our Table I closest to Paper V's (docs/papers/uf.md): at 0.1,
 /// 4 of SUF's 10 runs stalled on a 10-40 point strategy; at 1.0 SUF matched the paper but
 /// M2 no longer trailed M1 (the strong step makes up for M2's fixed, short term lists).
 inline constexpr double kDefaultCoefficientSigma = 0.3;

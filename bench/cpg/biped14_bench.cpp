@@ -8,7 +8,7 @@
 //    per physics variant (reference, fast, and the exact world with Method 3's phase-1 locks
 //    servoed or welded), with the ratio to the reference, and the solver's noise in it: the
 //    random genome's jitter and that of the robot holding its start pose ("held"; the mean
-//    |second difference| of the joint angles per step, rad; README "CPGs");
+//    |second difference| of the joint angles per step, rad; docs/papers/cpg.md);
 //  - the evolved walkers (--walker FILE:PRESET, and the Method 1 best of examples/genomes by
 //    default): F and the time walked per physics variant, so a faster physics that stops them
 //    walking shows here.
@@ -28,7 +28,7 @@
 //          phase 1: two-point support for 1 s, 40 s, hip2/hip3/ankles locked), m3p2 (Method 3
 //          phase 2: hip3 locked), apd (cpg_biped14_angle_pd: PD servos, two-point support for
 //          2 s, hip3 locked, 20 s), each at the job files' settings (Method 3 with angle_gain 0.5, as
-//          the README's runs); FILE a BestIndividual or
+//          docs/papers/cpg.md's runs); FILE a BestIndividual or
 //          Genome text file.
 
 #include <linux/perf_event.h>
@@ -166,7 +166,7 @@ ProblemSpec preset_spec(const std::string& preset) {
     p["support_seconds"] = 1.0;
     p["feedback"] = 1;
     p["duration"] = 40;
-    p["angle_gain"] = 0.5;  // as the README's Method 3 runs
+    p["angle_gain"] = 0.5;  // as docs/papers/cpg.md's Method 3 runs
     if (preset == "apd") {  // examples/cpg_biped14_angle_pd.textproto (thesis §5.5.1)
       o["servo"] = "pd";
       p["support_seconds"] = 2.0;

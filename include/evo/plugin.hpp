@@ -8,13 +8,15 @@
 //     class Sphere final : public evo::Problem { ... name(), schema(), evaluate() ... };
 //
 //     EVO_PROBLEM_PLUGIN(registry) {
-//       registry.add("my.sphere", "the sphere function", [](const evo::ProblemSpec& spec) {
-//         return std::make_unique<Sphere>(evo::int_param_or(spec, "dim", 10, 1, 1000));
+//       registry.add<SphereParams>([](const SphereParams& params, const evo::ProblemSpec&) {
+//         return std::make_unique<const Sphere>(params.dimension());
 //       });
 //     }
 //
-// built by CMake with `find_package(evo CONFIG REQUIRED)` and
-// `evo_add_problem_plugin(my_plugin my_plugin.cpp)`, and loaded with `evo ... --plugin
+// where SphereParams is the plugin's own parameter message (a .proto whose fields carry their
+// meaning, default and bounds: proto/options.proto), built by CMake with
+// `find_package(evo CONFIG REQUIRED)` and
+// `evo_add_problem_plugin(my_plugin my_plugin.cpp PROTOS sphere.proto)`, and loaded with `evo ... --plugin
 // libmy_plugin.so` or through EVO_PLUGIN_PATH (docs/plugins.md).
 //
 // What a problem promises (algorithms/problem.hpp): evaluate() is const, thread-safe and
@@ -33,8 +35,6 @@
 
 #include <cstdint>
 
-#include <google/protobuf/stubs/common.h>
-
 #include "algorithms/contracts.hpp"
 #include "algorithms/problem.hpp"
 #include "evo/version.hpp"
@@ -47,19 +47,15 @@ namespace evo {
 using algorithms::BatchItem;
 using algorithms::BatchOutcome;
 using algorithms::Evaluation;
-using algorithms::param_or;
 using algorithms::Problem;
 using algorithms::ProblemRegistry;
-using algorithms::reject_unknown_params;
 using proto::Genome;
 using proto::GenomeSchema;
 using proto::ProblemSpec;
 
-// Helpers for vector genomes: int_param_or(spec, key, default, lo, hi) reads a whole-number
-// parameter; real_genes(genome, dimension, problem) checks a REAL_VECTOR genome and returns its
-// genes; real_schema(dimension, lower, upper) describes one. Each throws InvalidInput naming
-// the field (sim/problems/detail/real_genome.hpp).
-using sim::detail::int_param_or;
+// Helpers for vector genomes: real_genes(genome, dimension, problem) checks a REAL_VECTOR
+// genome and returns its genes; real_schema(dimension, lower, upper) describes one. Each
+// throws InvalidInput naming the field (sim/problems/detail/real_genome.hpp).
 using sim::detail::real_genes;
 using sim::detail::real_schema;
 

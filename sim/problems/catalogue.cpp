@@ -14,7 +14,7 @@ std::string problems_markdown(const algorithms::ProblemRegistry& registry) {
          "`evo problems NAME` prints one entry, plugins' problems included.\n\n"
       << "Problems with typed parameters take them as one message in the job's `problem` "
          "block (a misspelt name is an error naming the file and line); the others still "
-         "read the `params` (numbers) and `options` (text) maps, documented in the README.\n\n";
+         "read the `params` (numbers) and `options` (text) maps, documented in the paper pages (docs/papers/).\n\n";
   for (const auto& [name, summary] : registry.list()) {
     out << "## " << name << "\n\n" << summary << ".\n\n";
     if (const auto* params = registry.params_descriptor(name)) {
@@ -27,7 +27,7 @@ std::string problems_markdown(const algorithms::ProblemRegistry& registry) {
     } else if (const std::string help = registry.help(name); !help.empty()) {
       out << "```\n" << help << (help.back() == '\n' ? "" : "\n") << "```\n\n";
     } else {
-      out << "Parameters: the `params` and `options` maps (not typed yet; README).\n\n";
+      out << "Parameters: the `params` and `options` maps (not typed yet; docs/papers/).\n\n";
     }
   }
   return out.str();

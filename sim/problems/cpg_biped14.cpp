@@ -39,7 +39,7 @@
 // swing is a foot at least swing_time s (0.1) off the floor that rose swing_height m (0.01)
 // above its start. Measures swings and swing_travel are always reported.
 // Measure jitter: the mean |second difference| of the joint angles over the steps (rad per
-// step, every DOF): the solver noise and vibration a gait rides on (README "CPGs"); param
+// step, every DOF): the solver noise and vibration a gait rides on (docs/papers/cpg.md); param
 // jitter_scale j0 (ours, 0 = off) keeps F times j0 / (j0 + jitter). Measure coast_travel (as
 // on the LGP bipeds, CoastMeter): the feet's path over 0.5 s windows in which the joints turned
 // under 1 mrad in all, a rigid robot carried by the solver (0 for a walk). Param alive_bonus b (ours,
@@ -59,7 +59,7 @@
 // Option servo = velocity (default: BipedData's proportional velocity servo) | pd (thesis
 // §5.5.1's PD regulators: tau = T (pd_stiffness (target - angle) - pd_damping rate), T the
 // DOF's max torque; params pd_stiffness 1/rad, default 5, and pd_damping s/rad, default 0.1).
-// Physics (sim/robots/biped14.hpp Biped14Physics; README "bench"): option physics = fast
+// Physics (sim/robots/biped14.hpp Biped14Physics; docs/benchmarks.md): option physics = fast
 // (default) | reference (the world of the earlier sessions' walkers), and params over it:
 // time_step, iterations, exact (0/1: dWorldStep's exact LCP instead of QuickStep), sor_w,
 // contacts, soft_erp, soft_cfm, world_cfm, world_erp, hash_min_level, hash_max_level,

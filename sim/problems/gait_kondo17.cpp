@@ -9,7 +9,7 @@
 //   per unit of R (ours: the transition time from a state with ramp R is 0.1 + 0.2 R s, so
 //   the standard gait's cycle lasts 5.4 s: Paper VII's 36.4 s for about 16 steps, i.e. 8
 //   cycles, is 4.6 s per cycle; ramp_step 1/6 gives that cycle and a T_SG of 36.50 s, but
-//   runs from it end lower, +50 % against +76 % on seeds 17-20 (README "Paper VII"), and at
+//   runs from it end lower, +50 % against +76 % on seeds 17-20 (docs/papers/gaits.md), and at
 //   ramp_step 0.13 the standard gait walks out of the gate),
 //   start_step_time 2 s (ours: the fixed first step into state 1), settle_time 0.5 s,
 //   time_step 0.02 s with ODE's dWorldStep and servo_gain 50 /s (ours: QuickStep at up to

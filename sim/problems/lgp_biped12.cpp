@@ -19,7 +19,7 @@
 // start state give 0 and only a protected division by zero (1e8) moves a joint first.
 // Measured (first 800 evaluations, seed 2): set values mean -7.05, best 0.18; radians mean
 // -5.7, best 0.43 (a 0.13 m shuffle). The paper's text, not a measured gain, sets the
-// default; README "LGP bipeds" has the runs.
+// default; docs/papers/lgp-bipeds.md has the runs.
 //
 // Eq. 1 in our set-up: the start pose has straight legs, so standing still scores 0, and
 // a pose that raises the head (one foot tilted onto its edge, the other leg lifted) earns

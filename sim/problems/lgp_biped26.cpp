@@ -12,7 +12,7 @@
 //   time_step 0.009 s (4000 steps = 36 s), max_time 36 s, eta 5 steps (ours: the paper
 //   does not give eta; 45 ms, about 22 motor updates a second), kappa 0.12,
 //   energy_budget 128 (E_i; 0 = none) in units of energy_unit = 10 J (ours: the paper's
-//   robot and its torques are not ours; see README "Paper III"), slow_progress 1 (F_c 20,
+//   robot and its torques are not ours; see docs/papers/lgp-bipeds.md), slow_progress 1 (F_c 20,
 //   i_c 1000),
 //   footstep_penalty 0 (eq. 6 when 1), dual 0 (1: programs B1 for the first
 //   dual_switch_time = 3 s, B2 after), sensors 1 (0: no sensor registers),
@@ -32,7 +32,7 @@
 // every DOF it leaves out is welded, its links merged into one rigid body, instead of held
 // by a motor: a stiffer robot with fewer bodies for the solver, so exact costs no more than
 // QuickStep); option weld_joints (ours): a comma-separated list of joints not driven that are
-// welded all the same, the other held DOFs staying servo-held (e.g. the upper body). Rules of ours against what that world lets a gait cheat with (README "LGP
+// welded all the same, the other held DOFs staying servo-held (e.g. the upper body). Rules of ours against what that world lets a gait cheat with (the manual (docs/), "LGP
 // bipeds"), all off by default: step_share s, eq. 2 times 1 - s + s q, q the share of the
 // feet's forward travel made in swings (measure swing_share; a foot dragged along the floor
 // makes none); coast_stop 1, end 6 when the feet move over 1 cm in a 0.5 s window in which

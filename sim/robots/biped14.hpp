@@ -61,14 +61,14 @@ struct SupportConfig {
 /// QuickStep iterations, made possible by joints a little softer than ODE's default
 /// (CFM 1e-5 instead of 1e-10: the SOR converges faster; 18 µm of give under the robot's
 /// weight). reference() is the world the walkers of the earlier sessions were evolved in.
-/// Measured (README "bench"): a 5 ms step is kept (6.25 ms and 7.5 ms steps make the evolved
+/// Measured (docs/benchmarks.md): a 5 ms step is kept (6.25 ms and 7.5 ms steps make the evolved
 /// walkers fall), and so are the link-link collisions (the thigh capsules touch the pelvis
 /// when the hips flex; without those contacts Method 3's phase 1 walker falls at 0.5 s).
 struct Biped14Physics {
   double time_step{0.005};          // s
   int iterations{16};               // QuickStep SOR iterations per step
   bool exact{false};                // dWorldStep (ODE's exact LCP) instead of QuickStep: no
-                                    // solver noise, about 2x the CPU (README "CPGs")
+                                    // solver noise, about 2x the CPU (docs/papers/cpg.md)
   double sor_w{1.3};                // QuickStep over-relaxation (ODE's default 1.3)
   int max_contacts{4};              // contact points per geom pair (a foot sole on the floor)
   double soft_erp{0.2};             // contact ERP

@@ -65,7 +65,7 @@ class Footsteps {
 
 /// The mean |second difference| of the joint angles per step over every DOF (rad): a smooth
 /// 1 Hz swing of 0.5 rad at 5 ms steps gives 5e-4; QuickStep's unconverged solution and
-/// vibrating gaits give many times that (README "CPGs", the solver noise). Allocates at
+/// vibrating gaits give many times that (docs/papers/cpg.md, the solver noise). Allocates at
 /// construction only.
 class JointJitter {
  public:
@@ -105,8 +105,8 @@ inline constexpr double kCoastJointMotion = 1e-3;  // rad, summed over the DOFs 
 /// `window_steps` steps, the feet midpoint's path (in the floor plane) in every window in
 /// which the joints turned by less than `still_motion` rad in all (summed |change| over the
 /// DOFs and steps). A gait that walks coasts 0; a rigid robot that spins or slides on its
-/// feet (stalled motors, ODE's contact and joint error corrections putting energy in: README
-/// "LGP bipeds", the spin artefact) coasts the distance it travels. Allocates at
+/// feet (stalled motors, ODE's contact and joint error corrections putting energy in:
+/// docs/papers/lgp-bipeds.md, the spin artefact) coasts the distance it travels. Allocates at
 /// construction only.
 class CoastMeter {
  public:

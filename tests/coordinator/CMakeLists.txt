@@ -1,6 +1,6 @@
 # Tests of coordinator/: job files, and (added by their authors) dispatch, leases, checkpoints.
 evo_test(job_file_test job_file_test.cpp)
-target_link_libraries(job_file_test PRIVATE evo_jobfile evo_sim)
+target_link_libraries(job_file_test PRIVATE evo_jobfile evo_sim evo_test_harness)
 # Where examples/ is, for runs outside CTest (EVO_SOURCE_DIR in the environment wins).
 target_compile_definitions(job_file_test PRIVATE EVO_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")
 

@@ -1,3 +1,4 @@
+#include "tests/support/harness.hpp"
 #include "coordinator/job_file.hpp"
 
 #include <cmath>
@@ -540,9 +541,7 @@ TEST(JobFile, EveryExampleLoads) {
 // problem.external.working_directory: relative or empty means the job file's folder, made
 // absolute; a job given as text without a file resolves against the current directory.
 TEST(JobFile, ExternalWorkingDirectoryIsAnchoredAtTheJobFilesFolder) {
-  char pattern[] = "/tmp/evo-jobfile-external-XXXXXX";
-  ASSERT_NE(::mkdtemp(pattern), nullptr);
-  const std::filesystem::path dir = pattern;
+  const std::filesystem::path dir = evo::testing::make_temp_dir("evo-jobfile-external");
   std::filesystem::create_directory(dir / "eval");
   const auto job_with = [](const std::string& working_directory) {
     std::vector<std::string> lines = base_lines();

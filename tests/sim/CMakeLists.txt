@@ -89,4 +89,4 @@ target_compile_definitions(plugins_test PRIVATE
 
 # The external problem with real child processes: Python evaluators written by the tests.
 evo_test(external_problem_test problems/external_test.cpp)
-target_link_libraries(external_problem_test PRIVATE evo_sim)
+target_link_libraries(external_problem_test PRIVATE evo_sim evo_test_harness)

@@ -649,7 +649,7 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
   }
   settings.settle_time = algorithms::param_or(spec, "settle_time", settings.settle_time, 0.0, 60.0);
   // Ours: the solver and the held DOFs. exact = dWorldStep (ODE's exact LCP) instead of
-  // QuickStep, whose iteration noise lets held feet slide (README "LGP bipeds"); weld_held
+  // QuickStep, whose iteration noise lets held feet slide (docs/papers/lgp-bipeds.md); weld_held
   // welds every DOF active_joints leaves out (they hold their start angle 0 anyway), so the
   // solver has fewer bodies and rows.
   const bool exact = int_param_or(spec, "exact", settings.world.method == StepMethod::kStandard ? 1 : 0, 0, 1) == 1;

@@ -112,7 +112,7 @@ struct LgpBipedSettings {
   /// Ours: end the evaluation (end 6) when the feet travel more than kCoastStopPath in a
   /// window of kCoastWindow in which the joints hardly turned (measure coast_travel): a
   /// rigid robot cannot travel on its own; such motion is the contact solution's artefact
-  /// (README "LGP bipeds").
+  /// (docs/papers/lgp-bipeds.md).
   bool coast_stop{false};
   /// Ours, m (0 = off): end the evaluation (end 7) when the feet midpoint advanced less than
   /// this over the last 5 s (the max_speed window), so a gait that stops walking stops

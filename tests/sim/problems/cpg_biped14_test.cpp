@@ -218,7 +218,7 @@ double mean_period(const std::vector<std::vector<double>>& rows, std::size_t col
 // The four-point support (0.02 m, 2 m) holds the robot up whatever the network does.
 // The support-held and Method 1 tests run in the world the Method 1 walker was evolved in
 // (physics "reference"): the walkers and the unconnected network on the low support are
-// chaotic, and in the faster default world they fall at other times (README "bench").
+// chaotic, and in the faster default world they fall at other times (docs/benchmarks.md).
 proto::ProblemSpec supported(double duration) {
   auto s = spec(duration);
   (*s.mutable_options())["physics"] = "reference";
@@ -394,7 +394,7 @@ TEST(CpgBiped14, TheMethod3Phase2WalkerWalksTheFortySecondsAtAQuarterOfItsFronta
   EXPECT_EQ(without.measures.at("fell"), 1.0);
   EXPECT_LT(without.measures.at("time"), 2.0);
   // Its phase 1 seed, cloned with hip2 and the ankles unlocked at full output, falls soon
-  // after the support drops (README "Where it stands").
+  // after the support drops (the manual (docs/), "Where it stands").
   auto full = method3_phase2();
   (*full.mutable_options())["joint_gains"] = "";
   const auto clone = builtin_problems().make(full)->evaluate(genome_file("genomes/cpg_biped14_m3_phase1_best.textproto"), 1);
@@ -649,7 +649,7 @@ TEST(CpgBiped14, TheShuffleVibratesItsJointsAndJitterScaleKeepsLittleOfItsDistan
   const auto g = genome_file("genomes/cpg_biped14_pd_shuffle.textproto");
   auto s = method3_phase1_pd();
   const auto shuffle = builtin_problems().make(s)->evaluate(g, 1);
-  // Its hips jitter with a steady command (README "CPGs"): the mean |second difference| of
+  // Its hips jitter with a steady command (docs/papers/cpg.md): the mean |second difference| of
   // the joint angles is several times a held pose's.
   auto held = s;
   (*held.mutable_options())["joint_gains"] = "hip1=0,hip2=0,hip3=0,knee=0,ankle=0,foot=0,waist1=0,waist2=0";
@@ -1038,7 +1038,7 @@ TEST(CpgBiped14, HeadingIsTheTurnOfThePelvisAboutTheVertical) {
   ASSERT_EQ(held.measures.at("fell"), 0.0);
   EXPECT_LT(std::abs(held.measures.at("distance")), 0.05);
   EXPECT_LT(std::abs(held.measures.at("heading")), 0.01);
-  // Walking, it wanders: by 140 s it has turned round and walks back (README "CPGs").
+  // Walking, it wanders: by 140 s it has turned round and walks back (docs/papers/cpg.md).
   s = exact_job(140);
   const auto long_walk = builtin_problems().make(s)->evaluate(walker, 1);
   EXPECT_GT(std::abs(long_walk.measures.at("heading")), 2.5);
@@ -1156,7 +1156,7 @@ TEST(CpgBiped14, TrialsKeepTheMeanOfWalksWithTheirOwnSeeds) {
 }
 
 TEST(CpgBiped14, TheSixtySecondWalkerFallsFromASmallSidewaysPush) {
-  // README "CPGs": the walkers evolved without pushes are fragile; 5 N for 0.1 s to the
+  // docs/papers/cpg.md: the walkers evolved without pushes are fragile; 5 N for 0.1 s to the
   // right at 20 s (0.5 N s, 7 cm/s on 7 kg) fells the 60 s walker within 2 s.
   auto s = walker_job(40);
   const auto walker = genome_file("genomes/cpg_biped14_exact_60s.textproto");

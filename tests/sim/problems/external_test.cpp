@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/harness.hpp"
 #include "algorithms/contracts.hpp"
 #include "algorithms/problem.hpp"
 #include "sim/problems/builtin.hpp"
@@ -37,9 +38,7 @@ constexpr const char* kPython = "/usr/bin/python3";
 class ExternalTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    char pattern[] = "/tmp/evo-external-XXXXXX";
-    ASSERT_NE(::mkdtemp(pattern), nullptr);
-    dir_ = pattern;
+    dir_ = evo::testing::make_temp_dir("evo-external");
   }
   void TearDown() override {
     std::error_code ec;
