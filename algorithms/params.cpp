@@ -1,6 +1,8 @@
 #include "algorithms/params.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include <google/protobuf/text_format.h>
@@ -99,20 +101,45 @@ std::string type_name(const FieldDescriptor& field) {
   return field.is_repeated() && !field.is_map() ? "repeated " + type : type;
 }
 
+// The defaults of message field `field`'s group: its default_value text (this problem's
+// defaults for the group) under `outer` (the defaults an enclosing group's text gives it).
+std::unique_ptr<Message> group_defaults(const FieldDescriptor& field, const Message* outer) {
+  const Message* prototype =
+      google::protobuf::MessageFactory::generated_factory()->GetPrototype(field.message_type());
+  std::unique_ptr<Message> defaults(prototype->New());
+  const std::string& text = spec_of(field).default_value();
+  // A default that does not parse is a bug in the declaration, found by the tests.
+  if (!text.empty()) EVO_DEMAND(google::protobuf::TextFormat::ParseFromString(text, defaults.get()));
+  if (outer != nullptr && outer->GetReflection()->HasField(*outer, &field)) {
+    defaults->MergeFrom(outer->GetReflection()->GetMessage(*outer, &field));
+  }
+  return defaults;
+}
+
 void describe(const Descriptor& descriptor, const std::string& prefix, bool markdown,
-              std::ostringstream& out) {
+              const Message* defaults, std::ostringstream& out) {
   for (int i = 0; i < descriptor.field_count(); ++i) {
     const FieldDescriptor& field = *descriptor.field(i);
     const std::string name = prefix + field.name();
-    if (field.cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && !field.is_map()) {
-      describe(*field.message_type(), name + ".", markdown, out);
+    if (field.cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && !field.is_map() &&
+        !field.is_repeated()) {
+      const std::unique_ptr<Message> inner = group_defaults(field, defaults);
+      describe(*field.message_type(), name + ".", markdown, inner.get(), out);
       continue;
     }
     const proto::ParamSpec& spec = spec_of(field);
     std::string fallback = spec.required() ? "required" : spec.default_value();
+    if (defaults != nullptr && !field.is_repeated() && field.has_presence() &&
+        defaults->GetReflection()->HasField(*defaults, &field)) {
+      google::protobuf::TextFormat::PrintFieldValueToString(*defaults, &field, -1, &fallback);
+    }
     if (fallback.empty() && field.cpp_type() == FieldDescriptor::CPPTYPE_BOOL) fallback = "false";
     if (markdown) {
-      out << "| `" << name << "` | " << type_name(field) << " | " << fallback << " | "
+      std::string type = type_name(field);
+      for (std::size_t at = type.find('|'); at != std::string::npos; at = type.find('|', at + 2)) {
+        type.replace(at, 1, "\\|");
+      }
+      out << "| `" << name << "` | " << type << " | " << fallback << " | "
           << range_of(spec) << " | " << spec.unit() << " | " << spec.doc() << " |\n";
     } else {
       out << "  " << name << " (" << type_name(field);
@@ -143,11 +170,25 @@ void complete_params(Message& params, const std::string& path) {
     }
     const bool present = !field.has_presence() || reflection.HasField(params, &field);
     if (field.cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
-      if (reflection.HasField(params, &field)) {
-        complete_params(*reflection.MutableMessage(&params, &field), name);
-      } else if (spec.required()) {
+      if (!reflection.HasField(params, &field) && spec.required()) {
         throw InvalidInput(name + ": required");
       }
+      // A group is always filled in: the job's fields, then this problem's defaults for the
+      // group (the field's default_value), then the group's own.
+      Message& group = *reflection.MutableMessage(&params, &field);
+      if (!spec.default_value().empty()) {
+        const std::unique_ptr<Message> filled = group_defaults(field, nullptr);
+        const Reflection& inner = *group.GetReflection();
+        for (int k = 0; k < field.message_type()->field_count(); ++k) {
+          const FieldDescriptor* member = field.message_type()->field(k);
+          if (member->is_repeated() && inner.FieldSize(group, member) > 0) {
+            filled->GetReflection()->ClearField(filled.get(), member);
+          }
+        }
+        filled->MergeFrom(group);
+        group.CopyFrom(*filled);
+      }
+      complete_params(group, name);
       continue;
     }
     if (field.has_presence() && !reflection.HasField(params, &field)) {
@@ -168,7 +209,7 @@ std::string describe_params(const Descriptor& descriptor, bool markdown) {
   if (markdown) {
     out << "| parameter | type | default | range | unit | meaning |\n|---|---|---|---|---|---|\n";
   }
-  describe(descriptor, "", markdown, out);
+  describe(descriptor, "", markdown, nullptr, out);
   return out.str();
 }
 
@@ -182,6 +223,37 @@ std::string params_genome(const Descriptor& descriptor) {
 
 std::string params_problem(const Descriptor& descriptor) {
   return descriptor.options().GetExtension(proto::problem_params).problem();
+}
+
+}  // namespace evo::algorithms
+
+namespace evo::algorithms {
+namespace {
+
+// The path of the parameter that `name` was (formerly) or, with `by_formerly` false, is
+// called, searching nested groups too; empty if none.
+std::string search_param(const Descriptor& descriptor, const std::string& name, bool by_formerly) {
+  for (int i = 0; i < descriptor.field_count(); ++i) {
+    const FieldDescriptor& field = *descriptor.field(i);
+    const auto& formerly = spec_of(field).formerly();
+    if (by_formerly ? std::find(formerly.begin(), formerly.end(), name) != formerly.end()
+                    : field.name() == name) {
+      return field.name();
+    }
+    if (field.cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && !field.is_map() &&
+        !field.is_repeated()) {
+      const std::string inner = search_param(*field.message_type(), name, by_formerly);
+      if (!inner.empty()) return field.name() + "." + inner;
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string find_param(const Descriptor& descriptor, const std::string& name) {
+  const std::string renamed = search_param(descriptor, name, true);
+  return renamed.empty() ? search_param(descriptor, name, false) : renamed;
 }
 
 }  // namespace evo::algorithms

@@ -12,10 +12,17 @@
 namespace evo::algorithms {
 
 /// Fills every unset parameter of `params` that has a default with it and checks every
-/// parameter against its bounds, recursing into set message fields. `path` names the message
+/// parameter against its bounds. Message fields (groups of parameters such as a robot's
+/// physics) are always filled in: the job's values first, then the defaults the field's
+/// default_value text gives, then the group's own. `path` names the message
 /// in errors ("problem.bench_rastrigin"). @throws InvalidInput "PATH.FIELD: VALUE is outside
 /// [MIN, MAX]", "PATH.FIELD: required", or "PATH.FIELD: VALUE is not a whole number".
 void complete_params(google::protobuf::Message& params, const std::string& path);
+
+/// The path ("physics.iterations") of the parameter of `descriptor` that an untyped job
+/// file's `params`/`options` key `name` stands for: the field that lists it in `formerly`,
+/// else a field of that name, nested groups searched too; empty if none.
+std::string find_param(const google::protobuf::Descriptor& descriptor, const std::string& name);
 
 /// The parameters of `descriptor`, one per line (markdown: a table row each), with type,
 /// default, range, unit and meaning; nested messages' fields are named "outer.inner".

@@ -146,10 +146,12 @@ std::unique_ptr<google::protobuf::Message> typed_params(const proto::ProblemSpec
   if (!spec.params().empty() || !spec.options().empty()) {
     const std::string key =
         !spec.params().empty() ? spec.params().begin()->first : spec.options().begin()->first;
+    const std::string now = find_param(params, key);
     throw InvalidInput(std::string("problem.") + (spec.params().empty() ? "options" : "params") +
                        "[\"" + key + "\"]: problem " + spec.name() +
-                       " takes typed parameters: write them in " + path + " { ... } (" +
-                       "`evo problems " + spec.name() + "` lists them)");
+                       " takes typed parameters: write them in " + path + " { ... }" +
+                       (now.empty() ? "" : "; this one is now " + path + "." + now) +
+                       " (`evo problems " + spec.name() + "` lists them)");
   }
   // Another problem's parameters, or typed parameters for an untyped problem, are errors.
   for (int i = 0; i < descriptor->field_count(); ++i) {

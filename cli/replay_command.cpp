@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/params.hpp"
+#include "algorithms/problem.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "coordinator/genome_file.hpp"
@@ -140,7 +142,19 @@ int replay_command(int argc, char** argv) {
     // The simulated time of the replay, for the problems with a max_time (robots).
     const double seconds = args.number_or("duration", 0.0, 1e-3, 1e7);
     (void)duration;
-    coordinator::set_job_field(job.spec, "problem.params.max_time", std::to_string(seconds));
+    // The episode length is the problem's max_time parameter, wherever its message has it
+    // (lgp.biped26: stop.max_time); untyped problems read it from params.
+    std::string path = "problem.params.max_time";
+    const std::string& name = job.spec.problem().name();
+    if (const auto* params = sim::process_problems().params_descriptor(name)) {
+      const auto* field = algorithms::problem_spec_field(*params);
+      const std::string inner = algorithms::find_param(*params, "max_time");
+      if (field == nullptr || inner.empty()) {
+        throw InvalidInput("--duration: problem " + name + " has no episode length (max_time)");
+      }
+      path = "problem." + field->name() + "." + inner;
+    }
+    coordinator::set_job_field(job.spec, path, format_number(seconds));
   }
   apply_set_options(args, job);
   // Gait modulation at run time (cpg.biped14, thesis §5.5.2): the schedule of bias, time-scale,

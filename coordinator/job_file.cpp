@@ -34,6 +34,51 @@ constexpr std::size_t kMaxJobNameLength = 64;
 // Ours: far above any genome's text (an 84-gene CPG genome is about 2 KiB).
 constexpr std::uintmax_t kMaxGenomeFileBytes = std::uintmax_t{16} << 20;
 
+// The text between the first pair of quotes after `after` in `message`; empty if none.
+std::string quoted_after(const std::string& message, const std::string& after) {
+  const std::size_t at = message.find(after);
+  if (at == std::string::npos) return "";
+  const std::size_t open = message.find('"', at + after.size());
+  const std::size_t close = open == std::string::npos ? open : message.find('"', open + 1);
+  return close == std::string::npos ? "" : message.substr(open + 1, close - open - 1);
+}
+
+// The names a misspelt field or enum value could have been, for the parser's two messages
+// that do not list them: `Message type "T" has no field named "F".` gets T's fields, and
+// `Unknown enumeration value of "V" for field "F".` the values of every enum a field named F
+// of a job can hold.
+std::string valid_names_hint(const std::string& message) {
+  using google::protobuf::Descriptor;
+  std::string names;
+  const auto add = [&](const std::string& name) { names += (names.empty() ? "" : ", ") + name; };
+  if (message.find("has no field named") != std::string::npos) {
+    const Descriptor* type = google::protobuf::DescriptorPool::generated_pool()->FindMessageTypeByName(
+        quoted_after(message, "Message type"));
+    if (type == nullptr) return "";
+    for (int i = 0; i < type->field_count(); ++i) add(type->field(i)->name());
+    return names.empty() ? "" : " (its fields: " + names + ")";
+  }
+  if (message.find("Unknown enumeration value") == std::string::npos) return "";
+  const std::string field = quoted_after(message, "for field");
+  std::vector<const Descriptor*> open{proto::JobSpec::descriptor()};
+  std::set<const Descriptor*> seen{open.front()};
+  std::set<const google::protobuf::EnumDescriptor*> listed;
+  while (!open.empty()) {
+    const Descriptor* type = open.back();
+    open.pop_back();
+    for (int i = 0; i < type->field_count(); ++i) {
+      const auto* f = type->field(i);
+      if (f->enum_type() != nullptr && f->name() == field && listed.insert(f->enum_type()).second) {
+        for (int v = 0; v < f->enum_type()->value_count(); ++v) add(f->enum_type()->value(v)->name());
+      }
+      if (f->message_type() != nullptr && seen.insert(f->message_type()).second) {
+        open.push_back(f->message_type());
+      }
+    }
+  }
+  return names.empty() ? "" : " (valid values: " + names + ")";
+}
+
 // Collects the text-format parser's errors as "SOURCE:LINE:COL: message" (1-based).
 class CollectErrors final : public google::protobuf::io::ErrorCollector {
  public:
@@ -43,7 +88,7 @@ class CollectErrors final : public google::protobuf::io::ErrorCollector {
                 const std::string& message) override {
     // A plugin problem's parameter message is known only once its plugin is loaded.
     const bool plugin_type = message.find("stored in google.protobuf.Any") != std::string::npos;
-    errors_.push_back(format(line, column, message) +
+    errors_.push_back(format(line, column, message) + valid_names_hint(message) +
                       (plugin_type ? " (a plugin's parameters: load the plugin with --plugin "
                                      "PATH or EVO_PLUGIN_PATH)"
                                    : ""));

@@ -4,7 +4,9 @@
 # Paths from the source root: the wire's own files, the custom options that document typed
 # parameters, and each problem's parameter messages (beside the problems, in sim/problems/params).
 set(EVO_PROTOS proto/options proto/evo proto/algorithms proto/checkpoint sim/problems/params/bench
-    sim/problems/params/uf)
+    sim/problems/params/uf sim/problems/params/robot sim/problems/params/gait
+    sim/problems/params/cpg sim/problems/params/lgp)
+set(EVO_PROTOS ${EVO_PROTOS} PARENT_SCOPE)  # cmake/install.cmake installs the same files
 set(EVO_PROTO_SOURCES)
 foreach(name ${EVO_PROTOS})
   set(out ${CMAKE_BINARY_DIR}/${name}.pb.cc ${CMAKE_BINARY_DIR}/${name}.pb.h)

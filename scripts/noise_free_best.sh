@@ -17,10 +17,12 @@ for method_dir in "$dir"/*/; do
   for run in "$method_dir"seed*/; do
     [[ -f "$run/best.textproto" ]] || continue
     reported=$(sed -n 's/^fitness: //p' "$run/best.textproto" | head -1)
+    # The problem's parameter field: gait.kondo17 -> problem.gait_kondo17.
+    field=problem.$(sed -n '/^problem {/,/^}/s/^ *name: "\([a-z0-9.]*\)".*/\1/p' "$run/job.textproto" | head -1 | tr . _)
     "$evo" replay "$run/job.textproto" "$run/best.textproto" --out "$scratch/r" \
-      --set problem.params.slip=0 --set problem.params.backlash=0 \
-      --set problem.params.deadband=0 --set problem.params.jitter=0 \
-      --set problem.params.trials=1 > /dev/null 2>&1
+      --set "$field.noise.slip=0" --set "$field.noise.backlash=0" \
+      --set "$field.noise.deadband=0" --set "$field.noise.jitter=0" \
+      --set "$field.noise.trials=1" > /dev/null 2>&1
     clean=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["fitness"])' \
       "$scratch/r/best_path.json")
     rows+=("$reported $clean")

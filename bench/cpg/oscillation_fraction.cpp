@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     const char* model;
     const char* thesis;
   };
-  const Row rows[] = {{"oscillator", "> 90 %"}, {"matsuoka", "~ 30 %"}, {"ctrnn", "< 1 %"}, {"ekeberg", "< 1 %"}};
+  const Row rows[] = {{"OSCILLATOR", "> 90 %"}, {"MATSUOKA", "~ 30 %"}, {"CTRNN", "< 1 %"}, {"EKEBERG", "< 1 %"}};
   std::printf("%d random 5-unit networks per model, seed %llu (thesis §5.4.1)\n", n,
               static_cast<unsigned long long>(seed));
   std::printf("%-11s %12s %10s %18s %10s %12s %14s\n", "model", "oscillating", "thesis",
@@ -49,7 +49,9 @@ int main(int argc, char** argv) {
   for (const Row& row : rows) {
     evo::proto::ProblemSpec spec;
     spec.set_name("cpg.oscillation");
-    (*spec.mutable_options())["model"] = row.model;
+    evo::proto::CpgPilotNetwork::Model model = evo::proto::CpgPilotNetwork::MATSUOKA;
+    evo::proto::CpgPilotNetwork::Model_Parse(row.model, &model);
+    spec.mutable_cpg_oscillation()->mutable_network()->set_model(model);
     const auto problem = evo::sim::builtin_problems().make(spec);
     evo::proto::VariationSpec variation;
     variation.mutable_vector();

@@ -121,8 +121,8 @@ int main(int argc, char** argv) {
 
   // A whole 36 s: every motor held (r26 = r0 + r0 stays inside the dead zone).
   evo::proto::ProblemSpec full = spec;
-  (*full.mutable_params())["slow_progress"] = 0;
-  (*full.mutable_params())["energy_budget"] = 0;
+  full.mutable_lgp_biped26()->set_slow_progress(false);
+  full.mutable_lgp_biped26()->mutable_stop()->set_energy_budget(0);
   const auto full_problem = evo::sim::builtin_problems().make(full);
   std::vector<evo::proto::Genome> hold(quick ? 2 : 8);
   for (auto& g : hold) {

@@ -5,8 +5,9 @@
 //     fraction over random genomes is bench/cpg/oscillation_fraction.
 //   cpg.signal: evolve a network towards one cycle of a target signal (examples/signals/);
 //     fitness = 1 / least-squares error (thesis §5.4.2).
-// Options: model = ekeberg | ctrnn | matsuoka | oscillator; signal (cpg.signal) = a signal
-// file. Params: max_units, dt (RK4 step), settle, duration / cycles. A network that diverges
+// Parameters: CpgOscillationParams and CpgSignalParams (sim/problems/params/cpg.proto; the
+// network's CPG model, units and RK4 step, the settling time, and the duration or the target
+// signal and cycles compared). A network that diverges
 // (NaN, inf or a state beyond 1e6) ends the evaluation with fitness 0 and measure diverged 1.
 
 #include <algorithm>
@@ -25,6 +26,7 @@
 #include "sim/problems/detail/real_genome.hpp"
 #include "sim/problems/detail/replay_files.hpp"
 #include "sim/problems/detail/target_signal.hpp"
+#include "sim/problems/params/cpg.pb.h"
 
 namespace evo::sim {
 namespace {
@@ -34,17 +36,12 @@ namespace cpg = algorithms::cpg;
 /// Thesis §5.4.1: "If the output signal amplitude ... exceeded a value of 0.1, defined as
 /// peak-to-peak value, it was considered as oscillating."
 constexpr double kThesisOscillationThreshold = 0.1;
-// Ours (the thesis gives no integration details): RK4 step 2 ms, stable for the fastest time
-// constant the genome allows (Matsuoka τ_u / 4 = 6.25 ms); 10 s simulated, amplitude measured
-// over the last 5 s, after transients.
-constexpr double kDefaultStep = 0.002;
-constexpr double kDefaultOscillationSeconds = 10.0;
-constexpr double kDefaultOscillationSettle = 5.0;
-// Ours: cpg.signal compares 2 cycles after 3 s of settling, sampled every 10 ms, at the best
-// cyclic phase shift of the target (the thesis does not say how phase was handled; a network's
-// phase depends only on its initial state, which is not what the study measured).
-constexpr double kDefaultSignalSettle = 3.0;
-constexpr int kDefaultSignalCycles = 2;
+// Ours (the thesis gives no integration details; the defaults are cpg.proto's): RK4 step
+// 2 ms, stable for the fastest time constant the genome allows (Matsuoka τ_u / 4 = 6.25 ms);
+// cpg.oscillation simulates 10 s and measures the amplitude over the last 5 s, after
+// transients; cpg.signal compares 2 cycles after 3 s of settling, sampled every 10 ms, at the
+// best cyclic phase shift of the target (the thesis does not say how phase was handled; a
+// network's phase depends only on its initial state, which is not what the study measured).
 constexpr double kSignalSampleEvery = 0.01;
 // Guard: 1/error of an exact fit.
 constexpr double kMinError = 1e-12;
@@ -52,17 +49,21 @@ constexpr double kMinError = 1e-12;
 struct PilotConfig {
   cpg::Model model{cpg::Model::kMatsuoka};
   int max_units{cpg::kPilotMaxUnits};
-  double step{kDefaultStep};
+  double step{0.002};
   double settle{0.0};
 };
 
-PilotConfig read_config(const proto::ProblemSpec& spec, double default_settle) {
+PilotConfig read_config(const proto::CpgPilotNetwork& network, double settle) {
   PilotConfig c;
-  const auto model = spec.options().find("model");
-  if (model != spec.options().end()) c.model = cpg::parse_model(model->second, "problem.options.model");
-  c.max_units = detail::int_param_or(spec, "max_units", cpg::kPilotMaxUnits, 1, 20);
-  c.step = algorithms::param_or(spec, "dt", kDefaultStep, 1e-5, 0.005);
-  c.settle = algorithms::param_or(spec, "settle", default_settle, 0.0, 1000.0);
+  switch (network.model()) {
+    case proto::CpgPilotNetwork::EKEBERG: c.model = cpg::Model::kEkeberg; break;
+    case proto::CpgPilotNetwork::CTRNN: c.model = cpg::Model::kCtrnn; break;
+    case proto::CpgPilotNetwork::OSCILLATOR: c.model = cpg::Model::kOscillator; break;
+    default: c.model = cpg::Model::kMatsuoka; break;
+  }
+  c.max_units = network.max_units();
+  c.step = network.time_step();
+  c.settle = settle;
   return c;
 }
 
@@ -253,27 +254,22 @@ class CpgSignal final : public algorithms::Problem {
 }  // namespace
 
 void register_cpg_pilot(algorithms::ProblemRegistry& registry) {
-  registry.add("cpg.oscillation",
-               "does a random CPG network oscillate (peak-to-peak > 0.1)? thesis §5.4.1",
-               [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
-                 algorithms::reject_unknown_params(spec, {"model", "max_units", "dt", "settle", "duration"});
-                 const PilotConfig config = read_config(spec, kDefaultOscillationSettle);
-                 const double duration = algorithms::param_or(spec, "duration", kDefaultOscillationSeconds, 0.01, 1000.0);
-                 if (config.settle >= duration) {
-                   throw InvalidInput("problem.params.settle: must be below duration");
-                 }
-                 return std::make_unique<CpgOscillation>(config, duration);
-               });
-  registry.add("cpg.signal",
-               "evolve a CPG network towards a target signal, fitness 1/least-squares error; thesis §5.4.2",
-               [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
-                 algorithms::reject_unknown_params(spec, {"model", "signal", "max_units", "dt", "settle", "cycles"});
-                 const PilotConfig config = read_config(spec, kDefaultSignalSettle);
-                 const int cycles = detail::int_param_or(spec, "cycles", kDefaultSignalCycles, 1, 100);
-                 const auto signal = spec.options().find("signal");
-                 const std::string file = signal == spec.options().end() ? "signals/hip.signal" : signal->second;
-                 return std::make_unique<CpgSignal>(config, detail::TargetSignal::load(file), cycles);
-               });
+  registry.add<proto::CpgOscillationParams>(
+      [](const proto::CpgOscillationParams& params,
+         const proto::ProblemSpec&) -> std::unique_ptr<const algorithms::Problem> {
+        if (params.settle_time() >= params.duration()) {
+          throw InvalidInput("problem.cpg_oscillation.settle_time: must be below duration");
+        }
+        return std::make_unique<CpgOscillation>(read_config(params.network(), params.settle_time()),
+                                                params.duration());
+      });
+  registry.add<proto::CpgSignalParams>(
+      [](const proto::CpgSignalParams& params,
+         const proto::ProblemSpec&) -> std::unique_ptr<const algorithms::Problem> {
+        return std::make_unique<CpgSignal>(read_config(params.network(), params.settle_time()),
+                                           detail::TargetSignal::load(params.signal()),
+                                           params.cycles());
+      });
 }
 
 }  // namespace evo::sim

@@ -29,35 +29,24 @@
 // ahead, so its scale is offset from ours (its start pose, units and fall rule are not
 // given); "> 2.5" means d_left + d_right > 2.5 m here.
 //
-// Parameters (paper defaults; ours where the paper gives none):
-//   time_step 0.008 s (2500 steps = 20 s), max_time 20 s, w 10 (W), move_tolerance
-//   0.02 rad and move_max_steps 63 (0.5 s) (ours), initial_length_mean 20 (sd 5, in
-//   [1, 256]), max_length 256, obstacle_height_fraction 0, lift_spring_constant 0 N/m,
-//   min_swing_time 0.05 s, quick_step_iterations 40, servo_units 1 (paper: integer
-//   servo set values; 0 = target angles in rad), motor_speed_scale 1 (multiplies the
-//   model file's preset joint speeds), friction 1 (the floor's Coulomb mu, ours).
-// Option start_pose (ours, both LGP bipeds): "dof=degrees,..." a pose the servos take over
-// settle_time (2 s, the first half moving there evenly) before the evaluation starts, and
-// from which it is measured (h_start, the feet's start, the fall rule, the energy); the
-// state registers start at its set values. Param synchronised_moves (ours, 0): the joints of
-// a move arrive together, the farthest at its preset speed (a keyframe servo controller),
-// instead of each servo at its full speed. Crouched (examples/lgp_biped12_crouch.textproto:
-// knees 90 degrees, head at 0.85) with synchronised moves, standing up scores 1.51 at W = 10,
-// Paper II's "around 1.5 indicate a standstill"; each servo at full speed it falls over.
-// Param rest_stop (ours, 0): end an evaluation (end 8) at a fixed point of the state map
-// once the robot has been at rest for 0.5 s; eq. 1 is then what the full run would give.
-// Param servo_zero (ours, 128): the set value of angle 0; 0 gives signed set values in
-// [-128, 127], where x - x is the straight pose (the crouched job file uses it).
-// Option model: a model file (default models/biped12.model). Option active_joints: the
-// joints the program moves (comma-separated), the others keep their start state; unset: all.
-// Params exact (1, the default here: dWorldStep; 0: QuickStep) and weld_held (ours, 0; 1
-// needs active_joints: every DOF it leaves out is welded, its links merged into one rigid
-// body, not servo-held), option weld_joints as in lgp.biped26. step_share, coast_stop, stall_progress, heading_stop, push_trials
-// and push_impulse as in lgp.biped26 (ours, off): step_share scales d_left + d_right by
-// 1 - s + s q, q the share of that travel made in swings (measure swing_share). Measure state_period: the period of the target-state
-// sequence at the end (1: a fixed point, the robot holds a pose once its move is done; k: a
-// cycle of k states; 0: the last state had not come before). The sequence depends on the
-// program alone (the registers hold targets, not measured angles), so a walk needs k >= 2.
+// Parameters: LgpBiped12Params (sim/problems/params/lgp.proto; `evo problems lgp.biped12`).
+// Ours where the paper gives none: move_tolerance 0.02 rad and move_max_steps 63 (0.5 s).
+// start_pose (ours, both LGP bipeds): a pose the servos take over its settle_time (2 s, the
+// first half moving there evenly) before the evaluation starts, and from which it is measured
+// (h_start, the feet's start, the fall rule, the energy); the state registers start at its
+// set values. synchronised_moves (ours): the joints of a move arrive together, the farthest
+// at its preset speed (a keyframe servo controller), instead of each servo at its full speed.
+// Crouched (examples/lgp_biped12_crouch.textproto: knees 90 degrees, head at 0.85) with
+// synchronised moves, standing up scores 1.51 at W = 10, Paper II's "around 1.5 indicate a
+// standstill"; each servo at full speed it falls over. rest_stop (ours): end an evaluation
+// (end 8) at a fixed point of the state map once the robot has been at rest for 0.5 s; eq. 1
+// is then what the full run would give. servo_zero (ours, 128): the set value of angle 0; 0
+// gives signed set values in [-128, 127], where x - x is the straight pose (the crouched job
+// file uses it). The physics is EXACT by default here. Measure state_period: the period of
+// the target-state sequence at the end (1: a fixed point, the robot holds a pose once its move
+// is done; k: a cycle of k states; 0: the last state had not come before). The sequence
+// depends on the program alone (the registers hold targets, not measured angles), so a walk
+// needs k >= 2.
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -65,13 +54,11 @@
 #include "algorithms/lgp/paper_defaults.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/lgp_biped.hpp"
-#include "sim/problems/detail/real_genome.hpp"
+#include "sim/problems/params/lgp.pb.h"
 
 namespace evo::sim {
 namespace {
 
-constexpr double kPaperMaxTime = 20.0;   // s: 2500 steps
-constexpr double kPaperWeight = 10.0;    // "in the order of 10"
 constexpr double kDefaultMoveTolerance = 0.02;  // rad, ours
 constexpr int kDefaultMoveMaxSteps = 63;        // 0.5 s at 0.008 s, ours
 // Paper II: "a register state vector Reg = [Reg1, ..., Regk] of k integers, each of the
@@ -80,48 +67,32 @@ constexpr int kDefaultMoveMaxSteps = 63;        // 0.5 s at 0.008 s, ours
 // [0, 255]". Ours: 128 is the start pose (angle 0), 180 degrees over 255 units (an RC
 // servo's range, as elvina12).
 constexpr double kPaperServoMaxValue = 255.0;
-constexpr double kServoZero = 128.0;                                 // ours
+constexpr double kServoZero = 128.0;                           // ours: the default servo_zero
 constexpr double kServoRadPerUnit = std::numbers::pi / 255.0;  // ours
-constexpr double kDefaultServoUnits = 1.0;  // the paper's integer registers
 
 }  // namespace
 
 void register_lgp_biped12(algorithms::ProblemRegistry& registry) {
-  registry.add(
-      "lgp.biped12",
-      "Paper II: open-loop LGP (one program run = one move) for a 12-DOF humanoid in ODE",
-      [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
-        algorithms::reject_unknown_params(
-            spec, {"model", "time_step", "max_time", "w", "move_tolerance", "move_max_steps",
-                   "initial_length_mean", "initial_length_min", "initial_length_max",
-                   "max_length", "obstacle_height_fraction", "lift_spring_constant",
-                   "min_swing_time", "motor_speed_scale", "quick_step_iterations", "servo_units",
-                   "friction", "active_joints", "stop_margin", "exact", "weld_held", "weld_joints", "step_share",
-                   "coast_stop", "stall_progress", "heading_stop", "start_pose", "settle_time", "synchronised_moves", "rest_stop", "servo_zero",
-                   "push_trials", "push_impulse"});
+  registry.add<proto::LgpBiped12Params>(
+      [](const proto::LgpBiped12Params& params,
+         const proto::ProblemSpec&) -> std::unique_ptr<const algorithms::Problem> {
         detail::LgpBipedSettings settings;
         settings.controller = detail::LgpController::kOpenLoopStates;
-        settings.world = paper2_world_config();
-        settings.max_time = kPaperMaxTime;
         settings.schema = algorithms::lgp::paper2_schema();
-        settings.schema.set_initial_length_min(1);
-        settings.schema.set_initial_length_max(settings.schema.max_length());
-        detail::read_common_lgp_biped_params(spec, settings, "models/biped12.model");
-        settings.weight_w = algorithms::param_or(spec, "w", kPaperWeight, 0.0, 1e6);
-        settings.move_tolerance =
-            algorithms::param_or(spec, "move_tolerance", kDefaultMoveTolerance, 1e-6, 10.0);
-        settings.move_max_steps =
-            detail::int_param_or(spec, "move_max_steps", kDefaultMoveMaxSteps, 1, 100000);
-        settings.synchronised_moves = detail::int_param_or(spec, "synchronised_moves", 0, 0, 1) == 1;
-        settings.rest_stop = detail::int_param_or(spec, "rest_stop", 0, 0, 1) == 1;
-        settings.servo_units = algorithms::param_or(spec, "servo_units", kDefaultServoUnits, 0.0, 1.0) >= 0.5;
-        // servo_zero (ours): the set value of angle 0, the 256 set values around it; 0 makes
-        // them signed, [-128, 127], so that x - x is the straight pose as in radians.
-        settings.servo_zero = std::round(algorithms::param_or(spec, "servo_zero", kServoZero, 0.0, kServoZero));
+        detail::read_common_lgp_biped_params(
+            detail::lgp_biped_groups(params, "problem.lgp_biped12"), settings);
+        settings.weight_w = params.w();
+        settings.move_tolerance = kDefaultMoveTolerance;
+        settings.move_max_steps = kDefaultMoveMaxSteps;
+        settings.synchronised_moves = params.synchronised_moves();
+        settings.rest_stop = params.rest_stop();
+        settings.servo_units = params.servo_units();
+        // The set value of angle 0, the 256 set values around it; 0 makes them signed,
+        // [-128, 127], so that x - x is the straight pose as in radians.
+        settings.servo_zero = params.servo_zero();
         settings.servo_min_value = settings.servo_zero - kServoZero;
         settings.servo_max_value = settings.servo_zero - kServoZero + kPaperServoMaxValue;
         settings.servo_rad_per_unit = kServoRadPerUnit;
-        settings.energy_budget = 0.0;
         settings.slow_progress = false;
         return std::make_unique<detail::LgpBipedProblem>("lgp.biped12", std::move(settings));
       });

@@ -153,9 +153,9 @@ TEST(JobFile, AnOldFormParameterOfATypedProblemNamesTheNewField) {
 }
 
 TEST(JobFile, BadParamInAMultiLineEntryNamesTheValueLine) {
-  // An untyped problem's params map (cpg.oscillation's "duration").
+  // An untyped problem's params map (cpg.biped14's "duration").
   auto lines = base_lines();
-  lines[2] = "  name: \"cpg.oscillation\"";
+  lines[2] = "  name: \"cpg.biped14\"";
   lines[3] = "  params { key: \"other\" value: 1 }";
   lines.insert(lines.begin() + 4, {"  params {", "    key: \"duration\"", "    value: 0", "  }"});
   // The "duration" entry spans lines 5-8 with its value on line 7; "other" (line 4) is rejected

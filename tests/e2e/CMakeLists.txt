@@ -59,3 +59,7 @@ target_compile_definitions(plugin_e2e_test PRIVATE
 evo_test(external_e2e_test external_e2e_test.cpp)
 target_link_libraries(external_e2e_test PRIVATE evo_test_harness)
 add_dependencies(external_e2e_test evo)
+
+evo_test(examples_e2e_test examples_e2e_test.cpp)
+target_link_libraries(examples_e2e_test PRIVATE evo_test_harness)
+add_dependencies(examples_e2e_test evo)

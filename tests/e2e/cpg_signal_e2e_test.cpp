@@ -19,8 +19,8 @@ using ::testing::HasSubstr;
 std::string signal_job(const std::string& name, const std::string& model, int evaluations) {
   std::ostringstream t;
   t << "name: \"" << name << "\"\n"
-    << "problem { name: \"cpg.signal\" options { key: \"model\" value: \"" << model << "\" }\n"
-    << "  options { key: \"signal\" value: \"signals/hip.signal\" } }\n"
+    << "problem { name: \"cpg.signal\" cpg_signal { network { model: " << model << " }\n"
+    << "  signal: \"signals/hip.signal\" } }\n"
     << "demes { count: 1 size: 60\n"
     << "  engine { generational { tournament_size: 8 p_best: 0.75 crossover_probability: 0\n"
     << "    mutation_probability: 1.0 elitism: 1 } }\n"
@@ -35,7 +35,7 @@ std::string signal_job(const std::string& name, const std::string& model, int ev
 
 TEST(CpgSignalEndToEnd, DistributedRunImprovesAndItsBestNetworkReplaysExactly) {
   TestEnv env("cpg-signal");
-  const auto job = env.write_file("job.textproto", signal_job("cpg-e2e", "matsuoka", 1800));
+  const auto job = env.write_file("job.textproto", signal_job("cpg-e2e", "MATSUOKA", 1800));
   const auto run_dir = env.dir() / "run";
   Process coordinator(env.dir(), "coordinator",
                       {"coordinator", job.string(), "--run-dir", run_dir.string(), "--quiet"});
@@ -72,7 +72,9 @@ TEST(CpgSignalEndToEnd, AJobWithAnUnknownModelIsRefusedNamingIt) {
   const auto job = env.write_file("job.textproto", signal_job("cpg-bad", "hodgkin_huxley", 100));
   Process validate(env.dir(), "validate", {"validate", job.string()});
   ASSERT_EQ(validate.wait(milliseconds(30000)), 2);
-  EXPECT_THAT(validate.err(), HasSubstr("hodgkin_huxley"));
+  EXPECT_THAT(validate.err(), HasSubstr("job.textproto:2:"));
+  EXPECT_THAT(validate.err(), HasSubstr("\"hodgkin_huxley\" for field \"model\". (valid values: "
+                                        "MATSUOKA, EKEBERG, CTRNN, OSCILLATOR)"));
 }
 
 }  // namespace

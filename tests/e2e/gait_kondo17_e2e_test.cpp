@@ -18,7 +18,7 @@ std::string gait_job(const std::string& name, int evaluations) {
   std::ostringstream t;
   // A 0.2 m course keeps the test short (T_SG about 17 s of simulated time).
   t << "name: \"" << name << "\"\n"
-    << "problem { name: \"gait.kondo17\" params { key: \"distance\" value: 0.2 } }\n"
+    << "problem { name: \"gait.kondo17\" gait_kondo17 { distance: 0.2 } }\n"
     << "demes { count: 1 size: 8\n"
     << "  engine { generational { tournament_size: 2 crossover_probability: 0\n"
     << "    mutation_probability: 1 elitism: 1 } }\n"

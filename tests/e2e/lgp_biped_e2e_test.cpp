@@ -17,7 +17,7 @@ using ::testing::HasSubstr;
 std::string biped_job(const std::string& name, int evaluations) {
   std::ostringstream t;
   t << "name: \"" << name << "\"\n"
-    << "problem { name: \"lgp.biped26\" options { key: \"model\" value: \"models/biped26_adult.model\" } }\n"
+    << "problem { name: \"lgp.biped26\" lgp_biped26 { model: \"models/biped26_adult.model\" } }\n"
     << "demes { count: 1 size: 32\n"
     << "  engine { steady_state { variant: FOUR_TOURNAMENT in_flight: 4 crossover_probability: 0.8\n"
     << "    mutation_probability: 0.5 } }\n"
@@ -61,7 +61,8 @@ TEST(LgpBipedEndToEnd, DistributedRunImprovesAndItsBestGaitReplaysExactly) {
   const auto out = env.dir() / "long";
   Process replay(env.dir(), "replay",
                  {"replay", run_dir.string(), "--out", out.string(), "--duration", "60", "--set",
-                  "problem.params.energy_budget=0", "--set", "problem.params.slow_progress=0"});
+                  "problem.lgp_biped26.stop.energy_budget=0", "--set",
+                  "problem.lgp_biped26.slow_progress=false"});
   ASSERT_EQ(replay.wait(milliseconds(120000)), 0) << replay.err();
   const std::string measures = read_file(out / "best_path.json");
   const auto time = json_number(measures, "time");

@@ -115,7 +115,7 @@ TEST(ReuseEndToEnd, LgpChildrenThatDifferOnlyInIntronsAreAnsweredAndTheRunIsUnch
     const std::string name = reuse ? "e2e-reuse-lgp-on" : "e2e-reuse-lgp-off";
     std::ostringstream t;
     t << "name: \"" << name << "\"\n"
-      << "problem { name: \"lgp.biped12\" params { key: \"max_time\" value: 0.4 } }\n"
+      << "problem { name: \"lgp.biped12\" lgp_biped12 { stop { max_time: 0.4 } } }\n"
       << "demes {\n  count: 1\n  size: 20\n"
       << "  engine { generational { tournament_size: 2 p_best: 1 crossover_probability: 0 "
       << "mutation_probability: 1 elitism: 0 } }\n"
@@ -150,7 +150,7 @@ TEST(ReuseEndToEnd, ReuseWithEvaluationNoiseIsRefusedNamingTheField) {
   const auto job = env.write_file(
       "job.textproto",
       "name: \"e2e-reuse-noise\"\n"
-      "problem { name: \"gait.kondo17\" params { key: \"slip\" value: 0.3 } }\n"
+      "problem { name: \"gait.kondo17\" gait_kondo17 { noise { slip: 0.3 } } }\n"
       "demes { count: 1 size: 10 engine { generational { } } variation { gait { } } }\n"
       "budget { evaluations: 20 }\n"
       "dispatch {\n  reuse_identical: true\n}\n");

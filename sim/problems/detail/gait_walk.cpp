@@ -73,6 +73,14 @@ void GaitWalkCache::count(bool resumed, std::uint64_t steps, std::uint64_t skipp
   counts_.skipped_steps += skipped_steps;
 }
 
+void apply_walk_noise(const proto::WalkNoise& noise, GaitWalkSettings& settings) {
+  settings.slip = noise.slip();
+  settings.backlash = noise.backlash();
+  settings.deadband = noise.deadband();
+  settings.jitter = noise.jitter();
+  settings.trials = noise.trials();
+}
+
 std::uint64_t trial_seed(std::uint64_t seed, int k) {
   // splitmix64's increment: distinct, well-mixed seeds for the trials of one evaluation.
   return seed + static_cast<std::uint64_t>(k) * 0x9e3779b97f4a7c15ULL;

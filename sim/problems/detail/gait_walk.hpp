@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "proto/evo.pb.h"
+#include "sim/problems/params/robot.pb.h"
 #include "sim/robots/articulated_model.hpp"
 #include "sim/robots/biped.hpp"
 #include "sim/robots/gait_measures.hpp"
@@ -67,6 +68,9 @@ struct GaitWalkSettings {
 
   bool noisy() const { return slip > 0.0 || backlash > 0.0 || deadband > 0.0 || jitter > 0.0; }
 };
+
+/// Sets the noise fields and trials of `settings` from a job's WalkNoise group.
+void apply_walk_noise(const proto::WalkNoise& noise, GaitWalkSettings& settings);
 
 /// Seed of trial `k` (0-based) of an evaluation with seed `seed` that takes several noisy
 /// trials (the problems' `trials` parameter); trial 0 uses the evaluation's own seed.

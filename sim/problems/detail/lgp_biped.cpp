@@ -11,14 +11,12 @@
 #include "algorithms/hash.hpp"
 #include "sim/problems/detail/real_genome.hpp"
 #include "sim/problems/detail/replay_files.hpp"
+#include "sim/problems/detail/robot_params.hpp"
 #include "sim/robots/gait_measures.hpp"
 #include "sim/text_tokens.hpp"
 
 namespace evo::sim::detail {
 namespace {
-
-constexpr double kLgpStopMargin = 0.035;  // rad
-
 
 namespace lgp = algorithms::lgp;
 
@@ -36,23 +34,6 @@ int signum_direction(double x, double kappa) {
   if (x > kappa) return 1;
   if (x < -kappa) return -1;
   return 0;
-}
-
-// The DOFs of the comma-separated joint names `list` (options.active_joints, weld_joints),
-// in the order given; `option` names the option in errors, `model_file` the model.
-std::vector<int> joint_list_dofs(const ArticulatedModel& m, const std::string& list, const std::string& option,
-                                 const std::string& model_file) {
-  std::vector<int> dofs;
-  for (const std::string& name : split_on(list, ',')) {
-    const int joint = m.find_joint(name);
-    if (joint < 0) {
-      throw InvalidInput("problem.options[\"" + option + "\"]: the model has no joint \"" + name +
-                         "\" (joints are named in " + model_file + ")");
-    }
-    const int first = m.joint_first_dof[static_cast<std::size_t>(joint)];
-    for (int d = first; d < first + m.joint_dof_count(static_cast<std::size_t>(joint)); ++d) dofs.push_back(d);
-  }
-  return dofs;
 }
 
 }  // namespace
@@ -87,7 +68,9 @@ LgpBipedProblem::LgpBipedProblem(std::string name, LgpBipedSettings settings)
       holds = step_biped(settings_.model, data) != StepStatus::kBlownUp && !data.fallen();
     }
     if (!holds) {
-      throw InvalidInput("problem.options[\"start_pose\"]: the robot falls while it takes this pose "
+      std::string field = name_;
+      std::replace(field.begin(), field.end(), '.', '_');
+      throw InvalidInput("problem." + field + ".start_pose: the robot falls while it takes this pose "
                          "(settle_time " + std::to_string(settings_.settle_time) + " s)");
     }
   }
@@ -96,7 +79,7 @@ LgpBipedProblem::LgpBipedProblem(std::string name, LgpBipedSettings settings)
 void LgpBipedProblem::build_mirror() {
   const ArticulatedModel& model = settings_.model;
   if (settings_.controller != LgpController::kClosedLoopSignum) {
-    throw InvalidInput("problem.params[\"mirror\"]: only for the closed-loop controller (lgp.biped26)");
+    throw InvalidInput("mirror: only for the closed-loop controller (lgp.biped26)");
   }
   if (std::abs(model.forward[0] - 1.0) > 1e-9) {
     throw InvalidInput("problem.params[\"mirror\"]: needs a model whose forward axis is +x (" +
@@ -587,103 +570,78 @@ OpenLoopState next_open_loop_state(const LgpBipedSettings& settings, std::size_t
   return {value, std::clamp((value - zero) * unit, lower, upper)};
 }
 
-void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettings& settings,
-                                  const std::string& default_model) {
-  const auto option = spec.options().find("model");
-  const std::string model = option == spec.options().end() ? default_model : option->second;
+void read_common_lgp_biped_params(const LgpBipedGroups& groups, LgpBipedSettings& settings) {
+  const std::string& path = groups.path;
+  const std::string& model = groups.model;
   settings.model = load_articulated_model(model);
-  settings.world.time_step =
-      algorithms::param_or(spec, "time_step", settings.world.time_step, 1e-4, 0.05);
-  settings.world.quick_step_iterations = int_param_or(
-      spec, "quick_step_iterations", settings.world.quick_step_iterations, 1, 1000);
-  settings.max_time = algorithms::param_or(spec, "max_time", settings.max_time, 0.01, 1e6);
-  settings.world.contact.friction =
-      algorithms::param_or(spec, "friction", settings.world.contact.friction, 0.01, 100.0);
-  settings.options.obstacle_height_fraction =
-      algorithms::param_or(spec, "obstacle_height_fraction", 0.0, 0.0, 2.0);
-  settings.options.lift_spring_constant =
-      algorithms::param_or(spec, "lift_spring_constant", 0.0, 0.0, 1e6);
-  settings.options.speed_scale =
-      algorithms::param_or(spec, "motor_speed_scale", 1.0, 1e-3, 100.0);
-  // Holds are kept 2 degrees inside the stops (BipedOptions::servo_stop_margin: on a stop ODE
-  // drives a motor with full-torque pulses); 0 is the world of the runs before 2026-12-18.
-  settings.options.servo_stop_margin = algorithms::param_or(spec, "stop_margin", kLgpStopMargin, 0.0, 0.5);
-  settings.min_swing_time = algorithms::param_or(spec, "min_swing_time", settings.min_swing_time, 0.0, 10.0);
-  settings.step_share = algorithms::param_or(spec, "step_share", 0.0, 0.0, 1.0);
-  settings.coast_stop = int_param_or(spec, "coast_stop", 0, 0, 1) == 1;
-  settings.stall_progress = algorithms::param_or(spec, "stall_progress", 0.0, 0.0, 10.0);
-  settings.heading_stop = algorithms::param_or(spec, "heading_stop", 0.0, 0.0, 180.0);
-  settings.push_trials = int_param_or(spec, "push_trials", 0, 0, 16);
-  settings.push_impulse = algorithms::param_or(spec, "push_impulse", 0.0, 0.0, 1e4);
-  const auto joints = spec.options().find("active_joints");
-  if (joints != spec.options().end()) {
+  settings.world = robot_world(groups.physics);
+  apply_robot_options(groups.physics, groups.servos, settings.options);
+  settings.max_time = groups.stop.max_time();
+  settings.energy_budget = groups.stop.energy_budget();
+  settings.coast_stop = groups.stop.coast();
+  settings.stall_progress = groups.stop.has_stall_progress() ? groups.stop.stall_progress() : 0.0;
+  settings.heading_stop = groups.stop.has_heading() ? groups.stop.heading() : 0.0;
+  settings.options.obstacle_height_fraction = groups.obstacle_height_fraction;
+  settings.options.lift_spring_constant = groups.lift_spring_constant;
+  settings.step_share = groups.step_share;
+  settings.push_trials = groups.pushes.count();
+  settings.push_impulse = groups.pushes.impulse();
+  const proto::Joints& joints = groups.joints;
+  if (!joints.driven().empty()) {
     settings.active_dofs.assign(settings.model.num_dofs(), 0);
-    for (const int d : joint_list_dofs(settings.model, joints->second, "active_joints", model)) {
+    for (const int d : joint_dofs(settings.model, joints.driven(), path + ".joints.driven", model)) {
       settings.active_dofs[static_cast<std::size_t>(d)] = 1;
     }
   }
-  // Ours: a start pose the servos take before the evaluation starts, "dof=degrees,..." with
-  // the model's DOF names (a universal joint's are name.1 and name.2); unnamed DOFs stay at 0.
-  const auto pose = spec.options().find("start_pose");
-  if (pose != spec.options().end()) {
+  // A start pose the servos take before the evaluation starts, by the model's DOF names (a
+  // universal joint's are name.1 and name.2); unnamed DOFs stay at 0.
+  if (!groups.start_pose.angles().empty()) {
     const ArticulatedModel& m = settings.model;
-    const std::string where = "problem.options[\"start_pose\"]: ";
     settings.start_angles.assign(m.num_dofs(), 0.0);
-    for (const std::string& entry : split_on(pose->second, ',')) {
-      const std::size_t equals = entry.find('=');
-      const std::string name = entry.substr(0, equals);
+    for (const auto& [name, degrees] : groups.start_pose.angles()) {
+      const std::string where = path + ".start_pose.angles[\"" + name + "\"]: ";
       const auto dof = std::find(m.dof_name.begin(), m.dof_name.end(), name);
-      if (equals == std::string::npos || dof == m.dof_name.end()) {
-        throw InvalidInput(where + "\"" + entry + "\" is not DOF=DEGREES with a DOF of " + model);
+      if (dof == m.dof_name.end()) {
+        throw InvalidInput(where + "not a DOF of " + model);
       }
-      const std::string number = entry.substr(equals + 1);
-      const std::optional<double> degrees = parse_number(number);
       const auto d = static_cast<std::size_t>(dof - m.dof_name.begin());
-      const double angle = degrees.value_or(0.0) * std::numbers::pi / 180.0;
-      if (!degrees || angle < m.dof_lower_limit[d] || angle > m.dof_upper_limit[d]) {
-        throw InvalidInput(where + name + ": \"" + number + "\" is not an angle in degrees within the "
-                           "joint's limits");
+      const double angle = degrees * std::numbers::pi / 180.0;
+      if (!std::isfinite(degrees) || angle < m.dof_lower_limit[d] || angle > m.dof_upper_limit[d]) {
+        throw InvalidInput(where + std::to_string(degrees) + " degrees is not within the joint's limits");
       }
       settings.start_angles[d] = angle;
     }
   }
-  settings.settle_time = algorithms::param_or(spec, "settle_time", settings.settle_time, 0.0, 60.0);
-  // Ours: the solver and the held DOFs. exact = dWorldStep (ODE's exact LCP) instead of
-  // QuickStep, whose iteration noise lets held feet slide (docs/papers/lgp-bipeds.md); weld_held
-  // welds every DOF active_joints leaves out (they hold their start angle 0 anyway), so the
-  // solver has fewer bodies and rows.
-  const bool exact = int_param_or(spec, "exact", settings.world.method == StepMethod::kStandard ? 1 : 0, 0, 1) == 1;
-  settings.world.method = exact ? StepMethod::kStandard : StepMethod::kQuick;
-  if (int_param_or(spec, "weld_held", 0, 0, 1) == 1) {
+  settings.settle_time = groups.start_pose.settle_time();
+  // The held DOFs: weld_undriven welds every DOF `driven` leaves out (they hold their start
+  // angle 0 anyway), so the solver has fewer bodies and rows; `welded` welds the named joints
+  // and holds the other undriven ones by their servos.
+  if (joints.weld_undriven()) {
     if (settings.active_dofs.empty()) {
-      throw InvalidInput("problem.params.weld_held: needs options.active_joints (the DOFs it leaves "
+      throw InvalidInput(path + ".joints.weld_undriven: needs joints.driven (the DOFs it leaves "
                          "out are welded)");
     }
     settings.options.welded_dofs.clear();
     for (std::size_t d = 0; d < settings.active_dofs.size(); ++d) {
       if (settings.active_dofs[d] != 0) continue;
       if (!settings.start_angles.empty() && settings.start_angles[d] != 0.0) {
-        throw InvalidInput("problem.params.weld_held: welds " + settings.model.dof_name[d] +
-                           " at 0, and options.start_pose sets it to another angle");
+        throw InvalidInput(path + ".joints.weld_undriven: welds " + settings.model.dof_name[d] +
+                           " at 0, and start_pose sets it to another angle");
       }
       settings.options.welded_dofs.push_back(static_cast<int>(d));
     }
   }
-  // Ours: weld_joints "name,..." welds the named joints (all their DOFs) and holds the rest
-  // by their servos, e.g. the upper body of a robot whose servo-held legs matter: fewer
-  // bodies for the exact solver.
-  const auto weld = spec.options().find("weld_joints");
-  if (weld != spec.options().end()) {
+  if (!joints.welded().empty()) {
     const ArticulatedModel& m = settings.model;
-    const std::string where = "problem.options[\"weld_joints\"]: ";
-    for (const int d : joint_list_dofs(m, weld->second, "weld_joints", model)) {
+    const std::string where = path + ".joints.welded: ";
+    for (const int d : joint_dofs(m, joints.welded(), path + ".joints.welded", model)) {
       const auto u = static_cast<std::size_t>(d);
       const std::string& joint = m.joint_name[static_cast<std::size_t>(m.dof_joint[u])];
       if (settings.active_dofs.empty() || settings.active_dofs[u] != 0) {
-        throw InvalidInput(where + joint + " is driven by the program (options.active_joints)");
+        throw InvalidInput(where + joint + " is driven by the program (joints.driven)");
       }
       if (!settings.start_angles.empty() && settings.start_angles[u] != 0.0) {
-        throw InvalidInput(where + "welds " + m.dof_name[u] + " at 0, and options.start_pose sets it to another angle");
+        throw InvalidInput(where + "welds " + m.dof_name[u] + " at 0, and start_pose sets it to another angle");
       }
       auto& welded = settings.options.welded_dofs;
       if (std::find(welded.begin(), welded.end(), d) == welded.end()) welded.push_back(d);
@@ -691,18 +649,13 @@ void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettin
     std::sort(settings.options.welded_dofs.begin(), settings.options.welded_dofs.end());
   }
   auto& schema = settings.schema;
-  schema.set_initial_length_mean(
-      algorithms::param_or(spec, "initial_length_mean", schema.initial_length_mean(), 1, 1 << 16));
-  schema.set_initial_length_min(static_cast<std::uint32_t>(
-      int_param_or(spec, "initial_length_min", static_cast<int>(schema.initial_length_min()), 1, 1 << 16)));
-  schema.set_initial_length_max(static_cast<std::uint32_t>(
-      int_param_or(spec, "initial_length_max", static_cast<int>(schema.initial_length_max()), 1, 1 << 16)));
-  schema.set_max_length(static_cast<std::uint32_t>(
-      int_param_or(spec, "max_length", static_cast<int>(schema.max_length()), 1, 1 << 16)));
+  schema.set_initial_length_mean(groups.lengths.initial_mean());
+  schema.set_initial_length_min(static_cast<std::uint32_t>(groups.lengths.initial_min()));
+  schema.set_initial_length_max(static_cast<std::uint32_t>(groups.lengths.initial_max()));
+  schema.set_max_length(static_cast<std::uint32_t>(groups.lengths.max()));
   if (schema.initial_length_min() > schema.initial_length_max() ||
       schema.initial_length_max() > schema.max_length()) {
-    throw InvalidInput("problem.params.initial_length_max: need initial_length_min <= "
-                       "initial_length_max <= max_length");
+    throw InvalidInput(path + ".lengths.initial_max: need initial_min <= initial_max <= max");
   }
 }
 

@@ -51,6 +51,7 @@
 #include "algorithms/problem.hpp"
 #include "sim/gait_recording.hpp"
 #include "sim/robots/articulated_model.hpp"
+#include "sim/problems/params/lgp.pb.h"
 #include "sim/robots/biped.hpp"
 
 namespace evo::sim::detail {
@@ -216,7 +217,32 @@ OpenLoopState next_open_loop_state(const LgpBipedSettings& settings, std::size_t
 
 /// Reads the parameters both problems share (model option, time_step, max_time, the
 /// optional set-ups) into `settings`. @throws InvalidInput naming the parameter.
-void read_common_lgp_biped_params(const proto::ProblemSpec& spec, LgpBipedSettings& settings,
-                                  const std::string& default_model);
+/// The parameter groups both LGP bipeds take (sim/problems/params/lgp.proto).
+struct LgpBipedGroups {
+  std::string path;   // "problem.lgp_biped26", for errors
+  std::string model;  // the model file
+  const proto::Physics& physics;
+  const proto::Servos& servos;
+  const proto::Joints& joints;
+  const proto::StopRules& stop;
+  const proto::Pushes& pushes;
+  const proto::LgpLengths& lengths;
+  const proto::StartPose& start_pose;
+  double obstacle_height_fraction;
+  double lift_spring_constant;
+  double step_share;
+};
+
+/// The groups of either LGP biped's parameter message.
+template <class Params>
+LgpBipedGroups lgp_biped_groups(const Params& params, std::string path) {
+  return {std::move(path), params.model(), params.physics(), params.servos(), params.joints(),
+          params.stop(), params.pushes(), params.lengths(), params.start_pose(),
+          params.obstacle_height_fraction(), params.lift_spring_constant(), params.step_share()};
+}
+
+/// Reads the groups into `settings`: the model, world, servos, held and welded joints, stop
+/// rules, pushes, start pose and program lengths. @throws InvalidInput naming the field.
+void read_common_lgp_biped_params(const LgpBipedGroups& groups, LgpBipedSettings& settings);
 
 }  // namespace evo::sim::detail

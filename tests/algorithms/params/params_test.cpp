@@ -28,7 +28,7 @@ TEST(Params, UnsetParametersTakeTheirDeclaredDefaults) {
   EXPECT_TRUE(params.on());
   EXPECT_EQ(params.mode(), test::AllKinds::EXACT);
   EXPECT_FALSE(params.has_free());  // no default: stays unset
-  EXPECT_FALSE(params.has_inner());
+  EXPECT_TRUE(params.has_inner());   // a group is always filled in
 }
 
 TEST(Params, SetParametersAreKeptAndNestedMessagesCompleted) {
@@ -65,6 +65,32 @@ TEST(Params, BoundsAreCheckedNamingTheFieldAndTheRange) {
   params.mutable_inner()->set_gain(2);
   EXPECT_THAT([&] { complete_params(params, "problem.all"); },
               ThrowsMessage<InvalidInput>("problem.all.inner.gain: 2 is outside [0, 1]"));
+}
+
+TEST(Params, AGroupTakesTheJobsValuesThenItsFieldsDefaultsThenItsOwn) {
+  test::AllKinds params = valid();
+  params.mutable_tuned()->set_steps(9);
+  complete_params(params, "problem.all");
+  EXPECT_EQ(params.tuned().gain(), 0.25);  // the field's default_value
+  EXPECT_EQ(params.tuned().steps(), 9);    // the job's
+  EXPECT_THAT(params.tuned().joints(), ::testing::ElementsAre("hip"));
+  EXPECT_EQ(params.inner().steps(), 4);    // the group's own
+  // A repeated field the job sets replaces the default list.
+  test::AllKinds listed = valid();
+  listed.mutable_tuned()->add_joints("knee");
+  complete_params(listed, "problem.all");
+  EXPECT_THAT(listed.tuned().joints(), ::testing::ElementsAre("knee"));
+  // The help shows each group's effective defaults.
+  const std::string text = describe_params(*test::AllKinds::descriptor(), false);
+  EXPECT_THAT(text, HasSubstr("  tuned.gain (double, default 0.25, [0, 1])\n"));
+  EXPECT_THAT(text, HasSubstr("  inner.gain (double, default 0.5, [0, 1])\n"));
+}
+
+TEST(Params, AnOldNameOrAFieldNameFindsTheParametersPath) {
+  EXPECT_EQ(find_param(*test::AllKinds::descriptor(), "old_steps"), "inner.steps");
+  EXPECT_EQ(find_param(*test::AllKinds::descriptor(), "gain"), "inner.gain");
+  EXPECT_EQ(find_param(*test::AllKinds::descriptor(), "count"), "count");
+  EXPECT_EQ(find_param(*test::AllKinds::descriptor(), "nothing"), "");
 }
 
 TEST(Params, ARequiredParameterMustBeSet) {

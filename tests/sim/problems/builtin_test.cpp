@@ -59,12 +59,14 @@ TEST(BuiltinProblems, ProblemsThatIgnoreTheSeedGiveTheSameEvaluationForAnySeed) 
 }
 
 TEST(BuiltinProblems, EvaluationNoiseMakesAProblemDependOnTheSeed) {
-  const std::vector<std::pair<std::string, std::string>> noise{
-      {"gait.kondo17", "slip"}, {"es.gait", "backlash"}, {"cpg.biped14", "initial_state_noise"}};
-  for (const auto& [name, param] : noise) {
-    proto::ProblemSpec spec = test::spec_named(name);
-    (*spec.mutable_params())[param] = 0.1;
-    EXPECT_FALSE(builtin_problems().make(spec)->seed_independent()) << name << " " << param;
+  proto::ProblemSpec kondo = test::spec_named("gait.kondo17");
+  kondo.mutable_gait_kondo17()->mutable_noise()->set_slip(0.1);
+  proto::ProblemSpec es = test::spec_named("es.gait");
+  es.mutable_es_gait()->mutable_noise()->set_backlash(0.1);
+  proto::ProblemSpec biped14 = test::spec_named("cpg.biped14");
+  (*biped14.mutable_params())["initial_state_noise"] = 0.1;
+  for (const proto::ProblemSpec& spec : {kondo, es, biped14}) {
+    EXPECT_FALSE(builtin_problems().make(spec)->seed_independent()) << spec.ShortDebugString();
   }
 }
 

@@ -1,5 +1,6 @@
 // The pilot-study problems cpg.oscillation and cpg.signal (thesis §5.4): genomes decoded into
 // networks, the oscillation test, the least-squares fit to a target, divergence and bad input.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/cpg/network_genome.hpp"
+#include "tests/sim/problems/typed_spec.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/target_signal.hpp"
 
@@ -22,10 +24,10 @@ namespace {
 namespace cpg = algorithms::cpg;
 using L = cpg::NetworkLayout;
 
-proto::ProblemSpec spec(const std::string& name, const std::string& model) {
-  proto::ProblemSpec s;
-  s.set_name(name);
-  (*s.mutable_options())["model"] = model;
+proto::ProblemSpec spec(const std::string& name, const std::string& model,
+                        const std::string& more = "") {
+  proto::ProblemSpec s = typed_spec(name, "network { model: " + model + " }");
+  add_params(s, more);
   return s;
 }
 
@@ -53,7 +55,7 @@ std::vector<double> half_centre_genes(const L& layout) {
 }
 
 TEST(CpgOscillation, Paper6HalfCentreOscillatesAndASingleUnitDoesNot) {
-  const auto problem = builtin_problems().make(spec("cpg.oscillation", "matsuoka"));
+  const auto problem = builtin_problems().make(spec("cpg.oscillation", "MATSUOKA"));
   const L layout(cpg::Model::kMatsuoka, 5);
   const auto e = problem->evaluate(to_genome(half_centre_genes(layout)), 1);
   EXPECT_EQ(e.measures.at("oscillating"), 1.0);
@@ -70,7 +72,7 @@ TEST(CpgOscillation, Paper6HalfCentreOscillatesAndASingleUnitDoesNot) {
 }
 
 TEST(CpgOscillation, ADivergingNetworkEndsWithFitnessZeroAndIsFlagged) {
-  const auto problem = builtin_problems().make(spec("cpg.oscillation", "matsuoka"));
+  const auto problem = builtin_problems().make(spec("cpg.oscillation", "MATSUOKA"));
   const L layout(cpg::Model::kMatsuoka, 5);
   // All five units excite each other and themselves with the largest weight: Σw = 15 > 1 + β.
   std::vector<double> g = layout.upper();
@@ -81,7 +83,7 @@ TEST(CpgOscillation, ADivergingNetworkEndsWithFitnessZeroAndIsFlagged) {
 }
 
 TEST(CpgOscillation, MalformedGenomesAreInvalidInput) {
-  const auto problem = builtin_problems().make(spec("cpg.oscillation", "oscillator"));
+  const auto problem = builtin_problems().make(spec("cpg.oscillation", "OSCILLATOR"));
   const L layout(cpg::Model::kOscillator, 5);
   auto g = layout.lower();
   EXPECT_NO_THROW(problem->evaluate(to_genome(g), 1));
@@ -95,19 +97,22 @@ TEST(CpgOscillation, MalformedGenomesAreInvalidInput) {
   EXPECT_THROW(problem->evaluate(to_genome(g), 1), InvalidInput);
 }
 
-TEST(CpgOscillation, UnknownModelsAndParametersAreRefusedByName) {
-  try {
-    builtin_problems().make(spec("cpg.oscillation", "hodgkin"));
-    FAIL();
-  } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("hodgkin"), std::string::npos);
-  }
-  auto s = spec("cpg.oscillation", "ctrnn");
-  (*s.mutable_params())["max_unit"] = 4;
-  EXPECT_THROW(builtin_problems().make(s), InvalidInput);
-  auto bad_step = spec("cpg.oscillation", "ctrnn");
-  (*bad_step.mutable_params())["dt"] = 0.1;
-  EXPECT_THROW(builtin_problems().make(bad_step), InvalidInput);
+TEST(CpgOscillation, OldFormAndOutOfRangeParametersAreRefusedByName) {
+  proto::ProblemSpec old_form;
+  old_form.set_name("cpg.oscillation");
+  (*old_form.mutable_options())["model"] = "ctrnn";
+  EXPECT_THAT([&] { builtin_problems().make(old_form); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  ::testing::HasSubstr("this one is now problem.cpg_oscillation.network.model")));
+  EXPECT_THAT([] { builtin_problems().make(spec("cpg.oscillation", "CTRNN", "network { max_units: 21 }")); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
+                  "problem.cpg_oscillation.network.max_units: 21 is outside [1, 20]")));
+  EXPECT_THAT([] { builtin_problems().make(spec("cpg.oscillation", "CTRNN", "network { time_step: 0.1 }")); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
+                  "problem.cpg_oscillation.network.time_step: 0.1 is outside [1e-05, 0.005]")));
+  EXPECT_THAT([] { builtin_problems().make(spec("cpg.oscillation", "CTRNN", "settle_time: 10")); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
+                  "problem.cpg_oscillation.settle_time: must be below duration")));
 }
 
 std::filesystem::path write_sine(double cycle) {
@@ -120,8 +125,7 @@ std::filesystem::path write_sine(double cycle) {
 
 TEST(CpgSignal, AHalfCentreFitsASineOfItsOwnPeriodFarBetterThanSilence) {
   const auto file = write_sine(0.563);
-  auto s = spec("cpg.signal", "matsuoka");
-  (*s.mutable_options())["signal"] = file.string();
+  auto s = spec("cpg.signal", "MATSUOKA", "signal: \"" + file.string() + "\"");
   const auto problem = builtin_problems().make(s);
   const L layout(cpg::Model::kMatsuoka, 5);
   // u0 = 1.778 scales ψ's peak-to-peak from 1.1246 (u0 = 1) to 2, the sine's.
@@ -177,8 +181,7 @@ TEST(CpgSignal, BadSignalFilesNameFileAndLine) {
   expect_error("0 1\n50 2\n70 0\n", "no cycle_seconds");
   expect_error("cycle_seconds 1\n0 1\n50 1\n70 1\n", "constant");
   expect_error("cycle_seconds 1\n0 1\n120 2\n", "x.signal:3");
-  auto s = spec("cpg.signal", "matsuoka");
-  (*s.mutable_options())["signal"] = "signals/none.signal";
+  auto s = spec("cpg.signal", "MATSUOKA", "signal: \"signals/none.signal\"");
   EXPECT_THROW(builtin_problems().make(s), InvalidInput);
 }
 

@@ -8,6 +8,7 @@
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/representations/vector.hpp"
+#include "tests/sim/problems/typed_spec.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/es_gait_problem.hpp"
 #include "sim/robots/elvina12.hpp"
@@ -82,10 +83,7 @@ TEST(EsGait, HandCodedGaitWalksTowardsTheWallAndScoresPositive) {
 }
 
 TEST(EsGait, FallScoresZero) {
-  proto::ProblemSpec spec;
-  spec.set_name("es.gait");
-  (*spec.mutable_params())["speed_radius"] = 255;
-  const auto wide = builtin_problems().make(spec);
+  const auto wide = builtin_problems().make(typed_spec("es.gait", "speed_radius: 255"));
   std::vector<std::int64_t> genes = elvina12::hand_coded_genes();
   // Every transition at speed 236 (0.2 s), no delays: the robot falls.
   for (int i = 0; i < 126; ++i) {
@@ -109,15 +107,9 @@ TEST(EsGait, GenomeOutsideTheSearchRangeIsRejectedNamingTheGene) {
 }
 
 std::unique_ptr<const algorithms::Problem> noisy_problem(int trials) {
-  proto::ProblemSpec spec;
-  spec.set_name("es.gait");
-  auto& params = *spec.mutable_params();
-  params["slip"] = 0.3;
-  params["backlash"] = 1.0;
-  params["deadband"] = 1.0;
-  params["jitter"] = 0.05;
-  params["trials"] = trials;
-  return builtin_problems().make(spec);
+  return builtin_problems().make(typed_spec(
+      "es.gait", "noise { slip: 0.3 backlash: 1 deadband: 1 jitter: 0.05 trials: " +
+                     std::to_string(trials) + " }"));
 }
 
 TEST(EsGait, NoiseIsDrawnFromTheEvaluationSeed) {
@@ -142,11 +134,16 @@ TEST(EsGait, TrialsScoreTheMeanOfThatManyNoisyTrials) {
   EXPECT_EQ(mean.measures.at("trials"), 3.0);
 }
 
-TEST(EsGait, UnknownParameterIsRejected) {
+TEST(EsGait, OldFormAndInconsistentParametersAreRejected) {
   proto::ProblemSpec spec;
   spec.set_name("es.gait");
-  (*spec.mutable_params())["cycels"] = 3;
-  EXPECT_THROW(builtin_problems().make(spec), InvalidInput);
+  (*spec.mutable_params())["cycles"] = 3;
+  EXPECT_THAT([&] { builtin_problems().make(spec); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  ::testing::HasSubstr("this one is now problem.es_gait.cycles")));
+  EXPECT_THAT([] { builtin_problems().make(typed_spec("es.gait", "range_min: 0.5 range_max: 0.4")); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  ::testing::HasSubstr("problem.es_gait.range_max: must exceed range_min")));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/representation.hpp"
+#include "tests/sim/problems/typed_spec.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/gait_problem.hpp"
 #include "sim/robots/kondo17.hpp"
@@ -98,10 +99,16 @@ TEST(GaitKondo17, BadGenomesAndParametersAreRejected) {
   proto::GaitGenome bad = kondo17::standard_gait();
   bad.mutable_states(0)->set_angles(3, 300);
   EXPECT_THROW(problem().evaluate(genome_of(bad), 0), InvalidInput);
+  // The old form is refused, naming the typed field.
   proto::ProblemSpec spec;
   spec.set_name("gait.kondo17");
-  (*spec.mutable_params())["gate_halfwidth"] = 0.1;
-  EXPECT_THROW(builtin_problems().make(spec), InvalidInput);
+  (*spec.mutable_params())["servo_gain"] = 50;
+  EXPECT_THAT([&] { builtin_problems().make(spec); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
+                  "this one is now problem.gait_kondo17.servos.gain")));
+  EXPECT_THAT([] { builtin_problems().make(typed_spec("gait.kondo17", "physics { time_step: 1 }")); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::HasSubstr(
+                  "problem.gait_kondo17.physics.time_step: 1 is outside [0.0001, 0.05]")));
 }
 
 TEST(GaitKondo17, ReplayWritesTrajectoryStatesAndJointPlots) {

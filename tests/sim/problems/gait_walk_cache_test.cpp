@@ -7,6 +7,7 @@
 
 #include "algorithms/representation.hpp"
 #include "algorithms/rng.hpp"
+#include "tests/sim/problems/typed_spec.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/gait_problem.hpp"
 #include "sim/robots/biped.hpp"
@@ -16,10 +17,8 @@ namespace evo::sim {
 namespace {
 
 std::unique_ptr<const algorithms::Problem> gait_problem(int walk_cache) {
-  proto::ProblemSpec spec;
-  spec.set_name("gait.kondo17");
-  (*spec.mutable_params())["walk_cache"] = walk_cache;
-  return builtin_problems().make(spec);
+  return builtin_problems().make(
+      typed_spec("gait.kondo17", "walk_cache: " + std::to_string(walk_cache)));
 }
 
 // Children of children of the standard gait, as a run makes them: most share a prefix of

@@ -15,6 +15,7 @@
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/lgp_biped.hpp"
 #include "tests/sim/problems/genome_files.hpp"
+#include "tests/sim/problems/typed_spec.hpp"
 
 namespace evo::sim {
 namespace {
@@ -26,11 +27,8 @@ constexpr std::uint32_t kIo = 0, kCalc = 26, kC001 = 52, kC01 = 53, kC1 = 54;
 constexpr std::uint32_t kAdd = 1, kSub = 2, kMul = 3, kDiv = 4;
 
 std::unique_ptr<const algorithms::Problem> make(const std::string& name,
-                                                std::map<std::string, double> params = {}) {
-  proto::ProblemSpec spec;
-  spec.set_name(name);
-  for (const auto& [k, v] : params) (*spec.mutable_params())[k] = v;
-  return builtin_problems().make(spec);
+                                                const std::string& params = "") {
+  return builtin_problems().make(typed_spec(name, params));
 }
 
 struct Code {
@@ -68,7 +66,7 @@ TEST(LgpBiped26, SchemaIsPaperThreesRegisterFile) {
   EXPECT_EQ(schema.lgp().sensor_registers(), 12u);
   EXPECT_EQ(schema.lgp().programs(), 1u);
   EXPECT_EQ(schema.lgp().max_length(), 1024u);
-  EXPECT_EQ(make("lgp.biped26", {{"dual", 1}})->schema().lgp().programs(), 2u);
+  EXPECT_EQ(make("lgp.biped26", "dual: true")->schema().lgp().programs(), 2u);
 }
 
 // Holding still (every motor direction 0: the angles stay far below kappa) makes no
@@ -91,7 +89,7 @@ TEST(LgpBiped26, StandingStillIsStoppedBySlowProgressNearStep981) {
 }
 
 TEST(LgpBiped26, WithoutSlowProgressAHeldRobotStandsTheFull36Seconds) {
-  const auto problem = make("lgp.biped26", {{"slow_progress", 0}});
+  const auto problem = make("lgp.biped26", "slow_progress: false");
   Code hold;
   hold.op(kIo, kIo, kAdd, kCalc);
   const Evaluation e = problem->evaluate(hold.genome, 1);
@@ -104,7 +102,7 @@ TEST(LgpBiped26, WithoutSlowProgressAHeldRobotStandsTheFull36Seconds) {
 
 TEST(LgpBiped26, TheEnergyBudgetEndsARunThatMovesEveryJoint) {
   // 0.1 + 0.1 = 0.2 > kappa in every calculation register: every motor runs at +speed.
-  const auto problem = make("lgp.biped26", {{"energy_budget", 1}, {"energy_unit", 1}, {"slow_progress", 0}});
+  const auto problem = make("lgp.biped26", "stop { energy_budget: 1 } slow_progress: false");
   const Evaluation e = problem->evaluate(all_motors(kC1).genome, 1);
   EXPECT_EQ(measure(e, "end"), 3.0);
   EXPECT_GE(measure(e, "energy"), 1.0);
@@ -112,7 +110,7 @@ TEST(LgpBiped26, TheEnergyBudgetEndsARunThatMovesEveryJoint) {
 }
 
 TEST(LgpBiped26, DrivingEveryJointMakesItFall) {
-  const auto problem = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}});
+  const auto problem = make("lgp.biped26", "stop { energy_budget: 0 } slow_progress: false");
   const Evaluation e = problem->evaluate(all_motors(kC1).genome, 1);
   EXPECT_EQ(measure(e, "end"), 2.0);
   EXPECT_EQ(measure(e, "fell"), 1.0);
@@ -121,19 +119,21 @@ TEST(LgpBiped26, DrivingEveryJointMakesItFall) {
 }
 
 TEST(LgpBiped26, OnlyTheActiveJointsMoveSoDrivingEveryMotorWithTheNeckAloneStands) {
-  proto::ProblemSpec spec;
-  spec.set_name("lgp.biped26");
-  (*spec.mutable_params())["energy_budget"] = 0;
-  (*spec.mutable_params())["slow_progress"] = 0;
-  (*spec.mutable_options())["active_joints"] = "neck_yaw,neck";
+  proto::ProblemSpec spec =
+      typed_spec("lgp.biped26", "stop { energy_budget: 0 } slow_progress: false");
+  const auto drive = [&](const std::string& joints) {
+    spec.mutable_lgp_biped26()->mutable_joints()->clear_driven();
+    add_params(spec, "joints { driven: [" + joints + "] }");
+  };
+  drive("\"neck_yaw\", \"neck\"");
   const Evaluation e = builtin_problems().make(spec)->evaluate(all_motors(kC1).genome, 1);
   EXPECT_EQ(measure(e, "fell"), 0.0);
   EXPECT_EQ(measure(e, "end"), 1.0);  // the whole 36 s
   EXPECT_GT(measure(e, "energy"), 0.0);  // the neck did turn
-  (*spec.mutable_options())["active_joints"] = "left_hip,right_hip";
+  drive("\"left_hip\", \"right_hip\"");
   const Evaluation hips = builtin_problems().make(spec)->evaluate(all_motors(kC1).genome, 1);
   EXPECT_GT(measure(hips, "energy"), measure(e, "energy"));
-  (*spec.mutable_options())["active_joints"] = "left_hip,tail";
+  drive("\"left_hip\", \"tail\"");
   try {
     builtin_problems().make(spec);
     ADD_FAILURE() << "an unknown joint was accepted";
@@ -144,23 +144,22 @@ TEST(LgpBiped26, OnlyTheActiveJointsMoveSoDrivingEveryMotorWithTheNeckAloneStand
 
 // The upper body of biped26_adult.model: every joint above the hips.
 constexpr const char* kUpperBody =
-    "waist_yaw,waist,left_shoulder,left_elbow,left_wrist,right_shoulder,right_elbow,right_wrist,neck_yaw,neck";
+    "welded: [\"waist_yaw\", \"waist\", \"left_shoulder\", \"left_elbow\", \"left_wrist\", "
+    "\"right_shoulder\", \"right_elbow\", \"right_wrist\", \"neck_yaw\", \"neck\"]";
 
-proto::ProblemSpec hips_welded(std::map<std::string, double> params = {}) {
+proto::ProblemSpec hips_welded(const std::string& params = "") {
   // examples/lgp_biped26_hips_welded.textproto's problem without its rules (step_share,
-  // coast_stop), which the tests add where they need them.
-  proto::ProblemSpec spec;
-  spec.set_name("lgp.biped26");
-  (*spec.mutable_options())["active_joints"] = "left_hip,right_hip";
-  (*spec.mutable_params())["energy_budget"] = 256;
-  (*spec.mutable_params())["exact"] = 1;
-  (*spec.mutable_params())["weld_held"] = 1;
-  for (const auto& [k, v] : params) (*spec.mutable_params())[k] = v;
+  // stop.coast), which the tests add where they need them.
+  proto::ProblemSpec spec = typed_spec(
+      "lgp.biped26",
+      "joints { driven: [\"left_hip\", \"right_hip\"] weld_undriven: true } "
+      "stop { energy_budget: 2560 } physics { stepper: EXACT }");
+  add_params(spec, params);
   return spec;
 }
 
 TEST(LgpBiped26, WeldHeldWeldsEveryDofActiveJointsLeavesOutAndExactStandsWithoutCreep) {
-  proto::ProblemSpec spec = hips_welded({{"slow_progress", 0}, {"energy_budget", 0}});
+  proto::ProblemSpec spec = hips_welded("slow_progress: false stop { energy_budget: 0 }");
   const auto problem = builtin_problems().make(spec);
   const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
   EXPECT_EQ(settings.world.method, StepMethod::kStandard);
@@ -177,19 +176,20 @@ TEST(LgpBiped26, WeldHeldWeldsEveryDofActiveJointsLeavesOutAndExactStandsWithout
   EXPECT_GT(measure(driven, "energy"), 0.0);
   EXPECT_TRUE(std::isfinite(driven.fitness));
   EXPECT_EQ(measure(driven, "blown_up"), 0.0);
-  spec.mutable_options()->erase("active_joints");
+  spec.mutable_lgp_biped26()->mutable_joints()->clear_driven();
   try {
     builtin_problems().make(spec);
-    ADD_FAILURE() << "weld_held without active_joints was accepted";
+    ADD_FAILURE() << "weld_undriven without driven joints was accepted";
   } catch (const InvalidInput& error) {
-    EXPECT_NE(std::string(error.what()).find("weld_held"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("problem.lgp_biped26.joints.weld_undriven: needs joints.driven"),
+              std::string::npos) << error.what();
   }
 }
 
 TEST(LgpBiped26, WeldJointsWeldsTheUpperBodyAndLeavesTheLegsServoHeld) {
-  proto::ProblemSpec spec = hips_welded({{"slow_progress", 0}, {"energy_budget", 0}});
-  spec.mutable_params()->erase("weld_held");
-  (*spec.mutable_options())["weld_joints"] = kUpperBody;
+  proto::ProblemSpec spec = hips_welded("slow_progress: false stop { energy_budget: 0 }");
+  spec.mutable_lgp_biped26()->mutable_joints()->set_weld_undriven(false);
+  add_params(spec, std::string("joints { ") + kUpperBody + " }");
   const auto problem = builtin_problems().make(spec);
   const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
   const ArticulatedModel& model = settings.model;
@@ -216,12 +216,13 @@ TEST(LgpBiped26, WeldJointsWeldsTheUpperBodyAndLeavesTheLegsServoHeld) {
   EXPECT_LT(std::abs(measure(held, "distance")), 1e-3);
   for (const auto& [joints, error] : std::vector<std::pair<std::string, std::string>>{
            {"left_hip", "left_hip is driven by the program"}, {"left_tail", "the model has no joint \"left_tail\""}}) {
-    (*spec.mutable_options())["weld_joints"] = joints;
+    spec.mutable_lgp_biped26()->mutable_joints()->clear_welded();
+    spec.mutable_lgp_biped26()->mutable_joints()->add_welded(joints);
     try {
       builtin_problems().make(spec);
-      ADD_FAILURE() << "weld_joints " << joints << " was accepted";
+      ADD_FAILURE() << "welded " << joints << " was accepted";
     } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find("problem.options[\"weld_joints\"]: " + error), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("problem.lgp_biped26.joints.welded: " + error), std::string::npos) << e.what();
     }
   }
 }
@@ -238,8 +239,8 @@ TEST(LgpBiped26, StepShareKeepsOnlyTheTravelMadeInSwingsSoASlideScoresNothing) {
   EXPECT_EQ(measure(e, "steps_left") + measure(e, "steps_right"), 0.0);
   EXPECT_EQ(measure(e, "swing_travel"), 0.0);
   EXPECT_EQ(measure(e, "swing_share"), 0.0);
-  EXPECT_EQ(builtin_problems().make(hips_welded({{"step_share", 1}}))->evaluate(slide, 1).fitness, 0.0);
-  EXPECT_DOUBLE_EQ(builtin_problems().make(hips_welded({{"step_share", 0.5}}))->evaluate(slide, 1).fitness,
+  EXPECT_EQ(builtin_problems().make(hips_welded("step_share: 1"))->evaluate(slide, 1).fitness, 0.0);
+  EXPECT_DOUBLE_EQ(builtin_problems().make(hips_welded("step_share: 0.5"))->evaluate(slide, 1).fitness,
                    0.5 * e.fitness);
 }
 
@@ -247,25 +248,25 @@ TEST(LgpBiped26, ARigidRobotTravellingIsMeasuredAsCoastAndCoastStopEndsTheRun) {
   // examples/genomes/lgp_biped26_hips_welded_spin.textproto stalls both hips from 8 s on and
   // spins on its feet: the contact solution's artefact, 1.6 m of coast_travel.
   const proto::Genome spin = genome_file("genomes/lgp_biped26_hips_welded_spin.textproto");
-  const Evaluation e = builtin_problems().make(hips_welded({{"step_share", 1}}))->evaluate(spin, 1);
+  const Evaluation e = builtin_problems().make(hips_welded("step_share: 1"))->evaluate(spin, 1);
   EXPECT_NEAR(e.fitness, 2491.0240103038591, 1e-6);
   EXPECT_EQ(measure(e, "end"), 1.0);
   EXPECT_GT(measure(e, "coast_travel"), 1.5);
   const Evaluation stopped =
-      builtin_problems().make(hips_welded({{"step_share", 1}, {"coast_stop", 1}}))->evaluate(spin, 1);
+      builtin_problems().make(hips_welded("step_share: 1 stop { coast: true }"))->evaluate(spin, 1);
   EXPECT_EQ(measure(stopped, "end"), 6.0);
   EXPECT_NEAR(measure(stopped, "time"), 7.56, 1e-6);
   EXPECT_LT(stopped.fitness, 0.15 * e.fitness);
   EXPECT_LT(measure(stopped, "coast_travel"), 0.05);
-  // The slide moves its hips all along (coast_travel under 2 mm), so coast_stop leaves it be.
+  // The slide moves its hips all along (coast_travel under 2 mm), so stop.coast leaves it be.
   const proto::Genome slide = genome_file("genomes/lgp_biped26_hips_welded_slide.textproto");
-  const Evaluation s = builtin_problems().make(hips_welded({{"coast_stop", 1}}))->evaluate(slide, 1);
+  const Evaluation s = builtin_problems().make(hips_welded("stop { coast: true }"))->evaluate(slide, 1);
   EXPECT_NEAR(s.fitness, 5295.667290723477, 1e-6);
   EXPECT_LT(measure(s, "coast_travel"), 0.002);
   // A robot that stands does not coast either.
   Code hold;
   hold.op(kIo, kIo, kAdd, kCalc);
-  const Evaluation held = builtin_problems().make(hips_welded({{"coast_stop", 1}}))->evaluate(hold.genome, 1);
+  const Evaluation held = builtin_problems().make(hips_welded("stop { coast: true }"))->evaluate(hold.genome, 1);
   EXPECT_EQ(measure(held, "end"), 4.0);  // eq. 5 stops a robot standing still
   EXPECT_LT(measure(held, "coast_travel"), 1e-3);
 }
@@ -273,7 +274,7 @@ TEST(LgpBiped26, ARigidRobotTravellingIsMeasuredAsCoastAndCoastStopEndsTheRun) {
 TEST(LgpBiped26, TheHipsWeldedBestTakesNineFootstepsUprightAndStands) {
   // examples/genomes/lgp_biped26_hips_welded_steps.textproto under its job's rules.
   const proto::Genome steps = genome_file("genomes/lgp_biped26_hips_welded_steps.textproto");
-  const auto problem = builtin_problems().make(hips_welded({{"step_share", 1}, {"coast_stop", 1}}));
+  const auto problem = builtin_problems().make(hips_welded("step_share: 1 stop { coast: true }"));
   const Evaluation e = problem->evaluate(steps, 1);
   EXPECT_NEAR(e.fitness, 1941.4400531684309, 1e-6);
   EXPECT_EQ(measure(e, "end"), 1.0);  // the whole 36 s, no fall
@@ -284,12 +285,12 @@ TEST(LgpBiped26, TheHipsWeldedBestTakesNineFootstepsUprightAndStands) {
   EXPECT_LT(measure(e, "coast_travel"), 0.01);
   EXPECT_GT(measure(e, "head_height"), 0.99 * measure(e, "head_height_start"));
   // Without step_share the same run pays all of eq. 2: F / q.
-  const Evaluation all = builtin_problems().make(hips_welded({{"coast_stop", 1}}))->evaluate(steps, 1);
+  const Evaluation all = builtin_problems().make(hips_welded("stop { coast: true }"))->evaluate(steps, 1);
   EXPECT_NEAR(all.fitness * measure(e, "swing_share"), e.fitness, 1e-9 * e.fitness);
   // stall_progress: it slows from 5 s and stops at 8 s; at 10.3 s its feet have advanced
   // less than 5 cm in the last 5 s and the run ends (end 7), before the standing pays.
   const Evaluation stalled = builtin_problems()
-                                 .make(hips_welded({{"step_share", 1}, {"coast_stop", 1}, {"stall_progress", 0.05}}))
+                                 .make(hips_welded("step_share: 1 stop { coast: true stall_progress: 0.05 }"))
                                  ->evaluate(steps, 1);
   EXPECT_EQ(measure(stalled, "end"), 7.0);
   EXPECT_NEAR(measure(stalled, "time"), 10.314, 1e-6);
@@ -300,7 +301,7 @@ TEST(LgpBiped26, TheHipsWeldedBestTakesNineFootstepsUprightAndStands) {
 TEST(LgpBiped26, ThePhaseTwoBestWalksThirtyThreeFootstepsBeforeItSinks) {
   // examples/genomes/lgp_biped26_hips_welded_phase2_walk.textproto under its job's rules.
   const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_phase2_walk.textproto");
-  const auto rules = hips_welded({{"step_share", 1}, {"coast_stop", 1}, {"stall_progress", 0.05}});
+  const auto rules = hips_welded("step_share: 1 stop { coast: true stall_progress: 0.05 }");
   const Evaluation e = builtin_problems().make(rules)->evaluate(walk, 1);
   EXPECT_NEAR(e.fitness, 2105.6582973314016, 1e-6);
   EXPECT_EQ(measure(e, "end"), 7.0);
@@ -312,7 +313,7 @@ TEST(LgpBiped26, ThePhaseTwoBestWalksThirtyThreeFootstepsBeforeItSinks) {
   EXPECT_LT(measure(e, "coast_travel"), 0.01);
   // Without the stall rule the same walk ends 9 ms later by a fall.
   auto no_stall = rules;
-  (*no_stall.mutable_params())["stall_progress"] = 0;
+  no_stall.mutable_lgp_biped26()->mutable_stop()->clear_stall_progress();
   const Evaluation fell = builtin_problems().make(no_stall)->evaluate(walk, 1);
   EXPECT_EQ(measure(fell, "end"), 2.0);
   EXPECT_NEAR(measure(fell, "time"), 26.163, 1e-6);
@@ -320,37 +321,38 @@ TEST(LgpBiped26, ThePhaseTwoBestWalksThirtyThreeFootstepsBeforeItSinks) {
 
 // The 26 s walk (examples/genomes/lgp_biped26_hips_welded_phase2_walk.textproto) evaluated
 // under its phase-2 rules plus `extra`.
-Evaluation walk_with(std::map<std::string, double> extra) {
+Evaluation walk_with(const std::string& extra) {
   static const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_phase2_walk.textproto");
-  extra.insert({{"step_share", 1}, {"coast_stop", 1}, {"stall_progress", 0.05}});
-  return builtin_problems().make(hips_welded(extra))->evaluate(walk, 1);
+  proto::ProblemSpec spec = hips_welded("step_share: 1 stop { coast: true stall_progress: 0.05 }");
+  add_params(spec, extra);
+  return builtin_problems().make(spec)->evaluate(walk, 1);
 }
 
 TEST(LgpBiped26, PushTrialsAverageThePlainRunWithPushedOnesThatCostTheFragileWalk) {
   const auto with = walk_with;
   const Evaluation plain = with({});
   // A push of 0 N s changes nothing: every trial is the plain run.
-  const Evaluation soft = with({{"push_trials", 2}, {"push_impulse", 0}});
+  const Evaluation soft = with("pushes { count: 2 impulse: 0 }");
   EXPECT_DOUBLE_EQ(soft.fitness, plain.fitness);
   EXPECT_DOUBLE_EQ(measure(soft, "plain_fitness"), plain.fitness);
   EXPECT_DOUBLE_EQ(measure(soft, "push_worst"), plain.fitness);
   EXPECT_EQ(measure(soft, "push_falls"), 0.0);
   // 10 N s (0.14 m/s for the 71 kg robot) at 7.2, 14.4, 21.6 and 28.8 s: the walk's own
   // measures stay the plain run's, the fitness is the mean of the five runs.
-  const Evaluation pushed = with({{"push_trials", 4}, {"push_impulse", 10}});
+  const Evaluation pushed = with("pushes { count: 4 impulse: 10 }");
   EXPECT_DOUBLE_EQ(measure(pushed, "plain_fitness"), plain.fitness);
   EXPECT_DOUBLE_EQ(measure(pushed, "time"), measure(plain, "time"));
   EXPECT_NEAR(pushed.fitness, 1486.9612769589796, 1e-6);
   EXPECT_LT(measure(pushed, "push_worst"), 0.25 * plain.fitness);
   EXPECT_EQ(measure(pushed, "push_falls"), 3.0);
   // An absurd push (140 m/s) breaks nothing: every trial ends with a finite fitness.
-  const Evaluation thrown = with({{"push_trials", 4}, {"push_impulse", 1e4}});
+  const Evaluation thrown = with("pushes { count: 4 impulse: 10000 }");
   EXPECT_TRUE(std::isfinite(thrown.fitness));
   EXPECT_GE(measure(thrown, "push_falls"), 3.0);
-  for (const auto& [key, value] : std::vector<std::pair<std::string, double>>{
-           {"push_trials", 17}, {"push_trials", -1}, {"push_trials", 1.5}, {"push_impulse", -1}}) {
+  for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
+           {"count", "17"}, {"count", "-1"}, {"impulse", "-1"}}) {
     try {
-      builtin_problems().make(hips_welded({{key, value}}));
+      builtin_problems().make(hips_welded("pushes { " + key + ": " + value + " }"));
       ADD_FAILURE() << key << " = " << value << " was accepted";
     } catch (const InvalidInput& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
@@ -364,19 +366,18 @@ TEST(LgpBiped26, TheWalkCurvesToTheRightAndHeadingStopEndsItOnceItHasTurnedTooFa
   const Evaluation plain = with({});
   EXPECT_NEAR(measure(plain, "heading"), -81.297700601162873, 1e-6);
   EXPECT_NEAR(measure(plain, "lateral"), -0.19104126319611456, 1e-6);
-  // heading_stop 60 ends it (end 9) at 15.0 s, as it turns past 60 degrees into a crab walk
+  // stop.heading 60 ends it (end 9) at 15.0 s, as it turns past 60 degrees into a crab walk
   // (its torso swings between +21 and -48 degrees with the steps of the first 15 s).
-  const Evaluation stopped = with({{"heading_stop", 60}});
+  const Evaluation stopped = with("stop { heading: 60 }");
   EXPECT_EQ(measure(stopped, "end"), 9.0);
   EXPECT_NEAR(measure(stopped, "time"), 15.039, 1e-6);
   EXPECT_LT(measure(stopped, "heading"), -60.0);
   EXPECT_GT(measure(stopped, "heading"), -61.0);
   EXPECT_NEAR(stopped.fitness, 769.7565657762085, 1e-6);
-  // Off (0) or at 180 degrees (a turn is at most that) it changes nothing.
-  EXPECT_DOUBLE_EQ(with({{"heading_stop", 0}}).fitness, plain.fitness);
-  EXPECT_DOUBLE_EQ(with({{"heading_stop", 180}}).fitness, plain.fitness);
-  for (const double bad : {-1.0, 181.0}) {
-    EXPECT_THROW(builtin_problems().make(hips_welded({{"heading_stop", bad}})), InvalidInput) << bad;
+  // At 180 degrees (a turn is at most that) it changes nothing; unset it is off.
+  EXPECT_DOUBLE_EQ(with("stop { heading: 180 }").fitness, plain.fitness);
+  for (const std::string bad : {"-1", "0", "181"}) {
+    EXPECT_THROW(builtin_problems().make(hips_welded("stop { heading: " + bad + " }")), InvalidInput) << bad;
   }
 }
 
@@ -385,9 +386,9 @@ TEST(LgpBiped26, AMirroredControllerMovesTheLegsAsMirrorImagesOfEachOther) {
   // is above kappa); the right hip's registers keep its angles (0), so it holds.
   Code code;
   code.op(kC1, kC1, kAdd, kCalc + 4).op(kC1, kC1, kAdd, kCalc + 5);
-  const auto recorded = [&](double mirror) {
-    const auto problem =
-        builtin_problems().make(hips_welded({{"mirror", mirror}, {"max_time", 1}, {"slow_progress", 0}}));
+  const auto recorded = [&](bool mirror) {
+    const auto problem = builtin_problems().make(hips_welded(
+        std::string("mirror: ") + (mirror ? "true" : "false") + " stop { max_time: 1 } slow_progress: false"));
     GaitRecording recording(0.25);
     const Evaluation e = dynamic_cast<const detail::LgpBipedProblem&>(*problem).run(code.genome, 1, &recording);
     return std::pair{e, std::move(recording)};
@@ -406,8 +407,8 @@ TEST(LgpBiped26, AMirroredControllerMovesTheLegsAsMirrorImagesOfEachOther) {
   const auto travel = [](const GaitRecording& r) {
     return std::abs(r.foot(Side::kLeft, r.size() - 1)[1] - r.foot(Side::kLeft, 0)[1]);
   };
-  const auto [plain, plain_path] = recorded(0);
-  const auto [mirrored, mirrored_path] = recorded(1);
+  const auto [plain, plain_path] = recorded(false);
+  const auto [mirrored, mirrored_path] = recorded(true);
   // As it is only the left leg moves; mirrored the right hip does the same, reflected.
   EXPECT_GT(travel(plain_path), 0.01);
   EXPECT_GT(asymmetry(plain_path), 0.01);
@@ -418,14 +419,8 @@ TEST(LgpBiped26, AMirroredControllerMovesTheLegsAsMirrorImagesOfEachOther) {
   const auto control_steps = [](const Evaluation& e) { return std::ceil(std::round(measure(e, "time") / 0.009) / 5.0); };
   EXPECT_EQ(measure(plain, "program_runs"), control_steps(plain));
   EXPECT_EQ(measure(mirrored, "program_runs"), 2.0 * control_steps(mirrored));
-  // Paper II's open-loop controller has no mirrored form.
-  EXPECT_THROW(builtin_problems().make([] {
-                 proto::ProblemSpec spec;
-                 spec.set_name("lgp.biped12");
-                 (*spec.mutable_params())["mirror"] = 1;
-                 return spec;
-               }()),
-               InvalidInput);
+  // Paper II's open-loop controller has no mirrored form: lgp.biped12 has no such parameter.
+  EXPECT_EQ(proto::LgpBiped12Params::descriptor()->FindFieldByName("mirror"), nullptr);
 }
 
 TEST(LgpBiped26, TheMirroredBestWalksTheThirtySixSecondsButCurvesBack) {
@@ -433,7 +428,7 @@ TEST(LgpBiped26, TheMirroredBestWalksTheThirtySixSecondsButCurvesBack) {
   // (examples/lgp_biped26_hips_welded_mirror.textproto).
   const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_mirror_walk.textproto");
   const Evaluation e =
-      builtin_problems().make(hips_welded({{"step_share", 1}, {"coast_stop", 1}, {"mirror", 1}}))->evaluate(walk, 1);
+      builtin_problems().make(hips_welded("step_share: 1 stop { coast: true } mirror: true"))->evaluate(walk, 1);
   EXPECT_NEAR(e.fitness, 7457.0356223905255, 1e-6);
   EXPECT_EQ(measure(e, "end"), 1.0);  // the time limit: no fall, budget left
   EXPECT_NEAR(measure(e, "time"), 36.0, 1e-6);
@@ -448,7 +443,7 @@ TEST(LgpBiped26, TheMirroredBestWalksTheThirtySixSecondsButCurvesBack) {
   EXPECT_NEAR(measure(e, "distance"), 0.2173, 1e-3);
   // Without the mirror the same program is another, falling gait.
   const Evaluation plain =
-      builtin_problems().make(hips_welded({{"step_share", 1}, {"coast_stop", 1}}))->evaluate(walk, 1);
+      builtin_problems().make(hips_welded("step_share: 1 stop { coast: true }"))->evaluate(walk, 1);
   EXPECT_LT(plain.fitness, 0.5 * e.fitness);
 }
 
@@ -456,9 +451,9 @@ TEST(LgpBiped26, TheMirroredPhaseTwoBestWalksThreePointFourMetresNearTheLine) {
   // examples/genomes/lgp_biped26_hips_welded_mirror_phase2_walk.textproto under its job's
   // rules (examples/lgp_biped26_hips_welded_mirror_phase2.textproto).
   const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_mirror_phase2_walk.textproto");
-  std::map<std::string, double> rules = {{"step_share", 1}, {"coast_stop", 1}, {"mirror", 1},
-                                         {"stall_progress", 0.05}, {"heading_stop", 60}};
-  const Evaluation e = builtin_problems().make(hips_welded(rules))->evaluate(walk, 1);
+  proto::ProblemSpec rules =
+      hips_welded("step_share: 1 stop { coast: true stall_progress: 0.05 heading: 60 } mirror: true");
+  const Evaluation e = builtin_problems().make(rules)->evaluate(walk, 1);
   EXPECT_NEAR(e.fitness, 4755.0715990131994, 1e-6);
   EXPECT_EQ(measure(e, "end"), 9.0);  // it has turned 60 degrees
   EXPECT_NEAR(measure(e, "time"), 33.723, 1e-6);
@@ -468,38 +463,35 @@ TEST(LgpBiped26, TheMirroredPhaseTwoBestWalksThreePointFourMetresNearTheLine) {
   EXPECT_EQ(measure(e, "steps_left"), 32.0);
   EXPECT_EQ(measure(e, "steps_right"), 24.0);
   EXPECT_NEAR(measure(e, "max_speed"), 0.1512, 1e-3);
-  // Without heading_stop it walks on to 3.58 m and falls at 35.4 s.
-  rules["heading_stop"] = 0;
-  const Evaluation on = builtin_problems().make(hips_welded(rules))->evaluate(walk, 1);
+  // Without stop.heading it walks on to 3.58 m and falls at 35.4 s.
+  rules.mutable_lgp_biped26()->mutable_stop()->clear_heading();
+  const Evaluation on = builtin_problems().make(rules)->evaluate(walk, 1);
   EXPECT_EQ(measure(on, "fell"), 1.0);
   EXPECT_NEAR(measure(on, "time"), 35.424, 1e-6);
   EXPECT_NEAR(measure(on, "distance"), 3.581, 1e-3);
 }
 
 // The mirrored jobs' problem (examples/lgp_biped26_*mirror*.textproto): the hips alone driven,
-// exact, mirror, step_share, coast_stop, stall_progress 0.05 and heading_stop `heading`; the
-// other DOFs welded (kLegs, weld_held), the upper body welded and the legs servo-held
-// (kUpper, weld_joints kUpperBody) or every one servo-held (kNone).
+// EXACT, mirror, step_share, stop.coast, stop.stall_progress 0.05 and stop.heading `heading`; the
+// other DOFs welded (kLegs, weld_undriven), the upper body welded and the legs servo-held
+// (kUpper, joints.welded kUpperBody) or every one servo-held (kNone).
 enum class Welds { kLegs, kUpper, kNone };
 proto::ProblemSpec mirrored(Welds welds, double heading) {
-  proto::ProblemSpec spec = hips_welded({{"step_share", 1}, {"coast_stop", 1}, {"mirror", 1},
-                                         {"stall_progress", 0.05}, {"heading_stop", heading}});
-  if (welds != Welds::kLegs) spec.mutable_params()->erase("weld_held");
-  if (welds == Welds::kUpper) (*spec.mutable_options())["weld_joints"] = kUpperBody;
+  proto::ProblemSpec spec = hips_welded("step_share: 1 stop { coast: true stall_progress: 0.05 } mirror: true");
+  spec.mutable_lgp_biped26()->mutable_stop()->set_heading(heading);
+  if (welds != Welds::kLegs) spec.mutable_lgp_biped26()->mutable_joints()->set_weld_undriven(false);
+  if (welds == Welds::kUpper) add_params(spec, std::string("joints { ") + kUpperBody + " }");
   return spec;
 }
 
 // `spec` run on for 20 minutes: no energy budget, eq. 5 or stops (the robot, welds and
 // mirror kept).
 proto::ProblemSpec run_on(proto::ProblemSpec spec) {
-  const auto weld = spec.params().find("weld_held");
-  const bool welded = weld != spec.params().end() && weld->second == 1;
-  spec.mutable_params()->clear();
-  for (const auto& [k, v] : std::map<std::string, double>{{"energy_budget", 0}, {"exact", 1}, {"step_share", 1},
-                                                           {"mirror", 1}, {"slow_progress", 0}, {"max_time", 1200}}) {
-    (*spec.mutable_params())[k] = v;
-  }
-  if (welded) (*spec.mutable_params())["weld_held"] = 1;
+  const proto::Joints joints = spec.lgp_biped26().joints();
+  spec.clear_lgp_biped26();
+  *spec.mutable_lgp_biped26()->mutable_joints() = joints;
+  add_params(spec, "stop { energy_budget: 0 max_time: 1200 } physics { stepper: EXACT } step_share: 1 "
+                   "mirror: true slow_progress: false");
   return spec;
 }
 
@@ -574,35 +566,35 @@ TEST(LgpBiped26, ThePaperIIIRobotsMirroredBestWalksTheThirtySixSecondsUpright) {
 }
 
 TEST(LgpBiped26, AtHalfTheMotorSpeedEveryJointDrivenFallsLater) {
-  const Evaluation full = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
+  const Evaluation full = make("lgp.biped26", "stop { energy_budget: 0 } slow_progress: false")
                               ->evaluate(all_motors(kC1).genome, 1);
   const Evaluation half =
-      make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}, {"motor_speed_scale", 0.5}})
+      make("lgp.biped26", "stop { energy_budget: 0 } slow_progress: false servos { speed_scale: 0.5 }")
           ->evaluate(all_motors(kC1).genome, 1);
   EXPECT_EQ(measure(half, "fell"), 1.0);
   EXPECT_GT(measure(half, "time"), 1.3 * measure(full, "time"));
   try {
-    make("lgp.biped12", {{"motor_speed_scale", 0}});
+    make("lgp.biped12", "servos { speed_scale: 0 }");
     ADD_FAILURE() << "a zero speed scale was accepted";
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("motor_speed_scale"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("problem.lgp_biped12.servos.speed_scale: 0 is outside"),
+              std::string::npos) << e.what();
   }
 }
 
 TEST(LgpBiped26, FrictionSetsTheFloorsMuAndChangesTheWalk) {
-  const auto slippery = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0},
-                                             {"friction", 0.05}});
+  const auto slippery = make("lgp.biped26", "stop { energy_budget: 0 } slow_progress: false physics { friction: 0.05 }");
   EXPECT_DOUBLE_EQ(
       dynamic_cast<const detail::LgpBipedProblem&>(*slippery).settings().world.contact.friction,
       0.05);
-  const Evaluation grippy = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}})
+  const Evaluation grippy = make("lgp.biped26", "stop { energy_budget: 0 } slow_progress: false")
                                 ->evaluate(all_motors(kC1).genome, 1);
   const Evaluation slid = slippery->evaluate(all_motors(kC1).genome, 1);
   EXPECT_TRUE(std::isfinite(slid.fitness));
   EXPECT_NE(measure(slid, "distance"), measure(grippy, "distance"));
   for (const char* problem : {"lgp.biped26", "lgp.biped12"}) {
     try {
-      make(problem, {{"friction", 0}});
+      make(problem, "physics { friction: 0 }");
       ADD_FAILURE() << problem << ": a floor without friction was accepted";
     } catch (const InvalidInput& e) {
       EXPECT_NE(std::string(e.what()).find("friction"), std::string::npos) << e.what();
@@ -619,12 +611,11 @@ TEST(LgpBiped26, AnUnwrittenRegisterKeepsAJointPastKappaMovingUnlessItStartsAtZe
   code.op(kC1, kC1, kAdd, kCalc + kLeftElbow);
   auto* b2 = code.genome.mutable_lgp()->add_programs();
   for (const std::uint32_t x : {kCalc, kC001, kMul, kCalc}) b2->add_code(x);  // the toe holds
-  std::map<std::string, double> params = {{"dual", 1},         {"dual_switch_time", 0.5},
-                                          {"max_time", 2.0},   {"energy_budget", 0},
-                                          {"slow_progress", 0}};
+  const std::string params =
+      "dual: true dual_switch_time: 0.5 stop { max_time: 2 energy_budget: 0 } slow_progress: false";
   const Evaluation loaded = make("lgp.biped26", params)->evaluate(code.genome, 1);
-  params["calculation_angles"] = 0;
-  const Evaluation zero = make("lgp.biped26", params)->evaluate(code.genome, 1);
+  const Evaluation zero =
+      make("lgp.biped26", params + " calculation_angles: false")->evaluate(code.genome, 1);
   EXPECT_EQ(measure(loaded, "fell"), 0.0);
   EXPECT_EQ(measure(zero, "fell"), 0.0);
   EXPECT_GT(measure(zero, "energy"), 0.0);
@@ -637,7 +628,7 @@ TEST(LgpBiped26, FitnessIsTheSumOfFeetProgressAndThePenaltyDividesBySqrtSteps) {
   // A few joints in motion: the hips' pitch (DOFs 4 and 10) forward, the rest held.
   Code code;
   code.op(kC1, kC1, kAdd, kCalc + 4).op(kC1, kC1, kSub, kCalc + 10);
-  const auto problem = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}, {"max_time", 6}});
+  const auto problem = make("lgp.biped26", "stop { energy_budget: 0 max_time: 6 } slow_progress: false");
   const Evaluation e = problem->evaluate(code.genome, 2);
   const auto dir = std::filesystem::temp_directory_path() / ("evo-lgp-test-" + std::to_string(::getpid()));
   ASSERT_TRUE(problem->write_replay(code.genome, 2, dir, "replay"));
@@ -672,8 +663,7 @@ TEST(LgpBiped26, FitnessIsTheSumOfFeetProgressAndThePenaltyDividesBySqrtSteps) {
   EXPECT_NE(text.str().find("\"fitness\":"), std::string::npos);
   std::filesystem::remove_all(dir);
 
-  const auto penalised = make("lgp.biped26", {{"energy_budget", 0}, {"slow_progress", 0}, {"max_time", 6},
-                                              {"footstep_penalty", 1}});
+  const auto penalised = make("lgp.biped26", "stop { energy_budget: 0 max_time: 6 } slow_progress: false footstep_penalty: true");
   const Evaluation p = penalised->evaluate(code.genome, 2);
   const double steps = measure(e, "steps_left") + measure(e, "steps_right");
   EXPECT_DOUBLE_EQ(p.fitness, e.fitness / std::sqrt(std::max(1.0, steps)));
@@ -686,7 +676,7 @@ TEST(LgpBiped26, ProgramsThatMakeInfAndNanDriveNoMotor) {
   for (int i = 0; i < 6; ++i) code.op(kCalc, kCalc, kMul, kCalc);
   code.op(kCalc, kCalc, kSub, kCalc + 1);
   for (std::uint32_t j = 2; j < 26; ++j) code.op(kCalc + 1, kC01, kAdd, kCalc + j);
-  const auto problem = make("lgp.biped26", {{"slow_progress", 0}, {"max_time", 3}});
+  const auto problem = make("lgp.biped26", "slow_progress: false stop { max_time: 3 }");
   const Evaluation e = problem->evaluate(code.genome, 1);
   EXPECT_EQ(measure(e, "end"), 1.0);
   EXPECT_EQ(measure(e, "blown_up"), 0.0);
@@ -762,7 +752,7 @@ TEST(LgpBiped26, RandomProgramsNeverCrashAndEvaluateTheSameForEverySeed) {
 }
 
 TEST(LgpBiped12, StandingStillScoresNearZeroAndFitnessFollowsEquationOne) {
-  const auto problem = make("lgp.biped12", {{"servo_units", 0.0}});
+  const auto problem = make("lgp.biped12", "servo_units: false");
   EXPECT_EQ(problem->schema().lgp().io_registers(), 12u);
   EXPECT_EQ(problem->schema().lgp().calculation_registers(), 12u);
   // Radian states: r12 = r0 * r0: joint 0's target stays 0 (the start pose), the others
@@ -820,7 +810,7 @@ TEST(LgpBiped12, ServoUnitStatesAreRoundedIntegersClampedToTheJointLimits) {
 }
 
 TEST(LgpBiped12, SignedSetValuesPutTheStraightPoseAtZero) {
-  const auto problem = make("lgp.biped12", {{"servo_zero", 0}});
+  const auto problem = make("lgp.biped12", "servo_zero: 0");
   const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
   EXPECT_EQ(settings.servo_zero, 0.0);
   const double unit = std::numbers::pi / 255.0;
@@ -839,7 +829,7 @@ TEST(LgpBiped12, SignedSetValuesPutTheStraightPoseAtZero) {
 }
 
 TEST(LgpBiped12, RadianStatesAreClampedToTheLimitsNotRounded) {
-  const auto problem = make("lgp.biped12", {{"servo_units", 0.0}});
+  const auto problem = make("lgp.biped12", "servo_units: false");
   const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
   ASSERT_FALSE(settings.servo_units);
   auto next = detail::next_open_loop_state(settings, 0, 0.1234, 0.0, 0.0);
@@ -864,7 +854,7 @@ TEST(LgpBiped12, InServoUnitsTheStartStateIsTheCentreSoAHoldingProgramStandsStil
   Code drop;
   drop.op(0, 0, kSub, 12);
   const Evaluation moved = problem->evaluate(drop.genome, 1);
-  const Evaluation held = make("lgp.biped12", {{"servo_units", 0.0}})->evaluate(drop.genome, 1);
+  const Evaluation held = make("lgp.biped12", "servo_units: false")->evaluate(drop.genome, 1);
   EXPECT_NEAR(held.fitness, 0.0, 0.05);
   EXPECT_GT(std::abs(moved.fitness - held.fitness) + measure(moved, "fell"), 0.01);
 }
@@ -872,7 +862,7 @@ TEST(LgpBiped12, InServoUnitsTheStartStateIsTheCentreSoAHoldingProgramStandsStil
 TEST(LgpBiped12, TheWOnePointFiveBestCreepsForwardInATwoStateCycleWithoutAFall) {
   // examples/genomes/lgp_biped12_w15_creep.textproto, from examples/lgp_biped12_w15.textproto:
   // 7 effective instructions of 41.
-  const auto problem = make("lgp.biped12", {{"w", 1.5}});
+  const auto problem = make("lgp.biped12", "w: 1.5");
   const Evaluation e = problem->evaluate(genome_file("genomes/lgp_biped12_w15_creep.textproto"), 1);
   EXPECT_NEAR(e.fitness, 0.98533287574244377, 1e-9);
   EXPECT_EQ(measure(e, "fell"), 0.0);
@@ -891,13 +881,13 @@ TEST(LgpBiped12, TheWOnePointFiveBestCreepsForwardInATwoStateCycleWithoutAFall) 
 }
 
 // examples/lgp_biped12_crouch.textproto's problem: knees 90 degrees, hips and ankles -45.
-proto::ProblemSpec crouched(std::map<std::string, double> params = {}) {
-  proto::ProblemSpec spec;
-  spec.set_name("lgp.biped12");
-  (*spec.mutable_options())["start_pose"] =
-      "left_knee=90,right_knee=90,left_hip_pitch=-45,right_hip_pitch=-45,left_ankle_pitch=-45,"
-      "right_ankle_pitch=-45";
-  for (const auto& [k, v] : params) (*spec.mutable_params())[k] = v;
+proto::ProblemSpec crouched(const std::string& params = "") {
+  proto::ProblemSpec spec = typed_spec(
+      "lgp.biped12",
+      "start_pose { angles { key: \"left_knee\" value: 90 } angles { key: \"right_knee\" value: 90 } "
+      "angles { key: \"left_hip_pitch\" value: -45 } angles { key: \"right_hip_pitch\" value: -45 } "
+      "angles { key: \"left_ankle_pitch\" value: -45 } angles { key: \"right_ankle_pitch\" value: -45 } }");
+  add_params(spec, params);
   return spec;
 }
 
@@ -939,7 +929,7 @@ TEST(LgpBiped12, StandingUpFromTheCrouchScoresPaperTwosStandstillWhenMovesAreSyn
   // Paper II: "a value around 1.5 indicate a standstill". All joints arriving together keep
   // the torso upright on the way up: W (1 - 0.2548 / 0.300) = 1.51.
   const Evaluation synchronised =
-      builtin_problems().make(crouched({{"synchronised_moves", 1}}))->evaluate(stand_up().genome, 1);
+      builtin_problems().make(crouched("synchronised_moves: true"))->evaluate(stand_up().genome, 1);
   EXPECT_EQ(measure(synchronised, "fell"), 0.0);
   EXPECT_NEAR(measure(synchronised, "head_height"), 0.300, 0.001);
   EXPECT_NEAR(synchronised.fitness, 1.51, 0.01);
@@ -950,7 +940,7 @@ TEST(LgpBiped12, StandingUpFromTheCrouchScoresPaperTwosStandstillWhenMovesAreSyn
   EXPECT_EQ(measure(own_speed, "fell"), 1.0);
   EXPECT_LT(own_speed.fitness, -5.0);
   // Straight start: the same program holds the start pose, 0.
-  const Evaluation straight = make("lgp.biped12", {{"synchronised_moves", 1}})->evaluate(stand_up().genome, 1);
+  const Evaluation straight = make("lgp.biped12", "synchronised_moves: true")->evaluate(stand_up().genome, 1);
   EXPECT_NEAR(straight.fitness, 0.0, 1e-3);
 }
 
@@ -959,18 +949,17 @@ TEST(LgpBiped12, RestStopEndsAHeldPoseEarlyWithTheFitnessOfTheFullRun) {
   // state map's fixed point from the first move on.
   Code stand;
   for (const std::uint32_t d : {1u, 2u, 3u, 6u, 7u, 8u}) stand.op(0, 0, kSub, 12 + d);
-  const std::map<std::string, double> radians = {{"servo_units", 0}, {"synchronised_moves", 1}};
+  const std::string radians = "servo_units: false synchronised_moves: true";
   const Evaluation full = builtin_problems().make(crouched(radians))->evaluate(stand.genome, 1);
-  auto with_stop = radians;
-  with_stop["rest_stop"] = 1;
-  const Evaluation stopped = builtin_problems().make(crouched(with_stop))->evaluate(stand.genome, 1);
+  const Evaluation stopped =
+      builtin_problems().make(crouched(radians + " rest_stop: true"))->evaluate(stand.genome, 1);
   EXPECT_EQ(measure(full, "end"), 1.0);
   EXPECT_NEAR(full.fitness, 1.51, 0.01);
   EXPECT_EQ(measure(stopped, "end"), 8.0);
   EXPECT_LT(measure(stopped, "time"), 2.0);  // up within 0.6 s, then 0.5 s at rest
   EXPECT_NEAR(stopped.fitness, full.fitness, 1e-6);
   // A cycle of two states never rests: the creep runs its 20 s with the same fitness.
-  const Evaluation creep = make("lgp.biped12", {{"w", 1.5}, {"rest_stop", 1}})
+  const Evaluation creep = make("lgp.biped12", "w: 1.5 rest_stop: true")
                                ->evaluate(genome_file("genomes/lgp_biped12_w15_creep.textproto"), 1);
   EXPECT_EQ(measure(creep, "end"), 1.0);
   EXPECT_NEAR(creep.fitness, 0.98533287574244377, 1e-9);
@@ -981,7 +970,7 @@ TEST(LgpBiped12, TheCrouchedWorldsBestStandsUpAndWalksPastSuccessfulLocomotion) 
   // examples/lgp_biped12_crouch.textproto (seed 2, 20 980 evaluations).
   const proto::Genome walk = genome_file("genomes/lgp_biped12_crouch_walk.textproto");
   const auto problem =
-      builtin_problems().make(crouched({{"synchronised_moves", 1}, {"servo_zero", 0}, {"rest_stop", 1}}));
+      builtin_problems().make(crouched("synchronised_moves: true servo_zero: 0 rest_stop: true"));
   const Evaluation e = problem->evaluate(walk, 1);
   EXPECT_NEAR(e.fitness, 3.8370555285487082, 1e-9);
   EXPECT_GT(e.fitness, 2.5);  // Paper II: "> 2.5 was successful locomotion behavior"
@@ -997,38 +986,35 @@ TEST(LgpBiped12, TheCrouchedWorldsBestStandsUpAndWalksPastSuccessfulLocomotion) 
   EXPECT_EQ(measure(e, "coast_travel"), 0.0);
   // With each servo at its own full speed the same program falls within a second.
   const Evaluation own_speed =
-      builtin_problems().make(crouched({{"servo_zero", 0}, {"rest_stop", 1}}))->evaluate(walk, 1);
+      builtin_problems().make(crouched("servo_zero: 0 rest_stop: true"))->evaluate(walk, 1);
   EXPECT_EQ(measure(own_speed, "fell"), 1.0);
   EXPECT_LT(measure(own_speed, "time"), 1.0);
 }
 
 TEST(LgpBiped12, BadStartPosesAreRejectedNamingTheField) {
-  const auto rejects = [](proto::ProblemSpec spec, const std::string& pose, const std::string& wanted) {
-    if (!pose.empty()) (*spec.mutable_options())["start_pose"] = pose;
+  const auto rejects = [](proto::ProblemSpec spec, const std::string& angle, const std::string& wanted) {
+    if (!angle.empty()) add_params(spec, "start_pose { angles { " + angle + " } }");
     try {
       builtin_problems().make(spec);
-      ADD_FAILURE() << "accepted: " << pose;
+      ADD_FAILURE() << "accepted: " << angle;
     } catch (const InvalidInput& error) {
       const std::string what = error.what();
-      EXPECT_NE(what.find("start_pose"), std::string::npos) << what;
+      EXPECT_NE(what.find("problem.lgp_biped12.start_pose"), std::string::npos) << what;
       EXPECT_NE(what.find(wanted), std::string::npos) << what;
     }
   };
   const proto::ProblemSpec plain = crouched();
-  rejects(plain, "left_knee=40,tail=3", "\"tail=3\"");
-  rejects(plain, "left_knee", "\"left_knee\"");
-  rejects(plain, "left_knee=forty", "\"forty\"");
-  rejects(plain, "left_knee=40x", "\"40x\"");
-  rejects(plain, "left_knee=150", "limits");  // the knee bends -5..130 degrees
-  rejects(plain, "left_knee=nan", "\"nan\"");
+  rejects(plain, "key: \"tail\" value: 3", "angles[\"tail\"]: not a DOF of models/biped12.model");
+  rejects(plain, "key: \"left_knee\" value: 150", "limits");  // the knee bends -5..130 degrees
+  rejects(plain, "key: \"left_knee\" value: nan", "limits");
   // A pose reached too fast to hold: the robot falls while it settles.
-  rejects(crouched({{"settle_time", 0.02}}), "", "falls");
-  // weld_held welds at 0, so it cannot hold a DOF of the pose elsewhere.
-  proto::ProblemSpec welded = crouched({{"weld_held", 1}});
-  (*welded.mutable_options())["active_joints"] = "left_hip_pitch,right_hip_pitch";
+  rejects(crouched("start_pose { settle_time: 0.02 }"), "", "falls");
+  // weld_undriven welds at 0, so it cannot hold a DOF of the pose elsewhere.
+  proto::ProblemSpec welded =
+      crouched("joints { driven: [\"left_hip_pitch\", \"right_hip_pitch\"] weld_undriven: true }");
   try {
     builtin_problems().make(welded);
-    ADD_FAILURE() << "weld_held with a start pose on a welded DOF was accepted";
+    ADD_FAILURE() << "weld_undriven with a start pose on a welded DOF was accepted";
   } catch (const InvalidInput& error) {
     EXPECT_NE(std::string(error.what()).find("start_pose"), std::string::npos) << error.what();
   }

@@ -1,0 +1,72 @@
+// Every example the repository ships, checked by the built CLI as a user would: `evo validate`
+// on each job file and `evo experiment --dry-run` on each experiment set. A job that seeds
+// from an earlier stage's run folder (initial_population.from_run) cannot validate before
+// that stage has run: it is refused with exit 2, naming the field and the folder.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <vector>
+
+#include "tests/support/harness.hpp"
+
+namespace evo::testing {
+namespace {
+
+using std::chrono::milliseconds;
+using ::testing::HasSubstr;
+
+std::vector<std::filesystem::path> examples(const std::string& extension) {
+  std::vector<std::filesystem::path> out;
+  const auto root = source_dir() / "examples";
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    // Plugins' examples need their plugin built and loaded (tests/e2e/plugin_e2e_test.cpp).
+    if (entry.path().string().find("/plugins/") != std::string::npos) continue;
+    if (entry.path().string().find("/genomes/") != std::string::npos) continue;
+    if (entry.path().extension() == extension) out.push_back(entry.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Examples, EveryJobFileValidatesOrNamesTheStageItSeedsFrom) {
+  TestEnv env("examples-validate");
+  int validated = 0, staged = 0;
+  for (const auto& job : examples(".textproto")) {
+    SCOPED_TRACE(job.string());
+    Process validate(env.dir(), "validate", {"validate", job.string()});
+    const auto code = validate.wait(milliseconds(60000));
+    ASSERT_TRUE(code.has_value());
+    const bool seeded = read_file(job).find("from_run:") != std::string::npos;
+    if (seeded) {
+      EXPECT_EQ(*code, 2) << validate.err();
+      EXPECT_THAT(validate.err(), HasSubstr("initial_population.from_run: "));
+      EXPECT_THAT(validate.err(), HasSubstr("is not a run folder"));
+      ++staged;
+    } else {
+      EXPECT_EQ(*code, 0) << validate.err();
+      ++validated;
+    }
+  }
+  EXPECT_GE(validated, 40);
+  EXPECT_GE(staged, 1);
+}
+
+TEST(Examples, EveryExperimentSetPassesADryRun) {
+  TestEnv env("examples-sets");
+  int checked = 0;
+  for (const auto& set : examples(".set")) {
+    SCOPED_TRACE(set.string());
+    Process dry(env.dir(), "dry-run",
+                {"experiment", set.string(), "--dry-run", "--out", (env.dir() / "out").string()});
+    const auto code = dry.wait(milliseconds(60000));
+    ASSERT_TRUE(code.has_value());
+    EXPECT_EQ(*code, 0) << dry.err();
+    ++checked;
+  }
+  EXPECT_GE(checked, 8);
+}
+
+}  // namespace
+}  // namespace evo::testing
