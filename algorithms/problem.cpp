@@ -144,8 +144,15 @@ std::unique_ptr<google::protobuf::Message> typed_params(const proto::ProblemSpec
   const google::protobuf::FieldDescriptor* own = problem_spec_field(params);
   const std::string path = "problem." + (own != nullptr ? own->name() : std::string("config"));
   if (!spec.params().empty() || !spec.options().empty()) {
-    const std::string key =
-        !spec.params().empty() ? spec.params().begin()->first : spec.options().begin()->first;
+    // The first key in name order (a protobuf map's own order is unspecified).
+    const auto first_key = [](const auto& map) {
+      std::string key;
+      for (const auto& entry : map) {
+        if (key.empty() || entry.first < key) key = entry.first;
+      }
+      return key;
+    };
+    const std::string key = !spec.params().empty() ? first_key(spec.params()) : first_key(spec.options());
     const std::string now = find_param(params, key);
     throw InvalidInput(std::string("problem.") + (spec.params().empty() ? "options" : "params") +
                        "[\"" + key + "\"]: problem " + spec.name() +
@@ -178,35 +185,6 @@ std::unique_ptr<google::protobuf::Message> typed_params(const proto::ProblemSpec
   }
   complete_params(*out, path);
   return out;
-}
-
-double param_or(const proto::ProblemSpec& spec, const std::string& key, double fallback,
-                double lo, double hi) {
-  const auto it = spec.params().find(key);
-  if (it == spec.params().end()) return fallback;
-  const double value = it->second;
-  if (!std::isfinite(value) || value < lo || value > hi) {
-    std::ostringstream msg;
-    msg << "problem.params[\"" << key << "\"]: " << value << " is outside [" << lo << ", " << hi
-        << "] for problem " << spec.name();
-    throw InvalidInput(msg.str());
-  }
-  return value;
-}
-
-void reject_unknown_params(const proto::ProblemSpec& spec,
-                           const std::vector<std::string>& known) {
-  auto check = [&](const std::string& key, const char* field) {
-    if (std::find(known.begin(), known.end(), key) == known.end()) {
-      std::string list;
-      for (const auto& k : known) list += " " + k;
-      throw InvalidInput(std::string("problem.") + field + "[\"" + key +
-                         "\"]: unknown parameter for problem " + spec.name() +
-                         " (known:" + list + ")");
-    }
-  };
-  for (const auto& [key, value] : spec.params()) check(key, "params");
-  for (const auto& [key, value] : spec.options()) check(key, "options");
 }
 
 }  // namespace evo::algorithms

@@ -164,13 +164,4 @@ const google::protobuf::FieldDescriptor* problem_spec_field(
 std::unique_ptr<google::protobuf::Message> typed_params(const proto::ProblemSpec& spec,
                                                         const google::protobuf::Descriptor& params);
 
-/// Reads a numeric parameter with a default; throws InvalidInput naming the parameter when the
-/// value lies outside [lo, hi].
-double param_or(const proto::ProblemSpec& spec, const std::string& key, double fallback,
-                double lo, double hi);
-
-/// Throws InvalidInput if `spec` sets a parameter or option whose name is not in `known`
-/// (catches typos in job files).
-void reject_unknown_params(const proto::ProblemSpec& spec, const std::vector<std::string>& known);
-
 }  // namespace evo::algorithms

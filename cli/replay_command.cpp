@@ -160,14 +160,20 @@ int replay_command(int argc, char** argv) {
   // Gait modulation at run time (cpg.biped14, thesis §5.5.2): the schedule of bias, time-scale,
   // stop, go and switch events, and the genome a switch changes to. A replay runs one schedule:
   // --schedule replaces the job's schedule and schedules.
+  const bool modulated = args.value("schedule") || args.value("switch-to");
+  if (modulated && job.spec.problem().name() != "cpg.biped14") {
+    throw InvalidInput(std::string(args.value("schedule") ? "--schedule" : "--switch-to") +
+                       ": only for cpg.biped14 (gait modulation)");
+  }
   if (const auto schedule = args.value("schedule")) {
-    (*job.spec.mutable_problem()->mutable_options())["schedule"] = *schedule;
-    job.spec.mutable_problem()->mutable_options()->erase("schedules");
+    auto* modulation = job.spec.mutable_problem()->mutable_cpg_biped14()->mutable_modulation();
+    modulation->clear_schedules();
+    modulation->add_schedules(*schedule);
   }
   if (const auto other = args.value("switch-to")) {
-    (*job.spec.mutable_problem()->mutable_options())["switch_genome"] = *other;
+    job.spec.mutable_problem()->mutable_cpg_biped14()->mutable_modulation()->set_switch_genome(*other);
   }
-  if (args.value("schedule") || args.value("switch-to")) {
+  if (modulated) {
     try {
       sim::process_problems().make(job.spec.problem());
     } catch (const InvalidInput& error) {

@@ -55,6 +55,8 @@ World::World(const WorldConfig& config, std::uint64_t seed) {
   world_ = dWorldCreate();
   dWorldSetGravity(world_, 0.0, 0.0, config.gravity);
   dWorldSetQuickStepNumIterations(world_, config.quick_step_iterations);
+  // Set only when it differs from ODE's own default, so a default world is ODE's exactly.
+  if (dWorldGetQuickStepW(world_) != config.quick_step_w) dWorldSetQuickStepW(world_, config.quick_step_w);
   // Each world gets its own threading implementation: the shared built-in one crashes when
   // several threads step worlds at once (TOOLCHAIN.md).
   threading_ = dThreadingAllocateSelfThreadedImplementation();

@@ -45,6 +45,10 @@ struct WorldConfig {
   double time_step{0.02};  // s
   StepMethod method{StepMethod::kStandard};
   int quick_step_iterations{20};  // kQuick only
+  double quick_step_w{1.3};       // kQuick only: over-relaxation (ODE's default)
+  // The world's CFM (dWorldSetCFM, ODE's double default), set by the robot once its joints
+  // exist: ODE copies the world's CFM into a joint's rows when it makes the joint.
+  double joint_cfm{1e-10};
   double gravity{-9.81};          // m/s^2 along z
   ContactParameters contact;
   int max_contacts_per_pair{4};

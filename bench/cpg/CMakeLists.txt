@@ -8,5 +8,5 @@ evo_warnings(cpg_oscillation_fraction)
 # cpg_biped14_bench: ODE steps/s of biped14, the CPG share of a control step and the CPU of
 # one 40 s cpg.biped14 evaluation.
 add_executable(cpg_biped14_bench biped14_bench.cpp)
-target_link_libraries(cpg_biped14_bench PRIVATE evo_sim)
+target_link_libraries(cpg_biped14_bench PRIVATE evo_sim evo_coordinator)
 evo_warnings(cpg_biped14_bench)

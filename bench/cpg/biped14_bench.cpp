@@ -18,12 +18,11 @@
 //   --perturb K: K more runs of each walker from CPG states nudged by 1e-3 (mean F, how many
 //          stay up): the spread a chaotic walker has anyway;
 //   --quick: 10 s evaluations instead of 40 s (walkers keep their own durations);
-//   --try: one more physics variant: cpg.biped14 params over the fast physics (time_step,
-//          iterations, sor_w, contacts, soft_erp, soft_cfm, world_cfm, world_erp, hash_min_level,
-//          hash_max_level, self_collision, pd_stiffness, pd_damping), physics=reference to start
-//          from the reference, or the options servo, joint_gains, locked and welded ('/' for the list's
-//          ','), or model=PATH (a model file), e.g. --try servo=pd or
-//          --try "joint_gains=hip2=0.2/ankle=0.2/foot=0.2";
+//   --try: one more physics variant: cpg.biped14 parameters (CpgBiped14Params, as --set
+//          writes them without the problem.cpg_biped14 prefix) over the fast physics, e.g.
+//          --try physics.iterations=12, --try "physics.iterations=20,physics.joint_cfm=1e-10,
+//          servos.stop_margin=0" (the reference world), --try pd={} or
+//          --try 'joint_gains=[{key:"hip2"/value:0.2}]' ('/' stands for a space);
 //   PRESET: held (four-point 0.02 m / 2 m, 10 s, no feedback, nothing locked), m1 (four-point 0.1 m / 1 m, 7 s, Method 1's locks, no feedback), m3p1 (Method 3
 //          phase 1: two-point support for 1 s, 40 s, hip2/hip3/ankles locked), m3p2 (Method 3
 //          phase 2: hip3 locked), apd (cpg_biped14_angle_pd: PD servos, two-point support for
@@ -45,6 +44,7 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -52,6 +52,7 @@
 
 #include "algorithms/cpg/paper6_network.hpp"
 #include "algorithms/rng.hpp"
+#include "coordinator/job_override.hpp"
 #include "sim/problems/builtin.hpp"
 #include "sim/robots/biped14.hpp"
 
@@ -121,57 +122,39 @@ std::vector<std::pair<std::string, std::string>> parse_settings(const std::strin
 }
 
 void apply(const Variant& v, ProblemSpec& spec) {
+  evo::proto::JobSpec job;
+  *job.mutable_problem() = spec;
   for (const auto& [key, value] : v.settings) {
-    if (key == "model") {  // a model file's path, e.g. a variant of examples/models/biped14.model
-      (*spec.mutable_options())[key] = value;
-    } else if (key == "physics" || key == "joint_gains" || key == "locked" || key == "servo" || key == "welded") {
-      // Options; '/' stands for the ',' of a list (the --try list splits on ',').
-      std::string text = value;
-      std::replace(text.begin(), text.end(), '/', ',');
-      (*spec.mutable_options())[key] = text;
-    } else {
-      (*spec.mutable_params())[key] = std::stod(value);
-    }
+    std::string text = value;
+    std::replace(text.begin(), text.end(), '/', ' ');
+    evo::coordinator::set_job_field(job, "problem.cpg_biped14." + key, text);
   }
+  spec = job.problem();
 }
 
 // Method 3's phase 1 (and Method 1): hip roll, hip yaw and both ankle axes locked.
 constexpr const char* kPhase1Locks =
-    "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
+    "[\"left_hip.2\", \"right_hip.2\", \"left_hip3\", \"right_hip3\", \"left_ankle.1\", \"left_ankle.2\", "
+    "\"right_ankle.1\", \"right_ankle.2\"]";
 
 ProblemSpec preset_spec(const std::string& preset) {
+  std::string text;
+  if (preset == "held") {
+    text = "support { kind: FOUR_POINT height: 0.02 } feedback: false max_time: 10";
+  } else if (preset == "m1") {
+    text = std::string("support { kind: FOUR_POINT duration: WHOLE_RUN height: 0.1 distance: 1 } ") +
+           "joints { held: " + kPhase1Locks + " } feedback: false max_time: 7";
+  } else {
+    text = std::string("support { kind: TWO_POINT duration: FIRST_SECONDS height: 0.25 distance: 2 seconds: ") +
+           (preset == "apd" ? "2" : "1") + " } joints { held: " +
+           (preset == "m3p1" ? kPhase1Locks : "[\"left_hip3\", \"right_hip3\"]") +
+           " } feedback: true angle_gain: 0.5" +  // as docs/papers/cpg.md's Method 3 runs
+           (preset == "apd" ? " pd {} max_time: 20" : " max_time: 40");  // apd: examples/cpg_biped14_angle_pd
+  }
   ProblemSpec spec;
   spec.set_name("cpg.biped14");
-  auto& o = *spec.mutable_options();
-  auto& p = *spec.mutable_params();
-  if (preset == "held") {
-    o["support"] = "four";
-    p["support_height"] = 0.02;
-    p["feedback"] = 0;
-    p["duration"] = 10;
-  } else if (preset == "m1") {
-    o["support"] = "four";
-    o["support_duration"] = "whole";
-    o["locked"] = kPhase1Locks;
-    p["support_height"] = 0.1;
-    p["support_distance"] = 1.0;
-    p["feedback"] = 0;
-    p["duration"] = 7;
-  } else {
-    o["support"] = "two";
-    o["support_duration"] = "first";
-    o["locked"] = preset == "m3p1" ? kPhase1Locks : "left_hip3,right_hip3";
-    p["support_height"] = 0.25;
-    p["support_distance"] = 2.0;
-    p["support_seconds"] = 1.0;
-    p["feedback"] = 1;
-    p["duration"] = 40;
-    p["angle_gain"] = 0.5;  // as docs/papers/cpg.md's Method 3 runs
-    if (preset == "apd") {  // examples/cpg_biped14_angle_pd.textproto (thesis §5.5.1)
-      o["servo"] = "pd";
-      p["support_seconds"] = 2.0;
-      p["duration"] = 20;
-    }
+  if (!google::protobuf::TextFormat::ParseFromString(text, spec.mutable_cpg_biped14())) {
+    throw std::logic_error("preset " + preset + ": " + text);
   }
   return spec;
 }
@@ -312,10 +295,10 @@ int main(int argc, char** argv) {
   // Whole evaluations per variant: the random genome on the four-point support, then walkers.
   ProblemSpec supported;
   supported.set_name("cpg.biped14");
-  (*supported.mutable_options())["support"] = "four";
-  (*supported.mutable_params())["support_height"] = 0.02;
-  (*supported.mutable_params())["support_distance"] = 2.0;
-  (*supported.mutable_params())["duration"] = seconds;
+  supported.mutable_cpg_biped14()->mutable_support()->set_kind(evo::proto::PostureSupport::FOUR_POINT);
+  supported.mutable_cpg_biped14()->mutable_support()->set_height(0.02);
+  supported.mutable_cpg_biped14()->mutable_support()->set_distance(2.0);
+  supported.mutable_cpg_biped14()->set_max_time(seconds);
   evo::proto::Genome random_genome;
   for (const double g : genes) random_genome.mutable_real()->add_values(g);
 
@@ -344,7 +327,8 @@ int main(int argc, char** argv) {
     row.problem = builtin_problems().make(spec);
     {
       ProblemSpec held = spec;
-      (*held.mutable_options())["joint_gains"] = "hip1=0,hip2=0,hip3=0,knee=0,ankle=0,foot=0,waist1=0,waist2=0";
+      auto& gains = *held.mutable_cpg_biped14()->mutable_joint_gains();
+      for (const char* joint : {"hip1", "hip2", "hip3", "knee", "ankle", "foot", "waist1", "waist2"}) gains[joint] = 0.0;
       row.held_jitter = builtin_problems().make(held)->evaluate(random_genome, 1).measures.at("jitter");
     }
     for (const Walker& w : walkers) {
@@ -395,7 +379,7 @@ int main(int argc, char** argv) {
         // change of physics may. Mean F and the runs that lasted the whole duration.
         ProblemSpec ws = preset_spec(walkers[k].preset);
         apply(variants[i], ws);
-        (*ws.mutable_params())["initial_state_noise"] = kPerturbation;
+        ws.mutable_cpg_biped14()->set_initial_state_noise(kPerturbation);
         const auto pp = builtin_problems().make(ws);
         double sum = 0.0;
         int lasted = 0;

@@ -12,9 +12,11 @@ std::string problems_markdown(const algorithms::ProblemRegistry& registry) {
       << "Every problem evo has built in, with what its job file says. This page is generated: "
          "`evo problems --markdown > docs/problems.md` (a test fails when it is stale); "
          "`evo problems NAME` prints one entry, plugins' problems included.\n\n"
-      << "Problems with typed parameters take them as one message in the job's `problem` "
-         "block (a misspelt name is an error naming the file and line); the others still "
-         "read the `params` (numbers) and `options` (text) maps, documented in the paper pages (docs/papers/).\n\n";
+      << "Each problem takes its parameters as one message in the job's `problem` block (a "
+         "misspelt name is an error naming the file, line and the message's fields). The robot "
+         "problems share groups with one name each (`physics`, `servos`, `joints`, `noise`, "
+         "`pushes`, `stop`; sim/problems/params/robot.proto), each problem with its own "
+         "defaults, shown here.\n\n";
   for (const auto& [name, summary] : registry.list()) {
     out << "## " << name << "\n\n" << summary << ".\n\n";
     if (const auto* params = registry.params_descriptor(name)) {
@@ -27,7 +29,7 @@ std::string problems_markdown(const algorithms::ProblemRegistry& registry) {
     } else if (const std::string help = registry.help(name); !help.empty()) {
       out << "```\n" << help << (help.back() == '\n' ? "" : "\n") << "```\n\n";
     } else {
-      out << "Parameters: the `params` and `options` maps (not typed yet; docs/papers/).\n\n";
+      out << "Parameters: none declared.\n\n";
     }
   }
   return out.str();

@@ -1,79 +1,30 @@
 // cpg.biped14: Paper VI (SPEC §8): the 14-DOF biped (examples/models/biped14.model) driven by
-// Paper VI's CPG network (algorithms/cpg/paper6_network.hpp). Option mode: "angle" (default;
-// thesis §5.5.1: each joint's CPG output ψ, times angle_gain, is the joint's target angle,
-// which its servo follows) or "torque" (Paper VI: ψ times torque_gain times the DOF's max
-// torque is the joint torque, clamped to the max; locked joints are servoed to 0). Fitness F = x − |y|: the pelvis' forward distance minus its sideways
-// deviation (Paper VI §III-C). A hip-ground contact (a link other than the feet on the
-// ground, or the upper body down) ends the evaluation with the F reached so far (Paper VI:
-// "prevents crawling"). A diverging CPG network or a physics blow-up ends it with fitness 0
-// and measure diverged / blown_up 1.
+// Paper VI's CPG network (algorithms/cpg/paper6_network.hpp). Parameters: CpgBiped14Params
+// (sim/problems/params/cpg.proto; `evo problems cpg.biped14`). Mode ANGLE (thesis §5.5.1:
+// each joint's CPG output ψ, times angle_gain, is the joint's target angle, which its servo
+// follows, a velocity servo or a PD regulator) or TORQUE (Paper VI: ψ times torque_gain times
+// the DOF's max torque is the joint torque, clamped to the max; held joints are servoed to 0).
+// Fitness F = x − |y|: the pelvis' forward distance minus its sideways deviation (Paper VI
+// §III-C). A hip-ground contact (a link other than the feet on the ground, or the upper body
+// down) ends the evaluation with the F reached so far (Paper VI: "prevents crawling"). A
+// diverging CPG network or a physics blow-up ends it with fitness 0 and measure diverged /
+// blown_up 1.
 //
-// Options: model; mode = angle | torque; support = none | four | two; support_duration = whole | first | until_hip;
-// locked = comma-separated DOF names held at 0 (e.g. Method 2 phase 1:
-// left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2).
-// Params: duration (s), feedback (0/1), support_height, support_distance, support_seconds,
-// hip_threshold, angle_gain, torque_gain, initial_state_noise (random initial CPG states
-// drawn from the task seed, thesis §5.5.2's robustness test), random_pushes n, push_force (N,
-// 10), push_seconds (0.1) (ours: n pushes on the torso per walk at random times from a second
-// after the support's first seconds, in random horizontal directions, from the task seed or,
-// push_seed >= 0, from that seed for every genome alike),
-// trials k (ours: every schedule walked k times with fresh draws, F the mean, measure walks),
-// fall_scaling (0/1, ours: a run
-// that ends in a fall keeps F times the share of the duration it lasted), fall_lookback (s, ours:
-// a run that falls keeps the F it had this long before the fall, 0 if it fell sooner; applied
-// before fall_scaling), support_penalty (0/1,
-// Paper VI Method 1's second strategy, "punished for using" the support: F times the share of
-// the steps on which no support end touched the ground; measure on_support is that share's
-// complement, reported always); measures single_support and airborne (the shares of steps
-// with one foot and with no foot on the ground) and foot_lift (m, the highest either foot's
-// centre of mass rose above its start); gait modulation (thesis §5.5.2, algorithms/cpg/gait_schedule.hpp):
-// bias_scale and time_scale (initial levels), option schedule ("T bias=S; T time=S; T stop;
-// T go; T switch; T push=FX,FY[,S]") or schedules ("S1 | S2 | ...", ours: every evaluation runs each schedule
-// and keeps the mean F, measures schedule_falls and schedule_worst; replays run S1), option
-// switch_genome (the genome file of the network `switch` changes to), ramp, switch_bias, switch_ramp; stop_at / go_at add stop and go events. max_time (the
-// replay's --duration) overrides duration. write_replay adds <stem>_joints.csv/.svg (joint
-// angles and the left knee's phase portrait) and <stem>_speed.csv/.svg (forward speed over
-// the last second against time, the schedule's events marked).
-// Param step_fitness s (ours, 0 to 1, default 0): F = (1 - s) x + s min(x, half the forward
-// travel of the feet in their swings) - |y|, so at 1 only distance made in steps counts; a
-// swing is a foot at least swing_time s (0.1) off the floor that rose swing_height m (0.01)
-// above its start. Measures swings and swing_travel are always reported.
-// Measure jitter: the mean |second difference| of the joint angles over the steps (rad per
-// step, every DOF): the solver noise and vibration a gait rides on (docs/papers/cpg.md); param
-// jitter_scale j0 (ours, 0 = off) keeps F times j0 / (j0 + jitter). Measure coast_travel (as
-// on the LGP bipeds, CoastMeter): the feet's path over 0.5 s windows in which the joints turned
-// under 1 mrad in all, a rigid robot carried by the solver (0 for a walk). Param alive_bonus b (ours,
-// default 0): F + b times the share of the run the robot stayed up (1 without a fall).
-// Measure heading: the direction the pelvis faces at the end (rad about the vertical from the
-// start, positive to the left), a running mean over about a second. Param heading_penalty k
-// (ours, 0 = off): F - k times the mean |heading| over the run (measure heading_mean_abs): a
-// walk that turns ends up walking back in a long replay. Param steer_gain g (ours, 0 = off; angle mode, both
-// hip3 joints unlocked): a steering reflex, both hips' yaw set points moved by g times the
-// heading (g > 0 turns the robot back: tested; joint_gains hip3=0 leaves the hips' yaw to it).
-// Param single_support_target sigma (ours, 0 = off): F times min(1, single_support / sigma), so a
-// gait that hops on both feet (one foot down 3 % of the time) keeps little of its distance while a
-// walk (one foot down 40-80 %) keeps all of it.
-// Params weight_bound and feedback_bound (ours; default 2 and 2, Paper VI gives none): the
-// genes' ranges, |connection weight| <= weight_bound, |feedback weight or constant| <=
-// feedback_bound (genomes outside them are invalid input).
-// Option servo = velocity (default: BipedData's proportional velocity servo) | pd (thesis
-// §5.5.1's PD regulators: tau = T (pd_stiffness (target - angle) - pd_damping rate), T the
-// DOF's max torque; params pd_stiffness 1/rad, default 5, and pd_damping s/rad, default 0.1).
-// Physics (sim/robots/biped14.hpp Biped14Physics; docs/benchmarks.md): option physics = fast
-// (default) | reference (the world of the earlier sessions' walkers), and params over it:
-// time_step, iterations, exact (0/1: dWorldStep's exact LCP instead of QuickStep), sor_w,
-// contacts, soft_erp, soft_cfm, world_cfm, world_erp, hash_min_level, hash_max_level,
-// self_collision (0/1), stop_margin (rad: servo set points kept this far inside the stops; fast
-// 0.035, reference 0, where knees chatter on their stops); pd_implicit (0/1, servo pd: the PD's
-// spring solved implicitly too, BipedOptions::pd_implicit_spring, and then any gain is
-// accepted). Option welded (ours): DOFs of `locked`, comma-separated, or "locked" for all,
-// welded rigidly instead of servoed to 0 (Biped14Physics::welded_dofs: no ODE joint axes,
-// fewer bodies and solver rows, so less CPU). The CPG network is integrated in 5 ms RK4 steps
-// whatever the world's step.
-// Option joint_gains ("hip2=0.3,ankle=0.5,foot=0.3", ours): factors on a joint CPG's output
-// (both sides), e.g. for the joints a phase 2 unlocks. Option joint_offsets ("knee=0.3", ours,
-// angle mode): radians added to a joint's target angle (the left side's sense, mirrored on the
-// right), e.g. a knee bent at rest so that its CPG's swing is flexion, not the -5 degree stop.
+// Ours, besides the paper: the fitness terms (CpgBiped14Fitness), random pushes and several
+// trials per schedule, gait modulation with several schedules (each evaluation runs every
+// one and keeps the mean F, measures schedule_falls and schedule_worst; replays run the
+// first), joint gains and offsets, a steering reflex, the genes' bounds, and the physics
+// (Biped14Physics: a 5 ms step is kept, 6.25 ms and 7.5 ms make the evolved walkers fall; so
+// are the link-link collisions; joints welded instead of servoed to 0 save bodies and rows).
+// Measures besides F: single_support and airborne (the shares of steps with one foot and with
+// no foot on the ground), foot_lift (m), on_support, swings and swing_travel, jitter (the mean
+// |second difference| of the joint angles, rad per step: the solver noise and vibration a
+// gait rides on, docs/papers/cpg.md), coast_travel (the feet's path over 0.5 s windows in
+// which the joints turned under 1 mrad in all), heading (rad about the vertical, positive to
+// the left, a running mean over about a second) and heading_mean_abs. write_replay adds
+// <stem>_joints.csv/.svg (joint angles and the left knee's phase portrait) and
+// <stem>_speed.csv/.svg (forward speed over the last second against time, the schedule's
+// events marked). The CPG network is integrated in 5 ms RK4 steps whatever the world's step.
 
 #include <algorithm>
 #include <array>
@@ -101,6 +52,8 @@
 #include "sim/problems/detail/gait_walk.hpp"
 #include "sim/problems/detail/real_genome.hpp"
 #include "sim/problems/detail/replay_files.hpp"
+#include "sim/problems/detail/robot_params.hpp"
+#include "sim/problems/params/cpg.pb.h"
 #include "sim/robots/biped14.hpp"
 #include "sim/robots/gait_measures.hpp"
 #include "sim/text_tokens.hpp"
@@ -110,29 +63,15 @@ namespace {
 
 namespace cpg = algorithms::cpg;
 
-// Paper VI Table I: 7 s in phase 1 of Methods 1 and 2, 20 or 40 s later; 40 s for the
-// reported walkers (35.56 m torque mode, 52.46 m angle mode in the thesis).
-constexpr double kPaper6Seconds = 40.0;
 constexpr std::uint64_t kSimulationSeed = 0;
-// Ours: one radian of target angle per unit of ψ (a half-centre's ψ spans about ±0.56).
-constexpr double kDefaultAngleGain = 1.0;
-// Ours (Paper VI gives no scale): ψ = ±1 is the DOF's max torque (the half-centre's ψ peaks
-// near ±0.56, about half the max torque).
-constexpr double kDefaultTorqueGain = 1.0;
-// Ours (the thesis gives no gains): servo pd's regulator, per unit of the DOF's max torque:
-// 5 per rad (a hip's 30 N m over 0.2 rad of error) and 0.1 s/rad of damping.
-constexpr double kDefaultPdStiffness = 5.0;
-constexpr double kDefaultPdDamping = 0.1;
-// The largest time_step x pd_stiffness / pd_damping accepted (biped14 standing with its
+// The largest time_step x pd.stiffness / pd.damping accepted (biped14 standing with its
 // CPG outputs at 0 stays up at 1.2 and topples at 1.3).
 constexpr double kMaxPdStepRatio = 1.0;
 // Ours: the CPG network is integrated with 5 ms RK4 steps whatever the physics step (a
 // 10 ms world step takes two of them, with the sensors of the step's start).
 constexpr double kCpgTimeStep = 0.005;
-// Ours (step_fitness): a swing is a foot 0.1 s off the floor that rose 1 cm (a fifth of a
-// human step's time, the shuffles' feet rise 1-3 cm while sliding and touch down within 50 ms).
-constexpr double kDefaultSwingTime = 0.1;
-constexpr double kDefaultSwingHeight = 0.01;
+// The networks' time constants start unscaled; a schedule's `time=` events scale them.
+constexpr double kInitialTimeScale = 1.0;
 
 // The DOF each joint CPG drives, and whether its output is mirrored on the right side.
 struct JointDof {
@@ -147,9 +86,9 @@ const JointDof kJointDofs[cpg::kPaper6Joints] = {
 struct Config {
   SupportConfig support;
   Biped14Physics physics;
-  double duration{kPaper6Seconds};
+  double duration{0.0};
   bool feedback{true};
-  double angle_gain{kDefaultAngleGain};
+  double angle_gain{1.0};
   // Ours: a factor on angle_gain (torque_gain) per joint CPG, from option joint_gains
   // ("hip2=0.3,ankle=0.5": the joint on both sides); 1 = Paper VI.
   std::array<double, cpg::kPaper6Joints> joint_gain{1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
@@ -183,16 +122,15 @@ struct Config {
   double heading_penalty{0.0};  // ours: m off F per rad of mean |heading| over the run; 0: off
   // Ours: rad of hip yaw (both hips, in the joints' own sense) per rad of heading; 0: off.
   double steer_gain{0.0};
-  double swing_time{kDefaultSwingTime};
-  double swing_height{kDefaultSwingHeight};
+  double swing_time{0.1};
+  double swing_height{0.01};
   bool torque_mode{false};
-  double torque_gain{kDefaultTorqueGain};
+  double torque_gain{1.0};
   std::vector<int> locked;  // DOF indices
-  // Gait modulation (thesis §5.5.2): the initial time-constant scale and the schedule of
-  // bias, time-scale, stop, go and switch events (the initial bias level is in it).
-  double time_scale{1.0};
+  // Gait modulation (thesis §5.5.2): the schedule of bias, time-scale, stop, go and switch
+  // events (the initial bias level is in it).
   cpg::GaitSchedule schedule;
-  // Ours (option schedules "S1 | S2 | ..."): schedule is S1 and these the rest; an evaluation
+  // Ours (modulation.schedules S1, S2, ...): schedule is S1 and these the rest; an evaluation
   // runs every one and keeps the mean F (a gait that survives a stop at any phase).
   std::vector<cpg::GaitSchedule> scenarios;
   std::vector<double> switch_genes;  // the network `switch` changes to (empty: none)
@@ -257,30 +195,11 @@ std::vector<double> read_switch_genes(const std::string& path, const std::string
   return genes;
 }
 
-std::string option_or(const proto::ProblemSpec& spec, const std::string& key, const std::string& fallback) {
-  const auto it = spec.options().find(key);
-  return it == spec.options().end() ? fallback : it->second;
-}
-
-// Options locked and welded: comma-separated DOF names of `model`. @throws InvalidInput naming
-// the option and an unknown DOF.
-std::vector<int> parse_dofs(const std::string& text, const std::string& field, const ArticulatedModel& model) {
-  std::vector<int> dofs;
-  std::stringstream list(text);
-  for (std::string name; std::getline(list, name, ',');) {
-    if (name.empty()) continue;
-    const int dof = model.find_dof(name);
-    if (dof < 0) throw InvalidInput("problem.options." + field + ": no DOF '" + name + "' in " + model.source);
-    dofs.push_back(dof);
-  }
-  return dofs;
-}
-
-// Options joint_gains and joint_offsets: "NAME=VALUE,..." with NAME a joint CPG of both sides
-// (hip1, hip2, hip3, knee, ankle, foot) or waist1, waist2, and VALUE in [lo, hi]; joints not
-// named get `fallback`.
-std::array<double, cpg::kPaper6Joints> parse_joint_values(const std::string& text, const std::string& field,
-                                                          double fallback, double lo, double hi) {
+// joint_gains and joint_offsets: NAME -> VALUE with NAME a joint CPG of both sides (hip1, hip2,
+// hip3, knee, ankle, foot) or waist1, waist2, and VALUE in [lo, hi]; joints not named get
+// `fallback`.
+std::array<double, cpg::kPaper6Joints> joint_values(const google::protobuf::Map<std::string, double>& given,
+                                                    const std::string& field, double fallback, double lo, double hi) {
   std::array<double, cpg::kPaper6Joints> values;
   values.fill(fallback);
   const std::map<std::string, std::vector<int>> names = {
@@ -288,18 +207,13 @@ std::array<double, cpg::kPaper6Joints> parse_joint_values(const std::string& tex
       {"hip3", {cpg::kLeftHip3, cpg::kLeftHip3 + 6}}, {"knee", {cpg::kLeftKnee, cpg::kLeftKnee + 6}},
       {"ankle", {cpg::kLeftAnkle, cpg::kLeftAnkle + 6}}, {"foot", {cpg::kLeftFoot, cpg::kLeftFoot + 6}},
       {"waist1", {12}}, {"waist2", {13}}};
-  std::stringstream list(text);
-  for (std::string item; std::getline(list, item, ',');) {
-    if (item.empty()) continue;
-    const auto eq = item.find('=');
-    const auto it = names.find(item.substr(0, eq));
-    const double value =
-        eq == std::string::npos ? std::nan("") : sim::parse_number(item.substr(eq + 1)).value_or(std::nan(""));
+  for (const auto& [name, value] : given) {
+    const auto it = names.find(name);
     if (it == names.end() || !(value >= lo && value <= hi)) {
       std::ostringstream why;
-      why << "problem.options." << field << ": '" << item
-          << "' is not JOINT=VALUE (hip1, hip2, hip3, knee, ankle, foot, waist1, waist2; " << lo << " to "
-          << hi << ")";
+      why << field << "[\"" << name << "\"]: " << value
+          << " is not a joint CPG (hip1, hip2, hip3, knee, ankle, foot, waist1, waist2) with a value in [" << lo
+          << ", " << hi << "]";
       throw InvalidInput(why.str());
     }
     for (const int j : it->second) values[static_cast<std::size_t>(j)] = value;
@@ -434,11 +348,11 @@ class CpgBiped14 final : public algorithms::Problem {
     // The networks the schedule moves through (a time-scale change or a switch adds one);
     // the integrator keeps its state across them (thesis §5.5.2).
     std::vector<std::unique_ptr<const cpg::Paper6Network>> networks;
-    networks.push_back(std::make_unique<const cpg::Paper6Network>(genes, config_.feedback, config_.time_scale));
+    networks.push_back(std::make_unique<const cpg::Paper6Network>(genes, config_.feedback, kInitialTimeScale));
     const cpg::Paper6Network* net = networks.back().get();
     const auto& events = schedule.events();
     std::size_t next_event = 0;
-    double time_scale = config_.time_scale;
+    double time_scale = kInitialTimeScale;
     int network_index = 0;
     const WorldConfig world = biped14_world_config(config_.physics);
     const int cpg_substeps = std::max(1, static_cast<int>(std::lround(world.time_step / kCpgTimeStep)));
@@ -807,214 +721,132 @@ class CpgBiped14 final : public algorithms::Problem {
 }  // namespace
 
 void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
-  registry.add(
-      "cpg.biped14", "Paper VI: a CPG network walks the 14-DOF biped (angle or torque mode), F = x - |y|",
-      [](const proto::ProblemSpec& spec) -> std::unique_ptr<const algorithms::Problem> {
-        algorithms::reject_unknown_params(
-            spec, {"model", "support", "support_duration", "locked", "duration", "feedback", "support_height",
-                   "support_distance", "support_seconds", "hip_threshold", "angle_gain", "bias_scale",
-                   "time_scale", "stop_at", "go_at", "ramp", "schedule", "switch_genome", "switch_bias",
-                   "switch_ramp", "max_time", "mode", "torque_gain", "initial_state_noise", "physics",
-                   "time_step", "iterations", "sor_w", "contacts", "soft_erp", "soft_cfm", "self_collision",
-                   "world_cfm", "world_erp", "hash_min_level", "hash_max_level", "stop_margin", "fall_scaling",
-                   "joint_gains", "joint_offsets", "servo", "pd_stiffness", "pd_damping",
-                   "support_penalty", "weight_bound", "feedback_bound", "fall_lookback", "step_fitness",
-                   "swing_time", "swing_height", "jitter_scale", "alive_bonus", "pd_implicit", "exact",
-                   "single_support_target", "schedules", "heading_penalty", "steer_gain", "random_pushes",
-                   "push_force", "push_seconds", "push_seed", "trials", "welded"});
-        ArticulatedModel model = load_articulated_model(option_or(spec, "model", "models/biped14.model"));
+  registry.add<proto::CpgBiped14Params>(
+      [](const proto::CpgBiped14Params& params,
+         const proto::ProblemSpec&) -> std::unique_ptr<const algorithms::Problem> {
+        const std::string path = "problem.cpg_biped14";
+        ArticulatedModel model = load_articulated_model(params.model());
         Config c;
-        const std::string support = option_or(spec, "support", "none");
-        if (support == "none") {
-          c.support.kind = SupportKind::kNone;
-        } else if (support == "four") {
-          c.support.kind = SupportKind::kFourPoint;
-        } else if (support == "two") {
-          c.support.kind = SupportKind::kTwoPoint;
-        } else {
-          throw InvalidInput("problem.options.support: '" + support + "' is not none, four or two");
-        }
-        const std::string duration = option_or(spec, "support_duration", "whole");
-        if (duration == "whole") {
-          c.support.duration = SupportDuration::kWholeRun;
-        } else if (duration == "first") {
-          c.support.duration = SupportDuration::kFirstSeconds;
-        } else if (duration == "until_hip") {
-          c.support.duration = SupportDuration::kUntilHipBelow;
-        } else {
-          throw InvalidInput("problem.options.support_duration: '" + duration + "' is not whole, first or until_hip");
-        }
-        c.support.height = algorithms::param_or(spec, "support_height", kPaper6TwoPointHeight, 0.0, 1.0);
-        c.support.distance = algorithms::param_or(spec, "support_distance", kPaper6TwoPointDistance, 0.05, 10.0);
-        c.support.seconds = algorithms::param_or(spec, "support_seconds", kPaper6Method3SupportSeconds, 0.0, 1000.0);
-        c.support.hip_threshold = algorithms::param_or(spec, "hip_threshold", c.support.hip_threshold, 0.0, 1.0);
-        const std::string physics = option_or(spec, "physics", "fast");
-        if (physics == "reference") {
-          c.physics = Biped14Physics::reference();
-        } else if (physics == "fast") {
-          c.physics = Biped14Physics{};
-        } else {
-          throw InvalidInput("problem.options.physics: '" + physics + "' is not fast or reference");
-        }
+        const proto::PostureSupport& support = params.support();
+        c.support.kind = support.kind() == proto::PostureSupport::FOUR_POINT  ? SupportKind::kFourPoint
+                         : support.kind() == proto::PostureSupport::TWO_POINT ? SupportKind::kTwoPoint
+                                                                              : SupportKind::kNone;
+        c.support.duration = support.duration() == proto::PostureSupport::FIRST_SECONDS ? SupportDuration::kFirstSeconds
+                             : support.duration() == proto::PostureSupport::UNTIL_HIP_BELOW
+                                 ? SupportDuration::kUntilHipBelow
+                                 : SupportDuration::kWholeRun;
+        c.support.height = support.height();
+        c.support.distance = support.distance();
+        c.support.seconds = support.seconds();
+        c.support.hip_threshold = support.hip_threshold();
+        const proto::Physics& physics = params.physics();
         Biped14Physics& ph = c.physics;
-        ph.time_step = algorithms::param_or(spec, "time_step", ph.time_step, 0.001, 0.02);
-        ph.iterations = static_cast<int>(algorithms::param_or(spec, "iterations", ph.iterations, 1, 200));
-        ph.exact = algorithms::param_or(spec, "exact", ph.exact ? 1.0 : 0.0, 0.0, 1.0) >= 0.5;
-        ph.sor_w = algorithms::param_or(spec, "sor_w", ph.sor_w, 0.1, 1.9);
-        ph.max_contacts = static_cast<int>(algorithms::param_or(spec, "contacts", ph.max_contacts, 1, 8));
-        ph.soft_erp = algorithms::param_or(spec, "soft_erp", ph.soft_erp, 0.01, 1.0);
-        ph.soft_cfm = algorithms::param_or(spec, "soft_cfm", ph.soft_cfm, 0.0, 0.1);
-        ph.world_cfm = algorithms::param_or(spec, "world_cfm", ph.world_cfm, 0.0, 0.1);
-        ph.world_erp = algorithms::param_or(spec, "world_erp", ph.world_erp, 0.01, 1.0);
-        ph.hash_min_level = static_cast<int>(algorithms::param_or(spec, "hash_min_level", ph.hash_min_level, -10, 10));
-        ph.hash_max_level = static_cast<int>(algorithms::param_or(spec, "hash_max_level", ph.hash_max_level, ph.hash_min_level, 20));
-        ph.self_collision = algorithms::param_or(spec, "self_collision", ph.self_collision ? 1.0 : 0.0, 0.0, 1.0) >= 0.5;
-        ph.stop_margin = algorithms::param_or(spec, "stop_margin", ph.stop_margin, 0.0, 0.5);
-        c.duration = algorithms::param_or(spec, "duration", kPaper6Seconds, 0.01, 3600.0);
-        c.feedback = algorithms::param_or(spec, "feedback", 1.0, 0.0, 1.0) >= 0.5;
-        c.fall_scaling = algorithms::param_or(spec, "fall_scaling", 0.0, 0.0, 1.0) >= 0.5;
-        c.fall_lookback = algorithms::param_or(spec, "fall_lookback", 0.0, 0.0, 60.0);
-        c.support_penalty = algorithms::param_or(spec, "support_penalty", 0.0, 0.0, 1.0) >= 0.5;
-        c.step_fitness = algorithms::param_or(spec, "step_fitness", 0.0, 0.0, 1.0);
-        c.jitter_scale = algorithms::param_or(spec, "jitter_scale", 0.0, 0.0, 1.0);
-        c.alive_bonus = algorithms::param_or(spec, "alive_bonus", 0.0, 0.0, 100.0);
-        c.single_support_target = algorithms::param_or(spec, "single_support_target", 0.0, 0.0, 1.0);
-        c.heading_penalty = algorithms::param_or(spec, "heading_penalty", 0.0, 0.0, 100.0);
-        c.steer_gain = algorithms::param_or(spec, "steer_gain", 0.0, -10.0, 10.0);
-        c.swing_time = algorithms::param_or(spec, "swing_time", kDefaultSwingTime, 0.0, 10.0);
-        c.swing_height = algorithms::param_or(spec, "swing_height", kDefaultSwingHeight, 0.0, 1.0);
-        c.angle_gain = algorithms::param_or(spec, "angle_gain", kDefaultAngleGain, 0.0, 10.0);
-        c.initial_state_noise = algorithms::param_or(spec, "initial_state_noise", 0.0, 0.0, 10.0);
-        c.random_pushes = detail::int_param_or(spec, "random_pushes", 0, 0, 100);
-        c.push_seed = detail::int_param_or(spec, "push_seed", -1, -1, 1 << 30);
-        c.push_force = algorithms::param_or(spec, "push_force", 10.0, 0.0, cpg::GaitSchedule::kMaxPushForce);
-        c.push_seconds = algorithms::param_or(spec, "push_seconds", cpg::GaitSchedule::kDefaultPushSeconds, 1e-3,
-                                              cpg::GaitSchedule::kMaxPushSeconds);
-        c.trials = detail::int_param_or(spec, "trials", 1, 1, 100);
-        c.torque_gain = algorithms::param_or(spec, "torque_gain", kDefaultTorqueGain, 0.0, 10.0);
-        const std::string mode = option_or(spec, "mode", "angle");
-        if (mode != "angle" && mode != "torque") {
-          throw InvalidInput("problem.options.mode: '" + mode + "' is not angle or torque");
+        ph.time_step = physics.time_step();
+        if (ph.time_step < 0.001 || ph.time_step > 0.02) {
+          throw InvalidInput(path + ".physics.time_step: biped14 takes steps of 0.001 to 0.02 s");
         }
-        c.torque_mode = mode == "torque";
+        ph.iterations = physics.iterations();
+        ph.exact = physics.stepper() == proto::Physics::EXACT;
+        ph.sor_w = physics.sor_w();
+        ph.max_contacts = physics.contacts();
+        ph.world_cfm = physics.joint_cfm();
+        ph.self_collision = physics.self_collision();
+        if (physics.lazy_motor_bounds()) {
+          throw InvalidInput(path + ".physics.lazy_motor_bounds: not for cpg.biped14");
+        }
+        if (physics.friction() != 1.0) {
+          throw InvalidInput(path + ".physics.friction: cpg.biped14's floor has friction 1");
+        }
+        const proto::Servos& servos = params.servos();
+        ph.stop_margin = servos.stop_margin();
+        if (servos.gain() != 60.0 || servos.speed_scale() != 1.0) {
+          throw InvalidInput(path + ".servos: cpg.biped14 takes stop_margin only (its servo gain is "
+                             "60 /s, its speeds the model's)");
+        }
+        c.duration = params.max_time();
+        c.feedback = params.feedback();
+        const proto::CpgBiped14Fitness& fitness = params.fitness();
+        c.fall_scaling = fitness.fall_scaling();
+        c.fall_lookback = fitness.fall_lookback();
+        c.support_penalty = fitness.support_penalty();
+        c.step_fitness = fitness.step_fitness();
+        c.jitter_scale = fitness.jitter_scale();
+        c.alive_bonus = fitness.alive_bonus();
+        c.single_support_target = fitness.single_support_target();
+        c.heading_penalty = fitness.heading_penalty();
+        c.swing_time = fitness.swing_time();
+        c.swing_height = fitness.swing_height();
+        c.steer_gain = params.steer_gain();
+        c.angle_gain = params.angle_gain();
+        c.initial_state_noise = params.initial_state_noise();
+        c.random_pushes = params.random_pushes().count();
+        c.push_seed = params.random_pushes().has_seed() ? params.random_pushes().seed() : -1;
+        c.push_force = params.random_pushes().force();
+        c.push_seconds = params.random_pushes().seconds();
+        c.trials = params.trials();
+        c.torque_gain = params.torque_gain();
+        c.torque_mode = params.mode() == proto::CpgBiped14Params::TORQUE;
         // Thesis §5.5.1: "the appropriate motor torques were generated via a set of standard PD
         // regulators"; our velocity servo is the default the earlier runs used.
-        const std::string servo = option_or(spec, "servo", "velocity");
-        if (servo != "velocity" && servo != "pd") {
-          throw InvalidInput("problem.options.servo: '" + servo + "' is not velocity or pd");
-        }
-        if (servo == "pd" && c.torque_mode) {
-          throw InvalidInput("problem.options.servo: pd servos follow target angles; they need mode angle, not torque");
-        }
-        if (servo == "velocity" && (spec.params().count("pd_stiffness") > 0 || spec.params().count("pd_damping") > 0 ||
-                                    spec.params().count("pd_implicit") > 0)) {
-          throw InvalidInput("problem.params.pd_stiffness: PD gains need problem.options.servo pd");
-        }
-        if (servo == "pd") {
-          ph.pd_stiffness = algorithms::param_or(spec, "pd_stiffness", kDefaultPdStiffness, 0.01, 1000.0);
-          ph.pd_damping = algorithms::param_or(spec, "pd_damping", kDefaultPdDamping, 0.001, 10.0);
+        if (params.servo() == proto::CpgBiped14Params::PD) {
+          if (c.torque_mode) {
+            throw InvalidInput(path + ".servo: PD servos follow target angles; they need mode ANGLE, not TORQUE");
+          }
+          ph.pd_stiffness = params.pd().stiffness();
+          ph.pd_damping = params.pd().damping();
           // The spring is explicit: over one step it moves a joint by time_step k_p / k_d of its
           // error (the damping limits the speed to the spring's torque over it), so at 2 it
           // overshoots as far as it started; biped14 standing still topples from 1.3 (measured).
-          ph.pd_implicit_spring = algorithms::param_or(spec, "pd_implicit", 0.0, 0.0, 1.0) >= 0.5;
+          ph.pd_implicit_spring = params.pd().implicit();
           const double ratio = ph.pd_stiffness * ph.time_step / ph.pd_damping;
           if (!ph.pd_implicit_spring && ratio > kMaxPdStepRatio) {
             std::ostringstream why;
-            why << "problem.params.pd_stiffness: " << ph.pd_stiffness << " x time_step " << ph.time_step
-                << " / pd_damping " << ph.pd_damping << " = " << ratio << " exceeds " << kMaxPdStepRatio
+            why << path << ".pd.stiffness: " << ph.pd_stiffness << " x time_step " << ph.time_step
+                << " / damping " << ph.pd_damping << " = " << ratio << " exceeds " << kMaxPdStepRatio
                 << ": the PD's spring outruns its damping within a step and the joints oscillate; lower "
-                   "pd_stiffness or time_step, or raise pd_damping";
+                   "stiffness or time_step, or raise damping (or set implicit)";
             throw InvalidInput(why.str());
           }
         }
-        if (spec.params().count("max_time") > 0) {
-          c.duration = algorithms::param_or(spec, "max_time", kPaper6Seconds, 0.01, 1e6);
-        }
+        const proto::GaitModulation& m = params.modulation();
         cpg::GaitScheduleSettings modulation;
-        modulation.initial_bias = algorithms::param_or(spec, "bias_scale", 1.0, 0.0, cpg::GaitSchedule::kMaxBias);
-        c.time_scale = algorithms::param_or(spec, "time_scale", 1.0, cpg::GaitSchedule::kMinTimeScale,
-                                            cpg::GaitSchedule::kMaxTimeScale);
-        modulation.ramp = algorithms::param_or(spec, "ramp", 0.5, 0.01, 100.0);
-        modulation.switch_bias = algorithms::param_or(spec, "switch_bias", modulation.switch_bias, 0.0, 1.0);
-        modulation.switch_ramp = algorithms::param_or(spec, "switch_ramp", modulation.switch_ramp, 0.01, 100.0);
-        const double stop_at = algorithms::param_or(spec, "stop_at", -1.0, -1.0, 1e6);
-        const double go_at = algorithms::param_or(spec, "go_at", -1.0, -1.0, 1e6);
-        if (go_at >= 0.0 && !(stop_at >= 0.0 && go_at > stop_at)) {
-          throw InvalidInput("problem.params.go_at: needs stop_at >= 0 before it");
+        modulation.initial_bias = m.bias_scale();
+        modulation.ramp = m.ramp();
+        modulation.switch_bias = m.switch_bias();
+        modulation.switch_ramp = m.switch_ramp();
+        const std::string field = path + ".modulation.schedules";
+        c.schedule = cpg::GaitSchedule::parse(m.schedules().empty() ? "" : m.schedules(0), modulation, field);
+        for (int k = 1; k < m.schedules_size(); ++k) {
+          c.scenarios.push_back(cpg::GaitSchedule::parse(m.schedules(k), modulation, field));
         }
-        std::string schedule = option_or(spec, "schedule", "");
-        const std::string schedules = option_or(spec, "schedules", "");
-        std::vector<std::string> scenario_texts;
-        if (!schedules.empty()) {
-          if (!schedule.empty()) {
-            throw InvalidInput("problem.options.schedules: give schedule or schedules, not both");
-          }
-          std::size_t from = 0;
-          while (true) {
-            const std::size_t bar = schedules.find('|', from);
-            const std::size_t length = bar == std::string::npos ? std::string::npos : bar - from;
-            scenario_texts.push_back(schedules.substr(from, length));
-            if (bar == std::string::npos) break;
-            from = bar + 1;
-          }
-          schedule = scenario_texts.front();
-          scenario_texts.erase(scenario_texts.begin());
-        }
-        if (stop_at >= 0.0 || go_at >= 0.0) {
-          if (!schedule.empty()) {
-            throw InvalidInput("problem.params.stop_at: give stop and go in problem.options.schedule or as "
-                               "stop_at/go_at, not both");
-          }
-          std::vector<cpg::GaitEvent> events{{stop_at, cpg::GaitEvent::Kind::kStop, 0.0}};
-          if (go_at >= 0.0) events.push_back({go_at, cpg::GaitEvent::Kind::kGo, 0.0});
-          c.schedule = cpg::GaitSchedule(modulation, std::move(events));
-        } else {
-          const char* field = schedules.empty() ? "problem.options.schedule" : "problem.options.schedules";
-          c.schedule = cpg::GaitSchedule::parse(schedule, modulation, field);
-        }
-        for (const std::string& text : scenario_texts) {
-          c.scenarios.push_back(cpg::GaitSchedule::parse(text, modulation, "problem.options.schedules"));
-        }
-        const std::string switch_genome = option_or(spec, "switch_genome", "");
-        const double weight_bound = algorithms::param_or(spec, "weight_bound", cpg::kPaper6WeightBound, 0.01, 10.0);
-        const double feedback_bound =
-            algorithms::param_or(spec, "feedback_bound", cpg::kPaper6FeedbackBound, 0.01, 10.0);
-        c.lower = cpg::Paper6Network::lower(weight_bound, feedback_bound);
-        c.upper = cpg::Paper6Network::upper(weight_bound, feedback_bound);
-        if (!switch_genome.empty()) {
-          c.switch_genes = read_switch_genes(switch_genome, "problem.options.switch_genome", c.lower, c.upper);
+        c.lower = cpg::Paper6Network::lower(params.weight_bound(), params.feedback_bound());
+        c.upper = cpg::Paper6Network::upper(params.weight_bound(), params.feedback_bound());
+        if (!m.switch_genome().empty()) {
+          c.switch_genes = read_switch_genes(m.switch_genome(), path + ".modulation.switch_genome", c.lower, c.upper);
         }
         const bool any_switch = c.schedule.has_switch() ||
                                 std::any_of(c.scenarios.begin(), c.scenarios.end(),
                                             [](const cpg::GaitSchedule& g) { return g.has_switch(); });
         if (any_switch && c.switch_genes.empty()) {
-          throw InvalidInput("problem.options.schedule: 'switch' needs problem.options.switch_genome (the "
-                             "genome file of the network to switch to)");
+          throw InvalidInput(field + ": 'switch' needs modulation.switch_genome (the genome file of the "
+                             "network to switch to)");
         }
-        c.joint_gain = parse_joint_values(option_or(spec, "joint_gains", ""), "joint_gains", 1.0, 0.0, 10.0);
-        c.joint_offset =
-            parse_joint_values(option_or(spec, "joint_offsets", ""), "joint_offsets", 0.0, -1.5, 1.5);
+        c.joint_gain = joint_values(params.joint_gains(), path + ".joint_gains", 1.0, 0.0, 10.0);
+        c.joint_offset = joint_values(params.joint_offsets(), path + ".joint_offsets", 0.0, -1.5, 1.5);
         if (c.torque_mode && std::any_of(c.joint_offset.begin(), c.joint_offset.end(),
                                          [](double v) { return v != 0.0; })) {
-          throw InvalidInput("problem.options.joint_offsets: target-angle offsets need mode angle, not torque");
+          throw InvalidInput(path + ".joint_offsets: target-angle offsets need mode ANGLE, not TORQUE");
         }
-        c.locked = parse_dofs(option_or(spec, "locked", ""), "locked", model);
-        const std::string welded = option_or(spec, "welded", "");
-        ph.welded_dofs = welded == "locked" ? c.locked : parse_dofs(welded, "welded", model);
-        for (const int dof : ph.welded_dofs) {
-          if (std::find(c.locked.begin(), c.locked.end(), dof) == c.locked.end()) {
-            throw InvalidInput("problem.options.welded: '" + model.dof_name[static_cast<std::size_t>(dof)] +
-                               "' is not a DOF that problem.options.locked locks");
-          }
-        }
+        c.locked = detail::held_dofs(model, params.joints(), path, params.model());
+        ph.welded_dofs = detail::welded_dofs(model, params.joints(), c.locked, path, params.model());
         if (c.steer_gain != 0.0) {
           if (c.torque_mode) {
-            throw InvalidInput("problem.params.steer_gain: the steering reflex needs mode angle, not torque");
+            throw InvalidInput(path + ".steer_gain: the steering reflex needs mode ANGLE, not TORQUE");
           }
           for (const char* hip : {"left_hip3", "right_hip3"}) {
             if (std::find(c.locked.begin(), c.locked.end(), model.find_dof(hip)) != c.locked.end()) {
-              throw InvalidInput(std::string("problem.params.steer_gain: the steering reflex moves ") + hip +
-                                 ", which problem.options.locked locks");
+              throw InvalidInput(path + ".steer_gain: the steering reflex moves " + hip +
+                                 ", which joints.held holds");
             }
           }
         }

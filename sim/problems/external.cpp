@@ -315,7 +315,10 @@ std::vector<double> bounds(const google::protobuf::RepeatedField<double>& given,
 }
 
 ExternalSettings settings_of(const proto::ProblemSpec& spec) {
-  algorithms::reject_unknown_params(spec, {});
+  if (!spec.params().empty() || !spec.options().empty()) {
+    throw InvalidInput(std::string("problem.") + (spec.params().empty() ? "options" : "params") +
+                       ": problem external takes none; its settings are problem.external");
+  }
   const proto::ExternalSpec& ext = spec.external();
   ExternalSettings s;
   // The command.

@@ -457,6 +457,9 @@ BipedData::BipedData(const ArticulatedModel& model, const WorldConfig& config,
   motor_free_.assign(model.num_dofs(), 0);
   motor_saturated_.assign(model.num_dofs(), 0);
   reset_biped(model, *this, seed);
+  // The world's CFM once the joints exist, which keep the CFM they were made with in their
+  // limit and motor rows (WorldConfig::joint_cfm).
+  if (dWorldGetCFM(world_.world()) != config.joint_cfm) dWorldSetCFM(world_.world(), config.joint_cfm);
 }
 
 void BipedData::check(const ArticulatedModel& model) const {

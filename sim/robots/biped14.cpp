@@ -41,6 +41,8 @@ WorldConfig biped14_world_config(const Biped14Physics& physics) {
   WorldConfig config = biped_world_config(physics.time_step, physics.exact ? StepMethod::kStandard : StepMethod::kQuick,
                                           physics.iterations);
   config.max_contacts_per_pair = physics.max_contacts;
+  config.quick_step_w = physics.sor_w;
+  config.joint_cfm = physics.world_cfm;
   config.contact.soft_erp = physics.soft_erp;
   config.contact.soft_cfm = physics.soft_cfm;
   return config;
@@ -49,8 +51,6 @@ WorldConfig biped14_world_config(const Biped14Physics& physics) {
 Biped14::Biped14(const ArticulatedModel& model, const WorldConfig& config,
                  const SupportConfig& support, std::uint64_t seed, const Biped14Physics& physics)
     : model_(&model), support_(support), data_(model, config, biped14_options(physics), seed) {
-  dWorldSetQuickStepW(data_.world().world(), physics.sor_w);
-  dWorldSetCFM(data_.world().world(), physics.world_cfm);
   dWorldSetERP(data_.world().world(), physics.world_erp);
   int min_level = 0, max_level = 0;
   dHashSpaceGetLevels(data_.world().space(), &min_level, &max_level);

@@ -24,6 +24,7 @@ namespace evo::coordinator {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 // A valid job, one field per line, so that tests can name the line of each field.
@@ -153,19 +154,22 @@ TEST(JobFile, AnOldFormParameterOfATypedProblemNamesTheNewField) {
 }
 
 TEST(JobFile, BadParamInAMultiLineEntryNamesTheValueLine) {
-  // An untyped problem's params map (cpg.biped14's "duration").
+  // The old form's params map (cpg.biped14's "duration", now max_time).
   auto lines = base_lines();
   lines[2] = "  name: \"cpg.biped14\"";
   lines[3] = "  params { key: \"other\" value: 1 }";
   lines.insert(lines.begin() + 4, {"  params {", "    key: \"duration\"", "    value: 0", "  }"});
-  // The "duration" entry spans lines 5-8 with its value on line 7; "other" (line 4) is rejected
-  // first, as an unknown parameter.
+  // The "duration" entry spans lines 5-8 with its value on line 7 and is named first (the keys
+  // in name order), with the field it is now; "other" (line 4) has no typed counterpart.
   const std::string error = load_error(join(lines));
-  EXPECT_THAT(error, StartsWith("job.textproto:4: problem.params[\"other\"]: unknown"))
+  EXPECT_THAT(error, StartsWith("job.textproto:7: problem.params[\"duration\"]: problem cpg.biped14 "
+                                "takes typed parameters"))
       << error;
-  lines[3] = "";
-  const std::string dim_error = load_error(join(lines));
-  EXPECT_THAT(dim_error, StartsWith("job.textproto:7: problem.params[\"duration\"]: ")) << dim_error;
+  EXPECT_THAT(error, HasSubstr("this one is now problem.cpg_biped14.max_time")) << error;
+  lines.erase(lines.begin() + 4, lines.begin() + 8);
+  const std::string other = load_error(join(lines));
+  EXPECT_THAT(other, StartsWith("job.textproto:4: problem.params[\"other\"]: ")) << other;
+  EXPECT_THAT(other, Not(HasSubstr("this one is now"))) << other;
 }
 
 TEST(JobFile, UnknownProblemNamesTheNameLine) {
@@ -480,7 +484,7 @@ TEST(JobFile, CpgBiped14GeneGroupsResolveToTheirGenes) {
   genome += "] } }\n";
   auto lines = base_lines();
   lines[2] = "  name: \"cpg.biped14\"";
-  lines[3] = "  params { key: \"duration\" value: 1 }";
+  lines[3] = "  cpg_biped14 { max_time: 1 }";
   lines[15] += "\ninitial_population {\n" + genome +
                "  randomise: \"hip2\"\n  randomise: \"waist2\"\n}";
   const auto job = load(join(lines));

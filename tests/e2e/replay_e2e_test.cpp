@@ -143,15 +143,15 @@ TEST(ReplayEndToEnd, ScheduleFlagsReplaceAJobsSchedulesAndSetComesFirst) {
   TestEnv env("replay-schedule");
   const auto genome = source_dir() / "examples/genomes/cpg_biped14_exact_stop_go.textproto";
   const auto job = source_dir() / "examples/cpg_biped14_exact.textproto";
-  const std::vector<std::string> sets = {"--set", "problem.params.duration=3", "--set",
-                                         "problem.options.schedules=1 stop | 0 bias=1"};
+  const std::vector<std::string> sets = {"--set", "problem.cpg_biped14.max_time=3", "--set",
+                                         "problem.cpg_biped14.modulation.schedules=[\"1 stop\", \"0 bias=1\"]"};
   std::vector<std::string> plain_args = {"replay", job.string(), genome.string(), "--out", (env.dir() / "a").string()};
   plain_args.insert(plain_args.end(), sets.begin(), sets.end());
   Process plain(env.dir(), "plain", plain_args);
   ASSERT_EQ(plain.wait(milliseconds(60000)), 0) << plain.err();
   // --schedule replaces the job's schedules; a switch genome given with --set is seen by it.
   std::vector<std::string> switch_args = {"replay", job.string(), genome.string(), "--out", (env.dir() / "b").string(),
-                                          "--set", "problem.options.switch_genome=" + genome.string(),
+                                          "--set", "problem.cpg_biped14.modulation.switch_genome=" + genome.string(),
                                           "--schedule", "1 switch"};
   switch_args.insert(switch_args.end(), sets.begin(), sets.end());
   Process switched(env.dir(), "switched", switch_args);

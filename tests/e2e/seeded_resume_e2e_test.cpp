@@ -36,10 +36,8 @@ std::string phase2_job(const std::string& name) {
   std::ostringstream t;
   t << "name: \"" << name << "\"\n"
     << "problem { name: \"cpg.biped14\"\n"
-    << "  options { key: \"support\" value: \"two\" }\n"
-    << "  options { key: \"support_duration\" value: \"first\" }\n"
-    << "  options { key: \"locked\" value: \"left_hip3,right_hip3\" }\n"
-    << "  params { key: \"duration\" value: 0.5 } }\n"
+    << "  cpg_biped14 { support { kind: TWO_POINT duration: FIRST_SECONDS }\n"
+    << "    joints { held: [\"left_hip3\", \"right_hip3\"] } max_time: 0.5 } }\n"
     << "initial_population { randomise: \"hip2\" randomise: \"ankles\" evolve_only_randomised: true }\n"
     << "demes { count: 2 size: 60\n"
     << "  engine { generational { tournament_size: 8 p_best: 0.75 crossover_probability: 0\n"

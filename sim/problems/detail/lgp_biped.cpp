@@ -574,7 +574,7 @@ void read_common_lgp_biped_params(const LgpBipedGroups& groups, LgpBipedSettings
   const std::string& path = groups.path;
   const std::string& model = groups.model;
   settings.model = load_articulated_model(model);
-  settings.world = robot_world(groups.physics);
+  settings.world = robot_world(groups.physics, path);
   apply_robot_options(groups.physics, groups.servos, settings.options);
   settings.max_time = groups.stop.max_time();
   settings.energy_budget = groups.stop.energy_budget();
@@ -586,12 +586,10 @@ void read_common_lgp_biped_params(const LgpBipedGroups& groups, LgpBipedSettings
   settings.step_share = groups.step_share;
   settings.push_trials = groups.pushes.count();
   settings.push_impulse = groups.pushes.impulse();
-  const proto::Joints& joints = groups.joints;
-  if (!joints.driven().empty()) {
-    settings.active_dofs.assign(settings.model.num_dofs(), 0);
-    for (const int d : joint_dofs(settings.model, joints.driven(), path + ".joints.driven", model)) {
-      settings.active_dofs[static_cast<std::size_t>(d)] = 1;
-    }
+  const std::vector<int> held = held_dofs(settings.model, groups.joints, path, model);
+  if (!held.empty()) {
+    settings.active_dofs.assign(settings.model.num_dofs(), 1);
+    for (const int d : held) settings.active_dofs[static_cast<std::size_t>(d)] = 0;
   }
   // A start pose the servos take before the evaluation starts, by the model's DOF names (a
   // universal joint's are name.1 and name.2); unnamed DOFs stay at 0.
@@ -613,40 +611,16 @@ void read_common_lgp_biped_params(const LgpBipedGroups& groups, LgpBipedSettings
     }
   }
   settings.settle_time = groups.start_pose.settle_time();
-  // The held DOFs: weld_undriven welds every DOF `driven` leaves out (they hold their start
-  // angle 0 anyway), so the solver has fewer bodies and rows; `welded` welds the named joints
-  // and holds the other undriven ones by their servos.
-  if (joints.weld_undriven()) {
-    if (settings.active_dofs.empty()) {
-      throw InvalidInput(path + ".joints.weld_undriven: needs joints.driven (the DOFs it leaves "
-                         "out are welded)");
+  // Welds (weld_held, welded) make held DOFs rigid at angle 0: fewer bodies and rows for the
+  // solver; a start pose must then leave them at 0.
+  settings.options.welded_dofs = welded_dofs(settings.model, groups.joints, held, path, model);
+  std::sort(settings.options.welded_dofs.begin(), settings.options.welded_dofs.end());
+  for (const int d : settings.options.welded_dofs) {
+    const auto u = static_cast<std::size_t>(d);
+    if (!settings.start_angles.empty() && settings.start_angles[u] != 0.0) {
+      throw InvalidInput(path + ".joints: welds " + settings.model.dof_name[u] +
+                         " at 0, and start_pose sets it to another angle");
     }
-    settings.options.welded_dofs.clear();
-    for (std::size_t d = 0; d < settings.active_dofs.size(); ++d) {
-      if (settings.active_dofs[d] != 0) continue;
-      if (!settings.start_angles.empty() && settings.start_angles[d] != 0.0) {
-        throw InvalidInput(path + ".joints.weld_undriven: welds " + settings.model.dof_name[d] +
-                           " at 0, and start_pose sets it to another angle");
-      }
-      settings.options.welded_dofs.push_back(static_cast<int>(d));
-    }
-  }
-  if (!joints.welded().empty()) {
-    const ArticulatedModel& m = settings.model;
-    const std::string where = path + ".joints.welded: ";
-    for (const int d : joint_dofs(m, joints.welded(), path + ".joints.welded", model)) {
-      const auto u = static_cast<std::size_t>(d);
-      const std::string& joint = m.joint_name[static_cast<std::size_t>(m.dof_joint[u])];
-      if (settings.active_dofs.empty() || settings.active_dofs[u] != 0) {
-        throw InvalidInput(where + joint + " is driven by the program (joints.driven)");
-      }
-      if (!settings.start_angles.empty() && settings.start_angles[u] != 0.0) {
-        throw InvalidInput(where + "welds " + m.dof_name[u] + " at 0, and start_pose sets it to another angle");
-      }
-      auto& welded = settings.options.welded_dofs;
-      if (std::find(welded.begin(), welded.end(), d) == welded.end()) welded.push_back(d);
-    }
-    std::sort(settings.options.welded_dofs.begin(), settings.options.welded_dofs.end());
   }
   auto& schema = settings.schema;
   schema.set_initial_length_mean(groups.lengths.initial_mean());

@@ -34,18 +34,6 @@ const google::protobuf::RepeatedField<double>& real_genes(const proto::Genome& g
   return values;
 }
 
-int int_param_or(const proto::ProblemSpec& spec, const std::string& key, int fallback, int lo,
-                 int hi) {
-  const double value = algorithms::param_or(spec, key, fallback, lo, hi);
-  if (value != std::floor(value)) {
-    std::ostringstream msg;
-    msg << "problem.params[\"" << key << "\"]: " << value << " is not a whole number for problem "
-        << spec.name();
-    throw InvalidInput(msg.str());
-  }
-  return static_cast<int>(value);
-}
-
 proto::GenomeSchema real_schema(std::size_t genes, double lower, double upper) {
   proto::GenomeSchema schema;
   schema.set_kind(proto::GenomeSchema::REAL_VECTOR);

@@ -1,5 +1,5 @@
 #pragma once
-// Helpers shared by the real-vector problems: genome checks and integer parameters. Genomes
+// Helpers shared by the real-vector problems: genome checks and schemas. Genomes
 // arrive from the network, so every check throws InvalidInput instead of demanding.
 
 #include <cstddef>
@@ -14,11 +14,6 @@ namespace evo::sim::detail {
 const google::protobuf::RepeatedField<double>& real_genes(const proto::Genome& genome,
                                                           std::size_t expected,
                                                           const std::string& problem);
-
-/// Reads an integer parameter with a default via param_or; @throws InvalidInput naming the
-/// parameter when it is out of [lo, hi] or not a whole number.
-int int_param_or(const proto::ProblemSpec& spec, const std::string& key, int fallback, int lo,
-                 int hi);
 
 /// A REAL_VECTOR schema of `genes` genes, each bounded by [lower, upper].
 proto::GenomeSchema real_schema(std::size_t genes, double lower, double upper);

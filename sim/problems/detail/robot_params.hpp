@@ -14,19 +14,34 @@
 
 namespace evo::sim::detail {
 
-/// The biped world (biped_world_config) with `physics`'s stepper, step, iterations and
-/// friction.
-WorldConfig robot_world(const proto::Physics& physics);
+/// The biped world (biped_world_config) with `physics`'s stepper, step, iterations, friction,
+/// contacts, over-relaxation and joint CFM. @throws InvalidInput (naming `path`, e.g.
+/// "problem.lgp_biped26") for self_collision false, which only cpg.biped14 implements.
+WorldConfig robot_world(const proto::Physics& physics, const std::string& path);
 
 /// Sets the servo fields of `options` (gain, stop margin, speed scale) and the physics'
 /// lazy_motor_bounds.
 void apply_robot_options(const proto::Physics& physics, const proto::Servos& servos,
                          BipedOptions& options);
 
-/// The DOFs of the joints `names` of `model`, in the order given (every DOF of each joint).
-/// @throws InvalidInput naming `field` and `model_file` for a joint the model lacks.
+/// The DOFs of `names` in `model`, in the order given: every DOF of a joint name, or the one
+/// DOF of a DOF name. @throws InvalidInput naming `field` and `model_file` for a name the model
+/// lacks.
 std::vector<int> joint_dofs(const ArticulatedModel& model,
                             const google::protobuf::RepeatedPtrField<std::string>& names,
                             const std::string& field, const std::string& model_file);
+
+/// The DOFs `joints` holds at their start angle, in order: those of `held`, or every DOF
+/// `driven` leaves out (ascending); empty when neither is given. `path` names the parameter
+/// message in errors ("problem.lgp_biped26"). @throws InvalidInput when both are given.
+std::vector<int> held_dofs(const ArticulatedModel& model, const proto::Joints& joints,
+                           const std::string& path, const std::string& model_file);
+
+/// The DOFs `joints` welds: every held DOF with weld_held, then those of `welded` not already
+/// in, in order. @throws InvalidInput naming the field when weld_held has nothing held or a
+/// `welded` DOF is not held.
+std::vector<int> welded_dofs(const ArticulatedModel& model, const proto::Joints& joints,
+                             const std::vector<int>& held, const std::string& path,
+                             const std::string& model_file);
 
 }  // namespace evo::sim::detail

@@ -11,7 +11,7 @@ namespace {
 using ::testing::ThrowsMessage;
 
 GaitSchedule parse(const std::string& text) {
-  return GaitSchedule::parse(text, GaitScheduleSettings{}, "problem.options.schedule");
+  return GaitSchedule::parse(text, GaitScheduleSettings{}, "problem.cpg_biped14.modulation.schedules");
 }
 
 TEST(GaitSchedule, StopRampsTheBiasToZeroAndGoRampsItBackToTheLevel) {
@@ -61,20 +61,20 @@ TEST(GaitSchedule, TimeScaleEventsLeaveTheBiasAlone) {
 
 TEST(GaitSchedule, BadEventsAreNamed) {
   EXPECT_THAT([] { parse("1 stop; 2 walk"); },
-              ThrowsMessage<InvalidInput>("problem.options.schedule: event 2 ('2 walk'): unknown "
+              ThrowsMessage<InvalidInput>("problem.cpg_biped14.modulation.schedules: event 2 ('2 walk'): unknown "
                                           "action 'walk' (bias=S, time=S, stop, go, switch, push=FX,FY[,S])"));
   EXPECT_THAT([] { parse("5 stop; 2 go"); },
               ThrowsMessage<InvalidInput>(
-                  "problem.options.schedule: event 2 ('2 go'): times must not decrease"));
+                  "problem.cpg_biped14.modulation.schedules: event 2 ('2 go'): times must not decrease"));
   EXPECT_THAT([] { parse("x stop"); },
               ThrowsMessage<InvalidInput>(
-                  "problem.options.schedule: event 1 ('x stop'): 'x' is not a time >= 0 s"));
+                  "problem.cpg_biped14.modulation.schedules: event 1 ('x stop'): 'x' is not a time >= 0 s"));
   EXPECT_THAT([] { parse("1 time=9"); },
               ThrowsMessage<InvalidInput>(
-                  "problem.options.schedule: event 1 ('1 time=9'): time must be in [0.25, 4]"));
+                  "problem.cpg_biped14.modulation.schedules: event 1 ('1 time=9'): time must be in [0.25, 4]"));
   EXPECT_THAT([] { parse("1 push=5"); },
               ThrowsMessage<InvalidInput>(
-                  "problem.options.schedule: event 1 ('1 push=5'): push wants FX,FY or FX,FY,S (N, N, s)"));
+                  "problem.cpg_biped14.modulation.schedules: event 1 ('1 push=5'): push wants FX,FY or FX,FY,S (N, N, s)"));
   EXPECT_THAT([] { parse("1 push=5,1,"); }, ThrowsMessage<InvalidInput>(::testing::HasSubstr("push wants")));
   EXPECT_THAT([] { parse("1 push=5,x"); }, ThrowsMessage<InvalidInput>(::testing::HasSubstr("push wants")));
   EXPECT_THAT([] { parse("1 push=5,1,0"); },

@@ -64,7 +64,7 @@ TEST(BuiltinProblems, EvaluationNoiseMakesAProblemDependOnTheSeed) {
   proto::ProblemSpec es = test::spec_named("es.gait");
   es.mutable_es_gait()->mutable_noise()->set_backlash(0.1);
   proto::ProblemSpec biped14 = test::spec_named("cpg.biped14");
-  (*biped14.mutable_params())["initial_state_noise"] = 0.1;
+  biped14.mutable_cpg_biped14()->set_initial_state_noise(0.1);
   for (const proto::ProblemSpec& spec : {kondo, es, biped14}) {
     EXPECT_FALSE(builtin_problems().make(spec)->seed_independent()) << spec.ShortDebugString();
   }

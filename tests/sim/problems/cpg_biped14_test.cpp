@@ -23,6 +23,7 @@
 #include "sim/problems/builtin.hpp"
 #include "sim/problems/detail/gait_walk.hpp"
 #include "tests/sim/problems/genome_files.hpp"
+#include "tests/sim/problems/typed_spec.hpp"
 
 namespace evo::sim {
 namespace {
@@ -32,7 +33,7 @@ namespace cpg = algorithms::cpg;
 proto::ProblemSpec spec(double duration) {
   proto::ProblemSpec s;
   s.set_name("cpg.biped14");
-  (*s.mutable_params())["duration"] = duration;
+  set_param(s, "max_time", duration);
   return s;
 }
 
@@ -84,9 +85,9 @@ TEST(CpgBiped14, WithoutSupportAnOscillatingNetworkTopplesAndTheHipContactEndsTh
 
   // A four-point support at (0.02 m, 2 m) (Method 1) holds the same robot up for the whole run.
   auto supported = spec(5.0);
-  (*supported.mutable_options())["support"] = "four";
-  (*supported.mutable_params())["support_height"] = 0.02;
-  (*supported.mutable_params())["support_distance"] = 2.0;
+  set_param(supported, "support.kind", "FOUR_POINT");
+  set_param(supported, "support.height", "0.02");
+  set_param(supported, "support.distance", "2");
   const auto held = builtin_problems().make(supported)->evaluate(genome_of(g), 1);
   EXPECT_EQ(held.measures.at("fell"), 0.0);
   EXPECT_NEAR(held.measures.at("time"), 5.0, 1e-6);
@@ -124,15 +125,14 @@ double knee_swing(const std::vector<std::vector<double>>& rows, double from, dou
 
 TEST(CpgBiped14, StopAndGoHaltsTheJointsAndStartsThemAgainInTheReplayPlots) {
   auto s = spec(8.0);
-  (*s.mutable_options())["support"] = "four";
-  (*s.mutable_params())["support_height"] = 0.02;
-  (*s.mutable_params())["stop_at"] = 2.0;
-  (*s.mutable_params())["go_at"] = 5.0;
-  (*s.mutable_params())["ramp"] = 0.5;
-  (*s.mutable_params())["feedback"] = 0;
+  set_param(s, "support.kind", "FOUR_POINT");
+  set_param(s, "support.height", "0.02");
+  set_param(s, "modulation.schedules", "[\"2 stop; 5 go\"]");
+  set_param(s, "modulation.ramp", "0.5");
+  set_param(s, "feedback", "false");
   // 20 solver iterations: in the fast world's 16, the lifted knee of this halted robot
   // jitters for 30 ms at 4.2 s (±0.03 rad, step to step), which is not what is tested here.
-  (*s.mutable_params())["iterations"] = 20;
+  set_param(s, "physics.iterations", "20");
   const auto problem = builtin_problems().make(s);
   std::vector<double> g = cpg::Paper6Network::lower();
   for (int c = 0; c < cpg::kPaper6Connections; ++c) g[static_cast<std::size_t>(c)] = 0.0;
@@ -221,10 +221,10 @@ double mean_period(const std::vector<std::vector<double>>& rows, std::size_t col
 // chaotic, and in the faster default world they fall at other times (docs/benchmarks.md).
 proto::ProblemSpec supported(double duration) {
   auto s = spec(duration);
-  (*s.mutable_options())["physics"] = "reference";
-  (*s.mutable_options())["support"] = "four";
-  (*s.mutable_params())["support_height"] = 0.02;
-  (*s.mutable_params())["feedback"] = 0;
+  set_param(s, "physics.iterations", 20); set_param(s, "physics.joint_cfm", 1e-10); set_param(s, "servos.stop_margin", 0.0);
+  set_param(s, "support.kind", "FOUR_POINT");
+  set_param(s, "support.height", "0.02");
+  set_param(s, "feedback", "false");
   return s;
 }
 
@@ -266,13 +266,12 @@ const std::vector<double> kMethod1Walker = {
 
 proto::ProblemSpec method1(double duration) {
   auto s = spec(duration);
-  (*s.mutable_options())["physics"] = "reference";
-  (*s.mutable_options())["support"] = "four";
-  (*s.mutable_options())["locked"] =
-      "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
-  (*s.mutable_params())["support_height"] = 0.1;
-  (*s.mutable_params())["support_distance"] = 1.0;
-  (*s.mutable_params())["feedback"] = 0;
+  set_param(s, "physics.iterations", 20); set_param(s, "physics.joint_cfm", 1e-10); set_param(s, "servos.stop_margin", 0.0);
+  set_param(s, "support.kind", "FOUR_POINT");
+  set_param(s, "joints.held", "[\"left_hip.2\", \"right_hip.2\", \"left_hip3\", \"right_hip3\", \"left_ankle.1\", \"left_ankle.2\", \"right_ankle.1\", \"right_ankle.2\"]");
+  set_param(s, "support.height", "0.1");
+  set_param(s, "support.distance", "1");
+  set_param(s, "feedback", "false");
   return s;
 }
 
@@ -290,7 +289,7 @@ TEST(CpgBiped14, ReferencePhysicsReproducesTheMethod1WalkersRecordedFitness) {
   // The walker's file records F = 1.4672689650595951 m, from the run that evolved it in the
   // world of the earlier sessions (options.physics "reference" now).
   auto s = method1(7.0);
-  (*s.mutable_options())["physics"] = "reference";
+  set_param(s, "physics.iterations", 20); set_param(s, "physics.joint_cfm", 1e-10); set_param(s, "servos.stop_margin", 0.0);
   const auto e = builtin_problems().make(s)->evaluate(genome_of(kMethod1Walker), 1);
   EXPECT_NEAR(e.fitness, 1.4672689650595951, 1e-9);
   EXPECT_EQ(e.measures.at("fell"), 0.0);
@@ -299,13 +298,13 @@ TEST(CpgBiped14, ReferencePhysicsReproducesTheMethod1WalkersRecordedFitness) {
 TEST(CpgBiped14, AJointGainOfZeroHoldsTheJointsAsALockDoes) {
   auto locked = method1(3.0);
   auto zero_gain = method1(3.0);
-  (*zero_gain.mutable_options())["locked"] = "left_hip3,right_hip3";
-  (*zero_gain.mutable_options())["joint_gains"] = "hip2=0,ankle=0,foot=0";
+  set_param(zero_gain, "joints.held", "[\"left_hip3\", \"right_hip3\"]");
+  set_param(zero_gain, "joint_gains", "[{ key: \"hip2\" value: 0 }, { key: \"ankle\" value: 0 }, { key: \"foot\" value: 0 }]");
   const auto g = genome_of(kMethod1Walker);
   const double f = builtin_problems().make(locked)->evaluate(g, 1).fitness;
   EXPECT_EQ(builtin_problems().make(zero_gain)->evaluate(g, 1).fitness, f);
   // Unlocked at full gain the same genome moves otherwise.
-  (*zero_gain.mutable_options())["joint_gains"] = "";
+  clear_param(zero_gain, "joint_gains");
   EXPECT_NE(builtin_problems().make(zero_gain)->evaluate(g, 1).fitness, f);
 }
 
@@ -328,53 +327,46 @@ double mean_knee_angle(const proto::ProblemSpec& s, const std::vector<double>& g
 TEST(CpgBiped14, AJointOffsetBendsTheJointsRestAngleInAngleMode) {
   // On the four-point support, the knee's CPG output at gain 0: its servo holds the offset.
   auto s = method1(2.0);
-  (*s.mutable_options())["joint_gains"] = "knee=0";
+  set_param(s, "joint_gains", "[{ key: \"knee\" value: 0 }]");
   EXPECT_NEAR(mean_knee_angle(s, kMethod1Walker, "straight"), 0.0, 0.03);
-  (*s.mutable_options())["joint_offsets"] = "knee=0.4";
+  set_param(s, "joint_offsets", "[{ key: \"knee\" value: 0.4 }]");
   EXPECT_NEAR(mean_knee_angle(s, kMethod1Walker, "bent"), 0.4, 0.05);
   // At full gain the CPG's swing sits on the offset: the mean knee angle is more bent.
-  (*s.mutable_options())["joint_gains"] = "";
+  clear_param(s, "joint_gains");
   const double bent_swing = mean_knee_angle(s, kMethod1Walker, "swing");
-  (*s.mutable_options())["joint_offsets"] = "";
+  clear_param(s, "joint_offsets");
   const double straight_swing = mean_knee_angle(s, kMethod1Walker, "straight_swing");
   EXPECT_GT(bent_swing, straight_swing + 0.1) << straight_swing;
 }
 
 TEST(CpgBiped14, PhysicsAndJointGainOptionsOutsideTheirRangesAreInvalidInput) {
-  const auto bad = [](const std::string& key, const std::string& value, bool option) {
+  const auto bad = [](const std::string& path, const std::string& value) {
     auto s = method1(1.0);
-    if (option) {
-      (*s.mutable_options())[key] = value;
-    } else {
-      (*s.mutable_params())[key] = std::stod(value);
-    }
-    EXPECT_THROW(builtin_problems().make(s), InvalidInput) << key << "=" << value;
+    set_param(s, path, value);
+    EXPECT_THROW(builtin_problems().make(s), InvalidInput) << path << "=" << value;
   };
-  bad("physics", "exact", true);
-  bad("joint_gains", "elbow=1", true);
-  bad("joint_gains", "hip2=-1", true);
-  bad("joint_gains", "hip2", true);
-  bad("joint_gains", "hip2=0.5x", true);  // a typo is not read as 0.5
-  bad("joint_offsets", "knee=2", true);
-  bad("joint_offsets", "knee", true);
-  bad("time_step", "0.5", false);
-  bad("iterations", "0", false);
-  bad("sor_w", "2.5", false);
-  bad("contacts", "0", false);
-  bad("stop_margin", "0.6", false);
-  bad("fall_scaling", "2", false);
+  bad("joint_gains", "[{ key: \"elbow\" value: 1 }]");
+  bad("joint_gains", "[{ key: \"hip2\" value: -1 }]");
+  bad("joint_offsets", "[{ key: \"knee\" value: 2 }]");
+  bad("physics.time_step", "0.5");
+  bad("physics.time_step", "0.03");  // within the shared range, beyond biped14's
+  bad("physics.iterations", "0");
+  bad("physics.friction", "0.5");
+  bad("physics.sor_w", "2.5");
+  bad("physics.contacts", "0");
+  bad("servos.stop_margin", "0.6");
 }
 
 // Method 3 phase 2 (examples/cpg_biped14_m3_phase2.textproto): its file's problem, in the
 // world its shipped walker was evolved in: servo set points allowed on the stops.
 proto::ProblemSpec method3_phase2() {
   auto s = spec(40.0);
-  (*s.mutable_params())["stop_margin"] = 0.0;
-  (*s.mutable_options())["support"] = "two";
-  (*s.mutable_options())["support_duration"] = "first";
-  (*s.mutable_options())["locked"] = "left_hip3,right_hip3";
-  (*s.mutable_options())["joint_gains"] = "hip2=0.25,ankle=0.25,foot=0.25";
-  (*s.mutable_params())["angle_gain"] = 0.5;
+  set_param(s, "servos.stop_margin", "0");
+  set_param(s, "support.kind", "TWO_POINT");
+  set_param(s, "support.duration", "FIRST_SECONDS");
+  set_param(s, "joints.held", "[\"left_hip3\", \"right_hip3\"]");
+  set_param(s, "joint_gains", "[{ key: \"hip2\" value: 0.25 }, { key: \"ankle\" value: 0.25 }, { key: \"foot\" value: 0.25 }]");
+  set_param(s, "angle_gain", "0.5");
   return s;
 }
 
@@ -389,14 +381,14 @@ TEST(CpgBiped14, TheMethod3Phase2WalkerWalksTheFortySecondsAtAQuarterOfItsFronta
   // It rides the knee stops' chatter (Biped14Servos): with set points 2 degrees inside the
   // stops, the default, it falls as the support drops.
   auto margin = method3_phase2();
-  margin.mutable_params()->erase("stop_margin");
+  clear_param(margin, "servos.stop_margin");
   const auto without = builtin_problems().make(margin)->evaluate(g, 1);
   EXPECT_EQ(without.measures.at("fell"), 1.0);
   EXPECT_LT(without.measures.at("time"), 2.0);
   // Its phase 1 seed, cloned with hip2 and the ankles unlocked at full output, falls soon
   // after the support drops (the manual (docs/), "Where it stands").
   auto full = method3_phase2();
-  (*full.mutable_options())["joint_gains"] = "";
+  clear_param(full, "joint_gains");
   const auto clone = builtin_problems().make(full)->evaluate(genome_file("genomes/cpg_biped14_m3_phase1_best.textproto"), 1);
   EXPECT_EQ(clone.measures.at("fell"), 1.0);
   EXPECT_LT(clone.measures.at("time"), 3.0);
@@ -405,17 +397,17 @@ TEST(CpgBiped14, TheMethod3Phase2WalkerWalksTheFortySecondsAtAQuarterOfItsFronta
 TEST(CpgBiped14, FallScalingKeepsTheShareOfFOfTheTimeARunLasted) {
   // The shipped phase 2 walker in the default world falls soon after its support drops.
   auto s = method3_phase2();
-  s.mutable_params()->erase("stop_margin");
+  clear_param(s, "servos.stop_margin");
   const auto g = genome_file("genomes/cpg_biped14_m3_phase2_best.textproto");
   const auto plain = builtin_problems().make(s)->evaluate(g, 1);
-  (*s.mutable_params())["fall_scaling"] = 1;
+  set_param(s, "fitness.fall_scaling", "true");
   const auto scaled = builtin_problems().make(s)->evaluate(g, 1);
   ASSERT_EQ(plain.measures.at("fell"), 1.0);
   ASSERT_GT(plain.fitness, 0.0);
   EXPECT_EQ(scaled.measures.at("time"), plain.measures.at("time"));
   EXPECT_NEAR(scaled.fitness, plain.fitness * plain.measures.at("time") / 40.0, 1e-12);
   // A run that lasts is not scaled.
-  (*s.mutable_params())["stop_margin"] = 0.0;
+  set_param(s, "servos.stop_margin", "0");
   const auto walker = builtin_problems().make(s)->evaluate(g, 1);
   EXPECT_EQ(walker.measures.at("fell"), 0.0);
   EXPECT_NEAR(walker.fitness, 14.342268221407394, 1e-6);
@@ -424,10 +416,10 @@ TEST(CpgBiped14, FallScalingKeepsTheShareOfFOfTheTimeARunLasted) {
 TEST(CpgBiped14, PdServosHoldTheStartPoseAtTheirDefaultStiffnessAndNotAtAQuarterOfIt) {
   // Every CPG output times 0: every target is the start pose, unsupported, for 6 s.
   auto s = spec(6.0);
-  (*s.mutable_options())["joint_gains"] = "hip1=0,hip2=0,hip3=0,knee=0,ankle=0,foot=0,waist1=0,waist2=0";
+  set_param(s, "joint_gains", "[{ key: \"hip1\" value: 0 }, { key: \"hip2\" value: 0 }, { key: \"hip3\" value: 0 }, { key: \"knee\" value: 0 }, { key: \"ankle\" value: 0 }, { key: \"foot\" value: 0 }, { key: \"waist1\" value: 0 }, { key: \"waist2\" value: 0 }]");
   const auto g = genome_of(random_genes(3));
   const auto velocity = builtin_problems().make(s)->evaluate(g, 1);
-  (*s.mutable_options())["servo"] = "pd";
+  set_param(s, "servo", "PD");
   const auto pd = builtin_problems().make(s)->evaluate(g, 1);
   for (const auto& e : {velocity, pd}) {
     EXPECT_EQ(e.measures.at("fell"), 0.0);
@@ -441,7 +433,7 @@ TEST(CpgBiped14, PdServosHoldTheStartPoseAtTheirDefaultStiffnessAndNotAtAQuarter
   }
   // 1.25 per rad: 25 N m/rad per ankle against the 7 kg robot's 24 N m/rad of toppling
   // moment (its centre of mass 0.35 m above the ankles), less the give of knees and hips.
-  (*s.mutable_params())["pd_stiffness"] = 1.25;
+  set_param(s, "pd.stiffness", "1.25");
   const auto soft = builtin_problems().make(s)->evaluate(g, 1);
   EXPECT_EQ(soft.measures.at("fell"), 1.0);
   EXPECT_LT(soft.measures.at("time"), 4.0);
@@ -449,30 +441,22 @@ TEST(CpgBiped14, PdServosHoldTheStartPoseAtTheirDefaultStiffnessAndNotAtAQuarter
 
 TEST(CpgBiped14, PdServosNeedAngleModeAndTheirGainsNeedThem) {
   auto s = spec(1.0);
-  (*s.mutable_options())["servo"] = "pd";
-  (*s.mutable_options())["mode"] = "torque";
-  expect_refused(s, "need mode angle");
+  set_param(s, "servo", "PD");
+  set_param(s, "mode", "TORQUE");
+  expect_refused(s, "problem.cpg_biped14.servo: PD servos follow target angles; they need mode ANGLE");
   s = spec(1.0);
-  (*s.mutable_params())["pd_stiffness"] = 5;
-  expect_refused(s, "servo pd");
-  (*s.mutable_options())["servo"] = "spring";
-  expect_refused(s, "'spring' is not velocity or pd");
-  (*s.mutable_options())["servo"] = "pd";
-  (*s.mutable_params())["pd_stiffness"] = 0;
-  expect_refused(s, "pd_stiffness");
+  set_param(s, "servo", "PD");
+  set_param(s, "pd.stiffness", "0");
+  expect_refused(s, "problem.cpg_biped14.pd.stiffness: 0 is outside [0.01, 1000]");
   // 40 x 0.005 s / 0.1: the explicit spring would outrun its damping in a step.
-  (*s.mutable_params())["pd_stiffness"] = 40;
+  set_param(s, "pd.stiffness", "40");
   expect_refused(s, "outruns its damping");
-  (*s.mutable_params())["pd_damping"] = 0.2;  // 1.0
+  set_param(s, "pd.damping", "0.2");  // 1.0
   EXPECT_NO_THROW(builtin_problems().make(s));
-  // With the spring solved implicitly any ratio is stable and accepted; it needs servo pd.
-  (*s.mutable_params())["pd_damping"] = 0.05;  // 4
-  (*s.mutable_params())["pd_implicit"] = 1;
+  // With the spring solved implicitly any ratio is stable and accepted.
+  set_param(s, "pd.damping", "0.05");  // 4
+  set_param(s, "pd.implicit", "true");
   EXPECT_NO_THROW(builtin_problems().make(s));
-  (*s.mutable_options())["servo"] = "velocity";
-  s.mutable_params()->erase("pd_stiffness");
-  s.mutable_params()->erase("pd_damping");
-  expect_refused(s, "servo pd");
 }
 
 TEST(CpgBiped14, SupportPenaltyKeepsTheShareOfFOfTheStepsOffTheSupport) {
@@ -486,7 +470,7 @@ TEST(CpgBiped14, SupportPenaltyKeepsTheShareOfFOfTheStepsOffTheSupport) {
   // It shuffles on the support, one foot off the ground at times, lifting it about 2 cm.
   EXPECT_GT(plain.measures.at("single_support"), 0.05);
   EXPECT_NEAR(plain.measures.at("foot_lift"), 0.0226, 0.001);
-  (*s.mutable_params())["support_penalty"] = 1;
+  set_param(s, "fitness.support_penalty", "true");
   const auto punished = builtin_problems().make(s)->evaluate(g, 1);
   EXPECT_EQ(punished.measures.at("on_support"), share);
   EXPECT_NEAR(punished.fitness, plain.fitness * (1.0 - share), 1e-12);
@@ -497,8 +481,8 @@ TEST(CpgBiped14, SupportPenaltyKeepsTheShareOfFOfTheStepsOffTheSupport) {
 
 TEST(CpgBiped14, WeightAndFeedbackBoundsSetTheGenesRangesAndGenomesOutsideThemAreInvalid) {
   auto s = spec(0.5);
-  (*s.mutable_params())["weight_bound"] = 0.5;
-  (*s.mutable_params())["feedback_bound"] = 0.25;
+  set_param(s, "weight_bound", "0.5");
+  set_param(s, "feedback_bound", "0.25");
   const auto problem = builtin_problems().make(s);
   const auto schema = problem->schema();
   ASSERT_EQ(schema.lower_size(), cpg::kPaper6Genes);
@@ -519,7 +503,7 @@ TEST(CpgBiped14, WeightAndFeedbackBoundsSetTheGenesRangesAndGenomesOutsideThemAr
 TEST(CpgBiped14, FallLookbackKeepsTheFitnessOfThatLongBeforeTheFall) {
   // The shipped phase 2 walker in the default world falls soon after its support drops.
   auto s = method3_phase2();
-  s.mutable_params()->erase("stop_margin");
+  clear_param(s, "servos.stop_margin");
   const auto g = genome_file("genomes/cpg_biped14_m3_phase2_best.textproto");
   const auto plain = builtin_problems().make(s)->evaluate(g, 1);
   ASSERT_EQ(plain.measures.at("fell"), 1.0);
@@ -532,7 +516,7 @@ TEST(CpgBiped14, FallLookbackKeepsTheFitnessOfThatLongBeforeTheFall) {
   ASSERT_FALSE(rows.empty());
   EXPECT_NEAR(rows.back()[0], fell_at, 1e-9);
   EXPECT_NEAR(rows.back()[10], plain.fitness, 1e-5);  // the CSV has 6 digits
-  (*s.mutable_params())["fall_lookback"] = 0.5;
+  set_param(s, "fitness.fall_lookback", "0.5");
   const auto looked_back = builtin_problems().make(s)->evaluate(g, 1);
   const auto before = std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r[0] > fell_at - 0.5 - 1e-6; });
   ASSERT_NE(before, rows.end());
@@ -541,21 +525,20 @@ TEST(CpgBiped14, FallLookbackKeepsTheFitnessOfThatLongBeforeTheFall) {
   EXPECT_NE(looked_back.fitness, plain.fitness);
   EXPECT_EQ(looked_back.measures.at("distance"), plain.measures.at("distance"));  // the measures stay
   // Looking back past the start gives 0.
-  (*s.mutable_params())["fall_lookback"] = fell_at + 1.0;
+  set_param(s, "fitness.fall_lookback", fell_at + 1.0);
   EXPECT_EQ(builtin_problems().make(s)->evaluate(g, 1).fitness, 0.0);
 }
 
 // Method 3's phase 1 set-up with PD servos and fall shaping (the PD shuffle's run).
 proto::ProblemSpec method3_phase1_pd() {
   auto s = spec(40.0);
-  (*s.mutable_options())["support"] = "two";
-  (*s.mutable_options())["support_duration"] = "first";
-  (*s.mutable_options())["locked"] =
-      "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
-  (*s.mutable_options())["servo"] = "pd";
-  (*s.mutable_params())["angle_gain"] = 0.5;
-  (*s.mutable_params())["fall_lookback"] = 1;
-  (*s.mutable_params())["fall_scaling"] = 1;
+  set_param(s, "support.kind", "TWO_POINT");
+  set_param(s, "support.duration", "FIRST_SECONDS");
+  set_param(s, "joints.held", "[\"left_hip.2\", \"right_hip.2\", \"left_hip3\", \"right_hip3\", \"left_ankle.1\", \"left_ankle.2\", \"right_ankle.1\", \"right_ankle.2\"]");
+  set_param(s, "servo", "PD");
+  set_param(s, "angle_gain", "0.5");
+  set_param(s, "fitness.fall_lookback", "1");
+  set_param(s, "fitness.fall_scaling", "true");
   return s;
 }
 
@@ -563,10 +546,10 @@ proto::ProblemSpec method3_phase1_pd() {
 // solver, step fitness.
 proto::ProblemSpec exact_job(double seconds) {
   auto s = method3_phase1_pd();
-  (*s.mutable_params())["duration"] = seconds;
-  (*s.mutable_params())["exact"] = 1;
-  (*s.mutable_params())["pd_damping"] = 0.3;
-  (*s.mutable_params())["step_fitness"] = 1;
+  set_param(s, "max_time", seconds);
+  set_param(s, "physics.stepper", "EXACT");
+  set_param(s, "pd.damping", "0.3");
+  set_param(s, "fitness.step_fitness", "1");
   return s;
 }
 
@@ -574,24 +557,24 @@ proto::ProblemSpec exact_job(double seconds) {
 // and heading_penalty 2 (examples/cpg_biped14_exact_endurance.textproto's fitness).
 proto::ProblemSpec walker_job(double seconds) {
   auto s = exact_job(seconds);
-  (*s.mutable_params())["single_support_target"] = 0.4;
-  (*s.mutable_params())["heading_penalty"] = 2;
+  set_param(s, "fitness.single_support_target", "0.4");
+  set_param(s, "fitness.heading_penalty", "2");
   return s;
 }
 
 // examples/cpg_biped14_welded.textproto's problem: the exact job with its locked DOFs welded.
 proto::ProblemSpec welded_job(double seconds) {
   auto s = exact_job(seconds);
-  (*s.mutable_options())["welded"] = "locked";
+  set_param(s, "joints.weld_held", "true");
   return s;
 }
 
 TEST(CpgBiped14, WeldsMustBeLockedDofsAndTheWeldedWorldIsAnotherDeterministicWorld) {
   auto s = exact_job(1.0);
-  (*s.mutable_options())["welded"] = "left_knee";
-  expect_refused(s, "problem.options.welded: 'left_knee' is not a DOF that problem.options.locked locks");
-  (*s.mutable_options())["welded"] = "left_hip.2,left_elbow";
-  expect_refused(s, "'left_elbow'");
+  set_param(s, "joints.welded", "[\"left_knee\"]");
+  expect_refused(s, "problem.cpg_biped14.joints.welded: left_knee is driven by the controller, not held");
+  set_param(s, "joints.welded", "[\"left_hip.2\", \"left_elbow\"]");
+  expect_refused(s, "problem.cpg_biped14.joints.welded: the model has no joint or DOF \"left_elbow\"");
   const auto welded = builtin_problems().make(welded_job(10.0));
   const auto servoed = builtin_problems().make(exact_job(10.0));
   const auto g = genome_of(random_genes(4));
@@ -611,7 +594,7 @@ TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravelAt
   EXPECT_EQ(plain.measures.at("fell"), 0.0);
   EXPECT_EQ(plain.measures.at("swings"), 0.0);
   EXPECT_EQ(plain.measures.at("swing_travel"), 0.0);
-  (*s.mutable_params())["step_fitness"] = 1;
+  set_param(s, "fitness.step_fitness", "1");
   const auto stepped = builtin_problems().make(s)->evaluate(g, 1);
   EXPECT_EQ(stepped.measures.at("distance"), plain.measures.at("distance"));
   EXPECT_NEAR(stepped.fitness, -std::abs(plain.measures.at("deviation")), 1e-12);
@@ -619,9 +602,9 @@ TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravelAt
   // F = min(x, half the swings' travel) - |y|, then fall_lookback and fall_scaling.
   const auto hop = genome_file("genomes/cpg_biped14_pd_hop.textproto");
   s = method3_phase1_pd();
-  s.mutable_params()->erase("fall_lookback");
-  s.mutable_params()->erase("fall_scaling");
-  (*s.mutable_params())["step_fitness"] = 1;
+  clear_param(s, "fitness.fall_lookback");
+  clear_param(s, "fitness.fall_scaling");
+  set_param(s, "fitness.step_fitness", "1");
   const auto hopper = builtin_problems().make(s)->evaluate(hop, 1);
   EXPECT_EQ(hopper.measures.at("fell"), 1.0);
   EXPECT_GE(hopper.measures.at("swings"), 4.0);
@@ -632,7 +615,7 @@ TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravelAt
               1e-12);
   EXPECT_LT(hopper.fitness, hopper.measures.at("distance") - std::abs(hopper.measures.at("deviation")));
   // A weight between blends: F = (1 - s) x + s min(x, half the travel) - |y|.
-  (*s.mutable_params())["step_fitness"] = 0.25;
+  set_param(s, "fitness.step_fitness", "0.25");
   const auto blended = builtin_problems().make(s)->evaluate(hop, 1);
   EXPECT_NEAR(blended.fitness,
               0.75 * hopper.measures.at("distance") +
@@ -640,8 +623,8 @@ TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravelAt
                   std::abs(hopper.measures.at("deviation")),
               1e-12);
   // Lower thresholds count more swings.
-  (*s.mutable_params())["swing_time"] = 0.02;
-  (*s.mutable_params())["swing_height"] = 0.0;
+  set_param(s, "fitness.swing_time", "0.02");
+  set_param(s, "fitness.swing_height", "0");
   EXPECT_GT(builtin_problems().make(s)->evaluate(hop, 1).measures.at("swings"), hopper.measures.at("swings"));
 }
 
@@ -652,27 +635,27 @@ TEST(CpgBiped14, TheShuffleVibratesItsJointsAndJitterScaleKeepsLittleOfItsDistan
   // Its hips jitter with a steady command (docs/papers/cpg.md): the mean |second difference| of
   // the joint angles is several times a held pose's.
   auto held = s;
-  (*held.mutable_options())["joint_gains"] = "hip1=0,hip2=0,hip3=0,knee=0,ankle=0,foot=0,waist1=0,waist2=0";
+  set_param(held, "joint_gains", "[{ key: \"hip1\" value: 0 }, { key: \"hip2\" value: 0 }, { key: \"hip3\" value: 0 }, { key: \"knee\" value: 0 }, { key: \"ankle\" value: 0 }, { key: \"foot\" value: 0 }, { key: \"waist1\" value: 0 }, { key: \"waist2\" value: 0 }]");
   const auto still = builtin_problems().make(held)->evaluate(g, 1);
   EXPECT_EQ(still.measures.at("fell"), 0.0);
   EXPECT_GT(shuffle.measures.at("jitter"), 0.02);
   EXPECT_GT(shuffle.measures.at("jitter"), 5.0 * still.measures.at("jitter"));
   // A held pose jitters too, from QuickStep's unconverged solution: less with more iterations.
-  (*held.mutable_params())["iterations"] = 64;
+  set_param(held, "physics.iterations", "64");
   const auto converged = builtin_problems().make(held)->evaluate(g, 1);
   EXPECT_EQ(converged.measures.at("fell"), 0.0);
   EXPECT_LT(converged.measures.at("jitter"), 0.25 * still.measures.at("jitter"));
   // dWorldStep's exact LCP has none, and there the shuffle falls as its support drops.
-  (*held.mutable_params())["exact"] = 1;
+  set_param(held, "physics.stepper", "EXACT");
   const auto exact = builtin_problems().make(held)->evaluate(g, 1);
   EXPECT_EQ(exact.measures.at("fell"), 0.0);
   EXPECT_LT(exact.measures.at("jitter"), 1e-5);
   auto exact_shuffle = s;
-  (*exact_shuffle.mutable_params())["exact"] = 1;
+  set_param(exact_shuffle, "physics.stepper", "EXACT");
   const auto fell = builtin_problems().make(exact_shuffle)->evaluate(g, 1);
   EXPECT_EQ(fell.measures.at("fell"), 1.0);
   EXPECT_LT(fell.measures.at("time"), 2.0);
-  (*s.mutable_params())["jitter_scale"] = 0.003;
+  set_param(s, "fitness.jitter_scale", "0.003");
   const auto scaled = builtin_problems().make(s)->evaluate(g, 1);
   EXPECT_EQ(scaled.measures.at("jitter"), shuffle.measures.at("jitter"));
   EXPECT_NEAR(scaled.fitness, shuffle.fitness * 0.003 / (0.003 + shuffle.measures.at("jitter")), 1e-12);
@@ -686,7 +669,7 @@ TEST(CpgBiped14, AliveBonusAddsItsShareOfTheTimeTheRobotStayedUp) {
   const auto problem = builtin_problems().make(s);
   const auto hop_plain = problem->evaluate(hop, 1);
   const auto shuffle_plain = problem->evaluate(shuffle, 1);
-  (*s.mutable_params())["alive_bonus"] = 0.5;
+  set_param(s, "fitness.alive_bonus", "0.5");
   const auto with_bonus = builtin_problems().make(s);
   ASSERT_EQ(hop_plain.measures.at("fell"), 1.0);
   EXPECT_NEAR(with_bonus->evaluate(hop, 1).fitness, hop_plain.fitness + 0.5 * hop_plain.measures.at("time") / 40.0, 1e-12);
@@ -706,17 +689,16 @@ TEST(CpgBiped14, TheExactWorldsBestStepsWithAlternatingFeetAndLastsWithoutTheSol
   EXPECT_LT(e.measures.at("jitter"), 1e-3);
   EXPECT_GT(e.measures.at("distance"), 5.0);
   // Its phase 2 (hip2 and the ankles unlocked at a quarter of their CPGs' output) steps too.
-  (*s.mutable_options())["locked"] = "left_hip3,right_hip3";
-  (*s.mutable_options())["joint_gains"] = "hip2=0.25,ankle=0.25,foot=0.25";
+  set_param(s, "joints.held", "[\"left_hip3\", \"right_hip3\"]");
+  set_param(s, "joint_gains", "[{ key: \"hip2\" value: 0.25 }, { key: \"ankle\" value: 0.25 }, { key: \"foot\" value: 0.25 }]");
   const auto p2 = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_exact_phase2_best.textproto"), 1);
   EXPECT_NEAR(p2.fitness, 3.3032278382327878, 1e-6);
   EXPECT_EQ(p2.measures.at("fell"), 0.0);
   EXPECT_GE(p2.measures.at("swings"), 55.0);
   EXPECT_GT(p2.measures.at("single_support"), 0.6);
   // The same job with seed 2 found a faster one.
-  s.mutable_options()->erase("joint_gains");
-  (*s.mutable_options())["locked"] =
-      "left_hip.2,right_hip.2,left_hip3,right_hip3,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
+  clear_param(s, "joint_gains");
+  set_param(s, "joints.held", "[\"left_hip.2\", \"right_hip.2\", \"left_hip3\", \"right_hip3\", \"left_ankle.1\", \"left_ankle.2\", \"right_ankle.1\", \"right_ankle.2\"]");
   const auto s2 = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_exact_seed2_best.textproto"), 1);
   EXPECT_NEAR(s2.fitness, 4.0370622075764091, 1e-6);
   EXPECT_EQ(s2.measures.at("fell"), 0.0);
@@ -730,8 +712,8 @@ TEST(CpgBiped14, SingleSupportTargetCutsAHopOnBothFeetButNotAWalk) {
   const auto walker = genome_file("genomes/cpg_biped14_exact_seed2_best.textproto");
   const auto walk = builtin_problems().make(s)->evaluate(walker, 1);
   auto phase2 = s;
-  (*phase2.mutable_options())["locked"] = "left_hip3,right_hip3";
-  (*phase2.mutable_options())["joint_gains"] = "hip2=0.25,ankle=0.25,foot=0.25";
+  set_param(phase2, "joints.held", "[\"left_hip3\", \"right_hip3\"]");
+  set_param(phase2, "joint_gains", "[{ key: \"hip2\" value: 0.25 }, { key: \"ankle\" value: 0.25 }, { key: \"foot\" value: 0.25 }]");
   const auto hopper = genome_file("genomes/cpg_biped14_exact_phase2_seed2_hop.textproto");
   const auto hop = builtin_problems().make(phase2)->evaluate(hopper, 1);
   EXPECT_NEAR(hop.fitness, 6.9129624622965054, 1e-6);
@@ -739,8 +721,8 @@ TEST(CpgBiped14, SingleSupportTargetCutsAHopOnBothFeetButNotAWalk) {
   EXPECT_LT(hop.measures.at("single_support"), 0.05);
   EXPECT_GT(hop.measures.at("airborne"), 0.15);
   ASSERT_GT(walk.measures.at("single_support"), 0.4);
-  (*s.mutable_params())["single_support_target"] = 0.4;
-  (*phase2.mutable_params())["single_support_target"] = 0.4;
+  set_param(s, "fitness.single_support_target", "0.4");
+  set_param(phase2, "fitness.single_support_target", "0.4");
   const auto walk_cut = builtin_problems().make(s)->evaluate(walker, 1);
   const auto hop_cut = builtin_problems().make(phase2)->evaluate(hopper, 1);
   EXPECT_EQ(walk_cut.fitness, walk.fitness);
@@ -778,12 +760,12 @@ const std::vector<double> kLauncher = {
 
 TEST(CpgBiped14, AGenomeThatLaunchesTheRobotOffItsSupportIsABlowUpWithFitnessZero) {
   auto s = spec(20.0);
-  (*s.mutable_options())["servo"] = "pd";
-  (*s.mutable_options())["support"] = "two";
-  (*s.mutable_options())["support_duration"] = "first";
-  (*s.mutable_options())["locked"] = "left_hip3,right_hip3";
-  (*s.mutable_params())["support_seconds"] = 2.0;
-  (*s.mutable_params())["angle_gain"] = 0.5;
+  set_param(s, "servo", "PD");
+  set_param(s, "support.kind", "TWO_POINT");
+  set_param(s, "support.duration", "FIRST_SECONDS");
+  set_param(s, "joints.held", "[\"left_hip3\", \"right_hip3\"]");
+  set_param(s, "support.seconds", "2");
+  set_param(s, "angle_gain", "0.5");
   const auto e = builtin_problems().make(s)->evaluate(genome_of(kLauncher), 1);
   EXPECT_EQ(e.measures.at("blown_up"), 1.0);
   EXPECT_EQ(e.fitness, 0.0);
@@ -792,14 +774,14 @@ TEST(CpgBiped14, AGenomeThatLaunchesTheRobotOffItsSupportIsABlowUpWithFitnessZer
 
 TEST(CpgBiped14, JointOffsetsNeedAngleMode) {
   auto s = spec(1.0);
-  (*s.mutable_options())["mode"] = "torque";
-  (*s.mutable_options())["joint_offsets"] = "knee=0.3";
-  expect_refused(s, "need mode angle");
+  set_param(s, "mode", "TORQUE");
+  set_param(s, "joint_offsets", "[{ key: \"knee\" value: 0.3 }]");
+  expect_refused(s, "problem.cpg_biped14.joint_offsets: target-angle offsets need mode ANGLE");
 }
 
 TEST(CpgBiped14, StoppingBringsTheForwardSpeedToZeroAndGoingResumesIt) {
   auto s = method1(20.0);
-  (*s.mutable_options())["schedule"] = "6 stop; 12 go";
+  set_param(s, "modulation.schedules", "[\"6 stop; 12 go\"]");
   const auto dir = replay_dir("stop_go");
   ASSERT_TRUE(builtin_problems().make(s)->write_replay(genome_of(kMethod1Walker), 1, dir, "best"));
   const auto rows = read_rows(dir / "best_speed.csv");
@@ -814,25 +796,22 @@ TEST(CpgBiped14, StoppingBringsTheForwardSpeedToZeroAndGoingResumesIt) {
 TEST(CpgBiped14, SchedulesKeepTheMeanFitnessOverEverySchedule) {
   const auto g = genome_of(kMethod1Walker);
   auto stop_go = method1(14.0);
-  (*stop_go.mutable_options())["schedule"] = "4 stop; 8 go";
+  set_param(stop_go, "modulation.schedules", "[\"4 stop; 8 go\"]");
   auto plain = method1(14.0);
-  (*plain.mutable_options())["schedule"] = "0 bias=1";
+  set_param(plain, "modulation.schedules", "[\"0 bias=1\"]");
   const auto a = builtin_problems().make(stop_go)->evaluate(g, 1);
   const auto b = builtin_problems().make(plain)->evaluate(g, 1);
   ASSERT_LT(a.measures.at("distance"), b.measures.at("distance") - 0.3);  // the stop cost distance
   auto both = method1(14.0);
-  (*both.mutable_options())["schedules"] = "4 stop; 8 go | 0 bias=1";
+  set_param(both, "modulation.schedules", "[\"4 stop; 8 go\", \"0 bias=1\"]");
   const auto e = builtin_problems().make(both)->evaluate(g, 1);
   EXPECT_DOUBLE_EQ(e.fitness, 0.5 * (a.fitness + b.fitness));
   EXPECT_EQ(e.measures.at("distance"), a.measures.at("distance"));  // the first schedule's measures
   EXPECT_EQ(e.measures.at("schedule_worst"), std::min(a.fitness, b.fitness));
   EXPECT_EQ(e.measures.at("schedule_falls"), a.measures.at("fell") + b.measures.at("fell"));
   EXPECT_EQ(a.measures.count("schedule_worst"), 0u);  // one schedule: no extra measures
-  (*both.mutable_options())["schedule"] = "4 stop";
-  expect_refused(both, "problem.options.schedules: give schedule or schedules, not both");
-  both.mutable_options()->erase("schedule");
-  (*both.mutable_options())["schedules"] = "4 stop | 1 sprint";
-  expect_refused(both, "problem.options.schedules: event 1 ('1 sprint'): unknown action 'sprint'");
+  set_param(both, "modulation.schedules", "[\"4 stop\", \"1 sprint\"]");
+  expect_refused(both, "problem.cpg_biped14.modulation.schedules: event 1 ('1 sprint'): unknown action 'sprint'");
 }
 
 // The replay of `walker` in the 24 s schedule "8 stop; 12 go": walking over 3-8 s at more
@@ -852,8 +831,8 @@ void expect_stop_and_go(const algorithms::Problem& problem, const proto::Genome&
 TEST(CpgBiped14, TheStopAndGoWalkerStandsStillAndWalksOnWhereItsSeedFalls) {
   // examples/genomes/cpg_biped14_exact_stop_go.textproto's job: the exact job, 24 s, a stop.
   auto s = exact_job(24);
-  (*s.mutable_params())["single_support_target"] = 0.4;
-  (*s.mutable_options())["schedule"] = "8 stop; 12 go";
+  set_param(s, "fitness.single_support_target", "0.4");
+  set_param(s, "modulation.schedules", "[\"8 stop; 12 go\"]");
   const auto problem = builtin_problems().make(s);
   const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
   const auto e = problem->evaluate(walker, 1);
@@ -871,7 +850,7 @@ TEST(CpgBiped14, TheFastWalkersMakeTwentyTwoMetresInFortyAndThirtyFourInSixtySec
   // examples/genomes/cpg_biped14_exact_fast.textproto: the exact job on 40 s, scored on the mean
   // of a plain walk and one with a stop.
   auto s = walker_job(40);
-  (*s.mutable_options())["schedules"] = "0 bias=1 | 15 stop; 19 go";
+  set_param(s, "modulation.schedules", "[\"0 bias=1\", \"15 stop; 19 go\"]");
   const auto fast = genome_file("genomes/cpg_biped14_exact_fast.textproto");
   const auto e = builtin_problems().make(s)->evaluate(fast, 1);
   EXPECT_NEAR(e.fitness, 6.0115371277069709, 1e-6);
@@ -913,7 +892,7 @@ TEST(CpgBiped14, TheWeldedWorldsWalkerWalksTwentyMinutesWithoutAFall) {
   // Gaussian creep, cpg_biped14_welded_endurance.textproto), where the exact world's
   // 20-minute walker falls at 7.9 s.
   auto s = walker_job(1200);
-  (*s.mutable_options())["welded"] = "locked";
+  set_param(s, "joints.weld_held", "true");
   const auto e = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_welded_20min.textproto"), 1);
   EXPECT_NEAR(e.fitness, 171.21467272090285, 1e-6);
   EXPECT_EQ(e.measures.at("fell"), 0.0);
@@ -931,8 +910,8 @@ TEST(CpgBiped14, TheWeldedWorldsStopAndGoWalkerStandsStillAndWalksOn) {
   // on with the stop in every evaluation (cpg_biped14_welded_endurance.textproto, 24 s,
   // schedule "8 stop; 12 go"), where its seed falls 2.5 s after the go.
   auto s = walker_job(24);
-  (*s.mutable_options())["welded"] = "locked";
-  (*s.mutable_options())["schedule"] = "8 stop; 12 go";
+  set_param(s, "joints.weld_held", "true");
+  set_param(s, "modulation.schedules", "[\"8 stop; 12 go\"]");
   const auto problem = builtin_problems().make(s);
   const auto walker = genome_file("genomes/cpg_biped14_welded_stop_go.textproto");
   const auto e = problem->evaluate(walker, 1);
@@ -950,13 +929,13 @@ TEST(CpgBiped14, TheWeldedWorldsSlowWalkerSwitchesToTheTwentyMinuteWalker) {
   // (0.09 m/s) evolved on with a switch at 10 s to seed 2's (the bias lowered to 0.8 and
   // ramped back over 2 s) in every evaluation (cpg_biped14_welded_endurance.textproto, 24 s).
   auto s = walker_job(24);
-  (*s.mutable_options())["welded"] = "locked";
-  (*s.mutable_options())["schedule"] = "10 switch";
-  (*s.mutable_options())["switch_genome"] = find_data_file("genomes/cpg_biped14_welded_20min.textproto", "genome file");
-  (*s.mutable_params())["switch_bias"] = 0.8;
+  set_param(s, "joints.weld_held", "true");
+  set_param(s, "modulation.schedules", "[\"10 switch\"]");
+  set_param(s, "modulation.switch_genome", "\"" + std::string(find_data_file("genomes/cpg_biped14_welded_20min.textproto", "genome file")) + "\"");
+  set_param(s, "modulation.switch_bias", "0.8");
   const auto slow = genome_file("genomes/cpg_biped14_welded_switch_slow.textproto");
   EXPECT_NEAR(builtin_problems().make(s)->evaluate(slow, 1).fitness, 2.7355842411181466, 1e-6);
-  (*s.mutable_params())["duration"] = 40;
+  set_param(s, "max_time", "40");
   const auto dir = replay_dir("welded_switch_walker");
   ASSERT_TRUE(builtin_problems().make(s)->write_replay(slow, 1, dir, "best"));
   const auto rows = read_rows(dir / "best_speed.csv");
@@ -973,18 +952,18 @@ TEST(CpgBiped14, TheWeldedWorldsSlowWalkerSwitchesToTheTwentyMinuteWalker) {
 TEST(CpgBiped14, TheBiasSetsTheWalkersSpeedAtRunTime) {
   // examples/genomes/cpg_biped14_exact_bias_speed.textproto: evolved on the mean of four walks.
   auto s = walker_job(40);
-  (*s.mutable_options())["schedules"] = "0 bias=1 | 0 bias=0.9 | 0 bias=1.1 | 0 time=1.1";
+  set_param(s, "modulation.schedules", "[\"0 bias=1\", \"0 bias=0.9\", \"0 bias=1.1\", \"0 time=1.1\"]");
   const auto walker = genome_file("genomes/cpg_biped14_exact_bias_speed.textproto");
   const auto e = builtin_problems().make(s)->evaluate(walker, 1);
   EXPECT_NEAR(e.fitness, 5.9509741488053143, 1e-6);
   EXPECT_EQ(e.measures.at("schedule_falls"), 1.0);  // the time-constant walk falls
   // Slowed at 15 s and brought back at 30 s, then sped up from 15 s, without a fall.
-  s.mutable_options()->erase("schedules");
-  (*s.mutable_params())["duration"] = 45;
+  clear_param(s, "modulation.schedules");
+  set_param(s, "max_time", "45");
   const auto dir = replay_dir("bias_speed");
-  (*s.mutable_options())["schedule"] = "15 bias=0.8; 30 bias=1";
+  set_param(s, "modulation.schedules", "[\"15 bias=0.8; 30 bias=1\"]");
   ASSERT_TRUE(builtin_problems().make(s)->write_replay(walker, 1, dir, "slow"));
-  (*s.mutable_options())["schedule"] = "15 bias=1.1";
+  set_param(s, "modulation.schedules", "[\"15 bias=1.1\"]");
   ASSERT_TRUE(builtin_problems().make(s)->write_replay(walker, 1, dir, "fast"));
   const auto slow = read_rows(dir / "slow_speed.csv");
   const auto fast = read_rows(dir / "fast_speed.csv");
@@ -1002,18 +981,18 @@ TEST(CpgBiped14, ASlowWalkerSwitchesToAFastNetworkAndWalksOnWithoutAFall) {
   // examples/genomes/cpg_biped14_exact_switch_slow.textproto's job: the exact job, 24 s, a switch
   // at 10 s to the stop-and-go walker with the bias lowered to 0.8 and ramped back over 2 s.
   auto s = exact_job(24);
-  (*s.mutable_params())["single_support_target"] = 0.4;
-  (*s.mutable_options())["schedule"] = "10 switch";
-  (*s.mutable_options())["switch_genome"] = find_data_file("genomes/cpg_biped14_exact_stop_go.textproto", "genome file");
+  set_param(s, "fitness.single_support_target", "0.4");
+  set_param(s, "modulation.schedules", "[\"10 switch\"]");
+  set_param(s, "modulation.switch_genome", "\"" + std::string(find_data_file("genomes/cpg_biped14_exact_stop_go.textproto", "genome file")) + "\"");
   const auto slow = genome_file("genomes/cpg_biped14_exact_switch_slow.textproto");
   const auto e = builtin_problems().make(s)->evaluate(slow, 1);
   EXPECT_NEAR(e.fitness, 2.9356130101616071, 1e-6);
   EXPECT_EQ(e.measures.at("fell"), 0.0);
   EXPECT_GT(e.measures.at("single_support"), 0.4);
   // Switched at other times it walks 40 s too, three times as fast after the switch.
-  (*s.mutable_params())["duration"] = 40;
+  set_param(s, "max_time", "40");
   for (const double at : {8.0, 15.0}) {
-    (*s.mutable_options())["schedule"] = std::to_string(at) + " switch";
+    set_param(s, "modulation.schedules", "[\"" + std::to_string(at) + " switch" + "\"]");
     const auto dir = replay_dir("switch_walker");
     ASSERT_TRUE(builtin_problems().make(s)->write_replay(slow, 1, dir, "best"));
     const auto rows = read_rows(dir / "best_speed.csv");
@@ -1033,7 +1012,7 @@ TEST(CpgBiped14, HeadingIsTheTurnOfThePelvisAboutTheVertical) {
   // Without its CPGs' output (bias 0) the walker stands and keeps facing forward.
   const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
   auto s = exact_job(4);
-  (*s.mutable_params())["bias_scale"] = 0;
+  set_param(s, "modulation.bias_scale", "0");
   const auto held = builtin_problems().make(s)->evaluate(walker, 1);
   ASSERT_EQ(held.measures.at("fell"), 0.0);
   EXPECT_LT(std::abs(held.measures.at("distance")), 0.05);
@@ -1043,12 +1022,12 @@ TEST(CpgBiped14, HeadingIsTheTurnOfThePelvisAboutTheVertical) {
   const auto long_walk = builtin_problems().make(s)->evaluate(walker, 1);
   EXPECT_GT(std::abs(long_walk.measures.at("heading")), 2.5);
   EXPECT_EQ(long_walk.measures.at("fell"), 0.0);
-  (*s.mutable_params())["duration"] = 24;
+  set_param(s, "max_time", "24");
   const auto walk = builtin_problems().make(s)->evaluate(walker, 1);
   EXPECT_LT(std::abs(walk.measures.at("heading")), 0.6);
   EXPECT_GT(walk.measures.at("heading_mean_abs"), 0.05);
   // heading_penalty k takes k times the mean |heading| off F.
-  (*s.mutable_params())["heading_penalty"] = 2;
+  set_param(s, "fitness.heading_penalty", "2");
   const auto penalised = builtin_problems().make(s)->evaluate(walker, 1);
   EXPECT_NEAR(penalised.fitness, walk.fitness - 2 * walk.measures.at("heading_mean_abs"), 1e-9);
   EXPECT_EQ(penalised.measures.at("distance"), walk.measures.at("distance"));
@@ -1058,10 +1037,10 @@ TEST(CpgBiped14, ASmallPushSwaysTheStandingRobotAndAHardOneThrowsItOverTheWayItW
   // The stop-and-go walker without its CPGs' output (bias 0) stands; pushes on the torso.
   const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
   auto s = exact_job(4);
-  (*s.mutable_params())["bias_scale"] = 0;
+  set_param(s, "modulation.bias_scale", "0");
   auto with = [&](const std::string& schedule) {
     auto pushed = s;
-    (*pushed.mutable_options())["schedule"] = schedule;
+    set_param(pushed, "modulation.schedules", "[\"" + schedule + "\"]");
     return builtin_problems().make(pushed)->evaluate(walker, 1);
   };
   const auto still = builtin_problems().make(s)->evaluate(walker, 1);
@@ -1089,10 +1068,10 @@ TEST(CpgBiped14, RandomPushesFollowTheTaskSeedAndComeAfterTheSupport) {
   // The stand of the test above, 8 s, three 30 N pushes of 0.2 s (each enough to throw it).
   const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
   auto s = exact_job(8);
-  (*s.mutable_params())["bias_scale"] = 0;
-  (*s.mutable_params())["random_pushes"] = 3;
-  (*s.mutable_params())["push_force"] = 30;
-  (*s.mutable_params())["push_seconds"] = 0.2;
+  set_param(s, "modulation.bias_scale", "0");
+  set_param(s, "random_pushes.count", "3");
+  set_param(s, "random_pushes.force", "30");
+  set_param(s, "random_pushes.seconds", "0.2");
   const auto problem = builtin_problems().make(s);
   EXPECT_FALSE(problem->seed_independent());
   std::vector<double> fall_times;
@@ -1107,10 +1086,10 @@ TEST(CpgBiped14, RandomPushesFollowTheTaskSeedAndComeAfterTheSupport) {
   std::sort(fall_times.begin(), fall_times.end());
   EXPECT_GT(fall_times.back() - fall_times.front(), 0.5);  // the pushes came at other times
   // Pushes of 0 N change nothing.
-  (*s.mutable_params())["push_force"] = 0;
-  s.mutable_params()->erase("bias_scale");
+  set_param(s, "random_pushes.force", "0");
+  clear_param(s, "modulation.bias_scale");
   auto plain = s;
-  plain.mutable_params()->erase("random_pushes");
+  clear_param(plain, "random_pushes.count");
   EXPECT_EQ(builtin_problems().make(s)->evaluate(walker, 3).fitness,
             builtin_problems().make(plain)->evaluate(walker, 3).fitness);
 }
@@ -1119,8 +1098,8 @@ TEST(CpgBiped14, TrialsKeepTheMeanOfWalksWithTheirOwnSeeds) {
   // The 60 s walker on 25 s with two random 5 N pushes: F of trials 3 is the mean of the three
   // walks of seeds trial_seed(seed, k).
   auto s = exact_job(25);
-  (*s.mutable_params())["random_pushes"] = 2;
-  (*s.mutable_params())["push_force"] = 5;
+  set_param(s, "random_pushes.count", "2");
+  set_param(s, "random_pushes.force", "5");
   const auto walker = genome_file("genomes/cpg_biped14_exact_60s.textproto");
   const auto single = builtin_problems().make(s);
   double sum = 0.0, lo = 1e9, hi = -1e9;
@@ -1131,27 +1110,27 @@ TEST(CpgBiped14, TrialsKeepTheMeanOfWalksWithTheirOwnSeeds) {
     hi = std::max(hi, f);
   }
   EXPECT_GT(hi - lo, 1e-6);  // the walks differ
-  (*s.mutable_params())["trials"] = 3;
+  set_param(s, "trials", "3");
   const auto e = builtin_problems().make(s)->evaluate(walker, 11);
   EXPECT_NEAR(e.fitness, sum / 3, 1e-12);
   EXPECT_EQ(e.measures.at("walks"), 3.0);
   EXPECT_NEAR(e.measures.at("schedule_worst"), lo, 1e-12);
   // push_seed: every genome and task seed meets the same pushes (trial k's drawn from
   // trial_seed(push_seed, k)), and the problem is seed-independent again.
-  (*s.mutable_params())["push_seed"] = 5;
+  set_param(s, "random_pushes.seed", "5");
   const auto common = builtin_problems().make(s);
   EXPECT_TRUE(common->seed_independent());
   const auto c1 = common->evaluate(walker, 1);
   EXPECT_EQ(common->evaluate(walker, 2).fitness, c1.fitness);
-  (*s.mutable_params())["trials"] = 1;
+  set_param(s, "trials", "1");
   const auto first_trial = builtin_problems().make(s)->evaluate(walker, 9);
   EXPECT_EQ(first_trial.measures.at("distance"), c1.measures.at("distance"));  // trial 0's walk
   EXPECT_NE(first_trial.fitness, c1.fitness);  // the other trials met other pushes
-  (*s.mutable_params())["trials"] = 3;
-  s.mutable_params()->erase("push_seed");
+  set_param(s, "trials", "3");
+  clear_param(s, "random_pushes.seed");
   // With two schedules each trial walks both: 4 walks.
-  (*s.mutable_params())["trials"] = 2;
-  (*s.mutable_options())["schedules"] = "0 bias=1 | 10 push=0,3";
+  set_param(s, "trials", "2");
+  set_param(s, "modulation.schedules", "[\"0 bias=1\", \"10 push=0,3\"]");
   EXPECT_EQ(builtin_problems().make(s)->evaluate(walker, 11).measures.at("walks"), 4.0);
 }
 
@@ -1162,7 +1141,7 @@ TEST(CpgBiped14, TheSixtySecondWalkerFallsFromASmallSidewaysPush) {
   const auto walker = genome_file("genomes/cpg_biped14_exact_60s.textproto");
   const auto undisturbed = builtin_problems().make(s)->evaluate(walker, 1);
   EXPECT_EQ(undisturbed.measures.at("fell"), 0.0);
-  (*s.mutable_options())["schedule"] = "20 push=0,-5";
+  set_param(s, "modulation.schedules", "[\"20 push=0,-5\"]");
   const auto pushed = builtin_problems().make(s)->evaluate(walker, 1);
   EXPECT_EQ(pushed.measures.at("fell"), 1.0);
   EXPECT_LT(pushed.measures.at("time"), 22.0);
@@ -1171,15 +1150,15 @@ TEST(CpgBiped14, TheSixtySecondWalkerFallsFromASmallSidewaysPush) {
 TEST(CpgBiped14, TheSteeringReflexTurnsTheRobotBackAndNeedsTheHipsYawFree) {
   const auto walker = genome_file("genomes/cpg_biped14_exact_fast.textproto");
   auto s = exact_job(12);
-  (*s.mutable_options())["locked"] = "left_hip.2,right_hip.2,left_ankle.1,left_ankle.2,right_ankle.1,right_ankle.2";
-  (*s.mutable_options())["joint_gains"] = "hip3=0";
+  set_param(s, "joints.held", "[\"left_hip.2\", \"right_hip.2\", \"left_ankle.1\", \"left_ankle.2\", \"right_ankle.1\", \"right_ankle.2\"]");
+  set_param(s, "joint_gains", "[{ key: \"hip3\" value: 0 }]");
   auto steered = s;
-  (*steered.mutable_params())["steer_gain"] = 1;
+  set_param(steered, "steer_gain", "1");
   // Standing (bias 0) the robot faces forward within 2e-4 rad: the reflex changes next to
   // nothing, and turns the robot back, not further.
   auto stand = s, stand_steered = steered;
-  (*stand.mutable_params())["bias_scale"] = 0;
-  (*stand_steered.mutable_params())["bias_scale"] = 0;
+  set_param(stand, "modulation.bias_scale", "0");
+  set_param(stand_steered, "modulation.bias_scale", "0");
   const auto a = builtin_problems().make(stand)->evaluate(walker, 1);
   const auto b = builtin_problems().make(stand_steered)->evaluate(walker, 1);
   ASSERT_LT(std::abs(a.measures.at("heading")), 1e-3);
@@ -1191,17 +1170,17 @@ TEST(CpgBiped14, TheSteeringReflexTurnsTheRobotBackAndNeedsTheHipsYawFree) {
   ASSERT_GT(free_walk.measures.at("heading_mean_abs"), 0.05);
   EXPECT_NE(steered_walk.measures.at("distance"), free_walk.measures.at("distance"));
   // It needs angle mode and both hips' yaw free.
-  (*steered.mutable_options())["locked"] = "left_hip3";
-  expect_refused(steered, "problem.params.steer_gain: the steering reflex moves left_hip3, which problem.options.locked locks");
+  set_param(steered, "joints.held", "[\"left_hip3\"]");
+  expect_refused(steered, "problem.cpg_biped14.steer_gain: the steering reflex moves left_hip3, which joints.held holds");
   auto torque = spec(1.0);
-  (*torque.mutable_options())["mode"] = "torque";
-  (*torque.mutable_params())["steer_gain"] = 1;
-  expect_refused(torque, "steering reflex needs mode angle");
+  set_param(torque, "mode", "TORQUE");
+  set_param(torque, "steer_gain", "1");
+  expect_refused(torque, "steering reflex needs mode ANGLE");
 }
 
 TEST(CpgBiped14, TimeConstantScalingAtRunTimeSlowsTheJointOscillation) {
   auto s = supported(12.0);
-  (*s.mutable_options())["schedule"] = "6 time=1.5";
+  set_param(s, "modulation.schedules", "[\"6 time=1.5\"]");
   const auto dir = replay_dir("time");
   ASSERT_TRUE(builtin_problems().make(s)->write_replay(genome_of(unconnected()), 1, dir, "best"));
   const auto rows = read_rows(dir / "best_joints.csv");
@@ -1233,10 +1212,10 @@ TEST(CpgBiped14, SwitchingNetworksLowersTheBiasAndRampsItBackWhileTheJointsChang
     out << "] }\n";
   }
   auto s = supported(10.0);
-  (*s.mutable_options())["schedule"] = "4 switch";
-  (*s.mutable_options())["switch_genome"] = (dir / "other.textproto").string();
-  (*s.mutable_params())["switch_bias"] = 0.5;
-  (*s.mutable_params())["switch_ramp"] = 2.0;
+  set_param(s, "modulation.schedules", "[\"4 switch\"]");
+  set_param(s, "modulation.switch_genome", "\"" + std::string((dir / "other.textproto").string()) + "\"");
+  set_param(s, "modulation.switch_bias", "0.5");
+  set_param(s, "modulation.switch_ramp", "2");
   ASSERT_TRUE(builtin_problems().make(s)->write_replay(genome_of(unconnected()), 1, dir, "switched"));
   auto plain = supported(10.0);
   ASSERT_TRUE(builtin_problems().make(plain)->write_replay(genome_of(unconnected()), 1, dir, "plain"));
@@ -1265,19 +1244,19 @@ TEST(CpgBiped14, SwitchingNetworksLowersTheBiasAndRampsItBackWhileTheJointsChang
 
 TEST(CpgBiped14, ScheduleErrorsNameTheOption) {
   auto s = spec(1.0);
-  (*s.mutable_options())["schedule"] = "2 switch";
-  expect_refused(s, "problem.options.schedule: 'switch' needs problem.options.switch_genome");
-  (*s.mutable_options())["switch_genome"] = "/nonexistent/genome.textproto";
-  expect_refused(s, "problem.options.switch_genome: cannot read '/nonexistent/genome.textproto'");
+  set_param(s, "modulation.schedules", "[\"2 switch\"]");
+  expect_refused(s, "problem.cpg_biped14.modulation.schedules: 'switch' needs modulation.switch_genome");
+  set_param(s, "modulation.switch_genome", "\"/nonexistent/genome.textproto\"");
+  expect_refused(s, "problem.cpg_biped14.modulation.switch_genome: cannot read '/nonexistent/genome.textproto'");
   auto t = spec(1.0);
-  (*t.mutable_options())["schedule"] = "1 sprint";
-  expect_refused(t, "problem.options.schedule: event 1 ('1 sprint'): unknown action 'sprint'");
+  set_param(t, "modulation.schedules", "[\"1 sprint\"]");
+  expect_refused(t, "problem.cpg_biped14.modulation.schedules: event 1 ('1 sprint'): unknown action 'sprint'");
 }
 
 TEST(CpgBiped14, TorqueModeMovesTheJointsOtherwiseThanTheServos) {
   auto s = supported(6.0);
-  (*s.mutable_options())["mode"] = "torque";
-  (*s.mutable_options())["locked"] = "left_hip.2,right_hip.2";
+  set_param(s, "mode", "TORQUE");
+  set_param(s, "joints.held", "[\"left_hip.2\", \"right_hip.2\"]");
   const auto problem = builtin_problems().make(s);
   const auto a = problem->evaluate(genome_of(unconnected()), 1);
   const auto b = problem->evaluate(genome_of(unconnected()), 1);
@@ -1286,7 +1265,7 @@ TEST(CpgBiped14, TorqueModeMovesTheJointsOtherwiseThanTheServos) {
   const auto dir = replay_dir("torque");
   ASSERT_TRUE(problem->write_replay(genome_of(unconnected()), 1, dir, "torque"));
   auto angle = supported(6.0);
-  (*angle.mutable_options())["locked"] = "left_hip.2,right_hip.2";
+  set_param(angle, "joints.held", "[\"left_hip.2\", \"right_hip.2\"]");
   ASSERT_TRUE(builtin_problems().make(angle)->write_replay(genome_of(unconnected()), 1, dir, "angle"));
   const auto torque_rows = read_rows(dir / "torque_joints.csv");
   const auto angle_rows = read_rows(dir / "angle_joints.csv");
@@ -1296,16 +1275,19 @@ TEST(CpgBiped14, TorqueModeMovesTheJointsOtherwiseThanTheServos) {
     difference = std::max(difference, std::abs(torque_rows[i][2] - angle_rows[i][2]));
   }
   EXPECT_GT(difference, 0.05);  // not the servo's trajectory
-  auto bad = spec(1.0);
-  (*bad.mutable_options())["mode"] = "force";
-  EXPECT_THAT([&] { builtin_problems().make(bad); },
-              ::testing::ThrowsMessage<InvalidInput>("problem.options.mode: 'force' is not angle or torque"));
+  // The old form is refused, naming the typed field.
+  proto::ProblemSpec old_form;
+  old_form.set_name("cpg.biped14");
+  (*old_form.mutable_options())["mode"] = "torque";
+  EXPECT_THAT([&] { builtin_problems().make(old_form); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  ::testing::HasSubstr("this one is now problem.cpg_biped14.mode")));
   if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
 }
 
 TEST(CpgBiped14, RandomInitialCpgStatesFollowTheTaskSeed) {
   auto s = method1(4.0);
-  (*s.mutable_params())["initial_state_noise"] = 0.3;
+  set_param(s, "initial_state_noise", "0.3");
   const auto noisy = builtin_problems().make(s);
   const auto fixed = builtin_problems().make(method1(4.0));
   const auto g = genome_of(kMethod1Walker);
@@ -1325,11 +1307,9 @@ TEST(CpgBiped14, BadGenomesAndOptionsAreInvalidInput) {
   g[40] = 7.0;  // a weight beyond ±2
   EXPECT_THROW(problem->evaluate(genome_of(g), 1), InvalidInput);
   auto s = spec(1.0);
-  (*s.mutable_options())["locked"] = "left_hip.2,left_elbow";
+  set_param(s, "joints.held", "[\"left_hip.2\", \"left_elbow\"]");
   EXPECT_THROW(builtin_problems().make(s), InvalidInput);
-  auto t = spec(1.0);
-  (*t.mutable_options())["support"] = "three";
-  EXPECT_THROW(builtin_problems().make(t), InvalidInput);
+  expect_refused(s, "problem.cpg_biped14.joints.held: the model has no joint or DOF \"left_elbow\"");
 }
 
 }  // namespace

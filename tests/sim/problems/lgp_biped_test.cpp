@@ -152,7 +152,7 @@ proto::ProblemSpec hips_welded(const std::string& params = "") {
   // stop.coast), which the tests add where they need them.
   proto::ProblemSpec spec = typed_spec(
       "lgp.biped26",
-      "joints { driven: [\"left_hip\", \"right_hip\"] weld_undriven: true } "
+      "joints { driven: [\"left_hip\", \"right_hip\"] weld_held: true } "
       "stop { energy_budget: 2560 } physics { stepper: EXACT }");
   add_params(spec, params);
   return spec;
@@ -179,16 +179,16 @@ TEST(LgpBiped26, WeldHeldWeldsEveryDofActiveJointsLeavesOutAndExactStandsWithout
   spec.mutable_lgp_biped26()->mutable_joints()->clear_driven();
   try {
     builtin_problems().make(spec);
-    ADD_FAILURE() << "weld_undriven without driven joints was accepted";
+    ADD_FAILURE() << "weld_held without driven joints was accepted";
   } catch (const InvalidInput& error) {
-    EXPECT_NE(std::string(error.what()).find("problem.lgp_biped26.joints.weld_undriven: needs joints.driven"),
+    EXPECT_NE(std::string(error.what()).find("problem.lgp_biped26.joints.weld_held: needs joints.driven"),
               std::string::npos) << error.what();
   }
 }
 
 TEST(LgpBiped26, WeldJointsWeldsTheUpperBodyAndLeavesTheLegsServoHeld) {
   proto::ProblemSpec spec = hips_welded("slow_progress: false stop { energy_budget: 0 }");
-  spec.mutable_lgp_biped26()->mutable_joints()->set_weld_undriven(false);
+  spec.mutable_lgp_biped26()->mutable_joints()->set_weld_held(false);
   add_params(spec, std::string("joints { ") + kUpperBody + " }");
   const auto problem = builtin_problems().make(spec);
   const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();
@@ -215,7 +215,8 @@ TEST(LgpBiped26, WeldJointsWeldsTheUpperBodyAndLeavesTheLegsServoHeld) {
   EXPECT_EQ(measure(held, "fell"), 0.0);
   EXPECT_LT(std::abs(measure(held, "distance")), 1e-3);
   for (const auto& [joints, error] : std::vector<std::pair<std::string, std::string>>{
-           {"left_hip", "left_hip is driven by the program"}, {"left_tail", "the model has no joint \"left_tail\""}}) {
+           {"left_hip", "left_hip.1 is driven by the controller, not held"},
+           {"left_tail", "the model has no joint or DOF \"left_tail\""}}) {
     spec.mutable_lgp_biped26()->mutable_joints()->clear_welded();
     spec.mutable_lgp_biped26()->mutable_joints()->add_welded(joints);
     try {
@@ -473,13 +474,13 @@ TEST(LgpBiped26, TheMirroredPhaseTwoBestWalksThreePointFourMetresNearTheLine) {
 
 // The mirrored jobs' problem (examples/lgp_biped26_*mirror*.textproto): the hips alone driven,
 // EXACT, mirror, step_share, stop.coast, stop.stall_progress 0.05 and stop.heading `heading`; the
-// other DOFs welded (kLegs, weld_undriven), the upper body welded and the legs servo-held
+// other DOFs welded (kLegs, weld_held), the upper body welded and the legs servo-held
 // (kUpper, joints.welded kUpperBody) or every one servo-held (kNone).
 enum class Welds { kLegs, kUpper, kNone };
 proto::ProblemSpec mirrored(Welds welds, double heading) {
   proto::ProblemSpec spec = hips_welded("step_share: 1 stop { coast: true stall_progress: 0.05 } mirror: true");
   spec.mutable_lgp_biped26()->mutable_stop()->set_heading(heading);
-  if (welds != Welds::kLegs) spec.mutable_lgp_biped26()->mutable_joints()->set_weld_undriven(false);
+  if (welds != Welds::kLegs) spec.mutable_lgp_biped26()->mutable_joints()->set_weld_held(false);
   if (welds == Welds::kUpper) add_params(spec, std::string("joints { ") + kUpperBody + " }");
   return spec;
 }
@@ -1009,12 +1010,12 @@ TEST(LgpBiped12, BadStartPosesAreRejectedNamingTheField) {
   rejects(plain, "key: \"left_knee\" value: nan", "limits");
   // A pose reached too fast to hold: the robot falls while it settles.
   rejects(crouched("start_pose { settle_time: 0.02 }"), "", "falls");
-  // weld_undriven welds at 0, so it cannot hold a DOF of the pose elsewhere.
+  // weld_held welds at 0, so it cannot hold a DOF of the pose elsewhere.
   proto::ProblemSpec welded =
-      crouched("joints { driven: [\"left_hip_pitch\", \"right_hip_pitch\"] weld_undriven: true }");
+      crouched("joints { driven: [\"left_hip_pitch\", \"right_hip_pitch\"] weld_held: true }");
   try {
     builtin_problems().make(welded);
-    ADD_FAILURE() << "weld_undriven with a start pose on a welded DOF was accepted";
+    ADD_FAILURE() << "weld_held with a start pose on a welded DOF was accepted";
   } catch (const InvalidInput& error) {
     EXPECT_NE(std::string(error.what()).find("start_pose"), std::string::npos) << error.what();
   }
