@@ -17,7 +17,7 @@ install(DIRECTORY ${CMAKE_SOURCE_DIR}/algorithms ${CMAKE_SOURCE_DIR}/sim
         DESTINATION ${EVO_INCLUDE_DEST} FILES_MATCHING PATTERN "*.hpp")
 # The wire's messages: each .proto with its generated header, under the path protoc gave it
 # (so a plugin's own .proto can import "proto/options.proto").
-foreach(name proto/options proto/evo proto/algorithms proto/checkpoint sim/problems/params/bench sim/problems/params/uf)
+foreach(name proto/options proto/evo proto/algorithms proto/checkpoint proto/summary sim/problems/params/bench sim/problems/params/uf)
   get_filename_component(folder ${name} DIRECTORY)
   install(FILES ${CMAKE_BINARY_DIR}/${name}.pb.h ${CMAKE_SOURCE_DIR}/${name}.proto
           DESTINATION ${EVO_INCLUDE_DEST}/${folder})

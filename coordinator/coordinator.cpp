@@ -7,22 +7,17 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cctype>
 #include <cmath>
 #include <limits>
-#include <deque>
 #include <map>
 #include <optional>
 #include <random>
-#include <set>
-#include <regex>
 #include <sstream>
 #include <unordered_map>
 
-#include <google/protobuf/util/message_differencer.h>
-
 #include "algorithms/contracts.hpp"
 #include "algorithms/island_model.hpp"
+#include "coordinator/checkpointer.hpp"
 #include "coordinator/dispatcher.hpp"
 #include "coordinator/job_file.hpp"
 #include "coordinator/objective.hpp"
@@ -30,6 +25,9 @@
 #include "coordinator/report.hpp"
 #include "coordinator/result_cache.hpp"
 #include "coordinator/run_folder.hpp"
+#include "coordinator/run_summary.hpp"
+#include "coordinator/shard_links.hpp"
+#include "coordinator/worker_table.hpp"
 #include "transport/reader.hpp"
 #include "transport/writer.hpp"
 
@@ -44,11 +42,7 @@ constexpr double kDefaultHoldSeconds = 0.05;  // dispatch.hold_seconds = 0
 // one with this weight (about the last 20 results).
 constexpr double kEvalCostWeight = 0.05;
 constexpr std::uint32_t kDefaultMaxAttempts = 5;
-constexpr double kDefaultCheckpointSeconds = 10.0;
 constexpr double kWorkerRowSeconds = 2.0;  // workers.csv: a row per worker this often
-// A worker silent for this long is given up even if DDS has not reported it lost yet.
-constexpr double kWorkerSilenceSeconds = 3.0 * transport::kWorkerLivelinessSeconds + 1.0;
-constexpr std::uint32_t kMaxWindow = 4096;
 // Workers relayed in each StatsSample for monitors (a sample stays under ~60 kB).
 constexpr std::size_t kRelayedWorkers = 1000;
 // How long a starting coordinator listens for another one announcing its job name, and how
@@ -56,19 +50,6 @@ constexpr std::size_t kRelayedWorkers = 1000;
 // participant lease: 2 s in deploy/, 10 s with Cyclone's defaults).
 constexpr double kJobNameCheckSeconds = 0.3;
 constexpr double kPredecessorWaitSeconds = 30.0;
-
-// --resume accepts a job that differs from the checkpoint's only in a larger, finite
-// budget.evaluations (a finished run extended); everything else must be the same.
-bool raises_only_the_evaluation_budget(const proto::JobSpec& saved, const proto::JobSpec& asked) {
-  const std::uint64_t before = saved.budget().evaluations();
-  const std::uint64_t after = asked.budget().evaluations();
-  if (before == 0 || after <= before) return false;
-  proto::JobSpec a = saved;
-  proto::JobSpec b = asked;
-  a.mutable_budget()->set_evaluations(0);
-  b.mutable_budget()->set_evaluations(0);
-  return google::protobuf::util::MessageDifferencer::Equals(a, b);
-}
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -107,21 +88,6 @@ std::string dds_job_id(const CoordinatorOptions& options) {
   return transport::shard_job(options.spec.name(), options.shard);
 }
 
-std::uint64_t sum(const std::vector<std::uint64_t>& values) {
-  std::uint64_t total = 0;
-  for (const std::uint64_t v : values) total += v;
-  return total;
-}
-
-std::uint64_t link_key(std::uint32_t from_deme, std::uint32_t to_deme) {
-  return static_cast<std::uint64_t>(from_deme) << 32 | to_deme;
-}
-
-bool valid_worker_name(const std::string& name) {
-  static const std::regex pattern("[A-Za-z0-9_.-]{1,96}");
-  return std::regex_match(name, pattern);
-}
-
 // Logs at most a few lines per kind of bad input, then counts silently (a hostile or broken
 // peer must not flood the log).
 void log_rejection(std::uint64_t count, const std::string& what) {
@@ -142,7 +108,6 @@ struct Coordinator::Impl {
   void handle_heartbeats(double now);
   void handle_results(double now);
   void handle_migrants();
-  void apply_waiting_migrants();
   bool shard_settled(double now);
   void publish_migrations();
   void apply(const proto::EvalResult& result, double now);
@@ -158,9 +123,9 @@ struct Coordinator::Impl {
   void publish_status(proto::JobStatus::State state);
   void publish_best();
   void checkpoint(double now);
-  std::string summary_json(const proto::JobStatus& status) const;
+  proto::RunSummary summary(const proto::JobStatus& status) const;
   proto::JobStatus make_status(proto::JobStatus::State state) const;
-  double wall_seconds(double now) const { return wall_before_ + now; }
+  double wall_seconds(double now) const { return checkpointer.wall_before() + now; }
 
   CoordinatorOptions options;
   const proto::JobSpec& spec;
@@ -195,10 +160,7 @@ struct Coordinator::Impl {
     bool dirty{false};
   };
   std::map<std::string, TaskChannel> task_writers;
-  std::map<std::uint64_t, std::string> worker_by_key;
-  std::map<std::string, proto::WorkerStatus> worker_status;
-  // Heartbeat periods that workers announced in their requests, when not the default.
-  std::map<std::string, double> heartbeat_period;
+  WorkerTable workers;
 
   std::atomic<bool> stop_requested{false};
   bool stopping{false};            // no more tasks handed out; draining
@@ -212,50 +174,25 @@ struct Coordinator::Impl {
   double mean_eval_seconds{0.0};
   std::uint64_t eval_cost_samples{0};
   void note_eval_cost(double seconds);
-  // Results applied per worker name since this coordinator started (summary.json).
-  std::map<std::string, std::uint64_t> applied_by_worker;
-  std::set<std::string> unpinned_seen;  // workers refused by dispatch.workers (logged once)
   // dispatch.reuse_identical: recent results by genome (result_cache.hpp), the keys of the
   // tasks sent out, and how many tasks were answered without a worker.
   std::optional<ResultCache> reuse;
   std::unordered_map<std::uint64_t, ResultCache::Key> reuse_keys;  // by task id
   std::uint64_t reused{0};
-  // Sharded jobs: migrants to and from the other shards (see the file comment).
-  struct MigrantLink {
-    std::uint64_t sent{0};     // last batch sent on this (from, to) link
-    std::uint64_t applied{0};  // last batch applied
-  };
+  // Sharded jobs: migrants to and from the other shards (shard_links.hpp). The links exist
+  // (and are checkpointed) for an unsharded job too, with nothing on them.
   std::unique_ptr<transport::Writer> migrants_writer;
   std::unique_ptr<transport::Reader> migrants_reader;
   std::unique_ptr<transport::Reader> sibling_reader;  // the other shards' JobStatus
-  std::map<std::uint64_t, MigrantLink> links;        // by link_key(from, to)
-  // Batches taken but not applied yet: their deme has no member that may be replaced (not
-  // evaluated yet, or all in flight). Not checkpointed: a restarted shard gets them again
-  // from the senders' transient-local history.
-  std::deque<proto::MigrantBatch> waiting_batches;
-  std::vector<std::uint64_t> batches_sent;           // per destination shard
-  std::vector<std::uint64_t> batches_received;       // per source shard
-  std::uint64_t batches_duplicate{0};  // already applied (a restart's transient-local replay)
-  std::uint64_t batches_lost{0};       // skipped sequence numbers (receiver too far behind)
-  std::uint64_t batches_rejected{0};   // malformed or not for this shard
-  std::uint64_t remote_migrants_in{0};
-  std::map<std::uint32_t, proto::JobStatus> sibling_status;
-  bool shard_finished{false};
-  double shard_finished_at{0.0};
+  ShardLinks links;
   bool announcement_disposed{false};
   std::uint64_t migration_sequence{0};
   std::uint64_t next_stats_at{0};
   std::uint64_t last_stats_row{0};
-  std::uint64_t next_checkpoint_at{0};
-  double last_checkpoint{0.0};
   double next_tick{0.0};
   double next_worker_rows{0.0};  // when workers.csv gets its next rows
-  double wall_before_{0.0};
-  std::uint64_t resumed_from{0};
-  std::uint64_t redone{0};
-  std::uint64_t redone_total{0};
-  std::uint32_t resumes{0};
-  std::uint64_t reissued_before{0};
+  Checkpointer checkpointer;
+  std::uint64_t reissued_before{0};  // re-issued tasks before the checkpoint resumed from
   double best_published{-std::numeric_limits<double>::infinity()};
   bool best_dirty{false};
   double best_seen{-std::numeric_limits<double>::infinity()};
@@ -286,13 +223,14 @@ Coordinator::Impl::Impl(CoordinatorOptions opts)
       requests_reader(participant, Topic::kRequests, {transport::job_partition(job)}),
       results_reader(participant, Topic::kResults, {transport::job_partition(job)}),
       workers_reader(participant, Topic::kWorkers, {transport::job_partition(job)}),
-      waiter(participant) {
+      waiter(participant),
+      workers({spec.dispatch().workers().begin(), spec.dispatch().workers().end()}),
+      links(spec.name(), shard, shards),
+      checkpointer(spec.checkpoint()) {
   EVO_DEMAND(options.registry != nullptr);
   waiter.attach(requests_reader);
   waiter.attach(results_reader);
   waiter.attach(workers_reader);
-  batches_sent.assign(shards, 0);
-  batches_received.assign(shards, 0);
   if (shards > 1) {
     migrants_writer = std::make_unique<transport::Writer>(
         participant, Topic::kMigrants, transport::migrants_partition(spec.name()));
@@ -356,43 +294,12 @@ void Coordinator::Impl::start() {
   const std::uint64_t stats_every =
       spec.stats_every() > 0 ? spec.stats_every() : std::max<std::uint64_t>(1, spec.demes().size());
   if (options.resume) {
-    auto checkpoint = RunFolder::read_checkpoint(options.run_dir);
-    if (!checkpoint) {
-      throw InvalidInput("--resume: no checkpoint.pb in " + options.run_dir.string());
-    }
-    const bool same_job = google::protobuf::util::MessageDifferencer::Equals(checkpoint->spec(), spec);
-    if (!same_job && !raises_only_the_evaluation_budget(checkpoint->spec(), spec)) {
-      throw InvalidInput("--resume: the job differs from the one in " +
-                         (options.run_dir / "checkpoint.pb").string() +
-                         " (resume with the same job file; only budget.evaluations may be raised)");
-    }
-    if (!same_job) {
-      spdlog::info("job {}: --resume raises the budget from {} to {} evaluations", job,
-                   checkpoint->spec().budget().evaluations(), spec.budget().evaluations());
-    }
-    if (checkpoint->shard() != shard) {
-      throw InvalidInput("--resume: " + (options.run_dir / "checkpoint.pb").string() +
-                         " is shard " + std::to_string(checkpoint->shard()) + "'s, not shard " +
-                         std::to_string(shard) + "'s");
-    }
+    auto [saved, same_job] = Checkpointer::read_for_resume(options.run_dir, spec, shard, job);
+    const proto::Checkpoint* checkpoint = &saved;
     model.emplace(algorithms::IslandModel::restore(spec, schema, checkpoint->model(), shard));
-    for (const auto& link : checkpoint->migrant_links()) {
-      links[link_key(link.from_deme(), link.to_deme())] = {link.sent_sequence(),
-                                                           link.applied_sequence()};
-    }
-    for (int i = 0; i < checkpoint->migrant_batches_sent_size() && i < static_cast<int>(shards); ++i) {
-      batches_sent[static_cast<std::size_t>(i)] = checkpoint->migrant_batches_sent(i);
-    }
-    for (int i = 0; i < checkpoint->migrant_batches_received_size() && i < static_cast<int>(shards);
-         ++i) {
-      batches_received[static_cast<std::size_t>(i)] = checkpoint->migrant_batches_received(i);
-    }
-    const std::uint64_t last_seen = RunFolder::last_recorded_evaluations(options.run_dir);
-    resumed_from = checkpoint->evaluations();
-    redone = last_seen > resumed_from ? last_seen - resumed_from : 0;
-    redone_total = checkpoint->redone_total() + redone;
-    resumes = checkpoint->resumes() + 1;
-    wall_before_ = checkpoint->wall_seconds();
+    links.restore(*checkpoint);
+    // Read before the run folder truncates progress.jsonl back to the checkpoint.
+    checkpointer.resume(*checkpoint, RunFolder::last_recorded_evaluations(options.run_dir));
     migration_sequence = checkpoint->migration_sequence();
     next_stats_at = checkpoint->next_stats_at();
     rejections.duplicates = checkpoint->duplicates_dropped();
@@ -403,7 +310,7 @@ void Coordinator::Impl::start() {
     reissued_before = checkpoint->reissued();
     if (reuse) reuse->restore(checkpoint->reuse());
     reused = checkpoint->reused();
-    folder.emplace(options.run_dir, &*checkpoint);
+    folder.emplace(options.run_dir, checkpoint);
     if (!same_job) folder->write_job(spec);
     for (auto& task : model->pending()) {
       // Their results go into the restored cache like any task's.
@@ -412,7 +319,7 @@ void Coordinator::Impl::start() {
     }
     spdlog::info("job {}: resumed from the checkpoint at {} evaluations; {} evaluations done "
                  "after it are lost and will be redone; {} pending tasks re-queued",
-                 job, resumed_from, redone, dispatcher.queued());
+                 job, checkpointer.resumed_from(), checkpointer.redone(), dispatcher.queued());
     if (reuse) {
       spdlog::info("job {}: {} recent results restored (dispatch.reuse_identical), {} tasks "
                    "answered from them so far",
@@ -425,8 +332,7 @@ void Coordinator::Impl::start() {
     folder->write_job(spec);
     folder->append_stats(0, objective.user(model->stats()));
   }
-  const std::uint64_t every = spec.checkpoint().every_evaluations();
-  next_checkpoint_at = every > 0 ? (model->evaluations() / every + 1) * every : 0;
+  checkpointer.start(model->evaluations());
 
   proto::JobAnnouncement announcement;
   *announcement.mutable_spec() = spec;
@@ -502,7 +408,7 @@ proto::JobStatus Coordinator::Impl::run() {
   publish_stats(now);
   proto::JobStatus status = make_status(final_state);
   status_writer.write(job, 0, status);
-  folder->write_summary(summary_json(status));
+  folder->write_summary(summary_json(summary(status)));
   write_fitness_plot(options.run_dir, job + " (" + spec.problem().name() + ")");
   write_html_report(options.run_dir, job + " (" + spec.problem().name() + ")");
   if (final_state != proto::JobStatus::INTERRUPTED && !announcement_disposed) {
@@ -536,7 +442,7 @@ void Coordinator::Impl::handle_requests(double now) {
       return;
     }
     const std::string& name = request->worker();
-    if (!valid_worker_name(name) || request->window() > kMaxWindow) {
+    if (!WorkerTable::usable(name, request->window())) {
       log_rejection(++rejections.bad_worker,
                     "evo/requests: worker name '" + name.substr(0, 100) + "' or window " +
                         std::to_string(request->window()) + " is unusable");
@@ -545,14 +451,7 @@ void Coordinator::Impl::handle_requests(double now) {
     if (request->coordinator_incarnation() != 0 && request->coordinator_incarnation() != incarnation) {
       return;  // answers an earlier coordinator's announcement; a fresh one follows
     }
-    if (spec.dispatch().workers_size() > 0 &&
-        std::find(spec.dispatch().workers().begin(), spec.dispatch().workers().end(), name) ==
-            spec.dispatch().workers().end()) {
-      if (unpinned_seen.insert(name).second && unpinned_seen.size() <= 20) {
-        spdlog::info("worker {} is not in dispatch.workers: it gets no tasks of this job", name);
-      }
-      return;
-    }
+    if (!workers.admits(name)) return;  // dispatch.workers names others
     std::size_t back = 0;
     if (!request->returned().empty()) {
       std::vector<std::uint64_t> ids(request->returned().begin(), request->returned().end());
@@ -575,14 +474,8 @@ void Coordinator::Impl::handle_requests(double now) {
                                      participant, Topic::kTasks,
                                      transport::worker_partition(job, name), true)});
     }
-    worker_by_key[transport::key_of(name)] = name;
+    workers.on_request(name, request->heartbeat_seconds());
     dispatcher.set_worker_lease(name, request->lease_seconds());
-    // Periods from the network are bounded: at most 30 s (the flag's limit), NaN ignored.
-    if (request->heartbeat_seconds() > 0.5 && request->heartbeat_seconds() <= 30.0) {
-      heartbeat_period[name] = request->heartbeat_seconds();
-    } else {
-      heartbeat_period.erase(name);
-    }
     if (!known) spdlog::info("worker {} joined (window {})", name, request->window());
   });
 }
@@ -590,8 +483,9 @@ void Coordinator::Impl::handle_requests(double now) {
 void Coordinator::Impl::handle_heartbeats(double now) {
   workers_reader.take([&](const transport::Sample& sample) {
     if (!sample.alive) {
-      const auto it = worker_by_key.find(sample.key);
-      if (it != worker_by_key.end()) lose_worker(it->second, "lost (DDS liveliness)");
+      if (const std::string* name = workers.name_of_key(sample.key)) {
+        lose_worker(*name, "lost (DDS liveliness)");
+      }
       return;
     }
     auto status = transport::decode<proto::WorkerStatus>(sample);
@@ -604,7 +498,7 @@ void Coordinator::Impl::handle_heartbeats(double now) {
       return;
     }
     dispatcher.on_heartbeat(status->worker(), now);
-    if (dispatcher.workers().count(status->worker())) worker_status[status->worker()] = *status;
+    if (dispatcher.workers().count(status->worker())) workers.on_status(*status);
   });
 }
 
@@ -671,7 +565,7 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
     if (!result.failed()) reuse->insert(key->second, fitness);
     reuse_keys.erase(key);
   }
-  ++applied_by_worker[result.worker()];
+  workers.count_applied(result.worker());
   if (!result.failed()) note_eval_cost(result.eval_seconds());
   after_tell(now);
 }
@@ -692,9 +586,7 @@ void Coordinator::Impl::note_eval_cost(double seconds) {
 // other shards) and is settled once every sibling has finished too and all the batches the
 // sibling says it sent here are applied; or after shard_settle_seconds (a dead sibling).
 bool Coordinator::Impl::shard_settled(double now) {
-  if (!shard_finished) {
-    shard_finished = true;
-    shard_finished_at = now;
+  if (links.finish(now)) {
     jobs_writer.dispose(job, 0);
     announcement_disposed = true;
     publish_status(proto::JobStatus::RUNNING);
@@ -705,28 +597,12 @@ bool Coordinator::Impl::shard_settled(double now) {
     for (std::uint32_t k = 0; k < shards; ++k) {
       if (k == shard || sample.job != transport::shard_job(spec.name(), k)) continue;
       auto status = transport::decode<proto::JobStatus>(sample);
-      if (status && status->job() == sample.job) sibling_status[k] = std::move(*status);
+      if (status && status->job() == sample.job) links.note_sibling(k, std::move(*status));
     }
   });
-  std::string waiting;
-  for (std::uint32_t k = 0; k < shards; ++k) {
-    if (k == shard) continue;
-    const auto it = sibling_status.find(k);
-    const bool over = it != sibling_status.end() &&
-                      (it->second.shard_finished() || it->second.state() != proto::JobStatus::RUNNING);
-    const std::uint64_t expected =
-        over && it->second.migrant_batches_sent_size() > static_cast<int>(shard)
-            ? it->second.migrant_batches_sent(static_cast<int>(shard))
-            : 0;
-    if (!over || batches_received[k] < expected) {
-      waiting += (waiting.empty() ? "" : ", ") + std::string("shard ") + std::to_string(k) +
-                 (over ? " (" + std::to_string(batches_received[k]) + " of " +
-                             std::to_string(expected) + " batches)"
-                       : " (still running)");
-    }
-  }
+  const std::string waiting = links.waiting_for();
   if (waiting.empty()) return true;
-  if (now - shard_finished_at > options.shard_settle_seconds) {
+  if (now - links.finished_at() > options.shard_settle_seconds) {
     spdlog::warn("job {}: stopped waiting for {} after {:.0f} s", job, waiting,
                  options.shard_settle_seconds);
     return true;
@@ -739,74 +615,27 @@ void Coordinator::Impl::handle_migrants() {
   migrants_reader->take([&](const transport::Sample& sample) {
     if (!sample.alive) return;
     auto batch = transport::decode<proto::MigrantBatch>(sample);
-    auto reject = [&](const std::string& why) {
-      ++batches_rejected;
-      log_rejection(++rejections.garbage, "evo/migrants: " + why);
-    };
-    if (!batch) return reject("a body that is not a MigrantBatch");
-    if (batch->job() != spec.name() || sample.job != spec.name()) {
-      ++rejections.foreign;
+    if (!batch) {
+      links.reject();
+      log_rejection(++rejections.garbage, "evo/migrants: a body that is not a MigrantBatch");
       return;
     }
-    if (batch->from_shard() == shard) return;  // our own batches, seen by our own reader
-    if (!model->owns(batch->to_deme())) return;  // for another shard
-    if (batch->from_deme() >= model->deme_count() || model->owns(batch->from_deme()) ||
-        batch->from_deme() % shards != batch->from_shard() || batch->from_shard() >= shards) {
-      return reject("a batch from deme " + std::to_string(batch->from_deme()) + " of shard " +
-                    std::to_string(batch->from_shard()) + " that cannot be");
+    std::string why;
+    switch (links.take(std::move(*batch), sample.job, *model, &why)) {
+      case ShardLinks::Taken::kForeign:
+        ++rejections.foreign;
+        break;
+      case ShardLinks::Taken::kRejected:
+        log_rejection(++rejections.garbage, "evo/migrants: " + why);
+        break;
+      case ShardLinks::Taken::kWaiting:
+      case ShardLinks::Taken::kIgnored:
+        break;
     }
-    if (batch->genomes_size() != batch->fitness_size() || batch->sequence() == 0) {
-      return reject("a batch with " + std::to_string(batch->genomes_size()) + " genomes and " +
-                    std::to_string(batch->fitness_size()) + " fitnesses");
-    }
-    waiting_batches.push_back(std::move(*batch));
   });
-  apply_waiting_migrants();
-}
-
-// Applies waiting batches in arrival order; a batch whose deme cannot take migrants yet
-// holds back the later batches of its link.
-void Coordinator::Impl::apply_waiting_migrants() {
-  std::set<std::uint64_t> held;
-  for (auto it = waiting_batches.begin(); it != waiting_batches.end();) {
-    const proto::MigrantBatch& batch = *it;
-    const std::uint64_t key = link_key(batch.from_deme(), batch.to_deme());
-    MigrantLink& link = links[key];
-    if (batch.sequence() <= link.applied) {
-      ++batches_duplicate;  // applied before (a restarted sender, or a replay to a restart)
-      it = waiting_batches.erase(it);
-      continue;
-    }
-    if (held.count(key)) {
-      ++it;
-      continue;
-    }
-    std::vector<algorithms::Individual> migrants;
-    migrants.reserve(static_cast<std::size_t>(batch.genomes_size()));
-    for (int i = 0; i < batch.genomes_size(); ++i) {
-      migrants.push_back({batch.genomes(i), batch.fitness(i)});
-    }
-    std::size_t accepted = 0;
-    try {
-      accepted = model->immigrate(batch.from_deme(), batch.to_deme(), migrants);
-    } catch (const InvalidInput& error) {
-      ++batches_rejected;
-      log_rejection(++rejections.garbage,
-                    std::string("evo/migrants: a batch whose migrants do not fit: ") + error.what());
-      it = waiting_batches.erase(it);
-      continue;
-    }
-    if (accepted == 0) {  // batches are never empty: the deme cannot take them yet
-      held.insert(key);
-      ++it;
-      continue;
-    }
-    remote_migrants_in += accepted;
-    batches_lost += batch.sequence() - link.applied - 1;
-    link.applied = batch.sequence();
-    ++batches_received[batch.from_shard()];
-    it = waiting_batches.erase(it);
-  }
+  std::vector<std::string> misfits;
+  links.apply_waiting(*model, &misfits);
+  for (const std::string& why : misfits) log_rejection(++rejections.garbage, "evo/migrants: " + why);
   publish_migrations();
 }
 
@@ -830,20 +659,8 @@ void Coordinator::Impl::publish_migrations() {
 
 void Coordinator::Impl::after_tell(double now) {
   for (auto& outbound : model->take_outbound()) {
-    MigrantLink& link = links[link_key(outbound.from_deme, outbound.to_deme)];
-    proto::MigrantBatch batch;
-    batch.set_job(spec.name());
-    batch.set_from_shard(shard);
-    batch.set_from_deme(outbound.from_deme);
-    batch.set_to_deme(outbound.to_deme);
-    batch.set_sequence(++link.sent);
-    batch.set_evaluations(outbound.evaluations);
-    for (auto& migrant : outbound.migrants) {
-      *batch.add_genomes() = std::move(migrant.genome);
-      batch.add_fitness(migrant.fitness);
-    }
-    migrants_writer->write(spec.name(), link_key(outbound.from_deme, outbound.to_deme), batch);
-    ++batches_sent[outbound.to_deme % shards];
+    const std::uint64_t key = ShardLinks::link_key(outbound.from_deme, outbound.to_deme);
+    migrants_writer->write(spec.name(), key, links.send(std::move(outbound)));
   }
   publish_migrations();
   const std::uint64_t evaluations = model->evaluations();
@@ -868,11 +685,7 @@ void Coordinator::Impl::after_tell(double now) {
       model->stop();
     }
   }
-  if (next_checkpoint_at > 0 && evaluations >= next_checkpoint_at) {
-    checkpoint(now);
-    const std::uint64_t every = spec.checkpoint().every_evaluations();
-    while (next_checkpoint_at <= evaluations) next_checkpoint_at += every;
-  }
+  if (checkpointer.due_after_result(evaluations)) checkpoint(now);
 }
 
 void Coordinator::Impl::refill(double now) {
@@ -957,8 +770,7 @@ void Coordinator::Impl::send(const Dispatcher::Entry& entry) {
 void Coordinator::Impl::lose_worker(const std::string& name, const char* why) {
   const std::size_t requeued = dispatcher.release_worker(name);
   const bool had_writer = task_writers.erase(name) > 0;
-  worker_status.erase(name);
-  heartbeat_period.erase(name);
+  workers.forget(name);
   if (had_writer || requeued > 0) {
     spdlog::info("worker {} {}: {} tasks re-issued", name, why, requeued);
   }
@@ -978,15 +790,7 @@ void Coordinator::Impl::timers(double now) {
     }
   }
   if (requeued > 0) spdlog::info("{} leases expired: re-issued", requeued);
-  for (const auto& name : dispatcher.silent_workers(now, kWorkerSilenceSeconds)) {
-    // A worker with a slower heartbeat (evo worker --heartbeat) is given three of its periods.
-    const auto period = heartbeat_period.find(name);
-    const auto seen = dispatcher.last_seen(name);
-    if (period != heartbeat_period.end() && seen && now - *seen < 3.0 * period->second + 1.0) {
-      continue;
-    }
-    lose_worker(name, "silent");
-  }
+  for (const auto& name : workers.to_give_up(dispatcher, now)) lose_worker(name, "silent");
   const double wall_budget = spec.budget().wall_seconds();
   if (wall_budget > 0 && wall_seconds(now) >= wall_budget && !stopping) {
     stopping = true;
@@ -994,12 +798,7 @@ void Coordinator::Impl::timers(double now) {
     stop_reason = "wall_time";
     model->stop();
   }
-  const double every_seconds = spec.checkpoint().every_seconds() > 0
-                                   ? spec.checkpoint().every_seconds()
-                                   : (spec.checkpoint().every_evaluations() > 0
-                                          ? 0.0
-                                          : kDefaultCheckpointSeconds);
-  if (every_seconds > 0 && now - last_checkpoint >= every_seconds) checkpoint(now);
+  if (checkpointer.due_at(now)) checkpoint(now);
   if (now >= next_worker_rows) {
     // Every 2 s at first, then at most one row per worker per minute: a week-long job with
     // 200 workers writes ~300 000 rows a day.
@@ -1015,10 +814,8 @@ void Coordinator::Impl::timers(double now) {
 }
 
 void Coordinator::Impl::write_worker_rows(double now) {
-  for (const auto& [name, status] : worker_status) {
-    const auto applied = applied_by_worker.find(name);
-    folder->append_worker(wall_seconds(now), status,
-                          applied == applied_by_worker.end() ? 0 : applied->second);
+  for (const auto& [name, status] : workers.statuses()) {
+    folder->append_worker(wall_seconds(now), status, workers.applied(name));
   }
 }
 
@@ -1040,7 +837,7 @@ void Coordinator::Impl::publish_stats(double now) {
   sample.set_evals_per_second(rate);
   sample.set_eta_seconds(eta);
   for (auto& deme : objective.user(model->stats())) *sample.add_demes() = std::move(deme);
-  for (const auto& [name, status] : worker_status) {
+  for (const auto& [name, status] : workers.statuses()) {
     if (sample.workers_size() >= static_cast<int>(kRelayedWorkers)) break;
     *sample.add_workers() = status;
   }
@@ -1112,12 +909,12 @@ proto::JobStatus Coordinator::Impl::make_status(proto::JobStatus::State state) c
   status.set_mean_eval_seconds(mean_eval_seconds);
   status.set_holding_cap(dispatcher.holding_cap());
   status.set_stop_reason(stop_reason);
-  status.set_resumed_from(resumed_from);
-  status.set_redone(redone);
+  status.set_resumed_from(checkpointer.resumed_from());
+  status.set_redone(checkpointer.redone());
   status.set_wall_seconds(wall_seconds(seconds_since(started)));
   if (shards > 1) {
-    for (const std::uint64_t sent : batches_sent) status.add_migrant_batches_sent(sent);
-    status.set_shard_finished(shard_finished);
+    for (const std::uint64_t sent : links.sent_per_shard()) status.add_migrant_batches_sent(sent);
+    status.set_shard_finished(links.finished());
   }
   return status;
 }
@@ -1140,84 +937,62 @@ void Coordinator::Impl::checkpoint(double now) {
   checkpoint.set_failed_evaluations(failed_evaluations);
   checkpoint.set_rejected_samples(rejections.garbage);
   checkpoint.set_reissued(reissued_before + dispatcher.reissued());
-  checkpoint.set_redone_total(redone_total);
-  checkpoint.set_resumes(resumes);
+  checkpointer.fill(checkpoint);
   checkpoint.set_shard(shard);
   if (reuse) reuse->save(*checkpoint.mutable_reuse());
   checkpoint.set_reused(reused);
-  for (const auto& [key, link] : links) {
-    proto::MigrantLinkState& saved = *checkpoint.add_migrant_links();
-    saved.set_from_deme(static_cast<std::uint32_t>(key >> 32));
-    saved.set_to_deme(static_cast<std::uint32_t>(key & 0xffffffffu));
-    saved.set_sent_sequence(link.sent);
-    saved.set_applied_sequence(link.applied);
-  }
-  for (const std::uint64_t sent : batches_sent) checkpoint.add_migrant_batches_sent(sent);
-  for (const std::uint64_t received : batches_received) {
-    checkpoint.add_migrant_batches_received(received);
-  }
+  links.save(checkpoint);
   folder->write_checkpoint(std::move(checkpoint));
-  last_checkpoint = now;
+  checkpointer.written(now);
   // A progress line at every checkpoint: what a resume reads to count the work redone.
   folder->append_progress("{\"checkpoint\":true,\"evaluations\":" +
                           std::to_string(model->evaluations()) + "}");
 }
 
-std::string Coordinator::Impl::summary_json(const proto::JobStatus& status) const {
-  std::ostringstream out;
+proto::RunSummary Coordinator::Impl::summary(const proto::JobStatus& status) const {
+  auto count = [](std::uint64_t n) { return static_cast<double>(n); };
+  proto::RunSummary out;
   const auto best = model->best();
-  out << "{\n  \"job\": \"" << job << "\",\n  \"problem\": \"" << spec.problem().name()
-      << "\",\n  \"state\": \"" << proto::JobStatus::State_Name(status.state())
-      << "\",\n  \"stop_reason\": \"" << stop_reason << "\",\n  \"evaluations\": "
-      << status.evaluations() << ",\n  \"budget\": " << status.budget()
-      << ",\n  \"best\": " << format_double(status.best(), true)
-      << ",\n  \"best_deme\": " << (best ? static_cast<int>(best->first) : -1)
-      << ",\n  \"wall_seconds\": " << format_double(status.wall_seconds(), true)
-      << ",\n  \"migrations\": " << migration_sequence
-      << ",\n  \"reissued\": " << status.reissued()
-      << ",\n  \"duplicates_dropped\": " << rejections.duplicates
-      << ",\n  \"late_results\": " << rejections.late
-      << ",\n  \"rejected_garbage\": " << rejections.garbage
-      << ",\n  \"rejected_foreign\": " << rejections.foreign
-      << ",\n  \"rejected_stale\": " << rejections.stale
-      << ",\n  \"rejected_bad_worker\": " << rejections.bad_worker
-      << ",\n  \"invalid_fitness\": " << invalid_fitness
-      << ",\n  \"failed_attempts\": " << failed_attempts
-      << ",\n  \"failed_evaluations\": " << failed_evaluations
-      << ",\n  \"minimize\": " << (objective.minimize() ? "true" : "false")
-      << ",\n  \"reused\": " << reused
-      << ",\n  \"resumes\": " << resumes << ",\n  \"resumed_from\": " << resumed_from
-      << ",\n  \"redone\": " << redone << ",\n  \"redone_total\": " << redone_total
-      << ",\n  \"shard\": " << shard << ",\n  \"shards\": " << shards
-      << ",\n  \"migrant_batches_sent\": " << sum(batches_sent)
-      << ",\n  \"migrant_batches_received\": " << sum(batches_received)
-      << ",\n  \"migrant_batches_duplicate\": " << batches_duplicate
-      << ",\n  \"migrant_batches_lost\": " << batches_lost
-      << ",\n  \"migrant_batches_rejected\": " << batches_rejected
-      << ",\n  \"remote_migrants_in\": " << remote_migrants_in
-      << ",\n  \"applied_by_worker\": {";
-  bool first_worker = true;
-  for (const auto& [name, applied] : applied_by_worker) {
-    // Names come from the network: anything but [A-Za-z0-9._-] is written as '_'.
-    std::string safe = name;
-    for (char& c : safe) {
-      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-') c = '_';
-    }
-    out << (first_worker ? "" : ", ") << "\"" << safe << "\": " << applied;
-    first_worker = false;
+  out.set_job(job);
+  out.set_problem(spec.problem().name());
+  out.set_state(status.state());
+  out.set_stop_reason(stop_reason);
+  out.set_evaluations(count(status.evaluations()));
+  out.set_budget(count(status.budget()));
+  set_number_or_null(out.mutable_best(), status.best());
+  out.set_best_deme(best ? static_cast<int>(best->first) : -1);
+  out.set_wall_seconds(status.wall_seconds());
+  out.set_migrations(count(migration_sequence));
+  out.set_reissued(count(status.reissued()));
+  out.set_duplicates_dropped(count(rejections.duplicates));
+  out.set_late_results(count(rejections.late));
+  out.set_rejected_garbage(count(rejections.garbage));
+  out.set_rejected_foreign(count(rejections.foreign));
+  out.set_rejected_stale(count(rejections.stale));
+  out.set_rejected_bad_worker(count(rejections.bad_worker));
+  out.set_invalid_fitness(count(invalid_fitness));
+  out.set_failed_attempts(count(failed_attempts));
+  out.set_failed_evaluations(count(failed_evaluations));
+  out.set_minimize(objective.minimize());
+  out.set_reused(count(reused));
+  out.set_resumes(checkpointer.resumes());
+  out.set_resumed_from(count(checkpointer.resumed_from()));
+  out.set_redone(count(checkpointer.redone()));
+  out.set_redone_total(count(checkpointer.redone_total()));
+  out.set_shard(shard);
+  out.set_shards(shards);
+  out.set_migrant_batches_sent(count(links.sent()));
+  out.set_migrant_batches_received(count(links.received()));
+  out.set_migrant_batches_duplicate(count(links.duplicates()));
+  out.set_migrant_batches_lost(count(links.lost()));
+  out.set_migrant_batches_rejected(count(links.rejected()));
+  out.set_remote_migrants_in(count(links.migrants_in()));
+  out.mutable_applied_by_worker();  // present (an empty object) when no result was applied
+  for (const auto& [name, applied] : workers.applied_by_worker()) {
+    add_applied_by_worker(out, name, applied);
   }
-  out << "},\n  \"demes\": [";
-  const auto stats = objective.user(model->stats());
-  for (std::size_t i = 0; i < stats.size(); ++i) {
-    out << (i ? ", " : "") << "{\"deme\": " << stats[i].deme()
-        << ", \"evaluations\": " << stats[i].evaluations()
-        << ", \"best\": " << format_double(stats[i].best(), true)
-        << ", \"mean\": " << format_double(stats[i].mean(), true)
-        << ", \"barrier_waits\": " << stats[i].barrier_waits()
-        << ", \"migrations_in\": " << stats[i].migrations_in() << "}";
-  }
-  out << "]\n}\n";
-  return out.str();
+  for (const auto& deme : objective.user(model->stats())) add_deme(out, deme);
+  return out;
 }
 
 Coordinator::Coordinator(CoordinatorOptions options)

@@ -42,26 +42,6 @@ std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
   return rows;
 }
 
-// The flat "key": value pairs of summary.json, in file order (nested objects skipped).
-std::vector<std::pair<std::string, std::string>> summary_fields(const std::string& json) {
-  std::vector<std::pair<std::string, std::string>> fields;
-  std::istringstream lines(json);
-  std::string line;
-  while (std::getline(lines, line)) {
-    const auto q1 = line.find('"');
-    const auto q2 = q1 == std::string::npos ? q1 : line.find('"', q1 + 1);
-    const auto colon = q2 == std::string::npos ? q2 : line.find(':', q2);
-    if (colon == std::string::npos) continue;
-    std::string value = line.substr(colon + 1);
-    while (!value.empty() && (value.back() == ',' || value.back() == ' ')) value.pop_back();
-    while (!value.empty() && value.front() == ' ') value.erase(0, 1);
-    if (value.empty() || value.front() == '[' || value.front() == '{') continue;
-    if (value.front() == '"' && value.size() >= 2) value = value.substr(1, value.size() - 2);
-    fields.emplace_back(line.substr(q1 + 1, q2 - q1 - 1), value);
-  }
-  return fields;
-}
-
 // Migrations: deme lanes over evaluations, an arrow per migration.
 std::string migrations_svg(const std::vector<std::vector<std::string>>& rows, int demes) {
   const double width = 900, height = 80 + 40.0 * std::max(demes, 1), left = 80, right = 40, top = 30;
@@ -135,6 +115,42 @@ std::string utilisation_svg(const std::map<double, std::pair<int, double>>& by_t
 }
 
 }  // namespace
+
+std::vector<std::pair<std::string, std::string>> summary_fields(const std::string& json) {
+  std::vector<std::pair<std::string, std::string>> fields;
+  std::istringstream lines(json);
+  std::string line;
+  int depth = 0;  // of the line's start: 1 inside the top-level object
+  while (std::getline(lines, line)) {
+    const int line_depth = depth;
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quoted) {
+        if (c == '\\') ++i;
+        else if (c == '"') quoted = false;
+      } else if (c == '"') {
+        quoted = true;
+      } else if (c == '{' || c == '[') {
+        ++depth;
+      } else if (c == '}' || c == ']') {
+        --depth;
+      }
+    }
+    if (line_depth != 1) continue;
+    const auto q1 = line.find('"');
+    const auto q2 = q1 == std::string::npos ? q1 : line.find('"', q1 + 1);
+    const auto colon = q2 == std::string::npos ? q2 : line.find(':', q2);
+    if (colon == std::string::npos) continue;
+    std::string value = line.substr(colon + 1);
+    while (!value.empty() && (value.back() == ',' || value.back() == ' ')) value.pop_back();
+    while (!value.empty() && value.front() == ' ') value.erase(0, 1);
+    if (value.empty() || value.front() == '[' || value.front() == '{') continue;
+    if (value.front() == '"' && value.size() >= 2) value = value.substr(1, value.size() - 2);
+    fields.emplace_back(line.substr(q1 + 1, q2 - q1 - 1), value);
+  }
+  return fields;
+}
 
 std::string html_report(const fs::path& run_dir, const std::string& title) {
   const std::string fitness = fitness_plot_svg(run_dir, title);

@@ -11,11 +11,17 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace evo::coordinator {
 
 /// The report of `run_dir` as an HTML document ("" if the folder has no stats yet).
 std::string html_report(const std::filesystem::path& run_dir, const std::string& title);
+
+/// The "key": value pairs of a summary.json text's top-level object, in file order, strings
+/// unquoted; keys whose values are objects or arrays (and the lines those span) are skipped.
+std::vector<std::pair<std::string, std::string>> summary_fields(const std::string& json);
 
 /// Writes `run_dir`/report.html. Returns false (and writes nothing) without stats.
 bool write_html_report(const std::filesystem::path& run_dir, const std::string& title);

@@ -3,8 +3,8 @@
 # the imports use; generated headers are included as "proto/x.pb.h".
 # Paths from the source root: the wire's own files, the custom options that document typed
 # parameters, and each problem's parameter messages (beside the problems, in sim/problems/params).
-set(EVO_PROTOS proto/options proto/evo proto/algorithms proto/checkpoint sim/problems/params/bench
-    sim/problems/params/uf)
+set(EVO_PROTOS proto/options proto/evo proto/algorithms proto/checkpoint proto/summary
+    sim/problems/params/bench sim/problems/params/uf)
 set(EVO_PROTO_SOURCES)
 foreach(name ${EVO_PROTOS})
   set(out ${CMAKE_BINARY_DIR}/${name}.pb.cc ${CMAKE_BINARY_DIR}/${name}.pb.h)

@@ -21,3 +21,15 @@ target_link_libraries(result_cache_test PRIVATE evo_coordinator)
 
 evo_test(objective_test objective_test.cpp)
 target_link_libraries(objective_test PRIVATE evo_proto)
+
+evo_test(run_summary_test run_summary_test.cpp)
+target_link_libraries(run_summary_test PRIVATE evo_coordinator evo_test_harness)
+
+evo_test(worker_table_test worker_table_test.cpp)
+target_link_libraries(worker_table_test PRIVATE evo_coordinator)
+
+evo_test(shard_links_test shard_links_test.cpp)
+target_link_libraries(shard_links_test PRIVATE evo_coordinator)
+
+evo_test(checkpointer_test checkpointer_test.cpp)
+target_link_libraries(checkpointer_test PRIVATE evo_coordinator evo_test_harness)

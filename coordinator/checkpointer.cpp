@@ -1,0 +1,82 @@
+#include "coordinator/checkpointer.hpp"
+
+#include <google/protobuf/util/message_differencer.h>
+#include <spdlog/spdlog.h>
+
+#include "algorithms/contracts.hpp"
+#include "coordinator/run_folder.hpp"
+
+namespace evo::coordinator {
+
+bool raises_only_the_evaluation_budget(const proto::JobSpec& saved, const proto::JobSpec& asked) {
+  const std::uint64_t before = saved.budget().evaluations();
+  const std::uint64_t after = asked.budget().evaluations();
+  if (before == 0 || after <= before) return false;
+  proto::JobSpec a = saved;
+  proto::JobSpec b = asked;
+  a.mutable_budget()->set_evaluations(0);
+  b.mutable_budget()->set_evaluations(0);
+  return google::protobuf::util::MessageDifferencer::Equals(a, b);
+}
+
+Checkpointer::Checkpointer(const proto::CheckpointSpec& spec)
+    : every_evaluations_(spec.every_evaluations()),
+      every_seconds_(spec.every_seconds() > 0
+                         ? spec.every_seconds()
+                         : (spec.every_evaluations() > 0 ? 0.0 : kDefaultCheckpointSeconds)) {}
+
+Checkpointer::Resumable Checkpointer::read_for_resume(const std::filesystem::path& run_dir,
+                                                      const proto::JobSpec& spec,
+                                                      std::uint32_t shard,
+                                                      const std::string& job) {
+  auto checkpoint = RunFolder::read_checkpoint(run_dir);
+  if (!checkpoint) {
+    throw InvalidInput("--resume: no checkpoint.pb in " + run_dir.string());
+  }
+  const bool same_job = google::protobuf::util::MessageDifferencer::Equals(checkpoint->spec(), spec);
+  if (!same_job && !raises_only_the_evaluation_budget(checkpoint->spec(), spec)) {
+    throw InvalidInput("--resume: the job differs from the one in " +
+                       (run_dir / "checkpoint.pb").string() +
+                       " (resume with the same job file; only budget.evaluations may be raised)");
+  }
+  if (!same_job) {
+    spdlog::info("job {}: --resume raises the budget from {} to {} evaluations", job,
+                 checkpoint->spec().budget().evaluations(), spec.budget().evaluations());
+  }
+  if (checkpoint->shard() != shard) {
+    throw InvalidInput("--resume: " + (run_dir / "checkpoint.pb").string() + " is shard " +
+                       std::to_string(checkpoint->shard()) + "'s, not shard " +
+                       std::to_string(shard) + "'s");
+  }
+  return {std::move(*checkpoint), same_job};
+}
+
+void Checkpointer::resume(const proto::Checkpoint& checkpoint,
+                          std::uint64_t last_recorded_evaluations) {
+  resumed_from_ = checkpoint.evaluations();
+  redone_ = last_recorded_evaluations > resumed_from_ ? last_recorded_evaluations - resumed_from_ : 0;
+  redone_total_ = checkpoint.redone_total() + redone_;
+  resumes_ = checkpoint.resumes() + 1;
+  wall_before_ = checkpoint.wall_seconds();
+}
+
+void Checkpointer::start(std::uint64_t evaluations) {
+  next_at_ = every_evaluations_ > 0 ? (evaluations / every_evaluations_ + 1) * every_evaluations_ : 0;
+}
+
+bool Checkpointer::due_after_result(std::uint64_t evaluations) {
+  if (next_at_ == 0 || evaluations < next_at_) return false;
+  while (next_at_ <= evaluations) next_at_ += every_evaluations_;
+  return true;
+}
+
+bool Checkpointer::due_at(double now) const {
+  return every_seconds_ > 0 && now - last_written_ >= every_seconds_;
+}
+
+void Checkpointer::fill(proto::Checkpoint& checkpoint) const {
+  checkpoint.set_redone_total(redone_total_);
+  checkpoint.set_resumes(resumes_);
+}
+
+}  // namespace evo::coordinator
