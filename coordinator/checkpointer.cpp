@@ -27,13 +27,13 @@ Checkpointer::Checkpointer(const proto::CheckpointSpec& spec)
 
 Checkpointer::Resumable Checkpointer::read_for_resume(const std::filesystem::path& run_dir,
                                                       const proto::JobSpec& spec,
-                                                      std::uint32_t shard,
-                                                      const std::string& job) {
+                                                      std::uint32_t shard, const std::string& job) {
   auto checkpoint = RunFolder::read_checkpoint(run_dir);
   if (!checkpoint) {
     throw InvalidInput("--resume: no checkpoint.pb in " + run_dir.string());
   }
-  const bool same_job = google::protobuf::util::MessageDifferencer::Equals(checkpoint->spec(), spec);
+  const bool same_job =
+      google::protobuf::util::MessageDifferencer::Equals(checkpoint->spec(), spec);
   if (!same_job && !raises_only_the_evaluation_budget(checkpoint->spec(), spec)) {
     throw InvalidInput("--resume: the job differs from the one in " +
                        (run_dir / "checkpoint.pb").string() +
@@ -54,14 +54,16 @@ Checkpointer::Resumable Checkpointer::read_for_resume(const std::filesystem::pat
 void Checkpointer::resume(const proto::Checkpoint& checkpoint,
                           std::uint64_t last_recorded_evaluations) {
   resumed_from_ = checkpoint.evaluations();
-  redone_ = last_recorded_evaluations > resumed_from_ ? last_recorded_evaluations - resumed_from_ : 0;
+  redone_ =
+      last_recorded_evaluations > resumed_from_ ? last_recorded_evaluations - resumed_from_ : 0;
   redone_total_ = checkpoint.redone_total() + redone_;
   resumes_ = checkpoint.resumes() + 1;
   wall_before_ = checkpoint.wall_seconds();
 }
 
 void Checkpointer::start(std::uint64_t evaluations) {
-  next_at_ = every_evaluations_ > 0 ? (evaluations / every_evaluations_ + 1) * every_evaluations_ : 0;
+  next_at_ =
+      every_evaluations_ > 0 ? (evaluations / every_evaluations_ + 1) * every_evaluations_ : 0;
 }
 
 bool Checkpointer::due_after_result(std::uint64_t evaluations) {

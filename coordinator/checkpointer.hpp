@@ -38,9 +38,8 @@ class Checkpointer {
   /// The checkpoint in `run_dir` that `spec`, run as `shard`, resumes from. `job` names the
   /// job in the log. @throws InvalidInput if there is none, or it is another job's or
   /// another shard's.
-  static Resumable read_for_resume(const std::filesystem::path& run_dir,
-                                   const proto::JobSpec& spec, std::uint32_t shard,
-                                   const std::string& job);
+  static Resumable read_for_resume(const std::filesystem::path& run_dir, const proto::JobSpec& spec,
+                                   std::uint32_t shard, const std::string& job);
   /// Takes the resume bookkeeping of `checkpoint`; `last_recorded_evaluations` is the last
   /// evaluation count progress.jsonl recorded before the resume (RunFolder truncates it).
   void resume(const proto::Checkpoint& checkpoint, std::uint64_t last_recorded_evaluations);
@@ -58,7 +57,7 @@ class Checkpointer {
   void fill(proto::Checkpoint& checkpoint) const;
 
   std::uint64_t resumed_from() const { return resumed_from_; }  // 0 if not resumed
-  std::uint64_t redone() const { return redone_; }  // evaluations redone by this resume
+  std::uint64_t redone() const { return redone_; }              // evaluations redone by this resume
   std::uint64_t redone_total() const { return redone_total_; }  // over all resumes
   std::uint32_t resumes() const { return resumes_; }
   /// The job's wall time used before this coordinator started.
@@ -66,7 +65,7 @@ class Checkpointer {
 
  private:
   std::uint64_t every_evaluations_;
-  double every_seconds_;  // 0: not by time
+  double every_seconds_;      // 0: not by time
   std::uint64_t next_at_{0};  // evaluations of the next checkpoint; 0: not by evaluations
   double last_written_{0.0};
   std::uint64_t resumed_from_{0};

@@ -1,9 +1,12 @@
-// The coordinator's event loop. Over the 200-line guide: it is one state machine (results in
-// -> demes advance -> tasks out, plus timers) and reads best in one piece.
+// The coordinator's event loop: one state machine. Each turn takes requests, heartbeats,
+// results and migrants in, the demes advance, tasks go out, then the timers run (leases,
+// silent workers, wall time, checkpoints, the stats period). What it decides with is in parts
+// of their own (docs/design.md): dispatcher, worker_table, shard_links, checkpointer,
+// job_counters, result_cache, job_identity, progress and run_summary.
+// Over 600 lines: the handlers of the one loop and the state they share read best together.
 #include "coordinator/coordinator.hpp"
 
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -11,17 +14,18 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <random>
-#include <sstream>
 #include <unordered_map>
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/island_model.hpp"
 #include "coordinator/checkpointer.hpp"
 #include "coordinator/dispatcher.hpp"
+#include "coordinator/job_counters.hpp"
 #include "coordinator/job_file.hpp"
+#include "coordinator/job_identity.hpp"
 #include "coordinator/objective.hpp"
 #include "coordinator/plot.hpp"
+#include "coordinator/progress.hpp"
 #include "coordinator/report.hpp"
 #include "coordinator/result_cache.hpp"
 #include "coordinator/run_folder.hpp"
@@ -45,47 +49,9 @@ constexpr std::uint32_t kDefaultMaxAttempts = 5;
 constexpr double kWorkerRowSeconds = 2.0;  // workers.csv: a row per worker this often
 // Workers relayed in each StatsSample for monitors (a sample stays under ~60 kB).
 constexpr std::size_t kRelayedWorkers = 1000;
-// How long a starting coordinator listens for another one announcing its job name, and how
-// long a resumed one waits for a killed predecessor's announcement to expire (its DDS
-// participant lease: 2 s in deploy/, 10 s with Cyclone's defaults).
-constexpr double kJobNameCheckSeconds = 0.3;
-constexpr double kPredecessorWaitSeconds = 30.0;
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-std::uint64_t new_incarnation() {
-  std::random_device device;
-  const auto now = static_cast<std::uint64_t>(
-      std::chrono::system_clock::now().time_since_epoch().count());
-  return (static_cast<std::uint64_t>(device()) << 32 ^ device()) ^ now ^
-         (static_cast<std::uint64_t>(::getpid()) << 48);
-}
-
-// The evaluation seed of a task: a function of the job seed and the task id only.
-std::uint64_t task_seed(std::uint64_t job_seed, std::uint64_t task_id) {
-  std::uint64_t z = job_seed ^ (task_id * 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-// The job id on DDS: the job's name, or "<name>.s<shard>" for a shard of a sharded job.
-std::string dds_job_id(const CoordinatorOptions& options) {
-  const std::uint32_t shards = options.spec.sharding().shards();
-  if (shards <= 1) {
-    if (options.shard != 0) {
-      throw InvalidInput("--shard " + std::to_string(options.shard) + ": job " +
-                         options.spec.name() + " is not sharded (sharding.shards)");
-    }
-    return options.spec.name();
-  }
-  if (options.shard >= shards) {
-    throw InvalidInput("--shard " + std::to_string(options.shard) + ": job " +
-                       options.spec.name() + " has shards 0.." + std::to_string(shards - 1));
-  }
-  return transport::shard_job(options.spec.name(), options.shard);
 }
 
 // Logs at most a few lines per kind of bad input, then counts silently (a hostile or broken
@@ -103,7 +69,6 @@ struct Coordinator::Impl {
 
   proto::JobStatus run();
   void start();
-  void check_job_name_free();
   void handle_requests(double now);
   void handle_heartbeats(double now);
   void handle_results(double now);
@@ -166,10 +131,7 @@ struct Coordinator::Impl {
   bool stopping{false};            // no more tasks handed out; draining
   double stop_at{0.0};
   std::string stop_reason;
-  Rejections rejections;
-  std::uint64_t invalid_fitness{0};
-  std::uint64_t failed_attempts{0};     // results reported as failed (JobStatus.failed_attempts)
-  std::uint64_t failed_evaluations{0};  // tasks failed in every attempt: fitness -inf
+  JobCounters counters;
   // The evaluations' mean CPU cost as the workers report it, for the holding cap.
   double mean_eval_seconds{0.0};
   std::uint64_t eval_cost_samples{0};
@@ -178,7 +140,6 @@ struct Coordinator::Impl {
   // tasks sent out, and how many tasks were answered without a worker.
   std::optional<ResultCache> reuse;
   std::unordered_map<std::uint64_t, ResultCache::Key> reuse_keys;  // by task id
-  std::uint64_t reused{0};
   // Sharded jobs: migrants to and from the other shards (shard_links.hpp). The links exist
   // (and are checkpointed) for an unsharded job too, with nothing on them.
   std::unique_ptr<transport::Writer> migrants_writer;
@@ -192,22 +153,18 @@ struct Coordinator::Impl {
   double next_tick{0.0};
   double next_worker_rows{0.0};  // when workers.csv gets its next rows
   Checkpointer checkpointer;
-  std::uint64_t reissued_before{0};  // re-issued tasks before the checkpoint resumed from
   double best_published{-std::numeric_limits<double>::infinity()};
   bool best_dirty{false};
   double best_seen{-std::numeric_limits<double>::infinity()};
   std::uint64_t best_found_at{0};
-  // evaluations/s over the last few ticks
-  std::uint64_t rate_evaluations{0};
-  double rate_time{0.0};
-  double rate{0.0};
+  RateMeter rate;  // evaluations/s over the last half second or more
 };
 
 Coordinator::Impl::Impl(CoordinatorOptions opts)
     : options(std::move(opts)),
       spec(options.spec),
       objective(options.spec),
-      job(dds_job_id(options)),
+      job(dds_job_id(options.spec, options.shard)),
       shards(std::max<std::uint32_t>(1, spec.sharding().shards())),
       shard(options.shard),
       dispatcher(spec.dispatch().lease_seconds() > 0 ? spec.dispatch().lease_seconds()
@@ -243,47 +200,8 @@ Coordinator::Impl::Impl(CoordinatorOptions opts)
   }
 }
 
-// Refuses to start a job whose name another live coordinator already runs on this domain
-// (their workers and results would mix). A resumed job waits for its dead predecessor's
-// announcement to expire with that coordinator's participant lease.
-void Coordinator::Impl::check_job_name_free() {
-  transport::Reader jobs(participant, Topic::kJobs, {transport::global_partition()});
-  const std::string own = participant.guid();
-  std::string other;
-  auto scan = [&] {
-    jobs.take([&](const transport::Sample& sample) {
-      if (sample.job != job) return;
-      if (!sample.alive) {
-        other.clear();
-        return;
-      }
-      auto announcement = transport::decode<proto::JobAnnouncement>(sample);
-      if (announcement && announcement->coordinator() != own) other = announcement->coordinator();
-    });
-  };
-  const auto started_check = std::chrono::steady_clock::now();
-  while (seconds_since(started_check) < kJobNameCheckSeconds) {
-    scan();
-    dds_sleepfor(DDS_MSECS(20));
-  }
-  if (other.empty()) return;
-  if (!options.resume) {
-    throw InvalidInput("job " + job + " is already running on this DDS domain (coordinator " +
-                       other + "); give the job another name");
-  }
-  spdlog::info("job {}: waiting for the previous coordinator's announcement to expire", job);
-  while (!other.empty() && seconds_since(started_check) < kPredecessorWaitSeconds) {
-    scan();
-    dds_sleepfor(DDS_MSECS(50));
-  }
-  if (!other.empty()) {
-    throw InvalidInput("job " + job + " is still announced by a live coordinator (" + other +
-                       "); stop it before resuming");
-  }
-}
-
 void Coordinator::Impl::start() {
-  check_job_name_free();
+  check_job_name_free(participant, job, options.resume);
   problem = options.registry->make(spec.problem());
   schema = problem->schema();
   require_reuse_allowed(spec, *problem);
@@ -302,14 +220,8 @@ void Coordinator::Impl::start() {
     checkpointer.resume(*checkpoint, RunFolder::last_recorded_evaluations(options.run_dir));
     migration_sequence = checkpoint->migration_sequence();
     next_stats_at = checkpoint->next_stats_at();
-    rejections.duplicates = checkpoint->duplicates_dropped();
-    rejections.late = checkpoint->late_results();
-    failed_attempts = checkpoint->failed_attempts();
-    failed_evaluations = checkpoint->failed_evaluations();
-    rejections.garbage = checkpoint->rejected_samples();
-    reissued_before = checkpoint->reissued();
+    counters.restore(*checkpoint);
     if (reuse) reuse->restore(checkpoint->reuse());
-    reused = checkpoint->reused();
     folder.emplace(options.run_dir, checkpoint);
     if (!same_job) folder->write_job(spec);
     for (auto& task : model->pending()) {
@@ -323,7 +235,7 @@ void Coordinator::Impl::start() {
     if (reuse) {
       spdlog::info("job {}: {} recent results restored (dispatch.reuse_identical), {} tasks "
                    "answered from them so far",
-                   job, reuse->size(), reused);
+                   job, reuse->size(), counters.reused);
     }
   } else {
     model.emplace(spec, schema, shard);
@@ -334,22 +246,9 @@ void Coordinator::Impl::start() {
   }
   checkpointer.start(model->evaluations());
 
-  proto::JobAnnouncement announcement;
-  *announcement.mutable_spec() = spec;
-  // A seed population (initial_population.whole_population) can be megabytes; the workers
-  // never read it, so it stays in the run folder.
-  if (spec.has_initial_population()) {
-    announcement.mutable_spec()->mutable_initial_population()->clear_population();
-  }
-  announcement.set_coordinator(participant.guid());
-  announcement.set_incarnation(incarnation);
-  announcement.set_problem_plugin(options.registry->origin(spec.problem().name()));
-  if (shards > 1) {
-    announcement.mutable_spec()->set_name(job);
-    announcement.set_shard_of(spec.name());
-    announcement.set_shard(shard);
-    announcement.set_shards(shards);
-  }
+  const proto::JobAnnouncement announcement = job_announcement(
+      spec, {job, participant.guid(), incarnation, options.registry->origin(spec.problem().name()),
+             shard, shards});
   jobs_writer.write(job, 0, announcement);
   publish_status(proto::JobStatus::RUNNING);
   spdlog::info("job {}: {} demes of {} on {}, budget {} evaluations, run folder {}", job,
@@ -421,7 +320,7 @@ proto::JobStatus Coordinator::Impl::run() {
                status.best());
   if (reuse) {
     spdlog::info("job {}: {} of them answered from the results of identical genomes "
-                 "(dispatch.reuse_identical)", job, reused);
+                 "(dispatch.reuse_identical)", job, counters.reused);
   }
   // Give reliable readers a moment to receive the final status and the dispose.
   dds_sleepfor(DDS_MSECS(200));
@@ -433,22 +332,24 @@ void Coordinator::Impl::handle_requests(double now) {
     if (!sample.alive) return;
     auto request = transport::decode<proto::WorkRequest>(sample);
     if (!request) {
-      log_rejection(++rejections.garbage, "evo/requests: a body that is not a WorkRequest");
+      log_rejection(++counters.rejections.garbage,
+                    "evo/requests: a body that is not a WorkRequest");
       return;
     }
     if (sample.job != job || request->job() != job) {
-      log_rejection(++rejections.foreign, "evo/requests: a request for job '" +
+      log_rejection(++counters.rejections.foreign, "evo/requests: a request for job '" +
                                               request->job() + "'");
       return;
     }
     const std::string& name = request->worker();
     if (!WorkerTable::usable(name, request->window())) {
-      log_rejection(++rejections.bad_worker,
+      log_rejection(++counters.rejections.bad_worker,
                     "evo/requests: worker name '" + name.substr(0, 100) + "' or window " +
                         std::to_string(request->window()) + " is unusable");
       return;
     }
-    if (request->coordinator_incarnation() != 0 && request->coordinator_incarnation() != incarnation) {
+    if (request->coordinator_incarnation() != 0 &&
+        request->coordinator_incarnation() != incarnation) {
       return;  // answers an earlier coordinator's announcement; a fresh one follows
     }
     if (!workers.admits(name)) return;  // dispatch.workers names others
@@ -490,11 +391,12 @@ void Coordinator::Impl::handle_heartbeats(double now) {
     }
     auto status = transport::decode<proto::WorkerStatus>(sample);
     if (!status) {
-      log_rejection(++rejections.garbage, "evo/workers: a body that is not a WorkerStatus");
+      log_rejection(++counters.rejections.garbage,
+                    "evo/workers: a body that is not a WorkerStatus");
       return;
     }
     if (sample.job != job) {
-      log_rejection(++rejections.foreign, "evo/workers: a heartbeat for another job");
+      log_rejection(++counters.rejections.foreign, "evo/workers: a heartbeat for another job");
       return;
     }
     dispatcher.on_heartbeat(status->worker(), now);
@@ -507,15 +409,16 @@ void Coordinator::Impl::handle_results(double now) {
     if (!sample.alive) return;
     auto result = transport::decode<proto::EvalResult>(sample);
     if (!result) {
-      log_rejection(++rejections.garbage, "evo/results: a body that is not an EvalResult");
+      log_rejection(++counters.rejections.garbage, "evo/results: a body that is not an EvalResult");
       return;
     }
     if (sample.job != job || result->job() != job) {
-      log_rejection(++rejections.foreign, "evo/results: a result for job '" + result->job() + "'");
+      log_rejection(++counters.rejections.foreign,
+                    "evo/results: a result for job '" + result->job() + "'");
       return;
     }
     if (result->incarnation() != incarnation) {
-      ++rejections.stale;  // an earlier coordinator's task: its lease died with it
+      ++counters.rejections.stale;  // an earlier coordinator's task: its lease died with it
       return;
     }
     apply(*result, now);
@@ -532,19 +435,19 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
     if (dispatcher.answered_after_reissue(result.task_id())) {
       // Expected: the task was re-issued (its first lessee left, restarted or was late) and
       // one of its two lessees answered first. The evaluation is wasted, nothing is lost.
-      ++rejections.late;
+      ++counters.rejections.late;
       spdlog::debug("evo/results: task {} from {}: already answered after its re-issue",
                     result.task_id(), result.worker());
       return;
     }
-    log_rejection(++rejections.duplicates,
+    log_rejection(++counters.rejections.duplicates,
                   "evo/results: task " + std::to_string(result.task_id()) +
                       " is not outstanding (a duplicate or stale result)");
     return;
   }
   double fitness = objective.internal(result.fitness());
   if (result.failed()) {
-    ++failed_attempts;
+    ++counters.failed_attempts;
     spdlog::warn("task {} failed on {}: {}", result.task_id(), result.worker(),
                  result.error().substr(0, 300));
     const std::uint32_t max_attempts =
@@ -553,12 +456,12 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
       dispatcher.retry(std::move(*entry));
       return;
     }
-    ++failed_evaluations;
+    ++counters.failed_evaluations;
     fitness = -std::numeric_limits<double>::infinity();
   }
-  if (!std::isfinite(fitness)) ++invalid_fitness;
+  if (!std::isfinite(fitness)) ++counters.invalid_fitness;
   if (model->tell(result.task_id(), fitness) != algorithms::TellOutcome::kApplied) {
-    ++rejections.duplicates;
+    ++counters.rejections.duplicates;
     return;
   }
   if (const auto key = reuse_keys.find(result.task_id()); key != reuse_keys.end()) {
@@ -617,16 +520,17 @@ void Coordinator::Impl::handle_migrants() {
     auto batch = transport::decode<proto::MigrantBatch>(sample);
     if (!batch) {
       links.reject();
-      log_rejection(++rejections.garbage, "evo/migrants: a body that is not a MigrantBatch");
+      log_rejection(++counters.rejections.garbage,
+                    "evo/migrants: a body that is not a MigrantBatch");
       return;
     }
     std::string why;
     switch (links.take(std::move(*batch), sample.job, *model, &why)) {
       case ShardLinks::Taken::kForeign:
-        ++rejections.foreign;
+        ++counters.rejections.foreign;
         break;
       case ShardLinks::Taken::kRejected:
-        log_rejection(++rejections.garbage, "evo/migrants: " + why);
+        log_rejection(++counters.rejections.garbage, "evo/migrants: " + why);
         break;
       case ShardLinks::Taken::kWaiting:
       case ShardLinks::Taken::kIgnored:
@@ -635,7 +539,8 @@ void Coordinator::Impl::handle_migrants() {
   });
   std::vector<std::string> misfits;
   links.apply_waiting(*model, &misfits);
-  for (const std::string& why : misfits) log_rejection(++rejections.garbage, "evo/migrants: " + why);
+  for (const std::string& why : misfits)
+    log_rejection(++counters.rejections.garbage, "evo/migrants: " + why);
   publish_migrations();
 }
 
@@ -667,8 +572,9 @@ void Coordinator::Impl::after_tell(double now) {
   if (next_stats_at > 0 && evaluations >= next_stats_at) {
     folder->append_stats(evaluations, objective.user(model->stats()));
     last_stats_row = evaluations;
-    const std::uint64_t every =
-        spec.stats_every() > 0 ? spec.stats_every() : std::max<std::uint64_t>(1, spec.demes().size());
+    const std::uint64_t every = spec.stats_every() > 0
+                                    ? spec.stats_every()
+                                    : std::max<std::uint64_t>(1, spec.demes().size());
     while (next_stats_at <= evaluations) next_stats_at += every;
   }
   if (const auto best = model->best(); best && best->second.fitness > best_published &&
@@ -697,7 +603,8 @@ void Coordinator::Impl::refill(double now) {
     const auto channel = task_writers.find(name);
     if (channel == task_writers.end()) continue;
     if (!channel->second.matched) channel->second.matched = channel->second.writer->matched() > 0;
-    if (channel->second.matched) ready.push_back(&channel->first);  // stable: leases edit with_capacity()
+    if (channel->second.matched)
+      ready.push_back(&channel->first);  // stable: leases edit with_capacity()
   }
   bool progress = true;
   while (progress) {
@@ -732,9 +639,9 @@ bool Coordinator::Impl::answer_from_cache(const algorithms::Task& task, double n
     reuse_keys.emplace(task.id, key);
     return false;
   }
-  if (!std::isfinite(*fitness)) ++invalid_fitness;
+  if (!std::isfinite(*fitness)) ++counters.invalid_fitness;
   if (model->tell(task.id, *fitness) == algorithms::TellOutcome::kApplied) {
-    ++reused;
+    ++counters.reused;
     after_tell(now);
   }
   return true;
@@ -781,8 +688,8 @@ void Coordinator::Impl::timers(double now) {
   for (auto& failed : dispatcher.expire(now, &requeued)) {
     spdlog::warn("task {} gave no result in {} attempts: fitness -inf", failed.task.id,
                  failed.attempt + 1);
-    ++invalid_fitness;
-    ++failed_evaluations;
+    ++counters.invalid_fitness;
+    ++counters.failed_evaluations;
     reuse_keys.erase(failed.task.id);
     if (model->tell(failed.task.id, -std::numeric_limits<double>::infinity()) ==
         algorithms::TellOutcome::kApplied) {
@@ -821,55 +728,30 @@ void Coordinator::Impl::write_worker_rows(double now) {
 
 void Coordinator::Impl::publish_stats(double now) {
   const std::uint64_t evaluations = model->evaluations();
-  if (now - rate_time >= 0.5 || rate_time == 0.0) {
-    if (rate_time > 0.0) {
-      rate = static_cast<double>(evaluations - rate_evaluations) / (now - rate_time);
-    }
-    rate_evaluations = evaluations;
-    rate_time = now;
-  }
-  const std::uint64_t budget = spec.budget().evaluations();
-  const double eta = (budget > 0 && rate > 0) ? static_cast<double>(budget - std::min(budget, evaluations)) / rate : -1.0;
+  rate.update(now, evaluations);
+  const auto best = model->best();
+  const Progress progress{wall_seconds(now),
+                          evaluations,
+                          rate.rate(),
+                          rate.eta(spec.budget().evaluations(), evaluations),
+                          dispatcher.workers().size(),
+                          dispatcher.outstanding(),
+                          best ? objective.user(best->second.fitness) : std::nan("")};
   proto::StatsSample sample;
   sample.set_job(job);
   sample.set_evaluations(evaluations);
-  sample.set_wall_seconds(wall_seconds(now));
-  sample.set_evals_per_second(rate);
-  sample.set_eta_seconds(eta);
+  sample.set_wall_seconds(progress.wall_seconds);
+  sample.set_evals_per_second(progress.evals_per_second);
+  sample.set_eta_seconds(progress.eta_seconds);
   for (auto& deme : objective.user(model->stats())) *sample.add_demes() = std::move(deme);
   for (const auto& [name, status] : workers.statuses()) {
     if (sample.workers_size() >= static_cast<int>(kRelayedWorkers)) break;
     *sample.add_workers() = status;
   }
   stats_writer.write(job, 0, sample);
-
-  std::ostringstream line;
-  line << "{\"wall_seconds\":" << format_double(wall_seconds(now), true)
-       << ",\"evaluations\":" << evaluations << ",\"evals_per_second\":"
-       << format_double(rate, true) << ",\"eta_seconds\":" << format_double(eta, true)
-       << ",\"workers\":" << dispatcher.workers().size()
-       << ",\"outstanding\":" << dispatcher.outstanding() << ",\"best\":";
-  const auto best = model->best();
-  line << format_double(best ? objective.user(best->second.fitness) : std::nan(""), true) << "}";
-  folder->append_progress(line.str());
-
+  folder->append_progress(progress_json(progress));
   if (options.progress_log) {
-    std::ostringstream text;
-    text << job << ": " << evaluations;
-    if (budget > 0) {
-      text << "/" << budget << " ("
-           << std::round(1000.0 * static_cast<double>(evaluations) / static_cast<double>(budget)) / 10.0
-           << "%)";
-    }
-    text << " " << std::lround(rate) << " ev/s";
-    if (eta >= 0) text << " ETA " << std::lround(eta) << " s";
-    text << " | workers " << dispatcher.workers().size() << " |";
-    for (const auto& deme : sample.demes()) {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, " d%u %.4g/%.4g", deme.deme(), deme.best(), deme.mean());
-      text << buf;
-    }
-    spdlog::info("{}", text.str());
+    spdlog::info("{}", progress_text(job, progress, spec.budget().evaluations(), sample.demes()));
   }
 }
 
@@ -897,15 +779,8 @@ proto::JobStatus Coordinator::Impl::make_status(proto::JobStatus::State state) c
   status.set_budget(spec.budget().evaluations());
   const auto best = model->best();
   status.set_best(best ? objective.user(best->second.fitness) : objective.worst());
-  status.set_failed_attempts(failed_attempts);
-  status.set_failed_evaluations(failed_evaluations);
   status.set_workers(static_cast<std::uint32_t>(dispatcher.workers().size()));
-  status.set_duplicates_dropped(rejections.duplicates);
-  status.set_late_results(rejections.late);
-  status.set_rejected_samples(rejections.garbage + rejections.foreign + rejections.bad_worker);
-  status.set_reissued(reissued_before + dispatcher.reissued());
-  status.set_invalid_fitness(invalid_fitness);
-  status.set_reused(reused);
+  counters.report(status, dispatcher.reissued());
   status.set_mean_eval_seconds(mean_eval_seconds);
   status.set_holding_cap(dispatcher.holding_cap());
   status.set_stop_reason(stop_reason);
@@ -931,22 +806,15 @@ void Coordinator::Impl::checkpoint(double now) {
   checkpoint.set_migration_sequence(migration_sequence);
   checkpoint.set_next_stats_at(next_stats_at);
   checkpoint.set_wall_seconds(wall_seconds(now));
-  checkpoint.set_duplicates_dropped(rejections.duplicates);
-  checkpoint.set_late_results(rejections.late);
-  checkpoint.set_failed_attempts(failed_attempts);
-  checkpoint.set_failed_evaluations(failed_evaluations);
-  checkpoint.set_rejected_samples(rejections.garbage);
-  checkpoint.set_reissued(reissued_before + dispatcher.reissued());
+  counters.save(checkpoint, dispatcher.reissued());
   checkpointer.fill(checkpoint);
   checkpoint.set_shard(shard);
   if (reuse) reuse->save(*checkpoint.mutable_reuse());
-  checkpoint.set_reused(reused);
   links.save(checkpoint);
   folder->write_checkpoint(std::move(checkpoint));
   checkpointer.written(now);
   // A progress line at every checkpoint: what a resume reads to count the work redone.
-  folder->append_progress("{\"checkpoint\":true,\"evaluations\":" +
-                          std::to_string(model->evaluations()) + "}");
+  folder->append_progress(checkpoint_progress_json(model->evaluations()));
 }
 
 proto::RunSummary Coordinator::Impl::summary(const proto::JobStatus& status) const {
@@ -964,17 +832,8 @@ proto::RunSummary Coordinator::Impl::summary(const proto::JobStatus& status) con
   out.set_wall_seconds(status.wall_seconds());
   out.set_migrations(count(migration_sequence));
   out.set_reissued(count(status.reissued()));
-  out.set_duplicates_dropped(count(rejections.duplicates));
-  out.set_late_results(count(rejections.late));
-  out.set_rejected_garbage(count(rejections.garbage));
-  out.set_rejected_foreign(count(rejections.foreign));
-  out.set_rejected_stale(count(rejections.stale));
-  out.set_rejected_bad_worker(count(rejections.bad_worker));
-  out.set_invalid_fitness(count(invalid_fitness));
-  out.set_failed_attempts(count(failed_attempts));
-  out.set_failed_evaluations(count(failed_evaluations));
+  counters.report(out);
   out.set_minimize(objective.minimize());
-  out.set_reused(count(reused));
   out.set_resumes(checkpointer.resumes());
   out.set_resumed_from(count(checkpointer.resumed_from()));
   out.set_redone(count(checkpointer.redone()));
@@ -1007,6 +866,6 @@ void Coordinator::stop() {
   impl_->waiter.wake();
 }
 
-const Rejections& Coordinator::rejections() const { return impl_->rejections; }
+const Rejections& Coordinator::rejections() const { return impl_->counters.rejections; }
 
 }  // namespace evo::coordinator

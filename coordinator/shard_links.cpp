@@ -8,7 +8,10 @@
 namespace evo::coordinator {
 
 ShardLinks::ShardLinks(std::string job_name, std::uint32_t shard, std::uint32_t shards)
-    : job_name_(std::move(job_name)), shard_(shard), shards_(shards), sent_(shards, 0),
+    : job_name_(std::move(job_name)),
+      shard_(shard),
+      shards_(shards),
+      sent_(shards, 0),
       received_(shards, 0) {}
 
 proto::MigrantBatch ShardLinks::send(algorithms::OutboundMigrants outbound) {
@@ -110,8 +113,8 @@ std::string ShardLinks::waiting_for() const {
   for (std::uint32_t k = 0; k < shards_; ++k) {
     if (k == shard_) continue;
     const auto it = siblings_.find(k);
-    const bool over = it != siblings_.end() &&
-                      (it->second.shard_finished() || it->second.state() != proto::JobStatus::RUNNING);
+    const bool over = it != siblings_.end() && (it->second.shard_finished() ||
+                                                it->second.state() != proto::JobStatus::RUNNING);
     const std::uint64_t expected =
         over && it->second.migrant_batches_sent_size() > static_cast<int>(shard_)
             ? it->second.migrant_batches_sent(static_cast<int>(shard_))
@@ -143,7 +146,8 @@ void ShardLinks::restore(const proto::Checkpoint& checkpoint) {
     links_[link_key(link.from_deme(), link.to_deme())] = {link.sent_sequence(),
                                                           link.applied_sequence()};
   }
-  for (int i = 0; i < checkpoint.migrant_batches_sent_size() && i < static_cast<int>(shards_); ++i) {
+  for (int i = 0; i < checkpoint.migrant_batches_sent_size() && i < static_cast<int>(shards_);
+       ++i) {
     sent_[static_cast<std::size_t>(i)] = checkpoint.migrant_batches_sent(i);
   }
   for (int i = 0; i < checkpoint.migrant_batches_received_size() && i < static_cast<int>(shards_);

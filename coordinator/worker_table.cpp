@@ -39,7 +39,9 @@ const std::string* WorkerTable::name_of_key(std::uint64_t key) const {
   return it == name_by_key_.end() ? nullptr : &it->second;
 }
 
-void WorkerTable::on_status(const proto::WorkerStatus& status) { status_[status.worker()] = status; }
+void WorkerTable::on_status(const proto::WorkerStatus& status) {
+  status_[status.worker()] = status;
+}
 
 void WorkerTable::forget(const std::string& name) {
   status_.erase(name);

@@ -33,3 +33,12 @@ target_link_libraries(shard_links_test PRIVATE evo_coordinator)
 
 evo_test(checkpointer_test checkpointer_test.cpp)
 target_link_libraries(checkpointer_test PRIVATE evo_coordinator evo_test_harness)
+
+evo_test(job_identity_test job_identity_test.cpp)
+target_link_libraries(job_identity_test PRIVATE evo_coordinator evo_test_harness)
+
+evo_test(progress_test progress_test.cpp)
+target_link_libraries(progress_test PRIVATE evo_coordinator)
+
+evo_test(job_counters_test job_counters_test.cpp)
+target_link_libraries(job_counters_test PRIVATE evo_coordinator)

@@ -21,14 +21,40 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 // The top-level keys whose values are not objects or arrays, in file order.
-const std::vector<std::string> kFlatKeys = {
-    "job", "problem", "state", "stop_reason", "evaluations", "budget", "best", "best_deme",
-    "wall_seconds", "migrations", "reissued", "duplicates_dropped", "late_results",
-    "rejected_garbage", "rejected_foreign", "rejected_stale", "rejected_bad_worker",
-    "invalid_fitness", "failed_attempts", "failed_evaluations", "minimize", "reused", "resumes",
-    "resumed_from", "redone", "redone_total", "shard", "shards", "migrant_batches_sent",
-    "migrant_batches_received", "migrant_batches_duplicate", "migrant_batches_lost",
-    "migrant_batches_rejected", "remote_migrants_in"};
+const std::vector<std::string> kFlatKeys = {"job",
+                                            "problem",
+                                            "state",
+                                            "stop_reason",
+                                            "evaluations",
+                                            "budget",
+                                            "best",
+                                            "best_deme",
+                                            "wall_seconds",
+                                            "migrations",
+                                            "reissued",
+                                            "duplicates_dropped",
+                                            "late_results",
+                                            "rejected_garbage",
+                                            "rejected_foreign",
+                                            "rejected_stale",
+                                            "rejected_bad_worker",
+                                            "invalid_fitness",
+                                            "failed_attempts",
+                                            "failed_evaluations",
+                                            "minimize",
+                                            "reused",
+                                            "resumes",
+                                            "resumed_from",
+                                            "redone",
+                                            "redone_total",
+                                            "shard",
+                                            "shards",
+                                            "migrant_batches_sent",
+                                            "migrant_batches_received",
+                                            "migrant_batches_duplicate",
+                                            "migrant_batches_lost",
+                                            "migrant_batches_rejected",
+                                            "remote_migrants_in"};
 
 // A summary with every field set, as a coordinator sets them.
 proto::RunSummary full_summary(double value) {

@@ -218,7 +218,7 @@ TEST(ShardLinks, CheckpointsLinksAndCountsAndRestoresThem) {
   restored.restore(checkpoint);
   EXPECT_EQ(restored.sent_per_shard(), links.sent_per_shard());
   EXPECT_EQ(restored.received(), 1u);
-  EXPECT_EQ(restored.send(out).sequence(), 3u);  // numbering goes on
+  EXPECT_EQ(restored.send(out).sequence(), 3u);         // numbering goes on
   restored.take(batch_from_1(1), "ring", model, &why);  // applied before the checkpoint
   restored.apply_waiting(model, &misfits);
   EXPECT_EQ(restored.duplicates(), 1u);

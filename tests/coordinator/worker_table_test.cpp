@@ -65,8 +65,8 @@ TEST(WorkerTable, KeepsOnlyBoundedHeartbeatPeriods) {
   EXPECT_EQ(table.heartbeat_period("w1"), 10.0);
   table.on_request("w1", 30.0);
   EXPECT_EQ(table.heartbeat_period("w1"), 30.0);
-  for (const double bad : {0.0, 0.5, 30.5, -1.0, std::nan(""),
-                           std::numeric_limits<double>::infinity()}) {
+  for (const double bad :
+       {0.0, 0.5, 30.5, -1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
     table.on_request("w1", 10.0);
     table.on_request("w1", bad);
     EXPECT_EQ(table.heartbeat_period("w1"), 0.0) << bad;

@@ -1,0 +1,50 @@
+#include "coordinator/job_counters.hpp"
+
+namespace evo::coordinator {
+
+void JobCounters::save(proto::Checkpoint& checkpoint, std::uint64_t reissued_here) const {
+  checkpoint.set_duplicates_dropped(rejections.duplicates);
+  checkpoint.set_late_results(rejections.late);
+  checkpoint.set_failed_attempts(failed_attempts);
+  checkpoint.set_failed_evaluations(failed_evaluations);
+  checkpoint.set_rejected_samples(rejections.garbage);
+  checkpoint.set_reissued(reissued(reissued_here));
+  checkpoint.set_reused(reused);
+}
+
+void JobCounters::restore(const proto::Checkpoint& checkpoint) {
+  rejections.duplicates = checkpoint.duplicates_dropped();
+  rejections.late = checkpoint.late_results();
+  failed_attempts = checkpoint.failed_attempts();
+  failed_evaluations = checkpoint.failed_evaluations();
+  rejections.garbage = checkpoint.rejected_samples();
+  reissued_before = checkpoint.reissued();
+  reused = checkpoint.reused();
+}
+
+void JobCounters::report(proto::JobStatus& status, std::uint64_t reissued_here) const {
+  status.set_failed_attempts(failed_attempts);
+  status.set_failed_evaluations(failed_evaluations);
+  status.set_duplicates_dropped(rejections.duplicates);
+  status.set_late_results(rejections.late);
+  status.set_rejected_samples(rejections.garbage + rejections.foreign + rejections.bad_worker);
+  status.set_reissued(reissued(reissued_here));
+  status.set_invalid_fitness(invalid_fitness);
+  status.set_reused(reused);
+}
+
+void JobCounters::report(proto::RunSummary& summary) const {
+  auto count = [](std::uint64_t n) { return static_cast<double>(n); };
+  summary.set_duplicates_dropped(count(rejections.duplicates));
+  summary.set_late_results(count(rejections.late));
+  summary.set_rejected_garbage(count(rejections.garbage));
+  summary.set_rejected_foreign(count(rejections.foreign));
+  summary.set_rejected_stale(count(rejections.stale));
+  summary.set_rejected_bad_worker(count(rejections.bad_worker));
+  summary.set_invalid_fitness(count(invalid_fitness));
+  summary.set_failed_attempts(count(failed_attempts));
+  summary.set_failed_evaluations(count(failed_evaluations));
+  summary.set_reused(count(reused));
+}
+
+}  // namespace evo::coordinator

@@ -1,0 +1,52 @@
+#pragma once
+// What names a job and its coordinator on DDS: the job id (a shard's "<name>.s<k>"), the
+// coordinator's incarnation (results carry it, so a resumed coordinator never applies a
+// result computed for its dead predecessor), the evaluation seed of each task, the
+// JobAnnouncement on evo/jobs, and the check that no other live coordinator runs the job.
+
+#include <cstdint>
+#include <string>
+
+#include "proto/evo.pb.h"
+#include "transport/participant.hpp"
+
+namespace evo::coordinator {
+
+/// How long a starting coordinator listens for another one announcing its job name.
+inline constexpr double kJobNameCheckSeconds = 0.3;
+/// How long a resumed one waits for a killed predecessor's announcement to expire (its DDS
+/// participant lease: 2 s in deploy/, 10 s with Cyclone's defaults).
+inline constexpr double kPredecessorWaitSeconds = 30.0;
+
+/// The job id on DDS of shard `shard` of `spec`: the job's name, or "<name>.s<shard>" for a
+/// shard of a sharded job. @throws InvalidInput if the job has no such shard.
+std::string dds_job_id(const proto::JobSpec& spec, std::uint32_t shard);
+
+/// A new coordinator incarnation: random, the time and the process id mixed.
+std::uint64_t new_incarnation();
+
+/// The evaluation seed of a task: a function of the job seed and the task id only.
+std::uint64_t task_seed(std::uint64_t job_seed, std::uint64_t task_id);
+
+/// Who announces a job, and as which shard.
+struct Announcer {
+  std::string job;          // dds_job_id
+  std::string coordinator;  // the participant's GUID
+  std::uint64_t incarnation{0};
+  std::string problem_plugin;  // ProblemRegistry::origin of the problem; empty if built in
+  std::uint32_t shard{0};
+  std::uint32_t shards{1};
+};
+
+/// The announcement of `spec` on evo/jobs. A seed population (initial_population) can be
+/// megabytes and the workers never read it, so it is left out; a shard announces its own
+/// job id as the spec's name.
+proto::JobAnnouncement job_announcement(const proto::JobSpec& spec, const Announcer& announcer);
+
+/// Returns once no coordinator but this `participant`'s announces `job` on this DDS domain
+/// (their workers and results would mix), after listening kJobNameCheckSeconds. A `resume`
+/// waits up to kPredecessorWaitSeconds for a dead predecessor's announcement to expire.
+/// @throws InvalidInput if another live coordinator announces the job.
+void check_job_name_free(transport::Participant& participant, const std::string& job, bool resume);
+
+}  // namespace evo::coordinator
