@@ -212,17 +212,17 @@ void Coordinator::Impl::start() {
   const std::uint64_t stats_every =
       spec.stats_every() > 0 ? spec.stats_every() : std::max<std::uint64_t>(1, spec.demes().size());
   if (options.resume) {
-    auto [saved, same_job] = Checkpointer::read_for_resume(options.run_dir, spec, shard, job);
-    const proto::Checkpoint* checkpoint = &saved;
-    model.emplace(algorithms::IslandModel::restore(spec, schema, checkpoint->model(), shard));
-    links.restore(*checkpoint);
+    const auto [checkpoint, same_job] =
+        Checkpointer::read_for_resume(options.run_dir, spec, shard, job);
+    model.emplace(algorithms::IslandModel::restore(spec, schema, checkpoint.model(), shard));
+    links.restore(checkpoint);
     // Read before the run folder truncates progress.jsonl back to the checkpoint.
-    checkpointer.resume(*checkpoint, RunFolder::last_recorded_evaluations(options.run_dir));
-    migration_sequence = checkpoint->migration_sequence();
-    next_stats_at = checkpoint->next_stats_at();
-    counters.restore(*checkpoint);
-    if (reuse) reuse->restore(checkpoint->reuse());
-    folder.emplace(options.run_dir, checkpoint);
+    checkpointer.resume(checkpoint, RunFolder::last_recorded_evaluations(options.run_dir));
+    migration_sequence = checkpoint.migration_sequence();
+    next_stats_at = checkpoint.next_stats_at();
+    counters.restore(checkpoint);
+    if (reuse) reuse->restore(checkpoint.reuse());
+    folder.emplace(options.run_dir, &checkpoint);
     if (!same_job) folder->write_job(spec);
     for (auto& task : model->pending()) {
       // Their results go into the restored cache like any task's.
@@ -603,8 +603,8 @@ void Coordinator::Impl::refill(double now) {
     const auto channel = task_writers.find(name);
     if (channel == task_writers.end()) continue;
     if (!channel->second.matched) channel->second.matched = channel->second.writer->matched() > 0;
-    if (channel->second.matched)
-      ready.push_back(&channel->first);  // stable: leases edit with_capacity()
+    // The names, not with_capacity() itself: the leases below edit it.
+    if (channel->second.matched) ready.push_back(&channel->first);
   }
   bool progress = true;
   while (progress) {
