@@ -2,7 +2,7 @@
 // results and migrants in, the demes advance, tasks go out, then the timers run (leases,
 // silent workers, wall time, checkpoints, the stats period). What it decides with is in parts
 // of their own (docs/design.md): dispatcher, worker_table, shard_links, checkpointer,
-// job_counters, result_cache, job_identity, progress and run_summary.
+// job_counters, result_reuse, job_identity, progress and run_summary.
 // Over 600 lines: the handlers of the one loop and the state they share read best together.
 #include "coordinator/coordinator.hpp"
 
@@ -14,7 +14,6 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <unordered_map>
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/island_model.hpp"
@@ -27,7 +26,7 @@
 #include "coordinator/plot.hpp"
 #include "coordinator/progress.hpp"
 #include "coordinator/report.hpp"
-#include "coordinator/result_cache.hpp"
+#include "coordinator/result_reuse.hpp"
 #include "coordinator/run_folder.hpp"
 #include "coordinator/run_summary.hpp"
 #include "coordinator/shard_links.hpp"
@@ -79,7 +78,6 @@ struct Coordinator::Impl {
   void after_tell(double now);
   void refill(double now);
   bool answer_from_cache(const algorithms::Task& task, double now);
-  ResultCache::Key reuse_key(const proto::Genome& genome) const;
   void send(const Dispatcher::Entry& entry);
   void lose_worker(const std::string& name, const char* why);
   void write_worker_rows(double now);
@@ -136,10 +134,7 @@ struct Coordinator::Impl {
   double mean_eval_seconds{0.0};
   std::uint64_t eval_cost_samples{0};
   void note_eval_cost(double seconds);
-  // dispatch.reuse_identical: recent results by genome (result_cache.hpp), the keys of the
-  // tasks sent out, and how many tasks were answered without a worker.
-  std::optional<ResultCache> reuse;
-  std::unordered_map<std::uint64_t, ResultCache::Key> reuse_keys;  // by task id
+  std::optional<ResultReuse> reuse;  // dispatch.reuse_identical (made with the problem)
   // Sharded jobs: migrants to and from the other shards (shard_links.hpp). The links exist
   // (and are checkpointed) for an unsharded job too, with nothing on them.
   std::unique_ptr<transport::Writer> migrants_writer;
@@ -205,10 +200,7 @@ void Coordinator::Impl::start() {
   problem = options.registry->make(spec.problem());
   schema = problem->schema();
   require_reuse_allowed(spec, *problem);
-  if (spec.dispatch().reuse_identical()) {
-    reuse.emplace(spec.dispatch().reuse_capacity() > 0 ? spec.dispatch().reuse_capacity()
-                                                       : kDefaultReuseCapacity);
-  }
+  reuse.emplace(spec.dispatch(), *problem);
   const std::uint64_t stats_every =
       spec.stats_every() > 0 ? spec.stats_every() : std::max<std::uint64_t>(1, spec.demes().size());
   if (options.resume) {
@@ -221,18 +213,17 @@ void Coordinator::Impl::start() {
     migration_sequence = checkpoint.migration_sequence();
     next_stats_at = checkpoint.next_stats_at();
     counters.restore(checkpoint);
-    if (reuse) reuse->restore(checkpoint.reuse());
+    reuse->restore(checkpoint);
     folder.emplace(options.run_dir, &checkpoint);
     if (!same_job) folder->write_job(spec);
     for (auto& task : model->pending()) {
-      // Their results go into the restored cache like any task's.
-      if (reuse) reuse_keys.emplace(task.id, ResultCache::key_of(task.genome));
+      reuse->track(task);
       dispatcher.enqueue(std::move(task));
     }
     spdlog::info("job {}: resumed from the checkpoint at {} evaluations; {} evaluations done "
                  "after it are lost and will be redone; {} pending tasks re-queued",
                  job, checkpointer.resumed_from(), checkpointer.redone(), dispatcher.queued());
-    if (reuse) {
+    if (reuse->on()) {
       spdlog::info("job {}: {} recent results restored (dispatch.reuse_identical), {} tasks "
                    "answered from them so far",
                    job, reuse->size(), counters.reused);
@@ -318,7 +309,7 @@ proto::JobStatus Coordinator::Impl::run() {
   spdlog::info("job {}: {} after {} evaluations ({}), best {}", job,
                proto::JobStatus::State_Name(final_state), model->evaluations(), stop_reason,
                status.best());
-  if (reuse) {
+  if (reuse->on()) {
     spdlog::info("job {}: {} of them answered from the results of identical genomes "
                  "(dispatch.reuse_identical)", job, counters.reused);
   }
@@ -464,10 +455,7 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
     ++counters.rejections.duplicates;
     return;
   }
-  if (const auto key = reuse_keys.find(result.task_id()); key != reuse_keys.end()) {
-    if (!result.failed()) reuse->insert(key->second, fitness);
-    reuse_keys.erase(key);
-  }
+  reuse->on_result(result.task_id(), fitness, result.failed());
   workers.count_applied(result.worker());
   if (!result.failed()) note_eval_cost(result.eval_seconds());
   after_tell(now);
@@ -630,34 +618,16 @@ void Coordinator::Impl::refill(double now) {
 }
 
 // dispatch.reuse_identical: a task whose genome was evaluated recently is told that result at
-// once (true); otherwise its key is kept until its result comes back (false).
+// once (true); otherwise it goes to a worker (false).
 bool Coordinator::Impl::answer_from_cache(const algorithms::Task& task, double now) {
-  if (!reuse) return false;
-  const ResultCache::Key key = reuse_key(task.genome);
-  const std::optional<double> fitness = reuse->find(key);
-  if (!fitness) {
-    reuse_keys.emplace(task.id, key);
-    return false;
-  }
+  const std::optional<double> fitness = reuse->answer(task);
+  if (!fitness) return false;
   if (!std::isfinite(*fitness)) ++counters.invalid_fitness;
   if (model->tell(task.id, *fitness) == algorithms::TellOutcome::kApplied) {
     ++counters.reused;
     after_tell(now);
   }
   return true;
-}
-
-// The genome's key for dispatch.reuse_identical: of its canonical form when the problem has
-// one (LGP: the effective programs, so a child that differs from an evaluated genome only in
-// introns is answered too), else of the genome itself.
-ResultCache::Key Coordinator::Impl::reuse_key(const proto::Genome& genome) const {
-  proto::Genome canonical;
-  try {
-    if (problem->canonical(genome, canonical)) return ResultCache::key_of(canonical);
-  } catch (const InvalidInput&) {
-    // Not a genome of the problem: a worker evaluates it, rejects it and says why.
-  }
-  return ResultCache::key_of(genome);
 }
 
 void Coordinator::Impl::send(const Dispatcher::Entry& entry) {
@@ -690,7 +660,7 @@ void Coordinator::Impl::timers(double now) {
                  failed.attempt + 1);
     ++counters.invalid_fitness;
     ++counters.failed_evaluations;
-    reuse_keys.erase(failed.task.id);
+    reuse->forget(failed.task.id);
     if (model->tell(failed.task.id, -std::numeric_limits<double>::infinity()) ==
         algorithms::TellOutcome::kApplied) {
       after_tell(now);
@@ -809,7 +779,7 @@ void Coordinator::Impl::checkpoint(double now) {
   counters.save(checkpoint, dispatcher.reissued());
   checkpointer.fill(checkpoint);
   checkpoint.set_shard(shard);
-  if (reuse) reuse->save(*checkpoint.mutable_reuse());
+  reuse->save(checkpoint);
   links.save(checkpoint);
   folder->write_checkpoint(std::move(checkpoint));
   checkpointer.written(now);

@@ -42,3 +42,6 @@ target_link_libraries(progress_test PRIVATE evo_coordinator)
 
 evo_test(job_counters_test job_counters_test.cpp)
 target_link_libraries(job_counters_test PRIVATE evo_coordinator)
+
+evo_test(result_reuse_test result_reuse_test.cpp)
+target_link_libraries(result_reuse_test PRIVATE evo_coordinator)
