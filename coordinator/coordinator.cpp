@@ -1,35 +1,36 @@
-// The coordinator's event loop. Over the 200-line guide: it is one state machine (results in
-// -> demes advance -> tasks out, plus timers) and reads best in one piece.
+// The coordinator's event loop: one state machine. Each turn takes requests, heartbeats,
+// results and migrants in, the demes advance, tasks go out, then the timers run (leases,
+// silent workers, wall time, checkpoints, the stats period). What it decides with is in parts
+// of their own (docs/design.md): dispatcher, worker_table, shard_links, checkpointer,
+// job_counters, result_reuse, job_identity, progress and run_summary.
+// Over 600 lines: the handlers of the one loop and the state they share read best together.
 #include "coordinator/coordinator.hpp"
 
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
-#include <cctype>
 #include <cmath>
 #include <limits>
-#include <deque>
 #include <map>
 #include <optional>
-#include <random>
-#include <set>
-#include <regex>
-#include <sstream>
-#include <unordered_map>
-
-#include <google/protobuf/util/message_differencer.h>
 
 #include "algorithms/contracts.hpp"
 #include "algorithms/island_model.hpp"
+#include "coordinator/checkpointer.hpp"
 #include "coordinator/dispatcher.hpp"
+#include "coordinator/job_counters.hpp"
 #include "coordinator/job_file.hpp"
+#include "coordinator/job_identity.hpp"
 #include "coordinator/objective.hpp"
 #include "coordinator/plot.hpp"
+#include "coordinator/progress.hpp"
 #include "coordinator/report.hpp"
-#include "coordinator/result_cache.hpp"
+#include "coordinator/result_reuse.hpp"
 #include "coordinator/run_folder.hpp"
+#include "coordinator/run_summary.hpp"
+#include "coordinator/shard_links.hpp"
+#include "coordinator/worker_table.hpp"
 #include "transport/reader.hpp"
 #include "transport/writer.hpp"
 
@@ -44,82 +45,12 @@ constexpr double kDefaultHoldSeconds = 0.05;  // dispatch.hold_seconds = 0
 // one with this weight (about the last 20 results).
 constexpr double kEvalCostWeight = 0.05;
 constexpr std::uint32_t kDefaultMaxAttempts = 5;
-constexpr double kDefaultCheckpointSeconds = 10.0;
 constexpr double kWorkerRowSeconds = 2.0;  // workers.csv: a row per worker this often
-// A worker silent for this long is given up even if DDS has not reported it lost yet.
-constexpr double kWorkerSilenceSeconds = 3.0 * transport::kWorkerLivelinessSeconds + 1.0;
-constexpr std::uint32_t kMaxWindow = 4096;
 // Workers relayed in each StatsSample for monitors (a sample stays under ~60 kB).
 constexpr std::size_t kRelayedWorkers = 1000;
-// How long a starting coordinator listens for another one announcing its job name, and how
-// long a resumed one waits for a killed predecessor's announcement to expire (its DDS
-// participant lease: 2 s in deploy/, 10 s with Cyclone's defaults).
-constexpr double kJobNameCheckSeconds = 0.3;
-constexpr double kPredecessorWaitSeconds = 30.0;
-
-// --resume accepts a job that differs from the checkpoint's only in a larger, finite
-// budget.evaluations (a finished run extended); everything else must be the same.
-bool raises_only_the_evaluation_budget(const proto::JobSpec& saved, const proto::JobSpec& asked) {
-  const std::uint64_t before = saved.budget().evaluations();
-  const std::uint64_t after = asked.budget().evaluations();
-  if (before == 0 || after <= before) return false;
-  proto::JobSpec a = saved;
-  proto::JobSpec b = asked;
-  a.mutable_budget()->set_evaluations(0);
-  b.mutable_budget()->set_evaluations(0);
-  return google::protobuf::util::MessageDifferencer::Equals(a, b);
-}
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-std::uint64_t new_incarnation() {
-  std::random_device device;
-  const auto now = static_cast<std::uint64_t>(
-      std::chrono::system_clock::now().time_since_epoch().count());
-  return (static_cast<std::uint64_t>(device()) << 32 ^ device()) ^ now ^
-         (static_cast<std::uint64_t>(::getpid()) << 48);
-}
-
-// The evaluation seed of a task: a function of the job seed and the task id only.
-std::uint64_t task_seed(std::uint64_t job_seed, std::uint64_t task_id) {
-  std::uint64_t z = job_seed ^ (task_id * 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-// The job id on DDS: the job's name, or "<name>.s<shard>" for a shard of a sharded job.
-std::string dds_job_id(const CoordinatorOptions& options) {
-  const std::uint32_t shards = options.spec.sharding().shards();
-  if (shards <= 1) {
-    if (options.shard != 0) {
-      throw InvalidInput("--shard " + std::to_string(options.shard) + ": job " +
-                         options.spec.name() + " is not sharded (sharding.shards)");
-    }
-    return options.spec.name();
-  }
-  if (options.shard >= shards) {
-    throw InvalidInput("--shard " + std::to_string(options.shard) + ": job " +
-                       options.spec.name() + " has shards 0.." + std::to_string(shards - 1));
-  }
-  return transport::shard_job(options.spec.name(), options.shard);
-}
-
-std::uint64_t sum(const std::vector<std::uint64_t>& values) {
-  std::uint64_t total = 0;
-  for (const std::uint64_t v : values) total += v;
-  return total;
-}
-
-std::uint64_t link_key(std::uint32_t from_deme, std::uint32_t to_deme) {
-  return static_cast<std::uint64_t>(from_deme) << 32 | to_deme;
-}
-
-bool valid_worker_name(const std::string& name) {
-  static const std::regex pattern("[A-Za-z0-9_.-]{1,96}");
-  return std::regex_match(name, pattern);
 }
 
 // Logs at most a few lines per kind of bad input, then counts silently (a hostile or broken
@@ -137,19 +68,16 @@ struct Coordinator::Impl {
 
   proto::JobStatus run();
   void start();
-  void check_job_name_free();
   void handle_requests(double now);
   void handle_heartbeats(double now);
   void handle_results(double now);
   void handle_migrants();
-  void apply_waiting_migrants();
   bool shard_settled(double now);
   void publish_migrations();
   void apply(const proto::EvalResult& result, double now);
   void after_tell(double now);
   void refill(double now);
   bool answer_from_cache(const algorithms::Task& task, double now);
-  ResultCache::Key reuse_key(const proto::Genome& genome) const;
   void send(const Dispatcher::Entry& entry);
   void lose_worker(const std::string& name, const char* why);
   void write_worker_rows(double now);
@@ -158,9 +86,9 @@ struct Coordinator::Impl {
   void publish_status(proto::JobStatus::State state);
   void publish_best();
   void checkpoint(double now);
-  std::string summary_json(const proto::JobStatus& status) const;
+  proto::RunSummary summary(const proto::JobStatus& status) const;
   proto::JobStatus make_status(proto::JobStatus::State state) const;
-  double wall_seconds(double now) const { return wall_before_ + now; }
+  double wall_seconds(double now) const { return checkpointer.wall_before() + now; }
 
   CoordinatorOptions options;
   const proto::JobSpec& spec;
@@ -195,82 +123,43 @@ struct Coordinator::Impl {
     bool dirty{false};
   };
   std::map<std::string, TaskChannel> task_writers;
-  std::map<std::uint64_t, std::string> worker_by_key;
-  std::map<std::string, proto::WorkerStatus> worker_status;
-  // Heartbeat periods that workers announced in their requests, when not the default.
-  std::map<std::string, double> heartbeat_period;
+  WorkerTable workers;
 
   std::atomic<bool> stop_requested{false};
   bool stopping{false};            // no more tasks handed out; draining
   double stop_at{0.0};
   std::string stop_reason;
-  Rejections rejections;
-  std::uint64_t invalid_fitness{0};
-  std::uint64_t failed_attempts{0};     // results reported as failed (JobStatus.failed_attempts)
-  std::uint64_t failed_evaluations{0};  // tasks failed in every attempt: fitness -inf
+  JobCounters counters;
   // The evaluations' mean CPU cost as the workers report it, for the holding cap.
   double mean_eval_seconds{0.0};
   std::uint64_t eval_cost_samples{0};
   void note_eval_cost(double seconds);
-  // Results applied per worker name since this coordinator started (summary.json).
-  std::map<std::string, std::uint64_t> applied_by_worker;
-  std::set<std::string> unpinned_seen;  // workers refused by dispatch.workers (logged once)
-  // dispatch.reuse_identical: recent results by genome (result_cache.hpp), the keys of the
-  // tasks sent out, and how many tasks were answered without a worker.
-  std::optional<ResultCache> reuse;
-  std::unordered_map<std::uint64_t, ResultCache::Key> reuse_keys;  // by task id
-  std::uint64_t reused{0};
-  // Sharded jobs: migrants to and from the other shards (see the file comment).
-  struct MigrantLink {
-    std::uint64_t sent{0};     // last batch sent on this (from, to) link
-    std::uint64_t applied{0};  // last batch applied
-  };
+  std::optional<ResultReuse> reuse;  // dispatch.reuse_identical (made with the problem)
+  // Sharded jobs: migrants to and from the other shards (shard_links.hpp). The links exist
+  // (and are checkpointed) for an unsharded job too, with nothing on them.
   std::unique_ptr<transport::Writer> migrants_writer;
   std::unique_ptr<transport::Reader> migrants_reader;
   std::unique_ptr<transport::Reader> sibling_reader;  // the other shards' JobStatus
-  std::map<std::uint64_t, MigrantLink> links;        // by link_key(from, to)
-  // Batches taken but not applied yet: their deme has no member that may be replaced (not
-  // evaluated yet, or all in flight). Not checkpointed: a restarted shard gets them again
-  // from the senders' transient-local history.
-  std::deque<proto::MigrantBatch> waiting_batches;
-  std::vector<std::uint64_t> batches_sent;           // per destination shard
-  std::vector<std::uint64_t> batches_received;       // per source shard
-  std::uint64_t batches_duplicate{0};  // already applied (a restart's transient-local replay)
-  std::uint64_t batches_lost{0};       // skipped sequence numbers (receiver too far behind)
-  std::uint64_t batches_rejected{0};   // malformed or not for this shard
-  std::uint64_t remote_migrants_in{0};
-  std::map<std::uint32_t, proto::JobStatus> sibling_status;
-  bool shard_finished{false};
-  double shard_finished_at{0.0};
+  ShardLinks links;
   bool announcement_disposed{false};
   std::uint64_t migration_sequence{0};
   std::uint64_t next_stats_at{0};
   std::uint64_t last_stats_row{0};
-  std::uint64_t next_checkpoint_at{0};
-  double last_checkpoint{0.0};
   double next_tick{0.0};
   double next_worker_rows{0.0};  // when workers.csv gets its next rows
-  double wall_before_{0.0};
-  std::uint64_t resumed_from{0};
-  std::uint64_t redone{0};
-  std::uint64_t redone_total{0};
-  std::uint32_t resumes{0};
-  std::uint64_t reissued_before{0};
+  Checkpointer checkpointer;
   double best_published{-std::numeric_limits<double>::infinity()};
   bool best_dirty{false};
   double best_seen{-std::numeric_limits<double>::infinity()};
   std::uint64_t best_found_at{0};
-  // evaluations/s over the last few ticks
-  std::uint64_t rate_evaluations{0};
-  double rate_time{0.0};
-  double rate{0.0};
+  RateMeter rate;  // evaluations/s over the last half second or more
 };
 
 Coordinator::Impl::Impl(CoordinatorOptions opts)
     : options(std::move(opts)),
       spec(options.spec),
       objective(options.spec),
-      job(dds_job_id(options)),
+      job(dds_job_id(options.spec, options.shard)),
       shards(std::max<std::uint32_t>(1, spec.sharding().shards())),
       shard(options.shard),
       dispatcher(spec.dispatch().lease_seconds() > 0 ? spec.dispatch().lease_seconds()
@@ -286,13 +175,14 @@ Coordinator::Impl::Impl(CoordinatorOptions opts)
       requests_reader(participant, Topic::kRequests, {transport::job_partition(job)}),
       results_reader(participant, Topic::kResults, {transport::job_partition(job)}),
       workers_reader(participant, Topic::kWorkers, {transport::job_partition(job)}),
-      waiter(participant) {
+      waiter(participant),
+      workers({spec.dispatch().workers().begin(), spec.dispatch().workers().end()}),
+      links(spec.name(), shard, shards),
+      checkpointer(spec.checkpoint()) {
   EVO_DEMAND(options.registry != nullptr);
   waiter.attach(requests_reader);
   waiter.attach(results_reader);
   waiter.attach(workers_reader);
-  batches_sent.assign(shards, 0);
-  batches_received.assign(shards, 0);
   if (shards > 1) {
     migrants_writer = std::make_unique<transport::Writer>(
         participant, Topic::kMigrants, transport::migrants_partition(spec.name()));
@@ -305,118 +195,38 @@ Coordinator::Impl::Impl(CoordinatorOptions opts)
   }
 }
 
-// Refuses to start a job whose name another live coordinator already runs on this domain
-// (their workers and results would mix). A resumed job waits for its dead predecessor's
-// announcement to expire with that coordinator's participant lease.
-void Coordinator::Impl::check_job_name_free() {
-  transport::Reader jobs(participant, Topic::kJobs, {transport::global_partition()});
-  const std::string own = participant.guid();
-  std::string other;
-  auto scan = [&] {
-    jobs.take([&](const transport::Sample& sample) {
-      if (sample.job != job) return;
-      if (!sample.alive) {
-        other.clear();
-        return;
-      }
-      auto announcement = transport::decode<proto::JobAnnouncement>(sample);
-      if (announcement && announcement->coordinator() != own) other = announcement->coordinator();
-    });
-  };
-  const auto started_check = std::chrono::steady_clock::now();
-  while (seconds_since(started_check) < kJobNameCheckSeconds) {
-    scan();
-    dds_sleepfor(DDS_MSECS(20));
-  }
-  if (other.empty()) return;
-  if (!options.resume) {
-    throw InvalidInput("job " + job + " is already running on this DDS domain (coordinator " +
-                       other + "); give the job another name");
-  }
-  spdlog::info("job {}: waiting for the previous coordinator's announcement to expire", job);
-  while (!other.empty() && seconds_since(started_check) < kPredecessorWaitSeconds) {
-    scan();
-    dds_sleepfor(DDS_MSECS(50));
-  }
-  if (!other.empty()) {
-    throw InvalidInput("job " + job + " is still announced by a live coordinator (" + other +
-                       "); stop it before resuming");
-  }
-}
-
 void Coordinator::Impl::start() {
-  check_job_name_free();
+  check_job_name_free(participant, job, options.resume);
   problem = options.registry->make(spec.problem());
   schema = problem->schema();
   require_reuse_allowed(spec, *problem);
-  if (spec.dispatch().reuse_identical()) {
-    reuse.emplace(spec.dispatch().reuse_capacity() > 0 ? spec.dispatch().reuse_capacity()
-                                                       : kDefaultReuseCapacity);
-  }
+  reuse.emplace(spec.dispatch(), *problem);
   const std::uint64_t stats_every =
       spec.stats_every() > 0 ? spec.stats_every() : std::max<std::uint64_t>(1, spec.demes().size());
   if (options.resume) {
-    auto checkpoint = RunFolder::read_checkpoint(options.run_dir);
-    if (!checkpoint) {
-      throw InvalidInput("--resume: no checkpoint.pb in " + options.run_dir.string());
-    }
-    const bool same_job = google::protobuf::util::MessageDifferencer::Equals(checkpoint->spec(), spec);
-    if (!same_job && !raises_only_the_evaluation_budget(checkpoint->spec(), spec)) {
-      throw InvalidInput("--resume: the job differs from the one in " +
-                         (options.run_dir / "checkpoint.pb").string() +
-                         " (resume with the same job file; only budget.evaluations may be raised)");
-    }
-    if (!same_job) {
-      spdlog::info("job {}: --resume raises the budget from {} to {} evaluations", job,
-                   checkpoint->spec().budget().evaluations(), spec.budget().evaluations());
-    }
-    if (checkpoint->shard() != shard) {
-      throw InvalidInput("--resume: " + (options.run_dir / "checkpoint.pb").string() +
-                         " is shard " + std::to_string(checkpoint->shard()) + "'s, not shard " +
-                         std::to_string(shard) + "'s");
-    }
-    model.emplace(algorithms::IslandModel::restore(spec, schema, checkpoint->model(), shard));
-    for (const auto& link : checkpoint->migrant_links()) {
-      links[link_key(link.from_deme(), link.to_deme())] = {link.sent_sequence(),
-                                                           link.applied_sequence()};
-    }
-    for (int i = 0; i < checkpoint->migrant_batches_sent_size() && i < static_cast<int>(shards); ++i) {
-      batches_sent[static_cast<std::size_t>(i)] = checkpoint->migrant_batches_sent(i);
-    }
-    for (int i = 0; i < checkpoint->migrant_batches_received_size() && i < static_cast<int>(shards);
-         ++i) {
-      batches_received[static_cast<std::size_t>(i)] = checkpoint->migrant_batches_received(i);
-    }
-    const std::uint64_t last_seen = RunFolder::last_recorded_evaluations(options.run_dir);
-    resumed_from = checkpoint->evaluations();
-    redone = last_seen > resumed_from ? last_seen - resumed_from : 0;
-    redone_total = checkpoint->redone_total() + redone;
-    resumes = checkpoint->resumes() + 1;
-    wall_before_ = checkpoint->wall_seconds();
-    migration_sequence = checkpoint->migration_sequence();
-    next_stats_at = checkpoint->next_stats_at();
-    rejections.duplicates = checkpoint->duplicates_dropped();
-    rejections.late = checkpoint->late_results();
-    failed_attempts = checkpoint->failed_attempts();
-    failed_evaluations = checkpoint->failed_evaluations();
-    rejections.garbage = checkpoint->rejected_samples();
-    reissued_before = checkpoint->reissued();
-    if (reuse) reuse->restore(checkpoint->reuse());
-    reused = checkpoint->reused();
-    folder.emplace(options.run_dir, &*checkpoint);
+    const auto [checkpoint, same_job] =
+        Checkpointer::read_for_resume(options.run_dir, spec, shard, job);
+    model.emplace(algorithms::IslandModel::restore(spec, schema, checkpoint.model(), shard));
+    links.restore(checkpoint);
+    // Read before the run folder truncates progress.jsonl back to the checkpoint.
+    checkpointer.resume(checkpoint, RunFolder::last_recorded_evaluations(options.run_dir));
+    migration_sequence = checkpoint.migration_sequence();
+    next_stats_at = checkpoint.next_stats_at();
+    counters.restore(checkpoint);
+    reuse->restore(checkpoint);
+    folder.emplace(options.run_dir, &checkpoint);
     if (!same_job) folder->write_job(spec);
     for (auto& task : model->pending()) {
-      // Their results go into the restored cache like any task's.
-      if (reuse) reuse_keys.emplace(task.id, ResultCache::key_of(task.genome));
+      reuse->track(task);
       dispatcher.enqueue(std::move(task));
     }
     spdlog::info("job {}: resumed from the checkpoint at {} evaluations; {} evaluations done "
                  "after it are lost and will be redone; {} pending tasks re-queued",
-                 job, resumed_from, redone, dispatcher.queued());
-    if (reuse) {
+                 job, checkpointer.resumed_from(), checkpointer.redone(), dispatcher.queued());
+    if (reuse->on()) {
       spdlog::info("job {}: {} recent results restored (dispatch.reuse_identical), {} tasks "
                    "answered from them so far",
-                   job, reuse->size(), reused);
+                   job, reuse->size(), counters.reused);
     }
   } else {
     model.emplace(spec, schema, shard);
@@ -425,25 +235,11 @@ void Coordinator::Impl::start() {
     folder->write_job(spec);
     folder->append_stats(0, objective.user(model->stats()));
   }
-  const std::uint64_t every = spec.checkpoint().every_evaluations();
-  next_checkpoint_at = every > 0 ? (model->evaluations() / every + 1) * every : 0;
+  checkpointer.start(model->evaluations());
 
-  proto::JobAnnouncement announcement;
-  *announcement.mutable_spec() = spec;
-  // A seed population (initial_population.whole_population) can be megabytes; the workers
-  // never read it, so it stays in the run folder.
-  if (spec.has_initial_population()) {
-    announcement.mutable_spec()->mutable_initial_population()->clear_population();
-  }
-  announcement.set_coordinator(participant.guid());
-  announcement.set_incarnation(incarnation);
-  announcement.set_problem_plugin(options.registry->origin(spec.problem().name()));
-  if (shards > 1) {
-    announcement.mutable_spec()->set_name(job);
-    announcement.set_shard_of(spec.name());
-    announcement.set_shard(shard);
-    announcement.set_shards(shards);
-  }
+  const proto::JobAnnouncement announcement = job_announcement(
+      spec, {job, participant.guid(), incarnation, options.registry->origin(spec.problem().name()),
+             shard, shards});
   jobs_writer.write(job, 0, announcement);
   publish_status(proto::JobStatus::RUNNING);
   spdlog::info("job {}: {} demes of {} on {}, budget {} evaluations, run folder {}", job,
@@ -502,7 +298,7 @@ proto::JobStatus Coordinator::Impl::run() {
   publish_stats(now);
   proto::JobStatus status = make_status(final_state);
   status_writer.write(job, 0, status);
-  folder->write_summary(summary_json(status));
+  folder->write_summary(summary_json(summary(status)));
   write_fitness_plot(options.run_dir, job + " (" + spec.problem().name() + ")");
   write_html_report(options.run_dir, job + " (" + spec.problem().name() + ")");
   if (final_state != proto::JobStatus::INTERRUPTED && !announcement_disposed) {
@@ -513,9 +309,9 @@ proto::JobStatus Coordinator::Impl::run() {
   spdlog::info("job {}: {} after {} evaluations ({}), best {}", job,
                proto::JobStatus::State_Name(final_state), model->evaluations(), stop_reason,
                status.best());
-  if (reuse) {
+  if (reuse->on()) {
     spdlog::info("job {}: {} of them answered from the results of identical genomes "
-                 "(dispatch.reuse_identical)", job, reused);
+                 "(dispatch.reuse_identical)", job, counters.reused);
   }
   // Give reliable readers a moment to receive the final status and the dispose.
   dds_sleepfor(DDS_MSECS(200));
@@ -527,32 +323,27 @@ void Coordinator::Impl::handle_requests(double now) {
     if (!sample.alive) return;
     auto request = transport::decode<proto::WorkRequest>(sample);
     if (!request) {
-      log_rejection(++rejections.garbage, "evo/requests: a body that is not a WorkRequest");
+      log_rejection(++counters.rejections.garbage,
+                    "evo/requests: a body that is not a WorkRequest");
       return;
     }
     if (sample.job != job || request->job() != job) {
-      log_rejection(++rejections.foreign, "evo/requests: a request for job '" +
+      log_rejection(++counters.rejections.foreign, "evo/requests: a request for job '" +
                                               request->job() + "'");
       return;
     }
     const std::string& name = request->worker();
-    if (!valid_worker_name(name) || request->window() > kMaxWindow) {
-      log_rejection(++rejections.bad_worker,
+    if (!WorkerTable::usable(name, request->window())) {
+      log_rejection(++counters.rejections.bad_worker,
                     "evo/requests: worker name '" + name.substr(0, 100) + "' or window " +
                         std::to_string(request->window()) + " is unusable");
       return;
     }
-    if (request->coordinator_incarnation() != 0 && request->coordinator_incarnation() != incarnation) {
+    if (request->coordinator_incarnation() != 0 &&
+        request->coordinator_incarnation() != incarnation) {
       return;  // answers an earlier coordinator's announcement; a fresh one follows
     }
-    if (spec.dispatch().workers_size() > 0 &&
-        std::find(spec.dispatch().workers().begin(), spec.dispatch().workers().end(), name) ==
-            spec.dispatch().workers().end()) {
-      if (unpinned_seen.insert(name).second && unpinned_seen.size() <= 20) {
-        spdlog::info("worker {} is not in dispatch.workers: it gets no tasks of this job", name);
-      }
-      return;
-    }
+    if (!workers.admits(name)) return;  // dispatch.workers names others
     std::size_t back = 0;
     if (!request->returned().empty()) {
       std::vector<std::uint64_t> ids(request->returned().begin(), request->returned().end());
@@ -575,14 +366,8 @@ void Coordinator::Impl::handle_requests(double now) {
                                      participant, Topic::kTasks,
                                      transport::worker_partition(job, name), true)});
     }
-    worker_by_key[transport::key_of(name)] = name;
+    workers.on_request(name, request->heartbeat_seconds());
     dispatcher.set_worker_lease(name, request->lease_seconds());
-    // Periods from the network are bounded: at most 30 s (the flag's limit), NaN ignored.
-    if (request->heartbeat_seconds() > 0.5 && request->heartbeat_seconds() <= 30.0) {
-      heartbeat_period[name] = request->heartbeat_seconds();
-    } else {
-      heartbeat_period.erase(name);
-    }
     if (!known) spdlog::info("worker {} joined (window {})", name, request->window());
   });
 }
@@ -590,21 +375,23 @@ void Coordinator::Impl::handle_requests(double now) {
 void Coordinator::Impl::handle_heartbeats(double now) {
   workers_reader.take([&](const transport::Sample& sample) {
     if (!sample.alive) {
-      const auto it = worker_by_key.find(sample.key);
-      if (it != worker_by_key.end()) lose_worker(it->second, "lost (DDS liveliness)");
+      if (const std::string* name = workers.name_of_key(sample.key)) {
+        lose_worker(*name, "lost (DDS liveliness)");
+      }
       return;
     }
     auto status = transport::decode<proto::WorkerStatus>(sample);
     if (!status) {
-      log_rejection(++rejections.garbage, "evo/workers: a body that is not a WorkerStatus");
+      log_rejection(++counters.rejections.garbage,
+                    "evo/workers: a body that is not a WorkerStatus");
       return;
     }
     if (sample.job != job) {
-      log_rejection(++rejections.foreign, "evo/workers: a heartbeat for another job");
+      log_rejection(++counters.rejections.foreign, "evo/workers: a heartbeat for another job");
       return;
     }
     dispatcher.on_heartbeat(status->worker(), now);
-    if (dispatcher.workers().count(status->worker())) worker_status[status->worker()] = *status;
+    if (dispatcher.workers().count(status->worker())) workers.on_status(*status);
   });
 }
 
@@ -613,15 +400,16 @@ void Coordinator::Impl::handle_results(double now) {
     if (!sample.alive) return;
     auto result = transport::decode<proto::EvalResult>(sample);
     if (!result) {
-      log_rejection(++rejections.garbage, "evo/results: a body that is not an EvalResult");
+      log_rejection(++counters.rejections.garbage, "evo/results: a body that is not an EvalResult");
       return;
     }
     if (sample.job != job || result->job() != job) {
-      log_rejection(++rejections.foreign, "evo/results: a result for job '" + result->job() + "'");
+      log_rejection(++counters.rejections.foreign,
+                    "evo/results: a result for job '" + result->job() + "'");
       return;
     }
     if (result->incarnation() != incarnation) {
-      ++rejections.stale;  // an earlier coordinator's task: its lease died with it
+      ++counters.rejections.stale;  // an earlier coordinator's task: its lease died with it
       return;
     }
     apply(*result, now);
@@ -638,19 +426,19 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
     if (dispatcher.answered_after_reissue(result.task_id())) {
       // Expected: the task was re-issued (its first lessee left, restarted or was late) and
       // one of its two lessees answered first. The evaluation is wasted, nothing is lost.
-      ++rejections.late;
+      ++counters.rejections.late;
       spdlog::debug("evo/results: task {} from {}: already answered after its re-issue",
                     result.task_id(), result.worker());
       return;
     }
-    log_rejection(++rejections.duplicates,
+    log_rejection(++counters.rejections.duplicates,
                   "evo/results: task " + std::to_string(result.task_id()) +
                       " is not outstanding (a duplicate or stale result)");
     return;
   }
   double fitness = objective.internal(result.fitness());
   if (result.failed()) {
-    ++failed_attempts;
+    ++counters.failed_attempts;
     spdlog::warn("task {} failed on {}: {}", result.task_id(), result.worker(),
                  result.error().substr(0, 300));
     const std::uint32_t max_attempts =
@@ -659,19 +447,16 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
       dispatcher.retry(std::move(*entry));
       return;
     }
-    ++failed_evaluations;
+    ++counters.failed_evaluations;
     fitness = -std::numeric_limits<double>::infinity();
   }
-  if (!std::isfinite(fitness)) ++invalid_fitness;
+  if (!std::isfinite(fitness)) ++counters.invalid_fitness;
   if (model->tell(result.task_id(), fitness) != algorithms::TellOutcome::kApplied) {
-    ++rejections.duplicates;
+    ++counters.rejections.duplicates;
     return;
   }
-  if (const auto key = reuse_keys.find(result.task_id()); key != reuse_keys.end()) {
-    if (!result.failed()) reuse->insert(key->second, fitness);
-    reuse_keys.erase(key);
-  }
-  ++applied_by_worker[result.worker()];
+  reuse->on_result(result.task_id(), fitness, result.failed());
+  workers.count_applied(result.worker());
   if (!result.failed()) note_eval_cost(result.eval_seconds());
   after_tell(now);
 }
@@ -692,9 +477,7 @@ void Coordinator::Impl::note_eval_cost(double seconds) {
 // other shards) and is settled once every sibling has finished too and all the batches the
 // sibling says it sent here are applied; or after shard_settle_seconds (a dead sibling).
 bool Coordinator::Impl::shard_settled(double now) {
-  if (!shard_finished) {
-    shard_finished = true;
-    shard_finished_at = now;
+  if (links.finish(now)) {
     jobs_writer.dispose(job, 0);
     announcement_disposed = true;
     publish_status(proto::JobStatus::RUNNING);
@@ -705,28 +488,12 @@ bool Coordinator::Impl::shard_settled(double now) {
     for (std::uint32_t k = 0; k < shards; ++k) {
       if (k == shard || sample.job != transport::shard_job(spec.name(), k)) continue;
       auto status = transport::decode<proto::JobStatus>(sample);
-      if (status && status->job() == sample.job) sibling_status[k] = std::move(*status);
+      if (status && status->job() == sample.job) links.note_sibling(k, std::move(*status));
     }
   });
-  std::string waiting;
-  for (std::uint32_t k = 0; k < shards; ++k) {
-    if (k == shard) continue;
-    const auto it = sibling_status.find(k);
-    const bool over = it != sibling_status.end() &&
-                      (it->second.shard_finished() || it->second.state() != proto::JobStatus::RUNNING);
-    const std::uint64_t expected =
-        over && it->second.migrant_batches_sent_size() > static_cast<int>(shard)
-            ? it->second.migrant_batches_sent(static_cast<int>(shard))
-            : 0;
-    if (!over || batches_received[k] < expected) {
-      waiting += (waiting.empty() ? "" : ", ") + std::string("shard ") + std::to_string(k) +
-                 (over ? " (" + std::to_string(batches_received[k]) + " of " +
-                             std::to_string(expected) + " batches)"
-                       : " (still running)");
-    }
-  }
+  const std::string waiting = links.waiting_for();
   if (waiting.empty()) return true;
-  if (now - shard_finished_at > options.shard_settle_seconds) {
+  if (now - links.finished_at() > options.shard_settle_seconds) {
     spdlog::warn("job {}: stopped waiting for {} after {:.0f} s", job, waiting,
                  options.shard_settle_seconds);
     return true;
@@ -739,74 +506,29 @@ void Coordinator::Impl::handle_migrants() {
   migrants_reader->take([&](const transport::Sample& sample) {
     if (!sample.alive) return;
     auto batch = transport::decode<proto::MigrantBatch>(sample);
-    auto reject = [&](const std::string& why) {
-      ++batches_rejected;
-      log_rejection(++rejections.garbage, "evo/migrants: " + why);
-    };
-    if (!batch) return reject("a body that is not a MigrantBatch");
-    if (batch->job() != spec.name() || sample.job != spec.name()) {
-      ++rejections.foreign;
+    if (!batch) {
+      links.reject();
+      log_rejection(++counters.rejections.garbage,
+                    "evo/migrants: a body that is not a MigrantBatch");
       return;
     }
-    if (batch->from_shard() == shard) return;  // our own batches, seen by our own reader
-    if (!model->owns(batch->to_deme())) return;  // for another shard
-    if (batch->from_deme() >= model->deme_count() || model->owns(batch->from_deme()) ||
-        batch->from_deme() % shards != batch->from_shard() || batch->from_shard() >= shards) {
-      return reject("a batch from deme " + std::to_string(batch->from_deme()) + " of shard " +
-                    std::to_string(batch->from_shard()) + " that cannot be");
+    std::string why;
+    switch (links.take(std::move(*batch), sample.job, *model, &why)) {
+      case ShardLinks::Taken::kForeign:
+        ++counters.rejections.foreign;
+        break;
+      case ShardLinks::Taken::kRejected:
+        log_rejection(++counters.rejections.garbage, "evo/migrants: " + why);
+        break;
+      case ShardLinks::Taken::kWaiting:
+      case ShardLinks::Taken::kIgnored:
+        break;
     }
-    if (batch->genomes_size() != batch->fitness_size() || batch->sequence() == 0) {
-      return reject("a batch with " + std::to_string(batch->genomes_size()) + " genomes and " +
-                    std::to_string(batch->fitness_size()) + " fitnesses");
-    }
-    waiting_batches.push_back(std::move(*batch));
   });
-  apply_waiting_migrants();
-}
-
-// Applies waiting batches in arrival order; a batch whose deme cannot take migrants yet
-// holds back the later batches of its link.
-void Coordinator::Impl::apply_waiting_migrants() {
-  std::set<std::uint64_t> held;
-  for (auto it = waiting_batches.begin(); it != waiting_batches.end();) {
-    const proto::MigrantBatch& batch = *it;
-    const std::uint64_t key = link_key(batch.from_deme(), batch.to_deme());
-    MigrantLink& link = links[key];
-    if (batch.sequence() <= link.applied) {
-      ++batches_duplicate;  // applied before (a restarted sender, or a replay to a restart)
-      it = waiting_batches.erase(it);
-      continue;
-    }
-    if (held.count(key)) {
-      ++it;
-      continue;
-    }
-    std::vector<algorithms::Individual> migrants;
-    migrants.reserve(static_cast<std::size_t>(batch.genomes_size()));
-    for (int i = 0; i < batch.genomes_size(); ++i) {
-      migrants.push_back({batch.genomes(i), batch.fitness(i)});
-    }
-    std::size_t accepted = 0;
-    try {
-      accepted = model->immigrate(batch.from_deme(), batch.to_deme(), migrants);
-    } catch (const InvalidInput& error) {
-      ++batches_rejected;
-      log_rejection(++rejections.garbage,
-                    std::string("evo/migrants: a batch whose migrants do not fit: ") + error.what());
-      it = waiting_batches.erase(it);
-      continue;
-    }
-    if (accepted == 0) {  // batches are never empty: the deme cannot take them yet
-      held.insert(key);
-      ++it;
-      continue;
-    }
-    remote_migrants_in += accepted;
-    batches_lost += batch.sequence() - link.applied - 1;
-    link.applied = batch.sequence();
-    ++batches_received[batch.from_shard()];
-    it = waiting_batches.erase(it);
-  }
+  std::vector<std::string> misfits;
+  links.apply_waiting(*model, &misfits);
+  for (const std::string& why : misfits)
+    log_rejection(++counters.rejections.garbage, "evo/migrants: " + why);
   publish_migrations();
 }
 
@@ -830,28 +552,17 @@ void Coordinator::Impl::publish_migrations() {
 
 void Coordinator::Impl::after_tell(double now) {
   for (auto& outbound : model->take_outbound()) {
-    MigrantLink& link = links[link_key(outbound.from_deme, outbound.to_deme)];
-    proto::MigrantBatch batch;
-    batch.set_job(spec.name());
-    batch.set_from_shard(shard);
-    batch.set_from_deme(outbound.from_deme);
-    batch.set_to_deme(outbound.to_deme);
-    batch.set_sequence(++link.sent);
-    batch.set_evaluations(outbound.evaluations);
-    for (auto& migrant : outbound.migrants) {
-      *batch.add_genomes() = std::move(migrant.genome);
-      batch.add_fitness(migrant.fitness);
-    }
-    migrants_writer->write(spec.name(), link_key(outbound.from_deme, outbound.to_deme), batch);
-    ++batches_sent[outbound.to_deme % shards];
+    const std::uint64_t key = ShardLinks::link_key(outbound.from_deme, outbound.to_deme);
+    migrants_writer->write(spec.name(), key, links.send(std::move(outbound)));
   }
   publish_migrations();
   const std::uint64_t evaluations = model->evaluations();
   if (next_stats_at > 0 && evaluations >= next_stats_at) {
     folder->append_stats(evaluations, objective.user(model->stats()));
     last_stats_row = evaluations;
-    const std::uint64_t every =
-        spec.stats_every() > 0 ? spec.stats_every() : std::max<std::uint64_t>(1, spec.demes().size());
+    const std::uint64_t every = spec.stats_every() > 0
+                                    ? spec.stats_every()
+                                    : std::max<std::uint64_t>(1, spec.demes().size());
     while (next_stats_at <= evaluations) next_stats_at += every;
   }
   if (const auto best = model->best(); best && best->second.fitness > best_published &&
@@ -868,11 +579,7 @@ void Coordinator::Impl::after_tell(double now) {
       model->stop();
     }
   }
-  if (next_checkpoint_at > 0 && evaluations >= next_checkpoint_at) {
-    checkpoint(now);
-    const std::uint64_t every = spec.checkpoint().every_evaluations();
-    while (next_checkpoint_at <= evaluations) next_checkpoint_at += every;
-  }
+  if (checkpointer.due_after_result(evaluations)) checkpoint(now);
 }
 
 void Coordinator::Impl::refill(double now) {
@@ -884,7 +591,8 @@ void Coordinator::Impl::refill(double now) {
     const auto channel = task_writers.find(name);
     if (channel == task_writers.end()) continue;
     if (!channel->second.matched) channel->second.matched = channel->second.writer->matched() > 0;
-    if (channel->second.matched) ready.push_back(&channel->first);  // stable: leases edit with_capacity()
+    // The names, not with_capacity() itself: the leases below edit it.
+    if (channel->second.matched) ready.push_back(&channel->first);
   }
   bool progress = true;
   while (progress) {
@@ -910,34 +618,16 @@ void Coordinator::Impl::refill(double now) {
 }
 
 // dispatch.reuse_identical: a task whose genome was evaluated recently is told that result at
-// once (true); otherwise its key is kept until its result comes back (false).
+// once (true); otherwise it goes to a worker (false).
 bool Coordinator::Impl::answer_from_cache(const algorithms::Task& task, double now) {
-  if (!reuse) return false;
-  const ResultCache::Key key = reuse_key(task.genome);
-  const std::optional<double> fitness = reuse->find(key);
-  if (!fitness) {
-    reuse_keys.emplace(task.id, key);
-    return false;
-  }
-  if (!std::isfinite(*fitness)) ++invalid_fitness;
+  const std::optional<double> fitness = reuse->answer(task);
+  if (!fitness) return false;
+  if (!std::isfinite(*fitness)) ++counters.invalid_fitness;
   if (model->tell(task.id, *fitness) == algorithms::TellOutcome::kApplied) {
-    ++reused;
+    ++counters.reused;
     after_tell(now);
   }
   return true;
-}
-
-// The genome's key for dispatch.reuse_identical: of its canonical form when the problem has
-// one (LGP: the effective programs, so a child that differs from an evaluated genome only in
-// introns is answered too), else of the genome itself.
-ResultCache::Key Coordinator::Impl::reuse_key(const proto::Genome& genome) const {
-  proto::Genome canonical;
-  try {
-    if (problem->canonical(genome, canonical)) return ResultCache::key_of(canonical);
-  } catch (const InvalidInput&) {
-    // Not a genome of the problem: a worker evaluates it, rejects it and says why.
-  }
-  return ResultCache::key_of(genome);
 }
 
 void Coordinator::Impl::send(const Dispatcher::Entry& entry) {
@@ -957,8 +647,7 @@ void Coordinator::Impl::send(const Dispatcher::Entry& entry) {
 void Coordinator::Impl::lose_worker(const std::string& name, const char* why) {
   const std::size_t requeued = dispatcher.release_worker(name);
   const bool had_writer = task_writers.erase(name) > 0;
-  worker_status.erase(name);
-  heartbeat_period.erase(name);
+  workers.forget(name);
   if (had_writer || requeued > 0) {
     spdlog::info("worker {} {}: {} tasks re-issued", name, why, requeued);
   }
@@ -969,24 +658,16 @@ void Coordinator::Impl::timers(double now) {
   for (auto& failed : dispatcher.expire(now, &requeued)) {
     spdlog::warn("task {} gave no result in {} attempts: fitness -inf", failed.task.id,
                  failed.attempt + 1);
-    ++invalid_fitness;
-    ++failed_evaluations;
-    reuse_keys.erase(failed.task.id);
+    ++counters.invalid_fitness;
+    ++counters.failed_evaluations;
+    reuse->forget(failed.task.id);
     if (model->tell(failed.task.id, -std::numeric_limits<double>::infinity()) ==
         algorithms::TellOutcome::kApplied) {
       after_tell(now);
     }
   }
   if (requeued > 0) spdlog::info("{} leases expired: re-issued", requeued);
-  for (const auto& name : dispatcher.silent_workers(now, kWorkerSilenceSeconds)) {
-    // A worker with a slower heartbeat (evo worker --heartbeat) is given three of its periods.
-    const auto period = heartbeat_period.find(name);
-    const auto seen = dispatcher.last_seen(name);
-    if (period != heartbeat_period.end() && seen && now - *seen < 3.0 * period->second + 1.0) {
-      continue;
-    }
-    lose_worker(name, "silent");
-  }
+  for (const auto& name : workers.to_give_up(dispatcher, now)) lose_worker(name, "silent");
   const double wall_budget = spec.budget().wall_seconds();
   if (wall_budget > 0 && wall_seconds(now) >= wall_budget && !stopping) {
     stopping = true;
@@ -994,12 +675,7 @@ void Coordinator::Impl::timers(double now) {
     stop_reason = "wall_time";
     model->stop();
   }
-  const double every_seconds = spec.checkpoint().every_seconds() > 0
-                                   ? spec.checkpoint().every_seconds()
-                                   : (spec.checkpoint().every_evaluations() > 0
-                                          ? 0.0
-                                          : kDefaultCheckpointSeconds);
-  if (every_seconds > 0 && now - last_checkpoint >= every_seconds) checkpoint(now);
+  if (checkpointer.due_at(now)) checkpoint(now);
   if (now >= next_worker_rows) {
     // Every 2 s at first, then at most one row per worker per minute: a week-long job with
     // 200 workers writes ~300 000 rows a day.
@@ -1015,64 +691,37 @@ void Coordinator::Impl::timers(double now) {
 }
 
 void Coordinator::Impl::write_worker_rows(double now) {
-  for (const auto& [name, status] : worker_status) {
-    const auto applied = applied_by_worker.find(name);
-    folder->append_worker(wall_seconds(now), status,
-                          applied == applied_by_worker.end() ? 0 : applied->second);
+  for (const auto& [name, status] : workers.statuses()) {
+    folder->append_worker(wall_seconds(now), status, workers.applied(name));
   }
 }
 
 void Coordinator::Impl::publish_stats(double now) {
   const std::uint64_t evaluations = model->evaluations();
-  if (now - rate_time >= 0.5 || rate_time == 0.0) {
-    if (rate_time > 0.0) {
-      rate = static_cast<double>(evaluations - rate_evaluations) / (now - rate_time);
-    }
-    rate_evaluations = evaluations;
-    rate_time = now;
-  }
-  const std::uint64_t budget = spec.budget().evaluations();
-  const double eta = (budget > 0 && rate > 0) ? static_cast<double>(budget - std::min(budget, evaluations)) / rate : -1.0;
+  rate.update(now, evaluations);
+  const auto best = model->best();
+  const Progress progress{wall_seconds(now),
+                          evaluations,
+                          rate.rate(),
+                          rate.eta(spec.budget().evaluations(), evaluations),
+                          dispatcher.workers().size(),
+                          dispatcher.outstanding(),
+                          best ? objective.user(best->second.fitness) : std::nan("")};
   proto::StatsSample sample;
   sample.set_job(job);
   sample.set_evaluations(evaluations);
-  sample.set_wall_seconds(wall_seconds(now));
-  sample.set_evals_per_second(rate);
-  sample.set_eta_seconds(eta);
+  sample.set_wall_seconds(progress.wall_seconds);
+  sample.set_evals_per_second(progress.evals_per_second);
+  sample.set_eta_seconds(progress.eta_seconds);
   for (auto& deme : objective.user(model->stats())) *sample.add_demes() = std::move(deme);
-  for (const auto& [name, status] : worker_status) {
+  for (const auto& [name, status] : workers.statuses()) {
     if (sample.workers_size() >= static_cast<int>(kRelayedWorkers)) break;
     *sample.add_workers() = status;
   }
   stats_writer.write(job, 0, sample);
-
-  std::ostringstream line;
-  line << "{\"wall_seconds\":" << format_double(wall_seconds(now), true)
-       << ",\"evaluations\":" << evaluations << ",\"evals_per_second\":"
-       << format_double(rate, true) << ",\"eta_seconds\":" << format_double(eta, true)
-       << ",\"workers\":" << dispatcher.workers().size()
-       << ",\"outstanding\":" << dispatcher.outstanding() << ",\"best\":";
-  const auto best = model->best();
-  line << format_double(best ? objective.user(best->second.fitness) : std::nan(""), true) << "}";
-  folder->append_progress(line.str());
-
+  folder->append_progress(progress_json(progress));
   if (options.progress_log) {
-    std::ostringstream text;
-    text << job << ": " << evaluations;
-    if (budget > 0) {
-      text << "/" << budget << " ("
-           << std::round(1000.0 * static_cast<double>(evaluations) / static_cast<double>(budget)) / 10.0
-           << "%)";
-    }
-    text << " " << std::lround(rate) << " ev/s";
-    if (eta >= 0) text << " ETA " << std::lround(eta) << " s";
-    text << " | workers " << dispatcher.workers().size() << " |";
-    for (const auto& deme : sample.demes()) {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, " d%u %.4g/%.4g", deme.deme(), deme.best(), deme.mean());
-      text << buf;
-    }
-    spdlog::info("{}", text.str());
+    spdlog::info("{}", progress_text(job, progress, spec.budget().evaluations(), sample.demes()));
   }
 }
 
@@ -1100,24 +749,17 @@ proto::JobStatus Coordinator::Impl::make_status(proto::JobStatus::State state) c
   status.set_budget(spec.budget().evaluations());
   const auto best = model->best();
   status.set_best(best ? objective.user(best->second.fitness) : objective.worst());
-  status.set_failed_attempts(failed_attempts);
-  status.set_failed_evaluations(failed_evaluations);
   status.set_workers(static_cast<std::uint32_t>(dispatcher.workers().size()));
-  status.set_duplicates_dropped(rejections.duplicates);
-  status.set_late_results(rejections.late);
-  status.set_rejected_samples(rejections.garbage + rejections.foreign + rejections.bad_worker);
-  status.set_reissued(reissued_before + dispatcher.reissued());
-  status.set_invalid_fitness(invalid_fitness);
-  status.set_reused(reused);
+  counters.report(status, dispatcher.reissued());
   status.set_mean_eval_seconds(mean_eval_seconds);
   status.set_holding_cap(dispatcher.holding_cap());
   status.set_stop_reason(stop_reason);
-  status.set_resumed_from(resumed_from);
-  status.set_redone(redone);
+  status.set_resumed_from(checkpointer.resumed_from());
+  status.set_redone(checkpointer.redone());
   status.set_wall_seconds(wall_seconds(seconds_since(started)));
   if (shards > 1) {
-    for (const std::uint64_t sent : batches_sent) status.add_migrant_batches_sent(sent);
-    status.set_shard_finished(shard_finished);
+    for (const std::uint64_t sent : links.sent_per_shard()) status.add_migrant_batches_sent(sent);
+    status.set_shard_finished(links.finished());
   }
   return status;
 }
@@ -1134,90 +776,52 @@ void Coordinator::Impl::checkpoint(double now) {
   checkpoint.set_migration_sequence(migration_sequence);
   checkpoint.set_next_stats_at(next_stats_at);
   checkpoint.set_wall_seconds(wall_seconds(now));
-  checkpoint.set_duplicates_dropped(rejections.duplicates);
-  checkpoint.set_late_results(rejections.late);
-  checkpoint.set_failed_attempts(failed_attempts);
-  checkpoint.set_failed_evaluations(failed_evaluations);
-  checkpoint.set_rejected_samples(rejections.garbage);
-  checkpoint.set_reissued(reissued_before + dispatcher.reissued());
-  checkpoint.set_redone_total(redone_total);
-  checkpoint.set_resumes(resumes);
+  counters.save(checkpoint, dispatcher.reissued());
+  checkpointer.fill(checkpoint);
   checkpoint.set_shard(shard);
-  if (reuse) reuse->save(*checkpoint.mutable_reuse());
-  checkpoint.set_reused(reused);
-  for (const auto& [key, link] : links) {
-    proto::MigrantLinkState& saved = *checkpoint.add_migrant_links();
-    saved.set_from_deme(static_cast<std::uint32_t>(key >> 32));
-    saved.set_to_deme(static_cast<std::uint32_t>(key & 0xffffffffu));
-    saved.set_sent_sequence(link.sent);
-    saved.set_applied_sequence(link.applied);
-  }
-  for (const std::uint64_t sent : batches_sent) checkpoint.add_migrant_batches_sent(sent);
-  for (const std::uint64_t received : batches_received) {
-    checkpoint.add_migrant_batches_received(received);
-  }
+  reuse->save(checkpoint);
+  links.save(checkpoint);
   folder->write_checkpoint(std::move(checkpoint));
-  last_checkpoint = now;
+  checkpointer.written(now);
   // A progress line at every checkpoint: what a resume reads to count the work redone.
-  folder->append_progress("{\"checkpoint\":true,\"evaluations\":" +
-                          std::to_string(model->evaluations()) + "}");
+  folder->append_progress(checkpoint_progress_json(model->evaluations()));
 }
 
-std::string Coordinator::Impl::summary_json(const proto::JobStatus& status) const {
-  std::ostringstream out;
+proto::RunSummary Coordinator::Impl::summary(const proto::JobStatus& status) const {
+  auto count = [](std::uint64_t n) { return static_cast<double>(n); };
+  proto::RunSummary out;
   const auto best = model->best();
-  out << "{\n  \"job\": \"" << job << "\",\n  \"problem\": \"" << spec.problem().name()
-      << "\",\n  \"state\": \"" << proto::JobStatus::State_Name(status.state())
-      << "\",\n  \"stop_reason\": \"" << stop_reason << "\",\n  \"evaluations\": "
-      << status.evaluations() << ",\n  \"budget\": " << status.budget()
-      << ",\n  \"best\": " << format_double(status.best(), true)
-      << ",\n  \"best_deme\": " << (best ? static_cast<int>(best->first) : -1)
-      << ",\n  \"wall_seconds\": " << format_double(status.wall_seconds(), true)
-      << ",\n  \"migrations\": " << migration_sequence
-      << ",\n  \"reissued\": " << status.reissued()
-      << ",\n  \"duplicates_dropped\": " << rejections.duplicates
-      << ",\n  \"late_results\": " << rejections.late
-      << ",\n  \"rejected_garbage\": " << rejections.garbage
-      << ",\n  \"rejected_foreign\": " << rejections.foreign
-      << ",\n  \"rejected_stale\": " << rejections.stale
-      << ",\n  \"rejected_bad_worker\": " << rejections.bad_worker
-      << ",\n  \"invalid_fitness\": " << invalid_fitness
-      << ",\n  \"failed_attempts\": " << failed_attempts
-      << ",\n  \"failed_evaluations\": " << failed_evaluations
-      << ",\n  \"minimize\": " << (objective.minimize() ? "true" : "false")
-      << ",\n  \"reused\": " << reused
-      << ",\n  \"resumes\": " << resumes << ",\n  \"resumed_from\": " << resumed_from
-      << ",\n  \"redone\": " << redone << ",\n  \"redone_total\": " << redone_total
-      << ",\n  \"shard\": " << shard << ",\n  \"shards\": " << shards
-      << ",\n  \"migrant_batches_sent\": " << sum(batches_sent)
-      << ",\n  \"migrant_batches_received\": " << sum(batches_received)
-      << ",\n  \"migrant_batches_duplicate\": " << batches_duplicate
-      << ",\n  \"migrant_batches_lost\": " << batches_lost
-      << ",\n  \"migrant_batches_rejected\": " << batches_rejected
-      << ",\n  \"remote_migrants_in\": " << remote_migrants_in
-      << ",\n  \"applied_by_worker\": {";
-  bool first_worker = true;
-  for (const auto& [name, applied] : applied_by_worker) {
-    // Names come from the network: anything but [A-Za-z0-9._-] is written as '_'.
-    std::string safe = name;
-    for (char& c : safe) {
-      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-') c = '_';
-    }
-    out << (first_worker ? "" : ", ") << "\"" << safe << "\": " << applied;
-    first_worker = false;
+  out.set_job(job);
+  out.set_problem(spec.problem().name());
+  out.set_state(status.state());
+  out.set_stop_reason(stop_reason);
+  out.set_evaluations(count(status.evaluations()));
+  out.set_budget(count(status.budget()));
+  set_number_or_null(out.mutable_best(), status.best());
+  out.set_best_deme(best ? static_cast<int>(best->first) : -1);
+  out.set_wall_seconds(status.wall_seconds());
+  out.set_migrations(count(migration_sequence));
+  out.set_reissued(count(status.reissued()));
+  counters.report(out);
+  out.set_minimize(objective.minimize());
+  out.set_resumes(checkpointer.resumes());
+  out.set_resumed_from(count(checkpointer.resumed_from()));
+  out.set_redone(count(checkpointer.redone()));
+  out.set_redone_total(count(checkpointer.redone_total()));
+  out.set_shard(shard);
+  out.set_shards(shards);
+  out.set_migrant_batches_sent(count(links.sent()));
+  out.set_migrant_batches_received(count(links.received()));
+  out.set_migrant_batches_duplicate(count(links.duplicates()));
+  out.set_migrant_batches_lost(count(links.lost()));
+  out.set_migrant_batches_rejected(count(links.rejected()));
+  out.set_remote_migrants_in(count(links.migrants_in()));
+  out.mutable_applied_by_worker();  // present (an empty object) when no result was applied
+  for (const auto& [name, applied] : workers.applied_by_worker()) {
+    add_applied_by_worker(out, name, applied);
   }
-  out << "},\n  \"demes\": [";
-  const auto stats = objective.user(model->stats());
-  for (std::size_t i = 0; i < stats.size(); ++i) {
-    out << (i ? ", " : "") << "{\"deme\": " << stats[i].deme()
-        << ", \"evaluations\": " << stats[i].evaluations()
-        << ", \"best\": " << format_double(stats[i].best(), true)
-        << ", \"mean\": " << format_double(stats[i].mean(), true)
-        << ", \"barrier_waits\": " << stats[i].barrier_waits()
-        << ", \"migrations_in\": " << stats[i].migrations_in() << "}";
-  }
-  out << "]\n}\n";
-  return out.str();
+  for (const auto& deme : objective.user(model->stats())) add_deme(out, deme);
+  return out;
 }
 
 Coordinator::Coordinator(CoordinatorOptions options)
@@ -1232,6 +836,6 @@ void Coordinator::stop() {
   impl_->waiter.wake();
 }
 
-const Rejections& Coordinator::rejections() const { return impl_->rejections; }
+const Rejections& Coordinator::rejections() const { return impl_->counters.rejections; }
 
 }  // namespace evo::coordinator
