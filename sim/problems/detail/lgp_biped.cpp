@@ -581,8 +581,8 @@ void read_common_lgp_biped_params(const LgpBipedGroups& groups, LgpBipedSettings
   settings.coast_stop = groups.stop.coast();
   settings.stall_progress = groups.stop.has_stall_progress() ? groups.stop.stall_progress() : 0.0;
   settings.heading_stop = groups.stop.has_heading() ? groups.stop.heading() : 0.0;
-  settings.options.obstacle_height_fraction = groups.obstacle_height_fraction;
-  settings.options.lift_spring_constant = groups.lift_spring_constant;
+  settings.options.obstacle_height_fraction = groups.setup.obstacle_height_fraction();
+  settings.options.lift_spring_constant = groups.setup.lift_spring_constant();
   settings.step_share = groups.step_share;
   settings.push_trials = groups.pushes.count();
   settings.push_impulse = groups.pushes.impulse();

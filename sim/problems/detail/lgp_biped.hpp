@@ -228,8 +228,7 @@ struct LgpBipedGroups {
   const proto::Pushes& pushes;
   const proto::LgpLengths& lengths;
   const proto::StartPose& start_pose;
-  double obstacle_height_fraction;
-  double lift_spring_constant;
+  const proto::LgpSetup& setup;
   double step_share;
 };
 
@@ -237,8 +236,8 @@ struct LgpBipedGroups {
 template <class Params>
 LgpBipedGroups lgp_biped_groups(const Params& params, std::string path) {
   return {std::move(path), params.model(), params.physics(), params.servos(), params.joints(),
-          params.stop(), params.pushes(), params.lengths(), params.start_pose(),
-          params.obstacle_height_fraction(), params.lift_spring_constant(), params.step_share()};
+          params.stop(), params.pushes(), params.lengths(), params.start_pose(), params.setup(),
+          params.step_share()};
 }
 
 /// Reads the groups into `settings`: the model, world, servos, held and welded joints, stop
