@@ -80,7 +80,8 @@ IslandModel::Impl::Impl(const proto::JobSpec& spec, const proto::GenomeSchema& s
                         std::uint32_t shard_index)
     : rng(spec.seed()), shard(shard_index) {
   const proto::DemeSpec& deme_spec = spec.demes();
-  const std::uint32_t count = deme_spec.count() == 0 ? 1 : deme_spec.count();
+  const std::uint32_t count = deme_spec.has_count() ? deme_spec.count() : 1;
+  if (count == 0) throw InvalidInput("demes.count: 0: at least 1 (unset: 1)");
   if (count > kMaxDemes) {
     throw InvalidInput("demes.count: " + std::to_string(count) + " exceeds " +
                        std::to_string(kMaxDemes));
@@ -91,7 +92,8 @@ IslandModel::Impl::Impl(const proto::JobSpec& spec, const proto::GenomeSchema& s
                        " exceeds demes.size " + std::to_string(deme_spec.size()));
   }
   const std::uint32_t tournament =
-      migration.tournament_size() == 0 ? kDefaultMigrationTournament : migration.tournament_size();
+      migration.has_tournament_size() ? migration.tournament_size() : kDefaultMigrationTournament;
+  if (tournament == 0) throw InvalidInput("migration.tournament_size: 0: at least 1 (unset: 2)");
   if (migration.tournament_size() > deme_spec.size()) {
     throw InvalidInput("migration.tournament_size: " + std::to_string(tournament) +
                        " exceeds demes.size " + std::to_string(deme_spec.size()));

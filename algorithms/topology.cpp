@@ -38,9 +38,15 @@ const TopologyRegistry& TopologyRegistry::builtin() {
                 return std::make_unique<const BidirectionalRingTopology>(count);
               });
     built.add(TorusTopology::kName, [](const proto::MigrationSpec& spec, std::uint32_t count) {
+      if (spec.has_torus_rows() && spec.torus_rows() == 0) {
+        throw InvalidInput("migration.torus_rows: 0: at least 1 (unset: the rows closest to a square)");
+      }
       return std::make_unique<const TorusTopology>(count, spec.torus_rows());
     });
     built.add(RandomKTopology::kName, [](const proto::MigrationSpec& spec, std::uint32_t count) {
+      if (spec.has_random_k() && spec.random_k() == 0) {
+        throw InvalidInput("migration.random_k: 0: at least 1 (unset: 1)");
+      }
       return std::make_unique<const RandomKTopology>(count, spec.random_k());
     });
     built.add(FullyConnectedTopology::kName, [](const proto::MigrationSpec&, std::uint32_t count) {

@@ -260,7 +260,7 @@ int validate_command(int argc, char** argv) {
       const auto job = coordinator::load_job(path, sim::process_problems());
       std::printf("%s: ok: job %s, problem %s, %u demes of %u, budget %llu evaluations\n",
                   path.c_str(), job.spec.name().c_str(), job.spec.problem().name().c_str(),
-                  std::max(1u, job.spec.demes().count()), job.spec.demes().size(),
+                  job.spec.demes().has_count() ? job.spec.demes().count() : 1u, job.spec.demes().size(),
                   static_cast<unsigned long long>(job.spec.budget().evaluations()));
     } catch (const InvalidInput& error) {
       std::fprintf(stderr, "%s\n", error.what());

@@ -20,10 +20,10 @@ bool raises_only_the_evaluation_budget(const proto::JobSpec& saved, const proto:
 }
 
 Checkpointer::Checkpointer(const proto::CheckpointSpec& spec)
-    : every_evaluations_(spec.every_evaluations()),
-      every_seconds_(spec.every_seconds() > 0
+    : every_evaluations_(spec.has_every_evaluations() ? spec.every_evaluations() : 0),
+      every_seconds_(spec.has_every_seconds()
                          ? spec.every_seconds()
-                         : (spec.every_evaluations() > 0 ? 0.0 : kDefaultCheckpointSeconds)) {}
+                         : (spec.has_every_evaluations() ? 0.0 : kDefaultCheckpointSeconds)) {}
 
 Checkpointer::Resumable Checkpointer::read_for_resume(const std::filesystem::path& run_dir,
                                                       const proto::JobSpec& spec,

@@ -162,9 +162,9 @@ Coordinator::Impl::Impl(CoordinatorOptions opts)
       job(dds_job_id(options.spec, options.shard)),
       shards(std::max<std::uint32_t>(1, spec.sharding().shards())),
       shard(options.shard),
-      dispatcher(spec.dispatch().lease_seconds() > 0 ? spec.dispatch().lease_seconds()
+      dispatcher(spec.dispatch().has_lease_seconds() ? spec.dispatch().lease_seconds()
                                                      : kDefaultLeaseSeconds,
-                 spec.dispatch().max_attempts() > 0 ? spec.dispatch().max_attempts()
+                 spec.dispatch().has_max_attempts() ? spec.dispatch().max_attempts()
                                                     : kDefaultMaxAttempts),
       incarnation(new_incarnation()),
       jobs_writer(participant, Topic::kJobs, transport::global_partition()),
@@ -202,7 +202,7 @@ void Coordinator::Impl::start() {
   require_reuse_allowed(spec, *problem);
   reuse.emplace(spec.dispatch(), *problem);
   const std::uint64_t stats_every =
-      spec.stats_every() > 0 ? spec.stats_every() : std::max<std::uint64_t>(1, spec.demes().size());
+      spec.has_stats_every() ? spec.stats_every() : std::max<std::uint64_t>(1, spec.demes().size());
   if (options.resume) {
     const auto [checkpoint, same_job] =
         Checkpointer::read_for_resume(options.run_dir, spec, shard, job);
@@ -258,7 +258,7 @@ void Coordinator::Impl::start() {
 proto::JobStatus Coordinator::Impl::run() {
   started = std::chrono::steady_clock::now();
   start();
-  const double lease_seconds = spec.dispatch().lease_seconds() > 0
+  const double lease_seconds = spec.dispatch().has_lease_seconds()
                                    ? spec.dispatch().lease_seconds()
                                    : kDefaultLeaseSeconds;
   proto::JobStatus::State final_state = proto::JobStatus::DONE;
@@ -442,7 +442,7 @@ void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
     spdlog::warn("task {} failed on {}: {}", result.task_id(), result.worker(),
                  result.error().substr(0, 300));
     const std::uint32_t max_attempts =
-        spec.dispatch().max_attempts() > 0 ? spec.dispatch().max_attempts() : kDefaultMaxAttempts;
+        spec.dispatch().has_max_attempts() ? spec.dispatch().max_attempts() : kDefaultMaxAttempts;
     if (entry->attempt + 1 < max_attempts) {
       dispatcher.retry(std::move(*entry));
       return;
@@ -468,8 +468,8 @@ void Coordinator::Impl::note_eval_cost(double seconds) {
   const double weight =
       std::max(kEvalCostWeight, 1.0 / static_cast<double>(eval_cost_samples));
   mean_eval_seconds += weight * (seconds - mean_eval_seconds);
-  const double hold = spec.dispatch().hold_seconds() == 0.0 ? kDefaultHoldSeconds
-                                                            : spec.dispatch().hold_seconds();
+  const double hold = spec.dispatch().has_hold_seconds() ? spec.dispatch().hold_seconds()
+                                                         : kDefaultHoldSeconds;
   dispatcher.set_holding_cap(holding_cap(mean_eval_seconds, hold));
 }
 
@@ -560,7 +560,7 @@ void Coordinator::Impl::after_tell(double now) {
   if (next_stats_at > 0 && evaluations >= next_stats_at) {
     folder->append_stats(evaluations, objective.user(model->stats()));
     last_stats_row = evaluations;
-    const std::uint64_t every = spec.stats_every() > 0
+    const std::uint64_t every = spec.has_stats_every()
                                     ? spec.stats_every()
                                     : std::max<std::uint64_t>(1, spec.demes().size());
     while (next_stats_at <= evaluations) next_stats_at += every;

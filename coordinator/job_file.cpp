@@ -461,8 +461,24 @@ proto::GenomeSchema validate_job(const proto::JobSpec& spec,
     throw InvalidInput(
         "budget: the job would never stop: set evaluations, wall_seconds or target_fitness");
   }
-  require_non_negative(spec.checkpoint().every_seconds(), "checkpoint.every_seconds");
-  require_non_negative(spec.dispatch().lease_seconds(), "dispatch.lease_seconds");
+  // Fields whose absence picks their default: a value they are given must be one they can hold.
+  const auto positive = [](bool has, double value, const std::string& field, const std::string& unset) {
+    if (has && !(std::isfinite(value) && value > 0.0)) {
+      std::ostringstream text;
+      text << field << ": " << value << " must be above 0 (leave it unset for " << unset << ")";
+      throw InvalidInput(text.str());
+    }
+  };
+  const auto& checkpoint = spec.checkpoint();
+  positive(checkpoint.has_every_seconds(), checkpoint.every_seconds(), "checkpoint.every_seconds",
+           "checkpoints by evaluations only, or every 10 s when every_evaluations is unset too");
+  positive(checkpoint.has_every_evaluations(), static_cast<double>(checkpoint.every_evaluations()),
+           "checkpoint.every_evaluations", "checkpoints by time only");
+  const auto& dispatch = spec.dispatch();
+  positive(dispatch.has_lease_seconds(), dispatch.lease_seconds(), "dispatch.lease_seconds", "60 s");
+  positive(dispatch.has_max_attempts(), dispatch.max_attempts(), "dispatch.max_attempts", "5");
+  positive(dispatch.has_reuse_capacity(), dispatch.reuse_capacity(), "dispatch.reuse_capacity", "65 536");
+  positive(spec.has_stats_every(), static_cast<double>(spec.stats_every()), "stats_every", "the deme size");
   if (!std::isfinite(spec.dispatch().hold_seconds())) {
     throw InvalidInput("dispatch.hold_seconds: " + std::to_string(spec.dispatch().hold_seconds()) +
                        " is not finite");

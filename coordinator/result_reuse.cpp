@@ -7,7 +7,7 @@ namespace evo::coordinator {
 ResultReuse::ResultReuse(const proto::DispatchSpec& dispatch, const algorithms::Problem& problem)
     : problem_(problem) {
   if (dispatch.reuse_identical()) {
-    cache_.emplace(dispatch.reuse_capacity() > 0 ? dispatch.reuse_capacity()
+    cache_.emplace(dispatch.has_reuse_capacity() ? dispatch.reuse_capacity()
                                                  : kDefaultReuseCapacity);
   }
 }

@@ -44,15 +44,17 @@ GenerationalEngine::GenerationalEngine(const proto::DemeSpec& spec,
     throw InvalidInput("demes.size: " + std::to_string(size_) + " is below " +
                        std::to_string(kMinimumSize) + ", the minimum for generational");
   }
-  tournament_size_ =
-      engine.tournament_size() == 0 ? kDefaultTournamentSize : engine.tournament_size();
+  tournament_size_ = engine.has_tournament_size() ? engine.tournament_size() : kDefaultTournamentSize;
+  if (tournament_size_ == 0) {
+    throw InvalidInput(std::string(kSpecPath) + "tournament_size: 0: at least 1 (unset: " +
+                       std::to_string(kDefaultTournamentSize) + ")");
+  }
   if (tournament_size_ > size_) {
     throw InvalidInput(std::string(kSpecPath) + "tournament_size: " +
                        std::to_string(tournament_size_) + " exceeds demes.size " +
                        std::to_string(size_));
   }
-  p_best_ = checked_probability(engine.p_best(), "p_best");
-  if (p_best_ == 0.0) p_best_ = 1.0;
+  p_best_ = engine.has_p_best() ? checked_probability(engine.p_best(), "p_best") : 1.0;
   crossover_probability_ =
       checked_probability(engine.crossover_probability(), "crossover_probability");
   mutation_probability_ =

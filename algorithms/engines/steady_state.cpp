@@ -36,7 +36,8 @@ SteadyStateEngine::SteadyStateEngine(const proto::DemeSpec& spec,
                        std::to_string(engine.variant()));
   }
   variant_ = engine.variant();
-  in_flight_ = engine.in_flight() == 0 ? 1 : engine.in_flight();
+  in_flight_ = engine.has_in_flight() ? engine.in_flight() : 1;
+  if (in_flight_ == 0) throw InvalidInput(std::string(kSpecPath) + "in_flight: 0: at least 1 (unset: 1)");
   if (static_cast<std::uint64_t>(in_flight_) * kMinimumSize > spec.size()) {
     throw InvalidInput(std::string(kSpecPath) + "in_flight: " + std::to_string(in_flight_) +
                        " tournaments need " + std::to_string(std::uint64_t{in_flight_} * 4) +

@@ -18,12 +18,14 @@ std::string format_number(double value) {
 }
 
 // Reads a [0, 1] fraction where 0 means `fallback`.
-double fraction_or(double value, double fallback, const char* field) {
+// A fraction the job may set (`has`), else `fallback`.
+double fraction_or(bool has, double value, double fallback, const char* field) {
+  if (!has) return fallback;
   if (!std::isfinite(value) || value < 0.0 || value > 1.0) {
     throw InvalidInput(std::string(kVariationPath) + field + ": " + format_number(value) +
                        " is outside [0, 1]");
   }
-  return value == 0.0 ? fallback : value;
+  return value;
 }
 
 }  // namespace
@@ -72,14 +74,15 @@ VectorRepresentation::VectorRepresentation(const proto::GenomeSchema& schema,
     throw InvalidInput(std::string(kVariationPath) + "mutation: unknown value " +
                        std::to_string(mutation_));
   }
-  gene_fraction_ = fraction_or(variation.gene_fraction(), kPaper1GeneFraction, "gene_fraction");
-  creep_range_ = fraction_or(variation.creep_range(), kPaper1CreepRange, "creep_range");
+  gene_fraction_ = fraction_or(variation.has_gene_fraction(), variation.gene_fraction(),
+                               kPaper1GeneFraction, "gene_fraction");
+  creep_range_ = fraction_or(variation.has_creep_range(), variation.creep_range(), kPaper1CreepRange,
+                             "creep_range");
   if (!std::isfinite(variation.gaussian_sigma()) || variation.gaussian_sigma() < 0.0) {
     throw InvalidInput(std::string(kVariationPath) + "gaussian_sigma: " +
                        format_number(variation.gaussian_sigma()) + " is negative");
   }
-  gaussian_sigma_ =
-      variation.gaussian_sigma() == 0.0 ? kDefaultGaussianSigma : variation.gaussian_sigma();
+  gaussian_sigma_ = variation.has_gaussian_sigma() ? variation.gaussian_sigma() : kDefaultGaussianSigma;
   if (const int period = variation.creep_range_pattern_size(); period > 0) {
     if (n % static_cast<std::size_t>(period) != 0) {
       throw InvalidInput(std::string(kVariationPath) + "creep_range_pattern: has " +
@@ -100,8 +103,8 @@ VectorRepresentation::VectorRepresentation(const proto::GenomeSchema& schema,
       creep_ranges_[i] = variation.creep_range_pattern(slot);
     }
   }
-  gene_probability_ = fraction_or(variation.gene_probability(), 1.0 / static_cast<double>(n),
-                                  "gene_probability");
+  gene_probability_ = fraction_or(variation.has_gene_probability(), variation.gene_probability(),
+                                  1.0 / static_cast<double>(n), "gene_probability");
 }
 
 std::string VectorRepresentation::name() const {

@@ -17,10 +17,11 @@ namespace {
 
 using ::testing::HasSubstr;
 
+// A checkpoint spec with the fields that are not 0 set (0: unset).
 proto::CheckpointSpec every(std::uint64_t evaluations, double seconds) {
   proto::CheckpointSpec spec;
-  spec.set_every_evaluations(evaluations);
-  spec.set_every_seconds(seconds);
+  if (evaluations > 0) spec.set_every_evaluations(evaluations);
+  if (seconds > 0) spec.set_every_seconds(seconds);
   return spec;
 }
 

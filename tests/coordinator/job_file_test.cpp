@@ -153,6 +153,30 @@ TEST(JobFile, AnOldFormParameterOfATypedProblemNamesTheNewField) {
                                 "problem.bench_rastrigin)")) << other;
 }
 
+TEST(JobFile, AFieldWhoseAbsencePicksItsDefaultRefusesAValueItCannotHoldNamingTheDefault) {
+  // Presence, not "0 = default": an unset field takes its default, a set one is the value.
+  for (const auto& [line, error] : std::vector<std::pair<std::string, std::string>>{
+           {"  count: 0", "demes.count: 0: at least 1 (unset: 1)"},
+           {"  engine { steady_state { in_flight: 0 } }",
+            "demes.engine.steady_state.in_flight: 0: at least 1 (unset: 1)"},
+           {"  engine { generational { tournament_size: 0 } }",
+            "demes.engine.generational.tournament_size: 0: at least 1 (unset: 2)"}}) {
+    const std::string message = load_error(with_line(line.find("count") != std::string::npos ? 7 : 9, line));
+    EXPECT_THAT(message, HasSubstr(error)) << line;
+  }
+  auto lines = base_lines();
+  lines.push_back("dispatch { lease_seconds: 0 }");
+  EXPECT_THAT(load_error(join(lines)),
+              HasSubstr("dispatch.lease_seconds: 0 must be above 0 (leave it unset for 60 s)"));
+  lines.back() = "stats_every: 0";
+  EXPECT_THAT(load_error(join(lines)), HasSubstr("stats_every: 0 must be above 0"));
+  lines.back() = "checkpoint { every_seconds: 0 }";
+  EXPECT_THAT(load_error(join(lines)), HasSubstr("checkpoint.every_seconds: 0 must be above 0"));
+  // Unset, each takes its default: the base job (no dispatch, stats_every or checkpoint) loads.
+  lines.pop_back();
+  EXPECT_EQ(load_error(join(lines)), "");
+}
+
 TEST(JobFile, BadParamInAMultiLineEntryNamesTheValueLine) {
   // The old form's params map (cpg.biped14's "duration", now max_time).
   auto lines = base_lines();

@@ -32,10 +32,11 @@ algorithms::Task task(std::uint64_t id, std::initializer_list<double> genes) {
   return t;
 }
 
-proto::DispatchSpec reuse_on(std::uint64_t capacity = 0) {
+// Reuse on, with `capacity` recent genomes (0: unset, the default).
+proto::DispatchSpec reuse_on(std::uint32_t capacity = 0) {
   proto::DispatchSpec dispatch;
   dispatch.set_reuse_identical(true);
-  dispatch.set_reuse_capacity(capacity);
+  if (capacity > 0) dispatch.set_reuse_capacity(capacity);
   return dispatch;
 }
 
