@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/detail/checks.hpp"
 #include "algorithms/detail/rng_state.hpp"
 #include "algorithms/migration.hpp"
 #include "algorithms/representation.hpp"
@@ -106,7 +107,9 @@ IslandModel::Impl::Impl(const proto::JobSpec& spec, const proto::GenomeSchema& s
     throw InvalidInput("migration.replacement: unknown value " +
                        std::to_string(migration.replacement()));
   }
-  shards = std::max<std::uint32_t>(1, spec.sharding().shards());
+  shards = detail::set_or(spec.sharding().has_shards(), spec.sharding().shards(), 1u,
+                          {1.0, std::numeric_limits<std::uint32_t>::max()}, "sharding.shards",
+                          "one coordinator");
   if (shards > count) {
     throw InvalidInput("sharding.shards: " + std::to_string(shards) + " shards for " +
                        std::to_string(count) + " demes (a shard owns at least one deme)");

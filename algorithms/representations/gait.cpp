@@ -5,6 +5,7 @@
 #include <string>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/detail/checks.hpp"
 
 namespace evo::algorithms {
 namespace {
@@ -12,6 +13,10 @@ namespace {
 constexpr const char* kSchemaPath = "schema.gait.";
 constexpr const char* kVariationPath = "demes.variation.gait.";
 constexpr int kDefaultInitialStates = 6;  // ours: the standard gait's length
+// The largest rate scales and genes per state a job may set (a probability scale / K above 1
+// is clamped to 1).
+constexpr double kMaxRateScale = 1e9;
+constexpr double kMaxFreePerState = 100000;
 
 std::string range_text(int lo, int hi) {
   return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
@@ -94,28 +99,20 @@ GaitRepresentation::GaitRepresentation(const proto::GenomeSchema& schema,
                        " is not GAIT (a gait variation needs gait genomes)");
   }
   bounds_ = gait_bounds(schema.gait());
-  if (variation.angle_step() < 0 || variation.angle_step() > bounds_.angle_max - bounds_.angle_min) {
-    throw InvalidInput(std::string(kVariationPath) + "angle_step: " +
-                       std::to_string(variation.angle_step()) + " outside [0, " +
-                       std::to_string(bounds_.angle_max - bounds_.angle_min) + "]");
-  }
-  rates_.angle_step = variation.angle_step() == 0 ? gait::kPaper7AngleStep : variation.angle_step();
-  if (!std::isfinite(variation.parametric_scale()) || variation.parametric_scale() < 0.0) {
-    throw InvalidInput(std::string(kVariationPath) + "parametric_scale: must be >= 0");
-  }
-  rates_.parametric_scale = variation.parametric_scale() == 0.0 ? gait::kPaper7ParametricScale
-                                                                : variation.parametric_scale();
-  if (variation.free_per_state() > 100000) {
-    throw InvalidInput(std::string(kVariationPath) + "free_per_state: too large");
-  }
-  rates_.free_per_state = variation.free_per_state() == 0
-                              ? gait::kPaper7FreePerState
-                              : static_cast<int>(variation.free_per_state());
-  if (!std::isfinite(variation.structural_scale())) {
-    throw InvalidInput(std::string(kVariationPath) + "structural_scale: not finite");
-  }
-  rates_.structural_scale = variation.structural_scale() == 0.0 ? gait::kPaper7StructuralScale
-                                                                : variation.structural_scale();
+  const std::string path(kVariationPath);
+  rates_.angle_step = detail::set_or(variation.has_angle_step(), variation.angle_step(), gait::kPaper7AngleStep,
+                                     {1.0, static_cast<double>(bounds_.angle_max - bounds_.angle_min)},
+                                     path + "angle_step", "Paper VII's 5");
+  rates_.parametric_scale =
+      detail::set_or(variation.has_parametric_scale(), variation.parametric_scale(), gait::kPaper7ParametricScale,
+                     {0.0, kMaxRateScale, true}, path + "parametric_scale", "Paper VII's 2");
+  rates_.free_per_state = static_cast<int>(
+      detail::set_or(variation.has_free_per_state(), variation.free_per_state(),
+                     static_cast<std::uint32_t>(gait::kPaper7FreePerState), {1.0, kMaxFreePerState},
+                     path + "free_per_state", "Paper VII's 13"));
+  rates_.structural_scale =
+      detail::set_or(variation.has_structural_scale(), variation.structural_scale(), gait::kPaper7StructuralScale,
+                     {0.0, kMaxRateScale}, path + "structural_scale", "Paper VII's 1/3");
   if (schema.gait().seed().states_size() > 0) {
     proto::Genome seed;
     *seed.mutable_gait() = schema.gait().seed();

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/detail/checks.hpp"
 #include "algorithms/uf/utility_set.hpp"
 
 namespace evo::algorithms {
@@ -24,15 +25,6 @@ std::string format_number(double value) {
 std::string term_path(std::size_t polynomial, int term) {
   return "genome.utility.polynomials[" + std::to_string(polynomial) + "].terms[" +
          std::to_string(term) + "]";
-}
-
-// A non-negative finite value where 0 means `fallback`.
-double non_negative_or(double value, double fallback, const char* field) {
-  if (!std::isfinite(value) || value < 0.0) {
-    throw InvalidInput(std::string(kVariationPath) + field + ": " + format_number(value) +
-                       " is not a non-negative number");
-  }
-  return value == 0.0 ? fallback : value;
 }
 
 // Two sorted cut points in [0, n].
@@ -99,12 +91,14 @@ UtilityRepresentation::UtilityRepresentation(const proto::GenomeSchema& schema,
     throw InvalidInput(std::string(kVariationPath) + "method: unknown value " +
                        std::to_string(method_));
   }
-  scale_ = non_negative_or(variation.mutation_scale(),
-                           method_ == proto::UtilityVariationSpec::SUF ? kSufMutationScale
-                                                                       : kModifiedMutationScale,
-                           "mutation_scale");
-  sigma_ = non_negative_or(variation.coefficient_sigma(), kDefaultCoefficientSigma,
-                           "coefficient_sigma");
+  const bool suf = method_ == proto::UtilityVariationSpec::SUF;
+  scale_ = detail::set_or(variation.has_mutation_scale(), variation.mutation_scale(),
+                          suf ? kSufMutationScale : kModifiedMutationScale, {0.0, kMaxMutationScale},
+                          std::string(kVariationPath) + "mutation_scale",
+                          suf ? "SUF's 3" : "the M-methods' 1");
+  sigma_ = detail::set_or(variation.has_coefficient_sigma(), variation.coefficient_sigma(),
+                          kDefaultCoefficientSigma, {0.0, kMaxCoefficientSigma, true},
+                          std::string(kVariationPath) + "coefficient_sigma", "0.3");
   if (!proto::UtilityVariationSpec::Cuts_IsValid(variation.crossover_cuts())) {
     throw InvalidInput(std::string(kVariationPath) + "crossover_cuts: unknown value " +
                        std::to_string(variation.crossover_cuts()));

@@ -57,6 +57,10 @@ inline constexpr double kRedrawRateDivisor = 5.0;
 /// 4 of SUF's 10 runs stalled on a 10-40 point strategy; at 1.0 SUF matched the paper but
 /// M2 no longer trailed M1 (the strong step makes up for M2's fixed, short term lists).
 inline constexpr double kDefaultCoefficientSigma = 0.3;
+/// The largest mutation_scale and coefficient_sigma a job may set (a rate scale / N above 1
+/// mutates every coefficient; a step of 100 ranges is noise).
+inline constexpr double kMaxMutationScale = 1e6;
+inline constexpr double kMaxCoefficientSigma = 100.0;
 /// Bounds that keep a schema from the network within memory.
 inline constexpr std::uint32_t kMaxUtilityVariables = 1024;
 inline constexpr std::uint64_t kMaxCompleteTerms = 1'000'000;

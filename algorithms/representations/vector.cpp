@@ -17,7 +17,6 @@ std::string format_number(double value) {
   return out.str();
 }
 
-// Reads a [0, 1] fraction where 0 means `fallback`.
 // A fraction the job may set (`has`), else `fallback`.
 double fraction_or(bool has, double value, double fallback, const char* field) {
   if (!has) return fallback;

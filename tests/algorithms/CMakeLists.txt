@@ -22,7 +22,8 @@ set(EVO_ALGORITHM_TESTS
   cpg_models_test:cpg/models_test.cpp
   cpg_network_genome_test:cpg/network_genome_test.cpp
   cpg_paper6_network_test:cpg/paper6_network_test.cpp
-  cpg_gait_schedule_test:cpg/gait_schedule_test.cpp)
+  cpg_gait_schedule_test:cpg/gait_schedule_test.cpp
+  field_path_test:field_path_test.cpp)
 foreach(entry ${EVO_ALGORITHM_TESTS})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)

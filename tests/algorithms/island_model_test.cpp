@@ -554,6 +554,8 @@ TEST(IslandModelShards, SpecErrorsNameTheField) {
   spec.mutable_migration()->set_synchronous(true);
   EXPECT_THAT(message_of([&] { IslandModel(spec, kSchema); }),
               StartsWith("sharding.shards: synchronous migration"));
+  EXPECT_EQ(message_of([] { IslandModel(sharded(2, 0, 0), kSchema); }),
+            "sharding.shards: 0 is outside [1, 4294967295] (leave it unset for one coordinator)");
 }
 
 }  // namespace

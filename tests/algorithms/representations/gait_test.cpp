@@ -69,6 +69,33 @@ TEST(GaitRepresentation, DefaultsAreThePaper7Values) {
   EXPECT_DOUBLE_EQ(gait::structural_probability(rep.rates(), 1), 0.0);
 }
 
+TEST(GaitRepresentation, ASetRateItCannotHoldIsRefusedNamingTheDefault) {
+  proto::GaitVariationSpec bad;
+  bad.set_angle_step(0);
+  EXPECT_EQ(message_of([&] { GaitRepresentation(paper7_schema(false), bad); }),
+            "demes.variation.gait.angle_step: 0 is outside [1, 225] (leave it unset for Paper VII's 5)");
+  bad.Clear();
+  bad.set_parametric_scale(0.0);
+  EXPECT_EQ(message_of([&] { GaitRepresentation(paper7_schema(false), bad); }),
+            "demes.variation.gait.parametric_scale: 0 is outside (0, 1000000000] (leave it unset for Paper VII's 2)");
+  bad.Clear();
+  bad.set_free_per_state(0);
+  EXPECT_EQ(message_of([&] { GaitRepresentation(paper7_schema(false), bad); }),
+            "demes.variation.gait.free_per_state: 0 is outside [1, 100000] (leave it unset for Paper VII's 13)");
+  bad.Clear();
+  bad.set_structural_scale(-1.0);
+  EXPECT_EQ(message_of([&] { GaitRepresentation(paper7_schema(false), bad); }),
+            "demes.variation.gait.structural_scale: -1 is outside [0, 1000000000] (leave it unset for Paper VII's 1/3)");
+  proto::GaitVariationSpec set;
+  set.set_angle_step(9);
+  set.set_free_per_state(4);
+  set.set_structural_scale(0.0);
+  const GaitRepresentation rep(paper7_schema(false), set);
+  EXPECT_EQ(rep.rates().angle_step, 9);
+  EXPECT_EQ(rep.rates().free_per_state, 4);
+  EXPECT_DOUBLE_EQ(gait::structural_probability(rep.rates(), 6), 0.0);
+}
+
 TEST(GaitRepresentation, MutationNeverChangesFrozenServosAndKeepsBounds) {
   proto::GenomeSchema schema = paper7_schema(false);
   // A gait at the edges: set values 0 and 225, ramps 0 and 7.
@@ -80,7 +107,7 @@ TEST(GaitRepresentation, MutationNeverChangesFrozenServosAndKeepsBounds) {
   edge.mutable_states(0)->set_ramp(0);
   edge.mutable_states(1)->set_ramp(7);
   proto::GaitVariationSpec no_insertion;
-  no_insertion.set_structural_scale(-1.0);
+  no_insertion.set_structural_scale(0.0);  // set: no insertion
   no_insertion.set_parametric_scale(20.0);  // many changes per mutation
   GaitRepresentation rep(schema, no_insertion);
   Rng rng(7);

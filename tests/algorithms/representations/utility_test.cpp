@@ -112,6 +112,19 @@ TEST(UtilityRepresentation, PaperVHas214Terms) {
   EXPECT_EQ(total_terms(m1.random_genome(rng)), 214u);
 }
 
+TEST(UtilityRepresentation, AMutationScaleSetToZeroNeverMutatesCoefficients) {
+  proto::UtilityVariationSpec frozen = method(proto::UtilityVariationSpec::SUF);
+  frozen.set_mutation_scale(0.0);
+  const UtilityRepresentation rep(utility_schema(kPaper5Variables, 3), frozen);
+  EXPECT_DOUBLE_EQ(rep.mutation_scale(), 0.0);
+  Rng rng(5);
+  const proto::Genome genome = rep.random_genome(rng);
+  EXPECT_DOUBLE_EQ(rep.coefficient_rate(genome), 0.0);
+  proto::Genome child = genome;
+  rep.mutate(child, rng);
+  EXPECT_EQ(child.SerializeAsString(), genome.SerializeAsString());
+}
+
 TEST(UtilityRepresentation, DefaultsFollowPaperV) {
   const UtilityRepresentation suf(utility_schema(kPaper5Variables, 3),
                                   method(proto::UtilityVariationSpec::SUF));
@@ -565,11 +578,15 @@ TEST(UtilityRepresentation, RejectsMalformedSchemaAndVariation) {
   bad = suf;
   bad.set_mutation_scale(-1.0);
   EXPECT_EQ(message_of([&] { UtilityRepresentation(utility_schema({2}, 2), bad); }),
-            "demes.variation.utility.mutation_scale: -1 is not a non-negative number");
+            "demes.variation.utility.mutation_scale: -1 is outside [0, 1000000] (leave it unset for SUF's 3)");
   bad = suf;
   bad.set_coefficient_sigma(std::nan(""));
   EXPECT_THAT(message_of([&] { UtilityRepresentation(utility_schema({2}, 2), bad); }),
               StartsWith("demes.variation.utility.coefficient_sigma: "));
+  bad = suf;
+  bad.set_coefficient_sigma(0.0);
+  EXPECT_EQ(message_of([&] { UtilityRepresentation(utility_schema({2}, 2), bad); }),
+            "demes.variation.utility.coefficient_sigma: 0 is outside (0, 100] (leave it unset for 0.3)");
   bad = suf;
   bad.set_crossover_cuts(static_cast<proto::UtilityVariationSpec::Cuts>(9));
   EXPECT_EQ(message_of([&] { UtilityRepresentation(utility_schema({2}, 2), bad); }),
