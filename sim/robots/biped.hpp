@@ -159,7 +159,7 @@ struct BipedOptions {
   /// 2 degrees).
   double energy_angle_resolution{0.035};
   /// QuickStep only: carry a share of each step's joint forces into the next step (see
-  /// biped.cpp; without it biped26 cannot hold its posture at 20 iterations).
+  /// biped_step.cpp; without it biped26 cannot hold its posture at 20 iterations).
   bool warm_start{true};
   /// dWorldStep only: a motor whose torque stayed below its limit in the last step is solved
   /// as an unbounded row in this one, which the LCP solver factorises at once instead of
@@ -303,7 +303,7 @@ class BipedData : private BipedState {
   void check(const ArticulatedModel& model) const;
   void read_sensors(const ArticulatedModel& model, bool first);
   StepStatus step_with_lazy_bounds(const ArticulatedModel& model);
-  // BipedOptions::pd_stiffness: sets DOF d's motor for this step (biped.cpp).
+  // BipedOptions::pd_stiffness: sets DOF d's motor for this step (biped_step.cpp).
   void set_pd_motor(const ArticulatedModel& model, std::size_t d, bool warm);
 
   // DOF d's ODE motor: joint, joint type, axis. @pre !welded(d).
