@@ -27,6 +27,7 @@
 #include "sim/problems/detail/replay_files.hpp"
 #include "sim/problems/detail/target_signal.hpp"
 #include "sim/problems/params/cpg.pb.h"
+#include "sim/time_plot.hpp"
 
 namespace evo::sim {
 namespace {
@@ -156,11 +157,7 @@ class CpgSignal final : public algorithms::Problem {
     detail::write_replay_files(
         out_dir, stem, name(), seed, e,
         [&](std::ostream& csv) {
-          csv << "t,output,target\n";
-          for (std::size_t i = 0; i < fit.output.size(); ++i) {
-            csv << detail::json_number(fit.time[i]) << ',' << detail::json_number(fit.output[i]) << ','
-                << detail::json_number(fit.target[i]) << '\n';
-          }
+          write_csv({{"t", fit.time}, {"output", fit.output}, {"target", fit.target}}, csv, CsvNumbers::kExact);
         },
         [&](std::ostream& svg) { write_plot(svg, fit); });
     return true;
@@ -218,31 +215,19 @@ class CpgSignal final : public algorithms::Problem {
     return e;
   }
 
+  // The output and the target against time, both in [-1, 1] widened to the output's range.
   static void write_plot(std::ostream& svg, const Fit& fit) {
-    const double w = 800, h = 300, pad = 20;
-    svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h << "\">\n"
-        << "<text x=\"" << pad << "\" y=\"14\" font-size=\"12\">cpg.signal: output (blue) and target "
-        << "(black), normalised to [-1, 1]</text>\n";
-    double lo = -1.0, hi = 1.0;
+    ValueRange range{-1.0, 1.0};
     for (const double v : fit.output) {
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
+      range.lo = std::min(range.lo, v);
+      range.hi = std::max(range.hi, v);
     }
-    const std::size_t n = fit.time.size();
-    auto polyline = [&](const std::vector<double>& v, const char* colour) {
-      svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" points=\"";
-      for (std::size_t i = 0; i < n; ++i) {
-        const double x = pad + (w - 2 * pad) * static_cast<double>(i) / static_cast<double>(std::max<std::size_t>(1, n - 1));
-        const double y = h - pad - (h - 2 * pad - 10) * (v[i] - lo) / (hi - lo);
-        svg << x << ',' << y << ' ';
-      }
-      svg << "\"/>\n";
-    };
-    if (n > 0) {
-      polyline(fit.target, "black");
-      polyline(fit.output, "blue");
-    }
-    svg << "</svg>\n";
+    TimeChart chart;
+    chart.title = "cpg.signal: output and target, normalised to [-1, 1]";
+    chart.time = fit.time;
+    chart.series = {{"target", "black", fit.target, range}, {"output", "blue", fit.output, range}};
+    chart.plot_width = 780;
+    write_svg(chart, svg);
   }
 
   PilotConfig config_;

@@ -21,6 +21,10 @@ target_link_libraries(sim_core_test PRIVATE evo_sim)
 target_compile_definitions(sim_core_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 
+# Time plots: CSV columns and time-series charts as SVG (sim/time_plot.hpp).
+evo_test(time_plot_test time_plot_test.cpp)
+target_link_libraries(time_plot_test PRIVATE evo_sim)
+
 # The UF method's controller and the uf.guard / uf.apartment problems (Papers IV and V).
 evo_test(uf_robot_test
   controllers/utility_test.cpp
