@@ -261,14 +261,13 @@ int main(int argc, char** argv) {
   const double cpg_seconds = cpu_seconds() - c0;
 
   // ODE alone (robot held up by a four-point support, joints servoed to a swinging target).
-  auto ode_run = [&](const Biped14Physics& physics) {
+  auto ode_run = [&](const WorldConfig& world, const BipedOptions& options) {
     SupportConfig support;
     support.kind = SupportKind::kFourPoint;
     support.height = 0.02;
     support.distance = 2.0;
-    const WorldConfig world = biped14_world_config(physics);
     const long n = static_cast<long>(seconds / world.time_step);
-    Biped14 robot(model, world, support, 1, physics);
+    Biped14 robot(model, world, options, support, 1);
     std::vector<double> targets(model.num_dofs(), 0.0);
     const double o0 = cpu_seconds();
     for (long t = 0; t < n; ++t) {
@@ -279,13 +278,19 @@ int main(int argc, char** argv) {
     }
     return std::pair<double, long>(cpu_seconds() - o0, n);
   };
-  const auto [ode_ref, ode_ref_steps] = ode_run(Biped14Physics::reference());
-  const auto [ode_fast, ode_fast_steps] = ode_run(Biped14Physics{});
+  // cpg.biped14's default physics: 16 iterations with joint CFM 1e-5, set points 2 degrees
+  // inside the stops.
+  WorldConfig fast = reference_world;
+  fast.quick_step_iterations = 16;
+  fast.joint_cfm = 1e-5;
+  BipedOptions inside_stops;
+  inside_stops.servo_stop_margin = 0.035;
+  const auto [ode_ref, ode_ref_steps] = ode_run(reference_world, BipedOptions{});
+  const auto [ode_fast, ode_fast_steps] = ode_run(fast, inside_stops);
 
   std::printf("biped14, %.0f s runs%s\n", seconds, sink == 12345.0 ? " " : "");
   std::printf("ODE alone, reference (5 ms):  %8.0f steps/s (%.1f us/step), %.3f s CPU per %.0f s\n",
               ode_ref_steps / ode_ref, 1e6 * ode_ref / ode_ref_steps, ode_ref, seconds);
-  const Biped14Physics fast;
   std::printf("ODE alone, fast (%.0f ms):      %8.0f steps/s (%.1f us/step), %.3f s CPU per %.0f s (%.2fx)\n",
               1e3 * fast.time_step, ode_fast_steps / ode_fast, 1e6 * ode_fast / ode_fast_steps, ode_fast, seconds,
               ode_ref / ode_fast);

@@ -14,8 +14,9 @@
 // trials per schedule, gait modulation with several schedules (each evaluation runs every
 // one and keeps the mean F, measures schedule_falls and schedule_worst; replays run the
 // first), joint gains and offsets, a steering reflex, the genes' bounds, and the physics
-// (Biped14Physics: a 5 ms step is kept, 6.25 ms and 7.5 ms make the evolved walkers fall; so
-// are the link-link collisions; joints welded instead of servoed to 0 save bodies and rows).
+// (the robots' physics and servos groups, with cpg.biped14's defaults: biped14_world_config
+// says which settings were measured to matter; joints welded instead of servoed to 0 save
+// bodies and rows).
 // Measures besides F: single_support and airborne (the shares of steps with one foot and with
 // no foot on the ground), foot_lift (m), on_support, swings and swing_travel, jitter (the mean
 // |second difference| of the joint angles, rad per step: the solver noise and vibration a
@@ -72,7 +73,8 @@ constexpr double kMaxPdStepRatio = 1.0;
 
 struct Config {
   SupportConfig support;
-  Biped14Physics physics;
+  WorldConfig world;
+  BipedOptions options;
   double duration{0.0};
   detail::CpgControlSettings control;
   // Ours (a robustness test): random pushes per walk, drawn from the task seed or their own.
@@ -148,7 +150,7 @@ class CpgBiped14 final : public algorithms::Problem {
   bool write_replay(const proto::Genome& genome, std::uint64_t seed, const std::filesystem::path& out_dir,
                     const std::string& stem) const override {
     GaitRecording recording(0.5);
-    detail::CpgBiped14Trace trace(dofs_, biped14_world_config(config_.physics).time_step);
+    detail::CpgBiped14Trace trace(dofs_, config_.world.time_step);
     const auto e = run(genome, seed, config_.schedule, &recording, &trace);
     detail::write_replay_files(
         out_dir, stem, name(), seed, e, [&](std::ostream& csv) { write_csv(recording, csv); },
@@ -174,12 +176,11 @@ class CpgBiped14 final : public algorithms::Problem {
       }
     }
     const double duration = config_.duration;
-    const WorldConfig world = biped14_world_config(config_.physics);
-    const double dt = world.time_step;
+    const double dt = config_.world.time_step;
     // Paper VI (EvoDyn) has no noise: every individual runs under identical conditions, so
     // the task seed is used only for random initial CPG states (initial_state_noise > 0) and
     // random pushes, and dRand (QuickStep's constraint order) always starts the same.
-    Biped14 robot(model_, world, config_.support, kSimulationSeed, config_.physics);
+    Biped14 robot(model_, config_.world, config_.options, config_.support, kSimulationSeed);
     for (const int dof : config_.locked) robot.set_locked(dof, true);
     detail::CpgBiped14Controller controller(config_.control, model_, dofs_, std::move(genes), schedule, dt, seed);
     detail::CpgBiped14Pushes pushes(schedule, config_.random_pushes, config_.support, seed, walk, trial, duration,
@@ -260,29 +261,11 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
         c.support.seconds = support.seconds();
         c.support.hip_threshold = support.hip_threshold();
         const proto::Physics& physics = params.physics();
-        Biped14Physics& ph = c.physics;
-        ph.time_step = physics.time_step();
-        if (ph.time_step < 0.001 || ph.time_step > 0.02) {
+        if (physics.time_step() < 0.001 || physics.time_step() > 0.02) {
           throw InvalidInput(path + ".physics.time_step: biped14 takes steps of 0.001 to 0.02 s");
         }
-        ph.iterations = physics.iterations();
-        ph.exact = physics.stepper() == proto::Physics::EXACT;
-        ph.sor_w = physics.sor_w();
-        ph.max_contacts = physics.contacts();
-        ph.world_cfm = physics.joint_cfm();
-        ph.self_collision = physics.self_collision();
-        if (physics.lazy_motor_bounds()) {
-          throw InvalidInput(path + ".physics.lazy_motor_bounds: not for cpg.biped14");
-        }
-        if (physics.friction() != 1.0) {
-          throw InvalidInput(path + ".physics.friction: cpg.biped14's floor has friction 1");
-        }
-        const proto::Servos& servos = params.servos();
-        ph.stop_margin = servos.stop_margin();
-        if (servos.gain() != 60.0 || servos.speed_scale() != 1.0) {
-          throw InvalidInput(path + ".servos: cpg.biped14 takes stop_margin only (its servo gain is "
-                             "60 /s, its speeds the model's)");
-        }
+        c.world = detail::robot_world(physics);
+        detail::apply_robot_options(physics, params.servos(), c.options);
         c.duration = params.max_time();
         const proto::CpgBiped14Fitness& fitness = params.fitness();
         detail::CpgBiped14FitnessTerms& terms = c.fitness;
@@ -314,17 +297,17 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
           if (control.torque_mode) {
             throw InvalidInput(path + ".servo: PD servos follow target angles; they need mode ANGLE, not TORQUE");
           }
-          ph.pd_stiffness = params.pd().stiffness();
-          ph.pd_damping = params.pd().damping();
+          c.options.pd_stiffness = params.pd().stiffness();
+          c.options.pd_damping = params.pd().damping();
           // The spring is explicit: over one step it moves a joint by time_step k_p / k_d of its
           // error (the damping limits the speed to the spring's torque over it), so at 2 it
           // overshoots as far as it started; biped14 standing still topples from 1.3 (measured).
-          ph.pd_implicit_spring = params.pd().implicit();
-          const double ratio = ph.pd_stiffness * ph.time_step / ph.pd_damping;
-          if (!ph.pd_implicit_spring && ratio > kMaxPdStepRatio) {
+          c.options.pd_implicit_spring = params.pd().implicit();
+          const double ratio = c.options.pd_stiffness * c.world.time_step / c.options.pd_damping;
+          if (!c.options.pd_implicit_spring && ratio > kMaxPdStepRatio) {
             std::ostringstream why;
-            why << path << ".pd.stiffness: " << ph.pd_stiffness << " x time_step " << ph.time_step
-                << " / damping " << ph.pd_damping << " = " << ratio << " exceeds " << kMaxPdStepRatio
+            why << path << ".pd.stiffness: " << c.options.pd_stiffness << " x time_step " << c.world.time_step
+                << " / damping " << c.options.pd_damping << " = " << ratio << " exceeds " << kMaxPdStepRatio
                 << ": the PD's spring outruns its damping within a step and the joints oscillate; lower "
                    "stiffness or time_step, or raise damping (or set implicit)";
             throw InvalidInput(why.str());
@@ -361,7 +344,7 @@ void register_cpg_biped14(algorithms::ProblemRegistry& registry) {
           throw InvalidInput(path + ".joint_offsets: target-angle offsets need mode ANGLE, not TORQUE");
         }
         c.locked = detail::held_dofs(model, params.joints(), path, params.model());
-        ph.welded_dofs = detail::welded_dofs(model, params.joints(), c.locked, path, params.model());
+        c.options.welded_dofs = detail::welded_dofs(model, params.joints(), c.locked, path, params.model());
         if (control.steer_gain != 0.0) {
           if (control.torque_mode) {
             throw InvalidInput(path + ".steer_gain: the steering reflex needs mode ANGLE, not TORQUE");

@@ -29,7 +29,7 @@ void register_es_gait(algorithms::ProblemRegistry& registry) {
         ArticulatedModel model = load_articulated_model(params.model());
         detail::EsGaitSettings settings;
         auto& walk = settings.walk;
-        walk.world = detail::robot_world(params.physics(), "problem.es_gait");
+        walk.world = detail::robot_world(params.physics());
         detail::apply_robot_options(params.physics(), params.servos(), walk.options);
         walk.timing.start_step_time = params.start_step_time();
         walk.settle_time = params.settle_time();

@@ -40,7 +40,7 @@ void register_gait_kondo17(algorithms::ProblemRegistry& registry) {
          const proto::ProblemSpec&) -> std::unique_ptr<const algorithms::Problem> {
         ArticulatedModel model = load_articulated_model(params.model());
         detail::GaitWalkSettings settings;
-        settings.world = detail::robot_world(params.physics(), "problem.gait_kondo17");
+        settings.world = detail::robot_world(params.physics());
         detail::apply_robot_options(params.physics(), params.servos(), settings.options);
         settings.distance = params.distance();
         settings.gate_half_width = params.gate_half_width();

@@ -5,7 +5,6 @@
 #include <limits>
 #include <string>
 
-#include <spdlog/spdlog.h>
 
 #include "algorithms/contracts.hpp"
 
@@ -17,16 +16,6 @@ namespace {
 constexpr unsigned long kPartCategory = 4;
 constexpr unsigned long kSupportCategory = 2;
 
-BipedOptions biped14_options(const Biped14Physics& physics) {
-  BipedOptions options;
-  options.servo_stop_margin = physics.stop_margin;
-  options.pd_stiffness = physics.pd_stiffness;
-  options.pd_damping = physics.pd_damping;
-  options.pd_implicit_spring = physics.pd_implicit_spring;
-  options.welded_dofs = physics.welded_dofs;
-  return options;
-}
-
 int required_link(const ArticulatedModel& model, const std::string& name) {
   const int link = model.find_link(name);
   if (link < 0) throw InvalidInput(model.source + ": biped14 needs a link called " + name);
@@ -35,30 +24,11 @@ int required_link(const ArticulatedModel& model, const std::string& name) {
 
 }  // namespace
 
-WorldConfig biped14_world_config() { return biped14_world_config(Biped14Physics::reference()); }
+WorldConfig biped14_world_config() { return biped_world_config(0.005, StepMethod::kQuick, 20); }
 
-WorldConfig biped14_world_config(const Biped14Physics& physics) {
-  WorldConfig config = biped_world_config(physics.time_step, physics.exact ? StepMethod::kStandard : StepMethod::kQuick,
-                                          physics.iterations);
-  config.max_contacts_per_pair = physics.max_contacts;
-  config.quick_step_w = physics.sor_w;
-  config.joint_cfm = physics.world_cfm;
-  config.contact.soft_erp = physics.soft_erp;
-  config.contact.soft_cfm = physics.soft_cfm;
-  return config;
-}
-
-Biped14::Biped14(const ArticulatedModel& model, const WorldConfig& config,
-                 const SupportConfig& support, std::uint64_t seed, const Biped14Physics& physics)
-    : model_(&model), support_(support), data_(model, config, biped14_options(physics), seed) {
-  dWorldSetERP(data_.world().world(), physics.world_erp);
-  int min_level = 0, max_level = 0;
-  dHashSpaceGetLevels(data_.world().space(), &min_level, &max_level);
-  if (min_level != physics.hash_min_level || max_level != physics.hash_max_level) {
-    spdlog::debug("biped14: hash space levels {}..{} (were {}..{})", physics.hash_min_level,
-                  physics.hash_max_level, min_level, max_level);
-    dHashSpaceSetLevels(data_.world().space(), physics.hash_min_level, physics.hash_max_level);
-  }
+Biped14::Biped14(const ArticulatedModel& model, const WorldConfig& config, const BipedOptions& options,
+                 const SupportConfig& support, std::uint64_t seed)
+    : model_(&model), support_(support), data_(model, config, options, seed) {
   pelvis_ = required_link(model, "pelvis");
   torso_ = required_link(model, "torso");
   thigh_ = {required_link(model, "left_thigh"), required_link(model, "right_thigh")};
@@ -66,22 +36,11 @@ Biped14::Biped14(const ArticulatedModel& model, const WorldConfig& config,
   locked_.assign(model.num_dofs(), 0);
   targets_.assign(model.num_dofs(), 0.0);
   set_servo_targets(model, data_, targets_);
-  if (!physics.self_collision) {
-    // The links' geoms in a space of their own inside the world's: the world's collide pass
-    // tests that space only against the floor's space and the support ends (never its own
-    // pairs), so no link-link pair is looked at.
-    robot_space_ = dSimpleSpaceCreate(data_.world().space());
-    dSpaceSetCleanup(robot_space_, 1);
-  }
-  for (const int dof : physics.welded_dofs) locked_[static_cast<std::size_t>(dof)] = 1;
+  for (const int dof : options.welded_dofs) locked_[static_cast<std::size_t>(dof)] = 1;
   for (std::size_t b = 0; b < data_.num_bodies(); ++b) {
     for (dGeomID g = dBodyGetFirstGeom(data_.body_at(b)); g != nullptr; g = dBodyGetNextGeom(g)) {
       dGeomSetCategoryBits(g, kPartCategory);
       dGeomSetCollideBits(g, ~kSupportCategory);
-      if (robot_space_ != nullptr) {
-        dSpaceRemove(data_.world().space(), g);
-        dSpaceAdd(robot_space_, g);
-      }
     }
   }
   if (support.kind == SupportKind::kNone) return;

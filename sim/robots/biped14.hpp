@@ -15,10 +15,10 @@
 // rest of the run. Their contacts use the world's friction (Paper VI does not say; ours).
 //
 // Joint locking: a locked DOF is servoed to 0 (the start pose) whatever the controller asks,
-// or, welded (Biped14Physics::welded_dofs), is no joint axis at all.
-// Angle mode only: the controller gives target angles and each joint's servo (BipedData's
+// or, welded (BipedOptions::welded_dofs), is no joint axis at all.
+// Angle mode: the controller gives target angles and each joint's servo (BipedData's
 // servo-target mode: a proportional velocity servo, or a PD regulator with
-// Biped14Physics::pd_stiffness > 0) follows them.
+// BipedOptions::pd_stiffness > 0) follows them.
 //
 // Hip-ground contact (Paper VI: aborts an evaluation, so crawling does not pay): a link other
 // than the feet comes within BipedOptions::fall_contact_height of the ground, or the head
@@ -56,67 +56,25 @@ struct SupportConfig {
   double hip_threshold{0.35};  // kUntilHipBelow: m, pelvis centre height (ours; start 0.475)
 };
 
-/// The solver and collision settings of a biped14 world (all ours; issue 5: the CPU of a
-/// 40 s evaluation). The defaults are the fast world cpg.biped14 uses: 16 instead of 20
-/// QuickStep iterations, made possible by joints a little softer than ODE's default
-/// (CFM 1e-5 instead of 1e-10: the SOR converges faster; 18 µm of give under the robot's
-/// weight). reference() is the world the walkers of the earlier sessions were evolved in.
-/// Measured (docs/benchmarks.md): a 5 ms step is kept (6.25 ms and 7.5 ms steps make the evolved
-/// walkers fall), and so are the link-link collisions (the thigh capsules touch the pelvis
-/// when the hips flex; without those contacts Method 3's phase 1 walker falls at 0.5 s).
-struct Biped14Physics {
-  double time_step{0.005};          // s
-  int iterations{16};               // QuickStep SOR iterations per step
-  bool exact{false};                // dWorldStep (ODE's exact LCP) instead of QuickStep: no
-                                    // solver noise, about 2x the CPU (docs/papers/cpg.md)
-  double sor_w{1.3};                // QuickStep over-relaxation (ODE's default 1.3)
-  int max_contacts{4};              // contact points per geom pair (a foot sole on the floor)
-  double soft_erp{0.2};             // contact ERP
-  double soft_cfm{1e-5};            // contact CFM
-  double world_cfm{1e-5};           // joints' CFM (dWorldSetCFM; ODE's double default 1e-10)
-  double world_erp{0.2};            // joints' ERP (dWorldSetERP; ODE's default 0.2)
-  int hash_min_level{-3};           // the world's hash space cells: 2^level m (ODE's -3 .. 10)
-  int hash_max_level{10};
-  bool self_collision{true};        // link-link pairs collided (false: every link against the
-                                    // floor and the support ends only)
-  double stop_margin{0.035};        // servo set points kept this far inside the stops (rad, 2
-                                    // degrees; BipedOptions::servo_stop_margin)
-  /// The servos (angle mode): 0 = the proportional velocity servo; > 0 = PD regulators of
-  /// this stiffness and pd_damping (BipedOptions::pd_stiffness, per unit of max torque).
-  double pd_stiffness{0.0};         // 1/rad
-  double pd_damping{0.1};           // s/rad
-  bool pd_implicit_spring{false};   // BipedOptions::pd_implicit_spring
-  /// DOFs welded at 0 for the whole run (BipedOptions::welded_dofs): ideal locks with fewer
-  /// bodies and solver rows than locks servoed to 0 (Biped14::set_locked). Locked from the
-  /// start; they cannot be unlocked.
-  std::vector<int> welded_dofs;
-  /// The settings of the earlier sessions: 20 iterations, ODE's joint CFM, set points on the
-  /// stops.
-  static Biped14Physics reference() {
-    Biped14Physics p;
-    p.iterations = 20;
-    p.world_cfm = 1e-10;
-    p.stop_margin = 0.0;
-    return p;
-  }
-};
-
-/// The world biped14 runs in (ours): 5 ms steps, QuickStep with 20 iterations, the bipeds'
-/// contact settings (Biped14Physics::reference()).
+/// The world the first biped14 walkers were evolved in (ours): 5 ms steps, QuickStep with 20
+/// iterations, ODE's joint CFM, the bipeds' contact settings (biped_world_config).
+/// cpg.biped14's own defaults (its physics group, sim/problems/params/cpg.proto) take 16
+/// iterations with joint_cfm 1e-5 instead: the SOR converges faster with joints that give 18
+/// µm under the robot's weight. Measured (docs/benchmarks.md): a 5 ms step is kept (6.25 ms
+/// and 7.5 ms steps make the evolved walkers fall), and so are the link-link collisions (the
+/// thigh capsules touch the pelvis when the hips flex; without those contacts Method 3's
+/// phase 1 walker falls at 0.5 s).
 WorldConfig biped14_world_config();
-/// The world of `physics`: its step, iterations, contacts per pair and contact softness.
-WorldConfig biped14_world_config(const Biped14Physics& physics);
 
 /// One biped14 evaluation: the BipedData plus supports, locks and Paper VI's sensors. The
 /// model must outlive it; the DOF and link names of examples/models/biped14.model are
 /// required (@throws InvalidInput naming the missing one).
 class Biped14 {
  public:
-  /// `physics` gives the collision set-up (self_collision) and QuickStep's over-relaxation;
-  /// its step, iterations and contacts take effect through `config`
-  /// (biped14_world_config(physics)).
-  Biped14(const ArticulatedModel& model, const WorldConfig& config, const SupportConfig& support,
-          std::uint64_t seed = 0, const Biped14Physics& physics = Biped14Physics::reference());
+  /// The world and the BipedData options as for any articulated robot (BipedData); welded
+  /// DOFs (BipedOptions::welded_dofs) count as locked.
+  Biped14(const ArticulatedModel& model, const WorldConfig& config, const BipedOptions& options,
+          const SupportConfig& support, std::uint64_t seed = 0);
 
   const ArticulatedModel& model() const { return *model_; }
   const BipedData& data() const { return data_; }
@@ -160,7 +118,6 @@ class Biped14 {
   SupportConfig support_;
   BipedData data_;
   std::vector<dGeomID> ends_;  // support ends (geoms on the pelvis, in the world's space)
-  dSpaceID robot_space_{nullptr};  // !self_collision: the links' geoms (owned by the world's space)
   std::vector<char> locked_;   // (num_dofs)
   std::vector<double> targets_;  // (num_dofs)
   bool support_active_{false};

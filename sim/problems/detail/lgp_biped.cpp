@@ -574,7 +574,7 @@ void read_common_lgp_biped_params(const LgpBipedGroups& groups, LgpBipedSettings
   const std::string& path = groups.path;
   const std::string& model = groups.model;
   settings.model = load_articulated_model(model);
-  settings.world = robot_world(groups.physics, path);
+  settings.world = robot_world(groups.physics);
   apply_robot_options(groups.physics, groups.servos, settings.options);
   settings.max_time = groups.stop.max_time();
   settings.energy_budget = groups.stop.energy_budget();

@@ -6,11 +6,7 @@
 
 namespace evo::sim::detail {
 
-WorldConfig robot_world(const proto::Physics& physics, const std::string& path) {
-  if (!physics.self_collision()) {
-    throw InvalidInput(path + ".physics.self_collision: only cpg.biped14 can leave out the "
-                       "link-link contacts");
-  }
+WorldConfig robot_world(const proto::Physics& physics) {
   WorldConfig world = biped_world_config(
       physics.time_step(),
       physics.stepper() == proto::Physics::EXACT ? StepMethod::kStandard : StepMethod::kQuick,

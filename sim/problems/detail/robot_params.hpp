@@ -15,9 +15,8 @@
 namespace evo::sim::detail {
 
 /// The biped world (biped_world_config) with `physics`'s stepper, step, iterations, friction,
-/// contacts, over-relaxation and joint CFM. @throws InvalidInput (naming `path`, e.g.
-/// "problem.lgp_biped26") for self_collision false, which only cpg.biped14 implements.
-WorldConfig robot_world(const proto::Physics& physics, const std::string& path);
+/// contacts, over-relaxation and joint CFM.
+WorldConfig robot_world(const proto::Physics& physics);
 
 /// Sets the servo fields of `options` (gain, stop margin, speed scale) and the physics'
 /// lazy_motor_bounds.

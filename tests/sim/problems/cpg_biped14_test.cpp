@@ -351,10 +351,24 @@ TEST(CpgBiped14, PhysicsAndJointGainOptionsOutsideTheirRangesAreInvalidInput) {
   bad("physics.time_step", "0.5");
   bad("physics.time_step", "0.03");  // within the shared range, beyond biped14's
   bad("physics.iterations", "0");
-  bad("physics.friction", "0.5");
+  bad("physics.friction", "0.001");
   bad("physics.sor_w", "2.5");
   bad("physics.contacts", "0");
   bad("servos.stop_margin", "0.6");
+}
+
+// biped14 takes the robots' shared physics and servos groups as every robot does: the floor's
+// friction and the servos' gain change the Method 1 walk.
+TEST(CpgBiped14, TheSharedFrictionAndServoGainChangeTheWalk) {
+  const auto walk = [](const std::string& path, const std::string& value) {
+    auto s = method1(3.0);
+    if (!path.empty()) set_param(s, path, value);
+    return builtin_problems().make(s)->evaluate(genome_of(kMethod1Walker), 1).fitness;
+  };
+  const double plain = walk("", "");
+  EXPECT_NE(walk("physics.friction", "0.3"), plain);
+  EXPECT_NE(walk("servos.gain", "20"), plain);
+  EXPECT_EQ(walk("physics.friction", "1"), plain);
 }
 
 // Method 3 phase 2 (examples/cpg_biped14_m3_phase2.textproto): its file's problem, in the

@@ -50,7 +50,7 @@ TEST(Biped14Model, HasPaper6MassHeightHipsAndFourteenDofs) {
 }
 
 TEST(Biped14Standing, HoldingItsJointsItStandsUprightWithBothFeetDown) {
-  Biped14 robot(model(), biped14_world_config(), {});
+  Biped14 robot(model(), biped14_world_config(), BipedOptions{}, {});
   ASSERT_TRUE(run(robot, 5.0));
   EXPECT_FALSE(robot.hip_on_ground());
   EXPECT_NEAR(robot.hip_height(), 0.475, 0.01);
@@ -61,7 +61,7 @@ TEST(Biped14Standing, HoldingItsJointsItStandsUprightWithBothFeetDown) {
 }
 
 TEST(Biped14Supports, AFourPointSupportKeepsAShovedRobotUpThatFallsWithout) {
-  Biped14 bare(model(), biped14_world_config(), {});
+  Biped14 bare(model(), biped14_world_config(), BipedOptions{}, {});
   robot_shove(bare);
   ASSERT_TRUE(run(bare, 3.0));
   EXPECT_TRUE(bare.hip_on_ground());
@@ -70,7 +70,7 @@ TEST(Biped14Supports, AFourPointSupportKeepsAShovedRobotUpThatFallsWithout) {
   four_point.kind = SupportKind::kFourPoint;
   four_point.height = 0.1;
   four_point.distance = 1.0;
-  Biped14 supported(model(), biped14_world_config(), four_point);
+  Biped14 supported(model(), biped14_world_config(), BipedOptions{}, four_point);
   EXPECT_TRUE(supported.support_active());
   robot_shove(supported);
   ASSERT_TRUE(run(supported, 3.0));
@@ -86,7 +86,7 @@ TEST(Biped14Supports, ASupportForTheFirstSecondIsGoneAfterIt) {
   first_second.distance = 1.0;
   first_second.duration = SupportDuration::kFirstSeconds;
   first_second.seconds = 1.0;
-  Biped14 robot(model(), biped14_world_config(), first_second);
+  Biped14 robot(model(), biped14_world_config(), BipedOptions{}, first_second);
   ASSERT_TRUE(run(robot, 0.5));
   EXPECT_TRUE(robot.support_active());
   ASSERT_TRUE(run(robot, 0.6));
@@ -102,13 +102,13 @@ TEST(Biped14Supports, ASupportDroppedWhenTheHipFallsBelowTheThresholdStaysDroppe
   until.kind = SupportKind::kTwoPoint;
   until.duration = SupportDuration::kUntilHipBelow;
   until.hip_threshold = 0.3;  // standing: the pelvis stays at 0.475
-  Biped14 standing(model(), biped14_world_config(), until);
+  Biped14 standing(model(), biped14_world_config(), BipedOptions{}, until);
   ASSERT_TRUE(run(standing, 2.0));
   EXPECT_TRUE(standing.support_active());
 
   // The two-point support holds sideways only: shoved, the robot sags and topples backwards,
   // its hip passes the threshold and the support goes for good.
-  Biped14 shoved(model(), biped14_world_config(), until);
+  Biped14 shoved(model(), biped14_world_config(), BipedOptions{}, until);
   robot_shove(shoved);
   ASSERT_TRUE(run(shoved, 3.0));
   EXPECT_FALSE(shoved.support_active());
@@ -123,7 +123,7 @@ TEST(Biped14Joints, ALockedJointStaysAtZeroWhatEverItIsAsked) {
   SupportConfig four;
   four.kind = SupportKind::kFourPoint;
   four.height = 0.3;
-  Biped14 robot(model(), biped14_world_config(), four);
+  Biped14 robot(model(), biped14_world_config(), BipedOptions{}, four);
   const int knee = model().find_dof("left_knee");
   const int other = model().find_dof("right_knee");
   robot.set_locked(knee, true);
@@ -147,9 +147,9 @@ std::vector<int> phase1_locks() {
 }
 
 TEST(Biped14Welds, WeldingPhaseOnesLocksLeavesSixBodiesOfTheSameMass) {
-  Biped14Physics physics = Biped14Physics::reference();
-  physics.welded_dofs = phase1_locks();
-  Biped14 robot(model(), biped14_world_config(physics), {}, 0, physics);
+  BipedOptions options;
+  options.welded_dofs = phase1_locks();
+  Biped14 robot(model(), biped14_world_config(), options, {});
   // feet with shanks, thighs with hip blocks, pelvis, torso.
   EXPECT_EQ(robot.data().num_bodies(), 6u);
   double mass = 0.0;
@@ -181,14 +181,14 @@ TEST(Biped14Welds, WeldingPhaseOnesLocksLeavesSixBodiesOfTheSameMass) {
 // `targets` for `seconds`: Method 3's phase-1 locks servoed to 0 (first), and welded (second).
 std::pair<std::unique_ptr<Biped14>, std::unique_ptr<Biped14>> servoed_and_welded(const std::vector<double>& targets,
                                                                                 double seconds) {
-  Biped14Physics servoed = Biped14Physics::reference();
-  servoed.exact = true;
-  Biped14Physics welded = servoed;
+  const BipedOptions servoed;
+  BipedOptions welded;
   welded.welded_dofs = phase1_locks();
-  WorldConfig weightless = biped14_world_config(servoed);
+  WorldConfig weightless = biped14_world_config();
+  weightless.method = StepMethod::kStandard;
   weightless.gravity = 0.0;
-  auto a = std::make_unique<Biped14>(model(), weightless, SupportConfig{}, 0, servoed);
-  auto b = std::make_unique<Biped14>(model(), weightless, SupportConfig{}, 0, welded);
+  auto a = std::make_unique<Biped14>(model(), weightless, servoed, SupportConfig{});
+  auto b = std::make_unique<Biped14>(model(), weightless, welded, SupportConfig{});
   for (const int dof : phase1_locks()) a->set_locked(dof, true);
   a->set_targets(targets);
   b->set_targets(targets);
@@ -256,7 +256,7 @@ TEST(Biped14Sensors, LinkPitchFollowsALeaningTorso) {
   SupportConfig four;
   four.kind = SupportKind::kFourPoint;
   four.height = 0.3;
-  Biped14 robot(model(), biped14_world_config(), four);
+  Biped14 robot(model(), biped14_world_config(), BipedOptions{}, four);
   std::vector<double> lean(model().num_dofs(), 0.0);
   const int waist = model().find_dof("waist.1");
   lean[static_cast<std::size_t>(waist)] = -0.3;
@@ -269,14 +269,15 @@ TEST(Biped14Sensors, LinkPitchFollowsALeaningTorso) {
 }
 
 // The pelvis' horizontal travel from 1 s to `seconds` of the robot holding `pose` (angle-mode
-// targets) in `physics`, and the largest step of the left knee's angle after the first second.
+// targets) in `world` with `options`, and the largest step of the left knee's angle after the first second.
 struct Held {
   double travel{0.0};
   double knee_jump{0.0};
   bool fell{false};
 };
-Held hold_pose(const std::vector<double>& pose, double seconds, const Biped14Physics& physics) {
-  Biped14 robot(model(), biped14_world_config(physics), {}, 0, physics);
+Held hold_pose(const std::vector<double>& pose, double seconds, const WorldConfig& world,
+               const BipedOptions& options) {
+  Biped14 robot(model(), world, options, {});
   robot.set_targets(pose);
   const int pelvis = model().find_link("pelvis");
   const auto knee = static_cast<std::size_t>(model().find_dof("left_knee"));
@@ -309,13 +310,18 @@ TEST(Biped14Servos, APoseHeldWithTheKneesCommandedPastTheirStopStaysWhereItStand
   for (const char* dof : {"left_knee", "right_knee"}) pose[static_cast<std::size_t>(model().find_dof(dof))] = -0.25;
   // The default world keeps servo set points 2 degrees inside the stops: the knees rest
   // beside theirs and the robot stands (3 mm of creep in 19 s).
-  const Held held = hold_pose(pose, 20.0, Biped14Physics{});
+  WorldConfig fast = biped14_world_config();
+  fast.quick_step_iterations = 16;
+  fast.joint_cfm = 1e-5;
+  BipedOptions inside_stops;
+  inside_stops.servo_stop_margin = 0.035;
+  const Held held = hold_pose(pose, 20.0, fast, inside_stops);
   EXPECT_FALSE(held.fell);
   EXPECT_LT(held.travel, 0.01);
   EXPECT_LT(held.knee_jump, 0.01);
   // Set points on the stops (the reference world of the earlier walkers): ODE drives a motor
   // on a stop with its full torque, the knees chatter and the held pose travels metres.
-  const Held on_stops = hold_pose(pose, 20.0, Biped14Physics::reference());
+  const Held on_stops = hold_pose(pose, 20.0, biped14_world_config(), BipedOptions{});
   EXPECT_GT(on_stops.travel, 1.0);
   EXPECT_GT(on_stops.knee_jump, 0.1);
 }
