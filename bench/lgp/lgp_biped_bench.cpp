@@ -42,7 +42,7 @@ struct Cost {
   double controller_seconds{0.0};
   double simulated_steps{0.0};
   int evaluations{0};
-  std::array<int, 6> ends{};  // by LgpBipedEnd: 1 time, 2 fall, 3 energy, 4 slow, 5 blow-up
+  std::array<int, 6> ends{};  // by EpisodeEnd (sim/episode/stop_rules.hpp): 1 time, 2 fall, 3 energy, 4 slow, 5 blow-up
   double fitness{0.0};
   double best{-1e300};
 };

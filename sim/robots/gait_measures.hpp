@@ -1,5 +1,6 @@
 #pragma once
-// What kind of gait a run was, measured step by step: Footsteps, JointJitter and CoastMeter.
+// What kind of gait a run was, measured step by step: Footsteps, JointJitter, CoastMeter and
+// ProgressWindow.
 //
 // Footsteps: the landings of a biped's feet and how far forward the feet travelled in their
 // swings. A swing is a foot off the floor for at least min_swing_time s that, if min_rise > 0,
@@ -148,6 +149,42 @@ class CoastMeter {
   Vec3 last_feet_{};
   double path_{0.0}, motion_{0.0}, travel_{0.0};
   long steps_{0};
+};
+
+/// The progress of a position (m, measured from the episode's start) over a sliding window of
+/// the last `window_steps` samples: the position now minus the one `window_steps` samples ago,
+/// or minus the start (0) while fewer have been taken. best() is the largest progress of any
+/// window (at least 0), e.g. the max_speed of a gait times the window's length; a stall rule
+/// reads progress() once full(). Allocates at construction only.
+class ProgressWindow {
+ public:
+  /// An empty window of one step, for a saved state to be assigned to.
+  ProgressWindow() = default;
+  explicit ProgressWindow(long window_steps)
+      : ring_(static_cast<std::size_t>(std::max<long>(1, window_steps)), 0.0) {}
+
+  /// The position after a step. Returns progress().
+  double update(double position) {
+    const auto window = static_cast<long>(ring_.size());
+    double& then = ring_[static_cast<std::size_t>(samples_ % window)];
+    progress_ = position - (samples_ >= window ? then : 0.0);
+    best_ = std::max(best_, progress_);
+    then = position;
+    ++samples_;
+    return progress_;
+  }
+
+  /// The progress over the last window (since the start until it is full), m.
+  double progress() const { return progress_; }
+  /// The largest progress() so far, m; 0 before any or if none was positive.
+  double best() const { return best_; }
+  /// At least `window_steps` samples taken: progress() spans a whole window.
+  bool full() const { return samples_ >= static_cast<long>(ring_.size()); }
+
+ private:
+  std::vector<double> ring_ = std::vector<double>(1, 0.0);  // the positions of the last window
+  long samples_{0};
+  double progress_{0.0}, best_{0.0};
 };
 
 }  // namespace evo::sim

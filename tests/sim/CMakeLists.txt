@@ -40,6 +40,10 @@ target_compile_definitions(biped_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURC
 evo_test(lgp_biped_test problems/lgp_biped_test.cpp)
 target_link_libraries(lgp_biped_test PRIVATE evo_sim)
 
+# An episode's stop rules (sim/episode/stop_rules.hpp): each rule's step, their precedence.
+evo_test(stop_rules_test problems/stop_rules_test.cpp)
+target_link_libraries(stop_rules_test PRIVATE evo_sim)
+
 # The CPG pilot study (thesis §5.4): cpg.oscillation and cpg.signal.
 evo_test(cpg_pilot_test problems/cpg_pilot_test.cpp)
 target_link_libraries(cpg_pilot_test PRIVATE evo_sim)

@@ -1,6 +1,6 @@
 // Footsteps (landings after a long and high enough swing, the swings' forward travel) and
 // JointJitter (the joint angles' mean |second difference|) and CoastMeter (the feet's path while
-// the joints are still).
+// the joints are still) and ProgressWindow (a position's progress over a sliding window).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -117,6 +117,29 @@ TEST(CoastMeter, AStillRobotCoastsNothing) {
   CoastMeter coast(5, 1e-3, std::vector<double>{0.1}, Vec3{0.3, -0.2, 0.05});
   for (int t = 0; t < 100; ++t) EXPECT_EQ(coast.update(std::vector<double>{0.1}, Vec3{0.3, -0.2, 0.05}), 0.0);
   EXPECT_EQ(coast.travel(), 0.0);
+}
+
+TEST(ProgressWindow, IsTheProgressSinceTheStartUntilFullThenOverTheLastWindowSteps) {
+  ProgressWindow window(3);
+  // Positions 0.1, 0.2, ..., 0.6, then back to 0.3.
+  EXPECT_DOUBLE_EQ(window.update(0.1), 0.1);  // since the start (0)
+  EXPECT_FALSE(window.full());
+  EXPECT_DOUBLE_EQ(window.update(0.2), 0.2);
+  EXPECT_DOUBLE_EQ(window.update(0.3), 0.3);
+  EXPECT_TRUE(window.full());
+  EXPECT_DOUBLE_EQ(window.update(0.4), 0.4 - 0.1);  // three samples ago
+  EXPECT_DOUBLE_EQ(window.update(0.6), 0.6 - 0.2);
+  EXPECT_DOUBLE_EQ(window.best(), 0.4);
+  EXPECT_DOUBLE_EQ(window.update(0.3), 0.3 - 0.3);
+  EXPECT_DOUBLE_EQ(window.progress(), 0.0);
+  EXPECT_DOUBLE_EQ(window.best(), 0.4);
+}
+
+TEST(ProgressWindow, OfAGaitThatOnlyGoesBackIsNegativeAndItsBestIsZero) {
+  ProgressWindow window(2);
+  for (int t = 1; t <= 5; ++t) window.update(-0.01 * t);
+  EXPECT_NEAR(window.progress(), -0.02, 1e-15);
+  EXPECT_EQ(window.best(), 0.0);
 }
 
 }  // namespace
