@@ -47,9 +47,10 @@ class BipedEpisodeMeasures {
   double heading_turn(const BipedData& data) const;
   const Footsteps& footsteps() const { return footsteps_; }
 
-  /// The sample the stop rules read after this step: every field but `fallen`, `energy`
-  /// (from data), heading_turn and at_rest (filled only when `rules` read them; at_rest as
-  /// `at_rest`, evaluated then).
+  /// What `rules` read after the step that made `steps` steps: fallen and energy from
+  /// `data`, the rest from these measures; heading_turn and at_rest (the return of the
+  /// callable `at_rest()`, e.g. the controller at a fixed point and biped_at_rest) only when
+  /// the rules read them.
   template <class AtRest>
   EpisodeSample sample(const BipedData& data, long steps, const StopRules& rules, AtRest at_rest) const {
     EpisodeSample s;

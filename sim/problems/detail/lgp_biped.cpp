@@ -2,16 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 #include <string>
 
 #include "algorithms/contracts.hpp"
 #include "sim/problems/detail/lgp_open_loop.hpp"
-#include "sim/problems/detail/real_genome.hpp"
 #include "sim/problems/detail/replay_files.hpp"
 #include "sim/problems/detail/robot_params.hpp"
-#include "sim/text_tokens.hpp"
 
 namespace evo::sim::detail {
 namespace {
