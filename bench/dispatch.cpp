@@ -48,6 +48,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/support/bench_process.hpp"
 #include "algorithms/island_model.hpp"
 #include "coordinator/coordinator.hpp"
 #include "coordinator/dispatcher.hpp"
@@ -60,13 +61,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+using evo::bench::env_or;
+using evo::bench::json_number;
+using evo::bench::reap;
+using evo::bench::spawn;
 
 // ---- helpers -------------------------------------------------------------------------------
-
-std::string env_or(const char* name, const std::string& fallback) {
-  const char* value = std::getenv(name);
-  return value != nullptr && *value != '\0' ? value : fallback;
-}
 
 double seconds_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
@@ -96,18 +96,6 @@ double machine_busy_seconds() {
   stat >> cpu >> user >> nice >> system >> idle >> iowait >> irq >> softirq >> steal;
   const double ticks = static_cast<double>(sysconf(_SC_CLK_TCK));
   return (user + nice + system + irq + softirq + steal) / ticks;
-}
-
-// the number after "key": in a flat JSON line; nullopt if absent
-std::optional<double> json_number(const std::string& line, const std::string& key) {
-  const std::string needle = "\"" + key + "\":";
-  const auto pos = line.find(needle);
-  if (pos == std::string::npos) return std::nullopt;
-  const char* start = line.c_str() + pos + needle.size();
-  char* end = nullptr;
-  const double value = std::strtod(start, &end);
-  if (end == start) return std::nullopt;
-  return value;
 }
 
 // ---- jobs ----------------------------------------------------------------------------------
@@ -211,45 +199,6 @@ struct DdsRun {
     return whole_seconds > 0 ? static_cast<double>(evaluations) / whole_seconds : 0.0;
   }
 };
-
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<std::string> all = args;
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, all[0].c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("cannot start " + all[0] + ": " + std::strerror(rc));
-  return pid;
-}
-
-// Waits for the children; SIGTERM after `grace`, SIGKILL 3 s later.
-void reap(std::vector<pid_t>& children, std::chrono::milliseconds grace) {
-  const auto deadline = Clock::now() + grace;
-  bool termed = false;
-  while (!children.empty()) {
-    for (auto it = children.begin(); it != children.end();) {
-      int status = 0;
-      const pid_t r = ::waitpid(*it, &status, WNOHANG);
-      it = (r == *it || (r < 0 && errno == ECHILD)) ? children.erase(it) : it + 1;
-    }
-    if (children.empty()) break;
-    const auto now = Clock::now();
-    if (now > deadline + std::chrono::seconds(3)) {
-      for (pid_t pid : children) ::kill(pid, SIGKILL);
-    } else if (now > deadline && !termed) {
-      for (pid_t pid : children) ::kill(pid, SIGTERM);
-      termed = true;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-}
 
 // (seconds since run() was called, process CPU seconds), every 10 ms
 class CpuSampler {

@@ -42,7 +42,7 @@ struct Cost {
   double controller_seconds{0.0};
   double simulated_steps{0.0};
   int evaluations{0};
-  std::array<int, 6> ends{};  // by EpisodeEnd (sim/episode/stop_rules.hpp): 1 time, 2 fall, 3 energy, 4 slow, 5 blow-up
+  std::array<int, 10> ends{};  // by EpisodeEnd (sim/episode/stop_rules.hpp): 1 time, 2 fall, 3 energy, 4 slow, 5 blow-up, 6-9 ours
   double fitness{0.0};
   double best{-1e300};
 };
@@ -91,9 +91,9 @@ void report(const char* label, const Cost& c) {
               label, c.evaluations, 1e3 * per_eval, 1.0 / per_eval,
               1e6 * c.eval_seconds / c.simulated_steps,
               100.0 * c.controller_seconds / c.eval_seconds, c.simulated_steps / c.evaluations);
-  std::printf("%-34s ended by time %d, fall %d, energy %d, slow progress %d, blow-up %d; "
+  std::printf("%-34s ended by time %d, fall %d, energy %d, slow progress %d, blow-up %d, our rules %d; "
               "fitness mean %.1f, best %.1f\n",
-              "", c.ends[1], c.ends[2], c.ends[3], c.ends[4], c.ends[5],
+              "", c.ends[1], c.ends[2], c.ends[3], c.ends[4], c.ends[5], c.ends[6] + c.ends[7] + c.ends[8] + c.ends[9],
               c.fitness / c.evaluations, c.best);
 }
 

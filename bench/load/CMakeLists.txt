@@ -10,6 +10,7 @@ target_compile_definitions(load_bench PRIVATE
   EVO_BIN_DEFAULT="$<TARGET_FILE:evo>"
   EVO_SWARM_DEFAULT="$<TARGET_FILE:evo_swarm>"
   EVO_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+target_include_directories(load_bench PRIVATE ${PROJECT_SOURCE_DIR})  # bench/support/
 add_dependencies(load_bench evo evo_swarm)
 evo_warnings(load_bench)
 

@@ -38,45 +38,21 @@
 #include <thread>
 #include <vector>
 
+#include "bench/support/bench_process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string env_or(const char* name, const std::string& fallback) {
-  const char* v = std::getenv(name);
-  return v && *v ? v : fallback;
-}
-
-pid_t spawn(const std::vector<std::string>& args, const fs::path& out) {
-  std::vector<std::string> copy = args;
-  std::vector<char*> argv;
-  for (auto& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, (out.string() + ".err").c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, copy[0].c_str(), &actions, nullptr, argv.data(), environ) != 0) {
-    throw std::runtime_error("cannot start " + copy[0]);
-  }
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
-}
+using evo::bench::env_or;
+using evo::bench::json_number;
+using evo::bench::spawn;
 
 std::string read_file(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::optional<double> json_number(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\"");
-  if (at == std::string::npos) return std::nullopt;
-  const auto colon = json.find(':', at);
-  return std::strtod(json.c_str() + colon + 1, nullptr);
 }
 
 // utime + stime of a live process in seconds, and its peak resident set in MiB.
@@ -206,7 +182,8 @@ int main(int argc, char** argv) {
     std::vector<std::string> args = {evo, "coordinator", (dir / "job.textproto").string(),
                                      "--run-dir", run_dirs.back().string(), "--quiet"};
     if (shards > 1) args.insert(args.end(), {"--shard", std::to_string(k)});
-    coordinators.push_back(spawn(args, dir / ("coordinator" + std::to_string(k) + ".out")));
+    const fs::path out = dir / ("coordinator" + std::to_string(k) + ".out");
+    coordinators.push_back(spawn(args, out, out.string() + ".err"));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   std::vector<pid_t> swarms;
@@ -217,7 +194,7 @@ int main(int argc, char** argv) {
     ::setenv("CYCLONEDDS_URI", worker_configs[static_cast<std::size_t>(index % shards)].c_str(), 1);
     swarms.push_back(spawn({swarm, "--job", "load", "--workers", std::to_string(workers / procs),
                             "--prefix", "s" + std::to_string(index), "--churn", std::to_string(churn),
-                            "--seed", std::to_string(index + 1), "--heartbeat", heartbeat}, out));
+                            "--seed", std::to_string(index + 1), "--heartbeat", heartbeat}, out, out.string() + ".err"));
   };
   for (int p = 0; p < procs; ++p) start_swarm(p);
 

@@ -14,11 +14,7 @@
 namespace evo::sim {
 namespace {
 
-using detail::actuation_torques;
-using detail::cross;
-using detail::dot;
-using detail::minus;
-using detail::to_vec3;
+using namespace detail;  // sim/robots/detail/biped_ode.hpp
 
 // Radius of the sphere a point mass is given for ODE's mass routines: small enough that its
 // own inertia is negligible against the parallel-axis term.

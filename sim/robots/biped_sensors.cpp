@@ -14,11 +14,7 @@
 namespace evo::sim {
 namespace {
 
-using detail::actuation_torques;
-using detail::cross;
-using detail::dot;
-using detail::minus;
-using detail::to_vec3;
+using namespace detail;  // sim/robots/detail/biped_ode.hpp
 
 // Lowest z of a part's geom in its current pose.
 double geom_bottom(const ArticulatedModel& model, std::size_t part, dGeomID geom) {

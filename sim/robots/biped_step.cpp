@@ -14,11 +14,7 @@
 namespace evo::sim {
 namespace {
 
-using detail::actuation_torques;
-using detail::cross;
-using detail::dot;
-using detail::minus;
-using detail::to_vec3;
+using namespace detail;  // sim/robots/detail/biped_ode.hpp
 
 // `value` clamped to DOF d's range less options.servo_stop_margin at each end (BipedOptions);
 // a range narrower than two margins clamps to its middle.

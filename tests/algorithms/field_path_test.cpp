@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/invalid_input.hpp"
 #include "algorithms/contracts.hpp"
 #include "algorithms/field_path.hpp"
 #include "proto/evo.pb.h"
@@ -13,14 +14,7 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-std::string message_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InvalidInput& error) {
-    return error.what();
-  }
-  return "(no InvalidInput)";
-}
+using test_support::message_of;
 
 TEST(FieldPath, AMessageFieldTakesItsFieldsWithOrWithoutBraces) {
   proto::JobSpec spec;

@@ -1,3 +1,4 @@
+#include "tests/invalid_input.hpp"
 #include "algorithms/island_model.hpp"
 
 #include <gmock/gmock.h>
@@ -42,14 +43,7 @@ void set_migration(proto::JobSpec& spec, proto::Topology topology, std::uint64_t
   migration.set_synchronous(synchronous);
 }
 
-std::string message_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InvalidInput& error) {
-    return error.what();
-  }
-  return "(no InvalidInput)";
-}
+using test_support::message_of;
 
 // A coordinator stand-in: keeps up to `window` tasks out and answers a random one of them, so
 // results come back out of order. Deterministic given its seed.

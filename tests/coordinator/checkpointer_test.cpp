@@ -1,4 +1,5 @@
 // Checkpointer: when checkpoints are due, what a resume accepts, and the resume accounting.
+#include "tests/invalid_input.hpp"
 #include "coordinator/checkpointer.hpp"
 
 #include <gmock/gmock.h>
@@ -34,14 +35,7 @@ proto::JobSpec job(std::uint64_t budget) {
   return spec;
 }
 
-std::string message_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InvalidInput& error) {
-    return error.what();
-  }
-  return "(no InvalidInput)";
-}
+using test_support::message_of;
 
 TEST(Checkpointer, ByDefaultEveryTenSeconds) {
   Checkpointer checkpointer(every(0, 0));

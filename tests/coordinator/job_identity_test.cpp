@@ -1,5 +1,6 @@
 // job_identity.hpp: DDS job ids, incarnations, evaluation seeds, the job announcement, and
 // the check that no other live coordinator announces the job (over loopback DDS).
+#include "tests/invalid_input.hpp"
 #include "coordinator/job_identity.hpp"
 
 #include <gmock/gmock.h>
@@ -28,14 +29,7 @@ proto::JobSpec job(const std::string& name, std::uint32_t shards) {
   return spec;
 }
 
-std::string message_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InvalidInput& error) {
-    return error.what();
-  }
-  return "(no InvalidInput)";
-}
+using test_support::message_of;
 
 TEST(JobIdentity, AShardsJobIdNamesTheShard) {
   EXPECT_EQ(dds_job_id(job("walk", 0), 0), "walk");

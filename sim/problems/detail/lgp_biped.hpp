@@ -113,8 +113,6 @@ class LgpBipedProblem final : public algorithms::Problem {
   double fitness(const BipedEpisodeMeasures& measures, const BipedData& data) const;
 };
 
-/// Reads the parameters both problems share (model option, time_step, max_time, the
-/// optional set-ups) into `settings`. @throws InvalidInput naming the parameter.
 /// The parameter groups both LGP bipeds take (sim/problems/params/lgp.proto).
 struct LgpBipedGroups {
   std::string path;   // "problem.lgp_biped26", for errors

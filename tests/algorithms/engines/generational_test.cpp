@@ -1,3 +1,4 @@
+#include "tests/invalid_input.hpp"
 #include "algorithms/engines/generational.hpp"
 
 #include <gmock/gmock.h>
@@ -19,14 +20,7 @@ using testing::real_genome;
 using testing::real_schema;
 using testing::sphere;
 
-std::string message_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InvalidInput& error) {
-    return error.what();
-  }
-  return "(no InvalidInput)";
-}
+using test_support::message_of;
 
 class GenerationalEngineTest : public ::testing::Test {
  protected:

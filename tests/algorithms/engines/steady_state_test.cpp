@@ -1,3 +1,4 @@
+#include "tests/invalid_input.hpp"
 #include "algorithms/engines/steady_state.hpp"
 
 #include <gmock/gmock.h>
@@ -38,14 +39,7 @@ class SteadyStateEngineTest : public ::testing::Test {
   }
 };
 
-std::string message_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InvalidInput& error) {
-    return error.what();
-  }
-  return "(no InvalidInput)";
-}
+using test_support::message_of;
 
 TEST_F(SteadyStateEngineTest, AsksTheInitialPopulationFirst) {
   SteadyStateEngine engine(steady_state_deme(8, 1, 1), paper1_, 1);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/invalid_input.hpp"
 #include "algorithms/contracts.hpp"
 #include "algorithms/lgp/vrm.hpp"
 #include "proto/evo.pb.h"
@@ -51,15 +52,7 @@ inline proto::Genome genome_of(const std::vector<proto::LgpProgram>& programs) {
   return genome;
 }
 
-/// The InvalidInput message `action` throws, or "(no InvalidInput)".
-inline std::string message_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InvalidInput& error) {
-    return error.what();
-  }
-  return "(no InvalidInput)";
-}
+using test_support::message_of;
 
 inline std::uint32_t length_of(const proto::LgpProgram& program) {
   return static_cast<std::uint32_t>(program.code_size() / 4);

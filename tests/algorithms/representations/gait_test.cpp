@@ -1,3 +1,4 @@
+#include "tests/invalid_input.hpp"
 #include "algorithms/representations/gait.hpp"
 
 #include <gmock/gmock.h>
@@ -47,14 +48,7 @@ proto::Genome genome_of(const proto::GaitGenome& gait) {
   return genome;
 }
 
-std::string message_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InvalidInput& error) {
-    return error.what();
-  }
-  return "(no InvalidInput)";
-}
+using test_support::message_of;
 
 TEST(GaitRepresentation, DefaultsAreThePaper7Values) {
   GaitRepresentation rep(paper7_schema(false), {});

@@ -1,3 +1,4 @@
+#include "tests/invalid_input.hpp"
 #include "algorithms/representations/utility.hpp"
 
 #include <gmock/gmock.h>
@@ -42,14 +43,7 @@ proto::UtilityVariationSpec method(Method m) {
 // Paper V's three utilities U1(s1..s5, p1), U2(s1..s5, p1, x1), U3(p1, x2), degree 3.
 const std::vector<std::uint32_t> kPaper5Variables = {6, 7, 2};
 
-std::string message_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InvalidInput& error) {
-    return error.what();
-  }
-  return "(no InvalidInput)";
-}
+using test_support::message_of;
 
 uf::Exponents exponents_of(const proto::PolynomialTerm& term) {
   return {term.exponents().begin(), term.exponents().end()};

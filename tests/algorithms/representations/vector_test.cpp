@@ -1,3 +1,4 @@
+#include "tests/invalid_input.hpp"
 #include "algorithms/representations/vector.hpp"
 
 #include <gmock/gmock.h>
@@ -26,14 +27,7 @@ proto::VectorVariationSpec variation(proto::VectorVariationSpec::Crossover cross
   return spec;
 }
 
-std::string message_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InvalidInput& error) {
-    return error.what();
-  }
-  return "(no InvalidInput)";
-}
+using test_support::message_of;
 
 TEST(VectorRepresentation, DefaultsAreThePaper1Constants) {
   VectorRepresentation rep(real_schema(10, 0, 1), {});
