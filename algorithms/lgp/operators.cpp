@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/detail/checks.hpp"
 
 namespace evo::algorithms::lgp {
 namespace {
@@ -14,12 +15,6 @@ namespace {
 constexpr double kDefaultInitialMean = 20.0;
 // The papers give no spread; a quarter of the mean keeps lengths positive (4 sigma).
 constexpr double kDefaultSdFraction = 0.25;
-
-std::string format_number(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 std::uint32_t length_of(const proto::LgpProgram& program) {
   return static_cast<std::uint32_t>(program.code_size() / 4);
@@ -65,20 +60,18 @@ std::uint32_t other_than(std::uint32_t current, std::uint32_t begin, std::uint32
 
 InitialLength InitialLength::from_schema(const proto::LgpSchema& schema, std::uint32_t max_length) {
   InitialLength length;
-  const double mean = schema.initial_length_mean();
-  if (!std::isfinite(mean) || mean < 0.0) {
-    throw InvalidInput("schema.lgp.initial_length_mean: " + format_number(mean) +
-                       " is not a non-negative number");
+  const auto limit = static_cast<double>(max_length);
+  length.mean = detail::set_or(schema.has_initial_length_mean(), schema.initial_length_mean(), kDefaultInitialMean,
+                               {0.0, limit, true}, "schema.lgp.initial_length_mean", "20");
+  length.sd = detail::set_or(schema.has_initial_length_sd(), schema.initial_length_sd(),
+                             kDefaultSdFraction * length.mean, {0.0, limit}, "schema.lgp.initial_length_sd",
+                             "a quarter of the mean");
+  length.min = detail::set_or(schema.has_initial_length_min(), schema.initial_length_min(), 1u, {1.0, limit},
+                              "schema.lgp.initial_length_min", "1");
+  length.max = schema.has_initial_length_max() ? schema.initial_length_max() : max_length;
+  if (length.max == 0) {
+    throw InvalidInput("schema.lgp.initial_length_max: 0 is below 1 (leave it unset for max_length)");
   }
-  length.mean = mean == 0.0 ? kDefaultInitialMean : mean;
-  const double sd = schema.initial_length_sd();
-  if (!std::isfinite(sd) || sd < 0.0) {
-    throw InvalidInput("schema.lgp.initial_length_sd: " + format_number(sd) +
-                       " is not a non-negative number");
-  }
-  length.sd = sd == 0.0 ? kDefaultSdFraction * length.mean : sd;
-  length.min = schema.initial_length_min() == 0 ? 1 : schema.initial_length_min();
-  length.max = schema.initial_length_max() == 0 ? max_length : schema.initial_length_max();
   if (length.max > max_length) {
     throw InvalidInput("schema.lgp.initial_length_max: " + std::to_string(length.max) +
                        " is above max_length " + std::to_string(max_length));

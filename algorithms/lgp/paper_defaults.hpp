@@ -57,7 +57,6 @@ inline proto::LgpSchema paper2_schema() {
 inline proto::LgpVariationSpec paper2_variation() {
   proto::LgpVariationSpec variation;
   variation.set_homologous_fraction(kPaper2HomologousFraction);
-  variation.set_instruction_rate(0.0);
   return variation;
 }
 
@@ -91,7 +90,6 @@ inline proto::LgpSchema paper3_schema(std::uint32_t programs = 1) {
 inline proto::LgpVariationSpec paper3_variation() {
   proto::LgpVariationSpec variation;
   variation.set_homologous_fraction(kPaper3HomologousFraction);
-  variation.set_instruction_rate(0.0);
   return variation;
 }
 

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/detail/checks.hpp"
 
 namespace evo::algorithms::lgp {
 namespace {
@@ -79,12 +81,11 @@ Vrm Vrm::from_schema(const proto::LgpSchema& schema) {
   for (std::uint32_t op = 1; op <= kOpCount; ++op) {
     if (seen[op] || schema.ops_size() == 0) vrm.ops_.push_back(static_cast<Op>(op));
   }
-  if (schema.programs() > 16) {
-    throw InvalidInput("schema.lgp.programs: " + std::to_string(schema.programs()) +
-                       " is above 16");
-  }
-  vrm.programs_ = schema.programs() == 0 ? 1 : schema.programs();
-  vrm.max_length_ = schema.max_length() == 0 ? kDefaultMaxLength : schema.max_length();
+  vrm.programs_ = detail::set_or(schema.has_programs(), schema.programs(), 1u, {1.0, 16.0}, "schema.lgp.programs",
+                                 "one program");
+  vrm.max_length_ = detail::set_or(schema.has_max_length(), schema.max_length(), kDefaultMaxLength,
+                                   {1.0, std::numeric_limits<std::uint32_t>::max()}, "schema.lgp.max_length",
+                                   "256");
   if (vrm.max_length_ > kMaxProgramLength) {
     throw InvalidInput("schema.lgp.max_length: " + std::to_string(vrm.max_length_) + " is above " +
                        std::to_string(kMaxProgramLength));

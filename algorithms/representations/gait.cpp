@@ -32,23 +32,21 @@ gait::GaitBounds gait_bounds(const proto::GaitSchema& schema) {
   }
   bounds.servos = static_cast<int>(schema.servos());
   bounds.angle_min = schema.angle_min();
-  bounds.angle_max = schema.angle_max() == 0 ? gait::kPaper7AngleMax : schema.angle_max();
+  bounds.angle_max = schema.has_angle_max() ? schema.angle_max() : gait::kPaper7AngleMax;
   if (bounds.angle_min >= bounds.angle_max) {
     throw InvalidInput(std::string(kSchemaPath) + "angle_max: " +
                        std::to_string(bounds.angle_max) + " must exceed angle_min " +
                        std::to_string(bounds.angle_min));
   }
-  bounds.ramp_max = schema.ramp_max() == 0 ? gait::kPaper7RampMax : schema.ramp_max();
+  bounds.ramp_max = schema.has_ramp_max() ? schema.ramp_max() : gait::kPaper7RampMax;
   if (bounds.ramp_max < 0) {
     throw InvalidInput(std::string(kSchemaPath) + "ramp_max: " + std::to_string(bounds.ramp_max) +
                        " is negative");
   }
-  bounds.max_states =
-      schema.max_states() == 0 ? gait::kPaper7MaxStates : static_cast<int>(schema.max_states());
-  if (bounds.max_states > 1000) {
-    throw InvalidInput(std::string(kSchemaPath) + "max_states: " +
-                       std::to_string(bounds.max_states) + " exceeds 1000");
-  }
+  bounds.max_states = static_cast<int>(detail::set_or(schema.has_max_states(), schema.max_states(),
+                                                      static_cast<std::uint32_t>(gait::kPaper7MaxStates),
+                                                      {1.0, 1000.0}, std::string(kSchemaPath) + "max_states",
+                                                      "Paper VII's 10"));
   bounds.frozen.assign(static_cast<std::size_t>(bounds.servos), false);
   for (const std::uint32_t servo : schema.frozen()) {
     if (servo >= schema.servos()) {
@@ -123,9 +121,10 @@ GaitRepresentation::GaitRepresentation(const proto::GenomeSchema& schema,
     }
     seed_ = schema.gait().seed();
   }
-  initial_states_ = schema.gait().initial_states() == 0
-                        ? kDefaultInitialStates
-                        : static_cast<int>(schema.gait().initial_states());
+  initial_states_ = static_cast<int>(
+      detail::set_or(schema.gait().has_initial_states(), schema.gait().initial_states(),
+                     static_cast<std::uint32_t>(kDefaultInitialStates), {1.0, 1000.0},
+                     std::string(kSchemaPath) + "initial_states", "6"));
   if (initial_states_ > bounds_.max_states) {
     throw InvalidInput(std::string(kSchemaPath) + "initial_states: " +
                        std::to_string(initial_states_) + " exceeds max_states " +

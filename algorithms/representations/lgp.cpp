@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/detail/checks.hpp"
 
 namespace evo::algorithms {
 namespace {
@@ -44,7 +45,10 @@ LgpRepresentation::LgpRepresentation(const proto::GenomeSchema& schema,
   vrm_ = lgp::Vrm::from_schema(schema.lgp());
   initial_length_ = lgp::InitialLength::from_schema(schema.lgp(), vrm_.max_length());
   homologous_fraction_ = probability(variation.homologous_fraction(), "homologous_fraction");
-  instruction_rate_ = probability(variation.instruction_rate(), "instruction_rate");
+  // 0: one instruction per mutated child (lgp::mutate_genome).
+  instruction_rate_ = detail::set_or(variation.has_instruction_rate(), variation.instruction_rate(), 0.0,
+                                     {0.0, 1.0, true}, std::string(kVariationPath) + "instruction_rate",
+                                     "exactly one instruction per mutated child");
 }
 
 proto::Genome LgpRepresentation::random_genome(Rng& rng) const {

@@ -64,12 +64,8 @@ UtilityRepresentation::UtilityRepresentation(const proto::GenomeSchema& schema,
                        " is above " + std::to_string(uf::kMaxExponent));
   }
   degree_ = utility.degree();
-  const double range = utility.coefficient_range();
-  if (!std::isfinite(range) || range < 0.0) {
-    throw InvalidInput("schema.utility.coefficient_range: " + format_number(range) +
-                       " is not a non-negative number");
-  }
-  range_ = range == 0.0 ? kDefaultCoefficientRange : range;
+  range_ = detail::set_or(utility.has_coefficient_range(), utility.coefficient_range(), kDefaultCoefficientRange,
+                          {0.0, kMaxCoefficientRange, true}, "schema.utility.coefficient_range", "1");
   for (int j = 0; j < utility.variables_size(); ++j) {
     const std::uint32_t n = utility.variables(j);
     if (n > kMaxUtilityVariables) {

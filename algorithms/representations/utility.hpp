@@ -61,6 +61,8 @@ inline constexpr double kDefaultCoefficientSigma = 0.3;
 /// mutates every coefficient; a step of 100 ranges is noise).
 inline constexpr double kMaxMutationScale = 1e6;
 inline constexpr double kMaxCoefficientSigma = 100.0;
+/// The widest coefficient range a schema may give.
+inline constexpr double kMaxCoefficientRange = 1e12;
 /// Bounds that keep a schema from the network within memory.
 inline constexpr std::uint32_t kMaxUtilityVariables = 1024;
 inline constexpr std::uint64_t kMaxCompleteTerms = 1'000'000;

@@ -62,7 +62,7 @@ TEST(LgpRepresentation, RejectsMalformedSchemaAndVariationNamingTheField) {
   variation = proto::LgpVariationSpec();
   variation.set_instruction_rate(-0.1);
   EXPECT_EQ(message_of([&] { LgpRepresentation(lgp_schema(lgp::paper3_schema()), variation); }),
-            "demes.variation.lgp.instruction_rate: -0.1 is not a probability in [0, 1]");
+            "demes.variation.lgp.instruction_rate: -0.1 is outside (0, 1] (leave it unset for exactly one instruction per mutated child)");
   EXPECT_EQ(message_of([&] { LgpRepresentation(testing::real_schema(2, 0, 1), {}); }),
             "schema.kind: REAL_VECTOR is not LGP (an lgp variation needs LGP genomes)");
 }

@@ -96,7 +96,7 @@ TEST(LgpInitialLength, RejectsBoundsThatDoNotFit) {
   schema = proto::LgpSchema();
   schema.set_initial_length_mean(-1.0);
   EXPECT_EQ(message_of([&] { InitialLength::from_schema(schema, 256); }),
-            "schema.lgp.initial_length_mean: -1 is not a non-negative number");
+            "schema.lgp.initial_length_mean: -1 is outside (0, 256] (leave it unset for 20)");
 }
 
 TEST(LgpRandomProgram, PaperThreeLengthsAreGaussianAroundTheMeanWithinTheBounds) {

@@ -560,7 +560,7 @@ TEST(UtilityRepresentation, RejectsMalformedSchemaAndVariation) {
   EXPECT_EQ(message_of([&] { UtilityRepresentation(utility_schema({2}, 257), suf); }),
             "schema.utility.degree: 257 is above 256");
   EXPECT_EQ(message_of([&] { UtilityRepresentation(utility_schema({2}, 2, -1.0), suf); }),
-            "schema.utility.coefficient_range: -1 is not a non-negative number");
+            "schema.utility.coefficient_range: -1 is outside (0, 1000000000000] (leave it unset for 1)");
   EXPECT_THAT(message_of([&] { UtilityRepresentation(utility_schema({200, 200}, 4), suf); }),
               StartsWith("schema.utility: the complete genome has more than 1000000 terms"));
   EXPECT_EQ(message_of([&] { UtilityRepresentation(testing::real_schema(2, 0, 1), suf); }),
