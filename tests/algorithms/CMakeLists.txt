@@ -7,6 +7,7 @@ set(EVO_ALGORITHM_TESTS
   island_model_test:island_model_test.cpp
   vector_test:representations/vector_test.cpp
   utility_test:representations/utility_test.cpp
+  utility_operators_test:representations/utility_operators_test.cpp
   gait_test:representations/gait_test.cpp
   seeded_test:representations/seeded_test.cpp
   utility_set_test:uf/utility_set_test.cpp

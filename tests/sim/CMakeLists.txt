@@ -36,12 +36,16 @@ target_link_libraries(uf_robot_test PRIVATE evo_sim)
 evo_test(biped_test
   robots/articulated_model_test.cpp
   robots/biped_test.cpp
+  robots/biped_motors_test.cpp
   robots/gait_measures_test.cpp)
 target_link_libraries(biped_test PRIVATE evo_sim)
 target_compile_definitions(biped_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Papers II and III: the lgp.biped12 / lgp.biped26 problems (controllers, fitness, rules).
-evo_test(lgp_biped_test problems/lgp_biped_test.cpp)
+evo_test(lgp_biped_test
+  problems/lgp_biped12_test.cpp
+  problems/lgp_biped26_test.cpp
+  problems/lgp_biped_rules_test.cpp)
 target_link_libraries(lgp_biped_test PRIVATE evo_sim)
 
 # An episode's stop rules (sim/episode/stop_rules.hpp): each rule's step, their precedence.
@@ -58,7 +62,10 @@ target_link_libraries(biped14_test PRIVATE evo_sim)
 target_compile_definitions(biped14_test PRIVATE EVO_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Paper VI: the cpg.biped14 problem.
-evo_test(cpg_biped14_test problems/cpg_biped14_test.cpp)
+evo_test(cpg_biped14_test
+  problems/cpg_biped14_options_test.cpp
+  problems/cpg_biped14_walkers_test.cpp
+  problems/cpg_biped14_modulation_test.cpp)
 target_link_libraries(cpg_biped14_test PRIVATE evo_sim)
 
 # Paper VII: the kondo17 servo humanoid, its gait playback and the gait.kondo17 problem.
