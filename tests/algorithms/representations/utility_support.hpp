@@ -3,6 +3,7 @@
 
 #include "algorithms/representations/utility.hpp"
 
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -14,12 +15,12 @@ namespace {
 using Method = proto::UtilityVariationSpec::Method;
 
 inline proto::GenomeSchema utility_schema(const std::vector<std::uint32_t>& variables,
-                                          std::uint32_t degree, double range = 0.0) {
+                                          std::uint32_t degree, std::optional<double> range = std::nullopt) {
   proto::GenomeSchema schema;
   schema.set_kind(proto::GenomeSchema::UTILITY);
   for (const std::uint32_t n : variables) schema.mutable_utility()->add_variables(n);
   schema.mutable_utility()->set_degree(degree);
-  schema.mutable_utility()->set_coefficient_range(range);
+  if (range) schema.mutable_utility()->set_coefficient_range(*range);
   return schema;
 }
 
