@@ -1,5 +1,6 @@
 #include "sim/problems/detail/gait_replay.hpp"
 
+#include <cmath>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -37,18 +38,22 @@ void write_gait_extras(const std::filesystem::path& out_dir, const std::string& 
                        const proto::GaitGenome& gait, const GaitJointTrace& trace,
                        const std::string& title) {
   std::filesystem::create_directories(out_dir);
-  // The states table of integers: state (1, 2, ...), every state's set values, its ramp R.
-  write_text_file(out_dir / (stem + "_states.csv"), [&](std::ostream& out) {
-    out << "state";
-    const int servos = gait.states_size() > 0 ? gait.states(0).angles_size() : 0;
-    for (int j = 0; j < servos; ++j) out << ",phi" << j + 1;
-    out << ",R\n";
-    for (int i = 0; i < gait.states_size(); ++i) {
-      out << i + 1;
-      for (const int value : gait.states(i).angles()) out << ',' << value;
-      out << ',' << gait.states(i).ramp() << '\n';
+  // The states table: state (1, 2, ...), every state's set values phi1.., its ramp R (a
+  // state shorter than the first one's shows nan for the set values it lacks).
+  const int servos = gait.states_size() > 0 ? gait.states(0).angles_size() : 0;
+  std::vector<std::vector<double>> table(static_cast<std::size_t>(servos) + 2);
+  for (int i = 0; i < gait.states_size(); ++i) {
+    table.front().push_back(i + 1);
+    const auto& angles = gait.states(i).angles();
+    for (int j = 0; j < servos; ++j) {
+      table[static_cast<std::size_t>(j) + 1].push_back(j < angles.size() ? angles[j] : std::nan(""));
     }
-  });
+    table.back().push_back(gait.states(i).ramp());
+  }
+  std::vector<CsvColumn> columns{{"state", table.front()}};
+  for (int j = 0; j < servos; ++j) columns.push_back({"phi" + std::to_string(j + 1), table[static_cast<std::size_t>(j) + 1]});
+  columns.push_back({"R", table.back()});
+  write_csv_file(columns, out_dir / (stem + "_states.csv"));
   TimeChart chart;
   chart.title = title;
   chart.time = trace.time();
