@@ -1,6 +1,8 @@
 // evo: the command-line entry point. Dispatches to the subcommands in cli/commands.hpp.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <spdlog/version.h>
+#include <google/protobuf/stubs/common.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -14,58 +16,64 @@
 
 namespace {
 
-const char* const kUsage = R"(usage: evo COMMAND [options]
-
-  run [JOB] [--workers N] [--run-dir DIR] [--resume] [--window W] [--quiet]
-      [--seed-from RUN [--whole-population]]
-        run a job with a coordinator and N local worker processes (default 2) over DDS;
+// One block of the usage text per command, in the order `evo --help` lists them.
+struct CommandHelp {
+  const char* name;
+  const char* text;
+};
+const CommandHelp kCommands[] = {
+    {"run", R"(  run [JOB] [--workers N] [--run-dir DIR] [--resume] [--window W] [--quiet]
+      [--seed-from RUN [--whole-population]] [--set FIELD.PATH=VALUE]...
+        run a job with a coordinator and N local worker processes (default 2) over DDS
+        (--workers 0: none, the job waits for `evo worker`s that attach);
         without JOB, the embedded default (bench.rastrigin, 4 demes in a ring);
+        --set changes one field of the job file for this run (docs/commands.md);
         --seed-from RUN seeds every deme from RUN's best genome (initial_population.from_run),
-        with --whole-population from RUN's final population, deme by deme
-  coordinator JOB [--run-dir DIR] [--resume | --restartable] [--shard K] [--quiet]
-      [--seed-from RUN [--whole-population]]
+        with --whole-population from RUN's final population, deme by deme)"},
+    {"coordinator", R"(  coordinator JOB [--run-dir DIR] [--resume | --restartable] [--shard K] [--quiet]
+      [--seed-from RUN [--whole-population]] [--set FIELD.PATH=VALUE]...
         run only the coordinator of a job; workers attach from anywhere on the domain;
         --restartable resumes if the run folder has a checkpoint, else starts (supervisors);
         --shard K runs shard K of a job with sharding.shards (run folder runs/NAME.sK);
-        `evo run` runs every shard of a sharded job in one process (RUN_DIR/sK)
-  worker [--jobs A,B] [--name NAME] [--window W] [--procs N] [--exit-when-done]
+        `evo run` runs every shard of a sharded job in one process (RUN_DIR/sK))"},
+    {"worker", R"(  worker [--jobs A,B] [--name NAME] [--window W] [--procs N] [--exit-when-done]
          [--idle-exit SECONDS] [--lost-grace SECONDS] [--heartbeat SECONDS] [--lease SECONDS]
          [--operator [--gait-out FILE] [--t-sg SECONDS]]
         serve jobs: ask for work, evaluate, report (N processes with --procs); a job whose
         coordinator is unreachable is kept --lost-grace seconds (default 120); heartbeats
         every --heartbeat seconds (default 0.5; 2-5 at thousands of workers); --lease asks
         for a longer lease per task than the job's; with --operator a person evaluates each
-        genome on the robot and types the outcome (one task at a time, lease 900 s)
-  monitor [--job J] [--jsonl] [--duration SECONDS] [--until-done]
-        live view of demes, workers and migrations
-  status [--job J] [--wait SECONDS]
-        one-shot status of the jobs on the domain
-  validate JOB...
-        check job files; errors name the file, line and field
-  problems [NAME...] [--markdown]
+        genome on the robot and types the outcome (one task at a time, lease 900 s))"},
+    {"monitor", R"(  monitor [--job J] [--jsonl] [--duration SECONDS] [--until-done]
+        live view of demes, workers and migrations)"},
+    {"status", R"(  status [--job J] [--wait SECONDS]
+        one-shot status of the jobs on the domain)"},
+    {"validate", R"(  validate JOB...
+        check job files; errors name the file, line and field)"},
+    {"problems", R"(  problems [NAME...] [--markdown]
         list the problems (built in and from plugins); with NAME, what its job file says
         (genome, every parameter's type, default, range, unit and meaning); --markdown
-        prints the whole catalogue (docs/problems.md)
-  replay RUN_DIR [--out DIR] [--seed S] [--duration SECONDS] [--schedule EVENTS] [--switch-to GENOME]
+        prints the whole catalogue (docs/problems.md))"},
+    {"replay", R"(  replay RUN_DIR [--out DIR] [--seed S] [--duration SECONDS] [--schedule EVENTS] [--switch-to GENOME]
   replay JOB_FILE|RUN_DIR GENOME_FILE [--out DIR] [--seed S] [...]
         re-simulate a run's best genome (or a BestIndividual/Genome text proto) with
         recording: prints fitness and measures, writes best_path.{svg,csv,json} to DIR
         (default RUN_DIR, or the genome file's folder); problems without a simulation
         have nothing to replay (exit 0); cpg.biped14: --schedule "10 bias=0.7; 20 stop;
         25 go; 30 time=1.3; 40 switch" modulates the gait (thesis §5.5.2), --switch-to names
-        the genome `switch` changes to; writes best_path_speed.svg and best_path_joints.svg
-  report RUN_DIR
+        the genome `switch` changes to; writes best_path_speed.svg and best_path_joints.svg)"},
+    {"report", R"(  report RUN_DIR
         (re)write RUN_DIR/report.html: summary, fitness per deme, migrations, worker
-        utilisation, best individual (written at the end of every job; no network needed)
-  experiment SET [--workers N] [--out DIR] [--window W] [--quiet]
+        utilisation, best individual (written at the end of every job; no network needed))"},
+    {"experiment", R"(  experiment SET [--workers N] [--out DIR] [--window W] [--quiet] [--dry-run]
         run every method of an experiment set `runs` times (seeds 1..runs) as `evo run`
         does; writes DIR/table.md, DIR/table.csv (runs, mean and max best, 95% CI
         half-width) and DIR/best_vs_evaluations.svg (default DIR experiments/<SET name>).
         SET lines ('#' comments): "method LABEL JOB_FILE" (relative to the set file's
         folder if not found as given), "runs N" (default 1), "budget EVALUATIONS"
-        (overrides budget.evaluations)
+        (overrides budget.evaluations))"}};
 
-Secure mode (any command that uses DDS): --security DIR --identity NAME, with DIR made by
+const char* const kNotes = R"(Secure mode (any command that uses DDS): --security DIR --identity NAME, with DIR made by
 deploy/security/make-identities.sh; NAME is coordinator, workerN or monitorN, and its grant
 decides which topics the process may publish and read (`evo run` uses the identity
 coordinator for itself and worker1, worker2, ... for its local workers).
@@ -77,8 +85,30 @@ starts load them too.
 
 Environment: CYCLONEDDS_URI (DDS configuration; see deploy/), EVO_DDS_DOMAIN (domain id),
 EVO_DDS_SECURITY / EVO_DDS_IDENTITY (secure mode, as the flags), EVO_PLUGIN_PATH (plugins),
-EVO_DATA_DIR (arenas, models), EVO_LOG_LEVEL (trace, debug, info, warn, error).
+EVO_DATA_DIR (arenas, models), EVO_LOG_LEVEL (trace, debug, info, warn, error, critical, off).
+
+Exit codes: 0 done, 1 failed, 2 bad input (the message names the file, line or field).
 )";
+
+// The usage of every command (`evo --help`) or of one (`evo COMMAND --help`), to `out`.
+void print_usage(std::FILE* out, const char* only = nullptr) {
+  std::fputs("usage: evo COMMAND [options]   (evo COMMAND --help: one command; evo --version)\n\n", out);
+  for (const CommandHelp& command : kCommands) {
+    if (only != nullptr && std::strcmp(only, command.name) != 0) continue;
+    std::fputs(command.text, out);
+    std::fputs("\n", out);
+  }
+  std::fputs("\n", out);
+  std::fputs(kNotes, out);
+}
+
+bool is_command(const std::string& name) {
+  for (const CommandHelp& command : kCommands) {
+    if (name == command.name) return true;
+  }
+  return false;
+}
+
 
 // Takes the global secure-mode flags (--security DIR, --identity NAME, also as --x=value) out
 // of argv and puts them into the environment, where the transport (and child processes) find
@@ -142,23 +172,64 @@ bool take_plugin_flags(int& argc, char** argv) {
   return true;
 }
 
+// `evo --version`: this build and the libraries it was built with.
+void print_version() {
+  constexpr int kProtobuf = GOOGLE_PROTOBUF_VERSION;
+  std::printf("evo %s (commit %s, %s build)\n", EVO_VERSION, EVO_COMMIT, EVO_BUILD_TYPE);
+  std::printf("protobuf %d.%d.%d, Cyclone DDS %s, ODE %s, spdlog %d.%d.%d\n", kProtobuf / 1000000,
+              kProtobuf / 1000 % 1000, kProtobuf % 1000, EVO_CYCLONEDDS_VERSION, EVO_ODE_VERSION,
+              SPDLOG_VER_MAJOR, SPDLOG_VER_MINOR, SPDLOG_VER_PATCH);
+}
+
+// EVO_LOG_LEVEL's level, or false (with the valid names on stderr) for a name spdlog lacks.
+bool set_log_level() {
+  const char* level = std::getenv("EVO_LOG_LEVEL");
+  if (level == nullptr || *level == '\0') return true;
+  const auto parsed = spdlog::level::from_str(level);
+  // from_str answers `off` for names it does not know.
+  if (parsed == spdlog::level::off && std::strcmp(level, "off") != 0) {
+    std::fprintf(stderr, "EVO_LOG_LEVEL: '%s' is not a log level (trace, debug, info, warn, error, critical, off)\n",
+                 level);
+    return false;
+  }
+  spdlog::set_level(parsed);
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   // Logs go to stderr: stdout carries data (monitor --jsonl, status, validate).
   spdlog::set_default_logger(spdlog::stderr_color_mt("evo"));
-  if (const char* level = std::getenv("EVO_LOG_LEVEL")) {
-    spdlog::set_level(spdlog::level::from_str(level));
-  }
+  if (!set_log_level()) return evo::cli::kExitBadInput;
   spdlog::set_pattern("%H:%M:%S.%e %^%l%$ [%P] %v");
   if (!take_security_flags(argc, argv) || !take_plugin_flags(argc, argv)) {
     return evo::cli::kExitBadInput;
   }
-  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "help") == 0) {
-    std::fputs(kUsage, argc < 2 ? stderr : stdout);
-    return argc < 2 ? evo::cli::kExitBadInput : evo::cli::kExitOk;
+  if (argc < 2) {
+    print_usage(stderr);
+    return evo::cli::kExitBadInput;
   }
   const std::string command = argv[1];
+  if (command == "--help" || command == "-h" || command == "help") {
+    print_usage(stdout);
+    return evo::cli::kExitOk;
+  }
+  if (command == "--version" || command == "version") {
+    print_version();
+    return evo::cli::kExitOk;
+  }
+  if (!is_command(command)) {
+    std::fprintf(stderr, "evo: unknown command '%s'\n\n", command.c_str());
+    print_usage(stderr);
+    return evo::cli::kExitBadInput;
+  }
+  for (int i = 2; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      print_usage(stdout, command.c_str());
+      return evo::cli::kExitOk;
+    }
+  }
   try {
     if (command == "run") return evo::cli::run_command(argc, argv);
     if (command == "coordinator") return evo::cli::coordinator_command(argc, argv);
@@ -177,6 +248,5 @@ int main(int argc, char** argv) {
     spdlog::error("{}", error.what());
     return evo::cli::kExitFailed;
   }
-  spdlog::error("unknown command '{}'\n{}", command, kUsage);
-  return evo::cli::kExitBadInput;
+  return evo::cli::kExitBadInput;  // is_command and the dispatch above list the same commands
 }

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -307,6 +308,14 @@ proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesys
                                     job.spec.name() + "-" + std::to_string(::getpid()) + "-w" +
                                         std::to_string(i),
                                     local.window, i));
+  }
+  if (local.workers == 0) {
+    spdlog::warn("evo run: no local workers (--workers 0): job {} waits for workers to attach, e.g. "
+                 "`evo worker --jobs {}` started with this process's CYCLONEDDS_URI{}",
+                 job.spec.name(), job.spec.name(),
+                 std::getenv("CYCLONEDDS_URI") == std::string_view(kLoopbackConfig)
+                     ? " (evo run set it to loopback: the same host only)"
+                     : "");
   }
   spdlog::info("evo run: job {} from {}, {} local worker processes{}", job.spec.name(),
                job.source, local.workers,

@@ -63,3 +63,8 @@ add_dependencies(external_e2e_test evo)
 evo_test(examples_e2e_test examples_e2e_test.cpp)
 target_link_libraries(examples_e2e_test PRIVATE evo_test_harness)
 add_dependencies(examples_e2e_test evo)
+
+# The command-line conventions (help, version, log level, no local workers).
+evo_test(cli_e2e_test cli_e2e_test.cpp)
+target_link_libraries(cli_e2e_test PRIVATE evo_test_harness)
+add_dependencies(cli_e2e_test evo)
