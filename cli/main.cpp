@@ -2,7 +2,6 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <spdlog/version.h>
-#include <google/protobuf/stubs/common.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -174,11 +173,9 @@ bool take_plugin_flags(int& argc, char** argv) {
 
 // `evo --version`: this build and the libraries it was built with.
 void print_version() {
-  constexpr int kProtobuf = GOOGLE_PROTOBUF_VERSION;
   std::printf("evo %s (commit %s, %s build)\n", EVO_VERSION, EVO_COMMIT, EVO_BUILD_TYPE);
-  std::printf("protobuf %d.%d.%d, Cyclone DDS %s, ODE %s, spdlog %d.%d.%d\n", kProtobuf / 1000000,
-              kProtobuf / 1000 % 1000, kProtobuf % 1000, EVO_CYCLONEDDS_VERSION, EVO_ODE_VERSION,
-              SPDLOG_VER_MAJOR, SPDLOG_VER_MINOR, SPDLOG_VER_PATCH);
+  std::printf("protobuf %s, Cyclone DDS %s, ODE %s, spdlog %d.%d.%d\n", EVO_PROTOBUF_VERSION,
+              EVO_CYCLONEDDS_VERSION, EVO_ODE_VERSION, SPDLOG_VER_MAJOR, SPDLOG_VER_MINOR, SPDLOG_VER_PATCH);
 }
 
 // EVO_LOG_LEVEL's level, or false (with the valid names on stderr) for a name spdlog lacks.
