@@ -15,6 +15,7 @@ struct LocalRunOptions {
   long workers{2};    // local `evo worker` processes
   long window{8};     // tasks in flight per worker
   bool resume{false};
+  bool overwrite{false};  // replace an earlier run in the run folder (coordinator/earlier_run.hpp)
   bool quiet{false};  // no progress log
 };
 

@@ -12,6 +12,7 @@
 
 #include "algorithms/contracts.hpp"
 #include "cli/commands.hpp"
+#include "transport/participant.hpp"
 
 namespace {
 
@@ -21,18 +22,24 @@ struct CommandHelp {
   const char* text;
 };
 const CommandHelp kCommands[] = {
-    {"run", R"(  run [JOB] [--workers N] [--run-dir DIR] [--resume] [--window W] [--quiet]
+    {"run", R"(  run [JOB] [--workers N] [--run-dir DIR] [--resume | --overwrite] [--window W] [--quiet] [--json]
       [--seed-from RUN [--whole-population]] [--set FIELD.PATH=VALUE]...
         run a job with a coordinator and N local worker processes (default 2) over DDS
         (--workers 0: none, the job waits for `evo worker`s that attach);
         without JOB, the embedded default (bench.rastrigin, 4 demes in a ring);
+        the run folder is DIR (default runs/NAME); one that holds an earlier run is refused
+        unless --resume continues it or --overwrite replaces it;
+        prints the result on stdout: "NAME: STATE, E of B evaluations, best F, T s, run
+        folder DIR" (--json: one JSON object); logs go to stderr (--quiet: warnings only);
         --set changes one field of the job file for this run (docs/commands.md);
         --seed-from RUN seeds every deme from RUN's best genome (initial_population.from_run),
         with --whole-population from RUN's final population, deme by deme)"},
-    {"coordinator", R"(  coordinator JOB [--run-dir DIR] [--resume | --restartable] [--shard K] [--quiet]
-      [--seed-from RUN [--whole-population]] [--set FIELD.PATH=VALUE]...
+    {"coordinator", R"(  coordinator JOB [--run-dir DIR] [--resume | --restartable | --overwrite] [--shard K]
+      [--quiet] [--json] [--seed-from RUN [--whole-population]] [--set FIELD.PATH=VALUE]...
         run only the coordinator of a job; workers attach from anywhere on the domain;
-        --restartable resumes if the run folder has a checkpoint, else starts (supervisors);
+        the run folder and the result line are as for `evo run`;
+        --restartable (supervisors) resumes if the run folder has a checkpoint, else starts,
+        and exits 2 if the folder holds another job's run (the job file changed);
         --shard K runs shard K of a job with sharding.shards (run folder runs/NAME.sK);
         `evo run` runs every shard of a sharded job in one process (RUN_DIR/sK))"},
     {"worker", R"(  worker [--jobs A,B] [--name NAME] [--window W] [--procs N] [--exit-when-done]
@@ -44,9 +51,11 @@ const CommandHelp kCommands[] = {
         for a longer lease per task than the job's; with --operator a person evaluates each
         genome on the robot and types the outcome (one task at a time, lease 900 s))"},
     {"monitor", R"(  monitor [--job J] [--jsonl] [--duration SECONDS] [--until-done]
-        live view of demes, workers and migrations)"},
+        live view of demes, workers and migrations (q quits); --jsonl prints every sample
+        as a JSON line {"topic": ..., "message": {...}} instead)"},
     {"status", R"(  status [--job J] [--wait SECONDS]
-        one-shot status of the jobs on the domain)"},
+        one JSON line per job seen on the domain within --wait seconds (default 1.5);
+        exit 1, saying where it looked, if none)"},
     {"validate", R"(  validate JOB...
         check job files; errors name the file, line and field)"},
     {"problems", R"(  problems [NAME...] [--markdown]
@@ -82,7 +91,8 @@ built against this evo (docs/plugins.md); EVO_PLUGIN_PATH (colon-separated files
 of *.so) loads more. --plugin paths are added to EVO_PLUGIN_PATH, so the workers `evo run`
 starts load them too.
 
-Environment: CYCLONEDDS_URI (DDS configuration; see deploy/), EVO_DDS_DOMAIN (domain id),
+Environment: CYCLONEDDS_URI (DDS configuration, see deploy/; unset: loopback, this host only,
+for every command), EVO_DDS_DOMAIN (domain id),
 EVO_DDS_SECURITY / EVO_DDS_IDENTITY (secure mode, as the flags), EVO_PLUGIN_PATH (plugins),
 EVO_DATA_DIR (arenas, models), EVO_LOG_LEVEL (trace, debug, info, warn, error, critical, off).
 
@@ -226,6 +236,15 @@ int main(int argc, char** argv) {
       print_usage(stdout, command.c_str());
       return evo::cli::kExitOk;
     }
+  }
+  // Without CYCLONEDDS_URI, every command that uses DDS stays on this host's loopback, so a
+  // job `evo run` starts is found by `evo monitor`, `evo status` and `evo worker` as they are.
+  const bool uses_dds = command == "run" || command == "coordinator" || command == "worker" ||
+                        command == "monitor" || command == "status" || command == "experiment";
+  if (uses_dds && evo::transport::default_to_loopback() &&
+      (command == "coordinator" || command == "worker")) {
+    spdlog::info("CYCLONEDDS_URI is unset: DDS on loopback, this host only (set CYCLONEDDS_URI "
+                 "to reach other hosts: docs/cluster.md)");
   }
   try {
     if (command == "run") return evo::cli::run_command(argc, argv);

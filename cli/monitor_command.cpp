@@ -1,5 +1,7 @@
 // evo monitor, evo status, evo validate, evo problems: the commands that only look.
+#include <poll.h>
 #include <spdlog/spdlog.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,11 +14,10 @@
 #include <sstream>
 #include <string_view>
 
-#include <google/protobuf/util/json_util.h>
-
 #include "algorithms/contracts.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "transport/json_text.hpp"
 #include "cli/signals.hpp"
 #include "coordinator/job_file.hpp"
 #include "sim/plugins.hpp"
@@ -28,15 +29,6 @@ namespace evo::cli {
 namespace {
 
 using transport::Topic;
-
-std::string to_json(const google::protobuf::Message& message) {
-  std::string out;
-  google::protobuf::util::JsonPrintOptions options;
-  options.always_print_primitive_fields = true;
-  options.preserve_proto_field_names = true;
-  if (!google::protobuf::util::MessageToJsonString(message, &out, options).ok()) return "{}";
-  return out;
-}
 
 bool finished(const proto::JobStatus& status) {
   return status.state() == proto::JobStatus::DONE || status.state() == proto::JobStatus::FAILED ||
@@ -54,9 +46,60 @@ struct View {
   std::uint64_t rejected{0};
 };
 
+// Keys typed at the monitor. On a terminal that the monitor has in the foreground, stdin is
+// switched to non-canonical input without echo (restored when the monitor ends), so a single
+// `q` quits; from a pipe or a file, a `q` in what it reads quits. At the end of stdin (a
+// /dev/null stdin, a closed pipe) the monitor stops looking at it.
+class Keys {
+ public:
+  Keys() {
+    const bool tty = ::isatty(STDIN_FILENO) != 0;
+    if (tty && ::tcgetpgrp(STDIN_FILENO) != ::getpgrp()) {
+      closed_ = true;  // in the background: reading the terminal would stop the process
+      return;
+    }
+    if (tty && ::tcgetattr(STDIN_FILENO, &saved_) == 0) {
+      termios keys = saved_;
+      keys.c_lflag &= ~static_cast<tcflag_t>(ICANON | ECHO);
+      keys.c_cc[VMIN] = 0;
+      keys.c_cc[VTIME] = 0;
+      restore_ = ::tcsetattr(STDIN_FILENO, TCSANOW, &keys) == 0;
+    }
+  }
+  ~Keys() {
+    if (restore_) ::tcsetattr(STDIN_FILENO, TCSANOW, &saved_);
+  }
+  Keys(const Keys&) = delete;
+  Keys& operator=(const Keys&) = delete;
+
+  /// True once a `q` (or `Q`) has been typed; never blocks.
+  bool quit() {
+    while (!closed_) {
+      pollfd ready{STDIN_FILENO, POLLIN, 0};
+      if (::poll(&ready, 1, 0) <= 0) return false;
+      char buffer[64];
+      const ssize_t n = ::read(STDIN_FILENO, buffer, sizeof buffer);
+      if (n <= 0) {
+        closed_ = true;
+        return false;
+      }
+      for (ssize_t i = 0; i < n; ++i) {
+        if (buffer[i] == 'q' || buffer[i] == 'Q') return true;
+      }
+    }
+    return false;
+  }
+
+ private:
+  termios saved_{};
+  bool restore_{false};
+  bool closed_{false};
+};
+
 void draw(const View& view, bool tty) {
   std::ostringstream out;
-  if (tty) out << "\x1b[H\x1b[2J";
+  if (tty) out << "\x1b[H\x1b[2J" << "evo monitor (q quits)\n";
+  if (view.status.empty()) out << "no job seen yet; looking on " << transport::dds_location() << "\n";
   for (const auto& [job, status] : view.status) {
     out << "job " << job << "  " << proto::JobStatus::State_Name(status.state()) << "  "
         << status.evaluations();
@@ -155,12 +198,13 @@ int monitor_command(int argc, char** argv) {
   });
 
   View view;
+  Keys keys;
   const bool tty = !jsonl && ::isatty(::fileno(stdout));
   const auto started = std::chrono::steady_clock::now();
   auto last_draw = started - std::chrono::seconds(10);
   bool done = false;
   auto emit = [&](const char* topic, const google::protobuf::Message& message) {
-    if (jsonl) std::printf("{\"topic\":\"%s\",\"message\":%s}\n", topic, to_json(message).c_str());
+    if (jsonl) std::printf("{\"topic\":\"%s\",\"message\":%s}\n", topic, transport::message_json(message).c_str());
   };
   auto take = [&]<class Message>(transport::Reader& reader, const char* topic, auto&& apply) {
     reader.take([&](const transport::Sample& sample) {
@@ -216,11 +260,15 @@ int monitor_command(int argc, char** argv) {
       draw(view, tty);
       last_draw = now;
     }
-    if (done) break;
+    if (done || keys.quit()) break;
     if (duration > 0 && std::chrono::duration<double>(now - started).count() >= duration) break;
     waiter.wait(DDS_MSECS(200));
   }
   if (!jsonl) draw(view, false);
+  if (view.status.empty() && view.stats.empty()) {
+    std::fprintf(stderr, "evo monitor: no job%s seen (looked on %s)\n",
+                 job.empty() ? "" : (" " + job).c_str(), transport::dds_location().c_str());
+  }
   return kExitOk;
 }
 
@@ -244,10 +292,11 @@ int status_command(int argc, char** argv) {
     waiter.wait(DDS_MSECS(100));
   }
   if (seen.empty()) {
-    std::printf("no job%s seen on this DDS domain\n", job.empty() ? "" : (" " + job).c_str());
+    std::fprintf(stderr, "evo status: no job%s seen in %.1f s (looked on %s)\n",
+                 job.empty() ? "" : (" " + job).c_str(), wait, transport::dds_location().c_str());
     return kExitFailed;
   }
-  for (const auto& [name, s] : seen) std::printf("%s\n", to_json(s).c_str());
+  for (const auto& [name, s] : seen) std::printf("%s\n", transport::message_json(s).c_str());
   return kExitOk;
 }
 

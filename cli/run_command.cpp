@@ -5,9 +5,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -19,6 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include <google/protobuf/util/message_differencer.h>
+
 #include "algorithms/contracts.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
@@ -26,11 +30,14 @@
 #include "cli/signals.hpp"
 #include "coordinator/coordinator.hpp"
 #include "coordinator/dispatcher.hpp"
+#include "coordinator/earlier_run.hpp"
 #include "coordinator/job_file.hpp"
 #include "coordinator/job_override.hpp"
 #include "coordinator/objective.hpp"
 #include "coordinator/run_folder.hpp"
 #include "sim/plugins.hpp"
+#include "transport/json_text.hpp"
+#include "transport/participant.hpp"
 #include "worker/operator_evaluator.hpp"
 #include "worker/worker.hpp"
 
@@ -61,17 +68,6 @@ void apply_set_options(const Args& args, coordinator::LoadedJob& job) {
 }
 
 namespace {
-
-// The loopback-only DDS configuration `evo run` uses when CYCLONEDDS_URI is unset: a local
-// run never touches the network (deploy/cyclonedds-loopback.xml is the same, as a file).
-const char* const kLoopbackConfig =
-    "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>"
-    "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
-    "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>120"
-    "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
-    "<LeaseDuration>2 s</LeaseDuration></Discovery>"
-    "<Internal><WriteBatch>true</WriteBatch></Internal>"
-    "</Domain></CycloneDDS>";
 
 // --seed-from RUN_DIR: phase 2 of a two-phase run (Paper VI Methods 2 and 3) seeds every deme
 // from the best genome of the phase 1 run in RUN_DIR (initial_population.from_run); with
@@ -119,11 +115,20 @@ coordinator::CoordinatorOptions coordinator_options(const Args& args,
   options.spec = job.spec;
   options.run_dir = run_dir_of(args, job.spec);
   // --restartable (for supervisors: systemd, Kubernetes): resume when the run folder holds a
-  // checkpoint, start afresh when it does not.
-  options.resume = args.flag("resume") ||
-                   (args.flag("restartable") &&
-                    std::filesystem::exists(options.run_dir / "checkpoint.pb"));
-  if (options.resume && args.flag("restartable")) {
+  // checkpoint; start afresh when it does not, replacing what a run of this same job left
+  // before its first checkpoint. A folder holding another job's run is refused (exit 2), so
+  // a changed job file stops the supervisor instead of restarting into someone else's run.
+  const bool restartable = args.flag("restartable");
+  const bool has_checkpoint = std::filesystem::exists(options.run_dir / "checkpoint.pb");
+  options.resume = args.flag("resume") || (restartable && has_checkpoint);
+  options.overwrite = args.flag("overwrite");
+  if (restartable && !has_checkpoint) {
+    const coordinator::EarlierRun earlier = coordinator::find_earlier_run(options.run_dir);
+    options.overwrite = options.overwrite ||
+                        (earlier.spec && google::protobuf::util::MessageDifferencer::Equals(
+                                             *earlier.spec, job.spec));
+  }
+  if (options.resume && restartable) {
     spdlog::info("--restartable: resuming from {}", (options.run_dir / "checkpoint.pb").string());
   }
   options.registry = &sim::process_problems();
@@ -135,6 +140,48 @@ coordinator::CoordinatorOptions coordinator_options(const Args& args,
 
 int exit_code(const proto::JobStatus& status) {
   return status.state() == proto::JobStatus::DONE ? kExitOk : kExitFailed;
+}
+
+// The result of `evo run` and `evo coordinator`, the one thing they print on stdout: a line
+// with the state, evaluations, best and run folder, or with --json one JSON object.
+void print_result(const proto::JobStatus& status, const proto::JobSpec& spec,
+                  const std::filesystem::path& run_dir, bool json) {
+  const std::string state = proto::JobStatus::State_Name(status.state());
+  if (json) {
+    std::printf("{\"job\":%s,\"state\":%s,\"stop_reason\":%s,\"evaluations\":%llu,"
+                "\"budget\":%llu,\"best\":%s,\"minimize\":%s,\"wall_seconds\":%s,"
+                "\"workers\":%u,\"run_dir\":%s}\n",
+                transport::json_string(spec.name()).c_str(), transport::json_string(state).c_str(),
+                transport::json_string(status.stop_reason()).c_str(),
+                static_cast<unsigned long long>(status.evaluations()),
+                static_cast<unsigned long long>(spec.budget().evaluations()),
+                transport::json_number(status.best()).c_str(),
+                spec.problem().minimize() ? "true" : "false",
+                transport::json_number(status.wall_seconds()).c_str(), status.workers(),
+                transport::json_string(run_dir.string()).c_str());
+  } else {
+    std::string reason = status.stop_reason();
+    std::string lower = state;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (reason == lower) reason.clear();  // "INTERRUPTED (interrupted)" says it twice
+    std::printf("%s: %s%s, %llu of %llu evaluations, best %s, %.1f s, run folder %s%s\n",
+                spec.name().c_str(), state.c_str(),
+                reason.empty() ? "" : (" (" + reason + ")").c_str(),
+                static_cast<unsigned long long>(status.evaluations()),
+                static_cast<unsigned long long>(spec.budget().evaluations()),
+                coordinator::format_double(status.best(), false).c_str(), status.wall_seconds(),
+                run_dir.string().c_str(),
+                status.state() == proto::JobStatus::INTERRUPTED ? " (--resume continues it)" : "");
+  }
+  std::fflush(stdout);
+}
+
+// --quiet: warnings and errors only on stderr, for this process and the workers it starts
+// (an EVO_LOG_LEVEL the user set still wins).
+void quiet_logs(bool quiet) {
+  if (!quiet || std::getenv("EVO_LOG_LEVEL") != nullptr) return;
+  spdlog::set_level(spdlog::level::warn);
+  ::setenv("EVO_LOG_LEVEL", "warn", 1);
 }
 
 // Starts this executable again with `args` (argv[0] included), with no signals blocked, in
@@ -278,19 +325,29 @@ void write_shards_summary(const std::filesystem::path& run_dir, const proto::Job
 
 proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesystem::path& run_dir,
                            const LocalRunOptions& local, SignalWatcher& signals) {
-  if (std::getenv("CYCLONEDDS_URI") == nullptr) ::setenv("CYCLONEDDS_URI", kLoopbackConfig, 1);
+  transport::default_to_loopback();
   if (const char* secure = std::getenv("EVO_DDS_SECURITY");
       secure && *secure && std::getenv("EVO_DDS_IDENTITY") == nullptr) {
     ::setenv("EVO_DDS_IDENTITY", "coordinator", 1);  // before any DDS thread exists
   }
   // One coordinator, or one per shard of a sharded job (run_dir/s<k>), in this process.
   const std::uint32_t shards = std::max<std::uint32_t>(1, job.spec.sharding().shards());
+  if (shards > 1 && !local.resume) {
+    // The shards' coordinators look into run_dir/s<k>; run_dir itself (where the summary of
+    // the whole job goes) must not hold an earlier run either.
+    const coordinator::EarlierRun earlier = coordinator::find_earlier_run(run_dir);
+    if (!earlier.empty()) {
+      if (!local.overwrite) throw InvalidInput(coordinator::earlier_run_refusal(earlier));
+      coordinator::remove_earlier_run(earlier);
+    }
+  }
   std::vector<std::unique_ptr<coordinator::Coordinator>> coordinators;
   for (std::uint32_t k = 0; k < shards; ++k) {
     coordinator::CoordinatorOptions options;
     options.spec = job.spec;
     options.run_dir = shards > 1 ? run_dir / ("s" + std::to_string(k)) : run_dir;
     options.resume = local.resume;
+    options.overwrite = local.overwrite;
     options.registry = &sim::process_problems();
     options.progress_log = !local.quiet;
     options.shard = k;
@@ -313,7 +370,7 @@ proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesys
     spdlog::warn("evo run: no local workers (--workers 0): job {} waits for workers to attach, e.g. "
                  "`evo worker --jobs {}` started with this process's CYCLONEDDS_URI{}",
                  job.spec.name(), job.spec.name(),
-                 std::getenv("CYCLONEDDS_URI") == std::string_view(kLoopbackConfig)
+                 std::getenv("CYCLONEDDS_URI") == std::string_view(transport::kLoopbackConfig)
                      ? " (evo run set it to loopback: the same host only)"
                      : "");
   }
@@ -360,25 +417,39 @@ proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesys
 int run_command(int argc, char** argv) {
   SignalWatcher signals;
   const Args args(argc, argv, 2, {"workers", "run-dir", "window", "set", "seed-from"},
-                  {"resume", "quiet", "whole-population"});
+                  {"resume", "overwrite", "quiet", "json", "whole-population"});
+  if (args.flag("resume") && args.flag("overwrite")) {
+    throw InvalidInput("--resume continues the run in the folder, --overwrite replaces it: give one");
+  }
+  quiet_logs(args.flag("quiet"));
   LocalRunOptions local;
   local.workers = args.integer_or("workers", 2, 0, 512);
   local.window = args.integer_or("window", 8, 1, 4096);
   local.resume = args.flag("resume");
+  local.overwrite = args.flag("overwrite");
   local.quiet = args.flag("quiet");
   const coordinator::LoadedJob job = load(args, true);
-  return exit_code(run_local(job, run_dir_of(args, job.spec), local, signals));
+  const std::filesystem::path run_dir = run_dir_of(args, job.spec);
+  const proto::JobStatus status = run_local(job, run_dir, local, signals);
+  print_result(status, job.spec, run_dir, args.flag("json"));
+  return exit_code(status);
 }
 
 int coordinator_command(int argc, char** argv) {
   SignalWatcher signals;
   const Args args(argc, argv, 2, {"run-dir", "set", "shard", "seed-from"},
-                  {"resume", "restartable", "quiet", "whole-population"});
+                  {"resume", "restartable", "overwrite", "quiet", "json", "whole-population"});
+  if (args.flag("resume") && args.flag("overwrite")) {
+    throw InvalidInput("--resume continues the run in the folder, --overwrite replaces it: give one");
+  }
+  quiet_logs(args.flag("quiet"));
   const coordinator::LoadedJob job = load(args, false);
   coordinator::Coordinator coordinator(coordinator_options(args, job));
   signals.on_signal([&](int) { coordinator.stop(); });
   const proto::JobStatus status = coordinator.run();
-  if (status.state() == proto::JobStatus::DONE) replay_run_best(job.spec, run_dir_of(args, job.spec));
+  const std::filesystem::path run_dir = run_dir_of(args, job.spec);
+  if (status.state() == proto::JobStatus::DONE) replay_run_best(job.spec, run_dir);
+  print_result(status, job.spec, run_dir, args.flag("json"));
   return exit_code(status);
 }
 

@@ -19,6 +19,7 @@
 #include "algorithms/island_model.hpp"
 #include "coordinator/checkpointer.hpp"
 #include "coordinator/dispatcher.hpp"
+#include "coordinator/earlier_run.hpp"
 #include "coordinator/job_counters.hpp"
 #include "coordinator/job_file.hpp"
 #include "coordinator/job_identity.hpp"
@@ -229,6 +230,13 @@ void Coordinator::Impl::start() {
                    job, reuse->size(), counters.reused);
     }
   } else {
+    const EarlierRun earlier = find_earlier_run(options.run_dir);
+    if (!earlier.empty()) {
+      if (!options.overwrite) throw InvalidInput(earlier_run_refusal(earlier));
+      spdlog::info("job {}: --overwrite: removing {} from {}", job, earlier.describe(),
+                   options.run_dir.string());
+      remove_earlier_run(earlier);
+    }
     model.emplace(spec, schema, shard);
     folder.emplace(options.run_dir, nullptr);
     next_stats_at = stats_every;

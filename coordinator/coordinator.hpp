@@ -23,6 +23,9 @@ struct CoordinatorOptions {
   proto::JobSpec spec;                        // validated by load_job
   std::filesystem::path run_dir;              // results go here
   bool resume{false};                         // continue from run_dir/checkpoint.pb
+  // A fresh run into a folder holding an earlier run (coordinator/earlier_run.hpp) removes
+  // that run's files with `overwrite` and is refused (InvalidInput) without it.
+  bool overwrite{false};
   const algorithms::ProblemRegistry* registry{nullptr};
   bool progress_log{true};                    // one progress line per second (spdlog info)
   double stats_period_seconds{1.0};           // DDS stats/status and progress.jsonl period

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
+#include <string_view>
 
 #include "algorithms/hash.hpp"
 #include "proto/envelope.h"
@@ -33,6 +34,40 @@ dds_entity_t check_dds(dds_entity_t rc, const char* what) {
     throw std::runtime_error(std::string(what) + ": " + dds_strretcode(-rc));
   }
   return rc;
+}
+
+const char* const kLoopbackConfig =
+    "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>"
+    "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
+    "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>120"
+    "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
+    "<LeaseDuration>2 s</LeaseDuration></Discovery>"
+    "<Internal><WriteBatch>true</WriteBatch></Internal>"
+    "</Domain></CycloneDDS>";
+
+bool default_to_loopback() {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (uri != nullptr && *uri != '\0') return false;
+  ::setenv("CYCLONEDDS_URI", kLoopbackConfig, 1);
+  return true;
+}
+
+std::string dds_location() {
+  const char* domain = std::getenv("EVO_DDS_DOMAIN");
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  std::string text = "EVO_DDS_DOMAIN=";
+  text += domain != nullptr && *domain != '\0' ? std::string(domain) : "0 (unset)";
+  if (uri == nullptr || *uri == '\0') {
+    text += ", CYCLONEDDS_URI unset (Cyclone DDS's defaults)";
+  } else if (std::string_view(uri) == kLoopbackConfig) {
+    text += ", CYCLONEDDS_URI unset (evo's default: loopback, this host only)";
+  } else {
+    const std::string_view shown(uri);
+    text += ", CYCLONEDDS_URI=";
+    text += shown.substr(0, 160);
+    if (shown.size() > 160) text += "...";
+  }
+  return text;
 }
 
 namespace {

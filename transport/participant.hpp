@@ -33,6 +33,22 @@ class Participant {
   std::map<Topic, dds_entity_t> topics_;
 };
 
+/// The DDS configuration every evo command uses when CYCLONEDDS_URI is unset: the loopback
+/// interface only, no multicast, unicast discovery of 127.0.0.1 with up to 121 participants,
+/// a 2 s participant lease (deploy/cyclonedds-loopback.xml says the same as a file). Jobs,
+/// workers and monitors started without settings on one host therefore find each other and
+/// never touch the network; several hosts need CYCLONEDDS_URI (docs/cluster.md).
+extern const char* const kLoopbackConfig;
+
+/// Sets CYCLONEDDS_URI to kLoopbackConfig when it is unset or empty; true if it did. Call it
+/// before the first participant and before any thread starts (it changes the environment).
+bool default_to_loopback();
+
+/// Where this process looks for DDS peers, for messages that say where nothing was found:
+/// "EVO_DDS_DOMAIN=0 (unset), CYCLONEDDS_URI unset (evo's default: loopback, this host only)"
+/// or "EVO_DDS_DOMAIN=3, CYCLONEDDS_URI=file:///etc/evo/cyclonedds-cluster.xml".
+std::string dds_location();
+
 /// Throws std::runtime_error with `what` and Cyclone's text if `rc` is an error code.
 dds_entity_t check_dds(dds_entity_t rc, const char* what);
 

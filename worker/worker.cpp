@@ -252,23 +252,12 @@ void Worker::Impl::take_jobs(double now) {
   });
 }
 
-// Where this worker looks for jobs, for the no-job hint: the domain and the DDS configuration.
-static std::string dds_setting_hint() {
-  const char* domain = std::getenv("EVO_DDS_DOMAIN");
-  const char* uri = std::getenv("CYCLONEDDS_URI");
-  std::string text = "EVO_DDS_DOMAIN=" + std::string(domain && *domain ? domain : "(unset: 0)");
-  text += ", CYCLONEDDS_URI=";
-  text += uri && *uri ? std::string(uri).substr(0, 120) : "(unset: Cyclone's defaults, multicast)";
-  return text;
-}
-
 void Worker::Impl::warn_no_job(double now) {
   report.warned_no_job = true;
-  spdlog::warn("worker {}: no job announced after {:.0f} s ({}). Coordinators and workers must "
-               "share the domain and the DDS configuration: a local `evo run` announces on "
-               "loopback only, so attach with CYCLONEDDS_URI=file://<evo>/deploy/"
-               "cyclonedds-loopback.xml and its EVO_DDS_DOMAIN",
-               options.name, now, dds_setting_hint());
+  spdlog::warn("worker {}: no job announced after {:.0f} s (looked on {}). Coordinators and workers must "
+               "share the domain (EVO_DDS_DOMAIN) and the DDS configuration (CYCLONEDDS_URI; "
+               "unset, every evo command stays on this host's loopback)",
+               options.name, now, transport::dds_location());
 }
 
 void Worker::Impl::start_serving(double now) {

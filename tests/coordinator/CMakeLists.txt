@@ -45,3 +45,6 @@ target_link_libraries(job_counters_test PRIVATE evo_coordinator)
 
 evo_test(result_reuse_test result_reuse_test.cpp)
 target_link_libraries(result_reuse_test PRIVATE evo_coordinator)
+
+evo_test(earlier_run_test earlier_run_test.cpp)
+target_link_libraries(earlier_run_test PRIVATE evo_coordinator evo_test_harness)

@@ -64,7 +64,13 @@ evo_test(examples_e2e_test examples_e2e_test.cpp)
 target_link_libraries(examples_e2e_test PRIVATE evo_test_harness)
 add_dependencies(examples_e2e_test evo)
 
-# The command-line conventions (help, version, log level, no local workers).
+# Run folders never mix runs: refused, --overwrite, --restartable.
+evo_test(run_folder_e2e_test run_folder_e2e_test.cpp)
+target_link_libraries(run_folder_e2e_test PRIVATE evo_test_harness)
+add_dependencies(run_folder_e2e_test evo)
+
+# The command-line conventions (help, version, log level, no local workers, result line,
+# finding jobs without DDS settings).
 evo_test(cli_e2e_test cli_e2e_test.cpp)
 target_link_libraries(cli_e2e_test PRIVATE evo_test_harness)
 add_dependencies(cli_e2e_test evo)

@@ -1,11 +1,20 @@
 // The command-line conventions, checked on the built `evo` as a user meets them: every
 // command answers -h/--help with its usage on stdout and exit 0, `evo --version` names the
-// build and its libraries, an unknown EVO_LOG_LEVEL is refused, and `evo run --workers 0`
-// says that the job waits for workers to attach.
+// build and its libraries, an unknown EVO_LOG_LEVEL is refused, `evo run --workers 0` says
+// that the job waits for workers to attach, the result goes to stdout (a line, or JSON with
+// --json; --quiet leaves only it), and `evo status` and `evo monitor` find a job `evo run`
+// started with no DDS settings, say where they looked when there is none, and `q` quits
+// the monitor.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <csignal>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -16,6 +25,7 @@ namespace {
 
 using std::chrono::milliseconds;
 using ::testing::HasSubstr;
+using ::testing::MatchesRegex;
 using ::testing::Not;
 
 const std::vector<std::string> kCommands = {"run",     "coordinator", "worker", "monitor", "status",
@@ -91,6 +101,103 @@ budget { wall_seconds: 1 }
   ASSERT_TRUE(code.has_value()) << run.err();
   EXPECT_THAT(run.err(), HasSubstr("no local workers (--workers 0): job wait-for-workers waits for workers to "
                                    "attach, e.g. `evo worker --jobs wait-for-workers`"));
+}
+
+// The lines of `text` (without their newlines).
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(Cli, RunPrintsItsResultAsOneLineOnStdoutAndLogsOnStderr) {
+  TestEnv env("cli-result");
+  const auto run_dir = env.dir() / "run";
+  Process run(env.dir(), "run", {"run", "--workers", "1", "--run-dir", run_dir.string(),
+                                 "--set", "budget.evaluations=2000"});
+  ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.err();
+  const auto out = lines_of(run.out());
+  ASSERT_EQ(out.size(), 1u) << run.out();
+  EXPECT_THAT(out[0], MatchesRegex("default: DONE \\(budget\\), 2000 of 2000 evaluations, best "
+                                   "-?[0-9.e+-]+, [0-9.]+ s, run folder .*/run"));
+  // The best on stdout is summary.json's, to the last digit.
+  const auto best_at = out[0].find("best ") + 5;
+  EXPECT_EQ(std::stod(out[0].substr(best_at, out[0].find(',', best_at) - best_at)),
+            summary_value(run_dir, "best"));
+  EXPECT_THAT(run.err(), HasSubstr(" info "));
+  EXPECT_THAT(run.err(), HasSubstr("job default: DONE after 2000 evaluations"));
+}
+
+TEST(Cli, JsonPrintsTheResultAsOneObjectWithNumbersAndQuietLeavesOnlyIt) {
+  TestEnv env("cli-json");
+  const auto run_dir = env.dir() / "run";
+  Process run(env.dir(), "run", {"run", "--workers", "1", "--run-dir", run_dir.string(), "--json",
+                                 "--quiet", "--set", "budget.evaluations=1500"});
+  ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.err();
+  const auto out = lines_of(run.out());
+  ASSERT_EQ(out.size(), 1u) << run.out();
+  EXPECT_THAT(out[0], MatchesRegex("\\{.*\\}"));
+  EXPECT_THAT(out[0], HasSubstr("\"job\":\"default\",\"state\":\"DONE\",\"stop_reason\":\"budget\""));
+  EXPECT_THAT(out[0], HasSubstr("\"evaluations\":1500,\"budget\":1500,"));
+  EXPECT_THAT(out[0], HasSubstr("\"minimize\":false"));
+  EXPECT_THAT(out[0], HasSubstr("\"workers\":1"));
+  EXPECT_THAT(out[0], HasSubstr("\"run_dir\":\"" + run_dir.string() + "\"}"));
+  EXPECT_EQ(json_number(out[0], "best"), summary_value(run_dir, "best"));
+  // --quiet: nothing below a warning from the coordinator or its local workers.
+  EXPECT_THAT(run.err(), Not(HasSubstr(" info ")));
+  EXPECT_EQ(summary_value(run_dir, "evaluations"), 1500);
+}
+
+TEST(Cli, StatusAndMonitorFindAJobThatRunStartedWithoutDdsSettingsAndQQuitsTheMonitor) {
+  TestEnv env("cli-find");
+  // As a user has it: no CYCLONEDDS_URI anywhere (the test's own domain id stays set).
+  const std::string uri = std::getenv("CYCLONEDDS_URI");
+  ::unsetenv("CYCLONEDDS_URI");
+  const auto run_dir = env.dir() / "run";
+  Process run(env.dir(), "run", {"run", "--workers", "1", "--run-dir", run_dir.string(),
+                                 "--set", "budget.evaluations=500000000"});
+  ASSERT_TRUE(eventually([&] { return recorded_evaluations(run_dir) > 0; }, milliseconds(30000)))
+      << run.err();
+
+  Process status(env.dir(), "status", {"status", "--job", "default", "--wait", "10"});
+  ASSERT_EQ(status.wait(milliseconds(20000)), 0) << status.err();
+  EXPECT_THAT(status.out(), HasSubstr("\"job\":\"default\",\"state\":\"RUNNING\""));
+  // Counters are JSON numbers, 64-bit ones too.
+  EXPECT_THAT(status.out(), HasSubstr("\"budget\":500000000,"));
+  EXPECT_THAT(status.out(), MatchesRegex(".*\"evaluations\":[0-9]+,.*"));
+  EXPECT_GT(json_number(status.out(), "evaluations").value_or(0), 0);
+
+  // The monitor's stdin: a FIFO this test holds open for writing, so it reads the `q` only
+  // when the test types it.
+  const auto keys = env.dir() / "keys";
+  ASSERT_EQ(::mkfifo(keys.c_str(), 0600), 0);
+  const int typist = ::open(keys.c_str(), O_RDWR);
+  ASSERT_GE(typist, 0);
+  Process monitor(env.dir(), "monitor", {"monitor", "--job", "default"}, keys);
+  ASSERT_TRUE(eventually([&] { return monitor.out().find("job default  RUNNING") != std::string::npos; },
+                         milliseconds(20000)))
+      << monitor.err();
+  EXPECT_TRUE(monitor.running());
+  ASSERT_EQ(::write(typist, "q", 1), 1);
+  EXPECT_EQ(monitor.wait(milliseconds(10000)), 0) << monitor.err();
+  ::close(typist);
+
+  Process nothing(env.dir(), "nothing", {"status", "--job", "no-such-job", "--wait", "1"});
+  EXPECT_EQ(nothing.wait(milliseconds(20000)), 1);
+  EXPECT_EQ(nothing.out(), "");
+  EXPECT_THAT(nothing.err(),
+              HasSubstr("evo status: no job no-such-job seen in 1.0 s (looked on EVO_DDS_DOMAIN=" +
+                        std::to_string(env.domain()) +
+                        ", CYCLONEDDS_URI unset (evo's default: loopback, this host only))"));
+
+  run.kill(SIGINT);
+  EXPECT_EQ(run.wait(milliseconds(30000)), 1);
+  const auto out = lines_of(run.out());
+  ASSERT_EQ(out.size(), 1u) << run.out();
+  EXPECT_THAT(out[0], MatchesRegex("default: INTERRUPTED, [0-9]+ of 500000000 evaluations, best .*, "
+                                   "run folder .*/run \\(--resume continues it\\)"));
+  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
 }
 
 }  // namespace

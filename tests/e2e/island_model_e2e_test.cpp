@@ -249,7 +249,7 @@ TEST(IslandModelEndToEnd, SecondCoordinatorForARunningJobNameIsRefused) {
   Process status(env.dir(), "status", {"status", "--job", "dup", "--wait", "5"});
   EXPECT_EQ(status.wait(milliseconds(10000)), 0) << status.err();
   EXPECT_THAT(status.out(), HasSubstr("\"state\":\"RUNNING\""));
-  EXPECT_THAT(status.out(), HasSubstr("\"budget\":\"100000\""));
+  EXPECT_THAT(status.out(), HasSubstr("\"budget\":100000"));
   first.kill(SIGTERM);
   EXPECT_EQ(first.wait(milliseconds(10000)), 1);  // interrupted: resumable, not done
   EXPECT_THAT(read_file(env.dir() / "1" / "summary.json"), HasSubstr("INTERRUPTED"));

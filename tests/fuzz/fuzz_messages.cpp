@@ -4,7 +4,7 @@
 //                     evaluated by the cheap problems (bench.*, uf.toy) when valid
 //   JobAnnouncement-> validate_job (what a worker does before serving a foreign job)
 //   EvalResult, WorkRequest, WorkerStatus, StatsSample, MigrationEvent, BestIndividual,
-//   JobStatus      -> decoded and printed as JSON (evo monitor --jsonl)
+//   JobStatus      -> decoded and printed as JSON as evo monitor --jsonl and evo status print them
 // Nothing may crash, hang or leak; InvalidInput is the expected answer to bad data.
 #include <cstddef>
 #include <cstdint>
@@ -12,13 +12,12 @@
 #include <string>
 #include <vector>
 
-#include <google/protobuf/util/json_util.h>
-
 #include "algorithms/contracts.hpp"
 #include "algorithms/representation.hpp"
 #include "coordinator/job_file.hpp"
 #include "proto/evo.pb.h"
 #include "sim/problems/builtin.hpp"
+#include "transport/json_text.hpp"
 
 namespace {
 
@@ -44,8 +43,8 @@ template <class Message>
 void print_json(const uint8_t* data, size_t size) {
   Message message;
   if (!message.ParseFromArray(data, static_cast<int>(size))) return;
-  std::string json;
-  (void)google::protobuf::util::MessageToJsonString(message, &json);
+  const std::string json = evo::transport::message_json(message);
+  if (json.empty() || json.front() != '{' || json.back() != '}') __builtin_trap();
 }
 
 }  // namespace
