@@ -1,5 +1,5 @@
 #pragma once
-// Engine: one deme's evolutionary algorithm as an ask/tell state machine (DESIGN.md).
+// Engine: one deme's evolutionary algorithm as an ask/tell state machine (docs/design.md).
 //
 // Models: a population that asks for evaluations and folds the results in. It has no clock,
 // no I/O and no threads.

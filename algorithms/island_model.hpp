@@ -2,7 +2,7 @@
 // IslandModel: all demes of one job, their migration policy and the evaluation budget, as one
 // ask/tell state machine. The coordinator drives it; it has no clock, no I/O and no threads.
 //
-// Models: the (a)synchronous island model of thesis §3.4 (SPEC §0). Each deme is an Engine
+// Models: the (a)synchronous island model of thesis §3.4. Each deme is an Engine
 // (steady-state or generational); after every `migration.interval` evaluations of a deme it
 // sends `migration.count` emigrants (chosen by `migration.selection`) to each topology
 // neighbour, where they replace members chosen by `migration.replacement`. Asynchronous mode

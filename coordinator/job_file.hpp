@@ -1,6 +1,6 @@
 #pragma once
 // Job files: a JobSpec written as protobuf text format (.textproto) or JSON, parsed and
-// validated with errors that name the file, the line and the field (DESIGN.md "Wire").
+// validated with errors that name the file, the line and the field (docs/job-files.md).
 //
 // Every error is an InvalidInput whose message starts with the source name:
 //   "jobs/a.textproto:12:9: Message type "evo.proto.DemeSpec" has no field named "sise"."

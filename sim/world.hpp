@@ -13,7 +13,7 @@
 //
 // Blow-up: after each step every registered body is checked; a NaN, a body beyond
 // `position_bound` or one faster than `speed_bound` marks the step kBlownUp, and the caller ends the evaluation with a flagged
-// result (DESIGN.md invariant 3: a genome that explodes the physics never crashes a worker).
+// result (docs/design.md invariant 3: a genome that explodes the physics never crashes a worker).
 
 #include <ode/ode.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Named QoS profiles, one per topic (DESIGN.md "Wire"): tasks, results and requests reliable
+// Named QoS profiles, one per topic (the topic table of docs/design.md): tasks, results and requests reliable
 // keep-all; jobs, best and status transient-local keep-last; stats best-effort keep-last;
 // worker heartbeats with a liveliness lease so a dead worker is noticed without a timeout.
 // Jobs, best and status are never disposed implicitly: a lost writer is not an ended job.

@@ -39,7 +39,7 @@ Model parse_model(const std::string& name, const std::string& parameter);
 /// State variables per unit: Ekeberg 3, CTRNN 1, Matsuoka 2, oscillator 2.
 int state_per_unit(Model model);
 
-// Paper VI's fixed Matsuoka half-centre parameters (Paper VI §3, also SPEC §8).
+// Paper VI's fixed Matsuoka half-centre parameters (Paper VI §3).
 inline constexpr double kPaper6TauU = 0.025;
 inline constexpr double kPaper6TauV = 0.3;
 inline constexpr double kPaper6Beta = 2.5;

@@ -1,5 +1,5 @@
 #pragma once
-// Paper VI's CPG network for the 14-DOF biped (SPEC §8): one Matsuoka half-centre (flexor
+// Paper VI's CPG network for the 14-DOF biped (docs/papers/cpg.md): one Matsuoka half-centre (flexor
 // and extensor neuron) per joint with the paper's fixed parameters (knees and the sagittal
 // waist at double frequency: τ_u, τ_v halved), 32 evolvable connections mirrored left/right,
 // and the 20-parameter feedback network of Paper VI eqs. 5-18 gated by foot contact.

@@ -1,5 +1,5 @@
 #pragma once
-// GenerationalEngine: the generational GA of Papers IV-VI (SPEC §6, §8).
+// GenerationalEngine: the generational GA of Papers IV-VI (docs/papers/uf.md).
 //
 // Generation 0 is `size` random genomes. Every later generation is the `elitism` best parents,
 // copied with their fitness (not re-evaluated), plus `size - elitism` offspring. Offspring are

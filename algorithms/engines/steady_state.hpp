@@ -1,5 +1,5 @@
 #pragma once
-// SteadyStateEngine: the steady-state tournament EA of Papers I-III (SPEC §1).
+// SteadyStateEngine: the steady-state tournament EA of Papers I-III.
 //
 // First the `size` initial members (random genomes) are asked and evaluated (ids 1..size).
 // Then tournaments: 4 distinct members are drawn at random among those no in-flight tournament

@@ -1,5 +1,5 @@
 #pragma once
-// Operators of Paper VII's state-sequence gaits (SPEC §3): a gait is N states, each a set
+// Operators of Paper VII's state-sequence gaits (docs/papers/gaits.md): a gait is N states, each a set
 // value per servo plus a ramp R (the transition time into the state), executed cyclically.
 //
 // Parametric mutation (§II-D.2): every free gene (a set value of a servo that is not frozen,

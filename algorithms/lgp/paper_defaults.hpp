@@ -1,5 +1,5 @@
 #pragma once
-// The LGP set-ups of Papers II and III as named defaults (SPEC §4, §5): register files,
+// The LGP set-ups of Papers II and III as named defaults (docs/papers/lgp-bipeds.md): register files,
 // genome bounds, variation and the steady-state engine's rates. Problems (lgp.biped12,
 // lgp.biped26) build their schema from these; job files may override the engine rates.
 

@@ -1,5 +1,5 @@
 #pragma once
-// GaitRepresentation: Paper VII's state-sequence gaits (SPEC §3), GAIT genomes of the
+// GaitRepresentation: Paper VII's state-sequence gaits (docs/papers/gaits.md), GAIT genomes of the
 // problem's schema.gait varied by a GaitVariationSpec (algorithms/gait/operators.hpp).
 //
 // random_genome: with a seed gait in the schema (Paper VII: the standard gait), a copy of

@@ -1,5 +1,5 @@
 #pragma once
-// LgpRepresentation: linear genetic programs of Papers II and III (SPEC §4, §5), one or more
+// LgpRepresentation: linear genetic programs of Papers II and III (docs/papers/lgp-bipeds.md), one or more
 // programs per genome for the virtual register machine of the problem's schema.lgp.
 //
 // random_genome: Algorithm 2.2 per program (lgp::random_program). crossover: per program

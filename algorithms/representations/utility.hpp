@@ -1,7 +1,7 @@
 #pragma once
 // UtilityRepresentation: the utility-function (UF) genomes of Papers IV and V, one
 // polynomial per behaviour, varied by Paper V's SUF method or one of its modified methods
-// M1-M6 (proto::UtilityVariationSpec::Method; SPEC §6).
+// M1-M6 (proto::UtilityVariationSpec::Method; docs/papers/uf.md).
 //
 // Random genomes: SUF: complete polynomials, every exponent vector of total degree <= d once,
 //   in the graded order of algorithms/uf/terms.hpp. M1, M3, M5: the same complete set in a

@@ -1,5 +1,5 @@
 #pragma once
-// The problems every evo process has built in, registered by name (DESIGN.md "Problems").
+// The problems every evo process has built in, registered by name (docs/problems.md).
 
 #include "algorithms/problem.hpp"
 

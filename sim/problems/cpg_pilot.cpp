@@ -1,4 +1,4 @@
-// The CPG pilot study of Paper VI (thesis §5.4, SPEC §7) as two problems over the network
+// The CPG pilot study of Paper VI (thesis §5.4; docs/papers/cpg.md) as two problems over the network
 // genome of algorithms/cpg/network_genome.hpp (a REAL_VECTOR of max_units chromosomes):
 //   cpg.oscillation: does a network oscillate? Fitness = the output's peak-to-peak amplitude
 //     after a settling time; measure "oscillating" = amplitude > 0.1 (thesis §5.4.1). The

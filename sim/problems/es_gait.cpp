@@ -1,4 +1,4 @@
-// es.gait: Paper I's on-line ES optimisation of a hand-coded gait (SPEC §2), in simulation:
+// es.gait: Paper I's on-line ES optimisation of a hand-coded gait (docs/papers/gaits.md), in simulation:
 // the 126-gene state-vector gait of an ELVINA-like 12-servo humanoid
 // (sim/robots/elvina12.hpp), scored by the range-sensor and heading fitness
 // (sim/problems/detail/es_gait_problem.hpp). Use it with INT_VECTOR variation (DIFFERENCE

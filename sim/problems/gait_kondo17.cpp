@@ -1,5 +1,5 @@
 // gait.kondo17: Paper VII's structural + parametric gait optimisation of the 17-servo Kondo
-// humanoid (SPEC §3), in ODE: GAIT genomes (algorithms/representations/gait.hpp) seeded with
+// humanoid (docs/papers/gaits.md), in ODE: GAIT genomes (algorithms/representations/gait.hpp) seeded with
 // Table I's standard gait, walked over L = 0.53 m (sim/problems/detail/gait_problem.hpp).
 //
 // Parameters: GaitKondo17Params (sim/problems/params/gait.proto; `evo problems gait.kondo17`).

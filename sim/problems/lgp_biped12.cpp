@@ -1,4 +1,4 @@
-// lgp.biped12: Paper II's open-loop LGP controller for a 12-DOF humanoid (SPEC §4).
+// lgp.biped12: Paper II's open-loop LGP controller for a 12-DOF humanoid (docs/papers/lgp-bipeds.md).
 // A 13-body humanoid with its mass in the servos, batteries and computer
 // (models/biped12.model) is driven by a linear genetic program on VRM(12, 12): 12 io
 // registers (one per joint) and 12 calculation registers. The io and calculation registers

@@ -1,4 +1,4 @@
-// lgp.biped26: Paper III's closed-loop LGP controller for the 26-DOF biped (SPEC §5).
+// lgp.biped26: Paper III's closed-loop LGP controller for the 26-DOF biped (docs/papers/lgp-bipeds.md).
 // A 22-body biped (models/biped26_adult.model; the child proportions in
 // models/biped26_child.model) is driven by a linear genetic program on a VRM of 67
 // registers: r0-r25 io and r26-r51 calculation (both loaded with the joint angles every

@@ -39,7 +39,7 @@ enum class SupportKind { kNone, kFourPoint, kTwoPoint };
 /// How long a posture support stays.
 enum class SupportDuration { kWholeRun, kFirstSeconds, kUntilHipBelow };
 
-// Paper VI, Methods 1-3 (SPEC §8).
+// Paper VI, Methods 1-3 (docs/papers/cpg.md).
 inline constexpr double kPaper6TwoPointHeight = 0.25;    // Method 2: 0.25 m high
 inline constexpr double kPaper6TwoPointDistance = 2.0;   // 2 m out
 inline constexpr double kPaper6Method3SupportSeconds = 1.0;

@@ -1,5 +1,5 @@
 #pragma once
-// es.gait's Problem (Paper I, SPEC §2): a 126-gene INT_VECTOR genome (sim/robots/elvina12.hpp)
+// es.gait's Problem (Paper I, docs/papers/gaits.md): a 126-gene INT_VECTOR genome (sim/robots/elvina12.hpp)
 // is played on the elvina12 humanoid standing wall_distance in front of a wall, for a fixed
 // number of gait cycles (Paper I: "after a fixed number of gait cycles it stops"); then the
 // robot measures its distance to the wall with its chest range sensor and the bearing of the

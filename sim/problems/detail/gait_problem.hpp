@@ -1,5 +1,5 @@
 #pragma once
-// gait.kondo17's Problem (Paper VII, SPEC §3): a GAIT genome is walked once by the kondo17
+// gait.kondo17's Problem (Paper VII, docs/papers/gaits.md): a GAIT genome is walked once by the kondo17
 // servo humanoid (sim/problems/detail/gait_walk.hpp) over L = 0.53 m.
 //
 // Fitness (eq. 4): f = T_SG / T when the torso crosses the finish line inside the gate,
