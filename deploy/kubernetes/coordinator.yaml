@@ -1,8 +1,13 @@
-# The coordinator of one job: a Kubernetes Job (it ends when the evolution ends) with its run
-# folder on a PersistentVolumeClaim. If the node dies or the pod is killed, Kubernetes starts
-# the same command again and --restartable resumes from the last checkpoint on the volume;
-# workers ride out the gap (--lost-grace). A headless Service gives the pod a stable DNS
-# name for DDS discovery (evo-coordinator).
+# The coordinator of one job: a Kubernetes Job (it ends when the evolution ends) that reads its
+# job file from the evo-jobs ConfigMap (jobs.yaml, mounted at /jobs) and writes its run folder
+# on a PersistentVolumeClaim (mounted at /var/lib/evo/runs: the default run folder is
+# /var/lib/evo/runs/<job name>, one per job name). Exit codes (podFailurePolicy, Kubernetes
+# >= 1.26): 1 (failed or interrupted) starts a new pod, which resumes from the last checkpoint
+# on the volume (--restartable; workers ride out the gap with --lost-grace), up to
+# backoffLimit times; 2 (bad input, e.g. a job file that no longer matches the run in its
+# folder) fails the Job at once; a pod evicted by a node drain or preemption is replaced
+# without counting. A headless Service gives the pod a stable DNS name for DDS discovery
+# (evo-coordinator).
 #   kubectl apply -f deploy/kubernetes/            (then scale: kubectl scale deploy/evo-worker --replicas=50)
 #   kubectl logs -f job/evo-coordinator
 apiVersion: v1
@@ -36,18 +41,24 @@ metadata:
   name: evo-coordinator
   labels: {app.kubernetes.io/name: evo, app.kubernetes.io/component: coordinator}
 spec:
-  backoffLimit: 20         # restarts (each resumes from the checkpoint)
+  backoffLimit: 20         # new pods after exit 1 (each resumes from the checkpoint)
+  podFailurePolicy:
+    rules:
+      - action: FailJob    # bad input: a new pod would fail the same way
+        onExitCodes: {containerName: coordinator, operator: In, values: [2]}
+      - action: Ignore     # evicted (drain, preemption): not the job's fault
+        onPodConditions: [{type: DisruptionTarget}]
   template:
     metadata:
       labels: {app.kubernetes.io/name: evo, app.kubernetes.io/component: coordinator}
     spec:
-      restartPolicy: OnFailure
+      restartPolicy: Never   # podFailurePolicy needs it: every restart is a new pod
+      securityContext: {runAsNonRoot: true, runAsUser: 10001, runAsGroup: 10001, fsGroup: 10001}
       containers:
         - name: coordinator
           image: evo:latest
           imagePullPolicy: IfNotPresent
-          args: ["coordinator", "/jobs/rastrigin_ring.textproto", "--run-dir", "/runs/current",
-                 "--restartable"]
+          args: ["coordinator", "/jobs/rastrigin_ring.textproto", "--restartable"]
           env:
             - {name: CYCLONEDDS_URI, value: "file:///etc/evo-dds/cyclonedds.xml"}
             - {name: EVO_PEERS, value: "evo-coordinator"}
@@ -55,10 +66,14 @@ spec:
           resources:
             requests: {cpu: "1", memory: 512Mi}
           volumeMounts:
-            - {name: runs, mountPath: /runs}
+            - {name: runs, mountPath: /var/lib/evo/runs}
+            - {name: jobs, mountPath: /jobs, readOnly: true}
             - {name: dds, mountPath: /etc/evo-dds}
+      terminationGracePeriodSeconds: 60   # SIGTERM: the coordinator checkpoints, then exits
       volumes:
         - name: runs
           persistentVolumeClaim: {claimName: evo-runs}
+        - name: jobs
+          configMap: {name: evo-jobs}
         - name: dds
           configMap: {name: evo-dds}

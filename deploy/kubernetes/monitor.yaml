@@ -14,6 +14,7 @@ spec:
     metadata:
       labels: {app.kubernetes.io/name: evo, app.kubernetes.io/component: monitor}
     spec:
+      securityContext: {runAsNonRoot: true, runAsUser: 10001, runAsGroup: 10001}
       containers:
         - name: monitor
           image: evo:latest
@@ -23,6 +24,12 @@ spec:
             - {name: CYCLONEDDS_URI, value: "file:///etc/evo-dds/cyclonedds.xml"}
             - {name: EVO_PEERS, value: "evo-coordinator"}
             - {name: EVO_DDS_INTERFACE, value: "eth0"}
+            # A Deployment restarts every exit: on exit 2 (bad input) the entrypoint holds the
+            # container instead, not ready, with the reason in its log (deploy/README.md).
+            - {name: EVO_ON_BAD_INPUT, value: "hold"}
+          readinessProbe:
+            exec: {command: ["/bin/sh", "-c", "test ! -e /tmp/evo-held"]}
+            periodSeconds: 10
           resources:
             requests: {cpu: 100m, memory: 128Mi}
           volumeMounts:

@@ -2,16 +2,26 @@
 """Checks the deployment files in deploy/ without a container engine, then runs their commands.
 
 Static checks: compose.yaml and every Kubernetes manifest parse as YAML and have the shape
-evo needs (services / kinds, the coordinator's persistent volume, the DDS ConfigMap mounted
-where CYCLONEDDS_URI points, a scalable worker Deployment); the ConfigMap's Cyclone XML is
-well-formed; the systemd units parse and name the installed binary; the Dockerfile builds
-from debian:12 with scripts/setup.sh and copies only files that exist.
+evo needs (services / kinds, the DDS ConfigMap mounted where CYCLONEDDS_URI points, a scalable
+worker Deployment); the ConfigMap's Cyclone XML is well-formed; the systemd units parse and
+name the installed binary. What the supervisors do with evo's exit codes (0 done, 1 failed or
+interrupted: restart and resume, 2 bad input: do not restart): compose restarts on failure and
+every restarted service holds on exit 2 (EVO_ON_BAD_INPUT=hold, the image's entrypoint); the
+Kubernetes Job never restarts a container in place and fails on exit 2 (podFailurePolicy),
+its Deployments hold on exit 2 and are not ready then; both systemd units prevent a restart
+on 2. Where the job file and the runs are: compose bind-mounts a host folder of job files and
+Kubernetes the evo-jobs ConfigMap at /jobs (no job file comes from the image); the run folder
+is one per job name, on the persistent volume.
 
 Then every evo command these files run (compose `command`, Kubernetes `args`, systemd
-`ExecStart`, the Dockerfile's CMD) is run outside a container, with container paths mapped
-to a scratch folder (/jobs -> examples/, /runs -> scratch, /etc/evo -> deploy/): one
-coordinator + two workers + a monitor per deployment kind, on loopback in a private DDS
-domain. Each job must finish DONE with its exact budget, and the monitor must exit with it.
+`ExecStart`, the Dockerfile's CMD) is run outside a container, through the image's entrypoint
+with the container's EVO_ON_BAD_INPUT where there is one, with container paths mapped to a
+scratch folder: one coordinator + two workers + a monitor per deployment kind, on loopback in
+a private DDS domain. Each job must finish DONE with its exact budget in the run folder of its
+job name, and the monitor must exit with it. Then the job file is changed under the same job
+name and the coordinator command run again, as a supervisor would after a restart: it must
+end in exit 2 (Kubernetes, systemd), or hold with the reason logged and exit 2 when stopped
+(compose).
 
 Usage: check_deploy_files.py EVO_BINARY SOURCE_DIR SCRATCH_DIR [DDS_DOMAIN]
 """
@@ -21,13 +31,20 @@ import os
 import re
 import shlex
 import shutil
+import signal
 import subprocess
 import sys
+import time
 import xml.dom.minidom
 
 import yaml
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import dockerfile  # noqa: E402 - this folder's helper
+
 FAILURES = []
+EXIT_BAD_INPUT = 2
 
 
 def check(condition, what):
@@ -50,16 +67,61 @@ def evo_args(command):
     return words
 
 
+def job_name(path):
+    match = re.search(r'^name:\s*"([^"]+)"', open(path).read(), re.M)
+    return match.group(1) if match else None
+
+
+def container_run_dir(args, workdir, name):
+    """The coordinator's run folder in the container: --run-dir, else <workdir>/runs/<name>."""
+    if "--run-dir" in args:
+        return os.path.join(workdir, args[args.index("--run-dir") + 1])
+    return os.path.join(workdir, "runs", name)
+
+
+def under(path, folder):
+    return os.path.normpath(path).startswith(os.path.normpath(folder) + "/")
+
+
+class Deployment:
+    """One deployment kind's commands, their environment and where its container paths are."""
+
+    def __init__(self, kind):
+        self.kind = kind
+        self.commands = {}      # role -> evo arguments
+        self.hold = {}          # role -> whether EVO_ON_BAD_INPUT=hold (the entrypoint holds on 2)
+        self.workdir = "/"      # the coordinator's working directory in the container
+        self.jobs = {}          # job file path in the container -> its text
+        self.through_entrypoint = False
+
+
 # --------------------------------------------------------------------------------------------
-def check_compose(deploy):
+def read_image(deploy):
+    """What the compose and Kubernetes containers inherit from deploy/Dockerfile."""
+    stages = dockerfile.parse(os.path.join(deploy, "Dockerfile"))
+    final = stages[-1]
+    user = final.last("USER", "root").split(":")[0]
+    volumes = [v for args in final.all("VOLUME") for v in dockerfile.exec_form(args)]
+    entrypoint = dockerfile.exec_form(final.last("ENTRYPOINT", "[]"))
+    cmd = dockerfile.exec_form(final.last("CMD", "[]"))
+    held = re.search(r'held=\$\{EVO_HELD_FILE:-([^}]+)\}',
+                     open(os.path.join(deploy, "evo-entrypoint.sh")).read())
+    return {"workdir": final.last("WORKDIR", "/"), "user": user, "volumes": volumes,
+            "entrypoint": entrypoint, "cmd": cmd, "held_file": held.group(1) if held else None}
+
+
+def check_compose(deploy, image):
     docs = load_yaml_documents(os.path.join(deploy, "compose.yaml"))
+    deployment = Deployment("compose")
     if not check(len(docs) == 1, "compose.yaml: one YAML document"):
-        return {}
+        return deployment
     compose = docs[0]
     services = compose.get("services", {})
     check(set(services) >= {"coordinator", "worker", "monitor"},
           "compose.yaml: services coordinator, worker and monitor")
-    commands = {}
+    # Compose interpolates ${VAR:-default} from the environment of `docker compose`.
+    expand = lambda word: re.sub(r"\$\{(\w+):-([^}]*)\}",
+                                 lambda m: os.environ.get(m.group(1)) or m.group(2), str(word))
     for name, service in services.items():
         check(service.get("build", {}).get("dockerfile") == "deploy/Dockerfile",
               f"compose.yaml: {name} builds deploy/Dockerfile")
@@ -68,23 +130,64 @@ def check_compose(deploy):
               f"compose.yaml: {name} uses the cluster DDS configuration")
         check("coordinator" in env.get("EVO_PEERS", ""), f"compose.yaml: {name} peers with the coordinator")
         check(isinstance(service.get("command"), list), f"compose.yaml: {name} has a command list")
-        # Compose interpolates ${VAR:-default} from the environment of `docker compose`.
-        expand = lambda word: re.sub(r"\$\{(\w+):-([^}]*)\}",
-                                     lambda m: os.environ.get(m.group(1)) or m.group(2), word)
-        commands[name] = [expand(w) for w in evo_args(service.get("command", []))]
+        check("entrypoint" not in service, f"compose.yaml: {name} keeps the image's entrypoint")
+        # Docker restarts on any nonzero exit (no exit code can be exempted): a restarted
+        # service must hold on exit 2 instead of exiting, or a bad input restarts forever.
+        restart = str(service.get("restart", "no"))
+        if restart != "no":
+            check(env.get("EVO_ON_BAD_INPUT") == "hold",
+                  f"compose.yaml: {name} (restart: {restart}) holds on exit 2 (EVO_ON_BAD_INPUT=hold)")
+        deployment.commands[name] = [expand(w) for w in evo_args(service.get("command", []))]
+        deployment.hold[name] = env.get("EVO_ON_BAD_INPUT") == "hold"
+    deployment.through_entrypoint = True
+
+    coordinator = services.get("coordinator", {})
+    check(coordinator.get("restart") == "on-failure",
+          "compose.yaml: the coordinator is restarted on failure (exit 1: resume), not after exit 0")
+    args = deployment.commands.get("coordinator", [])
+    check("--restartable" in args, "compose.yaml: a restarted coordinator resumes (--restartable)")
+    deployment.workdir = coordinator.get("working_dir", image["workdir"])
+    mounts = {m.get("target"): m for m in coordinator.get("volumes", []) if isinstance(m, dict)}
+    check(all(isinstance(m, dict) for m in coordinator.get("volumes", [])),
+          "compose.yaml: the coordinator's volumes in the long syntax")
+    jobs = mounts.get("/jobs", {})
+    check(jobs.get("type") == "bind" and jobs.get("read_only") is True,
+          "compose.yaml: the job files are a read-only bind mount at /jobs")
+    # A relative bind source is relative to the compose file's folder.
+    jobs_folder = os.path.normpath(os.path.join(deploy, expand(jobs.get("source", "?"))))
+    job_files = [a for a in args if a.startswith("/jobs/")]
+    if check(len(job_files) == 1, "compose.yaml: the coordinator's job file is under /jobs"):
+        host_file = os.path.join(jobs_folder, job_files[0][len("/jobs/"):])
+        if check(os.path.isfile(host_file), f"compose.yaml: the mounted job file exists ({host_file})"):
+            deployment.jobs[job_files[0]] = open(host_file).read()
+    runs = [m for m in mounts.values() if m.get("type") == "volume" and m.get("source") == "runs"]
     check("runs" in compose.get("volumes", {}), "compose.yaml: a named volume for the runs")
-    return commands
+    check(len(runs) == 1, "compose.yaml: the coordinator mounts the runs volume")
+    check_run_folders("compose.yaml", args, deployment.workdir, runs[0]["target"] if runs else "(no runs volume)")
+    return deployment
 
 
-def check_kubernetes(deploy):
+def check_run_folders(where, args, workdir, persistent):
+    """Two jobs of different names get different run folders, both on the persistent volume."""
+    folders = {name: container_run_dir(args, workdir, name) for name in ["alpha", "beta"]}
+    check(folders["alpha"] != folders["beta"],
+          f"{where}: one run folder per job name (two jobs would share {folders['alpha']})")
+    for name, folder in folders.items():
+        check(under(folder, persistent) and os.path.basename(folder) == name,
+              f"{where}: the run folder of job {name}, {folder}, is {persistent}/.../{name}")
+
+
+def check_kubernetes(deploy, image):
     folder = os.path.join(deploy, "kubernetes")
+    deployment = Deployment("kubernetes")
+    deployment.through_entrypoint = True
     objects = {}
     for file in sorted(os.listdir(folder)):
         if file.endswith(".yaml"):
             for doc in load_yaml_documents(os.path.join(folder, file)):
                 check({"apiVersion", "kind", "metadata"} <= set(doc), f"{file}: apiVersion, kind, metadata")
                 objects[(doc["kind"], doc["metadata"]["name"])] = doc
-    for needed in [("ConfigMap", "evo-dds"), ("PersistentVolumeClaim", "evo-runs"),
+    for needed in [("ConfigMap", "evo-dds"), ("ConfigMap", "evo-jobs"), ("PersistentVolumeClaim", "evo-runs"),
                    ("Service", "evo-coordinator"), ("Job", "evo-coordinator"),
                    ("Deployment", "evo-worker"), ("Deployment", "evo-monitor")]:
         check(needed in objects, f"kubernetes: {needed[0]} {needed[1]}")
@@ -98,7 +201,13 @@ def check_kubernetes(deploy):
         check(False, f"kubernetes: the DDS ConfigMap is not well-formed XML: {error}")
     service = objects.get(("Service", "evo-coordinator"), {}).get("spec", {})
     check(service.get("clusterIP") == "None", "kubernetes: the coordinator Service is headless")
-    commands = {}
+    job_files = objects.get(("ConfigMap", "evo-jobs"), {}).get("data", {})
+    check(job_files.get("rastrigin_ring.textproto") ==
+          open(os.path.join(deploy, "..", "examples", "rastrigin_ring.textproto")).read(),
+          "kubernetes: the evo-jobs ConfigMap holds examples/rastrigin_ring.textproto as it is "
+          "(regenerate deploy/kubernetes/jobs.yaml from it)")
+
+    pods = {}
     for kind, name, role in [("Job", "evo-coordinator", "coordinator"),
                              ("Deployment", "evo-worker", "worker"),
                              ("Deployment", "evo-monitor", "monitor")]:
@@ -107,6 +216,7 @@ def check_kubernetes(deploy):
         if not check(len(containers) == 1, f"kubernetes: {name} has one container"):
             continue
         container = containers[0]
+        pods[role] = (spec, container)
         env = {e["name"]: e.get("value") for e in container.get("env", [])}
         uri = env.get("CYCLONEDDS_URI", "")
         mounts = {m["name"]: m["mountPath"] for m in container.get("volumeMounts", [])}
@@ -116,18 +226,69 @@ def check_kubernetes(deploy):
         check(volumes.get("dds", {}).get("configMap", {}).get("name") == "evo-dds",
               f"kubernetes: {name} mounts the evo-dds ConfigMap")
         check(env.get("EVO_PEERS") == "evo-coordinator", f"kubernetes: {name} peers with the coordinator Service")
-        commands[role] = evo_args(container.get("args", []))
-    job_spec = objects.get(("Job", "evo-coordinator"), {}).get("spec", {}).get("template", {}).get("spec", {})
-    check(any(v.get("persistentVolumeClaim", {}).get("claimName") == "evo-runs"
-              for v in job_spec.get("volumes", [])), "kubernetes: the coordinator's runs are on the PVC")
-    check("--restartable" in commands.get("coordinator", []),
-          "kubernetes: a restarted coordinator pod resumes (--restartable)")
-    return commands
+        check("command" not in container, f"kubernetes: {name} keeps the image's entrypoint")
+        security = spec.get("securityContext", {})
+        check(security.get("runAsNonRoot") is True and str(security.get("runAsUser")) == image["user"],
+              f"kubernetes: {name} runs as the image's non-root user {image['user']}")
+        deployment.commands[role] = evo_args(container.get("args", []))
+        deployment.hold[role] = env.get("EVO_ON_BAD_INPUT") == "hold"
+        if kind == "Deployment":
+            # A Deployment restarts its containers whatever they exit with: they must hold on
+            # exit 2, and say so by failing their readiness probe.
+            check(deployment.hold[role], f"kubernetes: {name} holds on exit 2 (EVO_ON_BAD_INPUT=hold)")
+            probe = " ".join(container.get("readinessProbe", {}).get("exec", {}).get("command", []))
+            check(image["held_file"] is not None and f"test ! -e {image['held_file']}" in probe,
+                  f"kubernetes: {name} is not ready while held (readiness probe on {image['held_file']})")
+
+    job = objects.get(("Job", "evo-coordinator"), {}).get("spec", {})
+    spec, container = pods.get("coordinator", ({}, {}))
+    args = deployment.commands.get("coordinator", [])
+    check("--restartable" in args, "kubernetes: a restarted coordinator pod resumes (--restartable)")
+    # podFailurePolicy needs restartPolicy Never; then every exit 1 is a new pod (counted by
+    # backoffLimit) and exit 2 fails the Job at once. A hold would keep exit 2 from Kubernetes.
+    check(spec.get("restartPolicy") == "Never", "kubernetes: the coordinator Job's restartPolicy is Never")
+    check(not deployment.hold.get("coordinator", True),
+          "kubernetes: the coordinator Job does not hold on exit 2 (its podFailurePolicy acts on it)")
+    check(job.get("backoffLimit", 6) >= 1, "kubernetes: the coordinator Job retries an exit 1")
+    rules = job.get("podFailurePolicy", {}).get("rules", [])
+
+    def action_for(code):
+        for rule in rules:
+            on = rule.get("onExitCodes")
+            if on and on.get("containerName", "coordinator") == "coordinator":
+                matches = code in on.get("values", [])
+                if matches == (on.get("operator") == "In"):
+                    return rule.get("action")
+        return "Count"  # no rule: the failure counts towards backoffLimit (a retry)
+
+    check(action_for(EXIT_BAD_INPUT) == "FailJob", "kubernetes: exit 2 of the coordinator fails the Job (FailJob)")
+    check(action_for(1) == "Count", "kubernetes: exit 1 of the coordinator is retried (no rule but the backoff)")
+    check(any(rule.get("action") == "Ignore" and
+              any(c.get("type") == "DisruptionTarget" for c in rule.get("onPodConditions", []))
+              for rule in rules), "kubernetes: an evicted coordinator pod is replaced without counting")
+    check(spec.get("securityContext", {}).get("fsGroup") is not None,
+          "kubernetes: the coordinator pod's fsGroup lets the non-root user write the volume")
+
+    volumes = {v["name"]: v for v in spec.get("volumes", [])}
+    mounts = {m["name"]: m for m in container.get("volumeMounts", [])}
+    deployment.workdir = container.get("workingDir", image["workdir"])
+    check(volumes.get("runs", {}).get("persistentVolumeClaim", {}).get("claimName") == "evo-runs",
+          "kubernetes: the coordinator's runs are on the PVC")
+    runs_at = mounts.get("runs", {}).get("mountPath", "?")
+    check_run_folders("kubernetes", args, deployment.workdir, runs_at)
+    check(volumes.get("jobs", {}).get("configMap", {}).get("name") == "evo-jobs"
+          and mounts.get("jobs", {}).get("mountPath") == "/jobs" and mounts["jobs"].get("readOnly") is True,
+          "kubernetes: the job files are the evo-jobs ConfigMap, mounted read-only at /jobs")
+    named = [a for a in args if a.startswith("/jobs/")]
+    if check(len(named) == 1 and named[0][len("/jobs/"):] in job_files,
+             f"kubernetes: the coordinator's job file {named} is a key of the evo-jobs ConfigMap"):
+        deployment.jobs[named[0]] = job_files[named[0][len("/jobs/"):]]
+    return deployment
 
 
-def check_systemd(deploy):
+def check_systemd(deploy, source):
     folder = os.path.join(deploy, "systemd")
-    commands = {}
+    deployment = Deployment("systemd")
     for unit, role in [("evo-coordinator@.service", "coordinator"), ("evo-worker@.service", "worker")]:
         parser = configparser.ConfigParser(strict=False, interpolation=None)
         parser.optionxform = str
@@ -138,7 +299,18 @@ def check_systemd(deploy):
         check(exec_start.startswith("/usr/local/bin/evo "), f"{unit}: runs /usr/local/bin/evo")
         check(parser.get("Service", "EnvironmentFile", fallback="") == "/etc/evo/evo.env",
               f"{unit}: reads /etc/evo/evo.env")
-        commands[role] = evo_args(exec_start.replace("%i", "smoke").replace("%H", "host"))
+        check(str(EXIT_BAD_INPUT) in parser.get("Service", "RestartPreventExitStatus", fallback="").split(),
+              f"{unit}: exit 2 (bad input) is not restarted (RestartPreventExitStatus=2)")
+        deployment.commands[role] = evo_args(exec_start.replace("%i", "smoke").replace("%H", "host"))
+        deployment.hold[role] = False
+        if role == "coordinator":
+            check(parser.get("Service", "Restart", fallback="") == "on-failure",
+                  f"{unit}: restarted on failure (exit 1: resume), not after exit 0")
+            check("%i" in exec_start.split("--run-dir", 1)[-1].split()[0],
+                  f"{unit}: one run folder per instance (--run-dir .../%i)")
+            deployment.workdir = parser.get("Service", "WorkingDirectory", fallback="/")
+    deployment.jobs["/etc/evo/jobs/smoke.textproto"] = open(
+        os.path.join(source, "examples/rastrigin_ring.textproto")).read()
     env = dict(line.split("=", 1) for line in open(os.path.join(folder, "evo.env"))
                if "=" in line and not line.startswith("#"))
     check(env.get("CYCLONEDDS_URI", "").strip() == "file:///etc/evo/cyclonedds-cluster.xml",
@@ -150,58 +322,61 @@ def check_systemd(deploy):
             # The binary is not installed at /usr/local/bin here: only syntax errors count.
             bad = [l for l in out.stderr.splitlines() if "Unknown" in l or "Invalid" in l]
             check(not bad, f"{unit}: systemd-analyze verify: {bad}")
-    return commands
-
-
-def check_dockerfile(source, deploy):
-    lines = [l.strip() for l in open(os.path.join(deploy, "Dockerfile")) if l.strip() and not l.startswith("#")]
-    check(lines[0] == "FROM debian:12", "Dockerfile: FROM debian:12")
-    text = "\n".join(lines)
-    check("bash scripts/setup.sh" in text and os.path.exists(os.path.join(source, "scripts/setup.sh")),
-          "Dockerfile: builds with scripts/setup.sh")
-    for path in re.findall(r"cp ((?:[\w./*-]+ )+)/", text):
-        for pattern in path.split():
-            check(bool(__import__("glob").glob(os.path.join(source, pattern))), f"Dockerfile: {pattern} exists")
-    entry = re.search(r'ENTRYPOINT \["evo"\]', text)
-    cmd = re.search(r'CMD \[(.*)\]', text)
-    check(entry is not None and cmd is not None, "Dockerfile: ENTRYPOINT evo with a CMD")
-    return json.loads("[" + cmd.group(1) + "]") if cmd else []
+    return deployment
 
 
 # --------------------------------------------------------------------------------------------
-def map_paths(args, source, scratch, kind):
-    """Container and host paths -> this machine's: the first matching prefix only."""
-    prefixes = [("/etc/evo/jobs/smoke.textproto", os.path.join(scratch, "smoke.textproto")),
-                ("/var/lib/evo/runs/", os.path.join(scratch, kind, "runs") + "/"),
-                ("/jobs/", os.path.join(source, "examples") + "/"),
-                ("/runs/", os.path.join(scratch, kind, "runs") + "/")]
-    mapped = []
-    for a in args:
-        for prefix, replacement in prefixes:
-            if a.startswith(prefix):
-                a = replacement + a[len(prefix):]
-                break
-        mapped.append(a)
-    return mapped
+class Paths:
+    """Container paths -> this machine's: the jobs folder, the runs and the working directory
+    of one deployment kind, each under the scratch folder (the first matching prefix only)."""
+
+    def __init__(self, deployment, scratch):
+        self.work = os.path.join(scratch, deployment.kind)
+        workdir = deployment.workdir.rstrip("/")
+        self.prefixes = [(os.path.dirname(path) + "/", os.path.join(self.work, "jobs") + "/")
+                         for path in deployment.jobs]
+        self.prefixes += [(workdir + "/runs/", os.path.join(self.work, "runs") + "/"),
+                          (workdir + "/", self.work + "/")]
+
+    def map(self, path):
+        for prefix, replacement in self.prefixes:
+            if path.startswith(prefix):
+                return replacement + path[len(prefix):]
+        return path
+
+    def map_args(self, args):
+        return [self.map(a) for a in args]
 
 
-def run_deployment(kind, commands, evo, source, scratch, domain):
-    """Runs one deployment's coordinator, two workers and its monitor on loopback."""
-    work = os.path.join(scratch, kind)
-    os.makedirs(work, exist_ok=True)
+def run_deployment(deployment, evo, source, scratch, domain):
+    """Runs one deployment's coordinator, two workers and its monitor on loopback, then its
+    coordinator again on a changed job file."""
+    kind, commands = deployment.kind, deployment.commands
+    paths = Paths(deployment, scratch)
+    work = paths.work
+    os.makedirs(os.path.join(work, "jobs"), exist_ok=True)
+    for path, text in deployment.jobs.items():
+        with open(paths.map(path), "w") as f:
+            f.write(text)
     env = dict(os.environ, EVO_DDS_DOMAIN=str(domain),
-               CYCLONEDDS_URI="file://" + os.path.join(source, "deploy/cyclonedds-loopback.xml"))
-    coordinator_args = map_paths(commands["coordinator"], source, scratch, kind)
+               CYCLONEDDS_URI="file://" + os.path.join(source, "deploy/cyclonedds-loopback.xml"),
+               EVO_BIN=evo, EVO_HELD_FILE=os.path.join(work, "held"))
+    entrypoint = os.path.join(source, "deploy/evo-entrypoint.sh")
+    coordinator_args = paths.map_args(commands["coordinator"])
     # A deployment's job file, shortened to a smoke budget with the documented --set.
     coordinator_args += ["--set", "budget.evaluations=3000", "--quiet"]
     logs = {}
 
-    def start(name, args):
+    def start(name, role, args):
         logs[name] = open(os.path.join(work, name + ".log"), "w")
-        return subprocess.Popen([evo] + args, env=env, cwd=work, stdout=logs[name], stderr=subprocess.STDOUT)
+        role_env = dict(env, EVO_ON_BAD_INPUT="hold" if deployment.hold.get(role) else "exit")
+        command = ([entrypoint] if deployment.through_entrypoint else [evo]) + args
+        return subprocess.Popen(command, env=role_env, cwd=work, stdout=logs[name],
+                                stderr=subprocess.STDOUT, start_new_session=True)
 
-    coordinator = start("coordinator", coordinator_args)
-    workers = [start(f"worker{i}", map_paths(commands["worker"], source, scratch, kind) + ["--name", f"{kind}-w{i}"]
+    coordinator = start("coordinator", "coordinator", coordinator_args)
+    workers = [start(f"worker{i}", "worker",
+                     paths.map_args(commands["worker"]) + ["--name", f"{kind}-w{i}"]
                      + ([] if "--exit-when-done" in commands["worker"] else ["--idle-exit", "5"]))
                for i in range(2)]
     monitor = None
@@ -209,15 +384,19 @@ def run_deployment(kind, commands, evo, source, scratch, domain):
         monitor_args = list(commands["monitor"])
         if "--until-done" not in monitor_args:
             monitor_args += ["--until-done"]
-        monitor = start("monitor", monitor_args + ["--duration", "120"])
+        monitor = start("monitor", "monitor", monitor_args + ["--duration", "120"])
+    processes = [coordinator, *workers] + ([monitor] if monitor else [])
     try:
         rc = coordinator.wait(timeout=180)
         check(rc == 0, f"{kind}: the coordinator command `{' '.join(commands['coordinator'])}` exits 0 (got {rc})")
-        run_dir = coordinator_args[coordinator_args.index("--run-dir") + 1]
+        job_file = next(a for a in coordinator_args if a.endswith(".textproto"))
+        name = job_name(job_file)
+        run_dir = paths.map(container_run_dir(commands["coordinator"], deployment.workdir, name))
         if not check(os.path.exists(os.path.join(run_dir, "summary.json")), f"{kind}: a summary.json in {run_dir}"):
             print(open(os.path.join(work, "coordinator.log")).read()[-3000:])
             return
         summary = json.load(open(os.path.join(run_dir, "summary.json")))
+        check(summary["job"] == name, f"{kind}: the run folder of job {name} holds its run ({summary['job']})")
         check(summary["state"] == "DONE" and summary["evaluations"] == 3000,
               f"{kind}: the job is DONE with exactly 3000 evaluations ({summary['state']}, {summary['evaluations']})")
         check(sum(summary["applied_by_worker"].values()) == 3000, f"{kind}: every result applied once")
@@ -229,10 +408,46 @@ def run_deployment(kind, commands, evo, source, scratch, domain):
             check(summary["job"] in text, f"{kind}: the monitor showed job {summary['job']}")
         print(f"check_deploy_files: {kind}: job {summary['job']} DONE, {summary['evaluations']} evaluations, "
               f"applied {summary['applied_by_worker']}", flush=True)
+
+        # The job file changes under the same name; the supervisor starts the same command.
+        text = open(job_file).read()
+        changed = re.sub(r"^seed: (\d+)", lambda m: f"seed: {int(m.group(1)) + 1}", text, flags=re.M)
+        if not check(changed != text, f"{kind}: the job file has a seed to change"):
+            return
+        with open(job_file, "w") as f:
+            f.write(changed)
+        again = start("coordinator-changed", "coordinator", coordinator_args)
+        processes.append(again)
+        log = os.path.join(work, "coordinator-changed.log")
+        if deployment.hold.get("coordinator"):
+            deadline = time.monotonic() + 60
+            while time.monotonic() < deadline and not os.path.exists(env["EVO_HELD_FILE"]) \
+                    and again.poll() is None:
+                time.sleep(0.2)
+            time.sleep(1)
+            check(again.poll() is None and os.path.exists(env["EVO_HELD_FILE"]),
+                  f"{kind}: the coordinator of a changed job holds instead of exiting (rc {again.poll()})")
+            output = open(log).read()
+            check("the job differs" in output and "holding instead of exiting" in output,
+                  f"{kind}: the held coordinator's log says why: {output[-600:]!r}")
+            again.send_signal(signal.SIGTERM)
+            rc = again.wait(timeout=10)
+            check(rc == EXIT_BAD_INPUT, f"{kind}: the held coordinator exits 2 when stopped (got {rc})")
+        else:
+            rc = again.wait(timeout=60)
+            output = open(log).read()
+            check(rc == EXIT_BAD_INPUT and "the job differs" in output,
+                  f"{kind}: the coordinator of a changed job exits 2, which its supervisor does not restart "
+                  f"(got {rc}: {output[-600:]!r})")
+        summary = json.load(open(os.path.join(run_dir, "summary.json")))
+        check(summary["state"] == "DONE" and summary["evaluations"] == 3000,
+              f"{kind}: the refused job left the run folder's run as it was")
+        print(f"check_deploy_files: {kind}: the changed job file was refused with exit 2", flush=True)
     finally:
-        for p in [coordinator, *workers] + ([monitor] if monitor else []):
+        for p in processes:
             if p.poll() is None:
-                p.kill()
+                os.killpg(p.pid, signal.SIGKILL)
+                p.wait()
         for f in logs.values():
             f.close()
 
@@ -243,19 +458,19 @@ def main():
     deploy = os.path.join(source, "deploy")
     shutil.rmtree(scratch, ignore_errors=True)
     os.makedirs(scratch)
-    shutil.copy(os.path.join(source, "examples/rastrigin_ring.textproto"), os.path.join(scratch, "smoke.textproto"))
 
-    compose = check_compose(deploy)
-    kubernetes = check_kubernetes(deploy)
-    systemd = check_systemd(deploy)
-    docker_cmd = check_dockerfile(source, deploy)
-    out = subprocess.run([evo] + docker_cmd, capture_output=True, text=True)
-    check(out.returncode == 0 and "usage: evo" in out.stdout, "Dockerfile: `evo " + " ".join(docker_cmd) + "` works")
+    image = read_image(deploy)
+    check(image["entrypoint"] == ["evo-entrypoint"], "Dockerfile: ENTRYPOINT evo-entrypoint")
+    deployments = [check_compose(deploy, image), check_kubernetes(deploy, image), check_systemd(deploy, source)]
+    out = subprocess.run([os.path.join(deploy, "evo-entrypoint.sh")] + image["cmd"], capture_output=True,
+                         text=True, env=dict(os.environ, EVO_BIN=evo))
+    check(out.returncode == 0 and "usage: evo" in out.stdout,
+          "Dockerfile: `evo-entrypoint " + " ".join(image["cmd"]) + "` works")
 
-    for offset, (kind, commands) in enumerate([("compose", compose), ("kubernetes", kubernetes),
-                                               ("systemd", systemd)]):
-        if check({"coordinator", "worker"} <= set(commands), f"{kind}: coordinator and worker commands"):
-            run_deployment(kind, commands, evo, source, scratch, domain + offset)
+    for offset, deployment in enumerate(deployments):
+        if check({"coordinator", "worker"} <= set(deployment.commands),
+                 f"{deployment.kind}: coordinator and worker commands"):
+            run_deployment(deployment, evo, source, scratch, domain + offset)
     if FAILURES:
         print(f"check_deploy_files: {len(FAILURES)} failures", flush=True)
         return 1
