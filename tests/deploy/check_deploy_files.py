@@ -16,9 +16,10 @@ is one per job name, on the persistent volume.
 Then every evo command these files run (compose `command`, Kubernetes `args`, systemd
 `ExecStart`, the Dockerfile's CMD) is run outside a container, through the image's entrypoint
 with the container's EVO_ON_BAD_INPUT where there is one, with container paths mapped to a
-scratch folder: one coordinator + two workers + a monitor per deployment kind, on loopback in
-a private DDS domain. Each job must finish DONE with its exact budget in the run folder of its
-job name, and the monitor must exit with it. Then the job file is changed under the same job
+scratch folder, on loopback in a private DDS domain. Per deployment kind: the coordinator
+alone, stopped with SIGTERM, must checkpoint and exit 1; started again (as its supervisor
+would) with two workers and a monitor, it must resume and finish DONE with its exact budget in
+the run folder of its job name, and the monitor must exit with it. Then the job file is changed under the same job
 name and the coordinator command run again, as a supervisor would after a restart: it must
 end in exit 2 (Kubernetes, systemd), or hold with the reason logged and exit 2 when stopped
 (compose).
@@ -349,8 +350,8 @@ class Paths:
 
 
 def run_deployment(deployment, evo, source, scratch, domain):
-    """Runs one deployment's coordinator, two workers and its monitor on loopback, then its
-    coordinator again on a changed job file."""
+    """Runs one deployment's coordinator until SIGTERM, then again with two workers and its
+    monitor on loopback until the job is done, then again on a changed job file."""
     kind, commands = deployment.kind, deployment.commands
     paths = Paths(deployment, scratch)
     work = paths.work
@@ -374,24 +375,43 @@ def run_deployment(deployment, evo, source, scratch, domain):
         return subprocess.Popen(command, env=role_env, cwd=work, stdout=logs[name],
                                 stderr=subprocess.STDOUT, start_new_session=True)
 
-    coordinator = start("coordinator", "coordinator", coordinator_args)
-    workers = [start(f"worker{i}", "worker",
-                     paths.map_args(commands["worker"]) + ["--name", f"{kind}-w{i}"]
-                     + ([] if "--exit-when-done" in commands["worker"] else ["--idle-exit", "5"]))
-               for i in range(2)]
-    monitor = None
-    if "monitor" in commands:
-        monitor_args = list(commands["monitor"])
-        if "--until-done" not in monitor_args:
-            monitor_args += ["--until-done"]
-        monitor = start("monitor", "monitor", monitor_args + ["--duration", "120"])
-    processes = [coordinator, *workers] + ([monitor] if monitor else [])
+    job_file = next(a for a in coordinator_args if a.endswith(".textproto"))
+    name = job_name(job_file)
+    run_dir = paths.map(container_run_dir(commands["coordinator"], deployment.workdir, name))
+    processes = []
+
+    def started(*args):
+        processes.append(start(*args))
+        return processes[-1]
+
     try:
+        # Interrupted before any worker came (a node drain, `docker stop`): SIGTERM
+        # checkpoints, exit 1, and the same command, started again by the supervisor, resumes.
+        interrupted = started("coordinator-interrupted", "coordinator", coordinator_args)
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and not os.path.exists(os.path.join(run_dir, "job.textproto")):
+            time.sleep(0.1)
+        time.sleep(1)
+        interrupted.send_signal(signal.SIGTERM)
+        rc = interrupted.wait(timeout=60)
+        check(rc == 1 and os.path.exists(os.path.join(run_dir, "checkpoint.pb")),
+              f"{kind}: SIGTERM to the coordinator command checkpoints and exits 1 (got {rc})")
+
+        coordinator = started("coordinator", "coordinator", coordinator_args)
+        workers = [started(f"worker{i}", "worker",
+                           paths.map_args(commands["worker"]) + ["--name", f"{kind}-w{i}"]
+                           + ([] if "--exit-when-done" in commands["worker"] else ["--idle-exit", "5"]))
+                   for i in range(2)]
+        monitor = None
+        if "monitor" in commands:
+            monitor_args = list(commands["monitor"])
+            if "--until-done" not in monitor_args:
+                monitor_args += ["--until-done"]
+            monitor = started("monitor", "monitor", monitor_args + ["--duration", "120"])
         rc = coordinator.wait(timeout=180)
         check(rc == 0, f"{kind}: the coordinator command `{' '.join(commands['coordinator'])}` exits 0 (got {rc})")
-        job_file = next(a for a in coordinator_args if a.endswith(".textproto"))
-        name = job_name(job_file)
-        run_dir = paths.map(container_run_dir(commands["coordinator"], deployment.workdir, name))
+        check("--restartable: resuming from" in open(os.path.join(work, "coordinator.log")).read(),
+              f"{kind}: the coordinator started again after exit 1 resumed its checkpoint")
         if not check(os.path.exists(os.path.join(run_dir, "summary.json")), f"{kind}: a summary.json in {run_dir}"):
             print(open(os.path.join(work, "coordinator.log")).read()[-3000:])
             return
@@ -416,8 +436,7 @@ def run_deployment(deployment, evo, source, scratch, domain):
             return
         with open(job_file, "w") as f:
             f.write(changed)
-        again = start("coordinator-changed", "coordinator", coordinator_args)
-        processes.append(again)
+        again = started("coordinator-changed", "coordinator", coordinator_args)
         log = os.path.join(work, "coordinator-changed.log")
         if deployment.hold.get("coordinator"):
             deadline = time.monotonic() + 60
