@@ -1,12 +1,12 @@
-# One coordinator, N workers and a monitor on one Docker host (or a swarm):
+# One coordinator, N workers and a monitor on one Docker host:
 #   docker compose -f deploy/compose.yaml up --build --scale worker=4
 #   EVO_JOBS=/srv/evo/jobs EVO_JOB=myjob.textproto docker compose -f deploy/compose.yaml up -d
-# The job is EVO_JOB, a file in the host folder EVO_JOBS (default: the repository's examples/),
-# bind-mounted read-only at /jobs. Results go to the named volume "runs", one folder per job
-# name: the coordinator's default run folder, /var/lib/evo/runs/<job name>. Discovery is a
-# star: every service lists the coordinator as its DDS peer and the coordinator answers
-# whoever it hears from, so scaled workers need no list of their own. Workers serve the job
-# and exit when it is done.
+# The job is EVO_JOB, a file in the host folder EVO_JOBS (default: the repository's examples/;
+# a relative path is relative to deploy/), bind-mounted read-only at /jobs. Results go to the
+# named volume "runs", one folder per job name: the coordinator's default run folder,
+# /var/lib/evo/runs/<job name>. Discovery is a star: every service lists the coordinator as
+# its DDS peer and the coordinator answers whoever it hears from, so scaled workers need no
+# list of their own. Workers serve the job and exit when it is done.
 #
 # Restarts: `restart: on-failure` restarts an exit 1 (the coordinator resumes from its
 # checkpoint, --restartable); Docker cannot exempt an exit code, so EVO_ON_BAD_INPUT=hold makes
