@@ -25,6 +25,7 @@ end in exit 2 (Kubernetes, systemd), or hold with the reason logged and exit 2 w
 (compose).
 
 Usage: check_deploy_files.py EVO_BINARY SOURCE_DIR SCRATCH_DIR [DDS_DOMAIN]
+(DDS_DOMAIN, DDS_DOMAIN + 2, + 4; by default three free ids, claimed as the C++ tests do)
 """
 import configparser
 import json
@@ -42,7 +43,8 @@ import yaml
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import dockerfile  # noqa: E402 - this folder's helper
+import dds_domain  # noqa: E402 - this folder's helpers
+import dockerfile  # noqa: E402
 
 FAILURES = []
 EXIT_BAD_INPUT = 2
@@ -473,7 +475,6 @@ def run_deployment(deployment, evo, source, scratch, domain):
 
 def main():
     evo, source, scratch = (os.path.abspath(a) for a in sys.argv[1:4])
-    domain = int(sys.argv[4]) if len(sys.argv) > 4 else 150 + os.getpid() % 60
     deploy = os.path.join(source, "deploy")
     shutil.rmtree(scratch, ignore_errors=True)
     os.makedirs(scratch)
@@ -486,10 +487,11 @@ def main():
     check(out.returncode == 0 and "usage: evo" in out.stdout,
           "Dockerfile: `evo-entrypoint " + " ".join(image["cmd"]) + "` works")
 
-    for offset, deployment in enumerate(deployments):
+    domains = [int(sys.argv[4]) + 2 * k for k in range(3)] if len(sys.argv) > 4 else dds_domain.claim(3)
+    for deployment, domain in zip(deployments, domains):
         if check({"coordinator", "worker"} <= set(deployment.commands),
                  f"{deployment.kind}: coordinator and worker commands"):
-            run_deployment(deployment, evo, source, scratch, domain + offset)
+            run_deployment(deployment, evo, source, scratch, domain)
     if FAILURES:
         print(f"check_deploy_files: {len(FAILURES)} failures", flush=True)
         return 1

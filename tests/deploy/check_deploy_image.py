@@ -33,7 +33,8 @@ import time
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import dockerfile  # noqa: E402 - this folder's helper
+import dds_domain  # noqa: E402 - this folder's helpers
+import dockerfile  # noqa: E402
 
 FAILURES = []
 
@@ -246,7 +247,7 @@ def check_runtime_component(source, build, scratch, image):
     out = subprocess.run([installed_evo, "run", os.path.join(source, "examples/rastrigin_ring.textproto"),
                           "--workers", "1", "--run-dir", run_dir, "--set", "budget.evaluations=400"],
                          capture_output=True, text=True, env=dict(
-                             env, EVO_DDS_DOMAIN=str(210 + os.getpid() % 20),
+                             env, EVO_DDS_DOMAIN=str(dds_domain.claim(1)[0]),
                              CYCLONEDDS_URI="file://" + os.path.join(source, "deploy/cyclonedds-loopback.xml")),
                          timeout=120)
     check(out.returncode == 0 and os.path.exists(os.path.join(run_dir, "summary.json")),
