@@ -48,6 +48,9 @@ import dockerfile  # noqa: E402
 
 FAILURES = []
 EXIT_BAD_INPUT = 2
+# What evo says when a run folder holds another job's run: a checkpoint of a different job
+# (--resume's refusal), or an earlier run it will not replace.
+REFUSED_RUN = re.compile(r"the job differs from the one in|run folder \S+ holds a run")
 
 
 def check(condition, what):
@@ -449,7 +452,7 @@ def run_deployment(deployment, evo, source, scratch, domain):
             check(again.poll() is None and os.path.exists(env["EVO_HELD_FILE"]),
                   f"{kind}: the coordinator of a changed job holds instead of exiting (rc {again.poll()})")
             output = open(log).read()
-            check("the job differs" in output and "holding instead of exiting" in output,
+            check(REFUSED_RUN.search(output) is not None and "holding instead of exiting" in output,
                   f"{kind}: the held coordinator's log says why: {output[-600:]!r}")
             again.send_signal(signal.SIGTERM)
             rc = again.wait(timeout=10)
@@ -457,7 +460,7 @@ def run_deployment(deployment, evo, source, scratch, domain):
         else:
             rc = again.wait(timeout=60)
             output = open(log).read()
-            check(rc == EXIT_BAD_INPUT and "the job differs" in output,
+            check(rc == EXIT_BAD_INPUT and REFUSED_RUN.search(output) is not None,
                   f"{kind}: the coordinator of a changed job exits 2, which its supervisor does not restart "
                   f"(got {rc}: {output[-600:]!r})")
         summary = json.load(open(os.path.join(run_dir, "summary.json")))
