@@ -19,10 +19,10 @@ with the container's EVO_ON_BAD_INPUT where there is one, with container paths m
 scratch folder, on loopback in a private DDS domain. Per deployment kind: the coordinator
 alone, stopped with SIGTERM, must checkpoint and exit 1; started again (as its supervisor
 would) with two workers and a monitor, it must resume and finish DONE with its exact budget in
-the run folder of its job name, and the monitor must exit with it. Then the job file is changed under the same job
-name and the coordinator command run again, as a supervisor would after a restart: it must
-end in exit 2 (Kubernetes, systemd), or hold with the reason logged and exit 2 when stopped
-(compose).
+the run folder of its job name, and the monitor must exit with it. Then the job file is
+changed under the same job name and the coordinator command run again, as a supervisor would
+after a restart: it must end in exit 2 (Kubernetes, systemd), or hold with the reason logged
+and exit 2 when stopped (compose).
 
 Usage: check_deploy_files.py EVO_BINARY SOURCE_DIR SCRATCH_DIR [DDS_DOMAIN]
 (DDS_DOMAIN, DDS_DOMAIN + 2, + 4; by default three free ids, claimed as the C++ tests do)
@@ -415,13 +415,14 @@ def run_deployment(deployment, evo, source, scratch, domain):
             monitor = started("monitor", "monitor", monitor_args + ["--duration", "120"])
         rc = coordinator.wait(timeout=180)
         check(rc == 0, f"{kind}: the coordinator command `{' '.join(commands['coordinator'])}` exits 0 (got {rc})")
-        check("--restartable: resuming from" in open(os.path.join(work, "coordinator.log")).read(),
-              f"{kind}: the coordinator started again after exit 1 resumed its checkpoint")
         if not check(os.path.exists(os.path.join(run_dir, "summary.json")), f"{kind}: a summary.json in {run_dir}"):
             print(open(os.path.join(work, "coordinator.log")).read()[-3000:])
             return
         summary = json.load(open(os.path.join(run_dir, "summary.json")))
         check(summary["job"] == name, f"{kind}: the run folder of job {name} holds its run ({summary['job']})")
+        check(summary.get("resumes") == 1,
+              f"{kind}: the coordinator started again after exit 1 resumed its checkpoint "
+              f"(resumes {summary.get('resumes')})")
         check(summary["state"] == "DONE" and summary["evaluations"] == 3000,
               f"{kind}: the job is DONE with exactly 3000 evaluations ({summary['state']}, {summary['evaluations']})")
         check(sum(summary["applied_by_worker"].values()) == 3000, f"{kind}: every result applied once")
