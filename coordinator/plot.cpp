@@ -3,11 +3,10 @@
 #include "coordinator/svg.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
-#include <map>
 #include <sstream>
 #include <vector>
 
@@ -15,21 +14,206 @@ namespace evo::coordinator {
 
 namespace {
 
-struct Point {
-  double evaluations;
-  double best;
-  double mean;
-};
-
 using svg::escape;
 using svg::label;
 using svg::number;
 using svg::split_csv;
 
+// summary.json's "minimize", or nothing if the file or the key is absent.
+int summary_minimize(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  const auto key = text.find("\"minimize\"");
+  if (key == std::string::npos) return -1;
+  const auto value = text.find_first_not_of(" \t:", key + 10);
+  if (value == std::string::npos) return -1;
+  return text.compare(value, 4, "true") == 0 ? 1 : 0;
+}
+
+// A power of ten as an axis label: "0.001" to "10000", else "1e-5", "1e6".
+std::string decade_label(int exponent) {
+  if (exponent >= -3 && exponent <= 4) return label(std::pow(10.0, exponent));
+  return "1e" + std::to_string(exponent);
+}
+
+constexpr double kWidth = 900, kLeft = 90, kRight = 150, kTop = 56, kBottom = 52;
+
+// The frame, the title lines and the x axis (evaluations, with a tick per migration).
+void frame(std::ostringstream& out, double height, const std::string& title, const std::string& subtitle,
+           const FitnessHistory& history) {
+  const double plot_w = kWidth - kLeft - kRight, plot_h = height - kTop - kBottom;
+  const double x_max = std::max(1.0, history.evaluations);
+  auto sx = [&](double x) { return kLeft + plot_w * x / x_max; };
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\"" << height
+      << "\" viewBox=\"0 0 " << kWidth << " " << height << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<text x=\"" << kLeft << "\" y=\"22\" font-size=\"15\">" << escape(svg::clip(title, 84)) << "</text>\n"
+      << "<text x=\"" << kLeft << "\" y=\"42\" fill=\"#444\">" << escape(svg::clip(subtitle, 110)) << "</text>\n"
+      << "<rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << plot_w << "\" height=\"" << plot_h
+      << "\" fill=\"none\" stroke=\"#444\"/>\n";
+  for (double x : svg::ticks(0, x_max)) {
+    out << "<line x1=\"" << sx(x) << "\" x2=\"" << sx(x) << "\" y1=\"" << kTop << "\" y2=\"" << kTop + plot_h
+        << "\" stroke=\"#f0f0f0\"/>\n<text x=\"" << sx(x) << "\" y=\"" << kTop + plot_h + 20
+        << "\" text-anchor=\"middle\">" << svg::count(x) << "</text>\n";
+  }
+  out << "<text x=\"" << kLeft + plot_w / 2 << "\" y=\"" << height - 10
+      << "\" text-anchor=\"middle\">evaluations (ticks under the axis: migrations)</text>\n";
+  for (double m : history.migrations) {
+    out << "<line x1=\"" << sx(m) << "\" x2=\"" << sx(m) << "\" y1=\"" << kTop + plot_h << "\" y2=\""
+        << kTop + plot_h + 6 << "\" stroke=\"#999\"/>\n";
+  }
+}
+
+// The legend right of the plot: a colour per deme, and what solid and dashed mean.
+void legend(std::ostringstream& out, const FitnessHistory& history, double height) {
+  const double x = kWidth - kRight + 14;
+  const double plot_h = height - kTop - kBottom;
+  out << "<line x1=\"" << x << "\" x2=\"" << x + 24 << "\" y1=\"" << kTop + 8 << "\" y2=\"" << kTop + 8
+      << "\" stroke=\"#333\" stroke-width=\"1.5\"/><text x=\"" << x + 30 << "\" y=\"" << kTop + 12
+      << "\">best</text>\n<line x1=\"" << x << "\" x2=\"" << x + 24 << "\" y1=\"" << kTop + 26 << "\" y2=\""
+      << kTop + 26 << "\" stroke=\"#333\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/><text x=\"" << x + 30
+      << "\" y=\"" << kTop + 30 << "\">mean</text>\n";
+  const int room = std::max(1, static_cast<int>((plot_h - 50) / 18));
+  const int demes = static_cast<int>(history.demes.size());
+  int index = 0;
+  for (const auto& [deme, points] : history.demes) {
+    const double y = kTop + 62 + 18 * index;
+    if (index == room - 1 && demes > room) {
+      out << "<text x=\"" << x << "\" y=\"" << y << "\" fill=\"#444\">+ " << demes - index << " more</text>\n";
+      break;
+    }
+    out << "<rect x=\"" << x << "\" y=\"" << y - 9 << "\" width=\"10\" height=\"10\" fill=\"" << svg::colour(index)
+        << "\"/><text x=\"" << x + 16 << "\" y=\"" << y << "\">deme " << deme << "</text>\n";
+    ++index;
+  }
+}
+
+// Best (solid) and mean (dashed) per deme through `sy`; points `sy` gives NaN for are left out.
+template <typename Y>
+void series(std::ostringstream& out, const FitnessHistory& history, Y sy) {
+  const double plot_w = kWidth - kLeft - kRight;
+  const double x_max = std::max(1.0, history.evaluations);
+  int index = 0;
+  for (const auto& [deme, points] : history.demes) {
+    for (int mean = 0; mean < 2; ++mean) {
+      out << "<polyline class=\"" << (mean ? "mean" : "best") << "\" data-deme=\"" << deme
+          << "\" fill=\"none\" stroke=\"" << svg::colour(index) << "\" stroke-width=\"1.5\""
+          << (mean ? " stroke-dasharray=\"4 3\" stroke-opacity=\"0.55\"" : "") << " points=\"";
+      for (const auto& p : points) {
+        const double y = sy(mean ? p.mean : p.best);
+        if (std::isfinite(y)) out << kLeft + plot_w * p.evaluations / x_max << "," << y << " ";
+      }
+      out << "\"/>\n";
+    }
+    ++index;
+  }
+}
+
+std::string sense(const FitnessHistory& history) { return history.minimize ? "minimised" : "maximised"; }
+
+std::string gap_svg(const FitnessHistory& history, const std::string& title) {
+  const double height = 460, plot_h = height - kTop - kBottom, band = 30;
+  auto gap = [&](double f) {
+    if (!std::isfinite(f)) return std::numeric_limits<double>::quiet_NaN();
+    return std::max(0.0, history.minimize ? f - history.best : history.best - f);
+  };
+  double g_min = std::numeric_limits<double>::infinity(), g_max = 0;
+  for (const auto& [deme, points] : history.demes) {
+    for (const auto& p : points) {
+      for (double g : {gap(p.best), gap(p.mean)}) {
+        if (std::isfinite(g) && g > 0) {
+          g_min = std::min(g_min, g);
+          g_max = std::max(g_max, g);
+        }
+      }
+    }
+  }
+  int lo = -1, hi = 0;
+  if (g_max > 0) {
+    lo = static_cast<int>(std::floor(std::log10(g_min)));
+    hi = static_cast<int>(std::ceil(std::log10(g_max)));
+    if (hi <= lo) hi = lo + 1;
+    lo = std::max(lo, hi - 12);  // differences below 1e-12 of the range are rounding
+  }
+  const double bottom = kTop + plot_h;  // the band of values equal to f*
+  const double top_of_band = bottom - band;
+  auto sy = [&](double f) {
+    const double g = gap(f);
+    if (!std::isfinite(g)) return g;
+    if (g < std::pow(10.0, lo)) return bottom - band / 2;
+    return top_of_band - (top_of_band - kTop) * (std::log10(g) - lo) / (hi - lo);
+  };
+  std::ostringstream out;
+  out.precision(6);
+  frame(out, height, title,
+        "distance from the run's best f* = " + svg::rounded(history.best, 6) + " (" + sense(history) +
+            "), log scale: lower is better",
+        history);
+  const int step = (hi - lo + 5) / 6;
+  for (int e = lo; e <= hi; ++e) {
+    const double y = top_of_band - (top_of_band - kTop) * (e - lo) / (hi - lo);
+    out << "<line x1=\"" << kLeft << "\" x2=\"" << kWidth - kRight << "\" y1=\"" << y << "\" y2=\"" << y
+        << "\" stroke=\"" << ((e - lo) % step == 0 ? "#ddd" : "#f3f3f3") << "\"/>\n";
+    if ((e - lo) % step == 0) {
+      out << "<text x=\"" << kLeft - 6 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">" << decade_label(e)
+          << "</text>\n";
+    }
+  }
+  out << "<line x1=\"" << kLeft << "\" x2=\"" << kWidth - kRight << "\" y1=\"" << top_of_band << "\" y2=\""
+      << top_of_band << "\" stroke=\"#bbb\" stroke-dasharray=\"2 2\"/>\n<text x=\"" << kLeft - 6 << "\" y=\""
+      << bottom - band / 2 + 4 << "\" text-anchor=\"end\">0 (f*)</text>\n"
+      << "<text transform=\"translate(18," << kTop + plot_h / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+      << (history.minimize ? "fitness − f*" : "f* − fitness") << "</text>\n";
+  series(out, history, sy);
+  legend(out, history, height);
+  out << "</svg>\n";
+  return out.str();
+}
+
+std::string value_svg(const FitnessHistory& history, const std::string& title) {
+  const double height = 340, plot_h = height - kTop - kBottom;
+  double y_min = std::numeric_limits<double>::infinity(), y_max = -y_min;
+  for (const auto& [deme, points] : history.demes) {
+    for (const auto& p : points) {
+      for (double y : {p.best, p.mean}) {
+        if (std::isfinite(y)) {
+          y_min = std::min(y_min, y);
+          y_max = std::max(y_max, y);
+        }
+      }
+    }
+  }
+  if (y_max - y_min < 1e-12 * std::max(1.0, std::abs(y_max))) {
+    y_min -= 0.5;
+    y_max += 0.5;
+  }
+  auto sy = [&](double y) {
+    if (!std::isfinite(y)) return std::numeric_limits<double>::quiet_NaN();
+    return kTop + plot_h * (1.0 - (y - y_min) / (y_max - y_min));
+  };
+  std::ostringstream out;
+  out.precision(6);
+  frame(out, height, title, "best and mean fitness as recorded (" + sense(history) + "), linear scale", history);
+  for (double y : svg::ticks(y_min, y_max)) {
+    out << "<line x1=\"" << kLeft << "\" x2=\"" << kWidth - kRight << "\" y1=\"" << sy(y) << "\" y2=\"" << sy(y)
+        << "\" stroke=\"#e6e6e6\"/>\n<text x=\"" << kLeft - 6 << "\" y=\"" << sy(y) + 4
+        << "\" text-anchor=\"end\">" << label(y) << "</text>\n";
+  }
+  out << "<text transform=\"translate(18," << kTop + plot_h / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+      << "fitness</text>\n";
+  series(out, history, sy);
+  legend(out, history, height);
+  out << "</svg>\n";
+  return out.str();
+}
+
 }  // namespace
 
-std::string fitness_plot_svg(const std::filesystem::path& run_dir, const std::string& title) {
-  std::map<int, std::vector<Point>> demes;
+FitnessHistory read_fitness_history(const std::filesystem::path& run_dir) {
+  FitnessHistory history;
+  int best_below_mean = 0, best_above_mean = 0;
   {
     std::ifstream in(run_dir / "stats.csv");
     std::string line;
@@ -37,74 +221,40 @@ std::string fitness_plot_svg(const std::filesystem::path& run_dir, const std::st
     while (std::getline(in, line)) {
       const auto parts = split_csv(line);
       if (parts.size() < 4) continue;
-      const Point p{number(parts[0]), number(parts[2]), number(parts[3])};
-      if (std::isfinite(p.best) && std::isfinite(p.mean)) demes[std::stoi(parts[1])].push_back(p);
+      const FitnessPoint p{number(parts[0]), number(parts[2]), number(parts[3])};
+      const double deme = number(parts[1]);
+      if (!std::isfinite(p.best) || !std::isfinite(p.evaluations) || !std::isfinite(deme)) continue;
+      history.demes[static_cast<int>(deme)].push_back(p);
+      history.evaluations = std::max(history.evaluations, p.evaluations);
+      if (std::isfinite(p.mean) && p.best < p.mean) ++best_below_mean;
+      if (std::isfinite(p.mean) && p.best > p.mean) ++best_above_mean;
     }
   }
-  std::vector<double> migrations;
   {
     std::ifstream in(run_dir / "migrations.csv");
     std::string line;
     std::getline(in, line);
     while (std::getline(in, line)) {
       const auto parts = split_csv(line);
-      if (parts.size() >= 2) migrations.push_back(number(parts[1]));
+      if (parts.size() >= 2 && std::isfinite(number(parts[1]))) history.migrations.push_back(number(parts[1]));
     }
   }
-  double x_max = 1, y_min = std::numeric_limits<double>::infinity(), y_max = -y_min;
-  for (const auto& [deme, points] : demes) {
+  const int minimize = summary_minimize(run_dir / "summary.json");
+  history.minimize = minimize >= 0 ? minimize == 1 : best_below_mean > best_above_mean;
+  bool first = true;
+  for (const auto& [deme, points] : history.demes) {
     for (const auto& p : points) {
-      x_max = std::max(x_max, p.evaluations);
-      y_min = std::min({y_min, p.best, p.mean});
-      y_max = std::max({y_max, p.best, p.mean});
+      if (first || (history.minimize ? p.best < history.best : p.best > history.best)) history.best = p.best;
+      first = false;
     }
   }
-  if (!std::isfinite(y_min)) return "";
-  if (y_max - y_min < 1e-12) y_max = y_min + 1;
-  const double width = 900, height = 500, left = 80, right = 160, top = 40, bottom = 60;
-  const double plot_w = width - left - right, plot_h = height - top - bottom;
-  auto sx = [&](double x) { return left + plot_w * x / x_max; };
-  auto sy = [&](double y) { return top + plot_h * (1.0 - (y - y_min) / (y_max - y_min)); };
+  return history;
+}
 
-  std::ostringstream out;
-  out.precision(6);
-  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
-      << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << left << "\" y=\"24\" font-size=\"15\">" << escape(title)
-      << ": best (solid) and mean (dashed) fitness per deme</text>\n"
-      << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << plot_w << "\" height=\""
-      << plot_h << "\" fill=\"none\" stroke=\"#444\"/>\n";
-  for (int i = 0; i <= 5; ++i) {
-    const double x = x_max * i / 5, y = y_min + (y_max - y_min) * i / 5;
-    out << "<text x=\"" << sx(x) << "\" y=\"" << top + plot_h + 18
-        << "\" text-anchor=\"middle\">" << std::llround(x) << "</text>\n"
-        << "<text x=\"" << left - 6 << "\" y=\"" << sy(y) + 4 << "\" text-anchor=\"end\">"
-        << label(y) << "</text>\n"
-        << "<line x1=\"" << left << "\" x2=\"" << left + plot_w << "\" y1=\"" << sy(y)
-        << "\" y2=\"" << sy(y) << "\" stroke=\"#eee\"/>\n";
-  }
-  out << "<text x=\"" << left + plot_w / 2 << "\" y=\"" << height - 14
-      << "\" text-anchor=\"middle\">evaluations (ticks: migrations)</text>\n";
-  for (double m : migrations) {
-    out << "<line x1=\"" << sx(m) << "\" x2=\"" << sx(m) << "\" y1=\"" << top + plot_h
-        << "\" y2=\"" << top + plot_h + 6 << "\" stroke=\"#999\"/>\n";
-  }
-  int index = 0;
-  for (const auto& [deme, points] : demes) {
-    const char* colour = svg::colour(index);
-    for (int series = 0; series < 2; ++series) {
-      out << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"1.5\""
-          << (series ? " stroke-dasharray=\"4 3\"" : "") << " points=\"";
-      for (const auto& p : points) out << sx(p.evaluations) << "," << sy(series ? p.mean : p.best) << " ";
-      out << "\"/>\n";
-    }
-    out << "<text x=\"" << left + plot_w + 12 << "\" y=\"" << top + 16 + 18 * index
-        << "\" fill=\"" << colour << "\">deme " << deme << "</text>\n";
-    ++index;
-  }
-  out << "</svg>\n";
-  return out.str();
+std::string fitness_plot_svg(const std::filesystem::path& run_dir, const std::string& title, FitnessScale scale) {
+  const FitnessHistory history = read_fitness_history(run_dir);
+  if (history.demes.empty()) return "";
+  return scale == FitnessScale::kGap ? gap_svg(history, title) : value_svg(history, title);
 }
 
 bool write_fitness_plot(const std::filesystem::path& run_dir, const std::string& title) {
