@@ -150,7 +150,6 @@ struct WorkerSeries {
   std::string host;
   double load_sum{0};
   int rows{0};
-  double last_seen{0};
   double tasks_done{0}, tasks_failed{0}, applied{0};
 };
 
@@ -218,6 +217,22 @@ std::string lower(std::string text) {
 
 }  // namespace
 
+std::map<std::string, double> applied_by_worker(const std::string& json) {
+  std::map<std::string, double> applied;
+  const auto key = json.find("\"applied_by_worker\"");
+  const auto open = key == std::string::npos ? key : json.find('{', key);
+  const auto close = open == std::string::npos ? open : json.find('}', open);
+  if (close == std::string::npos) return applied;
+  for (auto at = json.find('"', open); at != std::string::npos && at < close; at = json.find('"', at)) {
+    const auto end = json.find('"', at + 1);
+    const auto colon = end == std::string::npos ? end : json.find(':', end);
+    if (colon == std::string::npos || colon > close) break;
+    applied[json.substr(at + 1, end - at - 1)] = number(json.substr(colon + 1, json.find_first_of(",}", colon) - colon - 1));
+    at = json.find_first_of(",}", colon);
+  }
+  return applied;
+}
+
 std::vector<std::pair<std::string, std::string>> summary_fields(const std::string& json) {
   std::vector<std::pair<std::string, std::string>> fields;
   std::istringstream lines(json);
@@ -277,7 +292,6 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
     const double load = std::clamp(number(r[3]), 0.0, 1.0);
     w.load_sum += std::isfinite(load) ? load : 0.0;
     ++w.rows;
-    w.last_seen = std::max(w.last_seen, number(r[0]));
     w.tasks_done = number(r[5]);
     w.tasks_failed = number(r[6]);
     w.applied = number(r[7]);
@@ -286,6 +300,11 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
     slot.second += std::isfinite(load) ? load : 0.0;
   }
   for (auto& [t, v] : by_time) v.second /= std::max(1, v.first);
+  // The results applied per worker as the job ended (summary.json), for every worker that
+  // answered, with or without a heartbeat in workers.csv (a short job may record none).
+  for (const auto& [name, applied] : applied_by_worker(read_text(run_dir / "summary.json", 1 << 20))) {
+    workers[name].applied = applied;
+  }
 
   std::ostringstream html;
   html.precision(6);
@@ -342,11 +361,11 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
     std::string text = svg::duration(seconds);
     const double evaluations = field("evaluations");
     if (seconds > 0 && std::isfinite(evaluations)) {
-      text += " (" + svg::rounded(evaluations / seconds, 3) + " evaluations/s)";
+      text += " (" + svg::approx(evaluations / seconds, 3) + " evaluations/s)";
     }
     row("time", "wall time", text);
   }
-  row("workers", "workers", workers.empty() ? "none reported a heartbeat" : svg::count(static_cast<double>(workers.size())));
+  row("workers", "workers", workers.empty() ? "none answered" : svg::count(static_cast<double>(workers.size())));
   if (const double migrations = field("migrations"); std::isfinite(migrations) && migrations > 0) {
     row("migrations", "migrations", svg::count(migrations));
   }
@@ -399,7 +418,7 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
     html << migrations_svg(migrations, demes, history.evaluations);
     constexpr int kTableDemes = 24;
     if (demes <= kTableDemes) {
-      html << "<table><caption class=\"note\">migrations from the row's deme to the column's</caption>"
+      html << "<p class=\"note\">Migrations from the row's deme to the column's:</p>\n<table>"
               "<tr><th>from \\ to</th>";
       for (int d = 0; d < demes; ++d) html << "<th>" << d << "</th>";
       html << "</tr>\n";
@@ -423,41 +442,52 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
 
   // Workers.
   html << "<section id=\"workers\"><h2>Workers (" << workers.size() << ")</h2>\n";
-  if (by_time.empty()) {
-    html << "<p>No worker reported a heartbeat (workers.csv is empty).</p>\n";
+  if (workers.empty()) {
+    html << "<p>No worker answered (workers.csv and summary.json's applied_by_worker are empty).</p>\n";
   } else {
-    html << utilisation_svg(by_time)
-         << "<table id=\"worker-table\"><thead><tr><th>worker</th><th>host</th><th>last heartbeat</th>"
-            "<th>tasks done</th><th>failed</th><th>applied</th><th>mean load</th></tr></thead>\n<tbody>\n";
+    if (by_time.empty()) html << "<p class=\"note\">No heartbeat was recorded in workers.csv.</p>\n";
+    else html << utilisation_svg(by_time);
+    const double evaluations = field("evaluations");
+    const double reused = field("reused");
+    html << "<table id=\"worker-table\"><thead>\n<tr><th rowspan=\"2\">worker</th><th rowspan=\"2\">host</th>"
+            "<th colspan=\"2\">the coordinator's count, at the end</th>"
+            "<th colspan=\"3\">the worker's own count, at its last heartbeat</th></tr>\n"
+            "<tr><th>applied</th><th>share</th><th>tasks done</th><th>failed</th><th>mean load</th></tr>\n"
+            "</thead>\n<tbody>\n";
+    const std::string kNone = "\u2013";  // no heartbeat recorded
     double done = 0, failed = 0, applied = 0;
+    for (const auto& [name, w] : workers) applied += w.applied;
     for (const auto& [name, w] : workers) {
       done += w.tasks_done;
       failed += w.tasks_failed;
-      applied += w.applied;
       html << "<tr class=\"worker\"><td>" << escape(name) << "</td><td>" << escape(w.host) << "</td><td>"
-           << svg::duration(w.last_seen) << "</td><td>" << svg::count(w.tasks_done) << "</td><td>"
-           << svg::count(w.tasks_failed) << "</td><td>" << svg::count(w.applied) << "</td><td>"
-           << svg::rounded(100.0 * w.load_sum / std::max(1, w.rows), 3) << "%</td></tr>\n";
+           << svg::count(w.applied) << "</td><td>"
+           << (applied > 0 ? svg::approx(100.0 * w.applied / applied, 3) + "%" : std::string("-")) << "</td><td>"
+           << (w.rows ? svg::count(w.tasks_done) : kNone) << "</td><td>"
+           << (w.rows ? svg::count(w.tasks_failed) : kNone) << "</td><td>"
+           << (w.rows ? svg::approx(100.0 * w.load_sum / w.rows, 2) + "%" : kNone) << "</td></tr>\n";
     }
     html << "</tbody>\n";
     if (workers.size() > 1) {
-      html << "<tbody><tr class=\"total\"><th scope=\"row\" colspan=\"3\">all workers</th><td>" << svg::count(done)
-           << "</td><td>" << svg::count(failed) << "</td><td>" << svg::count(applied) << "</td><td></td></tr></tbody>\n";
+      html << "<tbody><tr class=\"total\"><th scope=\"row\" colspan=\"2\">all workers</th><td>" << svg::count(applied)
+           << "</td><td>100%</td><td>" << svg::count(done) << "</td><td>" << svg::count(failed)
+           << "</td><td></td></tr></tbody>\n";
     }
-    const double reused = field("reused");
-    html << "<tfoot><tr><td colspan=\"7\"><b>last heartbeat</b>: the job's wall time of the worker's last "
-            "heartbeat, which the row's figures are from. <b>tasks done</b>: evaluations the worker finished "
-            "and answered, by its own count since it started (every job it served). <b>failed</b>: evaluations "
-            "that threw in the worker. <b>applied</b>: its results the coordinator applied to a deme, counted "
-            "at the job's end; a second answer to a reissued task (late results), a duplicate or an answer after "
-            "the job stopped is not applied, and a heartbeat lags the results it counts, so tasks done and "
-            "applied may differ by a few."
-         << (std::isfinite(reused) && reused > 0
-                 ? " Evaluations answered from an identical genome's result (reused: " + svg::count(reused) +
-                       ") are applied without a worker."
-                 : std::string())
-         << " <b>mean load</b>: the mean over its heartbeats of the fraction of time it spent evaluating."
-            "</td></tr></tfoot></table>\n";
+    html << "<tfoot><tr><td colspan=\"7\"><b>applied</b>: its results the coordinator applied to a deme, "
+            "counted when the job ended; <b>share</b>: of the results applied";
+    if (std::isfinite(evaluations)) {
+      html << " (the job's " << svg::count(evaluations) << " evaluations"
+           << (std::isfinite(reused) && reused > 0
+                   ? " include " + svg::count(reused) + " reused from an identical genome's result, without a worker"
+                   : std::string())
+           << ")";
+    }
+    html << ". <b>tasks done</b>: evaluations the worker finished, by its own count since it started (every "
+            "job it served), as its last heartbeat before the end said; heartbeats come every few seconds, so it "
+            "trails applied by the work since, and it also counts answers the coordinator did not apply (the "
+            "second answer to a reissued task, a duplicate, an answer after the job stopped). <b>failed</b>: "
+            "evaluations that threw in the worker. <b>mean load</b>: the fraction of time it spent evaluating, "
+            "averaged over its heartbeats; \u2013: no heartbeat of it was recorded.</td></tr></tfoot></table>\n";
   }
   html << "</section>\n";
 

@@ -51,7 +51,7 @@ bool chromium(const std::string& binary, const std::filesystem::path& page, cons
 //   overflow  what  how           an element wider than its box (scrollWidth > clientWidth),
 //                                 reaching outside its section, or SVG text outside its SVG
 //   summary   key  class  name  value     a row of the summary table
-//   worker-head  cells  names     the worker table's header
+//   worker-head  cells  names  names      the worker table's header: its first and last rows
 //   worker-row  class  cells  values      a row of its body (cells counting colspans)
 //   worker-foot  text             its footer
 //   img  section  naturalWidth  naturalHeight  shownWidth
@@ -89,8 +89,9 @@ window.addEventListener('load', () => {
   const table = document.getElementById('worker-table');
   const span = tr => Array.from(tr.cells).reduce((n, c) => n + c.colSpan, 0);
   if (table) {
-    const head = table.tHead.rows[0];
-    out.push(['worker-head', span(head), Array.from(head.cells).map(c => c.textContent).join('|')]);
+    const head = table.tHead.rows;
+    out.push(['worker-head', span(head[0]), Array.from(head[0].cells).map(c => c.textContent).join('|'),
+              Array.from(head[head.length - 1].cells).map(c => c.textContent).join('|')]);
     for (const body of table.tBodies) for (const tr of body.rows) {
       out.push(['worker-row', tr.className, span(tr), Array.from(tr.cells).map(c => c.textContent).join('|')]);
     }
@@ -172,12 +173,14 @@ Probe probe(const std::string& browser, const std::filesystem::path& run_dir, co
   return result;
 }
 
-// The significant digits of a number as written ("-0.004975" has 4, "40,000" 5).
+// The significant digits of a number as written ("-0.004975" has 4, "10,900" 3, "2.50" 3).
 int significant_digits(const std::string& text) {
+  const std::string mantissa = text.substr(0, text.find_first_of("eE"));
   std::string digits;
-  for (char c : text.substr(0, text.find_first_of("eE"))) {
+  for (char c : mantissa) {
     if (std::isdigit(static_cast<unsigned char>(c))) digits += c;
   }
+  if (mantissa.find('.') == std::string::npos) digits.erase(digits.find_last_not_of('0') + 1);
   const auto first = digits.find_first_not_of('0');
   return first == std::string::npos ? 1 : static_cast<int>(digits.size() - first);
 }
@@ -188,7 +191,7 @@ double plain(std::string text) {
 }
 
 // Nothing overflows, the headline figures are there and rounded, no zero counter is shown.
-void expect_readable(const Probe& page, const std::filesystem::path& run_dir) {
+void expect_readable(const Probe& page, const std::filesystem::path& run_dir, const std::string& workers) {
   for (const auto& r : page.of("overflow")) {
     ADD_FAILURE() << "overflows its frame: " << r.at(1) << ": " << (r.size() > 2 ? r[2] : "");
   }
@@ -205,10 +208,10 @@ void expect_readable(const Probe& page, const std::filesystem::path& run_dir) {
   const double recorded = json_number(summary, "best").value_or(NAN);
   EXPECT_NEAR(std::stod(best_number), recorded, 1e-5 * std::max(1.0, std::abs(recorded))) << best;
   EXPECT_THAT(page.summary("time"),
-              MatchesRegex("([0-9]\\.[0-9] s|[0-9]+ s|[0-9]+ min [0-9][0-9] s) \\([0-9.]+ evaluations/s\\)"));
+              MatchesRegex("([0-9]\\.[0-9] s|[0-9]+ s|[0-9]+ min [0-9][0-9] s) \\([0-9.,]+ evaluations/s\\)"));
   const std::string rate = page.summary("time").substr(page.summary("time").find('(') + 1);
   EXPECT_LE(significant_digits(rate.substr(0, rate.find(' '))), 3) << rate;
-  EXPECT_EQ(page.summary("workers"), "2");
+  EXPECT_EQ(page.summary("workers"), workers);
   for (const auto& r : page.of("summary")) {
     ASSERT_EQ(r.size(), 5u);
     EXPECT_NE(r[4], "0") << r[3] << " is a zero counter";
@@ -221,11 +224,13 @@ void expect_readable(const Probe& page, const std::filesystem::path& run_dir) {
 
 // The worker table: every row has the header's columns, the footer says what tasks done and
 // applied count, and the applied column adds up to the evaluations.
-void expect_worker_table(const Probe& page, const std::filesystem::path& run_dir) {
+void expect_worker_table(const Probe& page, const std::filesystem::path& run_dir, std::size_t expected_workers) {
   const auto head = page.of("worker-head");
   ASSERT_EQ(head.size(), 1u);
-  EXPECT_EQ(head[0].at(2), "worker|host|last heartbeat|tasks done|failed|applied|mean load");
-  double applied = 0;
+  EXPECT_EQ(head[0].at(2),
+            "worker|host|the coordinator's count, at the end|the worker's own count, at its last heartbeat");
+  EXPECT_EQ(head[0].at(3), "applied|share|tasks done|failed|mean load");
+  double applied = 0, share = 0;
   std::size_t workers = 0;
   for (const auto& r : page.of("worker-row")) {
     EXPECT_EQ(r.at(2), head[0].at(1)) << r.at(3);
@@ -235,17 +240,23 @@ void expect_worker_table(const Probe& page, const std::filesystem::path& run_dir
     if (r.at(1) == "worker") {
       ++workers;
       ASSERT_EQ(cells.size(), 7u) << r.at(3);
-      applied += plain(cells[5]);
-      EXPECT_GT(plain(cells[3]), 0) << "tasks done of " << cells[0];
-      EXPECT_THAT(cells[6], MatchesRegex("[0-9.]+%"));
-      EXPECT_LE(significant_digits(cells[6]), 3) << cells[6];
+      applied += plain(cells[2]);
+      share += plain(cells[3].substr(0, cells[3].size() - 1));
+      EXPECT_THAT(cells[3], MatchesRegex("[0-9.]+%"));
+      // A worker without a recorded heartbeat shows a dash for the heartbeat's figures.
+      EXPECT_THAT(cells[4], MatchesRegex("[0-9,]+|\u2013")) << "tasks done of " << cells[0];
+      EXPECT_THAT(cells[6], MatchesRegex("[0-9.]+%|\u2013"));
+      EXPECT_LE(significant_digits(cells[6]), 2) << cells[6];
     } else {
       EXPECT_EQ(r.at(1), "total");
       ASSERT_EQ(cells.size(), 5u) << r.at(3);
-      EXPECT_EQ(plain(cells[3]), applied) << "the total row adds up the applied column";
+      EXPECT_EQ(cells[0], "all workers");
+      EXPECT_EQ(plain(cells[1]), applied) << "the total row adds up the applied column";
+      EXPECT_EQ(cells[2], "100%");
     }
   }
-  EXPECT_EQ(workers, 2u);
+  EXPECT_EQ(workers, expected_workers);
+  EXPECT_NEAR(share, 100, 1) << "the shares, rounded to 3 digits, add up to 100%";
   const std::string summary = read_file(run_dir / "summary.json");
   EXPECT_EQ(applied, json_number(summary, "evaluations").value_or(-1) - json_number(summary, "reused").value_or(0));
   const auto foot = page.of("worker-foot");
@@ -296,8 +307,8 @@ TEST(Report, HeadlessChromiumShowsAReadableReportOfARealRun) {
   }
   EXPECT_THAT(html, ::testing::Not(HasSubstr("id=\"replay\"")));  // bench.cost has no replay
   EXPECT_THAT(html, HasSubstr("report-job (bench.cost)"));
-  expect_readable(page, run_dir);
-  expect_worker_table(page, run_dir);
+  expect_readable(page, run_dir, "2");
+  expect_worker_table(page, run_dir, 2);
 
   const double migrations = json_number(read_file(run_dir / "summary.json"), "migrations").value_or(-1);
   EXPECT_GT(migrations, 0);
@@ -344,8 +355,11 @@ TEST(Report, HeadlessChromiumShowsARobotRunsReplayWithItsMeasures) {
 
   const Probe page = probe(browser, run_dir, env, 1000);
   ASSERT_FALSE(page.rows.empty());
-  expect_readable(page, run_dir);
-  expect_worker_table(page, run_dir);
+  // Every worker that answered is in the table, with or without a recorded heartbeat.
+  const std::size_t workers = count_of(read_file(run_dir / "summary.json"), "\"report-guard-");
+  EXPECT_GE(workers, 1u);
+  expect_readable(page, run_dir, std::to_string(workers));
+  expect_worker_table(page, run_dir, workers);
   EXPECT_THAT(page.dom, HasSubstr("No migration happened (the job has one deme)"));
 
   const auto images = page.of("img");
