@@ -119,30 +119,39 @@ std::string gap_svg(const FitnessHistory& history, const std::string& title) {
     if (!std::isfinite(f)) return std::numeric_limits<double>::quiet_NaN();
     return std::max(0.0, history.minimize ? f - history.best : history.best - f);
   };
-  double g_min = std::numeric_limits<double>::infinity(), g_max = 0;
+  double g_max = 0;
   for (const auto& [deme, points] : history.demes) {
     for (const auto& p : points) {
       for (double g : {gap(p.best), gap(p.mean)}) {
-        if (std::isfinite(g) && g > 0) {
-          g_min = std::min(g_min, g);
-          g_max = std::max(g_max, g);
-        }
+        if (std::isfinite(g)) g_max = std::max(g_max, g);
       }
     }
   }
+  // Gaps this small against the fitness values are rounding (a converged deme's mean a few
+  // ulps from its best): they count as 0, instead of stretching the axis over empty decades.
+  const double tolerance = 1e-9 * std::max({std::abs(history.best), g_max, 1e-300});
+  double g_min = std::numeric_limits<double>::infinity();
+  for (const auto& [deme, points] : history.demes) {
+    for (const auto& p : points) {
+      for (double g : {gap(p.best), gap(p.mean)}) {
+        if (std::isfinite(g) && g > tolerance) g_min = std::min(g_min, g);
+      }
+    }
+  }
+  if (!std::isfinite(g_min)) g_max = 0;
   int lo = -1, hi = 0;
   if (g_max > 0) {
     lo = static_cast<int>(std::floor(std::log10(g_min)));
     hi = static_cast<int>(std::ceil(std::log10(g_max)));
     if (hi <= lo) hi = lo + 1;
-    lo = std::max(lo, hi - 12);  // differences below 1e-12 of the range are rounding
+    lo = std::max(lo, hi - 10);  // at most ten decades: the first gaps of the run, down to the last
   }
   const double bottom = kTop + plot_h;  // the band of values equal to f*
   const double top_of_band = bottom - band;
   auto sy = [&](double f) {
     const double g = gap(f);
     if (!std::isfinite(g)) return g;
-    if (g < std::pow(10.0, lo)) return bottom - band / 2;
+    if (g <= tolerance || g < std::pow(10.0, lo)) return bottom - band / 2;
     return top_of_band - (top_of_band - kTop) * (std::log10(g) - lo) / (hi - lo);
   };
   std::ostringstream out;
@@ -189,6 +198,10 @@ std::string value_svg(const FitnessHistory& history, const std::string& title) {
     y_min -= 0.5;
     y_max += 0.5;
   }
+  // A margin, so that no line runs along the frame.
+  const double margin = 0.03 * (y_max - y_min);
+  y_min -= margin;
+  y_max += margin;
   auto sy = [&](double y) {
     if (!std::isfinite(y)) return std::numeric_limits<double>::quiet_NaN();
     return kTop + plot_h * (1.0 - (y - y_min) / (y_max - y_min));

@@ -169,16 +169,27 @@ std::string utilisation_svg(const std::map<double, std::pair<int, double>>& by_t
       << "\" viewBox=\"0 0 " << width << " " << height << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect x=\""
       << left << "\" y=\"" << top << "\" width=\"" << plot_w << "\" height=\"" << plot_h
       << "\" fill=\"none\" stroke=\"#444\"/>\n";
-  const double bar = std::max(1.0, plot_w / std::max<std::size_t>(1, by_time.size()) - 1);
-  for (const auto& [t, v] : by_time) {
-    const double h = plot_h * v.first / n_max;
-    out << "<rect class=\"workers-present\" x=\"" << std::max(left, sx(t) - bar / 2) << "\" y=\"" << top + plot_h - h
-        << "\" width=\"" << std::min(bar, left + plot_w - std::max(left, sx(t) - bar / 2)) << "\" height=\"" << h
-        << "\" fill=\"#c6dbef\"/>\n";
+  // Each time's bar reaches halfway to its neighbours, so that the bars tile the time axis.
+  std::vector<double> times;
+  for (const auto& [t, v] : by_time) times.push_back(t);
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const double from = i > 0 ? (times[i - 1] + times[i]) / 2
+                        : times.size() > 1 ? std::max(0.0, times[0] - (times[1] - times[0]) / 2)
+                                           : 0.0;
+    const double to = i + 1 == times.size() ? t_max : (times[i] + times[i + 1]) / 2;
+    const double h = plot_h * by_time.at(times[i]).first / n_max;
+    out << "<rect class=\"workers-present\" x=\"" << sx(from) << "\" y=\"" << top + plot_h - h << "\" width=\""
+        << std::max(1.0, sx(to) - sx(from)) << "\" height=\"" << h << "\" fill=\"#c6dbef\"/>\n";
   }
   out << "<polyline fill=\"none\" stroke=\"#d62728\" stroke-width=\"2\" points=\"";
   for (const auto& [t, v] : by_time) out << sx(t) << "," << top + plot_h * (1.0 - v.second) << " ";
   out << "\"/>\n";
+  if (by_time.size() < 60) {  // few points: each one marked, so that a single one shows too
+    for (const auto& [t, v] : by_time) {
+      out << "<circle cx=\"" << sx(t) << "\" cy=\"" << top + plot_h * (1.0 - v.second)
+          << "\" r=\"3\" fill=\"#d62728\"/>\n";
+    }
+  }
   for (double t : svg::ticks(0, t_max)) {
     out << "<text x=\"" << sx(t) << "\" y=\"" << top + plot_h + 18 << "\" text-anchor=\"middle\">" << label(t)
         << "</text>\n";
@@ -295,7 +306,7 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
     w.tasks_done = number(r[5]);
     w.tasks_failed = number(r[6]);
     w.applied = number(r[7]);
-    auto& slot = by_time[std::round(number(r[0]))];
+    auto& slot = by_time[number(r[0])];  // the coordinator writes every worker's row at one time
     ++slot.first;
     slot.second += std::isfinite(load) ? load : 0.0;
   }
@@ -318,7 +329,8 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
           "td,th{border:1px solid #ccc;padding:3px 8px;text-align:right;overflow-wrap:anywhere}\n"
           "th{background:#f4f4f4}th[scope=row]{text-align:left;font-weight:normal}\n"
           "#summary td{text-align:left}#summary .main td{font-weight:bold}\n"
-          "td.zero{color:#bbb}td.self{background:#fafafa}\n"
+          "td.zero{color:#bbb}td.self{background:#fafafa}.name{text-align:left}.nowrap{white-space:nowrap}#worker-table{width:100%}\n"
+          "#replay-measures{width:100%}#replay-measures caption{text-align:left}\n"
           ".note{color:#555;font-size:14px}tfoot td{text-align:left;font-size:13px;color:#444;background:#fcfcfc}\n"
           "figure{margin:8px 0}figcaption{font-weight:bold;margin:4px 0}\n"
           "pre{background:#f8f8f8;padding:8px;white-space:pre-wrap;overflow-wrap:anywhere;"
@@ -449,9 +461,9 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
     else html << utilisation_svg(by_time);
     const double evaluations = field("evaluations");
     const double reused = field("reused");
-    html << "<table id=\"worker-table\"><thead>\n<tr><th rowspan=\"2\">worker</th><th rowspan=\"2\">host</th>"
-            "<th colspan=\"2\">the coordinator's count, at the end</th>"
-            "<th colspan=\"3\">the worker's own count, at its last heartbeat</th></tr>\n"
+    html << "<table id=\"worker-table\"><thead>\n<tr><th rowspan=\"2\" class=\"name\">worker</th><th rowspan=\"2\" class=\"name\">host</th>"
+            "<th colspan=\"2\">coordinator's count, at the end</th>"
+            "<th colspan=\"3\">worker's own count, last heartbeat</th></tr>\n"
             "<tr><th>applied</th><th>share</th><th>tasks done</th><th>failed</th><th>mean load</th></tr>\n"
             "</thead>\n<tbody>\n";
     const std::string kNone = "\u2013";  // no heartbeat recorded
@@ -460,7 +472,12 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
     for (const auto& [name, w] : workers) {
       done += w.tasks_done;
       failed += w.tasks_failed;
-      html << "<tr class=\"worker\"><td>" << escape(name) << "</td><td>" << escape(w.host) << "</td><td>"
+      // Names that fit a column stay on one line; longer ones wrap anywhere.
+      auto name_cell = [](const std::string& text) {
+        return std::string(text.size() <= 32 ? "<td class=\"name nowrap\">" : "<td class=\"name\">") + escape(text) +
+               "</td>";
+      };
+      html << "<tr class=\"worker\">" << name_cell(name) << name_cell(w.host) << "<td>"
            << svg::count(w.applied) << "</td><td>"
            << (applied > 0 ? svg::approx(100.0 * w.applied / applied, 3) + "%" : std::string("-")) << "</td><td>"
            << (w.rows ? svg::count(w.tasks_done) : kNone) << "</td><td>"
@@ -469,7 +486,7 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
     }
     html << "</tbody>\n";
     if (workers.size() > 1) {
-      html << "<tbody><tr class=\"total\"><th scope=\"row\" colspan=\"2\">all workers</th><td>" << svg::count(applied)
+      html << "<tbody><tr class=\"total\"><th scope=\"row\" colspan=\"2\" class=\"name\">all workers</th><td>" << svg::count(applied)
            << "</td><td>100%</td><td>" << svg::count(done) << "</td><td>" << svg::count(failed)
            << "</td><td></td></tr></tbody>\n";
     }
@@ -500,14 +517,24 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
          << (std::isfinite(replay.seed) ? " with seed " + svg::count(replay.seed) : std::string())
          << "</figcaption>\n<img src=\"data:image/svg+xml;base64,"
          << base64(read_text(run_dir / "best_path.svg", std::string::npos))
-         << "\" alt=\"replay of the best individual (best_path.svg)\"></figure>\n"
-            "<table id=\"replay-measures\"><tr><th>measure</th><th>value</th></tr>\n";
-    if (std::isfinite(replay.fitness)) {
-      html << "<tr><th scope=\"row\">fitness</th><td>" << svg::rounded(replay.fitness, 6) << "</td></tr>\n";
-    }
-    for (const auto& [name, value] : replay.measures) {
-      html << "<tr><th scope=\"row\">" << escape(words(name)) << "</th><td>" << svg::rounded(value, 4)
-           << "</td></tr>\n";
+         << "\" alt=\"replay of the best individual (best_path.svg)\"></figure>\n";
+    // The fitness and the measures of the replay, in three columns of name-value pairs when
+    // there are more than a few.
+    std::vector<std::pair<std::string, std::string>> cells;
+    if (std::isfinite(replay.fitness)) cells.emplace_back("fitness", svg::rounded(replay.fitness, 6));
+    for (const auto& [name, value] : replay.measures) cells.emplace_back(words(name), svg::rounded(value, 4));
+    const std::size_t columns = cells.size() > 6 ? 3 : 1;
+    html << "<table id=\"replay-measures\"><caption class=\"note\">the replay's fitness and measures</caption>\n";
+    for (std::size_t i = 0; i < cells.size(); i += columns) {
+      html << "<tr>";
+      for (std::size_t j = i; j < i + columns; ++j) {
+        if (j < cells.size()) {
+          html << "<th scope=\"row\">" << escape(cells[j].first) << "</th><td>" << escape(cells[j].second) << "</td>";
+        } else {
+          html << "<th scope=\"row\"></th><td></td>";
+        }
+      }
+      html << "</tr>\n";
     }
     html << "</table>\n<p class=\"note\">best_path.svg, best_path.csv (the recording) and best_path.json "
             "(these measures, unrounded) are in the run folder.</p></section>\n";

@@ -56,7 +56,7 @@ bool chromium(const std::string& binary, const std::filesystem::path& page, cons
 //   worker-foot  text             its footer
 //   img  section  naturalWidth  naturalHeight  shownWidth
 //   caption  text                 a figure's caption
-//   measure  name  value          a row of the replay's measures
+//   measure  name  value          a name-value pair of the replay's measures
 constexpr const char* kProbe = R"js(<script>
 window.addEventListener('load', () => {
   const out = [];
@@ -102,10 +102,9 @@ window.addEventListener('load', () => {
               Math.round(img.getBoundingClientRect().width)]);
   }
   for (const c of document.querySelectorAll('figcaption')) out.push(['caption', c.textContent]);
-  for (const tr of document.querySelectorAll('#replay-measures tr')) {
-    if (tr.cells.length === 2 && tr.cells[1].tagName === 'TD') {
-      out.push(['measure', tr.cells[0].textContent, tr.cells[1].textContent]);
-    }
+  for (const th of document.querySelectorAll('#replay-measures th')) {
+    const td = th.nextElementSibling;
+    if (th.textContent && td && td.tagName === 'TD') out.push(['measure', th.textContent, td.textContent]);
   }
   const pre = document.createElement('pre');
   pre.id = 'layout-probe';
@@ -228,7 +227,7 @@ void expect_worker_table(const Probe& page, const std::filesystem::path& run_dir
   const auto head = page.of("worker-head");
   ASSERT_EQ(head.size(), 1u);
   EXPECT_EQ(head[0].at(2),
-            "worker|host|the coordinator's count, at the end|the worker's own count, at its last heartbeat");
+            "worker|host|coordinator's count, at the end|worker's own count, last heartbeat");
   EXPECT_EQ(head[0].at(3), "applied|share|tasks done|failed|mean load");
   double applied = 0, share = 0;
   std::size_t workers = 0;
