@@ -326,12 +326,16 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
           "h1{font-size:24px;overflow-wrap:anywhere}h2{margin-top:36px;border-bottom:1px solid #ddd}\n"
           "section{max-width:100%}svg,img{display:block;max-width:100%;height:auto;margin:8px 0}\n"
           "table{border-collapse:collapse;margin:8px 0;max-width:100%}\n"
-          "td,th{border:1px solid #ccc;padding:3px 8px;text-align:right;overflow-wrap:anywhere}\n"
+          "td,th{border:1px solid #ccc;padding:3px 8px;text-align:right;white-space:nowrap}\n"
+          "th{white-space:normal}td.name,#summary td{white-space:normal;overflow-wrap:anywhere}\n"
           "th{background:#f4f4f4}th[scope=row]{text-align:left;font-weight:normal}\n"
           "#summary td{text-align:left}#summary .main td{font-weight:bold}\n"
-          "td.zero{color:#bbb}td.self{background:#fafafa}.name{text-align:left}.nowrap{white-space:nowrap}#worker-table{width:100%}\n"
-          "#replay-measures{width:100%}#replay-measures caption{text-align:left}\n"
-          ".note{color:#555;font-size:14px}tfoot td{text-align:left;font-size:13px;color:#444;background:#fcfcfc}\n"
+          "td.zero{color:#bbb}td.self{background:#fafafa}.name{text-align:left}td.nowrap{white-space:nowrap}#worker-table{width:100%}\n"
+          "#replay-measures{display:grid;grid-template-columns:repeat(auto-fill,minmax(210px,1fr));"
+          "gap:0 16px;margin:8px 0}\n#replay-measures div{display:flex;justify-content:space-between;gap:8px;"
+          "border-bottom:1px solid #e4e4e4;padding:3px 0}\n#replay-measures dt{overflow-wrap:anywhere}"
+          "#replay-measures dd{margin:0;white-space:nowrap}\n"
+          ".note{color:#555;font-size:14px}tfoot td{white-space:normal;text-align:left;font-size:13px;color:#444;background:#fcfcfc}\n"
           "figure{margin:8px 0}figcaption{font-weight:bold;margin:4px 0}\n"
           "pre{background:#f8f8f8;padding:8px;white-space:pre-wrap;overflow-wrap:anywhere;"
           "max-height:360px;overflow-y:auto}\n"
@@ -518,25 +522,16 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
          << "</figcaption>\n<img src=\"data:image/svg+xml;base64,"
          << base64(read_text(run_dir / "best_path.svg", std::string::npos))
          << "\" alt=\"replay of the best individual (best_path.svg)\"></figure>\n";
-    // The fitness and the measures of the replay, in three columns of name-value pairs when
-    // there are more than a few.
-    std::vector<std::pair<std::string, std::string>> cells;
-    if (std::isfinite(replay.fitness)) cells.emplace_back("fitness", svg::rounded(replay.fitness, 6));
-    for (const auto& [name, value] : replay.measures) cells.emplace_back(words(name), svg::rounded(value, 4));
-    const std::size_t columns = cells.size() > 6 ? 3 : 1;
-    html << "<table id=\"replay-measures\"><caption class=\"note\">the replay's fitness and measures</caption>\n";
-    for (std::size_t i = 0; i < cells.size(); i += columns) {
-      html << "<tr>";
-      for (std::size_t j = i; j < i + columns; ++j) {
-        if (j < cells.size()) {
-          html << "<th scope=\"row\">" << escape(cells[j].first) << "</th><td>" << escape(cells[j].second) << "</td>";
-        } else {
-          html << "<th scope=\"row\"></th><td></td>";
-        }
-      }
-      html << "</tr>\n";
+    // The fitness and the measures of the replay: name-value pairs in as many columns as the
+    // page has room for.
+    html << "<p class=\"note\">The replay's fitness and measures:</p>\n<dl id=\"replay-measures\">\n";
+    if (std::isfinite(replay.fitness)) {
+      html << "<div><dt>fitness</dt><dd>" << svg::rounded(replay.fitness, 6) << "</dd></div>\n";
     }
-    html << "</table>\n<p class=\"note\">best_path.svg, best_path.csv (the recording) and best_path.json "
+    for (const auto& [name, value] : replay.measures) {
+      html << "<div><dt>" << escape(words(name)) << "</dt><dd>" << svg::rounded(value, 4) << "</dd></div>\n";
+    }
+    html << "</dl>\n<p class=\"note\">best_path.svg, best_path.csv (the recording) and best_path.json "
             "(these measures, unrounded) are in the run folder.</p></section>\n";
   }
   html << "<section id=\"best\"><h2>Best individual</h2><pre>"

@@ -102,9 +102,8 @@ window.addEventListener('load', () => {
               Math.round(img.getBoundingClientRect().width)]);
   }
   for (const c of document.querySelectorAll('figcaption')) out.push(['caption', c.textContent]);
-  for (const th of document.querySelectorAll('#replay-measures th')) {
-    const td = th.nextElementSibling;
-    if (th.textContent && td && td.tagName === 'TD') out.push(['measure', th.textContent, td.textContent]);
+  for (const dt of document.querySelectorAll('#replay-measures dt')) {
+    out.push(['measure', dt.textContent, dt.nextElementSibling.textContent]);
   }
   const pre = document.createElement('pre');
   pre.id = 'layout-probe';
