@@ -330,7 +330,8 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
           "th{white-space:normal}td.name,#summary td{white-space:normal;overflow-wrap:anywhere}\n"
           "th{background:#f4f4f4}th[scope=row]{text-align:left;font-weight:normal}\n"
           "#summary td{text-align:left}#summary .main td{font-weight:bold}\n"
-          "td.zero{color:#bbb}td.self{background:#fafafa}.name{text-align:left}td.nowrap{white-space:nowrap}#worker-table{width:100%}\n"
+          "td.zero{color:#bbb}td.self{background:#fafafa}.name{text-align:left}#worker-table{width:100%}\n"
+          "@media (min-width:800px){td.nowrap{white-space:nowrap}}\n"
           "#replay-measures{display:grid;grid-template-columns:repeat(auto-fill,minmax(210px,1fr));"
           "gap:0 16px;margin:8px 0}\n#replay-measures div{display:flex;justify-content:space-between;gap:8px;"
           "border-bottom:1px solid #e4e4e4;padding:3px 0}\n#replay-measures dt{overflow-wrap:anywhere}"
@@ -476,7 +477,8 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
     for (const auto& [name, w] : workers) {
       done += w.tasks_done;
       failed += w.tasks_failed;
-      // Names that fit a column stay on one line; longer ones wrap anywhere.
+      // Names that fit a column stay on one line on a wide page; longer ones, and any on a
+      // narrow page, wrap (at a hyphen if they can).
       auto name_cell = [](const std::string& text) {
         return std::string(text.size() <= 32 ? "<td class=\"name nowrap\">" : "<td class=\"name\">") + escape(text) +
                "</td>";

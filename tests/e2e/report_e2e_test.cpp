@@ -263,6 +263,17 @@ void expect_worker_table(const Probe& page, const std::filesystem::path& run_dir
   EXPECT_THAT(foot[0].at(1), HasSubstr("applied: its results the coordinator applied to a deme"));
 }
 
+// A narrow window (640 px): the plots and the picture shrink to the page, tables wrap their
+// text (never a number), still nothing overflows.
+void expect_nothing_overflows_a_narrow_window(const std::string& browser, const std::filesystem::path& run_dir,
+                                              const TestEnv& env) {
+  const Probe page = probe(browser, run_dir, env, 640);
+  EXPECT_FALSE(page.rows.empty());
+  for (const auto& r : page.of("overflow")) {
+    ADD_FAILURE() << "at 640 px, overflows its frame: " << r.at(1) << ": " << (r.size() > 2 ? r[2] : "");
+  }
+}
+
 // A screenshot of the report: a PNG of the window's size with more than a blank page in it.
 void expect_screenshot(const std::string& browser, const std::filesystem::path& report, const TestEnv& env,
                        const std::string& name) {
@@ -321,10 +332,7 @@ TEST(Report, HeadlessChromiumShowsAReadableReportOfARealRun) {
     EXPECT_THAT(html, ::testing::Not(HasSubstr(remote))) << "the report must load nothing: " << remote;
   }
 
-  // A narrow window: the plots shrink to the page, still nothing overflows.
-  for (const auto& r : probe(browser, run_dir, env, 640).of("overflow")) {
-    ADD_FAILURE() << "at 640 px, overflows its frame: " << r.at(1) << ": " << (r.size() > 2 ? r[2] : "");
-  }
+  expect_nothing_overflows_a_narrow_window(browser, run_dir, env);
   expect_screenshot(browser, report, env, "report");
 }
 
@@ -385,6 +393,7 @@ TEST(Report, HeadlessChromiumShowsARobotRunsReplayWithItsMeasures) {
     ASSERT_TRUE(exact.has_value()) << key;
     EXPECT_NEAR(std::stod(value), *exact, 1e-3 * std::max(1.0, std::abs(*exact))) << key;
   }
+  expect_nothing_overflows_a_narrow_window(browser, run_dir, env);
   expect_screenshot(browser, run_dir / "report.html", env, "robot");
 }
 
