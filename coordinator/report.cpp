@@ -327,7 +327,7 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
           "section{max-width:100%}svg,img{display:block;max-width:100%;height:auto;margin:8px 0}\n"
           "table{border-collapse:collapse;margin:8px 0;max-width:100%}\n"
           "td,th{border:1px solid #ccc;padding:3px 8px;text-align:right;white-space:nowrap}\n"
-          "th{white-space:normal}td.name,#summary td{white-space:normal;overflow-wrap:anywhere}\n"
+          "th{white-space:normal}th[colspan]{text-align:center}td.name,#summary td{white-space:normal;overflow-wrap:anywhere}\n"
           "th{background:#f4f4f4}th[scope=row]{text-align:left;font-weight:normal}\n"
           "#summary td{text-align:left}#summary .main td{font-weight:bold}\n"
           "td.zero{color:#bbb}td.self{background:#fafafa}.name{text-align:left}#worker-table{width:100%}\n"
