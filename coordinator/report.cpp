@@ -297,7 +297,7 @@ std::string html_report(const fs::path& run_dir, const std::string& title) {
   std::map<std::string, WorkerSeries> workers;
   std::map<double, std::pair<int, double>> by_time;  // seconds -> (workers, summed load)
   for (const auto& r : csv_rows(run_dir / "workers.csv")) {
-    if (r.size() < 8) continue;
+    if (r.size() < 8 || !std::isfinite(number(r[0]))) continue;
     WorkerSeries& w = workers[r[1]];
     w.host = r[2];
     const double load = std::clamp(number(r[3]), 0.0, 1.0);
