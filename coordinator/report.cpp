@@ -208,7 +208,8 @@ std::string utilisation_svg(const std::map<double, std::pair<int, double>>& by_t
   return out.str();
 }
 
-// The summary's counters (besides the headline figures): shown only when not zero.
+// The summary.json keys that the headline rows show (or that are no counters); every other
+// number of the summary is a counter, listed when it is not zero.
 const std::set<std::string>& headline_keys() {
   static const std::set<std::string> keys = {
       "job",  "problem",   "state",        "stop_reason", "evaluations", "budget", "best", "best_deme",
