@@ -101,10 +101,32 @@ void series(std::ostringstream& out, const FitnessHistory& history, Y sy) {
       out << "<polyline class=\"" << (mean ? "mean" : "best") << "\" data-deme=\"" << deme
           << "\" fill=\"none\" stroke=\"" << svg::colour(index) << "\" stroke-width=\"1.5\""
           << (mean ? " stroke-dasharray=\"4 3\" stroke-opacity=\"0.55\"" : "") << " points=\"";
+      // A long run has many more rows than the plot has pixels: of the points that fall into
+      // one half-pixel column only the first, the highest, the lowest and the last are drawn,
+      // which draws the same line.
+      std::vector<std::pair<double, double>> column;
+      auto flush = [&] {
+        if (column.empty()) return;
+        std::size_t low = 0, high = 0;
+        for (std::size_t i = 1; i < column.size(); ++i) {
+          if (column[i].second < column[low].second) low = i;
+          if (column[i].second > column[high].second) high = i;
+        }
+        for (std::size_t i = 0; i < column.size(); ++i) {
+          if (i == 0 || i == low || i == high || i + 1 == column.size()) {
+            out << column[i].first << "," << column[i].second << " ";
+          }
+        }
+        column.clear();
+      };
       for (const auto& p : points) {
         const double y = sy(mean ? p.mean : p.best);
-        if (std::isfinite(y)) out << kLeft + plot_w * p.evaluations / x_max << "," << y << " ";
+        if (!std::isfinite(y)) continue;
+        const double x = kLeft + plot_w * p.evaluations / x_max;
+        if (!column.empty() && std::floor(2 * x) != std::floor(2 * column.front().first)) flush();
+        column.emplace_back(x, y);
       }
+      flush();
       out << "\"/>\n";
     }
     ++index;

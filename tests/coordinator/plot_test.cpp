@@ -120,6 +120,26 @@ TEST_F(FitnessPlotTest, TheGapOfAMinimisedFitnessIsFitnessMinusTheBest) {
   EXPECT_EQ(read_fitness_history(dir_).best, 3);
 }
 
+// 200 000 rows of one deme: a point per half pixel column at most 4 times over, and the
+// column's extremes kept (the line looks the same).
+TEST_F(FitnessPlotTest, ALongRunIsDrawnWithAFewPointsPerPixel) {
+  std::ofstream stats(dir_ / "stats.csv");
+  stats << "evaluations,deme,best,mean\n";
+  for (int k = 1; k <= 200000; ++k) stats << k << ",0," << -1000.0 / k << "," << (k == 123457 ? -9000 : -2000) << "\n";
+  stats.close();
+  const std::string svg = fitness_plot_svg(dir_, "long", FitnessScale::kValue);
+  const auto best = points_of(svg, "<polyline class=\"best\"");
+  const auto mean = points_of(svg, "<polyline class=\"mean\"");
+  EXPECT_GT(best.size(), 600u);
+  EXPECT_LE(best.size(), 4u * 2u * 660u);
+  EXPECT_LE(mean.size(), 4u * 2u * 660u);
+  // The single low mean is still drawn: the lowest point of the line, at the plot's bottom.
+  double lowest = 0;
+  for (const auto& [x, y] : mean) lowest = std::max(lowest, y);
+  EXPECT_NEAR(lowest, 340 - 52 - 0.03 / 1.06 * (340 - 56 - 52), 1.0);
+  EXPECT_LT(svg.size(), 400000u);
+}
+
 TEST_F(FitnessPlotTest, WritesNothingWithoutData) {
   std::ofstream(dir_ / "stats.csv") << "evaluations,deme,best,mean\n0,0,-inf,nan\n";
   EXPECT_FALSE(write_fitness_plot(dir_, "empty"));
