@@ -142,7 +142,8 @@ TEST(IslandModelEndToEnd, AFinishedRunResumedWithARaisedBudgetGoesOnToIt) {
   const auto job = env.write_file("job.textproto", job_text({.name = "e2e-extend", .budget = 4000}));
   const auto dir = env.dir() / "run";
   auto run = [&](const std::string& label, std::vector<std::string> extra) {
-    std::vector<std::string> args{"run", job.string(), "--workers", "1", "--run-dir", dir.string(), "--quiet"};
+    // Not --quiet: the resume's info line is checked.
+    std::vector<std::string> args{"run", job.string(), "--workers", "1", "--run-dir", dir.string()};
     args.insert(args.end(), extra.begin(), extra.end());
     Process p(env.dir(), label, args);
     const auto code = p.wait(milliseconds(60000));

@@ -34,7 +34,7 @@ TEST(ReplayEndToEnd, DistributedApartmentRunLeavesAPictureAndReplayReproducesThe
   const auto job = env.write_file("job.textproto", apartment_job("replay-apt"));
   const auto run_dir = env.dir() / "run";
   Process coordinator(env.dir(), "coordinator",
-                      {"coordinator", job.string(), "--run-dir", run_dir.string(), "--quiet"});
+                      {"coordinator", job.string(), "--run-dir", run_dir.string()});
   Process w0(env.dir(), "w0", {"worker", "--jobs", "replay-apt", "--name", "w0", "--exit-when-done"});
   Process w1(env.dir(), "w1", {"worker", "--jobs", "replay-apt", "--name", "w1", "--exit-when-done"});
   ASSERT_EQ(coordinator.wait(milliseconds(120000)), 0) << coordinator.err();
