@@ -6,7 +6,7 @@
 //   problem.lgp_biped26.stop.max_time = 4        (typed problem parameters)
 //   problem.params.p = 3                         (map entries by key; the map's path alone
 //                                                 replaces the whole map: [{key: "p" value: 3}])
-//   problem.lgp_biped26.model = models/biped26.model   (strings need no quotes)
+//   problem.lgp_biped26.model = lgp-bipeds/models/biped26_child.model   (strings need no quotes)
 // The value is written in protobuf text format for the field's type, so whatever a job file
 // accepts for that field is accepted here; a message field takes its fields' text
 // ("{ max_time: 4 }" or "max_time: 4"), a repeated field is replaced ("[1, 2]").

@@ -139,7 +139,7 @@ std::string job_text(const JobShape& shape) {
 
 const char* const kSinc = "name: \"bench.sinc\" bench_sinc { half_width: 20 }";
 const char* const kApartment =
-    "name: \"uf.apartment\" uf_apartment { arena: \"arenas/apartment.arena\" }";
+    "name: \"uf.apartment\" uf_apartment { arena: \"uf/arenas/apartment.arena\" }";
 const char* const kCost =
     "name: \"bench.cost\" bench_cost { millis: 5 dimension: 4 }";
 // 40 to 200 ms per evaluation, the same for the same genome: walks that fall early or last.

@@ -1,6 +1,6 @@
 # `cmake --install build --prefix P` installs the evo SDK: bin/evo, the shared libraries,
 # the public headers under include/evo, the CMake package (lib/cmake/evo), the data files
-# problems look up (share/evo: arenas, models, signals), the Python evaluator module
+# problems look up (share/evo/<paper>/: arenas, models, signals, genomes), the Python evaluator module
 # (share/evo/python) and the example plugin's sources (share/evo/examples/plugins).
 include(CMakePackageConfigHelpers)
 
@@ -39,9 +39,16 @@ install(FILES ${CMAKE_BINARY_DIR}/cmake/evoConfig.cmake
               ${CMAKE_SOURCE_DIR}/cmake/evoPlugin.cmake
         DESTINATION ${EVO_CMAKE_DEST})
 
-install(DIRECTORY ${CMAKE_SOURCE_DIR}/examples/arenas ${CMAKE_SOURCE_DIR}/examples/models
-                  ${CMAKE_SOURCE_DIR}/examples/signals
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/evo)
+# Each paper's data files keep their place under its examples folder (share/evo/cpg/models/
+# biped14.model, ...), so the names job files give them resolve the same way in both trees.
+foreach(paper uf lgp-bipeds cpg gaits)
+  foreach(kind arenas models signals genomes)
+    if(IS_DIRECTORY ${CMAKE_SOURCE_DIR}/examples/${paper}/${kind})
+      install(DIRECTORY ${CMAKE_SOURCE_DIR}/examples/${paper}/${kind}
+              DESTINATION ${CMAKE_INSTALL_DATADIR}/evo/${paper})
+    endif()
+  endforeach()
+endforeach()
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/examples/plugins/
         DESTINATION ${CMAKE_INSTALL_DATADIR}/evo/examples/plugins
         REGEX "plugins/CMakeLists\\.txt$" EXCLUDE)

@@ -27,9 +27,9 @@ cmake --build build-fuzz -j"$(nproc)" --target fuzz_messages fuzz_job_file fuzz_
 
 declare -A SEEDS=(
   [messages]=""
-  [job_file]="examples/*.textproto"
-  [arena]="examples/arenas/*.arena"
-  [model]="examples/models/*.model"
+  [job_file]="examples/*/*.textproto"
+  [arena]="examples/uf/arenas/*.arena"
+  [model]="examples/*/models/*.model"
   [checkpoint]=""
 )
 mkdir -p build-fuzz/artifacts

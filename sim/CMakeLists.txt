@@ -2,7 +2,7 @@
 file(GLOB_RECURSE EVO_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(evo_sim ${EVO_SDK_LIBRARY_TYPE} ${EVO_SIM_SOURCES})
 target_compile_definitions(evo_sim PUBLIC dDOUBLE)
-# Last place problems look for data files such as examples/arenas/*.arena (after
+# Last place problems look for data files such as examples/uf/arenas/*.arena (after
 # $EVO_DATA_DIR and the folders next to the executable; sim/problems/detail/uf_problem.hpp).
 target_compile_definitions(evo_sim PRIVATE EVO_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/examples")
 # Where the external problem finds evo_evaluator.py last (after $EVO_PYTHON_DIR and

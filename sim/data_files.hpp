@@ -3,7 +3,11 @@
 // up in one place, so every problem finds them the same way: a name that is absolute or
 // exists as given is used as it is; otherwise it is searched, in order, in $EVO_DATA_DIR,
 // <executable>/../share/evo, <executable>/../examples, <executable>/../../examples (a build
-// tree) and the source tree's examples/ (compile definition EVO_SOURCE_DATA_DIR).
+// tree) and the source tree's examples/ (compile definition EVO_SOURCE_DATA_DIR). The
+// shipped data files sit with the paper that uses them, so their names start with its
+// examples folder: "cpg/models/biped14.model", "uf/arenas/apartment.arena",
+// "cpg/signals/hip.signal", "gaits/genomes/kondo17_best.textproto" (installed the same way
+// under share/evo).
 
 #include <string>
 

@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: biped_bench [SECONDS per row | --quick]\n");
     return 2;
   }
-  const std::string models = std::string(EVO_SOURCE_DIR_DEFAULT) + "/examples/models/";
+  const std::string models = std::string(EVO_SOURCE_DIR_DEFAULT) + "/examples/lgp-bipeds/models/";
   struct Robot {
     const char* file;
     WorldConfig quick;

@@ -1,7 +1,7 @@
 // cpg_biped14_bench: the cost of Paper VI's evaluations on one core, measured in one run:
 //  - ODE steps/s of biped14 (Biped14::step with servo targets, four-point support so the
 //    robot stays up for the whole run: the worst case for contacts), in the reference
-//    physics (the earlier sessions' world) and the fast one (the default);
+//    physics (20 iterations, ODE's joint CFM) and the fast one (the default);
 //  - the CPG part of a control step alone (Paper VI's 28-neuron network: feedback + one RK4
 //    step) and its share of a whole control step (CPG + ODE);
 //  - CPU seconds of one 40 s cpg.biped14 evaluation with that support, and evaluations/s,
@@ -9,7 +9,7 @@
 //    servoed or welded), with the ratio to the reference, and the solver's noise in it: the
 //    random genome's jitter and that of the robot holding its start pose ("held"; the mean
 //    |second difference| of the joint angles per step, rad; docs/papers/cpg.md);
-//  - the evolved walkers (--walker FILE:PRESET, and the Method 1 best of examples/genomes by
+//  - the evolved walkers (--walker FILE:PRESET, and the Method 1 best of examples/cpg/genomes by
 //    default): F and the time walked per physics variant, so a faster physics that stops them
 //    walking shows here.
 // Issue targets: CPG integration <= 10 % of a step; a 40 s evaluation in <= 0.2 s CPU.
@@ -149,7 +149,7 @@ ProblemSpec preset_spec(const std::string& preset) {
            (preset == "apd" ? "2" : "1") + " } joints { held: " +
            (preset == "m3p1" ? kPhase1Locks : "[\"left_hip3\", \"right_hip3\"]") +
            " } feedback: true angle_gain: 0.5" +  // as docs/papers/cpg.md's Method 3 runs
-           (preset == "apd" ? " pd {} max_time: 20" : " max_time: 40");  // apd: examples/cpg_biped14_angle_pd
+           (preset == "apd" ? " pd {} max_time: 20" : " max_time: 40");  // apd: examples/cpg/angle_pd.textproto
   }
   ProblemSpec spec;
   spec.set_name("cpg.biped14");
@@ -180,9 +180,9 @@ int main(int argc, char** argv) {
   bool quick = false;
   int perturb = 0;
   int repeat = 1;  // --repeat R: CPU figures are the least of R runs (the machine is shared)  // --perturb K: K more runs per walker from CPG states moved by 1e-3
-  // The exact world of the walkers (examples/cpg_biped14_exact.textproto: PD k_d 0.3, dWorldStep,
+  // The exact world of the walkers (examples/cpg/pd_exact.textproto: PD k_d 0.3, dWorldStep,
   // Method 3's phase-1 locks servoed to 0) and the same with those locks welded
-  // (cpg_biped14_welded.textproto).
+  // (examples/cpg/pd_welded.textproto).
   const std::vector<std::pair<std::string, std::string>> exact = {
       {"exact", "1"}, {"servo", "pd"}, {"pd_damping", "0.3"}, {"locked", kPhase1Locks}};
   auto welded = exact;
@@ -212,10 +212,10 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  // The Method 1 best of examples/genomes (the bench runs from build/, where examples/ is
+  // The Method 1 best of examples/cpg/genomes (the bench runs from build/, where examples/ is
   // reachable as ../examples, or from the source tree).
-  for (const char* m1 : {"../examples/genomes/cpg_biped14_m1_best.textproto", "examples/genomes/cpg_biped14_m1_best.textproto",
-                         "../../examples/genomes/cpg_biped14_m1_best.textproto"}) {
+  for (const char* m1 : {"../examples/cpg/genomes/method1_best.textproto", "examples/cpg/genomes/method1_best.textproto",
+                         "../../examples/cpg/genomes/method1_best.textproto"}) {
     evo::proto::Genome g;
     if (read_genome(m1, g)) {
       walkers.insert(walkers.begin(), {m1, "m1", g});
@@ -231,7 +231,7 @@ int main(int argc, char** argv) {
   }
 
   const double seconds = quick ? 10.0 : 40.0;
-  const ArticulatedModel model = load_articulated_model("models/biped14.model");
+  const ArticulatedModel model = load_articulated_model("cpg/models/biped14.model");
 
   evo::algorithms::Rng rng(5);
   std::vector<double> genes(cpg::kPaper6Genes);

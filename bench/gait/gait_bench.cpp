@@ -5,7 +5,7 @@
 // them (the gait representation's seeded random genomes: some fall early, most walk the
 // course), at the problem's defaults (dWorldStep, 20 ms, servo gain 50 /s) and at the finer
 // set-up the problem had before (10 ms, gain 60 /s); the best gait of a 900-evaluation run
-// (examples/genomes/gait_kondo17_best.textproto) stands for the faster gaits of later
+// (examples/gaits/genomes/kondo17_best.textproto) stands for the faster gaits of later
 // generations. For each: ODE steps per CPU second, evaluations per CPU
 // second, mean simulated seconds per evaluation. Then how far the step size moves outcomes
 // (fell / missed the gate / crossed inside it) against the 10 ms walk, for 20 ms and for
@@ -156,12 +156,12 @@ int main(int argc, char** argv) {
   std::vector<evo::proto::Genome> best(1);
   {
     std::ifstream in(
-        evo::sim::find_data_file("genomes/gait_kondo17_best.textproto", "genome file"));
+        evo::sim::find_data_file("gaits/genomes/kondo17_best.textproto", "genome file"));
     std::stringstream text;
     text << in.rdbuf();
     evo::proto::BestIndividual saved;
     if (!google::protobuf::TextFormat::ParseFromString(text.str(), &saved)) {
-      std::fprintf(stderr, "gait_bench: genomes/gait_kondo17_best.textproto does not parse\n");
+      std::fprintf(stderr, "gait_bench: gaits/genomes/kondo17_best.textproto does not parse\n");
       return 1;
     }
     best[0] = saved.genome();

@@ -1,4 +1,4 @@
-// cpg.biped14: Paper VI (SPEC §8): the 14-DOF biped (examples/models/biped14.model) driven by
+// cpg.biped14: Paper VI (SPEC §8): the 14-DOF biped (examples/cpg/models/biped14.model) driven by
 // Paper VI's CPG network (algorithms/cpg/paper6_network.hpp). Parameters: CpgBiped14Params
 // (sim/problems/params/cpg.proto; `evo problems cpg.biped14`). Mode ANGLE (thesis §5.5.1:
 // each joint's CPG output ψ, times angle_gain, is the joint's target angle, which its servo

@@ -3,7 +3,7 @@
 //   cpg.oscillation: does a network oscillate? Fitness = the output's peak-to-peak amplitude
 //     after a settling time; measure "oscillating" = amplitude > 0.1 (thesis §5.4.1). The
 //     fraction over random genomes is bench/cpg/oscillation_fraction.
-//   cpg.signal: evolve a network towards one cycle of a target signal (examples/signals/);
+//   cpg.signal: evolve a network towards one cycle of a target signal (examples/cpg/signals/);
 //     fitness = 1 / least-squares error (thesis §5.4.2).
 // Parameters: CpgOscillationParams and CpgSignalParams (sim/problems/params/cpg.proto; the
 // network's CPG model, units and RK4 step, the settling time, and the duration or the target

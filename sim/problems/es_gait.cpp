@@ -2,7 +2,7 @@
 // the 126-gene state-vector gait of an ELVINA-like 12-servo humanoid
 // (sim/robots/elvina12.hpp), scored by the range-sensor and heading fitness
 // (sim/problems/detail/es_gait_problem.hpp). Use it with INT_VECTOR variation (DIFFERENCE
-// recombination, CREEP mutation with the per-gene creep pattern of examples/es_gait.textproto).
+// recombination, CREEP mutation with the per-gene creep pattern of examples/gaits/paper1_es_gait.textproto).
 //
 // Parameters: EsGaitParams (sim/problems/params/gait.proto; `evo problems es.gait`). Ours
 // where the paper gives none: 2 gait cycles per trial (the paper: "a fixed number of gait

@@ -1,6 +1,6 @@
 // lgp.biped12: Paper II's open-loop LGP controller for a 12-DOF humanoid (SPEC §4).
 // A 13-body humanoid with its mass in the servos, batteries and computer
-// (models/biped12.model) is driven by a linear genetic program on VRM(12, 12): 12 io
+// (lgp-bipeds/models/biped12.model) is driven by a linear genetic program on VRM(12, 12): 12 io
 // registers (one per joint) and 12 calculation registers. The io and calculation registers
 // hold the current target joint state; after the program the calculation registers are the
 // next target state, which the servos approach: one program run = one move between two
@@ -36,7 +36,7 @@
 // (h_start, the feet's start, the fall rule, the energy); the state registers start at its
 // set values. synchronised_moves (ours): the joints of a move arrive together, the farthest
 // at its preset speed (a keyframe servo controller), instead of each servo at its full speed.
-// Crouched (examples/lgp_biped12_crouch.textproto: knees 90 degrees, head at 0.85) with
+// Crouched (examples/lgp-bipeds/biped12_crouch.textproto: knees 90 degrees, head at 0.85) with
 // synchronised moves, standing up scores 1.51 at W = 10, Paper II's "around 1.5 indicate a
 // standstill"; each servo at full speed it falls over. rest_stop (ours): end an evaluation
 // (end 8) at a fixed point of the state map once the robot has been at rest for 0.5 s; eq. 1

@@ -1,6 +1,6 @@
 // lgp.biped26: Paper III's closed-loop LGP controller for the 26-DOF biped (SPEC §5).
-// A 22-body biped (models/biped26_adult.model; the child proportions in
-// models/biped26_child.model) is driven by a linear genetic program on a VRM of 67
+// A 22-body biped (lgp-bipeds/models/biped26_adult.model; the child proportions in
+// lgp-bipeds/models/biped26_child.model) is driven by a linear genetic program on a VRM of 67
 // registers: r0-r25 io and r26-r51 calculation (both loaded with the joint angles every
 // control step), r52-r54 the constants 0.001, 0.01, 0.1, r55-r66 the sensors (head IMU:
 // 3 accelerations, 3 angular rates; a 3-axis accelerometer in each foot). The modified

@@ -8,7 +8,7 @@
 //
 // Parameters (UfApartmentParams, sim/problems/params/uf.proto; defaults = the paper): degree 3,
 // max_time 100 s, initial_energy 0.5 (half the capacity), time_step 0.05 s (ours),
-// coefficient_range 1 (ours), arena (default arenas/apartment.arena; uf_problem.hpp searches).
+// coefficient_range 1 (ours), arena (default uf/arenas/apartment.arena; uf_problem.hpp searches).
 
 #include <memory>
 

@@ -9,7 +9,7 @@
 //
 // Parameters (UfGuardParams, sim/problems/params/uf.proto): degree p (1..4, default 2),
 // max_time 100 s (paper), initial_energy 0.5 (ours, as Paper V: Paper IV does not say),
-// time_step 0.05 s (ours), coefficient_range 1 (ours), arena (default arenas/guard.arena).
+// time_step 0.05 s (ours), coefficient_range 1 (ours), arena (default uf/arenas/guard.arena).
 
 #include <memory>
 

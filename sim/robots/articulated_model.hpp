@@ -153,7 +153,7 @@ struct ArticulatedModel {
 ArticulatedModel parse_articulated_model(std::string_view text, const std::string& source);
 
 /// Reads and parses a model file; a relative name is looked up like every data file
-/// (sim/data_files.hpp), e.g. "models/biped26_adult.model".
+/// (sim/data_files.hpp), e.g. "lgp-bipeds/models/biped26_adult.model".
 /// @throws InvalidInput if it cannot be found, read or parsed.
 ArticulatedModel load_articulated_model(const std::string& name);
 

@@ -1,10 +1,10 @@
 #pragma once
 // BipedData: one evaluation of an articulated robot (an ArticulatedModel, e.g. the bipeds of
-// Papers II and III in examples/models/) in its own ODE World, with a floor plane, joint
+// Papers II and III in examples/lgp-bipeds/models/) in its own ODE World, with a floor plane, joint
 // motors, the sensors the papers use and the measures their fitness functions need.
 //
 // Use (the model is loaded once per job and shared const; a BipedData per evaluation):
-//   const ArticulatedModel model = load_articulated_model("models/biped26_adult.model");
+//   const ArticulatedModel model = load_articulated_model("lgp-bipeds/models/biped26_adult.model");
 //   BipedData data(model, paper3_world_config());
 //   for (int t = 0; t < 4000 && !data.fallen(); ++t) {
 //     set_direction_commands(model, data, directions);  // or set_servo_targets

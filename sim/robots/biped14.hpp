@@ -1,5 +1,5 @@
 #pragma once
-// Biped14: one evaluation of Paper VI's 14-DOF biped (examples/models/biped14.model) on top
+// Biped14: one evaluation of Paper VI's 14-DOF biped (examples/cpg/models/biped14.model) on top
 // of BipedData, with what Paper VI adds: mass-less posture supports, joints locked per phase,
 // the sensors of its feedback network (foot touch, torso, thigh and lower-leg angles to the
 // vertical) and the abort on hip-ground contact.
@@ -67,7 +67,7 @@ struct SupportConfig {
 WorldConfig biped14_world_config();
 
 /// One biped14 evaluation: the BipedData plus supports, locks and Paper VI's sensors. The
-/// model must outlive it; the DOF and link names of examples/models/biped14.model are
+/// model must outlive it; the DOF and link names of examples/cpg/models/biped14.model are
 /// required (@throws InvalidInput naming the missing one).
 class Biped14 {
  public:

@@ -1,5 +1,5 @@
 #pragma once
-// elvina12: Paper I's ELVINA-like 12-servo humanoid (examples/models/elvina12.model), its
+// elvina12: Paper I's ELVINA-like 12-servo humanoid (examples/gaits/models/elvina12.model), its
 // servo mapping, Paper I's 126-gene gait layout and our hand-coded gait.
 //
 // Genome (Paper I §4.1: 126 integer genes): 9 states of 14 genes, state i at genes

@@ -1,5 +1,5 @@
 #pragma once
-// kondo17: Paper VII's 17-servo Kondo humanoid (examples/models/kondo17.model) and its
+// kondo17: Paper VII's 17-servo Kondo humanoid (examples/gaits/models/kondo17.model) and its
 // gaits: the servo set value -> joint angle mapping and the standard gait of Table I.
 //
 // Set value -> angle (ours; the paper gives neither the servos' zeros nor their directions):

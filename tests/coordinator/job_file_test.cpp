@@ -443,7 +443,7 @@ TEST(JobFile, WholePopulationErrorsNameTheFieldAndTheFile) {
 }
 
 TEST(JobFile, ASeedGenomeNextToTheJobFileIsFoundFromAnyWorkingDirectory) {
-  // examples/cpg_biped14_exact_endurance.textproto names "genomes/...": relative to itself.
+  // examples/cpg/pd_exact_endurance.textproto names "genomes/...": relative to itself.
   const auto dir = std::filesystem::temp_directory_path() /
                    ("evo_job_dir_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir / "genomes");
@@ -525,8 +525,15 @@ TEST(JobFile, EveryExampleLoads) {
       from_environment != nullptr ? from_environment : EVO_SOURCE_DIR_DEFAULT;
   const auto examples = std::filesystem::path(source_dir) / "examples";
   int loaded = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(examples)) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(examples)) {
     if (entry.path().extension() != ".textproto") continue;
+    // Genomes are not jobs; plugin and external jobs need their plugin or program
+    // (tests/e2e/plugin_e2e_test.cpp, external_e2e_test.cpp).
+    const std::string where = entry.path().parent_path().filename().string();
+    if (where == "genomes" || entry.path().string().find("/plugins/") != std::string::npos ||
+        where == "external") {
+      continue;
+    }
     SCOPED_TRACE(entry.path().string());
     EXPECT_NO_THROW({
       try {
@@ -563,7 +570,7 @@ TEST(JobFile, EveryExampleLoads) {
     });
     ++loaded;
   }
-  EXPECT_GE(loaded, 5);
+  EXPECT_GE(loaded, 45);
 }
 
 // problem.external.working_directory: relative or empty means the job file's folder, made

@@ -35,8 +35,8 @@ TEST(JobOverride, ReplacesAMapEntryByKeyWithoutDuplicating) {
   EXPECT_DOUBLE_EQ(spec.problem().params().at("p"), 4.0);
   EXPECT_DOUBLE_EQ(spec.problem().params().at("other"), 7.0);
   EXPECT_DOUBLE_EQ(spec.problem().params().at("degree"), 3.0);
-  set_job_field(spec, "problem.options.arena", "arenas/guard.arena");
-  EXPECT_EQ(spec.problem().options().at("arena"), "arenas/guard.arena");
+  set_job_field(spec, "problem.options.arena", "uf/arenas/guard.arena");
+  EXPECT_EQ(spec.problem().options().at("arena"), "uf/arenas/guard.arena");
 }
 
 TEST(JobOverride, TakesEnumsByNameStringsUnquotedAndSwitchesOneofs) {

@@ -9,7 +9,7 @@ from debian:12 with scripts/setup.sh and copies only files that exist.
 
 Then every evo command these files run (compose `command`, Kubernetes `args`, systemd
 `ExecStart`, the Dockerfile's CMD) is run outside a container, with container paths mapped
-to a scratch folder (/jobs -> examples/, /runs -> scratch, /etc/evo -> deploy/): one
+to a scratch folder (/jobs -> examples/quickstart/, /runs -> scratch, /etc/evo -> deploy/): one
 coordinator + two workers + a monitor per deployment kind, on loopback in a private DDS
 domain. Each job must finish DONE with its exact budget, and the monitor must exit with it.
 
@@ -173,7 +173,7 @@ def map_paths(args, source, scratch, kind):
     """Container and host paths -> this machine's: the first matching prefix only."""
     prefixes = [("/etc/evo/jobs/smoke.textproto", os.path.join(scratch, "smoke.textproto")),
                 ("/var/lib/evo/runs/", os.path.join(scratch, kind, "runs") + "/"),
-                ("/jobs/", os.path.join(source, "examples") + "/"),
+                ("/jobs/", os.path.join(source, "examples", "quickstart") + "/"),
                 ("/runs/", os.path.join(scratch, kind, "runs") + "/")]
     mapped = []
     for a in args:
@@ -243,7 +243,7 @@ def main():
     deploy = os.path.join(source, "deploy")
     shutil.rmtree(scratch, ignore_errors=True)
     os.makedirs(scratch)
-    shutil.copy(os.path.join(source, "examples/rastrigin_ring.textproto"), os.path.join(scratch, "smoke.textproto"))
+    shutil.copy(os.path.join(source, "examples/quickstart/rastrigin_ring.textproto"), os.path.join(scratch, "smoke.textproto"))
 
     compose = check_compose(deploy)
     kubernetes = check_kubernetes(deploy)

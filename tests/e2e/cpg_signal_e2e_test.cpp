@@ -20,7 +20,7 @@ std::string signal_job(const std::string& name, const std::string& model, int ev
   std::ostringstream t;
   t << "name: \"" << name << "\"\n"
     << "problem { name: \"cpg.signal\" cpg_signal { network { model: " << model << " }\n"
-    << "  signal: \"signals/hip.signal\" } }\n"
+    << "  signal: \"cpg/signals/hip.signal\" } }\n"
     << "demes { count: 1 size: 60\n"
     << "  engine { generational { tournament_size: 8 p_best: 0.75 crossover_probability: 0\n"
     << "    mutation_probability: 1.0 elitism: 1 } }\n"

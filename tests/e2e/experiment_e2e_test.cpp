@@ -20,7 +20,7 @@ using ::testing::HasSubstr;
 std::string apartment_job(const std::string& name, const std::string& method) {
   std::ostringstream t;
   t << "name: \"" << name << "\"\n"
-    << "problem { name: \"uf.apartment\" uf_apartment { arena: \"arenas/apartment.arena\" } }\n"
+    << "problem { name: \"uf.apartment\" uf_apartment { arena: \"uf/arenas/apartment.arena\" } }\n"
     << "demes { count: 1 size: 30\n"
     << "  engine { generational { tournament_size: 5 p_best: 0.7 crossover_probability: 0.5\n"
     << "    mutation_probability: 1.0 elitism: 1 } }\n"
@@ -181,19 +181,19 @@ TEST(ExperimentEndToEnd, InterruptedRunResumesFromItsCheckpoint) {
 // Every set shipped in examples/ parses, and its jobs validate with their overrides.
 TEST(ExperimentEndToEnd, ShippedSetsAreValid) {
   TestEnv env("experiment-shipped");
-  const std::map<std::string, std::size_t> methods = {{"paper4_grid.set", 32},
-                                                      {"paper4_grid_reduced.set", 32},
-                                                      {"paper5_table1.set", 7},
-                                                      {"paper5_table1_reduced.set", 7},
-                                                      {"paper5_table1_redraw.set", 2},
-                                                      {"paper3_table3.set", 16},
-                                                      {"cpg_pilot_signals.set", 20},
-                                                      {"cpg_pilot_signals_reduced.set", 20},
-                                                      {"es_gait_noise.set", 3},
-                                                      {"gait_kondo17_noise.set", 3}};
+  const std::map<std::string, std::size_t> methods = {{"uf/paper4_grid.set", 32},
+                                                      {"uf/paper4_grid_reduced.set", 32},
+                                                      {"uf/paper5_table1.set", 7},
+                                                      {"uf/paper5_table1_reduced.set", 7},
+                                                      {"uf/paper5_table1_redraw.set", 2},
+                                                      {"lgp-bipeds/paper3_table3.set", 16},
+                                                      {"cpg/pilot_signals.set", 20},
+                                                      {"cpg/pilot_signals_reduced.set", 20},
+                                                      {"gaits/es_gait_noise.set", 3},
+                                                      {"gaits/kondo17_noise.set", 3}};
   for (const auto& [name, count] : methods) {
     const auto set = source_dir() / "examples" / name;
-    Process dry(env.dir(), "dry-" + name, {"experiment", set.string(), "--dry-run"});
+    Process dry(env.dir(), "dry-" + set.stem().string(), {"experiment", set.string(), "--dry-run"});
     ASSERT_EQ(dry.wait(milliseconds(30000)), 0) << name << ": " << dry.err();
     EXPECT_EQ(count_of(dry.out(), "\n"), count) << name << ":\n" << dry.out();
   }

@@ -17,7 +17,7 @@ using ::testing::HasSubstr;
 std::string biped_job(const std::string& name, int evaluations) {
   std::ostringstream t;
   t << "name: \"" << name << "\"\n"
-    << "problem { name: \"lgp.biped26\" lgp_biped26 { model: \"models/biped26_adult.model\" } }\n"
+    << "problem { name: \"lgp.biped26\" lgp_biped26 { model: \"lgp-bipeds/models/biped26_adult.model\" } }\n"
     << "demes { count: 1 size: 32\n"
     << "  engine { steady_state { variant: FOUR_TOURNAMENT in_flight: 4 crossover_probability: 0.8\n"
     << "    mutation_probability: 0.5 } }\n"
@@ -80,8 +80,8 @@ TEST(LgpBipedEndToEnd, APhaseTwoJobsPinnedWalkReplaysWithoutTheRunItStartedFrom)
   TestEnv env("lgp-phase2-replay");
   const auto out = env.dir() / "walk";
   Process replay(env.dir(), "replay",
-                 {"replay", (source_dir() / "examples/lgp_biped26_hips_welded_phase2.textproto").string(),
-                  (source_dir() / "examples/genomes/lgp_biped26_hips_welded_phase2_walk.textproto").string(),
+                 {"replay", (source_dir() / "examples/lgp-bipeds/hips_stage2_clones.textproto").string(),
+                  (source_dir() / "examples/lgp-bipeds/genomes/hips_stage2_walk.textproto").string(),
                   "--out", out.string()});
   ASSERT_EQ(replay.wait(milliseconds(120000)), 0) << replay.err();
   const std::string measures = read_file(out / "best_path.json");
@@ -100,7 +100,7 @@ TEST(LgpBipedEndToEnd, APhaseTwoJobsPinnedWalkReplaysWithoutTheRunItStartedFrom)
 TEST(LgpBipedEndToEnd, AJobWithAnUnknownModelFileIsRefusedNamingIt) {
   TestEnv env("lgp-bad-model");
   std::string text = biped_job("lgp-bad", 100);
-  text.replace(text.find("models/biped26_adult.model"), 26, "models/nonexistent.model");
+  text.replace(text.find("lgp-bipeds/models/biped26_adult.model"), 26, "models/nonexistent.model");
   const auto job = env.write_file("job.textproto", text);
   Process validate(env.dir(), "validate", {"validate", job.string()});
   ASSERT_EQ(validate.wait(milliseconds(30000)), 2);

@@ -18,7 +18,7 @@ std::string apartment_job(const std::string& name) {
   std::ostringstream t;
   t << "name: \"" << name << "\"\n"
     << "problem { name: \"uf.apartment\"\n"
-    << "  uf_apartment { degree: 3 arena: \"arenas/apartment.arena\" } }\n"
+    << "  uf_apartment { degree: 3 arena: \"uf/arenas/apartment.arena\" } }\n"
     << "demes { count: 1 size: 30\n"
     << "  engine { generational { tournament_size: 5 p_best: 0.7 crossover_probability: 0.5\n"
     << "    mutation_probability: 1.0 elitism: 1 } }\n"
@@ -91,7 +91,7 @@ TEST(ReplayEndToEnd, DistributedGuardRunReplaysItsBestPatrol) {
       "job.textproto",
       "name: \"replay-guard\"\n"
       "problem { name: \"uf.guard\"\n"
-      "  uf_guard { degree: 1 arena: \"arenas/guard.arena\" } }\n"
+      "  uf_guard { degree: 1 arena: \"uf/arenas/guard.arena\" } }\n"
       "demes { count: 1 size: 20\n"
       "  engine { generational { tournament_size: 2 p_best: 0.7 crossover_probability: 0.8\n"
       "    mutation_probability: 1.0 elitism: 1 } }\n"
@@ -141,8 +141,8 @@ TEST(ReplayEndToEnd, BenchmarkRunHasNothingToReplay) {
 
 TEST(ReplayEndToEnd, ScheduleFlagsReplaceAJobsSchedulesAndSetComesFirst) {
   TestEnv env("replay-schedule");
-  const auto genome = source_dir() / "examples/genomes/cpg_biped14_exact_stop_go.textproto";
-  const auto job = source_dir() / "examples/cpg_biped14_exact.textproto";
+  const auto genome = source_dir() / "examples/cpg/genomes/pd_exact_stop_go.textproto";
+  const auto job = source_dir() / "examples/cpg/pd_exact.textproto";
   const std::vector<std::string> sets = {"--set", "problem.cpg_biped14.max_time=3", "--set",
                                          "problem.cpg_biped14.modulation.schedules=[\"1 stop\", \"0 bias=1\"]"};
   std::vector<std::string> plain_args = {"replay", job.string(), genome.string(), "--out", (env.dir() / "a").string()};
@@ -182,8 +182,8 @@ TEST(ReplayEndToEnd, MissingOrBadFilesAreNamed) {
 
   // A flag's number is read whole: "60s" is an error naming the flag, not 60.
   Process typo(env.dir(), "typo",
-               {"replay", (source_dir() / "examples/lgp_biped26_hips_welded.textproto").string(),
-                (source_dir() / "examples/genomes/lgp_biped26_hips_welded_steps.textproto").string(), "--out",
+               {"replay", (source_dir() / "examples/lgp-bipeds/hips_stage1_welded.textproto").string(),
+                (source_dir() / "examples/lgp-bipeds/genomes/hips_stage1_steps.textproto").string(), "--out",
                 (env.dir() / "typo").string(), "--duration", "60s"});
   ASSERT_EQ(typo.wait(milliseconds(30000)), 2);
   EXPECT_THAT(typo.err(), HasSubstr("--duration: '60s' is not a number"));

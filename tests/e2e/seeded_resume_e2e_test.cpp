@@ -30,7 +30,7 @@ using ::testing::HasSubstr;
 constexpr std::uint64_t kBudget = 4800;
 constexpr std::uint64_t kCheckpointEvery = 480;  // 4 generations of 2 x 60
 
-// Method 3 phase 2's problem and seeding (examples/cpg_biped14_m3_phase2.textproto) with
+// Method 3 phase 2's problem and seeding (examples/cpg/method3_phase2.textproto) with
 // 0.5 s evaluations, so the test runs in seconds.
 std::string phase2_job(const std::string& name) {
   std::ostringstream t;
@@ -104,10 +104,10 @@ SeedCheck check_seed(const std::vector<std::vector<double>>& population, const s
 
 TEST(SeededRunEndToEnd, KilledSeededCoordinatorResumesWithTheSeedItStartedFrom) {
   TestEnv env("seeded-resume");
-  // Phase 1's run folder: its best is the Method 1 walker of examples/genomes.
+  // Phase 1's run folder: its best is the Method 1 walker of examples/cpg/genomes.
   const auto phase1 = env.dir() / "phase1";
   std::filesystem::create_directories(phase1);
-  const std::string best_text = read_file(source_dir() / "examples/genomes/cpg_biped14_m1_best.textproto");
+  const std::string best_text = read_file(source_dir() / "examples/cpg/genomes/method1_best.textproto");
   ASSERT_FALSE(best_text.empty());
   {
     std::ofstream(phase1 / "best.textproto") << best_text;

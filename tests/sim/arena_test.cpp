@@ -78,11 +78,11 @@ TEST(Arena, AMissingFileIsNamed) {
 }
 
 TEST(Arena, ShippedArenasLoad) {
-  const ArenaModel guard = load_arena(examples_dir() + "/arenas/guard.arena");
+  const ArenaModel guard = load_arena(examples_dir() + "/uf/arenas/guard.arena");
   EXPECT_EQ(guard.stations.size(), 3u);
   EXPECT_EQ(guard.pillars.size(), 8u);
   EXPECT_EQ(guard.walls.size(), 4u);
-  const ArenaModel apartment = load_arena(examples_dir() + "/arenas/apartment.arena");
+  const ArenaModel apartment = load_arena(examples_dir() + "/uf/arenas/apartment.arena");
   EXPECT_EQ(apartment.name, "apartment");
   EXPECT_EQ(apartment.walls.size(), 8u);
   EXPECT_TRUE(apartment.stations.empty());

@@ -1,6 +1,6 @@
 #pragma once
 // cpg.biped14's controller: Paper VI's CPG network (algorithms/cpg/paper6_network.hpp) driving
-// the 14 joint DOFs of examples/models/biped14.model. Every physics step it reads the
+// the 14 joint DOFs of examples/cpg/models/biped14.model. Every physics step it reads the
 // network's sensors from the robot, applies the gait schedule's events that are due (a `time=`
 // event rebuilds the network with its time scale, a `switch` rebuilds it from the switch
 // genome; the integrator keeps its state across them, thesis §5.5.2), adds the schedule's bias

@@ -1,6 +1,6 @@
 #pragma once
 // Target signals of the pilot study (thesis §5.4.2): one cycle of a periodic signal read
-// from a text file under examples/signals/:
+// from a text file under examples/cpg/signals/:
 //   # comments (the source of the data)
 //   cycle_seconds 1.0        # duration of one cycle
 //   0   30.0                 # phase in percent of the cycle (0..100, increasing), value

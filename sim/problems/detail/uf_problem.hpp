@@ -10,7 +10,7 @@
 // Arena files: the `arena` option names one; a relative name that does not exist as given
 // is looked up in the data directories, in order: $EVO_DATA_DIR, <executable>/../share/evo,
 // <executable>/../examples, <executable>/../../examples (a build tree) and the source tree's
-// examples/ (compile definition EVO_SOURCE_DATA_DIR). The default is arenas/<task>.arena.
+// examples/ (compile definition EVO_SOURCE_DATA_DIR). The default is uf/arenas/<task>.arena.
 
 #include <cstdint>
 #include <filesystem>

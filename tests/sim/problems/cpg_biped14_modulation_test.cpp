@@ -91,7 +91,7 @@ TEST(CpgBiped14, FallScalingKeepsTheShareOfFOfTheTimeARunLasted) {
   // The shipped phase 2 walker in the default world falls soon after its support drops.
   auto s = method3_phase2();
   clear_param(s, "servos.stop_margin");
-  const auto g = genome_file("genomes/cpg_biped14_m3_phase2_best.textproto");
+  const auto g = genome_file("cpg/genomes/method3_phase2_best.textproto");
   const auto plain = builtin_problems().make(s)->evaluate(g, 1);
   set_param(s, "fitness.fall_scaling", "true");
   const auto scaled = builtin_problems().make(s)->evaluate(g, 1);
@@ -130,7 +130,7 @@ TEST(CpgBiped14, FallLookbackKeepsTheFitnessOfThatLongBeforeTheFall) {
   // The shipped phase 2 walker in the default world falls soon after its support drops.
   auto s = method3_phase2();
   clear_param(s, "servos.stop_margin");
-  const auto g = genome_file("genomes/cpg_biped14_m3_phase2_best.textproto");
+  const auto g = genome_file("cpg/genomes/method3_phase2_best.textproto");
   const auto plain = builtin_problems().make(s)->evaluate(g, 1);
   ASSERT_EQ(plain.measures.at("fell"), 1.0);
   const double fell_at = plain.measures.at("time");
@@ -156,8 +156,8 @@ TEST(CpgBiped14, FallLookbackKeepsTheFitnessOfThatLongBeforeTheFall) {
 }
 
 TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravelAtWeightOne) {
-  // examples/genomes/cpg_biped14_pd_shuffle.textproto slides 6.1 m in 40 s without a footstep.
-  const auto g = genome_file("genomes/cpg_biped14_pd_shuffle.textproto");
+  // examples/cpg/genomes/angle_pd_shuffle.textproto slides 6.1 m in 40 s without a footstep.
+  const auto g = genome_file("cpg/genomes/angle_pd_shuffle.textproto");
   auto s = method3_phase1_pd();
   const auto plain = builtin_problems().make(s)->evaluate(g, 1);
   EXPECT_NEAR(plain.fitness, 6.024791750004912, 1e-6);
@@ -168,9 +168,9 @@ TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravelAt
   const auto stepped = builtin_problems().make(s)->evaluate(g, 1);
   EXPECT_EQ(stepped.measures.at("distance"), plain.measures.at("distance"));
   EXPECT_NEAR(stepped.fitness, -std::abs(plain.measures.at("deviation")), 1e-12);
-  // examples/genomes/cpg_biped14_pd_hop.textproto hops on 1.8 m in footsteps and falls:
+  // examples/cpg/genomes/angle_pd_hop.textproto hops on 1.8 m in footsteps and falls:
   // F = min(x, half the swings' travel) - |y|, then fall_lookback and fall_scaling.
-  const auto hop = genome_file("genomes/cpg_biped14_pd_hop.textproto");
+  const auto hop = genome_file("cpg/genomes/angle_pd_hop.textproto");
   s = method3_phase1_pd();
   clear_param(s, "fitness.fall_lookback");
   clear_param(s, "fitness.fall_scaling");
@@ -199,7 +199,7 @@ TEST(CpgBiped14, StepFitnessGivesTheShuffleNothingAndCountsOnlyTheSwingsTravelAt
 }
 
 TEST(CpgBiped14, TheShuffleVibratesItsJointsAndJitterScaleKeepsLittleOfItsDistance) {
-  const auto g = genome_file("genomes/cpg_biped14_pd_shuffle.textproto");
+  const auto g = genome_file("cpg/genomes/angle_pd_shuffle.textproto");
   auto s = method3_phase1_pd();
   const auto shuffle = builtin_problems().make(s)->evaluate(g, 1);
   // Its hips jitter with a steady command (docs/papers/cpg.md): the mean |second difference| of
@@ -234,8 +234,8 @@ TEST(CpgBiped14, TheShuffleVibratesItsJointsAndJitterScaleKeepsLittleOfItsDistan
 
 TEST(CpgBiped14, AliveBonusAddsItsShareOfTheTimeTheRobotStayedUp) {
   auto s = method3_phase1_pd();
-  const auto hop = genome_file("genomes/cpg_biped14_pd_hop.textproto");
-  const auto shuffle = genome_file("genomes/cpg_biped14_pd_shuffle.textproto");
+  const auto hop = genome_file("cpg/genomes/angle_pd_hop.textproto");
+  const auto shuffle = genome_file("cpg/genomes/angle_pd_shuffle.textproto");
   const auto problem = builtin_problems().make(s);
   const auto hop_plain = problem->evaluate(hop, 1);
   const auto shuffle_plain = problem->evaluate(shuffle, 1);
@@ -250,12 +250,12 @@ TEST(CpgBiped14, AliveBonusAddsItsShareOfTheTimeTheRobotStayedUp) {
 TEST(CpgBiped14, SingleSupportTargetCutsAHopOnBothFeetButNotAWalk) {
   // Seed 2's phase 2 hops on both feet (one foot down 3 % of the time); seed 2's phase 1 walks.
   auto s = exact_job(20);
-  const auto walker = genome_file("genomes/cpg_biped14_exact_seed2_best.textproto");
+  const auto walker = genome_file("cpg/genomes/pd_exact_seed2_best.textproto");
   const auto walk = builtin_problems().make(s)->evaluate(walker, 1);
   auto phase2 = s;
   set_param(phase2, "joints.held", "[\"left_hip3\", \"right_hip3\"]");
   set_param(phase2, "joint_gains", "[{ key: \"hip2\" value: 0.25 }, { key: \"ankle\" value: 0.25 }, { key: \"foot\" value: 0.25 }]");
-  const auto hopper = genome_file("genomes/cpg_biped14_exact_phase2_seed2_hop.textproto");
+  const auto hopper = genome_file("cpg/genomes/pd_exact_phase2_seed2_hop.textproto");
   const auto hop = builtin_problems().make(phase2)->evaluate(hopper, 1);
   EXPECT_NEAR(hop.fitness, 6.9129624622965054, 1e-6);
   EXPECT_EQ(hop.measures.at("fell"), 0.0);
@@ -309,7 +309,7 @@ TEST(CpgBiped14, SchedulesKeepTheMeanFitnessOverEverySchedule) {
 
 TEST(CpgBiped14, HeadingIsTheTurnOfThePelvisAboutTheVertical) {
   // Without its CPGs' output (bias 0) the walker stands and keeps facing forward.
-  const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
+  const auto walker = genome_file("cpg/genomes/pd_exact_stop_go.textproto");
   auto s = exact_job(4);
   set_param(s, "modulation.bias_scale", "0");
   const auto held = builtin_problems().make(s)->evaluate(walker, 1);
@@ -334,7 +334,7 @@ TEST(CpgBiped14, HeadingIsTheTurnOfThePelvisAboutTheVertical) {
 
 TEST(CpgBiped14, ASmallPushSwaysTheStandingRobotAndAHardOneThrowsItOverTheWayItWasPushed) {
   // The stop-and-go walker without its CPGs' output (bias 0) stands; pushes on the torso.
-  const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
+  const auto walker = genome_file("cpg/genomes/pd_exact_stop_go.textproto");
   auto s = exact_job(4);
   set_param(s, "modulation.bias_scale", "0");
   auto with = [&](const std::string& schedule) {
@@ -365,7 +365,7 @@ TEST(CpgBiped14, ASmallPushSwaysTheStandingRobotAndAHardOneThrowsItOverTheWayItW
 
 TEST(CpgBiped14, RandomPushesFollowTheTaskSeedAndComeAfterTheSupport) {
   // The stand of the test above, 8 s, three 30 N pushes of 0.2 s (each enough to throw it).
-  const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
+  const auto walker = genome_file("cpg/genomes/pd_exact_stop_go.textproto");
   auto s = exact_job(8);
   set_param(s, "modulation.bias_scale", "0");
   set_param(s, "random_pushes.count", "3");
@@ -399,7 +399,7 @@ TEST(CpgBiped14, TrialsKeepTheMeanOfWalksWithTheirOwnSeeds) {
   auto s = exact_job(25);
   set_param(s, "random_pushes.count", "2");
   set_param(s, "random_pushes.force", "5");
-  const auto walker = genome_file("genomes/cpg_biped14_exact_60s.textproto");
+  const auto walker = genome_file("cpg/genomes/pd_exact_60s.textproto");
   const auto single = builtin_problems().make(s);
   double sum = 0.0, lo = 1e9, hi = -1e9;
   for (int k = 0; k < 3; ++k) {
@@ -437,7 +437,7 @@ TEST(CpgBiped14, TheSixtySecondWalkerFallsFromASmallSidewaysPush) {
   // docs/papers/cpg.md: the walkers evolved without pushes are fragile; 5 N for 0.1 s to the
   // right at 20 s (0.5 N s, 7 cm/s on 7 kg) fells the 60 s walker within 2 s.
   auto s = walker_job(40);
-  const auto walker = genome_file("genomes/cpg_biped14_exact_60s.textproto");
+  const auto walker = genome_file("cpg/genomes/pd_exact_60s.textproto");
   const auto undisturbed = builtin_problems().make(s)->evaluate(walker, 1);
   EXPECT_EQ(undisturbed.measures.at("fell"), 0.0);
   set_param(s, "modulation.schedules", "[\"20 push=0,-5\"]");
@@ -447,7 +447,7 @@ TEST(CpgBiped14, TheSixtySecondWalkerFallsFromASmallSidewaysPush) {
 }
 
 TEST(CpgBiped14, TheSteeringReflexTurnsTheRobotBackAndNeedsTheHipsYawFree) {
-  const auto walker = genome_file("genomes/cpg_biped14_exact_fast.textproto");
+  const auto walker = genome_file("cpg/genomes/pd_exact_fast.textproto");
   auto s = exact_job(12);
   set_param(s, "joints.held", "[\"left_hip.2\", \"right_hip.2\", \"left_ankle.1\", \"left_ankle.2\", \"right_ankle.1\", \"right_ankle.2\"]");
   set_param(s, "joint_gains", "[{ key: \"hip3\" value: 0 }]");

@@ -213,7 +213,7 @@ TEST(CpgBiped14, WeightAndFeedbackBoundsSetTheGenesRangesAndGenomesOutsideThemAr
   EXPECT_NO_THROW(builtin_problems().make(spec(0.5))->evaluate(genome_of(g), 1));
 }
 
-// examples/cpg_biped14_welded.textproto's problem: the exact job with its locked DOFs welded.
+// examples/cpg/pd_welded.textproto's problem: the exact job with its locked DOFs welded.
 proto::ProblemSpec welded_job(double seconds) {
   auto s = exact_job(seconds);
   set_param(s, "joints.weld_held", "true");

@@ -94,7 +94,7 @@ inline std::filesystem::path replay_dir(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("cpg_biped14_" + name + "_" + std::to_string(::getpid()));
 }
 
-// The best of a 3 000-evaluation Method 1 run (examples/genomes/cpg_biped14_m1_best.textproto):
+// The best of a 3 000-evaluation Method 1 run (examples/cpg/genomes/method1_best.textproto):
 // on the four-point support (0.1 m, 1 m), no feedback, it shuffles forward at about 0.25 m/s.
 inline const std::vector<double> kMethod1Walker = {
     0.03879938196346655, 0.41347733139695353, 0.99066290220066577, 0.37023967597664431,
@@ -141,7 +141,7 @@ inline double mean_speed(const std::vector<std::vector<double>>& rows, double fr
   return (x1 - x0) / (to - from);
 }
 
-// Method 3 phase 2 (examples/cpg_biped14_m3_phase2.textproto): its file's problem, in the
+// Method 3 phase 2 (examples/cpg/method3_phase2.textproto): its file's problem, in the
 // world its shipped walker was evolved in: servo set points allowed on the stops.
 inline proto::ProblemSpec method3_phase2() {
   auto s = spec(40.0);
@@ -167,7 +167,7 @@ inline proto::ProblemSpec method3_phase1_pd() {
   return s;
 }
 
-// examples/cpg_biped14_exact.textproto's problem: Method 3 phase 1, PD k_d 0.3, the exact
+// examples/cpg/pd_exact.textproto's problem: Method 3 phase 1, PD k_d 0.3, the exact
 // solver, step fitness.
 inline proto::ProblemSpec exact_job(double seconds) {
   auto s = method3_phase1_pd();
@@ -179,7 +179,7 @@ inline proto::ProblemSpec exact_job(double seconds) {
 }
 
 // The runs that evolved the walkers on from seed 2's: exact_job with single_support_target 0.4
-// and heading_penalty 2 (examples/cpg_biped14_exact_endurance.textproto's fitness).
+// and heading_penalty 2 (examples/cpg/pd_exact_endurance.textproto's fitness).
 inline proto::ProblemSpec walker_job(double seconds) {
   auto s = exact_job(seconds);
   set_param(s, "fitness.single_support_target", "0.4");

@@ -1,4 +1,4 @@
-// cpg.biped14 (Paper VI): the pinned walkers of examples/genomes/ and their replays.
+// cpg.biped14 (Paper VI): the pinned walkers of examples/cpg/genomes/ and their replays.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +12,7 @@ namespace {
 
 TEST(CpgBiped14, ReferencePhysicsReproducesTheMethod1WalkersRecordedFitness) {
   // The walker's file records F = 1.4672689650595951 m, from the run that evolved it in the
-  // world of the earlier sessions (options.physics "reference" now).
+  // reference world (20 solver iterations, ODE's joint CFM, no stop margin).
   auto s = method1(7.0);
   set_param(s, "physics.iterations", 20); set_param(s, "physics.joint_cfm", 1e-10); set_param(s, "servos.stop_margin", 0.0);
   const auto e = builtin_problems().make(s)->evaluate(genome_of(kMethod1Walker), 1);
@@ -21,9 +21,9 @@ TEST(CpgBiped14, ReferencePhysicsReproducesTheMethod1WalkersRecordedFitness) {
 }
 
 TEST(CpgBiped14, TheMethod3Phase2WalkerWalksTheFortySecondsAtAQuarterOfItsFrontalOutput) {
-  // examples/genomes/cpg_biped14_m3_phase2_best.textproto, evolved in the fast physics with
+  // examples/cpg/genomes/method3_phase2_best.textproto, evolved in the fast physics with
   // set points on the stops.
-  const auto g = genome_file("genomes/cpg_biped14_m3_phase2_best.textproto");
+  const auto g = genome_file("cpg/genomes/method3_phase2_best.textproto");
   const auto e = builtin_problems().make(method3_phase2())->evaluate(g, 1);
   EXPECT_EQ(e.measures.at("fell"), 0.0);
   EXPECT_NEAR(e.fitness, 14.342268221407394, 1e-6);
@@ -39,14 +39,14 @@ TEST(CpgBiped14, TheMethod3Phase2WalkerWalksTheFortySecondsAtAQuarterOfItsFronta
   // after the support drops (the manual (docs/), "Where it stands").
   auto full = method3_phase2();
   clear_param(full, "joint_gains");
-  const auto clone = builtin_problems().make(full)->evaluate(genome_file("genomes/cpg_biped14_m3_phase1_best.textproto"), 1);
+  const auto clone = builtin_problems().make(full)->evaluate(genome_file("cpg/genomes/method3_phase1_best.textproto"), 1);
   EXPECT_EQ(clone.measures.at("fell"), 1.0);
   EXPECT_LT(clone.measures.at("time"), 3.0);
 }
 
 TEST(CpgBiped14, TheExactWorldsBestStepsWithAlternatingFeetAndLastsWithoutTheSolversNoise) {
   auto s = exact_job(20);
-  const auto g = genome_file("genomes/cpg_biped14_exact_best.textproto");
+  const auto g = genome_file("cpg/genomes/pd_exact_best.textproto");
   const auto e = builtin_problems().make(s)->evaluate(g, 1);
   EXPECT_NEAR(e.fitness, 2.737785419986444, 1e-6);
   EXPECT_EQ(e.measures.at("fell"), 0.0);
@@ -58,7 +58,7 @@ TEST(CpgBiped14, TheExactWorldsBestStepsWithAlternatingFeetAndLastsWithoutTheSol
   // Its phase 2 (hip2 and the ankles unlocked at a quarter of their CPGs' output) steps too.
   set_param(s, "joints.held", "[\"left_hip3\", \"right_hip3\"]");
   set_param(s, "joint_gains", "[{ key: \"hip2\" value: 0.25 }, { key: \"ankle\" value: 0.25 }, { key: \"foot\" value: 0.25 }]");
-  const auto p2 = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_exact_phase2_best.textproto"), 1);
+  const auto p2 = builtin_problems().make(s)->evaluate(genome_file("cpg/genomes/pd_exact_phase2_best.textproto"), 1);
   EXPECT_NEAR(p2.fitness, 3.3032278382327878, 1e-6);
   EXPECT_EQ(p2.measures.at("fell"), 0.0);
   EXPECT_GE(p2.measures.at("swings"), 55.0);
@@ -66,7 +66,7 @@ TEST(CpgBiped14, TheExactWorldsBestStepsWithAlternatingFeetAndLastsWithoutTheSol
   // The same job with seed 2 found a faster one.
   clear_param(s, "joint_gains");
   set_param(s, "joints.held", "[\"left_hip.2\", \"right_hip.2\", \"left_hip3\", \"right_hip3\", \"left_ankle.1\", \"left_ankle.2\", \"right_ankle.1\", \"right_ankle.2\"]");
-  const auto s2 = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_exact_seed2_best.textproto"), 1);
+  const auto s2 = builtin_problems().make(s)->evaluate(genome_file("cpg/genomes/pd_exact_seed2_best.textproto"), 1);
   EXPECT_NEAR(s2.fitness, 4.0370622075764091, 1e-6);
   EXPECT_EQ(s2.measures.at("fell"), 0.0);
   EXPECT_GE(s2.measures.at("swings"), 60.0);
@@ -88,29 +88,29 @@ void expect_stop_and_go(const algorithms::Problem& problem, const proto::Genome&
 }
 
 TEST(CpgBiped14, TheStopAndGoWalkerStandsStillAndWalksOnWhereItsSeedFalls) {
-  // examples/genomes/cpg_biped14_exact_stop_go.textproto's job: the exact job, 24 s, a stop.
+  // examples/cpg/genomes/pd_exact_stop_go.textproto's job: the exact job, 24 s, a stop.
   auto s = exact_job(24);
   set_param(s, "fitness.single_support_target", "0.4");
   set_param(s, "modulation.schedules", "[\"8 stop; 12 go\"]");
   const auto problem = builtin_problems().make(s);
-  const auto walker = genome_file("genomes/cpg_biped14_exact_stop_go.textproto");
+  const auto walker = genome_file("cpg/genomes/pd_exact_stop_go.textproto");
   const auto e = problem->evaluate(walker, 1);
   EXPECT_NEAR(e.fitness, 3.0606861798514049, 1e-6);
   EXPECT_EQ(e.measures.at("fell"), 0.0);
   EXPECT_GT(e.measures.at("single_support"), 0.4);  // a walk
   EXPECT_GE(e.measures.at("swings"), 55.0);
-  const auto seed = problem->evaluate(genome_file("genomes/cpg_biped14_exact_seed2_best.textproto"), 1);
+  const auto seed = problem->evaluate(genome_file("cpg/genomes/pd_exact_seed2_best.textproto"), 1);
   EXPECT_EQ(seed.measures.at("fell"), 1.0);
   EXPECT_LT(seed.measures.at("time"), 12.0);  // falls in the stop
   expect_stop_and_go(*problem, walker, "stop_go_walker");
 }
 
 TEST(CpgBiped14, TheFastWalkersMakeTwentyTwoMetresInFortyAndThirtyFourInSixtySeconds) {
-  // examples/genomes/cpg_biped14_exact_fast.textproto: the exact job on 40 s, scored on the mean
+  // examples/cpg/genomes/pd_exact_fast.textproto: the exact job on 40 s, scored on the mean
   // of a plain walk and one with a stop.
   auto s = walker_job(40);
   set_param(s, "modulation.schedules", "[\"0 bias=1\", \"15 stop; 19 go\"]");
-  const auto fast = genome_file("genomes/cpg_biped14_exact_fast.textproto");
+  const auto fast = genome_file("cpg/genomes/pd_exact_fast.textproto");
   const auto e = builtin_problems().make(s)->evaluate(fast, 1);
   EXPECT_NEAR(e.fitness, 6.0115371277069709, 1e-6);
   EXPECT_EQ(e.measures.at("fell"), 0.0);  // the plain walk's measures
@@ -121,7 +121,7 @@ TEST(CpgBiped14, TheFastWalkersMakeTwentyTwoMetresInFortyAndThirtyFourInSixtySec
   EXPECT_EQ(e.measures.at("schedule_falls"), 1.0);  // the stop-and-go run falls
   // Evolved on from it on 60 s: the longest-lasting walk (467 s of a 20-minute replay).
   auto sixty = walker_job(60);
-  const auto longer = builtin_problems().make(sixty)->evaluate(genome_file("genomes/cpg_biped14_exact_60s.textproto"), 1);
+  const auto longer = builtin_problems().make(sixty)->evaluate(genome_file("cpg/genomes/pd_exact_60s.textproto"), 1);
   EXPECT_NEAR(longer.fitness, 17.378224214322735, 1e-6);
   EXPECT_EQ(longer.measures.at("fell"), 0.0);
   EXPECT_GT(longer.measures.at("distance"), 34.0);
@@ -129,11 +129,11 @@ TEST(CpgBiped14, TheFastWalkersMakeTwentyTwoMetresInFortyAndThirtyFourInSixtySec
 }
 
 TEST(CpgBiped14, TheEnduranceWalkerWalksTwentyMinutesWithoutAFall) {
-  // examples/genomes/cpg_biped14_exact_20min.textproto, from
-  // examples/cpg_biped14_exact_endurance.textproto (every evaluation 1 200 s): where its seed,
+  // examples/cpg/genomes/pd_exact_20min.textproto, from
+  // examples/cpg/pd_exact_endurance.textproto (every evaluation 1 200 s): where its seed,
   // the 60 s walker, falls at 467 s, it walks the 20 minutes (about 12 s of CPU).
   auto s = walker_job(1200);
-  const auto e = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_exact_20min.textproto"), 1);
+  const auto e = builtin_problems().make(s)->evaluate(genome_file("cpg/genomes/pd_exact_20min.textproto"), 1);
   EXPECT_NEAR(e.fitness, 359.23011882674632, 1e-6);
   EXPECT_EQ(e.measures.at("fell"), 0.0);
   EXPECT_NEAR(e.measures.at("time"), 1200.0, 1e-6);
@@ -146,53 +146,53 @@ TEST(CpgBiped14, TheEnduranceWalkerWalksTwentyMinutesWithoutAFall) {
 }
 
 TEST(CpgBiped14, TheWeldedWorldsWalkerWalksTwentyMinutesWithoutAFall) {
-  // examples/genomes/cpg_biped14_welded_20min.textproto: evolved afresh with the locks welded
-  // (examples/cpg_biped14_welded.textproto, 20 s; then 40 s and 1 200 s evaluations with a
-  // Gaussian creep, cpg_biped14_welded_endurance.textproto), where the exact world's
+  // examples/cpg/genomes/pd_welded_20min.textproto: evolved afresh with the locks welded
+  // (examples/cpg/pd_welded.textproto, 20 s; then 40 s and 1 200 s evaluations with a
+  // Gaussian creep, examples/cpg/pd_welded_endurance.textproto), where the exact world's
   // 20-minute walker falls at 7.9 s.
   auto s = walker_job(1200);
   set_param(s, "joints.weld_held", "true");
-  const auto e = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_welded_20min.textproto"), 1);
+  const auto e = builtin_problems().make(s)->evaluate(genome_file("cpg/genomes/pd_welded_20min.textproto"), 1);
   EXPECT_NEAR(e.fitness, 171.21467272090285, 1e-6);
   EXPECT_EQ(e.measures.at("fell"), 0.0);
   EXPECT_NEAR(e.measures.at("time"), 1200.0, 1e-6);
   EXPECT_GT(e.measures.at("distance"), 400.0);
   EXPECT_LT(std::abs(e.measures.at("deviation")), 12.0);
   EXPECT_GT(e.measures.at("single_support"), 0.5);
-  const auto old = builtin_problems().make(s)->evaluate(genome_file("genomes/cpg_biped14_exact_20min.textproto"), 1);
+  const auto old = builtin_problems().make(s)->evaluate(genome_file("cpg/genomes/pd_exact_20min.textproto"), 1);
   EXPECT_EQ(old.measures.at("fell"), 1.0);
   EXPECT_LT(old.measures.at("time"), 10.0);
 }
 
 TEST(CpgBiped14, TheWeldedWorldsStopAndGoWalkerStandsStillAndWalksOn) {
-  // examples/genomes/cpg_biped14_welded_stop_go.textproto: the welded 20-minute walker evolved
-  // on with the stop in every evaluation (cpg_biped14_welded_endurance.textproto, 24 s,
+  // examples/cpg/genomes/pd_welded_stop_go.textproto: the welded 20-minute walker evolved
+  // on with the stop in every evaluation (examples/cpg/pd_welded_endurance.textproto, 24 s,
   // schedule "8 stop; 12 go"), where its seed falls 2.5 s after the go.
   auto s = walker_job(24);
   set_param(s, "joints.weld_held", "true");
   set_param(s, "modulation.schedules", "[\"8 stop; 12 go\"]");
   const auto problem = builtin_problems().make(s);
-  const auto walker = genome_file("genomes/cpg_biped14_welded_stop_go.textproto");
+  const auto walker = genome_file("cpg/genomes/pd_welded_stop_go.textproto");
   const auto e = problem->evaluate(walker, 1);
   EXPECT_NEAR(e.fitness, 2.4279331951462733, 1e-6);
   EXPECT_EQ(e.measures.at("fell"), 0.0);
   EXPECT_GT(e.measures.at("single_support"), 0.4);  // a walk
-  const auto seed = problem->evaluate(genome_file("genomes/cpg_biped14_welded_20min.textproto"), 1);
+  const auto seed = problem->evaluate(genome_file("cpg/genomes/pd_welded_20min.textproto"), 1);
   EXPECT_EQ(seed.measures.at("fell"), 1.0);
   EXPECT_LT(seed.measures.at("time"), 16.0);
   expect_stop_and_go(*problem, walker, "welded_stop_go_walker");
 }
 
 TEST(CpgBiped14, TheWeldedWorldsSlowWalkerSwitchesToTheTwentyMinuteWalker) {
-  // examples/genomes/cpg_biped14_welded_switch_slow.textproto: seed 3's welded 20-minute walker
+  // examples/cpg/genomes/pd_welded_switch_slow.textproto: seed 3's welded 20-minute walker
   // (0.09 m/s) evolved on with a switch at 10 s to seed 2's (the bias lowered to 0.8 and
-  // ramped back over 2 s) in every evaluation (cpg_biped14_welded_endurance.textproto, 24 s).
+  // ramped back over 2 s) in every evaluation (examples/cpg/pd_welded_endurance.textproto, 24 s).
   auto s = walker_job(24);
   set_param(s, "joints.weld_held", "true");
   set_param(s, "modulation.schedules", "[\"10 switch\"]");
-  set_param(s, "modulation.switch_genome", "\"" + std::string(find_data_file("genomes/cpg_biped14_welded_20min.textproto", "genome file")) + "\"");
+  set_param(s, "modulation.switch_genome", "\"" + std::string(find_data_file("cpg/genomes/pd_welded_20min.textproto", "genome file")) + "\"");
   set_param(s, "modulation.switch_bias", "0.8");
-  const auto slow = genome_file("genomes/cpg_biped14_welded_switch_slow.textproto");
+  const auto slow = genome_file("cpg/genomes/pd_welded_switch_slow.textproto");
   EXPECT_NEAR(builtin_problems().make(s)->evaluate(slow, 1).fitness, 2.7355842411181466, 1e-6);
   set_param(s, "max_time", "40");
   const auto dir = replay_dir("welded_switch_walker");
@@ -209,10 +209,10 @@ TEST(CpgBiped14, TheWeldedWorldsSlowWalkerSwitchesToTheTwentyMinuteWalker) {
 }
 
 TEST(CpgBiped14, TheBiasSetsTheWalkersSpeedAtRunTime) {
-  // examples/genomes/cpg_biped14_exact_bias_speed.textproto: evolved on the mean of four walks.
+  // examples/cpg/genomes/pd_exact_bias_speed.textproto: evolved on the mean of four walks.
   auto s = walker_job(40);
   set_param(s, "modulation.schedules", "[\"0 bias=1\", \"0 bias=0.9\", \"0 bias=1.1\", \"0 time=1.1\"]");
-  const auto walker = genome_file("genomes/cpg_biped14_exact_bias_speed.textproto");
+  const auto walker = genome_file("cpg/genomes/pd_exact_bias_speed.textproto");
   const auto e = builtin_problems().make(s)->evaluate(walker, 1);
   EXPECT_NEAR(e.fitness, 5.9509741488053143, 1e-6);
   EXPECT_EQ(e.measures.at("schedule_falls"), 1.0);  // the time-constant walk falls
@@ -237,13 +237,13 @@ TEST(CpgBiped14, TheBiasSetsTheWalkersSpeedAtRunTime) {
 }
 
 TEST(CpgBiped14, ASlowWalkerSwitchesToAFastNetworkAndWalksOnWithoutAFall) {
-  // examples/genomes/cpg_biped14_exact_switch_slow.textproto's job: the exact job, 24 s, a switch
+  // examples/cpg/genomes/pd_exact_switch_slow.textproto's job: the exact job, 24 s, a switch
   // at 10 s to the stop-and-go walker with the bias lowered to 0.8 and ramped back over 2 s.
   auto s = exact_job(24);
   set_param(s, "fitness.single_support_target", "0.4");
   set_param(s, "modulation.schedules", "[\"10 switch\"]");
-  set_param(s, "modulation.switch_genome", "\"" + std::string(find_data_file("genomes/cpg_biped14_exact_stop_go.textproto", "genome file")) + "\"");
-  const auto slow = genome_file("genomes/cpg_biped14_exact_switch_slow.textproto");
+  set_param(s, "modulation.switch_genome", "\"" + std::string(find_data_file("cpg/genomes/pd_exact_stop_go.textproto", "genome file")) + "\"");
+  const auto slow = genome_file("cpg/genomes/pd_exact_switch_slow.textproto");
   const auto e = builtin_problems().make(s)->evaluate(slow, 1);
   EXPECT_NEAR(e.fitness, 2.9356130101616071, 1e-6);
   EXPECT_EQ(e.measures.at("fell"), 0.0);

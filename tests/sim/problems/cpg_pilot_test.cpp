@@ -149,7 +149,7 @@ TEST(CpgSignal, AHalfCentreFitsASineOfItsOwnPeriodFarBetterThanSilence) {
 
 TEST(CpgSignal, TheShippedTargetsLoadNormalised) {
   for (const std::string name : {"hip", "knee", "ankle", "sawtooth", "spikes"}) {
-    const auto signal = detail::TargetSignal::load("signals/" + name + ".signal");
+    const auto signal = detail::TargetSignal::load("cpg/signals/" + name + ".signal");
     EXPECT_EQ(signal.cycle_seconds(), 1.0) << name;
     double lo = 1e9, hi = -1e9;
     for (int k = 0; k < 1000; ++k) {
@@ -159,7 +159,7 @@ TEST(CpgSignal, TheShippedTargetsLoadNormalised) {
     EXPECT_NEAR(lo, -1.0, 1e-9) << name;
     EXPECT_NEAR(hi, 1.0, 1e-9) << name;
   }
-  const auto knee = detail::TargetSignal::load("signals/knee.signal");
+  const auto knee = detail::TargetSignal::load("cpg/signals/knee.signal");
   EXPECT_EQ(knee.raw_max(), 62.0);  // peak swing flexion at 75 %
   EXPECT_NEAR(knee.at(0.75), 1.0, 1e-12);
   EXPECT_NEAR(knee.at(1.75), 1.0, 1e-12);  // periodic

@@ -1,5 +1,5 @@
 #pragma once
-// The genome of a BestIndividual text proto among the data files (examples/genomes/...), for
+// The genome of a BestIndividual text proto among the data files (examples/<paper>/genomes/...), for
 // tests that pin an evolved gait.
 #include <gtest/gtest.h>
 

@@ -119,10 +119,10 @@ TEST(LgpBiped12, InServoUnitsTheStartStateIsTheCentreSoAHoldingProgramStandsStil
 }
 
 TEST(LgpBiped12, TheWOnePointFiveBestCreepsForwardInATwoStateCycleWithoutAFall) {
-  // examples/genomes/lgp_biped12_w15_creep.textproto, from examples/lgp_biped12_w15.textproto:
+  // examples/lgp-bipeds/genomes/biped12_w15_creep.textproto, from examples/lgp-bipeds/biped12_w15.textproto:
   // 7 effective instructions of 41.
   const auto problem = make("lgp.biped12", "w: 1.5");
-  const Evaluation e = problem->evaluate(genome_file("genomes/lgp_biped12_w15_creep.textproto"), 1);
+  const Evaluation e = problem->evaluate(genome_file("lgp-bipeds/genomes/biped12_w15_creep.textproto"), 1);
   EXPECT_NEAR(e.fitness, 0.98533287574244377, 1e-9);
   EXPECT_EQ(measure(e, "fell"), 0.0);
   EXPECT_NEAR(measure(e, "time"), 20.0, 1e-6);
@@ -133,7 +133,7 @@ TEST(LgpBiped12, TheWOnePointFiveBestCreepsForwardInATwoStateCycleWithoutAFall) 
               1.5 * (1.0 - measure(e, "head_height_start") / measure(e, "head_height")) + 2.0 * measure(e, "distance"),
               1e-9);
   // Paper II's W = 10 ranks it lower for the 7 % it crouches: 0.36.
-  const Evaluation w10 = make("lgp.biped12")->evaluate(genome_file("genomes/lgp_biped12_w15_creep.textproto"), 1);
+  const Evaluation w10 = make("lgp.biped12")->evaluate(genome_file("lgp-bipeds/genomes/biped12_w15_creep.textproto"), 1);
   EXPECT_NEAR(w10.fitness,
               10.0 * (1.0 - measure(e, "head_height_start") / measure(e, "head_height")) + 2.0 * measure(e, "distance"),
               1e-9);

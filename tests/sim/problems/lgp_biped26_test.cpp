@@ -139,9 +139,9 @@ TEST(LgpBiped26, WeldJointsWeldsTheUpperBodyAndLeavesTheLegsServoHeld) {
 }
 
 TEST(LgpBiped26, StepShareKeepsOnlyTheTravelMadeInSwingsSoASlideScoresNothing) {
-  // examples/genomes/lgp_biped26_hips_welded_slide.textproto drags its feet 0.93 m forward
+  // examples/lgp-bipeds/genomes/hips_stage1_slide.textproto drags its feet 0.93 m forward
   // without lifting either of them, then stands.
-  const proto::Genome slide = genome_file("genomes/lgp_biped26_hips_welded_slide.textproto");
+  const proto::Genome slide = genome_file("lgp-bipeds/genomes/hips_stage1_slide.textproto");
   const Evaluation e = builtin_problems().make(hips_welded())->evaluate(slide, 1);
   EXPECT_NEAR(e.fitness, 5295.667290723477, 1e-6);
   EXPECT_EQ(measure(e, "fell"), 0.0);
@@ -156,8 +156,8 @@ TEST(LgpBiped26, StepShareKeepsOnlyTheTravelMadeInSwingsSoASlideScoresNothing) {
 }
 
 TEST(LgpBiped26, TheHipsWeldedBestTakesNineFootstepsUprightAndStands) {
-  // examples/genomes/lgp_biped26_hips_welded_steps.textproto under its job's rules.
-  const proto::Genome steps = genome_file("genomes/lgp_biped26_hips_welded_steps.textproto");
+  // examples/lgp-bipeds/genomes/hips_stage1_steps.textproto under its job's rules.
+  const proto::Genome steps = genome_file("lgp-bipeds/genomes/hips_stage1_steps.textproto");
   const auto problem = builtin_problems().make(hips_welded("step_share: 1 stop { coast: true }"));
   const Evaluation e = problem->evaluate(steps, 1);
   EXPECT_NEAR(e.fitness, 1941.4400531684309, 1e-6);
@@ -183,8 +183,8 @@ TEST(LgpBiped26, TheHipsWeldedBestTakesNineFootstepsUprightAndStands) {
 }
 
 TEST(LgpBiped26, ThePhaseTwoBestWalksThirtyThreeFootstepsBeforeItSinks) {
-  // examples/genomes/lgp_biped26_hips_welded_phase2_walk.textproto under its job's rules.
-  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_phase2_walk.textproto");
+  // examples/lgp-bipeds/genomes/hips_stage2_walk.textproto under its job's rules.
+  const proto::Genome walk = genome_file("lgp-bipeds/genomes/hips_stage2_walk.textproto");
   const auto rules = hips_welded("step_share: 1 stop { coast: true stall_progress: 0.05 }");
   const Evaluation e = builtin_problems().make(rules)->evaluate(walk, 1);
   EXPECT_NEAR(e.fitness, 2105.6582973314016, 1e-6);
@@ -246,9 +246,9 @@ TEST(LgpBiped26, AMirroredControllerMovesTheLegsAsMirrorImagesOfEachOther) {
 }
 
 TEST(LgpBiped26, TheMirroredBestWalksTheThirtySixSecondsButCurvesBack) {
-  // examples/genomes/lgp_biped26_hips_welded_mirror_walk.textproto under its job's rules
-  // (examples/lgp_biped26_hips_welded_mirror.textproto).
-  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_mirror_walk.textproto");
+  // examples/lgp-bipeds/genomes/mirror_stage1_walk.textproto under its job's rules
+  // (examples/lgp-bipeds/mirror_stage1_welded.textproto).
+  const proto::Genome walk = genome_file("lgp-bipeds/genomes/mirror_stage1_walk.textproto");
   const Evaluation e =
       builtin_problems().make(hips_welded("step_share: 1 stop { coast: true } mirror: true"))->evaluate(walk, 1);
   EXPECT_NEAR(e.fitness, 7457.0356223905255, 1e-6);
@@ -270,9 +270,9 @@ TEST(LgpBiped26, TheMirroredBestWalksTheThirtySixSecondsButCurvesBack) {
 }
 
 TEST(LgpBiped26, TheMirroredPhaseTwoBestWalksThreePointFourMetresNearTheLine) {
-  // examples/genomes/lgp_biped26_hips_welded_mirror_phase2_walk.textproto under its job's
-  // rules (examples/lgp_biped26_hips_welded_mirror_phase2.textproto).
-  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_mirror_phase2_walk.textproto");
+  // examples/lgp-bipeds/genomes/mirror_stage2_stall_walk.textproto under its job's
+  // rules (examples/lgp-bipeds/mirror_stage2_stall.textproto).
+  const proto::Genome walk = genome_file("lgp-bipeds/genomes/mirror_stage2_stall_walk.textproto");
   proto::ProblemSpec rules =
       hips_welded("step_share: 1 stop { coast: true stall_progress: 0.05 heading: 60 } mirror: true");
   const Evaluation e = builtin_problems().make(rules)->evaluate(walk, 1);
@@ -293,7 +293,7 @@ TEST(LgpBiped26, TheMirroredPhaseTwoBestWalksThreePointFourMetresNearTheLine) {
   EXPECT_NEAR(measure(on, "distance"), 3.581, 1e-3);
 }
 
-// The mirrored jobs' problem (examples/lgp_biped26_*mirror*.textproto): the hips alone driven,
+// The mirrored jobs' problem (examples/lgp-bipeds/mirror_stage*.textproto): the hips alone driven,
 // EXACT, mirror, step_share, stop.coast, stop.stall_progress 0.05 and stop.heading `heading`; the
 // other DOFs welded (kLegs, weld_held), the upper body welded and the legs servo-held
 // (kUpper, joints.welded kUpperBody) or every one servo-held (kNone).
@@ -318,9 +318,9 @@ proto::ProblemSpec run_on(proto::ProblemSpec spec) {
 }
 
 TEST(LgpBiped26, TheMirroredHeading45BestWalksTheThirtySixSecondsNearTheLine) {
-  // examples/genomes/lgp_biped26_hips_welded_mirror_phase2_heading45_walk.textproto under its
-  // job's rules (examples/lgp_biped26_hips_welded_mirror_phase2_heading45.textproto).
-  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_mirror_phase2_heading45_walk.textproto");
+  // examples/lgp-bipeds/genomes/mirror_stage2_heading45_walk.textproto under its
+  // job's rules (examples/lgp-bipeds/mirror_stage2_heading45.textproto).
+  const proto::Genome walk = genome_file("lgp-bipeds/genomes/mirror_stage2_heading45_walk.textproto");
   const Evaluation e = builtin_problems().make(mirrored(Welds::kLegs, 45))->evaluate(walk, 1);
   EXPECT_NEAR(e.fitness, 4862.5287903567978, 1e-6);
   EXPECT_EQ(measure(e, "end"), 1.0);  // the whole 36 s
@@ -338,9 +338,9 @@ TEST(LgpBiped26, TheMirroredHeading45BestWalksTheThirtySixSecondsNearTheLine) {
 }
 
 TEST(LgpBiped26, TheServoHeldLegsBestWalksTheThirtySixSecondsUpright) {
-  // examples/genomes/lgp_biped26_legs_mirror_phase3_walk.textproto under its job's rules
-  // (examples/lgp_biped26_legs_mirror_phase3.textproto): knees, ankles and toes servo-held.
-  const proto::Genome walk = genome_file("genomes/lgp_biped26_legs_mirror_phase3_walk.textproto");
+  // examples/lgp-bipeds/genomes/mirror_stage3_walk.textproto under its job's rules
+  // (examples/lgp-bipeds/mirror_stage3_legs_held.textproto): knees, ankles and toes servo-held.
+  const proto::Genome walk = genome_file("lgp-bipeds/genomes/mirror_stage3_walk.textproto");
   const proto::ProblemSpec spec = mirrored(Welds::kUpper, 45);
   const Evaluation e = builtin_problems().make(spec)->evaluate(walk, 1);
   EXPECT_NEAR(e.fitness, 3143.9586726895177, 1e-6);
@@ -365,9 +365,9 @@ TEST(LgpBiped26, TheServoHeldLegsBestWalksTheThirtySixSecondsUpright) {
 }
 
 TEST(LgpBiped26, ThePaperIIIRobotsMirroredBestWalksTheThirtySixSecondsUpright) {
-  // examples/genomes/lgp_biped26_hips_mirror_phase4_walk.textproto under its job's rules
-  // (examples/lgp_biped26_hips_mirror_phase4.textproto): every joint but the hips servo-held.
-  const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_mirror_phase4_walk.textproto");
+  // examples/lgp-bipeds/genomes/mirror_stage4_walk.textproto under its job's rules
+  // (examples/lgp-bipeds/mirror_stage4_robot.textproto): every joint but the hips servo-held.
+  const proto::Genome walk = genome_file("lgp-bipeds/genomes/mirror_stage4_walk.textproto");
   const proto::ProblemSpec spec = mirrored(Welds::kNone, 45);
   const auto problem = builtin_problems().make(spec);
   const auto& settings = dynamic_cast<const detail::LgpBipedProblem&>(*problem).settings();

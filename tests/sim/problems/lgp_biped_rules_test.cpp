@@ -54,9 +54,9 @@ TEST(LgpBiped26, TheEnergyBudgetEndsARunThatMovesEveryJoint) {
 }
 
 TEST(LgpBiped26, ARigidRobotTravellingIsMeasuredAsCoastAndCoastStopEndsTheRun) {
-  // examples/genomes/lgp_biped26_hips_welded_spin.textproto stalls both hips from 8 s on and
+  // examples/lgp-bipeds/genomes/hips_stage1_spin.textproto stalls both hips from 8 s on and
   // spins on its feet: the contact solution's artefact, 1.6 m of coast_travel.
-  const proto::Genome spin = genome_file("genomes/lgp_biped26_hips_welded_spin.textproto");
+  const proto::Genome spin = genome_file("lgp-bipeds/genomes/hips_stage1_spin.textproto");
   const Evaluation e = builtin_problems().make(hips_welded("step_share: 1"))->evaluate(spin, 1);
   EXPECT_NEAR(e.fitness, 2491.0240103038591, 1e-6);
   EXPECT_EQ(measure(e, "end"), 1.0);
@@ -68,7 +68,7 @@ TEST(LgpBiped26, ARigidRobotTravellingIsMeasuredAsCoastAndCoastStopEndsTheRun) {
   EXPECT_LT(stopped.fitness, 0.15 * e.fitness);
   EXPECT_LT(measure(stopped, "coast_travel"), 0.05);
   // The slide moves its hips all along (coast_travel under 2 mm), so stop.coast leaves it be.
-  const proto::Genome slide = genome_file("genomes/lgp_biped26_hips_welded_slide.textproto");
+  const proto::Genome slide = genome_file("lgp-bipeds/genomes/hips_stage1_slide.textproto");
   const Evaluation s = builtin_problems().make(hips_welded("stop { coast: true }"))->evaluate(slide, 1);
   EXPECT_NEAR(s.fitness, 5295.667290723477, 1e-6);
   EXPECT_LT(measure(s, "coast_travel"), 0.002);
@@ -80,10 +80,10 @@ TEST(LgpBiped26, ARigidRobotTravellingIsMeasuredAsCoastAndCoastStopEndsTheRun) {
   EXPECT_LT(measure(held, "coast_travel"), 1e-3);
 }
 
-// The 26 s walk (examples/genomes/lgp_biped26_hips_welded_phase2_walk.textproto) evaluated
+// The 26 s walk (examples/lgp-bipeds/genomes/hips_stage2_walk.textproto) evaluated
 // under its phase-2 rules plus `extra`.
 Evaluation walk_with(const std::string& extra) {
-  static const proto::Genome walk = genome_file("genomes/lgp_biped26_hips_welded_phase2_walk.textproto");
+  static const proto::Genome walk = genome_file("lgp-bipeds/genomes/hips_stage2_walk.textproto");
   proto::ProblemSpec spec = hips_welded("step_share: 1 stop { coast: true stall_progress: 0.05 }");
   add_params(spec, extra);
   return builtin_problems().make(spec)->evaluate(walk, 1);
@@ -224,7 +224,7 @@ TEST(LgpBiped26, RandomProgramsNeverCrashAndEvaluateTheSameForEverySeed) {
   }
 }
 
-// examples/lgp_biped12_crouch.textproto's problem: knees 90 degrees, hips and ankles -45.
+// examples/lgp-bipeds/biped12_crouch.textproto's problem: knees 90 degrees, hips and ankles -45.
 proto::ProblemSpec crouched(const std::string& params = "") {
   proto::ProblemSpec spec = typed_spec(
       "lgp.biped12",
@@ -304,15 +304,15 @@ TEST(LgpBiped12, RestStopEndsAHeldPoseEarlyWithTheFitnessOfTheFullRun) {
   EXPECT_NEAR(stopped.fitness, full.fitness, 1e-6);
   // A cycle of two states never rests: the creep runs its 20 s with the same fitness.
   const Evaluation creep = make("lgp.biped12", "w: 1.5 rest_stop: true")
-                               ->evaluate(genome_file("genomes/lgp_biped12_w15_creep.textproto"), 1);
+                               ->evaluate(genome_file("lgp-bipeds/genomes/biped12_w15_creep.textproto"), 1);
   EXPECT_EQ(measure(creep, "end"), 1.0);
   EXPECT_NEAR(creep.fitness, 0.98533287574244377, 1e-9);
 }
 
 TEST(LgpBiped12, TheCrouchedWorldsBestStandsUpAndWalksPastSuccessfulLocomotion) {
-  // examples/genomes/lgp_biped12_crouch_walk.textproto, from
-  // examples/lgp_biped12_crouch.textproto (seed 2, 20 980 evaluations).
-  const proto::Genome walk = genome_file("genomes/lgp_biped12_crouch_walk.textproto");
+  // examples/lgp-bipeds/genomes/biped12_crouch_walk.textproto, from
+  // examples/lgp-bipeds/biped12_crouch.textproto (seed 2, 20 980 evaluations).
+  const proto::Genome walk = genome_file("lgp-bipeds/genomes/biped12_crouch_walk.textproto");
   const auto problem =
       builtin_problems().make(crouched("synchronised_moves: true servo_zero: 0 rest_stop: true"));
   const Evaluation e = problem->evaluate(walk, 1);
@@ -348,7 +348,7 @@ TEST(LgpBiped12, BadStartPosesAreRejectedNamingTheField) {
     }
   };
   const proto::ProblemSpec plain = crouched();
-  rejects(plain, "key: \"tail\" value: 3", "angles[\"tail\"]: not a DOF of models/biped12.model");
+  rejects(plain, "key: \"tail\" value: 3", "angles[\"tail\"]: not a DOF of lgp-bipeds/models/biped12.model");
   rejects(plain, "key: \"left_knee\" value: 150", "limits");  // the knee bends -5..130 degrees
   rejects(plain, "key: \"left_knee\" value: nan", "limits");
   // A pose reached too fast to hold: the robot falls while it settles.

@@ -46,7 +46,7 @@ inline double measure(const Evaluation& e, const std::string& key) {
 }
 
 inline proto::ProblemSpec hips_welded(const std::string& params = "") {
-  // examples/lgp_biped26_hips_welded.textproto's problem without its rules (step_share,
+  // examples/lgp-bipeds/hips_stage1_welded.textproto's problem without its rules (step_share,
   // stop.coast), which the tests add where they need them.
   proto::ProblemSpec spec = typed_spec(
       "lgp.biped26",

@@ -152,7 +152,7 @@ TEST(ArticulatedModel, WholeModelErrorsSayWhatIsMissing) {
 }
 
 TEST(ArticulatedModel, LoadFindsModelFilesAmongTheDataFiles) {
-  const ArticulatedModel model = load_articulated_model("models/biped12.model");
+  const ArticulatedModel model = load_articulated_model("lgp-bipeds/models/biped12.model");
   EXPECT_EQ(model.name, "biped12");
   try {
     load_articulated_model("models/no_such.model");

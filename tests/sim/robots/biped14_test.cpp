@@ -18,7 +18,7 @@ namespace {
 
 const ArticulatedModel& model() {
   static const ArticulatedModel m =
-      load_articulated_model(std::string(EVO_TEST_SOURCE_DIR) + "/examples/models/biped14.model");
+      load_articulated_model(std::string(EVO_TEST_SOURCE_DIR) + "/examples/cpg/models/biped14.model");
   return m;
 }
 

@@ -10,7 +10,7 @@ namespace evo::sim {
 namespace {
 
 inline ArticulatedModel load(const std::string& name) {
-  return load_articulated_model(std::string(EVO_TEST_SOURCE_DIR) + "/examples/models/" + name);
+  return load_articulated_model(std::string(EVO_TEST_SOURCE_DIR) + "/examples/lgp-bipeds/models/" + name);
 }
 
 inline int steps_for(const WorldConfig& config, double seconds) {

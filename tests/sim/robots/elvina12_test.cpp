@@ -25,7 +25,7 @@ detail::GaitWalkSettings walk_settings(int cycles) {
 }
 
 detail::GaitWalkResult walk(const std::vector<std::int64_t>& genes, int cycles) {
-  const ArticulatedModel model = load_articulated_model("models/elvina12.model");
+  const ArticulatedModel model = load_articulated_model("gaits/models/elvina12.model");
   const ServoMapping mapping = elvina12::servo_mapping(model);
   const auto timing = elvina12::state_timing(genes);
   GaitTiming board;
@@ -37,7 +37,7 @@ detail::GaitWalkResult walk(const std::vector<std::int64_t>& genes, int cycles) 
 }
 
 TEST(Elvina12, ModelIsThePaperSizedTwelveServoRobot) {
-  const ArticulatedModel model = load_articulated_model("models/elvina12.model");
+  const ArticulatedModel model = load_articulated_model("gaits/models/elvina12.model");
   EXPECT_EQ(model.num_dofs(), 12u);
   EXPECT_NEAR(model.height(), elvina12::kPaper1Height, 1e-9);
   EXPECT_NEAR(model.total_mass(), elvina12::kPaper1Mass, 0.02);
@@ -64,7 +64,7 @@ TEST(Elvina12, HandCodedGenesFollowPaper1Layout) {
 }
 
 TEST(Elvina12, ServoCentresMapToTheStartPoseExceptTheOffsetKnees) {
-  const ArticulatedModel model = load_articulated_model("models/elvina12.model");
+  const ArticulatedModel model = load_articulated_model("gaits/models/elvina12.model");
   const ServoMapping mapping = elvina12::servo_mapping(model);
   std::vector<double> values(12, 128.0);
   values[4] = 240;

@@ -30,7 +30,7 @@ detail::GaitWalkSettings default_settings() {
 }
 
 TEST(Kondo17, ModelIsThePaperSizedSeventeenServoRobot) {
-  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ArticulatedModel model = load_articulated_model("gaits/models/kondo17.model");
   EXPECT_EQ(model.num_dofs(), 17u);
   EXPECT_NEAR(model.height(), kondo17::kPaper7Height, 1e-9);
   EXPECT_NEAR(model.total_mass(), 1.18, 0.01);
@@ -41,7 +41,7 @@ TEST(Kondo17, ModelIsThePaperSizedSeventeenServoRobot) {
 }
 
 TEST(Kondo17, ServoZerosMapToTheStartPoseAndOneUnitIsOneDegree) {
-  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ArticulatedModel model = load_articulated_model("gaits/models/kondo17.model");
   const ServoMapping mapping = kondo17::servo_mapping(model);
   ASSERT_EQ(mapping.servos(), 17u);
   std::vector<double> values(17);
@@ -68,7 +68,7 @@ TEST(Kondo17, ServoZerosMapToTheStartPoseAndOneUnitIsOneDegree) {
 }
 
 TEST(GaitPlayback, StartStepThenCyclicStatesTimedByTheRampOfTheStateLeft) {
-  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ArticulatedModel model = load_articulated_model("gaits/models/kondo17.model");
   const ServoMapping mapping = kondo17::servo_mapping(model);
   GaitTiming timing;
   timing.ramp_base = 0.1;
@@ -92,7 +92,7 @@ TEST(GaitPlayback, StartStepThenCyclicStatesTimedByTheRampOfTheStateLeft) {
 TEST(Kondo17, ARobotRestoredIntoAFreshWorldStepsAsTheCopyItWasSavedFrom) {
   // The standard gait's set values for 3 s, a save and restore, then 1 s more: the robot
   // restored into a fresh BipedData and the one restored into itself step bit for bit alike.
-  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ArticulatedModel model = load_articulated_model("gaits/models/kondo17.model");
   const ServoMapping mapping = kondo17::servo_mapping(model);
   const detail::GaitWalkSettings settings = default_settings();
   GaitPlayback playback(kondo17::standard_gait(), mapping, settings.timing);
@@ -134,7 +134,7 @@ TEST(Kondo17, ARobotRestoredIntoAFreshWorldStepsAsTheCopyItWasSavedFrom) {
 }
 
 TEST(Kondo17, StandsStillWithNoCommands) {
-  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ArticulatedModel model = load_articulated_model("gaits/models/kondo17.model");
   BipedData data(model, biped_world_config(0.01, StepMethod::kStandard));
   const dReal* start = dBodyGetPosition(data.body(model.torso_link));
   const double x0 = start[0];
@@ -147,7 +147,7 @@ TEST(Kondo17, StandsStillWithNoCommands) {
 }
 
 TEST(Kondo17, StandardGaitWalksForwardWithoutFalling) {
-  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ArticulatedModel model = load_articulated_model("gaits/models/kondo17.model");
   const ServoMapping mapping = kondo17::servo_mapping(model);
   const detail::GaitWalkResult walk =
       detail::walk_gait(model, mapping, kondo17::standard_gait(), default_settings(), 0);
@@ -166,7 +166,7 @@ TEST(Kondo17, LazyMotorBoundsTakeTheStepsOfBoundingEveryMotor) {
   // gait.kondo17's stepping (20 ms, gain 50 /s): the standard gait saturates servos in some
   // steps, so both paths of BipedOptions::lazy_motor_bounds run: free motors, and steps
   // taken again with a motor bounded.
-  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ArticulatedModel model = load_articulated_model("gaits/models/kondo17.model");
   const ServoMapping mapping = kondo17::servo_mapping(model);
   detail::GaitWalkSettings settings = default_settings();
   std::vector<std::vector<double>> paths[2];
@@ -206,7 +206,7 @@ TEST(Kondo17, LazyMotorBoundsDriveAJointIntoItsStopAsBoundedMotorsDo) {
   // Both arms driven at full speed into their stops for 2 s: at a stop a motor stays bounded
   // (ODE then applies its limit as a torque of its own; an unbounded one there would blow the
   // world up), so the lazy and the bounded robot move alike.
-  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ArticulatedModel model = load_articulated_model("gaits/models/kondo17.model");
   const int elbow = model.find_dof("left_elbow");
   const int shoulder = model.find_dof("right_shoulder_pitch");
   std::vector<int> directions(model.num_dofs(), 0);
@@ -236,7 +236,7 @@ TEST(Kondo17, LazyMotorBoundsDriveAJointIntoItsStopAsBoundedMotorsDo) {
 TEST(Kondo17, StandardGaitWithFastestRampsFalls) {
   // Paper VII §IV: reducing the ramps of the SG alone "was shown to lead to a highly
   // unstable gait".
-  const ArticulatedModel model = load_articulated_model("models/kondo17.model");
+  const ArticulatedModel model = load_articulated_model("gaits/models/kondo17.model");
   const ServoMapping mapping = kondo17::servo_mapping(model);
   proto::GaitGenome fast = kondo17::standard_gait();
   for (auto& state : *fast.mutable_states()) state.set_ramp(0);
