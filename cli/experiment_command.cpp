@@ -1,6 +1,13 @@
 // evo experiment: runs each method's job `runs` times (seeds 1..runs) as `evo run` does and
 // tabulates the bests (table.md, table.csv) and the mean best against evaluations
 // (best_vs_evaluations.svg). The set file format is in cli/main.cpp's usage and docs/commands.md.
+//
+// Stages: `stage` lines form one chain, run in the order written. The first stage runs as a
+// method does; every later stage's job says in its initial_population how it is seeded
+// (clones of a best with `randomise`, or `whole_population`) and names a from_run, which the
+// set replaces, run by run, with the previous stage's run folder of the same seed
+// (OUT/PREVIOUS/seedN). So a multi-stage reproduction is one command, and a dry run
+// validates every stage without the earlier stages' folders existing.
 #include <google/protobuf/util/message_differencer.h>
 #include <spdlog/spdlog.h>
 
@@ -36,6 +43,9 @@ struct Method {
   int line{0};
   std::vector<std::pair<std::string, std::string>> overrides;  // path, value; in order
   std::vector<std::pair<std::string, std::string>> factors;    // grid axis, value label
+  // A stage after the first: the index (in ExperimentSet::methods) of the stage it is seeded
+  // from (its runs' folders replace the job's from_run, run by run); -1 for the others.
+  int seeded_by{-1};
 };
 
 struct Axis {
@@ -134,11 +144,13 @@ void expand(const Grid& grid, ExperimentSet& set) {
 //   method LABEL JOB_FILE [FIELD.PATH=VALUE ...]
 //   grid PREFIX JOB_FILE [FIELD.PATH=VALUE ...]
 //   axis NAME FIELD.PATH[,FIELD.PATH...] VALUE[,VALUE...] ...   (belongs to the last grid)
+//   stage LABEL JOB_FILE [FIELD.PATH=VALUE ...]   (each after the first seeded by the one before)
 ExperimentSet read_set(const fs::path& path) {
   std::ifstream in(path);
   if (!in) throw InvalidInput(path.string() + ": cannot read the experiment set");
   ExperimentSet set;
   std::vector<Grid> grids;
+  int last_stage = -1;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
@@ -150,6 +162,21 @@ ExperimentSet read_set(const fs::path& path) {
     if (w[0] == "method" && w.size() >= 3) {
       Method m{label_safe(w[1]), resolve_job(path, w[2]), number, parse_assignments(w, 3, where), {}};
       if (m.label != w[1]) throw InvalidInput(where + ": label '" + w[1] + "' may hold only A-Z a-z 0-9 _ . -");
+      set.methods.push_back(std::move(m));
+    } else if (w[0] == "stage" && w.size() >= 3) {
+      Method m{label_safe(w[1]), resolve_job(path, w[2]), number, parse_assignments(w, 3, where), {}};
+      if (m.label != w[1]) throw InvalidInput(where + ": label '" + w[1] + "' may hold only A-Z a-z 0-9 _ . -");
+      m.seeded_by = last_stage;
+      if (m.seeded_by >= 0) {
+        for (const auto& [field, value] : m.overrides) {
+          if (field.rfind("initial_population", 0) == 0) {
+            throw InvalidInput(where + ": stage " + m.label + ": " + field +
+                               " is set by the stage chain (from the previous stage's run "
+                               "folder); change the seeding in the job file");
+          }
+        }
+      }
+      last_stage = static_cast<int>(set.methods.size());
       set.methods.push_back(std::move(m));
     } else if (w[0] == "grid" && w.size() >= 3) {
       if (label_safe(w[1]) != w[1]) throw InvalidInput(where + ": prefix '" + w[1] + "' may hold only A-Z a-z 0-9 _ . -");
@@ -182,13 +209,13 @@ ExperimentSet read_set(const fs::path& path) {
       set.budget = static_cast<std::uint64_t>(parse_count(w[1], where, 1, 2'000'000'000));
     } else {
       throw InvalidInput(where +
-                         ": expected 'method LABEL JOB_FILE [PATH=VALUE ...]', 'grid PREFIX "
-                         "JOB_FILE [PATH=VALUE ...]', 'axis NAME PATH VALUE ...', 'set PATH "
-                         "VALUE', 'runs N' or 'budget N'");
+                         ": expected 'method LABEL JOB_FILE [PATH=VALUE ...]', 'stage LABEL "
+                         "JOB_FILE [PATH=VALUE ...]', 'grid PREFIX JOB_FILE [PATH=VALUE ...]', "
+                         "'axis NAME PATH VALUE ...', 'set PATH VALUE', 'runs N' or 'budget N'");
     }
   }
   for (const Grid& grid : grids) expand(grid, set);
-  if (set.methods.empty()) throw InvalidInput(path.string() + ": no 'method' or 'grid' line");
+  if (set.methods.empty()) throw InvalidInput(path.string() + ": no 'method', 'stage' or 'grid' line");
   for (std::size_t i = 0; i < set.methods.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (set.methods[i].label == set.methods[j].label) {
@@ -453,10 +480,28 @@ int experiment_command(int argc, char** argv) {
   const fs::path out = args.value_or("out", "experiments/" + set_path.stem().string());
   // Load every job first: a bad file or override fails before any run starts.
   std::vector<coordinator::LoadedJob> jobs;
+  std::vector<proto::InitialPopulationSpec> seeds;  // a later stage's, as its job gives it
   for (const Method& m : set.methods) {
     const std::string where = set_path.string() + ":" + std::to_string(m.line);
     if (!fs::exists(m.job_path)) throw InvalidInput(where + ": job file " + m.job_path + " not found");
-    coordinator::LoadedJob job = coordinator::load_job(m.job_path, sim::process_problems());
+    // A later stage's seed comes from the previous stage's runs: validate the job without it
+    // and keep its initial_population for the runs.
+    proto::InitialPopulationSpec seed;
+    const coordinator::JobEdit take_seed = [&](proto::JobSpec& spec) {
+      if (!spec.initial_population().from_run().empty() && spec.initial_population().genome_file().empty()) {
+        seed = spec.initial_population();
+        spec.clear_initial_population();
+      }
+    };
+    coordinator::LoadedJob job = coordinator::load_job(
+        m.job_path, sim::process_problems(), m.seeded_by >= 0 ? take_seed : coordinator::JobEdit{});
+    if (m.seeded_by >= 0 && seed.from_run().empty()) {
+      throw InvalidInput(where + ": stage " + m.label + ": " + m.job_path +
+                         " has no initial_population.from_run: a stage after the first says in "
+                         "its job how the previous stage (" + set.methods[m.seeded_by].label +
+                         ") seeds it (from_run with whole_population, or with randomise)");
+    }
+    seeds.push_back(seed);
     try {
       for (const auto& [field, value] : set.common) coordinator::set_job_field(job.spec, field, value);
       for (const auto& [field, value] : m.overrides) coordinator::set_job_field(job.spec, field, value);
@@ -478,9 +523,11 @@ int experiment_command(int argc, char** argv) {
   if (args.flag("dry-run")) {
     // The set is valid: list what it would run.
     for (std::size_t i = 0; i < set.methods.size(); ++i) {
-      std::printf("%s %s x %ld runs, %llu evaluations each\n", set.methods[i].label.c_str(),
+      const int from = set.methods[i].seeded_by;
+      std::printf("%s %s x %ld runs, %llu evaluations each%s\n", set.methods[i].label.c_str(),
                   jobs[i].spec.problem().name().c_str(), set.runs,
-                  static_cast<unsigned long long>(jobs[i].spec.budget().evaluations()));
+                  static_cast<unsigned long long>(jobs[i].spec.budget().evaluations()),
+                  from < 0 ? "" : (", seeded from " + set.methods[from].label + "'s runs").c_str());
     }
     return kExitOk;
   }
@@ -493,9 +540,25 @@ int experiment_command(int argc, char** argv) {
     std::vector<std::map<std::uint64_t, double>> curves;
     for (long seed = 1; seed <= set.runs; ++seed) {
       coordinator::LoadedJob job = jobs[i];
+      const std::string seed_dir = "seed" + std::to_string(seed);
+      if (const int from = set.methods[i].seeded_by; from >= 0) {
+        const fs::path previous = out / set.methods[from].label / seed_dir;
+        proto::InitialPopulationSpec& initial = *job.spec.mutable_initial_population();
+        initial = seeds[i];
+        initial.set_from_run(previous.string());
+        initial.clear_genome();
+        initial.clear_population();
+        try {
+          coordinator::resolve_initial_population(job.spec, sim::process_problems());
+          job.schema = coordinator::validate_job(job.spec, sim::process_problems());
+        } catch (const InvalidInput& error) {
+          throw InvalidInput(set_path.string() + ":" + std::to_string(set.methods[i].line) + ": stage " +
+                             result.label + ": " + error.what());
+        }
+      }
       job.spec.set_seed(static_cast<std::uint64_t>(seed));
       job.spec.set_name(job.spec.name() + "-" + result.label + "-s" + std::to_string(seed));
-      const fs::path run_dir = out / result.label / ("seed" + std::to_string(seed));
+      const fs::path run_dir = out / result.label / seed_dir;
       const RunState state = run_state(run_dir, job.spec);
       if (state == RunState::kDone) {
         spdlog::info("evo experiment: {} run {}/{} already done in {}", result.label, seed, set.runs,

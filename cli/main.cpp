@@ -70,7 +70,9 @@ const CommandHelp kCommands[] = {
         half-width) and DIR/best_vs_evaluations.svg (default DIR experiments/<SET name>).
         SET lines ('#' comments): "method LABEL JOB_FILE" (relative to the set file's
         folder if not found as given), "runs N" (default 1), "budget EVALUATIONS"
-        (overrides budget.evaluations))"}};
+        (overrides budget.evaluations); "stage LABEL JOB_FILE" lines form one chain, each
+        stage after the first seeded from the previous stage's run of the same seed (its
+        job's initial_population.from_run replaced by DIR/PREVIOUS/seedN))"}};
 
 const char* const kNotes = R"(Secure mode (any command that uses DDS): --security DIR --identity NAME, with DIR made by
 deploy/security/make-identities.sh; NAME is coordinator, workerN or monitorN, and its grant

@@ -68,3 +68,7 @@ add_dependencies(examples_e2e_test evo)
 evo_test(cli_e2e_test cli_e2e_test.cpp)
 target_link_libraries(cli_e2e_test PRIVATE evo_test_harness)
 add_dependencies(cli_e2e_test evo)
+
+evo_test(staged_experiment_e2e_test staged_experiment_e2e_test.cpp)
+target_link_libraries(staged_experiment_e2e_test PRIVATE evo_test_harness evo_proto)
+add_dependencies(staged_experiment_e2e_test evo)
