@@ -1,12 +1,15 @@
 // Every example the repository ships, checked by the built CLI as a user would: `evo validate`
 // on each job file and `evo experiment --dry-run` on each experiment set. A job that seeds
 // from an earlier stage's run folder (initial_population.from_run) cannot validate before
-// that stage has run: it is refused with exit 2, naming the field and the folder.
+// that stage has run: it is refused with exit 2, naming the field and the folder (its set
+// file's `stage` lines run it seeded from the stage before). Every example folder has a
+// README.md that names each of its job and set files.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
 #include <vector>
 
 #include "tests/support/harness.hpp"
@@ -66,6 +69,31 @@ TEST(Examples, EveryExperimentSetPassesADryRun) {
     ++checked;
   }
   EXPECT_GE(checked, 8);
+}
+
+TEST(Examples, EveryFolderHasAReadmeNamingEachOfItsJobsAndSets) {
+  const auto root = source_dir() / "examples";
+  std::set<std::filesystem::path> folders;
+  for (const auto& extension : {".textproto", ".set"}) {
+    for (const auto& file : examples(extension)) folders.insert(file.parent_path());
+  }
+  for (const char* paper : {"quickstart", "uf", "lgp-bipeds", "cpg", "gaits", "external"}) {
+    EXPECT_EQ(folders.count(root / paper), 1u) << paper;
+  }
+  int named = 0;
+  for (const auto& folder : folders) {
+    SCOPED_TRACE(folder.string());
+    const std::string readme = read_file(folder / "README.md");
+    ASSERT_FALSE(readme.empty()) << "no README.md";
+    for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+      const auto extension = entry.path().extension();
+      if (extension != ".textproto" && extension != ".set") continue;
+      EXPECT_NE(readme.find(entry.path().filename().string()), std::string::npos)
+          << "README.md does not name " << entry.path().filename().string();
+      ++named;
+    }
+  }
+  EXPECT_GE(named, 60);
 }
 
 }  // namespace
