@@ -3,12 +3,14 @@
 // from an earlier stage's run folder (initial_population.from_run) cannot validate before
 // that stage has run: it is refused with exit 2, naming the field and the folder (its set
 // file's `stage` lines run it seeded from the stage before). Every example folder has a
-// README.md that names each of its job and set files.
+// README.md that names each of its job and set files, and every paper page names existing
+// examples and a committed picture.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <regex>
 #include <set>
 #include <vector>
 
@@ -94,6 +96,41 @@ TEST(Examples, EveryFolderHasAReadmeNamingEachOfItsJobsAndSets) {
     }
   }
   EXPECT_GE(named, 60);
+}
+
+TEST(Examples, EveryPaperPageNamesExistingExamplesAndAPicture) {
+  const auto root = source_dir();
+  const std::regex path(R"(examples/[A-Za-z0-9_./-]*[A-Za-z0-9_])");
+  const std::regex picture(R"(!\[[^\]]*\]\((img/[^)]+)\))");
+  int pages = 0;
+  for (const char* page : {"uf", "lgp-bipeds", "cpg", "gaits"}) {
+    SCOPED_TRACE(page);
+    const auto file = root / "docs" / "papers" / (std::string(page) + ".md");
+    const std::string text = read_file(file);
+    ASSERT_FALSE(text.empty());
+    EXPECT_NE(text.find("\n## Headlines\n"), std::string::npos);
+    EXPECT_TRUE(std::filesystem::is_directory(root / "examples" / page));
+    int named = 0;
+    for (std::sregex_iterator it(text.begin(), text.end(), path), end; it != end; ++it) {
+      const std::string name = it->str();
+      // A glob or a brace list names several files (examples/cpg/genomes/method3_phase{1,2}...).
+      const auto after = static_cast<std::size_t>(it->position() + it->length());
+      if (after < text.size() && (text[after] == '{' || text[after] == '*')) continue;
+      EXPECT_TRUE(std::filesystem::exists(root / name)) << name;
+      ++named;
+    }
+    EXPECT_GE(named, 5);
+    int pictures = 0;
+    for (std::sregex_iterator it(text.begin(), text.end(), picture), end; it != end; ++it) {
+      const auto image = file.parent_path() / (*it)[1].str();
+      EXPECT_TRUE(std::filesystem::exists(image)) << image;
+      EXPECT_GT(read_file(image).size(), 1000u) << image;
+      ++pictures;
+    }
+    EXPECT_GE(pictures, 1);
+    ++pages;
+  }
+  EXPECT_EQ(pages, 4);
 }
 
 }  // namespace
