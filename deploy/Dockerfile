@@ -1,7 +1,7 @@
 # evo on Debian 12: one image for the coordinator, workers and monitors.
 #   docker build -f deploy/Dockerfile -t evo .        (from the repository root; see .dockerignore)
 #   docker run --rm --network host evo run            (the embedded default job, local workers)
-#   docker run --rm --network host -v "$PWD/examples:/jobs:ro" evo run /jobs/rastrigin_ring.textproto
+#   docker run --rm --network host -v "$PWD/examples/quickstart:/jobs:ro" evo run /jobs/rastrigin_ring.textproto
 # Two stages. `build` installs the Debian 12 packages of scripts/setup.sh that building evo
 # needs, builds the evo target and installs the build's runtime component (cmake/install.cmake:
 # bin/evo, its shared libraries, share/evo). The image is Debian 12 with only the shared

@@ -1,7 +1,7 @@
 # One coordinator, N workers and a monitor on one Docker host:
 #   docker compose -f deploy/compose.yaml up --build --scale worker=4
 #   EVO_JOBS=/srv/evo/jobs EVO_JOB=myjob.textproto docker compose -f deploy/compose.yaml up -d
-# The job is EVO_JOB, a file in the host folder EVO_JOBS (default: the repository's examples/;
+# The job is EVO_JOB, a file in the host folder EVO_JOBS (default: the repository's examples/quickstart/;
 # a relative path is relative to deploy/), bind-mounted read-only at /jobs. Results go to the
 # named volume "runs", one folder per job name: the coordinator's default run folder,
 # /var/lib/evo/runs/<job name>. Discovery is a star: every service lists the coordinator as
@@ -34,7 +34,7 @@ services:
     <<: *evo
     command: ["coordinator", "/jobs/${EVO_JOB:-rastrigin_ring.textproto}", "--restartable"]
     volumes:
-      - {type: bind, source: "${EVO_JOBS:-../examples}", target: /jobs, read_only: true}
+      - {type: bind, source: "${EVO_JOBS:-../examples/quickstart}", target: /jobs, read_only: true}
       - {type: volume, source: runs, target: /var/lib/evo/runs}
     restart: on-failure
     stop_grace_period: 60s   # SIGTERM: the coordinator checkpoints, then exits

@@ -1,5 +1,5 @@
 # The job files, mounted read-only at /jobs in the coordinator (coordinator.yaml). This one
-# holds examples/rastrigin_ring.textproto as it is (tests/deploy/check_deploy_files.py checks
+# holds examples/quickstart/rastrigin_ring.textproto as it is (tests/deploy/check_deploy_files.py checks
 # that and runs it). Put your own in its place, then recreate the coordinator Job:
 #   kubectl create configmap evo-jobs --from-file=path/to/myjob.textproto \
 #     --dry-run=client -o yaml | kubectl apply -f -
@@ -15,7 +15,7 @@ data:
   rastrigin_ring.textproto: |
     # Rastrigin in 10 dimensions on 4 steady-state demes in a ring, migrating asynchronously.
     # The everyday test job: fast to evaluate, with many local optima, so migration matters.
-    # Run with: evo run examples/rastrigin_ring.textproto
+    # Run with: evo run examples/quickstart/rastrigin_ring.textproto
     name: "rastrigin-ring"
 
     problem {

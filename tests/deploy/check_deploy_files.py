@@ -209,8 +209,8 @@ def check_kubernetes(deploy, image):
     check(service.get("clusterIP") == "None", "kubernetes: the coordinator Service is headless")
     job_files = objects.get(("ConfigMap", "evo-jobs"), {}).get("data", {})
     check(job_files.get("rastrigin_ring.textproto") ==
-          open(os.path.join(deploy, "..", "examples", "rastrigin_ring.textproto")).read(),
-          "kubernetes: the evo-jobs ConfigMap holds examples/rastrigin_ring.textproto as it is "
+          open(os.path.join(deploy, "..", "examples", "quickstart", "rastrigin_ring.textproto")).read(),
+          "kubernetes: the evo-jobs ConfigMap holds examples/quickstart/rastrigin_ring.textproto as it is "
           "(regenerate deploy/kubernetes/jobs.yaml from it)")
 
     pods = {}
@@ -316,7 +316,7 @@ def check_systemd(deploy, source):
                   f"{unit}: one run folder per instance (--run-dir .../%i)")
             deployment.workdir = parser.get("Service", "WorkingDirectory", fallback="/")
     deployment.jobs["/etc/evo/jobs/smoke.textproto"] = open(
-        os.path.join(source, "examples/rastrigin_ring.textproto")).read()
+        os.path.join(source, "examples/quickstart/rastrigin_ring.textproto")).read()
     env = dict(line.split("=", 1) for line in open(os.path.join(folder, "evo.env"))
                if "=" in line and not line.startswith("#"))
     check(env.get("CYCLONEDDS_URI", "").strip() == "file:///etc/evo/cyclonedds-cluster.xml",

@@ -244,7 +244,7 @@ def check_runtime_component(source, build, scratch, image):
     out = subprocess.run([installed_evo, "--version"], capture_output=True, text=True, env=env)
     check(out.returncode == 0 and "evo" in out.stdout, f"installed evo --version: {out.stdout} {out.stderr}")
     run_dir = os.path.join(scratch, "image-run")
-    out = subprocess.run([installed_evo, "run", os.path.join(source, "examples/rastrigin_ring.textproto"),
+    out = subprocess.run([installed_evo, "run", os.path.join(source, "examples/quickstart/rastrigin_ring.textproto"),
                           "--workers", "1", "--run-dir", run_dir, "--set", "budget.evaluations=400"],
                          capture_output=True, text=True, env=dict(
                              env, EVO_DDS_DOMAIN=str(dds_domain.claim(1)[0]),
