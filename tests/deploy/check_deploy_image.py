@@ -205,7 +205,12 @@ def check_runtime_component(source, build, scratch, image):
     for needed_file in ["bin/evo", "lib/libevo_proto.so", "lib/libevo_algorithms.so", "lib/libevo_sim.so",
                         "share/evo/python/evo_evaluator.py"]:
         check(needed_file in files, f"runtime component: {needed_file}")
-    for folder in ["arenas", "models", "signals"]:
+    # The data files problems look up keep their place under each paper's folder.
+    data = [os.path.join(paper, kind) for paper in sorted(os.listdir(os.path.join(source, "examples")))
+            for kind in ("arenas", "models", "signals")
+            if os.path.isdir(os.path.join(source, "examples", paper, kind))]
+    check(len(data) >= 4, f"examples/: the papers' data folders: {data}")
+    for folder in data:
         check(any(f.startswith(f"share/evo/{folder}/") for f in files), f"runtime component: share/evo/{folder}")
     sdk = [f for f in files if f.startswith(("include/", "lib/cmake/", "share/evo/examples/"))]
     check(not sdk, f"runtime component: no SDK piece (headers, CMake package, plugin sources): {sdk[:5]}")
