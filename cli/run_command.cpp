@@ -7,6 +7,7 @@
 
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -143,7 +144,8 @@ int exit_code(const proto::JobStatus& status) {
 }
 
 // The result of `evo run` and `evo coordinator`, the one thing they print on stdout: a line
-// with the state, evaluations, best and run folder, or with --json one JSON object.
+// with the state, evaluations, best (6 significant digits) and run folder, or with --json one
+// JSON object (the best exact, or null before the first evaluation).
 void print_result(const proto::JobStatus& status, const proto::JobSpec& spec,
                   const std::filesystem::path& run_dir, bool json) {
   const std::string state = proto::JobStatus::State_Name(status.state());
@@ -164,12 +166,16 @@ void print_result(const proto::JobStatus& status, const proto::JobSpec& spec,
     std::string lower = state;
     for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (reason == lower) reason.clear();  // "INTERRUPTED (interrupted)" says it twice
+    // Six significant digits, as the report shows it; --json gives the exact value.
+    char best[32];
+    std::snprintf(best, sizeof best, "%.6g", status.best());
+    const std::string best_text = std::isfinite(status.best()) ? best : "none";
     std::printf("%s: %s%s, %llu of %llu evaluations, best %s, %.1f s, run folder %s%s\n",
                 spec.name().c_str(), state.c_str(),
                 reason.empty() ? "" : (" (" + reason + ")").c_str(),
                 static_cast<unsigned long long>(status.evaluations()),
                 static_cast<unsigned long long>(spec.budget().evaluations()),
-                coordinator::format_double(status.best(), false).c_str(), status.wall_seconds(),
+                best_text.c_str(), status.wall_seconds(),
                 run_dir.string().c_str(),
                 status.state() == proto::JobStatus::INTERRUPTED ? " (--resume continues it)" : "");
   }

@@ -511,6 +511,24 @@ proto::GenomeSchema validate_job(const proto::JobSpec& spec,
   return schema;
 }
 
+// A job whose engine makes no variation is valid (a test of reuse or dispatch may want one)
+// but is rarely meant: both probabilities default to 0, so a job file that leaves them out
+// evolves nothing. Said once, when the job file is read.
+static void warn_without_variation(const proto::JobSpec& spec, const std::string& source_name) {
+  const auto& engine = spec.demes().engine();
+  const bool steady = !engine.has_generational();
+  const double crossover = steady ? engine.steady_state().crossover_probability()
+                                  : engine.generational().crossover_probability();
+  const double mutation = steady ? engine.steady_state().mutation_probability()
+                                 : engine.generational().mutation_probability();
+  if (crossover == 0.0 && mutation == 0.0) {
+    spdlog::warn("{}: demes.engine.{}: crossover_probability and mutation_probability are both 0 "
+                 "(unset): children are copies of their parents and the run evolves nothing; set "
+                 "either, e.g. crossover_probability: 0.9 mutation_probability: 1",
+                 source_name, steady ? "steady_state" : "generational");
+  }
+}
+
 LoadedJob load_job_from_text(const std::string& text, const std::string& source_name,
                              const algorithms::ProblemRegistry& registry, const JobEdit& edit) {
   LoadedJob job;
@@ -534,6 +552,7 @@ LoadedJob load_job_from_text(const std::string& text, const std::string& source_
     // Not expected from validation, but a bad job file must never take the process down.
     throw InvalidInput(source_name + ": " + error.what());
   }
+  warn_without_variation(job.spec, source_name);
   return job;
 }
 

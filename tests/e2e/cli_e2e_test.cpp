@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <sstream>
@@ -121,10 +122,11 @@ TEST(Cli, RunPrintsItsResultAsOneLineOnStdoutAndLogsOnStderr) {
   ASSERT_EQ(out.size(), 1u) << run.out();
   EXPECT_THAT(out[0], MatchesRegex("default: DONE \\(budget\\), 2000 of 2000 evaluations, best "
                                    "-?[0-9.e+-]+, [0-9.]+ s, run folder .*/run"));
-  // The best on stdout is summary.json's, to the last digit.
+  // The best on stdout is summary.json's, to 6 significant digits (--json has it exactly).
   const auto best_at = out[0].find("best ") + 5;
-  EXPECT_EQ(std::stod(out[0].substr(best_at, out[0].find(',', best_at) - best_at)),
-            summary_value(run_dir, "best"));
+  const double best = summary_value(run_dir, "best");
+  EXPECT_NEAR(std::stod(out[0].substr(best_at, out[0].find(',', best_at) - best_at)), best,
+              5e-6 * std::abs(best) + 1e-300);
   EXPECT_THAT(run.err(), HasSubstr(" info "));
   EXPECT_THAT(run.err(), HasSubstr("job default: DONE after 2000 evaluations"));
 }
@@ -198,6 +200,25 @@ TEST(Cli, StatusAndMonitorFindAJobThatRunStartedWithoutDdsSettingsAndQQuitsTheMo
   EXPECT_THAT(out[0], MatchesRegex("default: INTERRUPTED, [0-9]+ of 500000000 evaluations, best .*, "
                                    "run folder .*/run \\(--resume continues it\\)"));
   ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+}
+
+TEST(Cli, ValidateWarnsAboutAJobWhoseEngineMakesNoVariation) {
+  TestEnv env("cli-no-variation");
+  const auto copies = env.write_file("copies.textproto", R"(name: "copies"
+problem { name: "bench.sinc" }
+demes { size: 8 engine { steady_state { } } }
+budget { evaluations: 100 }
+)");
+  Process validate(env.dir(), "validate", {"validate", copies.string()});
+  ASSERT_EQ(validate.wait(milliseconds(20000)), 0) << validate.err();
+  EXPECT_THAT(validate.out(), HasSubstr("copies.textproto: ok: job copies"));
+  EXPECT_THAT(validate.err(), HasSubstr("copies.textproto: demes.engine.steady_state: crossover_probability and "
+                                        "mutation_probability are both 0 (unset): children are copies of "
+                                        "their parents"));
+  // The quick-start jobs vary their children: no warning.
+  Process ring(env.dir(), "ring", {"validate", (source_dir() / "examples/quickstart/tutorial_ring.textproto").string()});
+  ASSERT_EQ(ring.wait(milliseconds(20000)), 0) << ring.err();
+  EXPECT_THAT(ring.err(), Not(HasSubstr("children are copies")));
 }
 
 }  // namespace

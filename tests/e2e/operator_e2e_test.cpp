@@ -62,7 +62,7 @@ TEST(OperatorEndToEnd, APinnedOperatorWorkerEvaluatesEveryTaskFromTypedOutcomes)
   ASSERT_GE(keyboard, 0);
 
   Process coordinator(env.dir(), "coordinator",
-                      {"coordinator", job.string(), "--run-dir", run_dir.string(), "--quiet"});
+                      {"coordinator", job.string(), "--run-dir", run_dir.string()});  // its info lines are read
   Process bystander(env.dir(), "bystander",
                     {"worker", "--jobs", "operator-e2e", "--name", "bystander", "--exit-when-done"});
   Process robot(env.dir(), "robot",

@@ -346,7 +346,7 @@ TEST(Report, HeadlessChromiumShowsARobotRunsReplayWithItsMeasures) {
       "job.textproto",
       "name: \"report-guard\"\n"
       "problem { name: \"uf.guard\"\n"
-      "  uf_guard { degree: 1 arena: \"arenas/guard.arena\" } }\n"
+      "  uf_guard { degree: 1 arena: \"uf/arenas/guard.arena\" } }\n"
       "demes { count: 1 size: 10\n"
       "  engine { generational { tournament_size: 2 p_best: 0.7 crossover_probability: 0.8\n"
       "    mutation_probability: 1.0 elitism: 1 } }\n"

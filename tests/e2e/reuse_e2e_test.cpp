@@ -83,7 +83,7 @@ TEST(ReuseEndToEnd, IdenticalGenomesAreAnsweredWithoutAWorkerAndTheRunIsUnchange
   // The job's status (what `evo monitor` shows) carries the count and the dispatch cost.
   EXPECT_THAT(last_status, ::testing::HasSubstr("\"state\":\"DONE\""));
   EXPECT_THAT(last_status,
-              ::testing::HasSubstr("\"reused\":\"" + std::to_string(static_cast<long>(reused)) + "\""));
+              ::testing::HasSubstr("\"reused\":" + std::to_string(static_cast<long>(reused)) + ","));
   std::smatch cost;
   ASSERT_TRUE(std::regex_search(last_status, cost, std::regex("\"mean_eval_seconds\":([0-9.e-]+)")))
       << last_status;

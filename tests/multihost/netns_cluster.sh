@@ -78,7 +78,9 @@ budget { evaluations: $BUDGET }
 seed: 5
 EOF
 
-on 1 "$EVO" coordinator "$WORK/job.textproto" --run-dir "$WORK/run" --quiet >"$WORK/coordinator.log" 2>&1 &
+rm -rf "$WORK/run"  # the scratch folder may hold this test's previous run
+# Not --quiet: the checks below read its info lines ("worker host2 joined").
+on 1 "$EVO" coordinator "$WORK/job.textproto" --run-dir "$WORK/run" >"$WORK/coordinator.log" 2>&1 &
 COORDINATOR=$!; PIDS+=("$COORDINATOR")
 on 2 "$EVO" worker --name host2 --jobs netns-cluster --exit-when-done --lost-grace 60 >"$WORK/host2.log" 2>&1 &
 HOST2=$!; PIDS+=("$HOST2")
