@@ -5,8 +5,11 @@ target_link_libraries(evo PRIVATE evo_coordinator evo_worker evo_sim)
 evo_warnings(evo)
 # `evo --version`: the version, the commit the build was configured at, the build type and
 # the libraries' versions.
-execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
-                OUTPUT_VARIABLE EVO_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+# -DEVO_GIT_COMMIT=... names it where there is no .git (deploy/Dockerfile's build context).
+if(NOT EVO_GIT_COMMIT)
+  execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
+                  OUTPUT_VARIABLE EVO_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
 if(NOT EVO_GIT_COMMIT)
   set(EVO_GIT_COMMIT "unknown")
 endif()

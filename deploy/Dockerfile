@@ -1,5 +1,6 @@
 # evo on Debian 12: one image for the coordinator, workers and monitors.
-#   docker build -f deploy/Dockerfile -t evo .        (from the repository root; see .dockerignore)
+#   docker build -f deploy/Dockerfile -t evo --build-arg EVO_COMMIT=$(git rev-parse --short=12 HEAD) .
+#                                                     (from the repository root; see .dockerignore)
 #   docker run --rm --network host evo run            (the embedded default job, local workers)
 #   docker run --rm --network host -v "$PWD/examples/quickstart:/jobs:ro" evo run /jobs/rastrigin_ring.textproto
 # Two stages. `build` installs the Debian 12 packages of scripts/setup.sh that building evo
@@ -19,8 +20,10 @@ RUN apt-get update -q \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
+# .git is not in the build context: `evo --version` names the commit given here.
+ARG EVO_COMMIT=unknown
 # Configuring needs GoogleTest (tests/), but only evo and its libraries are built.
-RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEVO_GIT_COMMIT="$EVO_COMMIT" \
  && cmake --build build -j"$(nproc)" --target evo \
  && cmake --install build --prefix /opt/evo --component runtime --strip
 
