@@ -75,9 +75,9 @@ def installed(package):
 def dependency_closure(packages):
     """The packages and everything they depend on (Depends, Pre-Depends), as installed here; of
     alternatives (a | b) the first installed one."""
-    seen, todo = set(), list(packages)
-    while todo:
-        package = todo.pop()
+    seen, pending = set(), list(packages)
+    while pending:
+        package = pending.pop()
         if package in seen:
             continue
         seen.add(package)
@@ -88,7 +88,7 @@ def dependency_closure(packages):
             alternatives = [a for a in alternatives if a]
             chosen = next((a for a in alternatives if installed(a)), alternatives[0] if alternatives else None)
             if chosen:
-                todo.append(chosen)
+                pending.append(chosen)
     return seen
 
 

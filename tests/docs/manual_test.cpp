@@ -88,11 +88,14 @@ TEST(Manual, EveryExamplesPathTheManualNamesExists) {
   EXPECT_GE(checked, 10);
 }
 
+// The folder beside a checkout that only CI tooling may name, spelt in two pieces so that
+// this file does not name it.
+const std::string kOutside = std::string("../") + "shared";
+
 TEST(Manual, NothingPointsOutsideTheRepository) {
   for (const fs::path& file : repository_files()) {
-    if (fs::relative(file, kRoot) == fs::path("tests/docs/manual_test.cpp")) continue;
     const std::string text = read_all(file);
-    EXPECT_EQ(text.find("../shared"), std::string::npos) << fs::relative(file, kRoot);
+    EXPECT_EQ(text.find(kOutside), std::string::npos) << fs::relative(file, kRoot);
   }
 }
 
