@@ -16,8 +16,8 @@ dependencies), the packages of the libraries it links by name are named in the s
 evo runs a job. The root .dockerignore leaves out build folders, runs and .git, and no file
 the repository tracks.
 
-The entrypoint, with a stand-in for evo: EVO_ON_BAD_INPUT=exit passes every exit code on;
-=hold passes 0 and 1 on, forwards SIGTERM (the child's exit code comes back), and on exit 2
+The entrypoint, around that installed evo: EVO_ON_BAD_INPUT=exit passes every exit code on;
+=hold passes 0 and 1 on, forwards SIGTERM (a running job checkpoints and exits 1), and on exit 2
 stays up, logs the reason, writes the held file (which the image's HEALTHCHECK then fails on),
 and exits 2 when stopped, leaving no process behind; a stale held file is removed at start.
 
@@ -257,6 +257,7 @@ def check_runtime_component(source, build, scratch, image):
                          timeout=120)
     check(out.returncode == 0 and os.path.exists(os.path.join(run_dir, "summary.json")),
           f"installed evo runs a job (rc {out.returncode}): {out.stderr[-1500:]}")
+    return installed_evo
 
 
 def check_dockerignore(source):
@@ -276,25 +277,39 @@ def check_dockerignore(source):
 
 
 # --------------------------------------------------------------------------------------------
-def check_entrypoint(source, scratch, healthcheck):
-    """Runs deploy/evo-entrypoint.sh with a stand-in for evo that exits with a given code."""
+def check_entrypoint(source, scratch, healthcheck, evo):
+    """Runs deploy/evo-entrypoint.sh around the installed evo, with commands that end in each of
+    evo's exit codes: `evo --version` (0), `evo status` finding no job (1), `evo validate` of a
+    bad job file (2), and a running job stopped with SIGTERM (1, checkpointed)."""
     entrypoint = os.path.join(source, "deploy/evo-entrypoint.sh")
-    stub = os.path.join(scratch, "fake-evo")
-    with open(stub, "w") as f:
-        # `fake-evo CODE`: prints its arguments, exits CODE; `fake-evo term`: waits for
-        # SIGTERM and exits 1 then, as evo does.
-        f.write('#!/bin/sh\necho "fake-evo $*"\n'
-                'if [ "$1" = term ]; then trap \'echo got-term; exit 1\' TERM; '
-                'while :; do sleep 1; done; fi\nexit "$1"\n')
-    os.chmod(stub, 0o755)
     held = os.path.join(scratch, "held")
+    bad_job = os.path.join(scratch, "bad.textproto")
+    with open(bad_job, "w") as f:
+        f.write('name: "bad"\nproblem { name: "no.such.problem" }\n')
+    domain = str(dds_domain.claim(1)[0])
+    loopback = "file://" + os.path.join(source, "deploy/cyclonedds-loopback.xml")
+    commands = {
+        0: ["--version"],
+        1: ["status", "--wait", "0.2"],
+        2: ["validate", bad_job],
+    }
+    said = {0: "evo", 1: "no job seen", 2: "no.such.problem"}
 
     def start(mode, *args):
-        env = dict(os.environ, EVO_BIN=stub, EVO_HELD_FILE=held)
+        env = {k: v for k, v in os.environ.items() if k != "LD_LIBRARY_PATH"}
+        env.update(EVO_BIN=evo, EVO_HELD_FILE=held, EVO_DDS_DOMAIN=domain, CYCLONEDDS_URI=loopback)
+        env.pop("EVO_ON_BAD_INPUT", None)
         if mode is not None:
             env["EVO_ON_BAD_INPUT"] = mode
         return subprocess.Popen([entrypoint, *args], env=env, stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, text=True, start_new_session=True)
+
+    def stop(p, timeout):
+        try:
+            return p.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            return p.communicate()
 
     def healthy():
         command = healthcheck.split("CMD", 1)[-1].strip()
@@ -302,26 +317,39 @@ def check_entrypoint(source, scratch, healthcheck):
 
     for mode in [None, "exit", "hold"]:
         for code in [0, 1] + ([2] if mode != "hold" else []):
-            p = start(mode, str(code), "--restartable")
-            out, err = p.communicate(timeout=20)
-            check(p.returncode == code and f"fake-evo {code} --restartable" in out,
-                  f"entrypoint (EVO_ON_BAD_INPUT={mode}): evo's exit {code} is passed on (got {p.returncode})")
+            p = start(mode, *commands[code])
+            out, err = stop(p, 30)
+            check(p.returncode == code and said[code] in out + err,
+                  f"entrypoint (EVO_ON_BAD_INPUT={mode}): evo {' '.join(commands[code])} exits {code} "
+                  f"and the entrypoint passes it on (got {p.returncode}: {(out + err)[-300:]!r})")
     check(not os.path.exists(held), "entrypoint: no held file after exits other than 2")
 
-    # Forwarded SIGTERM: the child's own exit code (1: interrupted, restart and resume).
-    p = start("hold", "term")
-    time.sleep(1)
+    # Forwarded SIGTERM: a running job checkpoints and exits 1 (a restart resumes it).
+    run_dir = os.path.join(scratch, "entrypoint-run")
+    p = start("hold", "run", os.path.join(source, "examples/quickstart/rastrigin_ring.textproto"),
+              "--workers", "1", "--run-dir", run_dir, "--set", "budget.evaluations=100000000")
+    checkpoint = os.path.join(run_dir, "checkpoint.pb")
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not os.path.exists(checkpoint) and p.poll() is None:
+        time.sleep(0.2)
+    check(os.path.exists(checkpoint), f"entrypoint (hold): the job runs and checkpoints ({checkpoint})")
     p.send_signal(signal.SIGTERM)
-    out, _ = p.communicate(timeout=20)
-    check(p.returncode == 1 and "got-term" in out,
-          f"entrypoint (hold): SIGTERM reaches evo and its exit 1 is passed on (got {p.returncode}, {out!r})")
+    out, err = stop(p, 60)
+    check(p.returncode == 1 and "INTERRUPTED" in out,
+          f"entrypoint (hold): SIGTERM reaches evo, which stops the job and exits 1, passed on "
+          f"(got {p.returncode}, {out[-300:]!r})")
+    check(not os.path.exists(held), "entrypoint (hold): no held file after an interrupted job")
+    try:  # whatever is left of the job (only when the checks above failed)
+        os.killpg(p.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
 
     # Exit 2 under hold: up, held file written, unhealthy; stopped: exit 2, nothing left.
     with open(held, "w") as f:
         f.write("stale")
     check(not healthy(), "HEALTHCHECK: unhealthy while the held file exists")
-    p = start("hold", "2")
-    deadline = time.monotonic() + 10
+    p = start("hold", *commands[2])
+    deadline = time.monotonic() + 30
     while time.monotonic() < deadline and (not os.path.exists(held) or open(held).read() == "stale"):
         time.sleep(0.1)
     time.sleep(2)
@@ -330,9 +358,10 @@ def check_entrypoint(source, scratch, healthcheck):
     check("evo exited 2" in reason, f"entrypoint (hold): the held file says why: {reason!r}")
     check(not healthy(), "HEALTHCHECK: unhealthy while held")
     p.send_signal(signal.SIGTERM)
-    out, err = p.communicate(timeout=10)
+    out, err = stop(p, 10)
     check(p.returncode == 2, f"entrypoint (hold): stopped, it exits 2 (got {p.returncode})")
-    check("holding instead of exiting" in err, f"entrypoint (hold): the reason is logged: {err!r}")
+    check("holding instead of exiting" in err and said[2] in out + err,
+          f"entrypoint (hold): evo's error and the reason for holding are logged: {err!r}")
     time.sleep(0.5)
     try:
         os.killpg(p.pid, 0)
@@ -341,13 +370,13 @@ def check_entrypoint(source, scratch, healthcheck):
     except ProcessLookupError:
         pass
     # Started again (a restarted container keeps /tmp): the stale reason goes.
-    p = start("hold", "0")
-    p.communicate(timeout=20)
+    p = start("hold", *commands[0])
+    stop(p, 30)
     check(p.returncode == 0 and not os.path.exists(held), "entrypoint (hold): a new start removes the held file")
     check(healthy(), "HEALTHCHECK: healthy without a held file")
 
-    p = start("sometimes", "0")
-    _, err = p.communicate(timeout=20)
+    p = start("sometimes", *commands[0])
+    _, err = stop(p, 30)
     check(p.returncode == 2 and "EVO_ON_BAD_INPUT" in err, "entrypoint: an unknown EVO_ON_BAD_INPUT is refused")
 
 
@@ -357,8 +386,9 @@ def main():
     os.makedirs(scratch)
     image = check_dockerfile(source)
     if image is not None:
-        check_runtime_component(source, build, scratch, image)
-        check_entrypoint(source, scratch, image["healthcheck"])
+        installed_evo = check_runtime_component(source, build, scratch, image)
+        if installed_evo is not None:
+            check_entrypoint(source, scratch, image["healthcheck"], installed_evo)
     check_dockerignore(source)
     if FAILURES:
         print(f"check_deploy_image: {len(FAILURES)} failures", flush=True)
