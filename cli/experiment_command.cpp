@@ -28,6 +28,7 @@
 #include "cli/local_run.hpp"
 #include "coordinator/job_file.hpp"
 #include "coordinator/job_override.hpp"
+#include "coordinator/checkpoint_file.hpp"
 #include "coordinator/run_folder.hpp"
 #include "sim/plugins.hpp"
 #include "sim/text_tokens.hpp"
@@ -457,6 +458,10 @@ RunState run_state(const fs::path& run_dir, const proto::JobSpec& spec) {
     if (checkpoint && google::protobuf::util::MessageDifferencer::Equals(checkpoint->spec(), spec)) {
       return RunState::kResumable;
     }
+  } catch (const coordinator::CorruptCheckpoint& error) {
+    // Its results are not thrown away on a damaged file: the user decides.
+    throw InvalidInput("evo experiment: " + std::string(error.what()) + "; remove " +
+                       run_dir.string() + " to run it again");
   } catch (const std::exception& error) {
     spdlog::warn("evo experiment: {}: {}; starting that run again", run_dir.string(), error.what());
   }

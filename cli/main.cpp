@@ -243,8 +243,10 @@ int main(int argc, char** argv) {
   // job `evo run` starts is found by `evo monitor`, `evo status` and `evo worker` as they are.
   const bool uses_dds = command == "run" || command == "coordinator" || command == "worker" ||
                         command == "monitor" || command == "status" || command == "experiment";
+  bool quiet = false;  // --quiet: the command lowers the log to warnings; so does this note
+  for (int i = 2; i < argc; ++i) quiet = quiet || std::strcmp(argv[i], "--quiet") == 0;
   if (uses_dds && evo::transport::default_to_loopback() &&
-      (command == "coordinator" || command == "worker")) {
+      (command == "coordinator" || command == "worker") && !quiet) {
     spdlog::info("CYCLONEDDS_URI is unset: DDS on loopback, this host only (set CYCLONEDDS_URI "
                  "to reach other hosts: docs/cluster.md)");
   }

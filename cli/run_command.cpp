@@ -29,6 +29,7 @@
 #include "cli/commands.hpp"
 #include "cli/local_run.hpp"
 #include "cli/signals.hpp"
+#include "coordinator/checkpoint_file.hpp"
 #include "coordinator/coordinator.hpp"
 #include "coordinator/dispatcher.hpp"
 #include "coordinator/earlier_run.hpp"
@@ -120,7 +121,9 @@ coordinator::CoordinatorOptions coordinator_options(const Args& args,
   // before its first checkpoint. A folder holding another job's run is refused (exit 2), so
   // a changed job file stops the supervisor instead of restarting into someone else's run.
   const bool restartable = args.flag("restartable");
-  const bool has_checkpoint = std::filesystem::exists(options.run_dir / "checkpoint.pb");
+  // A damaged checkpoint counts: its resume falls back to the previous generation or is
+  // refused (exit 2), never started afresh over.
+  const bool has_checkpoint = coordinator::has_checkpoint(options.run_dir);
   options.resume = args.flag("resume") || (restartable && has_checkpoint);
   options.overwrite = args.flag("overwrite");
   if (restartable && !has_checkpoint) {
@@ -130,7 +133,7 @@ coordinator::CoordinatorOptions coordinator_options(const Args& args,
                                              *earlier.spec, job.spec));
   }
   if (options.resume && restartable) {
-    spdlog::info("--restartable: resuming from {}", (options.run_dir / "checkpoint.pb").string());
+    spdlog::info("--restartable: resuming from the checkpoint in {}", options.run_dir.string());
   }
   options.registry = &sim::process_problems();
   options.progress_log = !args.flag("quiet");

@@ -1,10 +1,12 @@
 #include "coordinator/checkpointer.hpp"
 
+#include <optional>
+
 #include <google/protobuf/util/message_differencer.h>
 #include <spdlog/spdlog.h>
 
 #include "algorithms/contracts.hpp"
-#include "coordinator/run_folder.hpp"
+#include "coordinator/checkpoint_file.hpp"
 
 namespace evo::coordinator {
 
@@ -28,15 +30,22 @@ Checkpointer::Checkpointer(const proto::CheckpointSpec& spec)
 Checkpointer::Resumable Checkpointer::read_for_resume(const std::filesystem::path& run_dir,
                                                       const proto::JobSpec& spec,
                                                       std::uint32_t shard, const std::string& job) {
-  auto checkpoint = RunFolder::read_checkpoint(run_dir);
-  if (!checkpoint) {
+  std::optional<GoodCheckpoint> good;
+  try {
+    good = read_good_checkpoint(run_dir);
+  } catch (const CorruptCheckpoint& error) {
+    throw InvalidInput(std::string("--resume: ") + error.what() +
+                       ". The run cannot be resumed; --overwrite starts it afresh");
+  }
+  if (!good) {
     throw InvalidInput("--resume: no checkpoint.pb in " + run_dir.string());
   }
+  proto::Checkpoint* checkpoint = &good->checkpoint;
+  const std::string file = good->file.string();
   const bool same_job =
       google::protobuf::util::MessageDifferencer::Equals(checkpoint->spec(), spec);
   if (!same_job && !raises_only_the_evaluation_budget(checkpoint->spec(), spec)) {
-    throw InvalidInput("--resume: the job differs from the one in " +
-                       (run_dir / "checkpoint.pb").string() +
+    throw InvalidInput("--resume: the job differs from the one in " + file +
                        " (resume with the same job file; only budget.evaluations may be raised)");
   }
   if (!same_job) {
@@ -44,9 +53,23 @@ Checkpointer::Resumable Checkpointer::read_for_resume(const std::filesystem::pat
                  checkpoint->spec().budget().evaluations(), spec.budget().evaluations());
   }
   if (checkpoint->shard() != shard) {
-    throw InvalidInput("--resume: " + (run_dir / "checkpoint.pb").string() + " is shard " +
+    throw InvalidInput("--resume: " + file + " is shard " +
                        std::to_string(checkpoint->shard()) + "'s, not shard " +
                        std::to_string(shard) + "'s");
+  }
+  if (!good->newer_refused.empty()) {
+    spdlog::warn("job {}: {}; resuming from the previous checkpoint, {}, at {} evaluations "
+                 "(the work done after it is redone)",
+                 job, good->newer_refused, file, checkpoint->evaluations());
+    // Set aside, so that the next checkpoint written does not make it the previous generation.
+    std::error_code ec;
+    if (std::filesystem::exists(run_dir / kCheckpointFile, ec)) {
+      std::filesystem::rename(run_dir / kCheckpointFile, run_dir / kRefusedCheckpointFile, ec);
+      if (ec) {
+        throw std::runtime_error("cannot rename " + (run_dir / kCheckpointFile).string() + " to " +
+                                 kRefusedCheckpointFile + ": " + ec.message());
+      }
+    }
   }
   return {std::move(*checkpoint), same_job};
 }

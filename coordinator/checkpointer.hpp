@@ -35,9 +35,11 @@ class Checkpointer {
 
   explicit Checkpointer(const proto::CheckpointSpec& spec);
 
-  /// The checkpoint in `run_dir` that `spec`, run as `shard`, resumes from. `job` names the
-  /// job in the log. @throws InvalidInput if there is none, or it is another job's or
-  /// another shard's.
+  /// The checkpoint in `run_dir` that `spec`, run as `shard`, resumes from: checkpoint.pb,
+  /// or checkpoint.previous.pb when checkpoint.pb fails its checks (coordinator/
+  /// checkpoint_file.hpp), which is then logged and set aside as checkpoint.refused.pb.
+  /// `job` names the job in the log. @throws InvalidInput if there is none, if no
+  /// generation passes its checks (naming each failure), or it is another job's or shard's.
   static Resumable read_for_resume(const std::filesystem::path& run_dir, const proto::JobSpec& spec,
                                    std::uint32_t shard, const std::string& job);
   /// Takes the resume bookkeeping of `checkpoint`; `last_recorded_evaluations` is the last

@@ -213,6 +213,7 @@ void Coordinator::Impl::start() {
     checkpointer.resume(checkpoint, RunFolder::last_recorded_evaluations(options.run_dir));
     migration_sequence = checkpoint.migration_sequence();
     next_stats_at = checkpoint.next_stats_at();
+    last_stats_row = checkpoint.last_stats_row();
     counters.restore(checkpoint);
     reuse->restore(checkpoint);
     folder.emplace(options.run_dir, &checkpoint);
@@ -299,6 +300,7 @@ proto::JobStatus Coordinator::Impl::run() {
   const double now = seconds_since(started);
   if (final_state == proto::JobStatus::DONE && last_stats_row != model->evaluations()) {
     folder->append_stats(model->evaluations(), objective.user(model->stats()));
+    last_stats_row = model->evaluations();
   }
   checkpoint(now);
   write_worker_rows(now);
@@ -783,6 +785,7 @@ void Coordinator::Impl::checkpoint(double now) {
   checkpoint.set_evaluations(model->evaluations());
   checkpoint.set_migration_sequence(migration_sequence);
   checkpoint.set_next_stats_at(next_stats_at);
+  checkpoint.set_last_stats_row(last_stats_row);
   checkpoint.set_wall_seconds(wall_seconds(now));
   counters.save(checkpoint, dispatcher.reissued());
   checkpointer.fill(checkpoint);

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "coordinator/checkpoint_file.hpp"
+
 #include "coordinator/job_file.hpp"
 #include "coordinator/run_folder.hpp"
 
@@ -18,9 +20,10 @@ namespace fs = std::filesystem;
 namespace {
 
 // The files of run_folder.hpp's layout, plus the fitness plot.
-constexpr std::array<std::string_view, 11> kRunFiles = {
-    "job.textproto", "stats.csv",   "stats.jsonl", "migrations.csv", "progress.jsonl", "workers.csv",
-    "report.html",   "fitness.svg", "best.textproto", "summary.json", "checkpoint.pb"};
+constexpr std::array<std::string_view, 13> kRunFiles = {
+    "job.textproto", "stats.csv",   "stats.jsonl",    "migrations.csv", "progress.jsonl",
+    "workers.csv",   "report.html", "fitness.svg",    "best.textproto", "summary.json",
+    kCheckpointFile, kPreviousCheckpointFile, kRefusedCheckpointFile};
 // The replay of the best genome writes best_path.svg, best_path.csv, best_path_joints.svg...
 constexpr std::string_view kReplayPrefix = "best_path";
 
@@ -96,7 +99,7 @@ EarlierRun find_earlier_run(const fs::path& folder) {
       if (!earlier.spec) earlier.spec = checkpoint->spec();
     }
   } catch (const std::exception&) {
-    // A corrupt checkpoint: the run is still there, it just cannot be resumed.
+    earlier.checkpoint_damaged = true;  // the run is still there; it cannot be resumed
   }
   const std::string summary = read_text(folder / "summary.json");
   earlier.state = summary_string(summary, "state");
@@ -111,6 +114,8 @@ std::string EarlierRun::describe() const {
   if (!state.empty()) facts.push_back(state);
   if (checkpoint_evaluations) {
     facts.push_back("checkpoint at " + std::to_string(*checkpoint_evaluations) + " evaluations");
+  } else if (checkpoint_damaged) {
+    facts.push_back("checkpoint damaged");
   } else if (state.empty()) {
     facts.push_back("no checkpoint");
   }

@@ -28,6 +28,7 @@ struct EarlierRun {
   std::string state;
   /// The evaluations of its checkpoint, if it has one that parses.
   std::optional<std::uint64_t> checkpoint_evaluations;
+  bool checkpoint_damaged{false};  // a checkpoint file is there and no generation passes its checks
 
   bool empty() const { return entries.empty(); }
   /// "a run of job ring (DONE, checkpoint at 40000 evaluations)", for messages.

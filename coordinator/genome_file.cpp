@@ -10,6 +10,9 @@
 #include <string>
 #include <utility>
 
+#include <spdlog/spdlog.h>
+
+#include "coordinator/checkpoint_file.hpp"
 #include "proto/checkpoint.pb.h"
 
 #include "algorithms/contracts.hpp"
@@ -75,16 +78,17 @@ proto::Genome read_genome_file(const std::filesystem::path& path, std::optional<
 
 std::vector<proto::SeedDeme> read_run_population(const std::filesystem::path& run_dir,
                                                  const std::string& problem) {
-  const std::filesystem::path file = run_dir / "checkpoint.pb";
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
+  const std::filesystem::path file = run_dir / kCheckpointFile;
+  const std::optional<GoodCheckpoint> good = read_good_checkpoint(run_dir);
+  if (!good) {
     throw InvalidInput(file.string() + " does not exist (a whole population is read from the "
                        "run's checkpoint)");
   }
-  proto::Checkpoint checkpoint;
-  if (!checkpoint.ParseFromIstream(&in) || !checkpoint.has_spec()) {
-    throw InvalidInput(file.string() + ": not a valid checkpoint");
+  if (!good->newer_refused.empty()) {
+    spdlog::warn("{}; reading the population of the previous checkpoint, {}", good->newer_refused,
+                 good->file.string());
   }
+  const proto::Checkpoint& checkpoint = good->checkpoint;
   if (checkpoint.spec().problem().name() != problem) {
     throw InvalidInput(file.string() + ": a run of " + checkpoint.spec().problem().name() +
                        ", not of this job's " + problem);

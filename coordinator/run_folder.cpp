@@ -3,16 +3,27 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include <google/protobuf/text_format.h>
 
+#include "coordinator/checkpoint_file.hpp"
+
 namespace evo::coordinator {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// `what`, then the operating system's reason (errno), e.g. "No space left on device".
+std::string os_error(const std::string& what) { return what + ": " + std::strerror(errno); }
+
+}  // namespace
 
 std::string format_double(double value, bool json) {
   if (std::isnan(value)) return json ? "null" : "nan";
@@ -175,45 +186,56 @@ void RunFolder::record_sizes(proto::Checkpoint& checkpoint) {
 void RunFolder::write_checkpoint(proto::Checkpoint checkpoint) {
   record_sizes(checkpoint);
   // The data files must be on disk before a checkpoint that points past them.
-  for (std::FILE* f : {stats_csv_, stats_jsonl_, migrations_csv_}) ::fsync(::fileno(f));
-  std::string bytes;
-  if (!checkpoint.SerializeToString(&bytes)) throw std::runtime_error("checkpoint: serialise");
-  write_atomically("checkpoint.pb", bytes);
+  for (std::FILE* f : {stats_csv_, stats_jsonl_, migrations_csv_}) {
+    if (::fsync(::fileno(f)) != 0) throw std::runtime_error(os_error("cannot sync a run file in " + path_.string()));
+  }
+  // Two generations: the checkpoint being replaced becomes checkpoint.previous.pb, so that a
+  // resume can fall back to it if the new one is found damaged.
+  write_atomically(kCheckpointFile, encode_checkpoint(checkpoint), kPreviousCheckpointFile);
 }
 
-void RunFolder::write_atomically(const char* name, const std::string& bytes) {
+void RunFolder::write_atomically(const char* name, const std::string& bytes, const char* previous) {
   const fs::path final_path = path_ / name;
   const fs::path tmp = path_ / (std::string(name) + ".tmp");
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write " + tmp.string());
+  if (fd < 0) throw std::runtime_error(os_error("cannot write " + tmp.string()));
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
+      const std::string error = os_error("write failed: " + tmp.string());
       ::close(fd);
-      throw std::runtime_error("write failed: " + tmp.string());
+      throw std::runtime_error(error);
     }
     done += static_cast<std::size_t>(n);
   }
-  ::fsync(fd);
-  ::close(fd);
-  std::error_code ec;
-  fs::rename(tmp, final_path, ec);
-  if (ec) throw std::runtime_error("rename " + tmp.string() + ": " + ec.message());
+  if (::fsync(fd) != 0) {
+    const std::string error = os_error("cannot sync " + tmp.string());
+    ::close(fd);
+    throw std::runtime_error(error);
+  }
+  if (::close(fd) != 0) throw std::runtime_error(os_error("cannot close " + tmp.string()));
+  if (previous != nullptr && fs::exists(final_path)) {
+    if (::rename(final_path.c_str(), (path_ / previous).c_str()) != 0) {
+      throw std::runtime_error(os_error("cannot rename " + final_path.string() + " to " + previous));
+    }
+  }
+  if (::rename(tmp.c_str(), final_path.c_str()) != 0) {
+    throw std::runtime_error(os_error("cannot rename " + tmp.string() + " to " + name));
+  }
+  // The renames are durable once the folder itself is synced.
+  const int dir = ::open(path_.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
 }
 
 std::optional<proto::Checkpoint> RunFolder::read_checkpoint(const fs::path& path) {
-  const fs::path file = path / "checkpoint.pb";
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  proto::Checkpoint checkpoint;
-  // An empty file parses as an empty message: that is corruption too (no job in it).
-  if (!checkpoint.ParseFromString(buffer.str()) || !checkpoint.has_spec()) {
-    throw std::runtime_error(file.string() + ": not a valid checkpoint");
-  }
-  return checkpoint;
+  auto good = read_good_checkpoint(path);
+  if (!good) return std::nullopt;
+  return std::move(good->checkpoint);
 }
 
 std::uint64_t RunFolder::last_recorded_evaluations(const fs::path& path) {

@@ -14,7 +14,8 @@
 //   report.html          written when the job ends: plots and tables of all of the above
 //   best.textproto       the best individual so far (BestIndividual, text format)
 //   summary.json         written when the job ends
-//   checkpoint.pb        the last checkpoint (proto Checkpoint)
+//   checkpoint.pb        the last checkpoint (coordinator/checkpoint_file.hpp)
+//   checkpoint.previous.pb  the one before it, for a resume to fall back to
 
 #include <cstdint>
 #include <cstdio>
@@ -53,12 +54,15 @@ class RunFolder {
   void append_worker(double seconds, const proto::WorkerStatus& status, std::uint64_t applied);
   void write_best(const proto::BestIndividual& best);
   void write_summary(const std::string& json);
-  /// Atomically replaces checkpoint.pb (write to a temporary, fsync, rename).
+  /// Atomically replaces checkpoint.pb (coordinator/checkpoint_file.hpp: a header with a
+  /// checksum, written to a temporary, fsynced, renamed), keeping the checkpoint it replaces
+  /// as checkpoint.previous.pb.
   void write_checkpoint(proto::Checkpoint checkpoint);
   /// Fills the file-size fields of a checkpoint (after flushing).
   void record_sizes(proto::Checkpoint& checkpoint);
 
-  /// Reads `path`/checkpoint.pb; nullopt if absent. @throws std::runtime_error if corrupt.
+  /// The newest good checkpoint in `path` (read_good_checkpoint); nullopt if there is none.
+  /// @throws CorruptCheckpoint if neither generation passes its checks.
   static std::optional<proto::Checkpoint> read_checkpoint(const std::filesystem::path& path);
   /// The largest "evaluations" recorded in progress.jsonl (the last sign of a dead run).
   static std::uint64_t last_recorded_evaluations(const std::filesystem::path& path);
@@ -66,7 +70,9 @@ class RunFolder {
  private:
   std::FILE* open_append(const char* name, const std::uint64_t* truncate_bytes,
                          const char* header);
-  void write_atomically(const char* name, const std::string& bytes);
+  /// Writes `name` through a synced temporary and a rename; with `previous`, the file it
+  /// replaces is renamed to `previous` first.
+  void write_atomically(const char* name, const std::string& bytes, const char* previous = nullptr);
   void close_all();
 
   std::filesystem::path path_;

@@ -48,3 +48,7 @@ target_link_libraries(result_reuse_test PRIVATE evo_coordinator)
 
 evo_test(earlier_run_test earlier_run_test.cpp)
 target_link_libraries(earlier_run_test PRIVATE evo_coordinator evo_test_harness)
+
+evo_test(checkpoint_file_test checkpoint_file_test.cpp)
+target_link_libraries(checkpoint_file_test PRIVATE evo_coordinator evo_sim evo_test_harness)
+target_compile_definitions(checkpoint_file_test PRIVATE EVO_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")

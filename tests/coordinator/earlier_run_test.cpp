@@ -74,7 +74,8 @@ TEST_F(EarlierRunTest, DescribesTheJobItsStateAndItsCheckpoint) {
   earlier = find_earlier_run(dir_);
   EXPECT_FALSE(earlier.spec.has_value());
   EXPECT_FALSE(earlier.checkpoint_evaluations.has_value());
-  EXPECT_EQ(earlier.describe(), "a run of job ring (INTERRUPTED)");
+  EXPECT_TRUE(earlier.checkpoint_damaged);
+  EXPECT_EQ(earlier.describe(), "a run of job ring (INTERRUPTED, checkpoint damaged)");
   EXPECT_EQ(earlier.entries.size(), 3u);
 }
 

@@ -1,4 +1,5 @@
 #include "tests/support/harness.hpp"
+#include "coordinator/checkpoint_file.hpp"
 #include "coordinator/job_file.hpp"
 
 #include <cmath>
@@ -381,7 +382,7 @@ std::filesystem::path population_run(const std::string& name, const std::string&
   add_member(*steady.mutable_members(), 4, 9.0, false);
   auto& generational = *checkpoint.mutable_model()->add_demes()->mutable_engine()->mutable_generational();
   add_member(*generational.mutable_parents(), 5, 2.0);
-  std::ofstream(dir / "checkpoint.pb", std::ios::binary) << checkpoint.SerializeAsString();
+  std::ofstream(dir / "checkpoint.pb", std::ios::binary) << encode_checkpoint(checkpoint);
   return dir;
 }
 

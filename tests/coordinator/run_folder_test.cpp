@@ -1,5 +1,7 @@
 #include "coordinator/run_folder.hpp"
 
+#include "coordinator/checkpoint_file.hpp"
+
 #include <gmock/gmock.h>
 #include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
@@ -295,14 +297,16 @@ TEST_F(RunFolderTest, LastRecordedEvaluationsReadsWhatAppendProgressWrote) {
   }
 }
 
-TEST_F(RunFolderTest, ReadCheckpointOfGarbageThrowsNamingTheFile) {
-  write_file(dir_ / "checkpoint.pb", "this is not a checkpoint");
+TEST_F(RunFolderTest, ReadCheckpointOfGarbageThrowsNamingTheFileAndTheCheck) {
+  write_file(dir_ / "checkpoint.pb", "this is not a checkpoint, though it is long enough");
   try {
     RunFolder::read_checkpoint(dir_);
     FAIL() << "garbage parsed as a checkpoint";
-  } catch (const std::runtime_error& error) {
+  } catch (const CorruptCheckpoint& error) {
     EXPECT_EQ(std::string(error.what()),
-              (dir_ / "checkpoint.pb").string() + ": not a valid checkpoint");
+              (dir_ / "checkpoint.pb").string() +
+                  ": not an evo checkpoint (its first bytes are not the checkpoint header); and "
+                  "there is no previous generation (checkpoint.previous.pb) to fall back to");
   }
 }
 

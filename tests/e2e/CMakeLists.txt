@@ -40,11 +40,11 @@ target_link_libraries(operator_e2e_test PRIVATE evo_test_harness)
 add_dependencies(operator_e2e_test evo)
 
 evo_test(seeded_resume_e2e_test seeded_resume_e2e_test.cpp)
-target_link_libraries(seeded_resume_e2e_test PRIVATE evo_test_harness evo_proto)
+target_link_libraries(seeded_resume_e2e_test PRIVATE evo_test_harness evo_proto evo_jobfile)
 add_dependencies(seeded_resume_e2e_test evo)
 
 evo_test(reuse_e2e_test reuse_e2e_test.cpp)
-target_link_libraries(reuse_e2e_test PRIVATE evo_test_harness evo_proto)
+target_link_libraries(reuse_e2e_test PRIVATE evo_test_harness evo_proto evo_jobfile)
 add_dependencies(reuse_e2e_test evo)
 
 # Problem plugins over DDS, and the installed SDK building the example plugin out of tree.

@@ -11,6 +11,7 @@
 #include <regex>
 #include <sstream>
 
+#include "coordinator/checkpoint_file.hpp"
 #include "proto/checkpoint.pb.h"
 #include "tests/support/harness.hpp"
 
@@ -183,8 +184,8 @@ TEST(ReuseEndToEnd, AKilledCoordinatorResumesWithTheResultsItHadCheckpointed) {
     first.wait(milliseconds(5000));
   }
   ASSERT_LT(recorded_evaluations(run_dir), 4000u) << "the run finished before the kill";
-  proto::Checkpoint crashed;
-  ASSERT_TRUE(crashed.ParseFromString(read_file(run_dir / "checkpoint.pb")));
+  const proto::Checkpoint crashed =
+      coordinator::decode_checkpoint(read_file(run_dir / "checkpoint.pb"), "checkpoint.pb");
   // The checkpoint holds the recent results, one entry per distinct genome walked, and the
   // count of tasks answered from them.
   const int held = crashed.reuse().fitness_size();

@@ -147,6 +147,7 @@ TEST(RunFolders, RestartableResumesItsOwnRunAndExitsTwoOnAnotherJobsFolder) {
 
   // Its own job's run without a checkpoint (killed before the first one): it starts afresh.
   fs::remove(run_dir / "checkpoint.pb");
+  fs::remove(run_dir / "checkpoint.previous.pb");
   {
     auto fresh = coordinator("fresh", job);
     Process worker(env.dir(), "worker2", {"worker", "--jobs", "rf-c", "--exit-when-done"});
@@ -163,13 +164,16 @@ TEST(RunFolders, RestartableResumesItsOwnRunAndExitsTwoOnAnotherJobsFolder) {
   EXPECT_EQ(refused->wait(milliseconds(30000)), 2);
   EXPECT_THAT(refused->err(), HasSubstr("--resume: the job differs from the one in"));
   fs::remove(run_dir / "checkpoint.pb");
+  fs::remove(run_dir / "checkpoint.previous.pb");
   auto refused_fresh = coordinator("changed-fresh", changed);
   EXPECT_EQ(refused_fresh->wait(milliseconds(30000)), 2);
   EXPECT_THAT(refused_fresh->err(), HasSubstr("holds a run of job rf-c (DONE)"));
   auto after = snapshot(run_dir);
   EXPECT_EQ(after.erase("checkpoint.pb"), 0u);
+  EXPECT_EQ(after.erase("checkpoint.previous.pb"), 0u);
   auto expected = before;
   expected.erase("checkpoint.pb");
+  expected.erase("checkpoint.previous.pb");
   EXPECT_EQ(after, expected);
 }
 

@@ -17,6 +17,7 @@
 #include <set>
 #include <sstream>
 
+#include "coordinator/checkpoint_file.hpp"
 #include "proto/checkpoint.pb.h"
 #include "proto/evo.pb.h"
 #include "tests/support/harness.hpp"
@@ -52,9 +53,7 @@ std::string phase2_job(const std::string& name) {
 }
 
 proto::Checkpoint read_checkpoint(const std::filesystem::path& file) {
-  proto::Checkpoint checkpoint;
-  EXPECT_TRUE(checkpoint.ParseFromString(read_file(file))) << file;
-  return checkpoint;
+  return coordinator::decode_checkpoint(read_file(file), file.string());
 }
 
 std::vector<double> genes_of(const proto::Genome& genome) {

@@ -2,3 +2,8 @@
 evo_test(fault_test fault_test.cpp)
 target_link_libraries(fault_test PRIVATE evo_test_harness evo_transport)
 add_dependencies(fault_test evo)
+
+# Damaged checkpoints and resumes of finished runs, with real evo processes.
+evo_test(checkpoint_fault_test checkpoint_fault_test.cpp)
+target_link_libraries(checkpoint_fault_test PRIVATE evo_test_harness evo_jobfile)
+add_dependencies(checkpoint_fault_test evo)
