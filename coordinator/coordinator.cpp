@@ -87,6 +87,9 @@ struct Coordinator::Impl {
   void publish_status(proto::JobStatus::State state);
   void publish_best();
   void checkpoint(double now);
+  /// Ends the job FAILED on a run file that cannot be written: summary.json (if it can be
+  /// written) and the status say which and why; the workers are told the job is gone.
+  proto::JobStatus fail_on_run_file(const RunFileError& error);
   proto::RunSummary summary(const proto::JobStatus& status) const;
   proto::JobStatus make_status(proto::JobStatus::State state) const;
   double wall_seconds(double now) const { return checkpointer.wall_before() + now; }
@@ -130,6 +133,7 @@ struct Coordinator::Impl {
   bool stopping{false};            // no more tasks handed out; draining
   double stop_at{0.0};
   std::string stop_reason;
+  std::string failed_file;  // the run file that could not be written; empty if none
   JobCounters counters;
   // The evaluations' mean CPU cost as the workers report it, for the holding cap.
   double mean_eval_seconds{0.0};
@@ -271,46 +275,60 @@ proto::JobStatus Coordinator::Impl::run() {
                                    ? spec.dispatch().lease_seconds()
                                    : kDefaultLeaseSeconds;
   proto::JobStatus::State final_state = proto::JobStatus::DONE;
-  while (true) {
+  proto::JobStatus status;
+  try {
+    while (true) {
+      const double now = seconds_since(started);
+      handle_requests(now);
+      handle_heartbeats(now);
+      handle_results(now);
+      if (migrants_reader) handle_migrants();
+      refill(now);
+      timers(now);
+      for (auto& [name, channel] : task_writers) {  // one burst per loop turn
+        if (channel.dirty) channel.writer->flush();
+        channel.dirty = false;
+      }
+      if (stop_requested.load() && !stopping) {
+        stopping = true;
+        stop_reason = "interrupted";
+        final_state = proto::JobStatus::INTERRUPTED;
+        break;  // checkpoint below; in-flight work is redone after --resume
+      }
+      if (model->finished() && (shards == 1 || shard_settled(now))) {
+        if (stop_reason.empty()) stop_reason = "budget";
+        break;
+      }
+      if (stopping && (dispatcher.outstanding() == 0 || now - stop_at > lease_seconds)) break;
+      // Block until data arrives; wake for timers at least every 50 ms (leases, matching).
+      waiter.wait(DDS_MSECS(50));
+    }
     const double now = seconds_since(started);
-    handle_requests(now);
-    handle_heartbeats(now);
-    handle_results(now);
-    if (migrants_reader) handle_migrants();
-    refill(now);
-    timers(now);
-    for (auto& [name, channel] : task_writers) {  // one burst per loop turn
-      if (channel.dirty) channel.writer->flush();
-      channel.dirty = false;
+    if (final_state == proto::JobStatus::DONE && last_stats_row != model->evaluations()) {
+      folder->append_stats(model->evaluations(), objective.user(model->stats()));
+      last_stats_row = model->evaluations();
     }
-    if (stop_requested.load() && !stopping) {
-      stopping = true;
-      stop_reason = "interrupted";
-      final_state = proto::JobStatus::INTERRUPTED;
-      break;  // checkpoint below; in-flight work is redone after --resume
-    }
-    if (model->finished() && (shards == 1 || shard_settled(now))) {
-      if (stop_reason.empty()) stop_reason = "budget";
-      break;
-    }
-    if (stopping && (dispatcher.outstanding() == 0 || now - stop_at > lease_seconds)) break;
-    // Block until data arrives; wake for timers at least every 50 ms (leases, matching).
-    waiter.wait(DDS_MSECS(50));
+    checkpoint(now);
+    write_worker_rows(now);
+    publish_best();
+    publish_stats(now);  // its progress line is the last append
+    folder->close();
+    status = make_status(final_state);
+    // The summary before the final status: a job is not DONE without it.
+    folder->write_summary(summary_json(summary(status)));
+  } catch (const RunFileError& error) {
+    return fail_on_run_file(error);
   }
-  const double now = seconds_since(started);
-  if (final_state == proto::JobStatus::DONE && last_stats_row != model->evaluations()) {
-    folder->append_stats(model->evaluations(), objective.user(model->stats()));
-    last_stats_row = model->evaluations();
-  }
-  checkpoint(now);
-  write_worker_rows(now);
-  publish_best();
-  publish_stats(now);
-  proto::JobStatus status = make_status(final_state);
   status_writer.write(job, 0, status);
-  folder->write_summary(summary_json(summary(status)));
-  write_fitness_plot(options.run_dir, job + " (" + spec.problem().name() + ")");
-  write_html_report(options.run_dir, job + " (" + spec.problem().name() + ")");
+  const std::string title = job + " (" + spec.problem().name() + ")";
+  // Views of the files above; `evo report RUN_DIR` writes them again.
+  if (!write_fitness_plot(options.run_dir, title)) {
+    spdlog::warn("job {}: cannot write {}/fitness.svg", job, options.run_dir.string());
+  }
+  if (!write_html_report(options.run_dir, title)) {
+    spdlog::warn("job {}: cannot write {}/report.html (evo report {} writes it again)", job,
+                 options.run_dir.string(), options.run_dir.string());
+  }
   if (final_state != proto::JobStatus::INTERRUPTED && !announcement_disposed) {
     // Late workers must not pick up a finished or failed job. An interrupted one is left
     // announced-but-writerless: its workers wait for a resume (WorkerOptions).
@@ -324,6 +342,25 @@ proto::JobStatus Coordinator::Impl::run() {
                  "(dispatch.reuse_identical)", job, counters.reused);
   }
   // Give reliable readers a moment to receive the final status and the dispose.
+  dds_sleepfor(DDS_MSECS(200));
+  return status;
+}
+
+proto::JobStatus Coordinator::Impl::fail_on_run_file(const RunFileError& error) {
+  failed_file = error.file();
+  stop_reason = std::string(error.what()) +
+                " (--resume continues from the last checkpoint once the run folder can be written)";
+  const proto::JobStatus status = make_status(proto::JobStatus::FAILED);
+  try {
+    folder->write_summary(summary_json(summary(status)));
+  } catch (const RunFileError& also) {
+    spdlog::error("job {}: {}", job, also.what());
+  }
+  // The workers learn at once that the job is gone, rather than after --lost-grace.
+  status_writer.write(job, 0, status);
+  if (!announcement_disposed) jobs_writer.dispose(job, 0);
+  announcement_disposed = true;
+  spdlog::error("job {}: FAILED after {} evaluations: {}", job, model->evaluations(), stop_reason);
   dds_sleepfor(DDS_MSECS(200));
   return status;
 }
@@ -832,6 +869,11 @@ proto::RunSummary Coordinator::Impl::summary(const proto::JobStatus& status) con
     add_applied_by_worker(out, name, applied);
   }
   for (const auto& deme : objective.user(model->stats())) add_deme(out, deme);
+  for (const char* file : {"job.textproto", "stats.csv", "stats.jsonl", "migrations.csv", "progress.jsonl",
+                           "workers.csv", "best.textproto", "checkpoint.pb"}) {
+    (*out.mutable_files()->mutable_fields())[file].set_string_value(file == failed_file ? "incomplete"
+                                                                                        : "complete");
+  }
   return out;
 }
 

@@ -37,7 +37,7 @@ RunFolder::RunFolder(fs::path path, const proto::Checkpoint* truncate_to)
     : path_(std::move(path)) {
   std::error_code ec;
   fs::create_directories(path_, ec);
-  if (ec) throw std::runtime_error("run folder " + path_.string() + ": " + ec.message());
+  if (ec) throw RunFileError(path_.string(), "cannot make the run folder " + path_.string() + ": " + ec.message());
   const std::uint64_t sizes[3] = {truncate_to ? truncate_to->stats_csv_bytes() : 0,
                                   truncate_to ? truncate_to->stats_jsonl_bytes() : 0,
                                   truncate_to ? truncate_to->migrations_csv_bytes() : 0};
@@ -71,25 +71,62 @@ void RunFolder::close_all() {
   }
 }
 
+const char* RunFolder::name_of(std::FILE* f) const {
+  if (f == stats_csv_) return "stats.csv";
+  if (f == stats_jsonl_) return "stats.jsonl";
+  if (f == migrations_csv_) return "migrations.csv";
+  if (f == progress_) return "progress.jsonl";
+  return "workers.csv";
+}
+
+void RunFolder::fail(std::FILE* f, const char* what) const {
+  const std::string name = name_of(f);
+  throw RunFileError(name, os_error(std::string(what) + " " + (path_ / name).string()));
+}
+
+void RunFolder::check(std::FILE* f, int rc) const {
+  if (rc < 0 || std::ferror(f)) fail(f, "cannot append to");
+}
+
+void RunFolder::close() {
+  for (std::FILE** f : {&stats_csv_, &stats_jsonl_, &migrations_csv_, &progress_, &workers_csv_}) {
+    if (*f == nullptr) continue;
+    check(*f, std::fflush(*f));
+    if (::fsync(::fileno(*f)) != 0) fail(*f, "cannot sync");
+    const std::string name = name_of(*f);
+    const int rc = std::fclose(*f);
+    *f = nullptr;
+    if (rc != 0) throw RunFileError(name, os_error("cannot close " + (path_ / name).string()));
+  }
+}
+
 std::FILE* RunFolder::open_append(const char* name, const std::uint64_t* truncate_bytes,
                                   const char* header) {
   const fs::path file = path_ / name;
   if (truncate_bytes == nullptr) {
     std::FILE* f = std::fopen(file.c_str(), "w");
-    if (f == nullptr) throw std::runtime_error("cannot write " + file.string());
-    if (header != nullptr) std::fputs(header, f);
+    if (f == nullptr) throw RunFileError(name, os_error("cannot write " + file.string()));
+    if (header != nullptr && std::fputs(header, f) < 0) {
+      const std::string error = os_error("cannot write " + file.string());
+      std::fclose(f);
+      throw RunFileError(name, error);
+    }
     return f;
   }
   if (*truncate_bytes != ~0ull) {
     std::error_code ec;
-    if (!fs::exists(file)) throw std::runtime_error("resume: " + file.string() + " is missing");
+    if (!fs::exists(file)) throw RunFileError(name, "resume: " + file.string() + " is missing");
     fs::resize_file(file, *truncate_bytes, ec);
-    if (ec) throw std::runtime_error("resume: cannot truncate " + file.string());
+    if (ec) throw RunFileError(name, "resume: cannot truncate " + file.string() + ": " + ec.message());
   }
   const bool fresh = !fs::exists(file);  // e.g. a file a resumed run's version did not write
   std::FILE* f = std::fopen(file.c_str(), "a");
-  if (f == nullptr) throw std::runtime_error("cannot append to " + file.string());
-  if (fresh && header != nullptr) std::fputs(header, f);
+  if (f == nullptr) throw RunFileError(name, os_error("cannot append to " + file.string()));
+  if (fresh && header != nullptr && std::fputs(header, f) < 0) {
+    const std::string error = os_error("cannot append to " + file.string());
+    std::fclose(f);
+    throw RunFileError(name, error);
+  }
   return f;
 }
 
@@ -116,7 +153,7 @@ void RunFolder::append_stats(std::uint64_t evaluations,
   json << "{\"evaluations\":" << evaluations << ",\"demes\":[";
   for (std::size_t i = 0; i < demes.size(); ++i) {
     const auto& d = demes[i];
-    std::fprintf(stats_csv_, "%llu,%u,%s,%s,%s,%s,%u,%llu,%llu,%llu,%llu\n",
+    check(stats_csv_, std::fprintf(stats_csv_, "%llu,%u,%s,%s,%s,%s,%u,%llu,%llu,%llu,%llu\n",
                  static_cast<unsigned long long>(evaluations), d.deme(),
                  format_double(d.best(), false).c_str(), format_double(d.mean(), false).c_str(),
                  format_double(d.std(), false).c_str(),
@@ -124,7 +161,7 @@ void RunFolder::append_stats(std::uint64_t evaluations,
                  static_cast<unsigned long long>(d.invalid()),
                  static_cast<unsigned long long>(d.barrier_waits()),
                  static_cast<unsigned long long>(d.migrations_in()),
-                 static_cast<unsigned long long>(d.migrations_out()));
+                 static_cast<unsigned long long>(d.migrations_out())));
     json << (i ? "," : "") << "{\"deme\":" << d.deme()
          << ",\"evaluations\":" << d.evaluations() << ",\"best\":" << format_double(d.best(), true)
          << ",\"mean\":" << format_double(d.mean(), true)
@@ -136,21 +173,21 @@ void RunFolder::append_stats(std::uint64_t evaluations,
          << ",\"migrations_out\":" << d.migrations_out() << "}";
   }
   json << "]}\n";
-  std::fputs(json.str().c_str(), stats_jsonl_);
+  check(stats_jsonl_, std::fputs(json.str().c_str(), stats_jsonl_));
 }
 
 void RunFolder::append_migration(std::uint64_t sequence,
                                  const algorithms::MigrationRecord& record) {
-  std::fprintf(migrations_csv_, "%llu,%llu,%u,%u,%u,%s\n",
+  check(migrations_csv_, std::fprintf(migrations_csv_, "%llu,%llu,%u,%u,%u,%s\n",
                static_cast<unsigned long long>(sequence),
                static_cast<unsigned long long>(record.evaluations), record.from_deme,
-               record.to_deme, record.count, format_double(record.best_fitness, false).c_str());
+               record.to_deme, record.count, format_double(record.best_fitness, false).c_str()));
 }
 
 void RunFolder::append_progress(const std::string& json_line) {
-  std::fputs(json_line.c_str(), progress_);
-  std::fputc('\n', progress_);
-  std::fflush(progress_);  // the last line is what a resume reads after a crash
+  check(progress_, std::fputs(json_line.c_str(), progress_));
+  check(progress_, std::fputc('\n', progress_));
+  check(progress_, std::fflush(progress_));  // the last line is what a resume reads after a crash
 }
 
 void RunFolder::append_worker(double seconds, const proto::WorkerStatus& status,
@@ -162,12 +199,12 @@ void RunFolder::append_worker(double seconds, const proto::WorkerStatus& status,
     }
     return text.substr(0, 100);
   };
-  std::fprintf(workers_csv_, "%.1f,%s,%s,%.3f,%.2f,%llu,%llu,%llu\n", seconds,
+  check(workers_csv_, std::fprintf(workers_csv_, "%.1f,%s,%s,%.3f,%.2f,%llu,%llu,%llu\n", seconds,
                clean(status.worker()).c_str(), clean(status.host()).c_str(), status.load(),
                status.evals_per_second(), static_cast<unsigned long long>(status.tasks_done()),
                static_cast<unsigned long long>(status.tasks_failed()),
-               static_cast<unsigned long long>(applied));
-  std::fflush(workers_csv_);
+               static_cast<unsigned long long>(applied)));
+  check(workers_csv_, std::fflush(workers_csv_));
 }
 
 void RunFolder::write_best(const proto::BestIndividual& best) {
@@ -177,7 +214,7 @@ void RunFolder::write_best(const proto::BestIndividual& best) {
 void RunFolder::write_summary(const std::string& json) { write_atomically("summary.json", json); }
 
 void RunFolder::record_sizes(proto::Checkpoint& checkpoint) {
-  for (std::FILE* f : {stats_csv_, stats_jsonl_, migrations_csv_}) std::fflush(f);
+  for (std::FILE* f : {stats_csv_, stats_jsonl_, migrations_csv_}) check(f, std::fflush(f));
   checkpoint.set_stats_csv_bytes(static_cast<std::uint64_t>(std::ftell(stats_csv_)));
   checkpoint.set_stats_jsonl_bytes(static_cast<std::uint64_t>(std::ftell(stats_jsonl_)));
   checkpoint.set_migrations_csv_bytes(static_cast<std::uint64_t>(std::ftell(migrations_csv_)));
@@ -187,7 +224,7 @@ void RunFolder::write_checkpoint(proto::Checkpoint checkpoint) {
   record_sizes(checkpoint);
   // The data files must be on disk before a checkpoint that points past them.
   for (std::FILE* f : {stats_csv_, stats_jsonl_, migrations_csv_}) {
-    if (::fsync(::fileno(f)) != 0) throw std::runtime_error(os_error("cannot sync a run file in " + path_.string()));
+    if (::fsync(::fileno(f)) != 0) fail(f, "cannot sync");
   }
   // Two generations: the checkpoint being replaced becomes checkpoint.previous.pb, so that a
   // resume can fall back to it if the new one is found damaged.
@@ -198,7 +235,7 @@ void RunFolder::write_atomically(const char* name, const std::string& bytes, con
   const fs::path final_path = path_ / name;
   const fs::path tmp = path_ / (std::string(name) + ".tmp");
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error(os_error("cannot write " + tmp.string()));
+  if (fd < 0) throw RunFileError(name, os_error("cannot write " + tmp.string()));
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
@@ -206,23 +243,23 @@ void RunFolder::write_atomically(const char* name, const std::string& bytes, con
     if (n <= 0) {
       const std::string error = os_error("write failed: " + tmp.string());
       ::close(fd);
-      throw std::runtime_error(error);
+      throw RunFileError(name, error);
     }
     done += static_cast<std::size_t>(n);
   }
   if (::fsync(fd) != 0) {
     const std::string error = os_error("cannot sync " + tmp.string());
     ::close(fd);
-    throw std::runtime_error(error);
+    throw RunFileError(name, error);
   }
-  if (::close(fd) != 0) throw std::runtime_error(os_error("cannot close " + tmp.string()));
+  if (::close(fd) != 0) throw RunFileError(name, os_error("cannot close " + tmp.string()));
   if (previous != nullptr && fs::exists(final_path)) {
     if (::rename(final_path.c_str(), (path_ / previous).c_str()) != 0) {
-      throw std::runtime_error(os_error("cannot rename " + final_path.string() + " to " + previous));
+      throw RunFileError(name, os_error("cannot rename " + final_path.string() + " to " + previous));
     }
   }
   if (::rename(tmp.c_str(), final_path.c_str()) != 0) {
-    throw std::runtime_error(os_error("cannot rename " + tmp.string() + " to " + name));
+    throw RunFileError(name, os_error("cannot rename " + tmp.string() + " to " + name));
   }
   // The renames are durable once the folder itself is synced.
   const int dir = ::open(path_.c_str(), O_RDONLY | O_DIRECTORY);

@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,20 @@
 
 namespace evo::coordinator {
 
-/// The files of one run; see the file comment.
+/// A run file that could not be written, opened, synced or renamed: what() names the file
+/// and the operating system's reason (e.g. "No space left on device"); file() is its name.
+class RunFileError : public std::runtime_error {
+ public:
+  RunFileError(std::string file, const std::string& what)
+      : std::runtime_error(what), file_(std::move(file)) {}
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+/// The files of one run; see the file comment. Every write is checked: a failure throws
+/// RunFileError.
 class RunFolder {
  public:
   // Move-only: owns open files.
@@ -40,7 +54,7 @@ class RunFolder {
 
   /// Opens (creating) `path`. With `truncate_to`, the append-only files are cut back to the
   /// sizes a checkpoint recorded (resume); otherwise they are started afresh.
-  /// @throws std::runtime_error naming the file if it cannot be written.
+  /// @throws RunFileError naming the file if it cannot be written.
   RunFolder(std::filesystem::path path, const proto::Checkpoint* truncate_to);
 
   const std::filesystem::path& path() const { return path_; }
@@ -60,6 +74,9 @@ class RunFolder {
   void write_checkpoint(proto::Checkpoint checkpoint);
   /// Fills the file-size fields of a checkpoint (after flushing).
   void record_sizes(proto::Checkpoint& checkpoint);
+  /// Flushes, syncs and closes the append-only files (the job has ended); appends after it
+  /// are errors. @throws RunFileError if one of them cannot be written out.
+  void close();
 
   /// The newest good checkpoint in `path` (read_good_checkpoint); nullopt if there is none.
   /// @throws CorruptCheckpoint if neither generation passes its checks.
@@ -74,6 +91,10 @@ class RunFolder {
   /// replaces is renamed to `previous` first.
   void write_atomically(const char* name, const std::string& bytes, const char* previous = nullptr);
   void close_all();
+  const char* name_of(std::FILE* f) const;
+  [[noreturn]] void fail(std::FILE* f, const char* what) const;
+  /// Throws RunFileError for `f` if `rc` (of a stdio call on it) is negative or `f` has an error.
+  void check(std::FILE* f, int rc) const;
 
   std::filesystem::path path_;
   std::FILE* stats_csv_{nullptr};
