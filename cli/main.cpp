@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -208,6 +209,9 @@ bool set_log_level() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) makes a write fail with EFBIG, which the run folder reports
+  // naming the file, instead of killing the process with SIGXFSZ.
+  std::signal(SIGXFSZ, SIG_IGN);
   // Logs go to stderr: stdout carries data (monitor --jsonl, status, validate).
   spdlog::set_default_logger(spdlog::stderr_color_mt("evo"));
   if (!set_log_level()) return evo::cli::kExitBadInput;

@@ -7,3 +7,8 @@ add_dependencies(fault_test evo)
 evo_test(checkpoint_fault_test checkpoint_fault_test.cpp)
 target_link_libraries(checkpoint_fault_test PRIVATE evo_test_harness evo_jobfile)
 add_dependencies(checkpoint_fault_test evo)
+
+# Run files that cannot be written: file-size limits and a full tmpfs, with real evo processes.
+evo_test(run_file_fault_test run_file_fault_test.cpp)
+target_link_libraries(run_file_fault_test PRIVATE evo_test_harness)
+add_dependencies(run_file_fault_test evo)

@@ -80,10 +80,16 @@ fs::path TestEnv::write_file(const std::string& name, const std::string& text) c
   return path;
 }
 
+std::string evo_binary() { return env_or("EVO_BIN", EVO_BIN_DEFAULT); }
+
 Process::Process(const fs::path& log_dir, const std::string& label,
                  const std::vector<std::string>& args, const fs::path& stdin_path)
+    : Process(log_dir, label, evo_binary(), args, stdin_path) {}
+
+Process::Process(const fs::path& log_dir, const std::string& label, const std::string& program,
+                 const std::vector<std::string>& args, const fs::path& stdin_path)
     : out_path_(log_dir / (label + ".out")), err_path_(log_dir / (label + ".err")) {
-  const std::string binary = env_or("EVO_BIN", EVO_BIN_DEFAULT);
+  const std::string binary = program;
   std::vector<std::string> all = {binary};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;

@@ -42,6 +42,10 @@ class Process {
   Process(const std::filesystem::path& log_dir, const std::string& label,
           const std::vector<std::string>& args,
           const std::filesystem::path& stdin_path = "/dev/null");
+  /// Starts `program args...` instead (a wrapper around evo, such as /bin/sh -c).
+  Process(const std::filesystem::path& log_dir, const std::string& label, const std::string& program,
+          const std::vector<std::string>& args,
+          const std::filesystem::path& stdin_path = "/dev/null");
   ~Process();  // kills the process if it still runs
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
@@ -61,6 +65,9 @@ class Process {
   std::filesystem::path out_path_;
   std::filesystem::path err_path_;
 };
+
+/// The evo binary the tests run ($EVO_BIN, else the build's).
+std::string evo_binary();
 
 /// Makes a new empty folder /tmp/<prefix>-XXXXXX and returns it. @throws std::runtime_error.
 std::filesystem::path make_temp_dir(const std::string& prefix);
