@@ -75,7 +75,8 @@ struct Coordinator::Impl {
   void handle_migrants();
   bool shard_settled(double now);
   void publish_migrations();
-  void apply(const proto::EvalResult& result, double now);
+  /// Applies a result published by DDS participant `writer` (empty: unknown).
+  void apply(const proto::EvalResult& result, std::string_view writer, double now);
   void after_tell(double now);
   void refill(double now);
   bool answer_from_cache(const algorithms::Task& task, double now);
@@ -391,6 +392,12 @@ void Coordinator::Impl::handle_requests(double now) {
       return;  // answers an earlier coordinator's announcement; a fresh one follows
     }
     if (!workers.admits(name)) return;  // dispatch.workers names others
+    if (!dispatcher.may_speak_for(name, request->incarnation(), sample.writer)) {
+      log_rejection(++counters.rejections.not_lessee,
+                    "evo/requests: worker '" + name.substr(0, 100) +
+                        "' at its incarnation from another participant (" + std::string(sample.writer) + ")");
+      return;
+    }
     std::size_t back = 0;
     if (!request->returned().empty()) {
       std::vector<std::uint64_t> ids(request->returned().begin(), request->returned().end());
@@ -413,6 +420,7 @@ void Coordinator::Impl::handle_requests(double now) {
                                      participant, Topic::kTasks,
                                      transport::worker_partition(job, name), true)});
     }
+    dispatcher.bind(name, sample.writer);
     workers.on_request(name, request->heartbeat_seconds());
     dispatcher.set_worker_lease(name, request->lease_seconds());
     if (!known) spdlog::info("worker {} joined (window {})", name, request->window());
@@ -459,14 +467,32 @@ void Coordinator::Impl::handle_results(double now) {
       ++counters.rejections.stale;  // an earlier coordinator's task: its lease died with it
       return;
     }
-    apply(*result, now);
+    apply(*result, sample.writer, now);
     // Refill after every single result: with one worker the order of asks and tells is then a
     // function of the results alone, which makes the run reproducible (invariant 4).
     refill(now);
   }, 1u << 20);
 }
 
-void Coordinator::Impl::apply(const proto::EvalResult& result, double now) {
+void Coordinator::Impl::apply(const proto::EvalResult& result, std::string_view writer, double now) {
+  // Only the lessee's result is applied (invariant 1): a former lessee's is late, anyone
+  // else's is refused, even with the lessee's name.
+  switch (dispatcher.answer_of(result.task_id(), result.worker(), writer)) {
+    case Dispatcher::Answer::kFormerLessee:
+      ++counters.rejections.late;
+      spdlog::debug("evo/results: task {} from {}, whose lease was re-issued", result.task_id(),
+                    result.worker());
+      return;
+    case Dispatcher::Answer::kNotLessee:
+      log_rejection(++counters.rejections.not_lessee,
+                    "evo/results: task " + std::to_string(result.task_id()) + " answered by '" +
+                        result.worker().substr(0, 100) + "' (participant " + std::string(writer) +
+                        "), which does not hold its lease");
+      return;
+    case Dispatcher::Answer::kLessee:
+    case Dispatcher::Answer::kNotOutstanding:
+      break;
+  }
   dispatcher.on_heartbeat(result.worker(), now);  // a result is a sign of life too
   auto entry = dispatcher.complete(result.task_id(), result.worker());
   if (!entry) {

@@ -42,8 +42,12 @@ struct Rejections {
   std::uint64_t foreign{0};      // samples of another job
   std::uint64_t stale{0};        // results for an earlier coordinator incarnation
   std::uint64_t duplicates{0};   // results for a task already applied (not re-issued)
-  std::uint64_t late{0};         // results for a re-issued task its other lessee answered
+  std::uint64_t late{0};         // results of a former lessee of the task (its lease was re-issued)
   std::uint64_t bad_worker{0};   // requests with an unusable worker name or window
+  // Results from a worker that does not hold the task's lease, or from a DDS participant
+  // other than the one that joined under the worker's name (a forger); and requests under a
+  // joined worker's name and incarnation from another participant.
+  std::uint64_t not_lessee{0};
 };
 
 /// Runs one job to its end; see the file comment.

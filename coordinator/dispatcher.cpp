@@ -75,6 +75,35 @@ std::size_t Dispatcher::on_request(const std::string& worker, std::uint64_t inca
   return requeued;
 }
 
+bool Dispatcher::may_speak_for(const std::string& worker, std::uint64_t incarnation,
+                               std::string_view participant) const {
+  const auto it = workers_.find(worker);
+  if (it == workers_.end() || it->second.incarnation != incarnation) return true;
+  return participant.empty() || it->second.participant.empty() || it->second.participant == participant;
+}
+
+void Dispatcher::bind(const std::string& worker, std::string_view participant) {
+  const auto it = workers_.find(worker);
+  if (it != workers_.end() && !participant.empty()) it->second.participant = participant;
+}
+
+Dispatcher::Answer Dispatcher::answer_of(std::uint64_t id, const std::string& worker,
+                                         std::string_view participant) const {
+  const auto it = entries_.find(id);
+  if (it == entries_.end()) return Answer::kNotOutstanding;
+  const Entry& entry = it->second;
+  const bool former = std::find(entry.former.begin(), entry.former.end(), worker) != entry.former.end();
+  if (entry.worker != worker) return former ? Answer::kFormerLessee : Answer::kNotLessee;
+  const auto w = workers_.find(worker);
+  if (w != workers_.end() && !participant.empty() && !w->second.participant.empty() &&
+      w->second.participant != participant) {
+    // The name holds the lease, but the sample comes from elsewhere: the worker's earlier
+    // process (restarted under the same name), or someone using its name.
+    return former ? Answer::kFormerLessee : Answer::kNotLessee;
+  }
+  return Answer::kLessee;
+}
+
 void Dispatcher::on_heartbeat(const std::string& worker, double now) {
   const auto it = workers_.find(worker);
   if (it != workers_.end()) it->second.last_seen = now;
@@ -127,7 +156,7 @@ bool Dispatcher::has_capacity(const std::string& worker) const {
 
 void Dispatcher::add(algorithms::Task task) {
   const std::uint64_t id = task.id;
-  const bool inserted = entries_.emplace(id, Entry{std::move(task), "", 0.0, 0}).second;
+  const bool inserted = entries_.emplace(id, Entry{std::move(task), "", 0.0, 0, {}}).second;
   EVO_DEMAND(inserted);
 }
 
@@ -234,6 +263,11 @@ std::vector<Dispatcher::Entry> Dispatcher::expire(double now, std::size_t* reque
 void Dispatcher::requeue(std::uint64_t id, bool front) {
   const auto it = entries_.find(id);
   if (it == entries_.end()) return;
+  auto& former = it->second.former;
+  if (!it->second.worker.empty()) {
+    if (former.size() == 8) former.erase(former.begin());
+    former.push_back(std::move(it->second.worker));
+  }
   it->second.worker.clear();
   ++it->second.attempt;
   ++reissued_;

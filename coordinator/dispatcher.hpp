@@ -11,6 +11,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 #include <unordered_set>
 #include <vector>
 
@@ -38,6 +39,15 @@ class Dispatcher {
     std::string worker;
     double deadline{0.0};
     std::uint32_t attempt{0};
+    std::vector<std::string> former;  // workers whose lease of it was re-issued (the last 8)
+  };
+
+  /// Who a result for a task comes from, as the leases tell (answer_of).
+  enum class Answer {
+    kLessee,          // the worker holding the lease, from the participant it joined from
+    kNotOutstanding,  // no such task outstanding (answered already, or never issued)
+    kFormerLessee,    // a worker that held the lease before it was re-issued: late
+    kNotLessee,       // anyone else: another worker's task, or a participant not the lessee's
   };
 
   /// What one worker may hold and holds.
@@ -49,6 +59,7 @@ class Dispatcher {
     std::uint64_t done{0};
     std::uint64_t lost{0};   // leases re-issued because of this worker
     double lease_seconds{0.0};  // the lease it asked for (WorkRequest.lease_seconds); 0 = job's
+    std::string participant;    // the DDS participant it joined from; empty if unknown
   };
 
   Dispatcher(double lease_seconds, std::uint32_t max_attempts);
@@ -57,6 +68,15 @@ class Dispatcher {
   /// the process restarted: its old leases are re-queued. Returns how many were re-queued.
   std::size_t on_request(const std::string& worker, std::uint64_t incarnation,
                          std::uint32_t window, double now);
+  /// False if `participant` may not speak for `worker` at `incarnation`: the worker is known
+  /// at that incarnation from another participant (a new incarnation is a restart, allowed).
+  /// An empty participant (unknown) is not checked.
+  bool may_speak_for(const std::string& worker, std::uint64_t incarnation,
+                     std::string_view participant) const;
+  /// Notes the participant a known `worker` speaks from (after on_request); empty: unknown.
+  void bind(const std::string& worker, std::string_view participant);
+  /// Who a result of task `id` from `worker`, published by `participant`, comes from.
+  Answer answer_of(std::uint64_t id, const std::string& worker, std::string_view participant) const;
   /// Sets the lease `worker` asked for (0 = the job's); the larger of it and the job's lease is
   /// used for its next leases. Values outside [0, kMaxWorkerLeaseSeconds] or NaN count as 0.
   void set_worker_lease(const std::string& worker, double seconds);

@@ -8,6 +8,7 @@ void JobCounters::save(proto::Checkpoint& checkpoint, std::uint64_t reissued_her
   checkpoint.set_failed_attempts(failed_attempts);
   checkpoint.set_failed_evaluations(failed_evaluations);
   checkpoint.set_rejected_samples(rejections.garbage);
+  checkpoint.set_rejected_not_lessee(rejections.not_lessee);
   checkpoint.set_reissued(reissued(reissued_here));
   checkpoint.set_reused(reused);
 }
@@ -18,6 +19,7 @@ void JobCounters::restore(const proto::Checkpoint& checkpoint) {
   failed_attempts = checkpoint.failed_attempts();
   failed_evaluations = checkpoint.failed_evaluations();
   rejections.garbage = checkpoint.rejected_samples();
+  rejections.not_lessee = checkpoint.rejected_not_lessee();
   reissued_before = checkpoint.reissued();
   reused = checkpoint.reused();
 }
@@ -27,7 +29,8 @@ void JobCounters::report(proto::JobStatus& status, std::uint64_t reissued_here) 
   status.set_failed_evaluations(failed_evaluations);
   status.set_duplicates_dropped(rejections.duplicates);
   status.set_late_results(rejections.late);
-  status.set_rejected_samples(rejections.garbage + rejections.foreign + rejections.bad_worker);
+  status.set_rejected_samples(rejections.garbage + rejections.foreign + rejections.bad_worker +
+                              rejections.not_lessee);
   status.set_reissued(reissued(reissued_here));
   status.set_invalid_fitness(invalid_fitness);
   status.set_reused(reused);
@@ -41,6 +44,7 @@ void JobCounters::report(proto::RunSummary& summary) const {
   summary.set_rejected_foreign(count(rejections.foreign));
   summary.set_rejected_stale(count(rejections.stale));
   summary.set_rejected_bad_worker(count(rejections.bad_worker));
+  summary.set_rejected_not_lessee(count(rejections.not_lessee));
   summary.set_invalid_fitness(count(invalid_fitness));
   summary.set_failed_attempts(count(failed_attempts));
   summary.set_failed_evaluations(count(failed_evaluations));

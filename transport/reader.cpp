@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <array>
+#include <cstdio>
 
 #include "proto/envelope.h"
 #include "transport/qos.hpp"
@@ -55,6 +56,7 @@ std::size_t Reader::take(const std::function<void(const Sample&)>& on_sample, st
       sample.key = envelope->key;
       sample.alive = info.instance_state == DDS_IST_ALIVE;
       sample.disposed = info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED;
+      if (info.valid_data) sample.writer = writer_participant(info.publication_handle);
       if (info.valid_data) {
         sample.body = std::string_view(reinterpret_cast<const char*>(envelope->body._buffer),
                                        envelope->body._length);
@@ -68,6 +70,22 @@ std::size_t Reader::take(const std::function<void(const Sample&)>& on_sample, st
     if (static_cast<std::size_t>(n) < want) break;
   }
   return total;
+}
+
+std::string_view Reader::writer_participant(dds_instance_handle_t publication) {
+  const auto it = writers_.find(publication);
+  if (it != writers_.end()) return it->second;
+  dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader_, publication);
+  if (endpoint == nullptr) return {};
+  std::string guid;
+  char buf[3];
+  for (const unsigned char byte : endpoint->participant_key.v) {
+    std::snprintf(buf, sizeof buf, "%02x", byte);
+    guid += buf;
+  }
+  dds_builtintopic_free_endpoint(endpoint);
+  if (writers_.size() > 100000) writers_.clear();  // writers come and go over a week-long job
+  return writers_.emplace(publication, std::move(guid)).first->second;
 }
 
 std::uint32_t Reader::matched() const {

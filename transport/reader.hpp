@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "transport/participant.hpp"
@@ -22,6 +23,10 @@ struct Sample {
   std::string_view body;
   bool alive{true};
   bool disposed{false};
+  /// The GUID (hex) of the DDS participant whose writer published the sample, as discovery
+  /// reported it; empty when the writer was no longer known (it left before the sample was
+  /// taken).
+  std::string_view writer;
 };
 
 /// A DDS reader of envelopes on one topic, subscribed to the given partitions.
@@ -44,7 +49,11 @@ class Reader {
   std::uint32_t matched() const;
 
  private:
+  /// The participant GUID of the writer behind `publication` (cached per writer).
+  std::string_view writer_participant(dds_instance_handle_t publication);
+
   Topic topic_{Topic::kJobs};
+  std::unordered_map<dds_instance_handle_t, std::string> writers_;
   dds_entity_t subscriber_{0};
   dds_entity_t reader_{0};
   dds_entity_t condition_{0};

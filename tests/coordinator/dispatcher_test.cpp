@@ -478,5 +478,36 @@ TEST(Dispatcher, LeaseGrowsWithTheTasksQueuedAheadOnTheWorker) {
   EXPECT_EQ(requeued, 2u);
 }
 
+TEST(Dispatcher, OnlyTheLesseeFromItsOwnParticipantAnswersATask) {
+  Dispatcher dispatcher(kLease, 3);
+  dispatcher.on_request("a", 1, 2, 0.0);
+  dispatcher.bind("a", "participant-a");
+  dispatcher.on_request("b", 1, 2, 0.0);
+  dispatcher.bind("b", "participant-b");
+  dispatcher.add(make_task(1));
+  dispatcher.lease(1, "a", 0.0);
+  using Answer = Dispatcher::Answer;
+  EXPECT_EQ(dispatcher.answer_of(1, "a", "participant-a"), Answer::kLessee);
+  EXPECT_EQ(dispatcher.answer_of(1, "a", ""), Answer::kLessee);  // writer unknown: the name decides
+  EXPECT_EQ(dispatcher.answer_of(1, "b", "participant-b"), Answer::kNotLessee);
+  EXPECT_EQ(dispatcher.answer_of(1, "intruder", "participant-x"), Answer::kNotLessee);
+  EXPECT_EQ(dispatcher.answer_of(1, "a", "participant-x"), Answer::kNotLessee);  // a's name, not a
+  EXPECT_EQ(dispatcher.answer_of(2, "a", "participant-a"), Answer::kNotOutstanding);
+  // Another participant may not speak for a at its incarnation; a new incarnation is a restart.
+  EXPECT_FALSE(dispatcher.may_speak_for("a", 1, "participant-x"));
+  EXPECT_TRUE(dispatcher.may_speak_for("a", 1, "participant-a"));
+  EXPECT_TRUE(dispatcher.may_speak_for("a", 2, "participant-x"));
+  EXPECT_TRUE(dispatcher.may_speak_for("c", 1, "participant-x"));
+
+  // Re-issued to b after a's lease ran out: a's answer is late, b's is the lessee's.
+  std::size_t requeued = 0;
+  dispatcher.expire(kLease * 10, &requeued);
+  ASSERT_EQ(requeued, 1u);
+  EXPECT_EQ(dispatcher.answer_of(1, "a", "participant-a"), Answer::kFormerLessee);  // queued again
+  dispatcher.lease(1, "b", kLease * 10);
+  EXPECT_EQ(dispatcher.answer_of(1, "a", "participant-a"), Answer::kFormerLessee);
+  EXPECT_EQ(dispatcher.answer_of(1, "b", "participant-b"), Answer::kLessee);
+}
+
 }  // namespace
 }  // namespace evo::coordinator

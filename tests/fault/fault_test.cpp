@@ -289,14 +289,18 @@ void inject_hostile_samples(const std::string& job, std::uint64_t budget) {
   result.set_task_id(1);
   results.write(job, 0, result);
   result.set_incarnation(incarnation);
-  // Let everything above arrive first: NaN results for outstanding tasks are applied and
-  // each refill hands out the next id, so these can finish the job quickly.
+  // Let everything above arrive first. Then NaN and inf "results" for every task id of the
+  // job: under a name that holds no lease, and under the real worker's name from this
+  // participant (a forger that read the job's incarnation). None may be applied.
   dds_sleepfor(DDS_MSECS(500));
-  for (std::uint64_t id = 1; id <= budget; ++id) {
-    result.set_task_id(id);
-    result.set_fitness(id % 2 ? std::numeric_limits<double>::quiet_NaN()
-                              : std::numeric_limits<double>::infinity());
-    results.write(job, 0, result);
+  for (const char* name : {"intruder", "target"}) {
+    result.set_worker(name);
+    for (std::uint64_t id = 1; id <= budget; ++id) {
+      result.set_task_id(id);
+      result.set_fitness(id % 2 ? std::numeric_limits<double>::quiet_NaN()
+                                : std::numeric_limits<double>::infinity());
+      results.write(job, 0, result);
+    }
   }
   dds_sleepfor(DDS_MSECS(300));
 }
@@ -374,7 +378,7 @@ TEST(Soak, RandomWorkerKillsEveryFewSecondsLoseNothing) {
               summary_value(run_dir, "reissued"));
 }
 
-TEST(HostileInput, GarbageForeignAndNonFiniteSamplesAreCountedAndTheJobCompletes) {
+TEST(HostileInput, GarbageForeignAndForgedSamplesAreRefusedCountedAndTheJobCompletes) {
   TestEnv env("hostile");
   const std::uint64_t budget = 3000;
   const auto job = env.write_file("job.textproto", cost_job("f-hostile", budget, 1000, 1));
@@ -397,8 +401,14 @@ TEST(HostileInput, GarbageForeignAndNonFiniteSamplesAreCountedAndTheJobCompletes
   EXPECT_GE(summary_value(run_dir, "rejected_foreign"), 2);
   EXPECT_GE(summary_value(run_dir, "rejected_bad_worker"), 2);
   EXPECT_GE(summary_value(run_dir, "rejected_stale"), 1);
-  EXPECT_GT(summary_value(run_dir, "invalid_fitness"), 0);     // NaN/inf stored as -inf
-  EXPECT_GT(summary_value(run_dir, "duplicates_dropped"), 0);  // the real results came later
+  // Every forged result refused: from a worker without the lease, or with the lessee's name
+  // from another participant (the tasks it answers are outstanding or already answered).
+  EXPECT_EQ(summary_value(run_dir, "invalid_fitness"), 0);
+  EXPECT_GT(summary_value(run_dir, "rejected_not_lessee"), 0);
+  EXPECT_GE(summary_value(run_dir, "rejected_not_lessee") + summary_value(run_dir, "duplicates_dropped") +
+                summary_value(run_dir, "late_results"),
+            static_cast<double>(2 * budget));
+  EXPECT_THAT(read_file(run_dir / "summary.json"), ::testing::Not(HasSubstr("\"intruder\"")));
   EXPECT_THAT(worker.err(), HasSubstr("rejected a malformed task"));
   EXPECT_THAT(open_worker.err(), HasSubstr("job foreign-job: cannot serve it"));
   // Both saw announcements (one not theirs to serve): no "wrong domain?" hint.
