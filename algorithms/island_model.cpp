@@ -9,6 +9,7 @@
 #include "algorithms/contracts.hpp"
 #include "algorithms/detail/checks.hpp"
 #include "algorithms/detail/rng_state.hpp"
+#include "algorithms/input_limits.hpp"
 #include "algorithms/migration.hpp"
 #include "algorithms/representation.hpp"
 #include "algorithms/representations/seeded.hpp"
@@ -17,8 +18,6 @@
 namespace evo::algorithms {
 namespace {
 
-// Demes beyond this are surely a typo in a job file, and the round-robin scan is O(demes).
-constexpr std::uint32_t kMaxDemes = 65536;
 constexpr std::uint32_t kDefaultMigrationTournament = 2;
 
 struct Deme {
@@ -83,9 +82,16 @@ IslandModel::Impl::Impl(const proto::JobSpec& spec, const proto::GenomeSchema& s
   const proto::DemeSpec& deme_spec = spec.demes();
   const std::uint32_t count = deme_spec.has_count() ? deme_spec.count() : 1;
   if (count == 0) throw InvalidInput("demes.count: 0: at least 1 (unset: 1)");
-  if (count > kMaxDemes) {
-    throw InvalidInput("demes.count: " + std::to_string(count) + " exceeds " +
-                       std::to_string(kMaxDemes));
+  if (count > limits::kMaxDemes) {  // a model built without validate_job is bounded too
+    throw InvalidInput("demes.count: " + std::to_string(count) + " exceeds the limit of " +
+                       std::to_string(limits::kMaxDemes) + " demes");
+  }
+  if (deme_spec.size() > limits::kMaxDemeSize ||
+      std::uint64_t{count} * deme_spec.size() > limits::kMaxIndividuals) {
+    throw InvalidInput("demes.size: " + std::to_string(count) + " demes of " +
+                       std::to_string(deme_spec.size()) + " exceed the limits of " +
+                       std::to_string(limits::kMaxDemeSize) + " individuals per deme and " +
+                       std::to_string(limits::kMaxIndividuals) + " in all");
   }
   const proto::MigrationSpec& migration = spec.migration();
   if (migration.count() > deme_spec.size()) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli/args.hpp"
+#include "cli/command_line.hpp"
 #include "coordinator/job_file.hpp"
 #include "proto/evo.pb.h"
 
@@ -34,10 +35,6 @@ bool replay_genome(const proto::JobSpec& spec, const proto::Genome& genome, std:
 void replay_run_best(const proto::JobSpec& spec, const std::filesystem::path& run_dir);
 /// `evo report RUN_DIR`: (re)writes the run folder's report.html.
 int report_command(int argc, char** argv);
-
-/// Applies every `--set FIELD.PATH=VALUE` of `args` to the job (coordinator/job_override.hpp)
-/// and validates it again. @throws InvalidInput "--set ...: field: message".
-void apply_set_options(const Args& args, coordinator::LoadedJob& job);
 
 /// Exit codes: 0 success, 1 the job failed or was interrupted, 2 bad input (usage, job file).
 inline constexpr int kExitOk = 0;

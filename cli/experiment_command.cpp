@@ -467,15 +467,15 @@ RunState run_state(const fs::path& run_dir, const proto::JobSpec& spec) {
 
 int experiment_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"workers", "out", "window"}, {"quiet", "dry-run"});
+  const Args args = parse_command_line("experiment", argc, argv);
   if (args.positional().size() != 1) {
     throw InvalidInput("usage: evo experiment SET [--workers N] [--out DIR] [--window N] [--quiet] [--dry-run]");
   }
   const fs::path set_path = args.positional()[0];
   const ExperimentSet set = read_set(set_path);
   LocalRunOptions local;
-  local.workers = args.integer_or("workers", 2, 0, 512);
-  local.window = args.integer_or("window", 8, 1, 4096);
+  local.workers = args.integer("workers", 2);
+  local.window = args.integer("window", 8);
   local.quiet = args.flag("quiet");
   const fs::path out = args.value_or("out", "experiments/" + set_path.stem().string());
   // Load every job first: a bad file or override fails before any run starts.

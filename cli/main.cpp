@@ -12,6 +12,7 @@
 
 #include "algorithms/contracts.hpp"
 #include "cli/commands.hpp"
+#include "cli/environment.hpp"
 #include "transport/participant.hpp"
 
 namespace {
@@ -190,19 +191,11 @@ void print_version() {
               EVO_CYCLONEDDS_VERSION, EVO_ODE_VERSION, SPDLOG_VER_MAJOR, SPDLOG_VER_MINOR, SPDLOG_VER_PATCH);
 }
 
-// EVO_LOG_LEVEL's level, or false (with the valid names on stderr) for a name spdlog lacks.
-bool set_log_level() {
+// EVO_LOG_LEVEL's level (check_environment has refused a name spdlog lacks).
+void set_log_level() {
   const char* level = std::getenv("EVO_LOG_LEVEL");
-  if (level == nullptr || *level == '\0') return true;
-  const auto parsed = spdlog::level::from_str(level);
-  // from_str answers `off` for names it does not know.
-  if (parsed == spdlog::level::off && std::strcmp(level, "off") != 0) {
-    std::fprintf(stderr, "EVO_LOG_LEVEL: '%s' is not a log level (trace, debug, info, warn, error, critical, off)\n",
-                 level);
-    return false;
-  }
-  spdlog::set_level(parsed);
-  return true;
+  if (level == nullptr || *level == '\0') return;
+  spdlog::set_level(spdlog::level::from_str(level));
 }
 
 }  // namespace
@@ -210,7 +203,13 @@ bool set_log_level() {
 int main(int argc, char** argv) {
   // Logs go to stderr: stdout carries data (monitor --jsonl, status, validate).
   spdlog::set_default_logger(spdlog::stderr_color_mt("evo"));
-  if (!set_log_level()) return evo::cli::kExitBadInput;
+  try {
+    evo::cli::check_environment(false);
+  } catch (const evo::InvalidInput& error) {
+    std::fprintf(stderr, "%s\n", error.what());  // before the log level is known
+    return evo::cli::kExitBadInput;
+  }
+  set_log_level();
   spdlog::set_pattern("%H:%M:%S.%e %^%l%$ [%P] %v");
   if (!take_security_flags(argc, argv) || !take_plugin_flags(argc, argv)) {
     return evo::cli::kExitBadInput;
@@ -243,6 +242,13 @@ int main(int argc, char** argv) {
   // job `evo run` starts is found by `evo monitor`, `evo status` and `evo worker` as they are.
   const bool uses_dds = command == "run" || command == "coordinator" || command == "worker" ||
                         command == "monitor" || command == "status" || command == "experiment";
+  try {
+    // The DDS variables, also those --security and --identity set, before any DDS entity.
+    if (uses_dds) evo::cli::check_environment(true);
+  } catch (const evo::InvalidInput& error) {
+    spdlog::error("{}", error.what());
+    return evo::cli::kExitBadInput;
+  }
   if (uses_dds && evo::transport::default_to_loopback() &&
       (command == "coordinator" || command == "worker")) {
     spdlog::info("CYCLONEDDS_URI is unset: DDS on loopback, this host only (set CYCLONEDDS_URI "

@@ -173,10 +173,10 @@ bool same_job(std::string_view sample_job, std::string_view job) {
 
 int monitor_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"job", "duration"}, {"jsonl", "until-done"});
+  const Args args = parse_command_line("monitor", argc, argv);
   const std::string job = args.value_or("job", "");
   const bool jsonl = args.flag("jsonl");
-  const double duration = args.number_or("duration", 0.0, 0.0, 1e9);
+  const double duration = args.number("duration", 0.0);
   const bool until_done = args.flag("until-done");
   std::atomic<bool> stop{false};
 
@@ -273,9 +273,9 @@ int monitor_command(int argc, char** argv) {
 }
 
 int status_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"job", "wait"}, {});
+  const Args args = parse_command_line("status", argc, argv);
   const std::string job = args.value_or("job", "");
-  const double wait = args.number_or("wait", 1.5, 0.1, 600.0);
+  const double wait = args.number("wait", 1.5);
   transport::Participant participant;
   transport::Reader status(participant, Topic::kStatus, {transport::global_partition()});
   transport::Waiter waiter(participant);
@@ -301,7 +301,7 @@ int status_command(int argc, char** argv) {
 }
 
 int validate_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, {}, {});
+  const Args args = parse_command_line("validate", argc, argv);
   if (args.positional().empty()) throw InvalidInput("validate: name one or more job files");
   int failures = 0;
   for (const auto& path : args.positional()) {
@@ -320,7 +320,7 @@ int validate_command(int argc, char** argv) {
 }
 
 int problems_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, {}, {"markdown"});
+  const Args args = parse_command_line("problems", argc, argv);
   const auto& registry = sim::process_problems();
   if (args.flag("markdown")) {
     std::fputs(sim::problems_markdown(registry).c_str(), stdout);

@@ -80,7 +80,7 @@ std::string read_file_or_empty(const fs::path& path) {
 }  // namespace
 
 int report_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, {}, {});
+  const Args args = parse_command_line("report", argc, argv);
   if (args.positional().size() != 1) throw InvalidInput("usage: evo report RUN_DIR");
   const fs::path run_dir = args.positional()[0];
   std::string title = run_dir.filename().string();
@@ -98,23 +98,14 @@ int report_command(int argc, char** argv) {
 }
 
 int replay_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"out", "seed", "set", "duration", "schedule", "switch-to"}, {});
+  const Args args = parse_command_line("replay", argc, argv);
   const auto& positional = args.positional();
   if (positional.empty() || positional.size() > 2) {
     throw InvalidInput("usage: evo replay RUN_DIR [--out DIR] [--seed S] [--duration SECONDS] "
                        "[--schedule EVENTS] [--switch-to GENOME_FILE] [--set FIELD.PATH=VALUE]..., "
                        "or evo replay JOB_FILE|RUN_DIR GENOME_FILE [...]");
   }
-  std::uint64_t seed = kReplaySeed;
-  if (const auto text = args.value("seed")) {
-    try {
-      std::size_t used = 0;
-      seed = std::stoull(*text, &used);
-      if (used != text->size()) throw std::invalid_argument("trailing characters");
-    } catch (const std::exception&) {
-      throw InvalidInput("--seed: '" + *text + "' is not a non-negative integer");
-    }
-  }
+  const std::uint64_t seed = args.unsigned_integer("seed", kReplaySeed);
   fs::path job_path;
   fs::path genome_path;
   fs::path out_dir;
@@ -140,7 +131,7 @@ int replay_command(int argc, char** argv) {
                                                      [](proto::JobSpec& spec) { spec.clear_initial_population(); });
   if (const auto duration = args.value("duration")) {
     // The simulated time of the replay, for the problems with a max_time (robots).
-    const double seconds = args.number_or("duration", 0.0, 1e-3, 1e7);
+    const double seconds = args.number("duration", 0.0);
     (void)duration;
     // The episode length is the problem's max_time parameter, wherever its message has it
     // (lgp.biped26: stop.max_time); untyped problems read it from params.

@@ -25,7 +25,9 @@
 #include <google/protobuf/util/message_differencer.h>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/input_limits.hpp"
 #include "cli/args.hpp"
+#include "cli/command_line.hpp"
 #include "cli/commands.hpp"
 #include "cli/local_run.hpp"
 #include "cli/signals.hpp"
@@ -45,28 +47,6 @@
 extern char** environ;
 
 namespace evo::cli {
-
-void apply_set_options(const Args& args, coordinator::LoadedJob& job) {
-  const auto sets = args.values("set");
-  if (sets.empty()) return;
-  for (const std::string& assignment : sets) {
-    const auto eq = assignment.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == assignment.size()) {
-      throw InvalidInput("--set " + assignment + ": expected FIELD.PATH=VALUE");
-    }
-    try {
-      coordinator::set_job_field(job.spec, assignment.substr(0, eq), assignment.substr(eq + 1));
-    } catch (const InvalidInput& error) {
-      throw InvalidInput("--set " + assignment + ": " + error.what());
-    }
-  }
-  try {
-    coordinator::resolve_initial_population(job.spec, sim::process_problems());
-    job.schema = coordinator::validate_job(job.spec, sim::process_problems());
-  } catch (const InvalidInput& error) {
-    throw InvalidInput("--set: " + std::string(error.what()));
-  }
-}
 
 namespace {
 
@@ -135,7 +115,7 @@ coordinator::CoordinatorOptions coordinator_options(const Args& args,
   options.registry = &sim::process_problems();
   options.progress_log = !args.flag("quiet");
   // --shard K: run shard K of a sharded job (sharding.shards); checked by the Coordinator.
-  options.shard = static_cast<std::uint32_t>(args.integer_or("shard", 0, 0, 65535));
+  options.shard = static_cast<std::uint32_t>(args.integer("shard", 0));
   return options;
 }
 
@@ -422,15 +402,14 @@ proto::JobStatus run_local(const coordinator::LoadedJob& job, const std::filesys
 
 int run_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"workers", "run-dir", "window", "set", "seed-from"},
-                  {"resume", "overwrite", "quiet", "json", "whole-population"});
+  const Args args = parse_command_line("run", argc, argv);
   if (args.flag("resume") && args.flag("overwrite")) {
     throw InvalidInput("--resume continues the run in the folder, --overwrite replaces it: give one");
   }
   quiet_logs(args.flag("quiet"));
   LocalRunOptions local;
-  local.workers = args.integer_or("workers", 2, 0, 512);
-  local.window = args.integer_or("window", 8, 1, 4096);
+  local.workers = args.integer("workers", 2);
+  local.window = args.integer("window", 8);
   local.resume = args.flag("resume");
   local.overwrite = args.flag("overwrite");
   local.quiet = args.flag("quiet");
@@ -443,8 +422,7 @@ int run_command(int argc, char** argv) {
 
 int coordinator_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2, {"run-dir", "set", "shard", "seed-from"},
-                  {"resume", "restartable", "overwrite", "quiet", "json", "whole-population"});
+  const Args args = parse_command_line("coordinator", argc, argv);
   if (args.flag("resume") && args.flag("overwrite")) {
     throw InvalidInput("--resume continues the run in the folder, --overwrite replaces it: give one");
   }
@@ -461,18 +439,19 @@ int coordinator_command(int argc, char** argv) {
 
 int worker_command(int argc, char** argv) {
   SignalWatcher signals;
-  const Args args(argc, argv, 2,
-                  {"jobs", "name", "window", "procs", "idle-exit", "lost-grace", "heartbeat", "lease",
-                   "gait-out", "t-sg"},
-                  {"exit-when-done", "operator"});
+  const Args args = parse_command_line("worker", argc, argv);
+  if (!args.positional().empty()) {
+    throw InvalidInput("evo worker takes no job file ('" + args.positional()[0].substr(0, 64) +
+                       "'): workers serve the jobs coordinators announce (--jobs to choose)");
+  }
   worker::WorkerOptions options;
   options.jobs = split_list(args.value_or("jobs", ""));
   options.name = args.value_or("name", worker::default_worker_name());
-  options.window = static_cast<std::uint32_t>(args.integer_or("window", 8, 1, 4096));
+  options.window = static_cast<std::uint32_t>(args.integer("window", 8));
   options.exit_when_done = args.flag("exit-when-done");
-  options.idle_exit_seconds = args.number_or("idle-exit", 0.0, 0.0, 1e9);
-  options.lost_job_grace_seconds = args.number_or("lost-grace", 120.0, 0.0, 1e9);
-  options.heartbeat_seconds = args.number_or("heartbeat", 0.5, 0.1, 30.0);
+  options.idle_exit_seconds = args.number("idle-exit", 0.0);
+  options.lost_job_grace_seconds = args.number("lost-grace", 120.0);
+  options.heartbeat_seconds = args.number("heartbeat", 0.5);
   options.registry = &sim::process_problems();
   // --operator: a person evaluates on the physical robot (worker/operator_evaluator.hpp):
   // one task at a time, the genome shown on stdout (and written to --gait-out), the outcome
@@ -483,7 +462,7 @@ int worker_command(int argc, char** argv) {
     io.in = &std::cin;
     io.out = &std::cout;
     io.gait_out = args.value_or("gait-out", "");
-    io.t_sg = args.number_or("t-sg", worker::kPaper7StandardGaitTime, 1e-3, 1e6);
+    io.t_sg = args.number("t-sg", worker::kPaper7StandardGaitTime);
     operator_problems = std::make_unique<algorithms::ProblemRegistry>(
         worker::operator_registry(sim::process_problems(), io));
     options.registry = operator_problems.get();
@@ -491,9 +470,16 @@ int worker_command(int argc, char** argv) {
     options.lease_seconds = worker::kOperatorLeaseSeconds;
   }
   if (args.value("lease")) {
-    options.lease_seconds = args.number_or("lease", 0.0, 1.0, coordinator::kMaxWorkerLeaseSeconds);
+    options.lease_seconds = args.number("lease", 0.0);
   }
-  const long procs = operator_problems ? 1 : args.integer_or("procs", 1, 1, 256);
+  const long procs = operator_problems ? 1 : args.integer("procs", 1);
+  if (procs > 1 &&
+      !coordinator::is_valid_worker_name(options.name + "-" + std::to_string(procs - 1))) {
+    throw InvalidInput("--name: '" + options.name + "' is too long for --procs " +
+                       std::to_string(procs) + ": the processes are named NAME-0 .. NAME-" +
+                       std::to_string(procs - 1) + ", at most " +
+                       std::to_string(limits::kMaxWorkerNameLength) + " characters");
+  }
   if (procs > 1) {
     // Several single-threaded worker processes (see worker/worker.hpp on ODE and threads).
     std::vector<pid_t> children;

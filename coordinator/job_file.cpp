@@ -1,11 +1,13 @@
 #include "coordinator/job_file.hpp"
 
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <set>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -18,6 +20,7 @@
 #include <spdlog/spdlog.h>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/input_limits.hpp"
 #include "algorithms/island_model.hpp"
 #include "coordinator/genome_file.hpp"
 
@@ -289,13 +292,6 @@ std::string locate(const std::string& message, const std::string& source,
   return source + ":" + std::to_string(line + 1) + ": " + message;
 }
 
-bool is_valid_job_name(const std::string& name) {
-  if (name.empty() || name.size() > kMaxJobNameLength) return false;
-  for (const char c : name) {
-    if (!(is_identifier_char(c, false) || c == '.' || c == '-')) return false;
-  }
-  return true;
-}
 
 void require_non_negative(double value, const std::string& field) {
   if (!std::isfinite(value) || value < 0.0) {
@@ -308,7 +304,7 @@ void require_non_negative(double value, const std::string& field) {
 // The genes `entry` of initial_population.randomise names: "12", "12-20" or a group name.
 std::vector<std::uint32_t> genes_of(const std::string& entry,
                                     const std::map<std::string, std::vector<std::uint32_t>>& groups,
-                                    const std::string& problem) {
+                                    const std::string& problem, std::uint64_t genome_values) {
   if (const auto it = groups.find(entry); it != groups.end()) return it->second;
   const auto number = [](const std::string& text, std::uint32_t& out) {
     if (text.empty() || text.size() > 9) return false;
@@ -323,6 +319,12 @@ std::vector<std::uint32_t> genes_of(const std::string& entry,
   if (dash == std::string::npos ? number(entry, first) && number(entry, last)
                                 : number(entry.substr(0, dash), first) &&
                                       number(entry.substr(dash + 1), last) && first <= last) {
+    if (last >= genome_values) {  // checked before the range is listed gene by gene
+      throw InvalidInput("initial_population.randomise: '" + entry + "': gene " +
+                         std::to_string(last) + " is beyond the " + std::to_string(genome_values) +
+                         " genes of " + problem + "'s genomes (indices 0 to " +
+                         std::to_string(genome_values - 1) + ")");
+    }
     std::vector<std::uint32_t> genes;
     for (std::uint32_t g = first; g <= last; ++g) genes.push_back(g);
     return genes;
@@ -351,7 +353,173 @@ void anchor_external_working_directory(proto::JobSpec& spec, const std::filesyst
   while (wd.size() > 1 && wd.back() == '/') wd.pop_back();
 }
 
+
+// @throws InvalidInput "FIELD: N entries, above the limit of M" for a list longer than
+// limits::kMaxListEntries.
+void require_list_bound(std::size_t entries, const std::string& field) {
+  if (entries > limits::kMaxListEntries) {
+    throw InvalidInput(field + ": " + std::to_string(entries) + " entries, above the limit of " +
+                       std::to_string(limits::kMaxListEntries) + " (algorithms/input_limits.hpp)");
+  }
+}
+
+// a * b, saturated at UINT64_MAX.
+std::uint64_t saturating_product(std::uint64_t a, std::uint64_t b) {
+  if (a != 0 && b > std::numeric_limits<std::uint64_t>::max() / a) {
+    return std::numeric_limits<std::uint64_t>::max();
+  }
+  return a * b;
+}
+
+// Refuses a job file of more than limits::kMaxJobFileBytes, before it is parsed.
+void require_job_text_bound(std::uintmax_t bytes, const std::string& source) {
+  if (bytes > limits::kMaxJobFileBytes) {
+    throw InvalidInput(source + ": the job file has " + std::to_string(bytes) +
+                       " bytes, above the limit of " + std::to_string(limits::kMaxJobFileBytes) +
+                       " (4 MiB) for a job file");
+  }
+}
+
+// The sizes of a job, against algorithms/input_limits.hpp, before any population is built:
+// demes, individuals, genome values, and every list and map a job may make long.
+void require_job_bounds(const proto::JobSpec& spec, const proto::GenomeSchema& schema) {
+  const proto::DemeSpec& demes = spec.demes();
+  const std::uint64_t count = demes.has_count() ? demes.count() : 1;
+  if (count > limits::kMaxDemes) {
+    throw InvalidInput("demes.count: " + std::to_string(count) + " exceeds the limit of " +
+                       std::to_string(limits::kMaxDemes) + " demes");
+  }
+  if (demes.size() > limits::kMaxDemeSize) {
+    throw InvalidInput("demes.size: " + std::to_string(demes.size()) + " exceeds the limit of " +
+                       std::to_string(limits::kMaxDemeSize) + " individuals per deme");
+  }
+  const std::uint64_t individuals = count * demes.size();
+  if (individuals > limits::kMaxIndividuals) {
+    throw InvalidInput("demes.size: " + std::to_string(count) + " demes of " +
+                       std::to_string(demes.size()) + " are " + std::to_string(individuals) +
+                       " individuals, above the limit of " + std::to_string(limits::kMaxIndividuals) +
+                       " (demes.count x demes.size)");
+  }
+  const std::uint64_t values = genome_values_bound(schema);
+  if (values > limits::kMaxGenomeValues) {
+    throw InvalidInput("problem: " + spec.problem().name() + "'s genomes hold up to " +
+                       std::to_string(values) + " values, above the limit of " +
+                       std::to_string(limits::kMaxGenomeValues) + " per genome");
+  }
+  if (saturating_product(individuals, values) > limits::kMaxPopulationValues) {
+    throw InvalidInput("demes.size: " + std::to_string(individuals) + " individuals of up to " +
+                       std::to_string(values) + " genome values each are " +
+                       std::to_string(saturating_product(individuals, values)) +
+                       " values, above the limit of " + std::to_string(limits::kMaxPopulationValues) +
+                       " (demes.count x demes.size x genome values)");
+  }
+  const std::size_t parameters = static_cast<std::size_t>(spec.problem().params_size()) +
+                                 static_cast<std::size_t>(spec.problem().options_size());
+  if (parameters > limits::kMaxProblemParameters) {
+    throw InvalidInput("problem.params: " + std::to_string(parameters) +
+                       " entries in params and options, above the limit of " +
+                       std::to_string(limits::kMaxProblemParameters));
+  }
+  const proto::ExternalSpec& external = spec.problem().external();
+  require_list_bound(static_cast<std::size_t>(external.command_size()), "problem.external.command");
+  require_list_bound(static_cast<std::size_t>(external.environment_size()),
+                     "problem.external.environment");
+  require_list_bound(static_cast<std::size_t>(spec.dispatch().workers_size()), "dispatch.workers");
+  require_list_bound(static_cast<std::size_t>(demes.variation().vector().creep_range_pattern_size()),
+                     "demes.variation.vector.creep_range_pattern");
+  if (spec.dispatch().has_reuse_capacity() &&
+      spec.dispatch().reuse_capacity() > limits::kMaxReuseCapacity) {
+    throw InvalidInput("dispatch.reuse_capacity: " +
+                       std::to_string(spec.dispatch().reuse_capacity()) +
+                       " exceeds the limit of " + std::to_string(limits::kMaxReuseCapacity) +
+                       " remembered genomes");
+  }
+  const proto::InitialPopulationSpec& initial = spec.initial_population();
+  require_list_bound(static_cast<std::size_t>(initial.randomise_size()), "initial_population.randomise");
+  require_list_bound(static_cast<std::size_t>(initial.randomise_genes_size()),
+                     "initial_population.randomise_genes");
+  for (const std::uint32_t gene : initial.randomise_genes()) {
+    if (gene >= values) {
+      throw InvalidInput("initial_population.randomise_genes: gene " + std::to_string(gene) +
+                         " is beyond the " + std::to_string(values) + " genes of " +
+                         spec.problem().name() + "'s genomes");
+    }
+  }
+  if (static_cast<std::uint64_t>(initial.population_size()) > limits::kMaxDemes) {
+    throw InvalidInput("initial_population.population: " +
+                       std::to_string(initial.population_size()) +
+                       " seed demes, above the limit of " + std::to_string(limits::kMaxDemes));
+  }
+  std::uint64_t members = 0;
+  for (const proto::SeedDeme& deme : initial.population()) members += static_cast<std::uint64_t>(deme.members_size());
+  if (members > limits::kMaxIndividuals) {
+    throw InvalidInput("initial_population.population: " + std::to_string(members) +
+                       " seed members, above the limit of " + std::to_string(limits::kMaxIndividuals));
+  }
+  // The coordinator announces the whole spec on evo/jobs; workers drop a larger sample.
+  const std::size_t announced = spec.ByteSizeLong();
+  if (announced > limits::kMaxMessageBytes) {
+    throw InvalidInput(std::string(initial.population_size() > 0 ? "initial_population.population"
+                                                                 : "name") +
+                       ": the job's announcement would be " + std::to_string(announced) +
+                       " bytes, above the limit of " + std::to_string(limits::kMaxMessageBytes) +
+                       " for a DDS sample (a smaller seed population or job)");
+  }
+}
+
 }  // namespace
+
+bool is_valid_job_name(const std::string& name) {
+  if (name.empty() || name.size() > kMaxJobNameLength) return false;
+  for (const char c : name) {
+    if (!(is_identifier_char(c, false) || c == '.' || c == '-')) return false;
+  }
+  return true;
+}
+
+bool is_valid_worker_name(const std::string& name) {
+  if (name.empty() || name.size() > limits::kMaxWorkerNameLength) return false;
+  for (const char c : name) {
+    if (!(is_identifier_char(c, false) || c == '.' || c == '-')) return false;
+  }
+  return true;
+}
+
+std::uint64_t genome_values_bound(const proto::GenomeSchema& schema) {
+  switch (schema.kind()) {
+    case proto::GenomeSchema::REAL_VECTOR:
+    case proto::GenomeSchema::INT_VECTOR:
+      return static_cast<std::uint64_t>(std::max(schema.lower_size(), schema.upper_size()));
+    case proto::GenomeSchema::LGP: {
+      const proto::LgpSchema& lgp = schema.lgp();
+      const std::uint64_t programs = lgp.has_programs() ? lgp.programs() : 1;
+      const std::uint64_t length = lgp.has_max_length() ? lgp.max_length() : 256;
+      return saturating_product(saturating_product(programs, length), 4);
+    }
+    case proto::GenomeSchema::GAIT: {
+      const proto::GaitSchema& gait = schema.gait();
+      const std::uint64_t states = gait.has_max_states() ? gait.max_states() : 10;
+      return saturating_product(states, std::uint64_t{gait.servos()} + 1);
+    }
+    case proto::GenomeSchema::UTILITY: {
+      // Complete polynomials of total degree <= d in n variables have C(n + d, d) terms, each
+      // a coefficient and n exponents.
+      const proto::UtilitySchema& utility = schema.utility();
+      std::uint64_t total = 0;
+      for (const std::uint32_t n : utility.variables()) {
+        std::uint64_t terms = 1;
+        for (std::uint32_t k = 1; k <= utility.degree() && terms < limits::kMaxGenomeValues; ++k) {
+          terms = saturating_product(terms, std::uint64_t{n} + k) / k;
+        }
+        total += saturating_product(terms, std::uint64_t{n} + 1);
+        if (total > limits::kMaxGenomeValues) return total;
+      }
+      return total;
+    }
+    default:
+      return static_cast<std::uint64_t>(schema.lower_size());
+  }
+}
 
 void resolve_initial_population(proto::JobSpec& spec, const algorithms::ProblemRegistry& registry) {
   if (!spec.has_initial_population()) return;
@@ -413,10 +581,13 @@ void resolve_initial_population(proto::JobSpec& spec, const algorithms::ProblemR
                  population.size(), initial.from_run());
   }
   if (initial.randomise_size() == 0) return;
-  const auto groups = registry.make(spec.problem())->gene_groups();
+  require_list_bound(static_cast<std::size_t>(initial.randomise_size()), "initial_population.randomise");
+  const auto problem = registry.make(spec.problem());
+  const auto groups = problem->gene_groups();
+  const std::uint64_t values = genome_values_bound(problem->schema());
   std::set<std::uint32_t> genes(initial.randomise_genes().begin(), initial.randomise_genes().end());
   for (const std::string& entry : initial.randomise()) {
-    for (const std::uint32_t g : genes_of(entry, groups, spec.problem().name())) genes.insert(g);
+    for (const std::uint32_t g : genes_of(entry, groups, spec.problem().name(), values)) genes.insert(g);
   }
   initial.clear_randomise_genes();
   for (const std::uint32_t g : genes) initial.add_randomise_genes(g);
@@ -446,6 +617,7 @@ proto::GenomeSchema validate_job(const proto::JobSpec& spec,
   }
   const auto problem = registry.make(spec.problem());
   const proto::GenomeSchema schema = problem->schema();
+  require_job_bounds(spec, schema);  // before any population is built
 
   const auto& budget = spec.budget();
   require_non_negative(budget.wall_seconds(), "budget.wall_seconds");
@@ -497,7 +669,8 @@ proto::GenomeSchema validate_job(const proto::JobSpec& spec,
                                            initial.randomise_genes().end());
     const auto groups = problem->gene_groups();
     for (const std::string& entry : initial.randomise()) {
-      for (const std::uint32_t g : genes_of(entry, groups, spec.problem().name())) {
+      for (const std::uint32_t g :
+           genes_of(entry, groups, spec.problem().name(), genome_values_bound(schema))) {
         if (resolved.count(g) == 0) {
           throw InvalidInput("initial_population.randomise: '" + entry +
                              "' is not resolved into randomise_genes (resolve_initial_population)");
@@ -531,6 +704,7 @@ static void warn_without_variation(const proto::JobSpec& spec, const std::string
 
 LoadedJob load_job_from_text(const std::string& text, const std::string& source_name,
                              const algorithms::ProblemRegistry& registry, const JobEdit& edit) {
+  require_job_text_bound(text.size(), source_name);  // before parsing
   LoadedJob job;
   job.source = source_name;
   job.text = text;
@@ -558,13 +732,27 @@ LoadedJob load_job_from_text(const std::string& text, const std::string& source_
 
 LoadedJob load_job(const std::string& path, const algorithms::ProblemRegistry& registry,
                    const JobEdit& edit) {
+  // The size is checked before the file is read: a regular file by its size, anything else
+  // (a pipe, a device) by reading at most one byte past the limit.
+  std::error_code size_error;
+  if (std::filesystem::is_regular_file(path, size_error)) {
+    const std::uintmax_t bytes = std::filesystem::file_size(path, size_error);
+    if (!size_error) require_job_text_bound(bytes, path);
+  } else if (std::filesystem::is_directory(path, size_error)) {
+    throw InvalidInput(path + ": is a folder, not a job file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InvalidInput(path + ": cannot open the job file: " + std::strerror(errno));
   }
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::string text;
+  std::array<char, 64 * 1024> chunk{};
+  while (in && text.size() <= limits::kMaxJobFileBytes) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+  }
   if (in.bad()) throw InvalidInput(path + ": cannot read the job file");
+  require_job_text_bound(text.size(), path);
   // A seed path that does not exist as given (relative to the working directory) but does
   // next to the job file is taken from there, so a job runs from outside its folder too.
   const std::filesystem::path job_dir = std::filesystem::path(path).parent_path();
@@ -583,7 +771,7 @@ LoadedJob load_job(const std::string& path, const algorithms::ProblemRegistry& r
     anchor(initial.genome_file(), [&](const std::string& p) { initial.set_genome_file(p); });
     anchor(initial.from_run(), [&](const std::string& p) { initial.set_from_run(p); });
   };
-  return load_job_from_text(text.str(), path, registry, anchored);
+  return load_job_from_text(text, path, registry, anchored);
 }
 
 std::string default_job_text() {

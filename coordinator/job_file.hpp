@@ -9,6 +9,7 @@
 // its default, the line of the nearest enclosing message that is written; JSON input has no
 // line information, so its errors name the file only.
 
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -62,6 +63,18 @@ proto::GenomeSchema validate_job(const proto::JobSpec& spec,
 /// for a path that does not exist there). @throws InvalidInput
 /// "initial_population.FIELD: ..." naming the file or the entry.
 void resolve_initial_population(proto::JobSpec& spec, const algorithms::ProblemRegistry& registry);
+
+/// A job name (JobSpec.name, `evo worker --jobs`): 1 to 64 characters of [A-Za-z0-9_.-]; it
+/// is also a DDS partition and a folder name.
+bool is_valid_job_name(const std::string& name);
+/// A worker name (`evo worker --name`): 1 to limits::kMaxWorkerNameLength characters of
+/// [A-Za-z0-9_.-], the names a coordinator serves.
+bool is_valid_worker_name(const std::string& name);
+
+/// The most values a genome of `schema` may hold (algorithms/input_limits.hpp
+/// kMaxGenomeValues): vector genes; LGP programs x max_length x 4; gait max_states x
+/// (servos + 1); utility complete terms x (variables + 1). Saturates instead of overflowing.
+std::uint64_t genome_values_bound(const proto::GenomeSchema& schema);
 
 /// The job `evo run` uses without a job file: bench.rastrigin in 10 dimensions, 4 steady-state
 /// demes of 50 in a ring, 40 000 evaluations. It validates against the built-in problems.

@@ -12,7 +12,9 @@ namespace evo::coordinator {
 
 /// Sets the field at `path` of `spec` to `value`, creating enclosing messages as needed.
 /// @throws InvalidInput "PATH: ..." naming the unknown field, or a value that does not parse
-/// for the field's type. The spec is unchanged when it throws.
+/// for the field's type, or a path and value longer than limits::kMaxSetArgumentBytes
+/// together (algorithms/input_limits.hpp). The spec is unchanged when it throws. The values
+/// are bounded when the job is validated again (validate_job).
 void set_job_field(proto::JobSpec& spec, const std::string& path, const std::string& value);
 
 }  // namespace evo::coordinator

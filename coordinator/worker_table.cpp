@@ -3,16 +3,16 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <regex>
 #include <utility>
+
+#include "coordinator/job_file.hpp"
 
 namespace evo::coordinator {
 
 WorkerTable::WorkerTable(std::vector<std::string> pinned) : pinned_(std::move(pinned)) {}
 
 bool WorkerTable::usable(const std::string& name, std::uint32_t window) {
-  static const std::regex pattern("[A-Za-z0-9_.-]{1,96}");
-  return std::regex_match(name, pattern) && window <= kMaxWindow;
+  return is_valid_worker_name(name) && window <= kMaxWindow;
 }
 
 bool WorkerTable::admits(const std::string& name) {

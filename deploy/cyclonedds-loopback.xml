@@ -48,6 +48,10 @@
          trivial evaluation 40 -> 23 us on this 2-core machine under load. -->
     <Internal>
       <WriteBatch>true</WriteBatch>
+      <!-- MaxSampleSize: evo's largest message (limits::kMaxMessageBytes, 64 MiB, in
+           algorithms/input_limits.hpp) plus its envelope; a larger sample is dropped by
+           Cyclone before it is reassembled, never allocated. -->
+      <MaxSampleSize>67174400 B</MaxSampleSize>
     </Internal>
   </Domain>
 </CycloneDDS>

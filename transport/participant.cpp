@@ -42,7 +42,7 @@ const char* const kLoopbackConfig =
     "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>120"
     "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
     "<LeaseDuration>2 s</LeaseDuration></Discovery>"
-    "<Internal><WriteBatch>true</WriteBatch></Internal>"
+    "<Internal><WriteBatch>true</WriteBatch><MaxSampleSize>67174400 B</MaxSampleSize></Internal>"
     "</Domain></CycloneDDS>";
 
 bool default_to_loopback() {
@@ -78,7 +78,7 @@ dds_domainid_t domain_from_env() {
   const long value = std::strtol(text, &end, 10);
   if (*end != '\0' || value < 0 || value > 230) {
     throw std::runtime_error(std::string("EVO_DDS_DOMAIN: '") + text +
-                             "' is not a domain id in [0, 230]");
+                             "' is not a DDS domain id (an integer from 0 to 230; unset: 0)");
   }
   return static_cast<dds_domainid_t>(value);
 }

@@ -35,7 +35,9 @@ class Participant {
 
 /// The DDS configuration every evo command uses when CYCLONEDDS_URI is unset: the loopback
 /// interface only, no multicast, unicast discovery of 127.0.0.1 with up to 121 participants,
-/// a 2 s participant lease (deploy/cyclonedds-loopback.xml says the same as a file). Jobs,
+/// a 2 s participant lease, samples of at most limits::kMaxSampleBytes (Internal/
+/// MaxSampleSize: Cyclone drops a larger one before reassembling it; algorithms/
+/// input_limits.hpp) (deploy/cyclonedds-loopback.xml says the same as a file). Jobs,
 /// workers and monitors started without settings on one host therefore find each other and
 /// never touch the network; several hosts need CYCLONEDDS_URI (docs/cluster.md).
 extern const char* const kLoopbackConfig;

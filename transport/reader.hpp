@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "algorithms/input_limits.hpp"
 #include "transport/participant.hpp"
 
 namespace evo::transport {
@@ -50,9 +51,13 @@ class Reader {
   dds_entity_t condition_{0};
 };
 
-/// Parses a sample's body as `Message`; nullopt for bytes that are not one (garbage).
+/// Parses a sample's body as `Message`; nullopt for bytes that are not one (garbage) and for
+/// a body above limits::kMaxMessageBytes, which is not parsed at all. Parsing allocates at
+/// most in proportion to the body: a length or count a message announces beyond its bytes
+/// fails the parse. Callers count nullopt as a rejected sample.
 template <class Message>
 std::optional<Message> decode(const Sample& sample) {
+  if (sample.body.size() > limits::kMaxMessageBytes) return std::nullopt;
   Message message;
   if (!message.ParseFromArray(sample.body.data(), static_cast<int>(sample.body.size()))) {
     return std::nullopt;
