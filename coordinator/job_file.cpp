@@ -380,9 +380,10 @@ void require_job_text_bound(std::uintmax_t bytes, const std::string& source) {
   }
 }
 
-// The sizes of a job, against algorithms/input_limits.hpp, before any population is built:
-// demes, individuals, genome values, and every list and map a job may make long.
-void require_job_bounds(const proto::JobSpec& spec, const proto::GenomeSchema& schema) {
+// The sizes of a job written in its spec, against algorithms/input_limits.hpp, before its
+// problem or any population is built: demes, individuals, and every list and map a job may
+// make long.
+void require_spec_bounds(const proto::JobSpec& spec) {
   const proto::DemeSpec& demes = spec.demes();
   const std::uint64_t count = demes.has_count() ? demes.count() : 1;
   if (count > limits::kMaxDemes) {
@@ -400,19 +401,6 @@ void require_job_bounds(const proto::JobSpec& spec, const proto::GenomeSchema& s
                        " individuals, above the limit of " + std::to_string(limits::kMaxIndividuals) +
                        " (demes.count x demes.size)");
   }
-  const std::uint64_t values = genome_values_bound(schema);
-  if (values > limits::kMaxGenomeValues) {
-    throw InvalidInput("problem: " + spec.problem().name() + "'s genomes hold up to " +
-                       std::to_string(values) + " values, above the limit of " +
-                       std::to_string(limits::kMaxGenomeValues) + " per genome");
-  }
-  if (saturating_product(individuals, values) > limits::kMaxPopulationValues) {
-    throw InvalidInput("demes.size: " + std::to_string(individuals) + " individuals of up to " +
-                       std::to_string(values) + " genome values each are " +
-                       std::to_string(saturating_product(individuals, values)) +
-                       " values, above the limit of " + std::to_string(limits::kMaxPopulationValues) +
-                       " (demes.count x demes.size x genome values)");
-  }
   const std::size_t parameters = static_cast<std::size_t>(spec.problem().params_size()) +
                                  static_cast<std::size_t>(spec.problem().options_size());
   if (parameters > limits::kMaxProblemParameters) {
@@ -424,6 +412,10 @@ void require_job_bounds(const proto::JobSpec& spec, const proto::GenomeSchema& s
   require_list_bound(static_cast<std::size_t>(external.command_size()), "problem.external.command");
   require_list_bound(static_cast<std::size_t>(external.environment_size()),
                      "problem.external.environment");
+  require_list_bound(static_cast<std::size_t>(external.genome().lower_size()),
+                     "problem.external.genome.lower");
+  require_list_bound(static_cast<std::size_t>(external.genome().upper_size()),
+                     "problem.external.genome.upper");
   require_list_bound(static_cast<std::size_t>(spec.dispatch().workers_size()), "dispatch.workers");
   require_list_bound(static_cast<std::size_t>(demes.variation().vector().creep_range_pattern_size()),
                      "demes.variation.vector.creep_range_pattern");
@@ -438,20 +430,15 @@ void require_job_bounds(const proto::JobSpec& spec, const proto::GenomeSchema& s
   require_list_bound(static_cast<std::size_t>(initial.randomise_size()), "initial_population.randomise");
   require_list_bound(static_cast<std::size_t>(initial.randomise_genes_size()),
                      "initial_population.randomise_genes");
-  for (const std::uint32_t gene : initial.randomise_genes()) {
-    if (gene >= values) {
-      throw InvalidInput("initial_population.randomise_genes: gene " + std::to_string(gene) +
-                         " is beyond the " + std::to_string(values) + " genes of " +
-                         spec.problem().name() + "'s genomes");
-    }
-  }
   if (static_cast<std::uint64_t>(initial.population_size()) > limits::kMaxDemes) {
     throw InvalidInput("initial_population.population: " +
                        std::to_string(initial.population_size()) +
                        " seed demes, above the limit of " + std::to_string(limits::kMaxDemes));
   }
   std::uint64_t members = 0;
-  for (const proto::SeedDeme& deme : initial.population()) members += static_cast<std::uint64_t>(deme.members_size());
+  for (const proto::SeedDeme& deme : initial.population()) {
+    members += static_cast<std::uint64_t>(deme.members_size());
+  }
   if (members > limits::kMaxIndividuals) {
     throw InvalidInput("initial_population.population: " + std::to_string(members) +
                        " seed members, above the limit of " + std::to_string(limits::kMaxIndividuals));
@@ -464,6 +451,33 @@ void require_job_bounds(const proto::JobSpec& spec, const proto::GenomeSchema& s
                        ": the job's announcement would be " + std::to_string(announced) +
                        " bytes, above the limit of " + std::to_string(limits::kMaxMessageBytes) +
                        " for a DDS sample (a smaller seed population or job)");
+  }
+}
+
+// The sizes that depend on the problem's genomes: one genome, all genomes of the population,
+// the resolved gene indices.
+void require_genome_bounds(const proto::JobSpec& spec, const proto::GenomeSchema& schema) {
+  const std::uint64_t values = genome_values_bound(schema);
+  if (values > limits::kMaxGenomeValues) {
+    throw InvalidInput("problem: " + spec.problem().name() + "'s genomes hold up to " +
+                       std::to_string(values) + " values, above the limit of " +
+                       std::to_string(limits::kMaxGenomeValues) + " per genome");
+  }
+  const std::uint64_t individuals =
+      std::uint64_t{spec.demes().has_count() ? spec.demes().count() : 1} * spec.demes().size();
+  if (saturating_product(individuals, values) > limits::kMaxPopulationValues) {
+    throw InvalidInput("demes.size: " + std::to_string(individuals) + " individuals of up to " +
+                       std::to_string(values) + " genome values each are " +
+                       std::to_string(saturating_product(individuals, values)) +
+                       " values, above the limit of " + std::to_string(limits::kMaxPopulationValues) +
+                       " (demes.count x demes.size x genome values)");
+  }
+  for (const std::uint32_t gene : spec.initial_population().randomise_genes()) {
+    if (gene >= values) {
+      throw InvalidInput("initial_population.randomise_genes: gene " + std::to_string(gene) +
+                         " is beyond the " + std::to_string(values) + " genes of " +
+                         spec.problem().name() + "'s genomes");
+    }
   }
 }
 
@@ -615,9 +629,10 @@ proto::GenomeSchema validate_job(const proto::JobSpec& spec,
   if (spec.problem().name().empty()) {
     throw InvalidInput("problem.name: no problem given (e.g. problem { name: \"bench.sinc\" })");
   }
+  require_spec_bounds(spec);  // before the problem or any population is built
   const auto problem = registry.make(spec.problem());
   const proto::GenomeSchema schema = problem->schema();
-  require_job_bounds(spec, schema);  // before any population is built
+  require_genome_bounds(spec, schema);
 
   const auto& budget = spec.budget();
   require_non_negative(budget.wall_seconds(), "budget.wall_seconds");

@@ -48,3 +48,6 @@ target_link_libraries(result_reuse_test PRIVATE evo_coordinator)
 
 evo_test(earlier_run_test earlier_run_test.cpp)
 target_link_libraries(earlier_run_test PRIVATE evo_coordinator evo_test_harness)
+
+evo_test(input_limits_test input_limits_test.cpp)
+target_link_libraries(input_limits_test PRIVATE evo_coordinator evo_sim)
