@@ -319,7 +319,7 @@ std::vector<std::uint32_t> genes_of(const std::string& entry,
   if (dash == std::string::npos ? number(entry, first) && number(entry, last)
                                 : number(entry.substr(0, dash), first) &&
                                       number(entry.substr(dash + 1), last) && first <= last) {
-    if (last >= genome_values) {  // checked before the range is listed gene by gene
+    if (dash != std::string::npos && last >= genome_values) {  // before it is listed gene by gene
       throw InvalidInput("initial_population.randomise: '" + entry + "': gene " +
                          std::to_string(last) + " is beyond the " + std::to_string(genome_values) +
                          " genes of " + problem + "'s genomes (indices 0 to " +
@@ -454,8 +454,8 @@ void require_spec_bounds(const proto::JobSpec& spec) {
   }
 }
 
-// The sizes that depend on the problem's genomes: one genome, all genomes of the population,
-// the resolved gene indices.
+// The sizes that depend on the problem's genomes: one genome and all genomes of the
+// population. (Each resolved gene index is checked against the genome by the representation.)
 void require_genome_bounds(const proto::JobSpec& spec, const proto::GenomeSchema& schema) {
   const std::uint64_t values = genome_values_bound(schema);
   if (values > limits::kMaxGenomeValues) {
@@ -471,13 +471,6 @@ void require_genome_bounds(const proto::JobSpec& spec, const proto::GenomeSchema
                        std::to_string(saturating_product(individuals, values)) +
                        " values, above the limit of " + std::to_string(limits::kMaxPopulationValues) +
                        " (demes.count x demes.size x genome values)");
-  }
-  for (const std::uint32_t gene : spec.initial_population().randomise_genes()) {
-    if (gene >= values) {
-      throw InvalidInput("initial_population.randomise_genes: gene " + std::to_string(gene) +
-                         " is beyond the " + std::to_string(values) + " genes of " +
-                         spec.problem().name() + "'s genomes");
-    }
   }
 }
 

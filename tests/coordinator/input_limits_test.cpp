@@ -114,16 +114,6 @@ TEST(InputLimits, ARandomisedGeneRangeBeyondTheGenomeIsRefusedBeforeItIsListed) 
             "beyond the 3 genes of bench.rastrigin's genomes (indices 0 to 2)");
 }
 
-TEST(InputLimits, ResolvedGenesBeyondTheGenomeAreRefused) {
-  const std::string seeded = job("2", "10", "3",
-                                 "initial_population {\n"
-                                 "  genome { real { values: [0, 0, 0] } }\n"
-                                 "  randomise_genes: 7\n"
-                                 "}\n");
-  EXPECT_THAT(load_error(seeded),
-              HasSubstr("initial_population.randomise_genes: gene 7 is beyond the 3 genes"));
-}
-
 TEST(InputLimits, TheReuseCapacityIsBounded) {
   const std::string error =
       load_error(job("2", "10", "3", "dispatch { reuse_identical: true reuse_capacity: 4000000000 }\n"));
