@@ -78,3 +78,8 @@ add_dependencies(cli_e2e_test evo)
 evo_test(staged_experiment_e2e_test staged_experiment_e2e_test.cpp)
 target_link_libraries(staged_experiment_e2e_test PRIVATE evo_test_harness evo_proto)
 add_dependencies(staged_experiment_e2e_test evo)
+
+evo_test(bad_input_e2e_test bad_input_e2e_test.cpp)
+target_link_libraries(bad_input_e2e_test PRIVATE evo_test_harness)
+target_compile_definitions(bad_input_e2e_test PRIVATE EVO_BIN_DEFAULT="$<TARGET_FILE:evo>")
+add_dependencies(bad_input_e2e_test evo)
