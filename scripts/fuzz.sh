@@ -23,7 +23,7 @@ if [[ "${2:-}" != "--no-install" ]]; then
 fi
 
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DEVO_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build build-fuzz -j"$(nproc)" --target fuzz_messages fuzz_job_file fuzz_arena fuzz_model fuzz_checkpoint
+cmake --build build-fuzz -j"$(nproc)" --target fuzz_messages fuzz_job_file fuzz_arena fuzz_model fuzz_checkpoint fuzz_command_line
 
 declare -A SEEDS=(
   [messages]=""
@@ -31,13 +31,14 @@ declare -A SEEDS=(
   [arena]="examples/uf/arenas/*.arena"
   [model]="examples/*/models/*.model"
   [checkpoint]=""
+  [command_line]=""
 )
 mkdir -p build-fuzz/artifacts
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
 export UBSAN_OPTIONS=print_stacktrace=1
 export EVO_SOURCE_DIR=$PWD
-printf '%-16s %12s %10s %s\n' target executions exec/s corpus
-for target in messages job_file arena model checkpoint; do
+printf '%-18s %12s %10s %s\n' target executions exec/s corpus
+for target in messages job_file arena model checkpoint command_line; do
   corpus=build-fuzz/corpus/$target
   mkdir -p "$corpus"
   for seed in ${SEEDS[$target]}; do cp -n "$seed" "$corpus/" 2>/dev/null || true; done
@@ -52,6 +53,6 @@ for target in messages job_file arena model checkpoint; do
   fi
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
   rate=$(grep -o 'exec/s: *[0-9]*' "$log" | tail -n1 | grep -o '[0-9]*$' || echo '?')
-  printf '%-16s %12s %10s %s\n' "$target" "$runs" "$rate" "$(ls "$corpus" | wc -l) inputs"
+  printf '%-18s %12s %10s %s\n' "$target" "$runs" "$rate" "$(ls "$corpus" | wc -l) inputs"
 done
 echo "fuzz: every target ran ${SECONDS_PER_TARGET} s without a crash"
