@@ -23,6 +23,10 @@ inline constexpr std::uintmax_t kMaxJobFileBytes = std::uintmax_t{4} << 20;
 inline constexpr std::size_t kMaxSetArgumentBytes = std::size_t{64} << 10;
 inline constexpr std::size_t kMaxSetArguments = 1024;
 
+/// Methods of an experiment set (`evo experiment`), a grid's cartesian product included:
+/// every method's job is loaded before the first run, and each is run `runs` times.
+inline constexpr std::size_t kMaxExperimentMethods = 4096;
+
 // ----- The population of a job -----
 
 /// Demes (islands) of a job: the island model scans them round-robin and migration

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "algorithms/contracts.hpp"
+#include "algorithms/input_limits.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/local_run.hpp"
@@ -118,6 +119,19 @@ void expand(const Grid& grid, ExperimentSet& set) {
     throw InvalidInput("grid " + grid.prefix + " (line " + std::to_string(grid.line) +
                        "): no 'axis' line follows it");
   }
+  // The product is bounded before any method is made (a few axes of many values explode).
+  std::size_t points = 1;
+  for (const Axis& axis : grid.axes) {
+    if (axis.values.empty()) return;  // parse_axis refuses an axis without values
+    points = points > limits::kMaxExperimentMethods / axis.values.size() + 1
+                 ? limits::kMaxExperimentMethods + 1
+                 : points * axis.values.size();
+  }
+  if (set.methods.size() + points > limits::kMaxExperimentMethods) {
+    throw InvalidInput("grid " + grid.prefix + " (line " + std::to_string(grid.line) +
+                       "): more than " + std::to_string(limits::kMaxExperimentMethods) +
+                       " methods in the set with its points (the product of its axes' values)");
+  }
   std::vector<std::size_t> level(grid.axes.size(), 0);
   while (true) {
     Method m;
@@ -146,6 +160,13 @@ void expand(const Grid& grid, ExperimentSet& set) {
 //   axis NAME FIELD.PATH[,FIELD.PATH...] VALUE[,VALUE...] ...   (belongs to the last grid)
 //   stage LABEL JOB_FILE [FIELD.PATH=VALUE ...]   (each after the first seeded by the one before)
 ExperimentSet read_set(const fs::path& path) {
+  std::error_code size_error;
+  if (fs::is_regular_file(path, size_error) &&
+      fs::file_size(path, size_error) > limits::kMaxJobFileBytes && !size_error) {
+    throw InvalidInput(path.string() + ": the experiment set has " +
+                       std::to_string(fs::file_size(path)) + " bytes, above the limit of " +
+                       std::to_string(limits::kMaxJobFileBytes) + " (4 MiB, as a job file)");
+  }
   std::ifstream in(path);
   if (!in) throw InvalidInput(path.string() + ": cannot read the experiment set");
   ExperimentSet set;
@@ -159,6 +180,10 @@ ExperimentSet read_set(const fs::path& path) {
     for (std::string word; words >> word;) w.push_back(word);
     if (w.empty()) continue;
     const std::string where = path.string() + ":" + std::to_string(number);
+    if ((w[0] == "method" || w[0] == "stage") && set.methods.size() >= limits::kMaxExperimentMethods) {
+      throw InvalidInput(where + ": more than " + std::to_string(limits::kMaxExperimentMethods) +
+                         " methods in one experiment set");
+    }
     if (w[0] == "method" && w.size() >= 3) {
       Method m{label_safe(w[1]), resolve_job(path, w[2]), number, parse_assignments(w, 3, where), {}};
       if (m.label != w[1]) throw InvalidInput(where + ": label '" + w[1] + "' may hold only A-Z a-z 0-9 _ . -");

@@ -170,6 +170,21 @@ TEST(BadInput, HugeSetOverridesAreFieldErrors) {
                  "--set demes.size: expected FIELD.PATH=VALUE");
 }
 
+TEST(BadInput, AnExperimentGridOfTooManyPointsIsRefusedBeforeItIsExpanded) {
+  TestEnv env("bad-input-grid");
+  env.write_file("job.textproto", job_text("2", "10"));
+  std::string values;
+  for (int v = 1; v <= 20; ++v) values += " " + std::to_string(v);
+  // 20^4 = 160 000 methods.
+  const auto set = env.write_file("grid.set", "grid g job.textproto\n"
+                                              "axis a seed" + values + "\n"
+                                              "axis b budget.evaluations" + values + "\n"
+                                              "axis c demes.size" + values + "\n"
+                                              "axis d stats_every" + values + "\n");
+  expect_refused(run_bounded(env, "grid", {"experiment", set.string(), "--dry-run"}),
+                 "grid g (line 1): more than 4096 methods in the set");
+}
+
 TEST(BadInput, FlagsOutOfRangeOrEmptyNameTheFlagAndItsValues) {
   TestEnv env("bad-input-flags");
   expect_refused(run_bounded(env, "run-dir", {"run", "--run-dir", "", "--workers", "0"}),
