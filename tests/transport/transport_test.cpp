@@ -312,7 +312,8 @@ TEST(Transport, ParticipantRejectsABadDomainNamingTheVariable) {
     Participant participant;
     FAIL() << "a bad EVO_DDS_DOMAIN was accepted";
   } catch (const std::runtime_error& error) {
-    EXPECT_EQ(std::string(error.what()), "EVO_DDS_DOMAIN: '12x' is not a domain id in [0, 230]");
+    EXPECT_EQ(std::string(error.what()),
+              "EVO_DDS_DOMAIN: '12x' is not a DDS domain id (an integer from 0 to 230; unset: 0)");
   }
   ::setenv("EVO_DDS_DOMAIN", saved.c_str(), 1);
 }
