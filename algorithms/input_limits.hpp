@@ -3,8 +3,8 @@
 // file, `--set` overrides, command-line flags and DDS samples are checked against them before
 // anything is built from them, so a typo or a hostile sample is refused with an error (exit 2,
 // or a counted rejection on the wire) instead of a huge allocation. Each bound is far above
-// what a real job uses (the largest shipped example runs 16 demes of 100 with genomes of at
-// most a few thousand values) and keeps the memory a job may claim to a few GiB at most.
+// what a real job uses (the shipped examples run 1 to 4 demes of at most 500 individuals
+// with migration counts and genomes to match) and keeps the memory a job may claim to a few GiB at most.
 // docs/job-files.md ("Limits") lists them; tests/coordinator/input_limits_test.cpp and
 // tests/e2e/bad_input_e2e_test.cpp check that each is enforced.
 
