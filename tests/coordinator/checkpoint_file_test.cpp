@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "algorithms/island_model.hpp"
 #include "coordinator/job_file.hpp"
@@ -137,24 +138,29 @@ class CheckpointGenerations : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = testing::make_temp_dir("evo-checkpoint-generations"); }
   void TearDown() override { std::filesystem::remove_all(dir_); }
+  // Writes two checkpoints through a RunFolder, the second 100 evaluations after the first.
+  std::pair<proto::Checkpoint, proto::Checkpoint> write_two_generations() {
+    proto::Checkpoint first = real_checkpoint();
+    proto::Checkpoint second = first;
+    second.set_evaluations(first.evaluations() + 100);
+    RunFolder folder(dir_, nullptr);
+    folder.write_checkpoint(first);
+    after_first_ = !std::filesystem::exists(dir_ / kPreviousCheckpointFile);
+    folder.write_checkpoint(second);
+    return {first, second};
+  }
   void damage(const char* name) {
     std::fstream f(dir_ / name, std::ios::in | std::ios::out | std::ios::binary);
     f.seekp(100);
     f.put('\x5a');
   }
   std::filesystem::path dir_;
+  bool after_first_{false};  // no previous generation after the first checkpoint
 };
 
 TEST_F(CheckpointGenerations, TheReplacedCheckpointBecomesThePreviousGeneration) {
-  proto::Checkpoint first = real_checkpoint();
-  proto::Checkpoint second = first;
-  second.set_evaluations(first.evaluations() + 100);
-  {
-    RunFolder folder(dir_, nullptr);
-    folder.write_checkpoint(first);
-    EXPECT_FALSE(std::filesystem::exists(dir_ / kPreviousCheckpointFile));
-    folder.write_checkpoint(second);
-  }
+  const auto [first, second] = write_two_generations();
+  EXPECT_TRUE(after_first_);
   EXPECT_EQ(read_checkpoint_file(dir_ / kCheckpointFile)->evaluations(), second.evaluations());
   EXPECT_EQ(read_checkpoint_file(dir_ / kPreviousCheckpointFile)->evaluations(), first.evaluations());
   const auto good = read_good_checkpoint(dir_);
@@ -165,14 +171,7 @@ TEST_F(CheckpointGenerations, TheReplacedCheckpointBecomesThePreviousGeneration)
 }
 
 TEST_F(CheckpointGenerations, ADamagedNewestFallsBackToThePreviousNamingWhy) {
-  proto::Checkpoint first = real_checkpoint();
-  proto::Checkpoint second = first;
-  second.set_evaluations(first.evaluations() + 100);
-  {
-    RunFolder folder(dir_, nullptr);
-    folder.write_checkpoint(first);
-    folder.write_checkpoint(second);
-  }
+  const auto [first, second] = write_two_generations();
   damage(kCheckpointFile);
   const auto good = read_good_checkpoint(dir_);
   ASSERT_TRUE(good.has_value());
