@@ -202,7 +202,7 @@ Coordinator::Impl::Impl(CoordinatorOptions opts)
 }
 
 void Coordinator::Impl::start() {
-  check_job_name_free(participant, job, options.resume);
+  check_job_name_free(participant, jobs_writer, job, incarnation, options.resume);
   problem = options.registry->make(spec.problem());
   schema = problem->schema();
   require_reuse_allowed(spec, *problem);
@@ -255,6 +255,8 @@ void Coordinator::Impl::start() {
       spec, {job, participant.guid(), incarnation, options.registry->origin(spec.problem().name()),
              shard, shards});
   jobs_writer.write(job, 0, announcement);
+  // Announced: a coordinator starting now sees it running; the claim has done its part.
+  jobs_writer.dispose(job, claim_key(incarnation));
   publish_status(proto::JobStatus::RUNNING);
   spdlog::info("job {}: {} demes of {} on {}, budget {} evaluations, run folder {}", job,
                model->deme_count(), spec.demes().size(), spec.problem().name(),

@@ -4,10 +4,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <map>
 #include <random>
 
 #include "algorithms/contracts.hpp"
 #include "transport/reader.hpp"
+#include "transport/writer.hpp"
 #include "transport/topics.hpp"
 
 namespace evo::coordinator {
@@ -69,37 +71,84 @@ proto::JobAnnouncement job_announcement(const proto::JobSpec& spec, const Announ
   return announcement;
 }
 
-void check_job_name_free(transport::Participant& participant, const std::string& job, bool resume) {
+std::uint64_t claim_key(std::uint64_t incarnation) { return incarnation | 1u; }
+
+bool claim_goes_first(const Claim& a, const Claim& b) {
+  if (a.claimed_at_ns != b.claimed_at_ns) return a.claimed_at_ns < b.claimed_at_ns;
+  return a.coordinator < b.coordinator;
+}
+
+void check_job_name_free(transport::Participant& participant, transport::Writer& jobs_writer,
+                         const std::string& job, std::uint64_t incarnation, bool resume) {
   transport::Reader jobs(participant, transport::Topic::kJobs, {transport::global_partition()});
-  const std::string own = participant.guid();
-  std::string other;
+  const Claim own{participant.guid(), static_cast<std::uint64_t>(
+                                          std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                              std::chrono::system_clock::now().time_since_epoch())
+                                              .count())};
+  // The claim: on evo/jobs under a key of this coordinator's own (workers read only key 0,
+  // the announcement), alive while this coordinator lives.
+  proto::JobAnnouncement claim;
+  claim.mutable_spec()->set_name(job);
+  claim.set_coordinator(own.coordinator);
+  claim.set_incarnation(incarnation);
+  claim.set_claimed_at_ns(own.claimed_at_ns);
+  jobs_writer.write(job, claim_key(incarnation), claim);
+
+  std::string other;               // a coordinator announcing the job (running it)
+  std::map<std::uint64_t, Claim> rivals;  // other coordinators claiming it, by their key
   auto scan = [&] {
     jobs.take([&](const transport::Sample& sample) {
       if (sample.job != job) return;
+      if (sample.key != 0) {
+        if (!sample.alive) {
+          rivals.erase(sample.key);
+          return;
+        }
+        auto rival = transport::decode<proto::JobAnnouncement>(sample);
+        if (rival && rival->coordinator() != own.coordinator) {
+          rivals[sample.key] = Claim{rival->coordinator(), rival->claimed_at_ns()};
+        }
+        return;
+      }
       if (!sample.alive) {
         other.clear();
         return;
       }
       auto announcement = transport::decode<proto::JobAnnouncement>(sample);
-      if (announcement && announcement->coordinator() != own) other = announcement->coordinator();
+      if (announcement && announcement->coordinator() != own.coordinator) other = announcement->coordinator();
     });
+  };
+  auto refuse_if_a_rival_goes_first = [&] {
+    for (const auto& [key, rival] : rivals) {
+      // One that also announces the job runs it (or is a dead predecessor): see `other`.
+      if (rival.coordinator == other || !claim_goes_first(rival, own)) continue;
+      jobs_writer.dispose(job, claim_key(incarnation));
+      throw InvalidInput("job " + job + " was started at the same moment by another coordinator (" +
+                         rival.coordinator + "), which runs it: of simultaneous starts the earlier, "
+                         "then the lower participant GUID, goes first; give this job another name, "
+                         "or start one coordinator per job");
+    }
   };
   const auto started_check = std::chrono::steady_clock::now();
   while (seconds_since(started_check) < kJobNameCheckSeconds) {
     scan();
     dds_sleepfor(DDS_MSECS(20));
   }
+  refuse_if_a_rival_goes_first();
   if (other.empty()) return;
   if (!resume) {
+    jobs_writer.dispose(job, claim_key(incarnation));
     throw InvalidInput("job " + job + " is already running on this DDS domain (coordinator " +
                        other + "); give the job another name");
   }
   spdlog::info("job {}: waiting for the previous coordinator's announcement to expire", job);
   while (!other.empty() && seconds_since(started_check) < kPredecessorWaitSeconds) {
     scan();
+    refuse_if_a_rival_goes_first();
     dds_sleepfor(DDS_MSECS(50));
   }
   if (!other.empty()) {
+    jobs_writer.dispose(job, claim_key(incarnation));
     throw InvalidInput("job " + job + " is still announced by a live coordinator (" + other +
                        "); stop it before resuming");
   }

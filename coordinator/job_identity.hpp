@@ -9,6 +9,7 @@
 
 #include "proto/evo.pb.h"
 #include "transport/participant.hpp"
+#include "transport/writer.hpp"
 
 namespace evo::coordinator {
 
@@ -43,10 +44,26 @@ struct Announcer {
 /// job id as the spec's name.
 proto::JobAnnouncement job_announcement(const proto::JobSpec& spec, const Announcer& announcer);
 
-/// Returns once no coordinator but this `participant`'s announces `job` on this DDS domain
-/// (their workers and results would mix), after listening kJobNameCheckSeconds. A `resume`
-/// waits up to kPredecessorWaitSeconds for a dead predecessor's announcement to expire.
-/// @throws InvalidInput if another live coordinator announces the job.
-void check_job_name_free(transport::Participant& participant, const std::string& job, bool resume);
+/// A coordinator's claim of a job name, published on evo/jobs under claim_key(incarnation)
+/// while it starts (workers read only key 0, the announcement).
+struct Claim {
+  std::string coordinator;        // the participant's GUID
+  std::uint64_t claimed_at_ns{0};  // when it started, ns since the epoch (system clock)
+};
+/// The evo/jobs key of the claim of a coordinator of `incarnation` (never 0).
+std::uint64_t claim_key(std::uint64_t incarnation);
+/// Of two coordinators starting one job at the same moment, true if `a` goes first: the
+/// earlier claim, then the lower GUID. A total order, so exactly one of any set goes first.
+bool claim_goes_first(const Claim& a, const Claim& b);
+
+/// Claims `job` on `jobs_writer` (evo/jobs of `participant`) and returns once no other
+/// coordinator announces it (their workers and results would mix) and no other coordinator
+/// that claims it at the same moment goes first (claim_goes_first), after listening
+/// kJobNameCheckSeconds. A `resume` waits up to kPredecessorWaitSeconds for a dead
+/// predecessor's announcement to expire. The claim stays while `jobs_writer` lives.
+/// @throws InvalidInput if another live coordinator announces the job or goes first (the
+/// claim is then withdrawn).
+void check_job_name_free(transport::Participant& participant, transport::Writer& jobs_writer,
+                         const std::string& job, std::uint64_t incarnation, bool resume);
 
 }  // namespace evo::coordinator

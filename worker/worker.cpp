@@ -224,6 +224,7 @@ std::uint32_t preferred_shard(const std::string& worker, std::uint32_t shards) {
 
 void Worker::Impl::take_jobs(double now) {
   jobs_reader.take([&](const transport::Sample& sample) {
+    if (sample.key != 0) return;  // a coordinator's claim of a job name, not an announcement
     const std::string job(sample.job);
     if (!sample.alive) {
       if (sample.disposed) {

@@ -92,8 +92,8 @@ TEST(JobIdentity, AFreeJobNameIsFree) {
   transport::Participant participant;
   transport::Writer own(participant, transport::Topic::kJobs, transport::global_partition());
   own.write("mine", 0, job_announcement(job("mine", 0), {"mine", participant.guid(), 1, "", 0, 1}));
-  EXPECT_NO_THROW(check_job_name_free(participant, "mine", false));  // its own announcement
-  EXPECT_NO_THROW(check_job_name_free(participant, "nobodys", false));
+  EXPECT_NO_THROW(check_job_name_free(participant, own, "mine", 1, false));  // its own announcement
+  EXPECT_NO_THROW(check_job_name_free(participant, own, "nobodys", 1, false));
 }
 
 TEST(JobIdentity, AJobAnotherLiveCoordinatorAnnouncesIsRefused) {
@@ -102,7 +102,8 @@ TEST(JobIdentity, AJobAnotherLiveCoordinatorAnnouncesIsRefused) {
   transport::Writer jobs(other, transport::Topic::kJobs, transport::global_partition());
   jobs.write("taken", 0, job_announcement(job("taken", 0), {"taken", other.guid(), 1, "", 0, 1}));
   transport::Participant participant;
-  EXPECT_THAT(message_of([&] { check_job_name_free(participant, "taken", false); }),
+  transport::Writer own(participant, transport::Topic::kJobs, transport::global_partition());
+  EXPECT_THAT(message_of([&] { check_job_name_free(participant, own, "taken", 2, false); }),
               HasSubstr("job taken is already running on this DDS domain (coordinator " +
                         other.guid() + "); give the job another name"));
 }
@@ -114,7 +115,39 @@ TEST(JobIdentity, AResumeWaitsForAWithdrawnAnnouncement) {
   transport::Writer jobs(other, transport::Topic::kJobs, transport::global_partition());
   jobs.write("back", 0, job_announcement(job("back", 0), {"back", other.guid(), 1, "", 0, 1}));
   jobs.dispose("back", 0);  // the predecessor's announcement goes away
-  EXPECT_NO_THROW(check_job_name_free(participant, "back", true));
+  transport::Writer own(participant, transport::Topic::kJobs, transport::global_partition());
+  EXPECT_NO_THROW(check_job_name_free(participant, own, "back", 2, true));
+}
+
+TEST(JobIdentity, OfSimultaneousClaimsTheEarlierThenTheLowerGuidGoesFirst) {
+  EXPECT_TRUE(claim_goes_first({"b", 10}, {"a", 11}));
+  EXPECT_FALSE(claim_goes_first({"a", 11}, {"b", 10}));
+  EXPECT_TRUE(claim_goes_first({"a", 10}, {"b", 10}));
+  EXPECT_FALSE(claim_goes_first({"b", 10}, {"a", 10}));
+  EXPECT_FALSE(claim_goes_first({"a", 10}, {"a", 10}));
+  EXPECT_NE(claim_key(0), 0u);
+  EXPECT_NE(claim_key(6), 0u);
+}
+
+TEST(JobIdentity, AClaimThatGoesFirstRefusesTheLaterOneAndNotTheOtherWayRound) {
+  evo::testing::TestEnv env("name-claimed");
+  transport::Participant first;
+  transport::Writer first_jobs(first, transport::Topic::kJobs, transport::global_partition());
+  proto::JobAnnouncement claim;
+  claim.mutable_spec()->set_name("raced");
+  claim.set_coordinator(first.guid());
+  claim.set_incarnation(7);
+  claim.set_claimed_at_ns(1);  // long before
+  first_jobs.write("raced", claim_key(7), claim);
+  transport::Participant later;
+  transport::Writer later_jobs(later, transport::Topic::kJobs, transport::global_partition());
+  EXPECT_THAT(message_of([&] { check_job_name_free(later, later_jobs, "raced", 8, false); }),
+              HasSubstr("job raced was started at the same moment by another coordinator (" + first.guid() +
+                        "), which runs it"));
+  // A claim made after this one's does not stop it.
+  claim.set_claimed_at_ns(~0ull);
+  first_jobs.write("raced", claim_key(7), claim);
+  EXPECT_NO_THROW(check_job_name_free(later, later_jobs, "raced", 9, false));
 }
 
 }  // namespace

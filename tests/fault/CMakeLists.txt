@@ -12,3 +12,8 @@ add_dependencies(checkpoint_fault_test evo)
 evo_test(run_file_fault_test run_file_fault_test.cpp)
 target_link_libraries(run_file_fault_test PRIVATE evo_test_harness)
 add_dependencies(run_file_fault_test evo)
+
+# Simultaneous coordinator starts of one job: exactly one runs.
+evo_test(job_name_fault_test job_name_fault_test.cpp)
+target_link_libraries(job_name_fault_test PRIVATE evo_test_harness)
+add_dependencies(job_name_fault_test evo)
