@@ -114,9 +114,7 @@ dds_entity_t Participant::topic(Topic topic) {
   return handle;
 }
 
-std::string Participant::guid() const {
-  dds_guid_t guid;
-  check_dds(dds_get_guid(participant_, &guid), "dds_get_guid");
+std::string guid_hex(const dds_guid_t& guid) {
   std::string out;
   char buf[3];
   for (unsigned char byte : guid.v) {
@@ -124,6 +122,12 @@ std::string Participant::guid() const {
     out += buf;
   }
   return out;
+}
+
+std::string Participant::guid() const {
+  dds_guid_t guid;
+  check_dds(dds_get_guid(participant_, &guid), "dds_get_guid");
+  return guid_hex(guid);
 }
 
 }  // namespace evo::transport

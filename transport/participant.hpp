@@ -10,6 +10,9 @@
 
 namespace evo::transport {
 
+/// A DDS GUID as 32 hex digits (Participant::guid, Sample::writer).
+std::string guid_hex(const dds_guid_t& guid);
+
 /// One DDS domain participant; deleting it deletes its topics, readers and writers.
 /// The domain is EVO_DDS_DOMAIN from the environment, else Cyclone's default (the
 /// configuration comes from CYCLONEDDS_URI as usual).

@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <array>
-#include <cstdio>
 
 #include "proto/envelope.h"
 #include "transport/qos.hpp"
@@ -77,12 +76,7 @@ std::string_view Reader::writer_participant(dds_instance_handle_t publication) {
   if (it != writers_.end()) return it->second;
   dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader_, publication);
   if (endpoint == nullptr) return {};
-  std::string guid;
-  char buf[3];
-  for (const unsigned char byte : endpoint->participant_key.v) {
-    std::snprintf(buf, sizeof buf, "%02x", byte);
-    guid += buf;
-  }
+  std::string guid = guid_hex(endpoint->participant_key);
   dds_builtintopic_free_endpoint(endpoint);
   if (writers_.size() > 100000) writers_.clear();  // writers come and go over a week-long job
   return writers_.emplace(publication, std::move(guid)).first->second;
